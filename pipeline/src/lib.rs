@@ -1,0 +1,5 @@
+//! The offline pipeline of the regrasp planner: one module per stage, each a pure function from
+//! input rows to output rows; the binaries in `src/bin/` only parse arguments, call a stage and map
+//! its result to an exit code.
+
+pub mod mesh;

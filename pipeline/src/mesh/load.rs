@@ -1,0 +1,234 @@
+//! Loading meshes from STL (binary and ASCII, through `stl_io`) and OBJ (through `tobj`), with the
+//! unit conversion of the asset entry, then validation and a size check for the gripper.
+
+use super::{validate, Mesh, MeshDefect, Validated};
+use regrasp_query::math::{Point3, Real};
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+/// The unit a mesh file is written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub enum Unit {
+    /// Metres.
+    #[serde(rename = "m")]
+    Metre,
+    /// Millimetres.
+    #[serde(rename = "mm")]
+    Millimetre,
+}
+
+impl Unit {
+    /// The factor from this unit to metres.
+    pub fn to_metres(self) -> Real {
+        match self {
+            Unit::Metre => 1.0,
+            Unit::Millimetre => 1e-3,
+        }
+    }
+
+    /// The name used in manifests.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unit::Metre => "m",
+            Unit::Millimetre => "mm",
+        }
+    }
+}
+
+/// The file formats read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// STL, binary or ASCII.
+    Stl,
+    /// Wavefront OBJ (polygons are triangulated).
+    Obj,
+}
+
+impl MeshFormat {
+    /// The format from a file's extension.
+    pub fn from_path(path: &Path) -> Option<MeshFormat> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "stl" => Some(MeshFormat::Stl),
+            "obj" => Some(MeshFormat::Obj),
+            _ => None,
+        }
+    }
+}
+
+/// Smallest and largest part extent (bounding-box diagonal, m) that make sense for a gripper of an
+/// 85 mm stroke; outside, the unit in the asset entry is almost certainly wrong.
+pub const PLAUSIBLE_SIZE: (Real, Real) = (0.005, 2.0);
+
+/// Why a mesh file could not be used; every message starts with the file.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The bytes are not a mesh of the format.
+    #[error("{path}: not a valid {format} file: {message}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// "STL" or "OBJ".
+        format: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file's extension is neither .stl nor .obj.
+    #[error("{path}: unknown mesh format (expected a .stl or .obj file)")]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The mesh is not a valid solid.
+    #[error("{path}: {defect}")]
+    Defect {
+        /// The file.
+        path: PathBuf,
+        /// The defect.
+        defect: MeshDefect,
+    },
+    /// The mesh's size makes no sense for the gripper: probably the wrong unit.
+    #[error(
+        "{path}: the part is {size_m:.4} m across when read in {unit}, which makes no sense for an 85 mm \
+         gripper (plausible: {min} to {max} m); {hint}"
+    )]
+    Implausible {
+        /// The file.
+        path: PathBuf,
+        /// The bounding-box diagonal in metres.
+        size_m: Real,
+        /// The unit the file was read in.
+        unit: &'static str,
+        /// Lower bound.
+        min: Real,
+        /// Upper bound.
+        max: Real,
+        /// Which unit is likely right.
+        hint: String,
+    },
+}
+
+/// Loads, converts to metres, validates and size-checks the mesh file at `path`.
+///
+/// An inside-out mesh is flipped; `Validated::flipped` says so (the caller warns).
+pub fn load_mesh(path: &Path, unit: Unit) -> Result<Validated, MeshError> {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+    let format = MeshFormat::from_path(path).ok_or_else(|| MeshError::UnknownFormat { path: path.to_path_buf() })?;
+    let raw = read_mesh_bytes(path, &bytes, format)?;
+    let mesh = raw.scaled(unit.to_metres());
+    let validated = validate(mesh).map_err(|defect| MeshError::Defect { path: path.to_path_buf(), defect })?;
+    check_size(path, &validated.mesh, unit)?;
+    Ok(validated)
+}
+
+/// Parses mesh bytes (in the file's own unit) into a welded indexed mesh; `path` names errors.
+pub fn read_mesh_bytes(path: &Path, bytes: &[u8], format: MeshFormat) -> Result<Mesh, MeshError> {
+    match format {
+        MeshFormat::Stl => read_stl(path, bytes),
+        MeshFormat::Obj => read_obj(path, bytes),
+    }
+}
+
+fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
+    let err = |message: String| MeshError::Format { path: path.to_path_buf(), format: "STL", message };
+    if bytes.is_empty() {
+        return Err(err("the file is empty".into()));
+    }
+    let looks_ascii = bytes.starts_with(b"solid") && !binary_size_matches(bytes);
+    if !looks_ascii {
+        if bytes.len() < 84 {
+            return Err(err(format!("binary STL truncated: {} bytes, shorter than the 84-byte header", bytes.len())));
+        }
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        let expect = 84 + 50 * n;
+        if bytes.len() != expect {
+            return Err(err(format!(
+                "binary STL truncated or padded: header says {n} triangles ({expect} bytes), the file has {} bytes",
+                bytes.len()
+            )));
+        }
+    }
+    let indexed = stl_io::read_stl(&mut Cursor::new(bytes)).map_err(|e| err(e.to_string()))?;
+    let mut welder = Welder::default();
+    let mut triangles = Vec::with_capacity(indexed.faces.len());
+    for f in &indexed.faces {
+        let tri = f.vertices.map(|i| {
+            let v = indexed.vertices[i];
+            welder.index([v[0] as Real, v[1] as Real, v[2] as Real])
+        });
+        triangles.push(tri);
+    }
+    Ok(Mesh { vertices: welder.vertices, triangles })
+}
+
+fn binary_size_matches(bytes: &[u8]) -> bool {
+    bytes.len() >= 84 && {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        bytes.len() == 84 + 50 * n
+    }
+}
+
+fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
+    let opts = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
+    let (models, _) = tobj::load_obj_buf(&mut Cursor::new(bytes), &opts, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| MeshError::Format { path: path.to_path_buf(), format: "OBJ", message: e.to_string() })?;
+    // Weld across objects by position, so that a part split into groups is still one solid.
+    let mut welder = Welder::default();
+    let mut triangles = Vec::new();
+    for m in &models {
+        let p = &m.mesh.positions;
+        let at = |i: u32| {
+            let i = i as usize * 3;
+            [p[i] as Real, p[i + 1] as Real, p[i + 2] as Real]
+        };
+        for t in m.mesh.indices.chunks_exact(3) {
+            triangles.push([welder.index(at(t[0])), welder.index(at(t[1])), welder.index(at(t[2]))]);
+        }
+    }
+    Ok(Mesh { vertices: welder.vertices, triangles })
+}
+
+/// Merges vertices with bit-identical coordinates (STL stores each triangle's corners separately).
+#[derive(Default)]
+struct Welder {
+    map: HashMap<[u64; 3], u32>,
+    vertices: Vec<Point3>,
+}
+
+impl Welder {
+    fn index(&mut self, p: [Real; 3]) -> u32 {
+        // +0.0 and -0.0 are the same point.
+        let key = p.map(|c| (c + 0.0).to_bits());
+        let next = self.vertices.len() as u32;
+        *self.map.entry(key).or_insert_with(|| {
+            self.vertices.push(Point3::new(p[0], p[1], p[2]));
+            next
+        })
+    }
+}
+
+fn check_size(path: &Path, mesh: &Mesh, unit: Unit) -> Result<(), MeshError> {
+    let (lo, hi) = mesh.aabb();
+    let size = (hi - lo).norm();
+    let (min, max) = PLAUSIBLE_SIZE;
+    if size >= min && size <= max {
+        return Ok(());
+    }
+    let hint = match unit {
+        Unit::Metre if size > max => "is the file in millimetres? set unit = \"mm\" in the asset entry".to_string(),
+        Unit::Millimetre if size < min => "is the file in metres? set unit = \"m\" in the asset entry".to_string(),
+        _ => "check the unit in the asset entry and the model's scale".to_string(),
+    };
+    Err(MeshError::Implausible { path: path.to_path_buf(), size_m: size, unit: unit.name(), min, max, hint })
+}

@@ -1,0 +1,10 @@
+//! Online regrasp planning for a robot cell: the cell model, IRB140 kinematics, collision
+//! primitives, the regrasp graph reader and the planner.
+//!
+//! This crate is what cell software embeds; it stays light (no Arrow, Parquet, rayon or faer).
+#![deny(missing_docs)]
+
+pub mod cell;
+pub mod ids;
+pub mod math;
+pub mod shapes;
