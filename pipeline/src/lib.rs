@@ -2,4 +2,5 @@
 //! input rows to output rows; the binaries in `src/bin/` only parse arguments, call a stage and map
 //! its result to an exit code.
 
+pub mod artifacts;
 pub mod mesh;

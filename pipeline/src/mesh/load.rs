@@ -232,3 +232,85 @@ fn check_size(path: &Path, mesh: &Mesh, unit: Unit) -> Result<(), MeshError> {
     };
     Err(MeshError::Implausible { path: path.to_path_buf(), size_m: size, unit: unit.name(), min, max, hint })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::tests_support::{ascii_stl, binary_stl, box_mesh};
+    use regrasp_query::math::Vector3;
+
+    /// A 40 x 50 x 60 box with the given coordinate scale (1000 for millimetres).
+    fn part(scale: f64) -> Mesh {
+        box_mesh(0.04, 0.05, 0.06, Vector3::new(0.01, 0.0, 0.03)).scaled(scale)
+    }
+
+    fn write(dir: &tempfile::TempDir, name: &str, bytes: &[u8]) -> PathBuf {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    #[test]
+    fn binary_ascii_and_obj_give_the_same_solid() {
+        let dir = tempfile::tempdir().unwrap();
+        let bin = load_mesh(&write(&dir, "a.stl", &binary_stl(&part(1000.0))), Unit::Millimetre).unwrap();
+        let asc = load_mesh(&write(&dir, "b.stl", ascii_stl(&part(1000.0)).as_bytes()), Unit::Millimetre).unwrap();
+        let m = part(1.0);
+        let mut obj = String::new();
+        for v in &m.vertices {
+            obj += &format!("v {} {} {}\n", v.x, v.y, v.z);
+        }
+        for t in &m.triangles {
+            obj += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+        let o = load_mesh(&write(&dir, "c.obj", obj.as_bytes()), Unit::Metre).unwrap();
+        for v in [&bin, &asc, &o] {
+            assert_eq!(v.mesh.vertices.len(), 8, "welded to the box's 8 corners");
+            assert!((v.mass.volume - 0.04 * 0.05 * 0.06).abs() < 1e-9);
+            assert!((v.mass.centre_of_mass - Point3::new(0.01, 0.0, 0.03)).norm() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn each_broken_file_gets_its_own_clear_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let msg = |name: &str, bytes: &[u8], unit: Unit| {
+            let p = write(&dir, name, bytes);
+            let e = load_mesh(&p, unit).unwrap_err().to_string();
+            assert!(e.starts_with(&p.display().to_string()), "names the file: {e}");
+            e
+        };
+        let mut open = part(1000.0);
+        open.triangles.pop();
+        assert!(msg("open.stl", &binary_stl(&open), Unit::Millimetre).contains("not closed"));
+
+        let mut nan = part(1000.0);
+        nan.vertices[2].x = f64::NAN;
+        assert!(msg("nan.stl", &binary_stl(&nan), Unit::Millimetre).contains("non-finite"));
+
+        let full = binary_stl(&part(1000.0));
+        assert!(msg("cut.stl", &full[..full.len() - 7], Unit::Millimetre).contains("truncated"));
+        assert!(msg("tiny.stl", &full[..40], Unit::Millimetre).contains("truncated"));
+        assert!(msg("empty.stl", b"", Unit::Millimetre).contains("empty"));
+
+        let wrong_unit = msg("mm_as_m.stl", &full, Unit::Metre);
+        assert!(wrong_unit.contains("millimetres"), "suggests the unit: {wrong_unit}");
+        let m_as_mm = msg("m_as_mm.stl", &binary_stl(&part(1.0)), Unit::Millimetre);
+        assert!(m_as_mm.contains("metres"), "suggests the unit: {m_as_mm}");
+
+        assert!(msg("bad.obj", b"v 0 0 0\nf 1 2 3\n", Unit::Metre).contains("OBJ"));
+        assert!(msg("part.ply", b"ply", Unit::Metre).contains("unknown mesh format"));
+    }
+
+    #[test]
+    fn an_inside_out_file_loads_flipped() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut m = part(1000.0);
+        for t in &mut m.triangles {
+            t.swap(1, 2);
+        }
+        let v = load_mesh(&write(&dir, "inv.stl", &binary_stl(&m)), Unit::Millimetre).unwrap();
+        assert!(v.flipped);
+        assert!(v.mass.volume > 0.0);
+    }
+}

@@ -26,3 +26,37 @@ pub fn box_mesh(a: Real, b: Real, c: Real, centre: Vector3) -> Mesh {
     }
     Mesh { vertices, triangles }
 }
+
+/// The mesh as binary STL bytes (in the mesh's own unit), for loader tests.
+pub fn binary_stl(mesh: &Mesh) -> Vec<u8> {
+    let mut out = vec![0u8; 80];
+    out.extend((mesh.triangles.len() as u32).to_le_bytes());
+    for t in 0..mesh.triangles.len() {
+        let n = mesh.normal(t);
+        let mut put = |v: [Real; 3]| {
+            for c in v {
+                out.extend((c as f32).to_le_bytes());
+            }
+        };
+        put([n.x, n.y, n.z]);
+        for p in mesh.corners(t) {
+            put([p.x, p.y, p.z]);
+        }
+        out.extend([0u8, 0u8]);
+    }
+    out
+}
+
+/// The mesh as ASCII STL text.
+pub fn ascii_stl(mesh: &Mesh) -> String {
+    let mut s = String::from("solid test\n");
+    for t in 0..mesh.triangles.len() {
+        let n = mesh.normal(t);
+        s += &format!("facet normal {} {} {}\nouter loop\n", n.x, n.y, n.z);
+        for p in mesh.corners(t) {
+            s += &format!("vertex {} {} {}\n", p.x, p.y, p.z);
+        }
+        s += "endloop\nendfacet\n";
+    }
+    s + "endsolid test\n"
+}

@@ -1,0 +1,18 @@
+//! The Parquet artifacts of the stages: one schema value per artifact, shared by the writer, the
+//! reader, the SQLite loader and the documentation (`docs/artifacts.md` is checked against it).
+//!
+//! Each file records its provenance (the stage's inputs) in the Parquet key-value metadata, so a
+//! later stage refuses a stale or mismatched input instead of mixing it in silently.
+
+mod provenance;
+mod table;
+
+pub use provenance::{sha256_hex, Provenance, PROVENANCE_KEY};
+pub use table::{read_artifact, write_artifact, ArtifactError, Column, ColumnKind, ColumnSpec, Schema, Table};
+
+use std::path::{Path, PathBuf};
+
+/// Where the artifacts of `object` live under the data folder.
+pub fn object_dir(data: &Path, object: &str) -> PathBuf {
+    data.join(object)
+}

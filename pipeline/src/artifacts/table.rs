@@ -1,0 +1,463 @@
+//! Column tables written to and read from Parquet against a declared schema, atomically.
+
+use super::provenance::{Provenance, PROVENANCE_KEY};
+use arrow_array::{
+    Array, ArrayRef, BooleanArray, Float64Array, Int32Array, RecordBatch, StringArray, UInt32Array,
+};
+use arrow_schema::{DataType, Field};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::properties::WriterProperties;
+use parquet::file::metadata::KeyValue;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// The type of a column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// Unsigned 32-bit integer (ids, counts).
+    U32,
+    /// Signed 32-bit integer.
+    I32,
+    /// 64-bit float.
+    F64,
+    /// Boolean.
+    Bool,
+    /// UTF-8 text.
+    Utf8,
+}
+
+impl ColumnKind {
+    fn data_type(self) -> DataType {
+        match self {
+            ColumnKind::U32 => DataType::UInt32,
+            ColumnKind::I32 => DataType::Int32,
+            ColumnKind::F64 => DataType::Float64,
+            ColumnKind::Bool => DataType::Boolean,
+            ColumnKind::Utf8 => DataType::Utf8,
+        }
+    }
+
+    /// The name used in the documentation.
+    pub fn name(self) -> &'static str {
+        match self {
+            ColumnKind::U32 => "u32",
+            ColumnKind::I32 => "i32",
+            ColumnKind::F64 => "f64",
+            ColumnKind::Bool => "bool",
+            ColumnKind::Utf8 => "string",
+        }
+    }
+}
+
+/// One column of a schema: name, type, unit and a sentence of documentation.
+#[derive(Clone, Copy, Debug)]
+pub struct ColumnSpec {
+    /// The column's name.
+    pub name: &'static str,
+    /// Its type.
+    pub kind: ColumnKind,
+    /// Its unit ("" when none).
+    pub unit: &'static str,
+    /// What it holds.
+    pub doc: &'static str,
+}
+
+/// An artifact's schema: a name, a version (bumped on any change), and its columns in order.
+#[derive(Clone, Copy, Debug)]
+pub struct Schema {
+    /// The artifact's name, also its file stem (`<name>.parquet`).
+    pub name: &'static str,
+    /// Version, recorded in every file.
+    pub version: u32,
+    /// The columns.
+    pub columns: &'static [ColumnSpec],
+}
+
+impl Schema {
+    /// The file name of the artifact.
+    pub fn file_name(&self) -> String {
+        format!("{}.parquet", self.name)
+    }
+}
+
+/// The data of one column.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Column {
+    /// u32 values.
+    U32(Vec<u32>),
+    /// i32 values.
+    I32(Vec<i32>),
+    /// f64 values.
+    F64(Vec<f64>),
+    /// Booleans.
+    Bool(Vec<bool>),
+    /// Text.
+    Utf8(Vec<String>),
+}
+
+impl Column {
+    fn len(&self) -> usize {
+        match self {
+            Column::U32(v) => v.len(),
+            Column::I32(v) => v.len(),
+            Column::F64(v) => v.len(),
+            Column::Bool(v) => v.len(),
+            Column::Utf8(v) => v.len(),
+        }
+    }
+
+    fn kind(&self) -> ColumnKind {
+        match self {
+            Column::U32(_) => ColumnKind::U32,
+            Column::I32(_) => ColumnKind::I32,
+            Column::F64(_) => ColumnKind::F64,
+            Column::Bool(_) => ColumnKind::Bool,
+            Column::Utf8(_) => ColumnKind::Utf8,
+        }
+    }
+
+    fn to_arrow(&self) -> ArrayRef {
+        match self {
+            Column::U32(v) => Arc::new(UInt32Array::from(v.clone())),
+            Column::I32(v) => Arc::new(Int32Array::from(v.clone())),
+            Column::F64(v) => Arc::new(Float64Array::from(v.clone())),
+            Column::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
+            Column::Utf8(v) => Arc::new(StringArray::from(v.clone())),
+        }
+    }
+}
+
+/// A table of named columns of equal length, in schema order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// The file it was read from (empty for a table built in memory).
+    pub path: PathBuf,
+    /// (name, data) in schema order.
+    pub columns: Vec<(&'static str, Column)>,
+}
+
+/// An error reading or writing an artifact; every message names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ArtifactError {
+    /// File system error.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Parquet or Arrow error.
+    #[error("{path}: not a readable Parquet artifact: {message}")]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// A column is missing, of the wrong type, or has nulls.
+    #[error("{path}: column `{column}`: {problem}")]
+    Column {
+        /// The file.
+        path: PathBuf,
+        /// The column.
+        column: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A row holds a bad value.
+    #[error("{path}: row {row}, column `{column}`: {problem}")]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// The row (0-based).
+        row: usize,
+        /// The column.
+        column: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The file's recorded provenance does not match what the reader expects.
+    #[error("{path}: stale or mismatched artifact: {problem}; rerun the stage that writes it (make {stage})")]
+    Stale {
+        /// The file.
+        path: PathBuf,
+        /// The stage that writes it.
+        stage: String,
+        /// What differs.
+        problem: String,
+    },
+}
+
+impl Table {
+    /// Builds a table, checking it against `schema` (names, order, types, equal lengths).
+    ///
+    /// A mismatch is a programming error in a stage, so it panics with the details.
+    pub fn new(schema: &Schema, columns: Vec<Column>) -> Table {
+        assert_eq!(columns.len(), schema.columns.len(), "{}: column count", schema.name);
+        let n = columns.first().map_or(0, Column::len);
+        let columns = schema
+            .columns
+            .iter()
+            .zip(columns)
+            .map(|(spec, c)| {
+                assert_eq!(spec.kind, c.kind(), "{}.{}: type", schema.name, spec.name);
+                assert_eq!(c.len(), n, "{}.{}: length", schema.name, spec.name);
+                (spec.name, c)
+            })
+            .collect();
+        Table { path: PathBuf::new(), columns }
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |(_, c)| c.len())
+    }
+
+    fn get(&self, name: &str) -> Result<&Column, ArtifactError> {
+        self.columns.iter().find(|(n, _)| *n == name).map(|(_, c)| c).ok_or_else(|| ArtifactError::Column {
+            path: self.path.clone(),
+            column: name.to_string(),
+            problem: "missing".into(),
+        })
+    }
+
+    fn wrong(&self, name: &str, want: &str) -> ArtifactError {
+        ArtifactError::Column { path: self.path.clone(), column: name.into(), problem: format!("expected {want}") }
+    }
+
+    /// The u32 column `name`.
+    pub fn u32(&self, name: &str) -> Result<&[u32], ArtifactError> {
+        match self.get(name)? {
+            Column::U32(v) => Ok(v),
+            _ => Err(self.wrong(name, "u32")),
+        }
+    }
+
+    /// The i32 column `name`.
+    pub fn i32(&self, name: &str) -> Result<&[i32], ArtifactError> {
+        match self.get(name)? {
+            Column::I32(v) => Ok(v),
+            _ => Err(self.wrong(name, "i32")),
+        }
+    }
+
+    /// The f64 column `name`.
+    pub fn f64(&self, name: &str) -> Result<&[f64], ArtifactError> {
+        match self.get(name)? {
+            Column::F64(v) => Ok(v),
+            _ => Err(self.wrong(name, "f64")),
+        }
+    }
+
+    /// The bool column `name`.
+    pub fn bool(&self, name: &str) -> Result<&[bool], ArtifactError> {
+        match self.get(name)? {
+            Column::Bool(v) => Ok(v),
+            _ => Err(self.wrong(name, "bool")),
+        }
+    }
+
+    /// The text column `name`.
+    pub fn utf8(&self, name: &str) -> Result<&[String], ArtifactError> {
+        match self.get(name)? {
+            Column::Utf8(v) => Ok(v),
+            _ => Err(self.wrong(name, "string")),
+        }
+    }
+
+    /// An error about `row` of column `column`, naming this table's file.
+    pub fn row_error(&self, row: usize, column: &str, problem: impl Into<String>) -> ArtifactError {
+        ArtifactError::Row { path: self.path.clone(), row, column: column.into(), problem: problem.into() }
+    }
+}
+
+/// Writes `table` with `provenance` to `path` atomically: a temporary file in the same folder,
+/// then a rename, so a reader never sees a half-written file and a failure loses nothing.
+pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &Provenance) -> Result<(), ArtifactError> {
+    let io = |source| ArtifactError::Io { path: path.to_path_buf(), source };
+    let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet { path: path.to_path_buf(), message: e.to_string() };
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let fields: Vec<Field> = schema.columns.iter().map(|c| Field::new(c.name, c.kind.data_type(), false)).collect();
+    let arrow_schema = Arc::new(arrow_schema::Schema::new(fields));
+    let arrays: Vec<ArrayRef> = table.columns.iter().map(|(_, c)| c.to_arrow()).collect();
+    let batch = RecordBatch::try_new(arrow_schema.clone(), arrays).map_err(|e| pq(&e))?;
+    let props = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
+    let tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    let mut writer = ArrowWriter::try_new(tmp.as_file().try_clone().map_err(io)?, arrow_schema, Some(props))
+        .map_err(|e| pq(&e))?;
+    writer.append_key_value_metadata(KeyValue::new(PROVENANCE_KEY.to_string(), provenance.to_json()));
+    writer.write(&batch).map_err(|e| pq(&e))?;
+    writer.close().map_err(|e| pq(&e))?;
+    tmp.as_file().sync_all().map_err(io)?;
+    tmp.persist(path).map_err(|e| io(e.error))?;
+    Ok(())
+}
+
+/// Reads the artifact at `path`, checking its columns against `schema` by name and its recorded
+/// schema name and version; returns the table and the provenance.
+pub fn read_artifact(path: &Path, schema: &Schema) -> Result<(Table, Provenance), ArtifactError> {
+    let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet { path: path.to_path_buf(), message: e.to_string() };
+    let file = std::fs::File::open(path).map_err(|source| ArtifactError::Io { path: path.to_path_buf(), source })?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| pq(&e))?;
+    let stale = |problem: String| ArtifactError::Stale { path: path.to_path_buf(), stage: schema.name.into(), problem };
+    let json = builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .and_then(|kv| kv.iter().find(|k| k.key == PROVENANCE_KEY).and_then(|k| k.value.clone()))
+        .ok_or_else(|| stale("it records no provenance".into()))?;
+    let provenance: Provenance =
+        serde_json::from_str(&json).map_err(|e| stale(format!("its provenance is unreadable ({e})")))?;
+    if provenance.schema != schema.name || provenance.schema_version != schema.version {
+        return Err(stale(format!(
+            "it is a `{}` artifact of schema version {}, expected `{}` version {}",
+            provenance.schema, provenance.schema_version, schema.name, schema.version
+        )));
+    }
+    let reader = builder.build().map_err(|e| pq(&e))?;
+    let mut batches = Vec::new();
+    for b in reader {
+        batches.push(b.map_err(|e| pq(&e))?);
+    }
+    let mut columns = Vec::with_capacity(schema.columns.len());
+    for spec in schema.columns {
+        let col_err = |problem: String| ArtifactError::Column { path: path.to_path_buf(), column: spec.name.into(), problem };
+        let mut data = empty(spec.kind);
+        for batch in &batches {
+            let array = batch.column_by_name(spec.name).ok_or_else(|| col_err("missing".into()))?;
+            if array.data_type() != &spec.kind.data_type() {
+                return Err(col_err(format!("type {} instead of {}", array.data_type(), spec.kind.name())));
+            }
+            if array.null_count() > 0 {
+                return Err(col_err(format!("{} null value(s)", array.null_count())));
+            }
+            append(&mut data, array.as_ref());
+        }
+        columns.push((spec.name, data));
+    }
+    Ok((Table { path: path.to_path_buf(), columns }, provenance))
+}
+
+fn empty(kind: ColumnKind) -> Column {
+    match kind {
+        ColumnKind::U32 => Column::U32(Vec::new()),
+        ColumnKind::I32 => Column::I32(Vec::new()),
+        ColumnKind::F64 => Column::F64(Vec::new()),
+        ColumnKind::Bool => Column::Bool(Vec::new()),
+        ColumnKind::Utf8 => Column::Utf8(Vec::new()),
+    }
+}
+
+fn append(data: &mut Column, array: &dyn Array) {
+    let any = array.as_any();
+    match data {
+        Column::U32(v) => v.extend(any.downcast_ref::<UInt32Array>().expect("type checked").values().iter()),
+        Column::I32(v) => v.extend(any.downcast_ref::<Int32Array>().expect("type checked").values().iter()),
+        Column::F64(v) => v.extend(any.downcast_ref::<Float64Array>().expect("type checked").values().iter()),
+        Column::Bool(v) => v.extend(any.downcast_ref::<BooleanArray>().expect("type checked").iter().map(|b| b.unwrap_or(false))),
+        Column::Utf8(v) => v.extend(any.downcast_ref::<StringArray>().expect("type checked").iter().map(|s| s.unwrap_or("").to_string())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    const SCHEMA: Schema = Schema {
+        name: "demo",
+        version: 3,
+        columns: &[
+            ColumnSpec { name: "id", kind: ColumnKind::U32, unit: "", doc: "id" },
+            ColumnSpec { name: "x", kind: ColumnKind::F64, unit: "m", doc: "x" },
+            ColumnSpec { name: "ok", kind: ColumnKind::Bool, unit: "", doc: "ok" },
+            ColumnSpec { name: "why", kind: ColumnKind::Utf8, unit: "", doc: "why" },
+        ],
+    };
+
+    fn provenance() -> Provenance {
+        Provenance {
+            schema: "demo".into(),
+            schema_version: 3,
+            object: "box".into(),
+            mesh_sha256: "ab".into(),
+            params: BTreeMap::from([("mu".to_string(), "0.5".to_string())]),
+            upstream: BTreeMap::new(),
+        }
+    }
+
+    fn table() -> Table {
+        Table::new(
+            &SCHEMA,
+            vec![
+                Column::U32(vec![0, 1, 2]),
+                Column::F64(vec![0.5, -1.25, 1e-9]),
+                Column::Bool(vec![true, false, true]),
+                Column::Utf8(vec!["".into(), "unreachable".into(), "é".into()]),
+            ],
+        )
+    }
+
+    #[test]
+    fn round_trip_preserves_rows_and_provenance_and_bytes_are_stable() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        write_artifact(&path, &SCHEMA, &table(), &provenance()).unwrap();
+        let first = std::fs::read(&path).unwrap();
+        let (back, prov) = read_artifact(&path, &SCHEMA).unwrap();
+        assert_eq!(back.columns, table().columns);
+        assert_eq!(prov, provenance());
+        write_artifact(&path, &SCHEMA, &table(), &provenance()).unwrap();
+        assert_eq!(first, std::fs::read(&path).unwrap(), "same table, same bytes");
+    }
+
+    #[test]
+    fn another_schema_version_is_refused_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        let mut old = provenance();
+        old.schema_version = 2;
+        write_artifact(&path, &SCHEMA, &table(), &old).unwrap();
+        let err = read_artifact(&path, &SCHEMA).unwrap_err().to_string();
+        assert!(err.contains("demo.parquet") && err.contains("version 2"), "{err}");
+    }
+
+    #[test]
+    fn a_missing_column_is_named() {
+        const FEWER: Schema = Schema {
+            name: "demo",
+            version: 3,
+            columns: &[
+                ColumnSpec { name: "id", kind: ColumnKind::U32, unit: "", doc: "id" },
+                ColumnSpec { name: "x", kind: ColumnKind::F64, unit: "m", doc: "x" },
+            ],
+        };
+        const MORE: Schema = Schema {
+            name: "demo",
+            version: 3,
+            columns: &[
+                ColumnSpec { name: "id", kind: ColumnKind::U32, unit: "", doc: "id" },
+                ColumnSpec { name: "yaw", kind: ColumnKind::F64, unit: "rad", doc: "yaw" },
+            ],
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        let t = Table::new(&FEWER, vec![Column::U32(vec![1]), Column::F64(vec![2.0])]);
+        write_artifact(&path, &FEWER, &t, &provenance()).unwrap();
+        let err = read_artifact(&path, &MORE).unwrap_err().to_string();
+        assert!(err.contains("`yaw`") && err.contains("missing"), "{err}");
+    }
+
+    #[test]
+    fn garbage_is_a_clear_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        std::fs::write(&path, b"not parquet at all").unwrap();
+        let err = read_artifact(&path, &SCHEMA).unwrap_err().to_string();
+        assert!(err.starts_with(&path.display().to_string()), "{err}");
+    }
+}
