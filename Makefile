@@ -1,0 +1,82 @@
+# The regrasp planner's pipeline. Every stage is incremental: a stage reruns only when its inputs
+# (the manifest, the meshes, the cell files, an upstream stage's artifacts, or the code) changed,
+# so a second `make all` does no work. A stage whose binary does not exist yet says so and fails.
+#
+#   make all         assets, grasps, clusters, placements, reach, graph, experiment (embedded default)
+#   make test        the whole test suite
+#   make bench       the benchmarks (release build, fixed inputs)
+#   make demo        plan one task with the query CLI
+#   make clean       remove data/ artifacts (keeps the committed meshes)
+
+CARGO    ?= cargo
+DATA     ?= data
+MANIFEST ?= assets/objects.toml
+CELL     ?= assets/cells/default.toml
+BIN      := target/release
+
+STAGES   := grasps clusters placements reach graph experiment
+CODE     := Cargo.toml Cargo.lock $(shell find pipeline query -name '*.rs' -o -name Cargo.toml 2>/dev/null)
+CELLS    := $(CELL) $(wildcard assets/robots/*.toml assets/grippers/*.toml)
+MESHES   := $(wildcard assets/objects/*.stl assets/objects/*.obj)
+STAMP     = $(DATA)/.stamps/$(1)
+
+.PHONY: all assets test bench demo clean build $(STAGES)
+.DELETE_ON_ERROR:
+
+all: experiment
+
+build:
+	$(CARGO) build --release --bins
+
+# Runs stage $(1) with the given arguments, or fails saying the stage is not built yet.
+define run_stage
+	@if [ ! -f pipeline/src/bin/$(1).rs ]; then \
+	  echo "make: the $(1) stage is not built yet (no pipeline/src/bin/$(1).rs); nothing written" >&2; exit 1; fi
+	$(CARGO) build --release --bin $(1)
+	$(BIN)/$(1) $(2)
+	@mkdir -p $(DATA)/.stamps && touch $(call STAMP,$(1))
+endef
+
+# The committed meshes are the embedded default; `make assets` regenerates them byte for byte.
+assets: $(CODE) $(MANIFEST)
+	$(CARGO) build --release --bin assets
+	$(BIN)/assets --manifest $(MANIFEST)
+
+grasps: $(call STAMP,grasps)
+$(call STAMP,grasps): $(CODE) $(MANIFEST) $(MESHES) $(CELLS)
+	$(call run_stage,grasps,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA))
+
+clusters: $(call STAMP,clusters)
+$(call STAMP,clusters): $(call STAMP,grasps)
+	$(call run_stage,clusters,--manifest $(MANIFEST) --data $(DATA))
+
+placements: $(call STAMP,placements)
+$(call STAMP,placements): $(call STAMP,clusters)
+	$(call run_stage,placements,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA))
+
+reach: $(call STAMP,reach)
+$(call STAMP,reach): $(call STAMP,placements)
+	$(call run_stage,reach,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA))
+
+graph: $(call STAMP,graph)
+$(call STAMP,graph): $(call STAMP,reach)
+	$(call run_stage,graph,--manifest $(MANIFEST) --data $(DATA) --out $(DATA)/regrasp.sqlite)
+
+experiment: $(call STAMP,experiment)
+$(call STAMP,experiment): $(call STAMP,graph)
+	$(call run_stage,experiment,--cell $(CELL) --db $(DATA)/regrasp.sqlite --out $(DATA)/results)
+
+demo: $(call STAMP,graph)
+	@if [ ! -f query/src/bin/query.rs ]; then \
+	  echo "make: the query CLI is not built yet (no query/src/bin/query.rs)" >&2; exit 1; fi
+	$(CARGO) run --release -q -p regrasp-query --bin query -- plan --db $(DATA)/regrasp.sqlite \
+	  --cell $(CELL) --object el --supports plane,gripper --k 24 --start 0,0.5,0.0,0.0 --goal 1,0.5,0.0,1.57
+
+test:
+	$(CARGO) test --release --workspace
+
+bench:
+	$(CARGO) bench --workspace
+
+clean:
+	rm -rf $(DATA)/*/ $(DATA)/regrasp.sqlite $(DATA)/.stamps
