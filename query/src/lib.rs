@@ -6,5 +6,6 @@
 
 pub mod cell;
 pub mod ids;
+pub mod kinematics;
 pub mod math;
 pub mod shapes;

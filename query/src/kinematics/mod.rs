@@ -72,7 +72,8 @@ impl Arm {
     /// Builds an arm from OPW parameters and joint limits (radians).
     ///
     /// Fails naming the parameter when a value is not finite, when `c2` or `hypot(a2, c3)` is not
-    /// positive, when a sign is not ±1, or when a lower limit is not below its upper limit.
+    /// positive, when a sign is not ±1, or when a lower limit is not below its upper limit or
+    /// the range spans more than four turns.
     pub fn new(opw: OpwParameters, limits: JointLimits) -> Result<Arm, KinematicsError> {
         let bad = |name: &str, value: f64, reason: &'static str| {
             Err(KinematicsError::BadParameter { name: name.to_string(), value, reason })
@@ -110,6 +111,10 @@ impl Arm {
             }
             if !(limits.max[i].is_finite() && limits.max[i] > limits.min[i]) {
                 return bad(&format!("limits.max[{i}]"), limits.max[i], "must be finite and above min");
+            }
+            // IK keeps at most five ±2π copies of a joint: a range of four turns.
+            if limits.max[i] - limits.min[i] > 4.0 * std::f64::consts::TAU {
+                return bad(&format!("limits.max[{i}]"), limits.max[i], "range must not exceed 4 turns");
             }
         }
         let psi3 = opw.a2.atan2(opw.c3);
@@ -156,4 +161,11 @@ impl Arm {
             wrist: if t[4].sin() >= 0.0 { Wrist::NoFlip } else { Wrist::Flip },
         }
     }
+}
+
+/// The reference arm of the tests (`assets/robots/irb140.toml`).
+#[cfg(test)]
+pub(crate) fn irb140() -> Arm {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots/irb140.toml");
+    Arm::from_model(&RobotModel::from_file(&path).unwrap()).unwrap()
 }
