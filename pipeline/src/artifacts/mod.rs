@@ -4,9 +4,11 @@
 //! Each file records its provenance (the stage's inputs) in the Parquet key-value metadata, so a
 //! later stage refuses a stale or mismatched input instead of mixing it in silently.
 
+mod docs;
 mod provenance;
 mod table;
 
+pub use docs::{reference_markdown, schema_markdown};
 pub use provenance::{sha256_hex, Provenance, PROVENANCE_KEY};
 pub use table::{read_artifact, write_artifact, ArtifactError, Column, ColumnKind, ColumnSpec, Schema, Table};
 
@@ -16,3 +18,6 @@ use std::path::{Path, PathBuf};
 pub fn object_dir(data: &Path, object: &str) -> PathBuf {
     data.join(object)
 }
+
+/// Every artifact schema, in pipeline order.
+pub const ALL_SCHEMAS: &[&Schema] = &[];

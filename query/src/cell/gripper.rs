@@ -86,6 +86,24 @@ impl GripperModel {
         Ok(g)
     }
 
+    /// Every dimension as (name, value) pairs, for the recorded inputs of artifacts that depend on
+    /// the gripper.
+    pub fn describe(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("stroke_min", self.stroke_min),
+            ("stroke_max", self.stroke_max),
+            ("tcp_offset", self.tcp_offset),
+            ("pad_width", self.pad_width),
+            ("pad_length", self.pad_length),
+            ("pad_thickness", self.pad_thickness),
+            ("finger_thickness", self.finger_thickness),
+            ("finger_width", self.finger_width),
+            ("base_x", self.base_x),
+            ("base_y", self.base_y),
+            ("base_z", self.base_z),
+        ]
+    }
+
     /// The flange-to-TCP transform (`flange_T_tcp`): a shift along the approach axis.
     pub fn flange_t_tcp(&self) -> Pose {
         Pose::translation(0.0, 0.0, self.tcp_offset)

@@ -1,0 +1,53 @@
+//! What every stage binary shares: loading the manifest's objects with their validated meshes,
+//! running a stage over them so that one object's failure is reported while the others go on, and
+//! the per-object summary line.
+
+mod cli;
+mod objects;
+
+pub use cli::{parse_param, CommonArgs};
+
+pub use objects::{check_mesh, load_object, mesh_sha256, LoadedObject};
+
+use std::time::Instant;
+
+/// The outcome of a stage over several objects: how many succeeded and failed.
+#[derive(Debug, Default)]
+pub struct RunReport {
+    /// Objects done.
+    pub ok: usize,
+    /// Objects that failed (their error was printed).
+    pub failed: usize,
+}
+
+impl RunReport {
+    /// The process exit code: 0 when every object succeeded, 1 when any failed.
+    pub fn exit_code(&self) -> i32 {
+        if self.failed == 0 { 0 } else { 1 }
+    }
+}
+
+/// Runs `work` on each item in order, printing `stage: name: error` for a failure and going on.
+/// `work` returns the summary line printed after the object's name and its time.
+pub fn run_each<T, E: std::fmt::Display>(
+    stage: &str,
+    items: &[T],
+    name: impl Fn(&T) -> String,
+    mut work: impl FnMut(&T) -> Result<String, E>,
+) -> RunReport {
+    let mut report = RunReport::default();
+    for item in items {
+        let started = Instant::now();
+        match work(item) {
+            Ok(summary) => {
+                report.ok += 1;
+                println!("{stage}: {:<8} {summary} ({:.2} s)", name(item), started.elapsed().as_secs_f64());
+            }
+            Err(e) => {
+                report.failed += 1;
+                eprintln!("{stage}: {}: error: {e}", name(item));
+            }
+        }
+    }
+    report
+}

@@ -1,0 +1,68 @@
+//! Loading a manifest entry's mesh for a stage, with the hash that artifacts record.
+
+use crate::assets::ObjectEntry;
+use crate::mesh::{load_mesh, Mesh, MeshError, Validated};
+use crate::artifacts::sha256_hex;
+
+/// A manifest object with its validated mesh.
+#[derive(Clone, Debug)]
+pub struct LoadedObject {
+    /// The manifest entry.
+    pub entry: ObjectEntry,
+    /// The mesh in metres, validated, with its mass properties.
+    pub solid: Validated,
+    /// SHA-256 of the mesh as loaded (see [`mesh_sha256`]).
+    pub mesh_sha256: String,
+}
+
+/// Loads and validates the entry's mesh; warns on stderr when it had to be flipped outward.
+pub fn load_object(entry: &ObjectEntry) -> Result<LoadedObject, MeshError> {
+    let solid = load_mesh(&entry.mesh_path, entry.unit)?;
+    if solid.flipped {
+        eprintln!(
+            "warning: {}: the mesh was inside out (negative volume); it has been flipped outward",
+            entry.mesh_path.display()
+        );
+    }
+    let mesh_sha256 = mesh_sha256(&solid.mesh);
+    Ok(LoadedObject { entry: entry.clone(), solid, mesh_sha256 })
+}
+
+/// SHA-256 of a mesh's vertices (f64, little endian, metres) and triangles (u32), so the same solid
+/// hashes the same whatever file format it came in, and any change of geometry or unit changes it.
+pub fn mesh_sha256(mesh: &Mesh) -> String {
+    let mut bytes = Vec::with_capacity(mesh.vertices.len() * 24 + mesh.triangles.len() * 12);
+    for v in &mesh.vertices {
+        for c in [v.x, v.y, v.z] {
+            bytes.extend(c.to_le_bytes());
+        }
+    }
+    for t in &mesh.triangles {
+        for i in t {
+            bytes.extend(i.to_le_bytes());
+        }
+    }
+    sha256_hex(&bytes)
+}
+
+/// Refuses an upstream artifact made from another mesh than the object's current one.
+pub fn check_mesh(
+    object: &LoadedObject,
+    path: &std::path::Path,
+    upstream: &crate::artifacts::Provenance,
+) -> Result<(), crate::artifacts::ArtifactError> {
+    if upstream.object != object.entry.name || upstream.mesh_sha256 != object.mesh_sha256 {
+        return Err(crate::artifacts::ArtifactError::Stale {
+            path: path.to_path_buf(),
+            stage: upstream.schema.clone(),
+            problem: format!(
+                "it was made from object `{}` with mesh {}, but `{}` now has mesh {}",
+                upstream.object,
+                &upstream.mesh_sha256[..upstream.mesh_sha256.len().min(12)],
+                object.entry.name,
+                &object.mesh_sha256[..12]
+            ),
+        });
+    }
+    Ok(())
+}
