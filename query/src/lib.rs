@@ -5,7 +5,9 @@
 #![deny(missing_docs)]
 
 pub mod cell;
+pub mod collide;
 pub mod ids;
 pub mod kinematics;
 pub mod math;
 pub mod shapes;
+pub mod support;

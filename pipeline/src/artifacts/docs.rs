@@ -40,6 +40,7 @@ mod tests {
         let expected = format!("{head}{BEGIN}{generated}{END}{tail}");
         if std::env::var_os("REGRASP_BLESS").is_some() {
             std::fs::write(&path, &expected).unwrap();
+            return;
         }
         assert!(doc == expected, "docs/artifacts.md is stale; rerun this test with REGRASP_BLESS=1");
     }

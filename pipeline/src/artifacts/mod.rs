@@ -5,6 +5,8 @@
 //! later stage refuses a stale or mismatched input instead of mixing it in silently.
 
 mod docs;
+pub mod placements;
+pub mod reach;
 mod provenance;
 mod table;
 
@@ -20,4 +22,5 @@ pub fn object_dir(data: &Path, object: &str) -> PathBuf {
 }
 
 /// Every artifact schema, in pipeline order.
-pub const ALL_SCHEMAS: &[&Schema] = &[];
+pub const ALL_SCHEMAS: &[&Schema] =
+    &[&placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &reach::REACH];

@@ -1,0 +1,155 @@
+//! `placements.parquet` (one row per placement of the object on a support at the station) and
+//! `placement_grasps.parquet` (the robot grasps usable at each placement).
+
+use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use regrasp_query::ids::{GraspId, PlacementId};
+use regrasp_query::math::{pose_from_parts, pose_to_parts, Pose};
+use regrasp_query::support::Support;
+use std::path::Path;
+
+/// The schema of `placements.parquet`.
+pub const PLACEMENTS: Schema = Schema {
+    name: "placements",
+    version: 1,
+    columns: &[
+        ColumnSpec { name: "placement_id", kind: U32, unit: "", doc: "Placement id, dense from 0 in row order." },
+        ColumnSpec { name: "object", kind: Utf8, unit: "", doc: "The object's name." },
+        ColumnSpec { name: "support", kind: Utf8, unit: "", doc: "`plane`, `pin` or `gripper`." },
+        ColumnSpec {
+            name: "fixed_grasp_id",
+            kind: I32,
+            unit: "",
+            doc: "For `gripper`: the grasp of the fixed gripper holding the part (row of grasps.parquet); -1 otherwise.",
+        },
+        ColumnSpec {
+            name: "px",
+            kind: F64,
+            unit: "m",
+            doc: "Pose of the object in its support frame (`support_t_object`), x. Plane: a frame on the table top, z up, the centre of mass above its origin. Pin: the pin's foot on the table, z up the pin axis. Gripper: the station frame (on the table at the station, axes as the world's).",
+        },
+        ColumnSpec { name: "py", kind: F64, unit: "m", doc: "Position y." },
+        ColumnSpec { name: "pz", kind: F64, unit: "m", doc: "Position z." },
+        ColumnSpec { name: "qw", kind: F64, unit: "", doc: "Orientation, unit quaternion w (>= 0)." },
+        ColumnSpec { name: "qx", kind: F64, unit: "", doc: "Quaternion x." },
+        ColumnSpec { name: "qy", kind: F64, unit: "", doc: "Quaternion y." },
+        ColumnSpec { name: "qz", kind: F64, unit: "", doc: "Quaternion z." },
+        ColumnSpec {
+            name: "stability",
+            kind: F64,
+            unit: "",
+            doc: "Plane: stability margin (distance from the projected centre of mass to the facet boundary over its height). Pin: the largest factor by which both friction coefficients can be divided with equilibrium still possible. Gripper: the fixed grasp's force-closure quality (rad).",
+        },
+    ],
+};
+
+/// The schema of `placement_grasps.parquet`.
+pub const PLACEMENT_GRASPS: Schema = Schema {
+    name: "placement_grasps",
+    version: 1,
+    columns: &[
+        ColumnSpec { name: "object", kind: Utf8, unit: "", doc: "The object's name." },
+        ColumnSpec { name: "placement_id", kind: U32, unit: "", doc: "The placement." },
+        ColumnSpec {
+            name: "grasp_id",
+            kind: U32,
+            unit: "",
+            doc: "A robot grasp whose gripper, open on the approach and closed at the grasp, hits neither the table nor the support at this placement.",
+        },
+    ],
+};
+
+/// One placement as stored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacementRow {
+    /// The support.
+    pub support: Support,
+    /// The fixed gripper's grasp, for the gripper support.
+    pub fixed_grasp: Option<GraspId>,
+    /// `support_t_object` (see the schema).
+    pub support_t_object: Pose,
+    /// The stability figure (see the schema).
+    pub stability: f64,
+}
+
+/// The placements table, ids in row order.
+pub fn placements_table(object: &str, rows: &[PlacementRow]) -> Table {
+    let parts: Vec<_> = rows.iter().map(|r| pose_to_parts(&r.support_t_object)).collect();
+    let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
+    let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
+    Table::new(
+        &PLACEMENTS,
+        vec![
+            Column::U32((0..rows.len() as u32).collect()),
+            Column::Utf8(vec![object.to_string(); rows.len()]),
+            Column::Utf8(rows.iter().map(|r| r.support.name().to_string()).collect()),
+            Column::I32(rows.iter().map(|r| r.fixed_grasp.map_or(-1, |g| g.0 as i32)).collect()),
+            p(0), p(1), p(2), q(0), q(1), q(2), q(3),
+            Column::F64(rows.iter().map(|r| r.stability).collect()),
+        ],
+    )
+}
+
+/// The usable-grasps table from (placement, grasp) pairs.
+pub fn placement_grasps_table(object: &str, pairs: &[(PlacementId, GraspId)]) -> Table {
+    Table::new(
+        &PLACEMENT_GRASPS,
+        vec![
+            Column::Utf8(vec![object.to_string(); pairs.len()]),
+            Column::U32(pairs.iter().map(|p| p.0 .0).collect()),
+            Column::U32(pairs.iter().map(|p| p.1 .0).collect()),
+        ],
+    )
+}
+
+/// Reads `placements.parquet` (ids checked dense; fixed grasps checked below `grasp_count`).
+pub fn read_placements(path: &Path, grasp_count: usize) -> Result<(Vec<PlacementRow>, Provenance), ArtifactError> {
+    let (t, prov) = read_artifact(path, &PLACEMENTS)?;
+    let ids = t.u32("placement_id")?;
+    let support = t.utf8("support")?;
+    let fixed = t.i32("fixed_grasp_id")?;
+    let c = |n: &str| t.f64(n);
+    let (px, py, pz) = (c("px")?, c("py")?, c("pz")?);
+    let (qw, qx, qy, qz) = (c("qw")?, c("qx")?, c("qy")?, c("qz")?);
+    let stability = c("stability")?;
+    let mut out = Vec::with_capacity(t.rows());
+    for r in 0..t.rows() {
+        if ids[r] != r as u32 {
+            return Err(t.row_error(r, "placement_id", format!("{} where {r} was expected", ids[r])));
+        }
+        let s = Support::from_name(&support[r])
+            .ok_or_else(|| t.row_error(r, "support", format!("`{}` is not plane, pin or gripper", support[r])))?;
+        let fixed_grasp = match (s, fixed[r]) {
+            (Support::Gripper, g) if g >= 0 && (g as usize) < grasp_count => Some(GraspId(g as u32)),
+            (Support::Gripper, g) => {
+                return Err(t.row_error(r, "fixed_grasp_id", format!("{g} is not a grasp id (the object has {grasp_count})")))
+            }
+            (_, -1) => None,
+            (_, g) => return Err(t.row_error(r, "fixed_grasp_id", format!("{g} on a {s} placement (expected -1)"))),
+        };
+        let pose = pose_from_parts([px[r], py[r], pz[r]], [qw[r], qx[r], qy[r], qz[r]])
+            .ok_or_else(|| t.row_error(r, "qw", "the pose is not finite or its quaternion is not unit"))?;
+        out.push(PlacementRow { support: s, fixed_grasp, support_t_object: pose, stability: stability[r] });
+    }
+    Ok((out, prov))
+}
+
+/// Reads `placement_grasps.parquet`, checking ids against the placement and grasp counts.
+pub fn read_placement_grasps(
+    path: &Path,
+    placement_count: usize,
+    grasp_count: usize,
+) -> Result<(Vec<(PlacementId, GraspId)>, Provenance), ArtifactError> {
+    let (t, prov) = read_artifact(path, &PLACEMENT_GRASPS)?;
+    let (ps, gs) = (t.u32("placement_id")?, t.u32("grasp_id")?);
+    let mut out = Vec::with_capacity(t.rows());
+    for r in 0..t.rows() {
+        if ps[r] as usize >= placement_count {
+            return Err(t.row_error(r, "placement_id", format!("{} but there are {placement_count} placements", ps[r])));
+        }
+        if gs[r] as usize >= grasp_count {
+            return Err(t.row_error(r, "grasp_id", format!("{} but there are {grasp_count} grasps", gs[r])));
+        }
+        out.push((PlacementId(ps[r]), GraspId(gs[r])));
+    }
+    Ok((out, prov))
+}
