@@ -3,4 +3,5 @@
 //! its result to an exit code.
 
 pub mod artifacts;
+pub mod assets;
 pub mod mesh;
