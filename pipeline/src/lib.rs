@@ -4,4 +4,5 @@
 
 pub mod artifacts;
 pub mod assets;
+pub mod grasps;
 pub mod mesh;

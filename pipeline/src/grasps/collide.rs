@@ -1,0 +1,113 @@
+//! Gripper-versus-part collision with parry3d (f32): the part as a TriMesh, the hand as boxes.
+//!
+//! parry3d 0.25.3 works in f32; the conversion from the f64 geometry happens here and nowhere
+//! else. A box that does not cross the surface may still lie wholly inside the solid, so a box
+//! that could fit inside the part (its bounding box within the part's) is also tested for
+//! containment (pseudo-normal inside test).
+
+use super::GraspParams;
+use crate::mesh::Mesh;
+use parry3d::math::{Isometry as PIso, Point as PPoint, Vector as PVec};
+use parry3d::query::{intersection_test, PointQuery, Ray, RayCast};
+use parry3d::shape::{Cuboid, TriMesh, TriMeshFlags};
+use regrasp_query::cell::{GripperModel, Obb};
+use regrasp_query::math::{Point3, Pose, Real, Vector3};
+
+/// The part, ready for box and ray queries, and the hand's fixed boxes.
+pub struct HandCollider {
+    mesh: TriMesh,
+    lo: Vector3,
+    hi: Vector3,
+    /// The open hand swept along the approach: base, fingers and pads (TCP frame).
+    open: Vec<Obb>,
+    gripper: GripperModel,
+    tolerance: Real,
+}
+
+/// Converts a pose to parry's f32 isometry.
+fn to_iso(p: &Pose) -> PIso<f32> {
+    let t = p.translation.vector.cast::<f32>();
+    let q = p.rotation.quaternion().cast::<f32>();
+    PIso::from_parts(t.into(), nalgebra::UnitQuaternion::new_normalize(q))
+}
+
+/// The box `b` lengthened towards -z by `d` (its sweep along +z over the distance d).
+fn swept(b: &Obb, d: Real) -> Obb {
+    let mut out = *b;
+    out.half.z += d / 2.0;
+    out.pose.translation.vector -= out.pose.rotation * Vector3::new(0.0, 0.0, d / 2.0);
+    out
+}
+
+impl HandCollider {
+    /// Builds the TriMesh of `mesh` (`None` when it has no triangles or parry refuses it).
+    pub fn new(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) -> Option<HandCollider> {
+        let vertices: Vec<PPoint<f32>> = mesh.vertices.iter().map(|p| p.cast::<f32>()).collect();
+        let trimesh = TriMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED).ok()?;
+        let (lo, hi) = mesh.aabb();
+        let open = gripper
+            .boxes(gripper.stroke_max)
+            .iter()
+            .map(|b| swept(b, params.approach_distance))
+            .collect();
+        Some(HandCollider {
+            mesh: trimesh,
+            lo: lo.coords,
+            hi: hi.coords,
+            open,
+            gripper: gripper.clone(),
+            tolerance: params.contact_tolerance,
+        })
+    }
+
+    /// The hand closed at jaw width `w` without the base (the swept open base covers it): the
+    /// two fingers, and the two pads pulled back by the contact tolerance off their contact faces.
+    fn closed(&self, w: Real) -> [Obb; 4] {
+        let b = self.gripper.boxes(w);
+        let pull = |mut pad: Obb, sign: Real| {
+            let t = self.tolerance.min(pad.half.y);
+            pad.half.y -= t / 2.0;
+            pad.pose.translation.vector += pad.pose.rotation * Vector3::new(0.0, sign * t / 2.0, 0.0);
+            pad
+        };
+        [b[1], b[2], pull(b[3], 1.0), pull(b[4], -1.0)]
+    }
+
+    /// True when the hand at `object_t_tcp` hits the part, closed at jaw width `w` or open on
+    /// the approach.
+    pub fn collides(&self, object_t_tcp: &Pose, w: Real) -> bool {
+        let closed = self.closed(w);
+        self.open.iter().chain(closed.iter()).any(|b| self.box_hits(&b.transformed(object_t_tcp)))
+    }
+
+    /// True when the box (object frame) crosses the surface or lies inside the part.
+    fn box_hits(&self, b: &Obb) -> bool {
+        let r = b.pose.rotation.to_rotation_matrix();
+        let reach = r.matrix().abs() * b.half;
+        let c = b.pose.translation.vector;
+        let (blo, bhi) = (c - reach, c + reach);
+        if (0..3).any(|k| bhi[k] < self.lo[k] || blo[k] > self.hi[k]) {
+            return false;
+        }
+        let cuboid = Cuboid::new(b.half.cast::<f32>());
+        let pose = to_iso(&b.pose);
+        if intersection_test(&PIso::identity(), &self.mesh, &pose, &cuboid).unwrap_or(true) {
+            return true;
+        }
+        let fits_inside = (0..3).all(|k| blo[k] >= self.lo[k] && bhi[k] <= self.hi[k]);
+        fits_inside && self.mesh.contains_local_point(&PPoint::from(c.cast::<f32>()))
+    }
+
+    /// The first surface hit along the ray from `origin` in direction `dir` (unit), within
+    /// `max_dist`: (distance, triangle index).
+    pub fn cast_ray(&self, origin: &Point3, dir: &Vector3, max_dist: Real) -> Option<(Real, usize)> {
+        let ray = Ray::new(origin.cast::<f32>(), PVec::from(dir.cast::<f32>()));
+        let hit = self.mesh.cast_local_ray_and_get_normal(&ray, max_dist as f32, false)?;
+        let n = self.mesh.indices().len() as u32;
+        let tri = match hit.feature {
+            parry3d::shape::FeatureId::Face(id) => (id % n) as usize,
+            _ => return None,
+        };
+        Some((hit.time_of_impact as Real, tri))
+    }
+}
