@@ -37,22 +37,34 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             let brute = (sampled - a.radius - b.radius).max(0.0);
             let d = distance(&a, &b);
-            assert!(d <= brute + 1e-12 && d >= brute - step / 2.0 - 1e-12, "case {case}: {d} vs {brute}");
+            assert!(
+                d <= brute + 1e-12 && d >= brute - step / 2.0 - 1e-12,
+                "case {case}: {d} vs {brute}"
+            );
             // Volume samples of `a` inside `b` prove contact.
             let overlap = (0..200).any(|_| {
                 let p = rng.point_in_capsule(&a);
                 point_segment_distance(&p, &b.a, &b.b) <= b.radius
             });
             if overlap {
-                assert!(intersects(&a, &b, 0.0), "case {case}: sampled overlap but free");
+                assert!(
+                    intersects(&a, &b, 0.0),
+                    "case {case}: sampled overlap but free"
+                );
             }
             let margin = rng.uniform(-0.01, 0.05);
             let m = margin.max(0.0);
             if brute <= m {
-                assert!(intersects(&a, &b, margin), "case {case}: sampled within margin but free");
+                assert!(
+                    intersects(&a, &b, margin),
+                    "case {case}: sampled within margin but free"
+                );
             }
             if intersects(&a, &b, margin) {
-                assert!(brute <= m + step / 2.0 + 1e-12, "case {case}: {brute} beyond margin {m}");
+                assert!(
+                    brute <= m + step / 2.0 + 1e-12,
+                    "case {case}: {brute} beyond margin {m}"
+                );
             }
             if intersects(&a, &b, 0.0) {
                 hits += 1;
@@ -66,11 +78,22 @@ mod tests {
 
     #[test]
     fn touching_capsules_intersect_and_a_hair_apart_do_not() {
-        let a = Capsule { a: Point3::new(0.0, 0.0, 0.0), b: Point3::new(1.0, 0.0, 0.0), radius: 0.25 };
-        let b = Capsule { a: Point3::new(0.5, 0.5, -1.0), b: Point3::new(0.5, 0.5, 1.0), radius: 0.25 };
+        let a = Capsule {
+            a: Point3::new(0.0, 0.0, 0.0),
+            b: Point3::new(1.0, 0.0, 0.0),
+            radius: 0.25,
+        };
+        let b = Capsule {
+            a: Point3::new(0.5, 0.5, -1.0),
+            b: Point3::new(0.5, 0.5, 1.0),
+            radius: 0.25,
+        };
         assert!(intersects(&a, &b, 0.0));
         assert_eq!(distance(&a, &b), 0.0);
-        let c = Capsule { radius: 0.2499, ..b };
+        let c = Capsule {
+            radius: 0.2499,
+            ..b
+        };
         assert!(!intersects(&a, &c, 0.0));
         assert!((distance(&a, &c) - 1e-4).abs() < 1e-12);
         assert!(intersects(&a, &c, 1e-4 + 1e-12));

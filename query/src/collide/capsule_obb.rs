@@ -56,7 +56,11 @@ pub fn segment_box_distance_squared_local(a: &Vector3, b: &Vector3, half: &Vecto
             qa += d[i] * d[i];
             qb += u * d[i];
         }
-        let t = if qa > 0.0 { (-qb / qa).clamp(t0, t1) } else { t0 };
+        let t = if qa > 0.0 {
+            (-qb / qa).clamp(t0, t1)
+        } else {
+            t0
+        };
         best = best.min(at(t));
         if best == 0.0 {
             break;
@@ -115,18 +119,30 @@ mod tests {
             let brute = (sampled - cap.radius).max(0.0);
             let d = distance(&cap, &obb);
             assert!(d <= brute + 1e-12, "case {case}: {d} > sampled {brute}");
-            assert!(d >= brute - step / 2.0 - 1e-12, "case {case}: {d} << sampled {brute}");
+            assert!(
+                d >= brute - step / 2.0 - 1e-12,
+                "case {case}: {d} << sampled {brute}"
+            );
             let overlap = (0..300).any(|_| point_in_obb(&rng.point_in_capsule(&cap), &obb));
             if overlap {
-                assert!(intersects(&cap, &obb, 0.0), "case {case}: sampled overlap but free");
+                assert!(
+                    intersects(&cap, &obb, 0.0),
+                    "case {case}: sampled overlap but free"
+                );
             }
             let margin = rng.uniform(-0.01, 0.05);
             let m = margin.max(0.0);
             if brute <= m {
-                assert!(intersects(&cap, &obb, margin), "case {case}: sampled within margin but free");
+                assert!(
+                    intersects(&cap, &obb, margin),
+                    "case {case}: sampled within margin but free"
+                );
             }
             if intersects(&cap, &obb, margin) {
-                assert!(brute <= m + step / 2.0 + 1e-12, "case {case}: {brute} beyond margin {m}");
+                assert!(
+                    brute <= m + step / 2.0 + 1e-12,
+                    "case {case}: {brute} beyond margin {m}"
+                );
             }
             near += (brute > 0.0 && brute < 0.01) as usize;
             if intersects(&cap, &obb, 0.0) {
@@ -136,7 +152,10 @@ mod tests {
             }
         }
         eprintln!("{hits} hits, {misses} misses, {near} near");
-        assert!(hits > 400 && misses > 400 && near > 50, "{hits} hits, {misses} misses, {near} near");
+        assert!(
+            hits > 400 && misses > 400 && near > 50,
+            "{hits} hits, {misses} misses, {near} near"
+        );
     }
 
     #[test]
@@ -153,10 +172,21 @@ mod tests {
         let d2 = segment_box_distance_squared_local(&v(1.0, 3.0, 2.0), &v(3.0, 1.0, 2.0), &half);
         assert!((d2 - 3.0).abs() < 1e-12, "{d2}");
         // Through the box.
-        assert_eq!(segment_box_distance_squared_local(&v(-5.0, 0.3, 0.2), &v(5.0, -0.1, 0.0), &half), 0.0);
+        assert_eq!(
+            segment_box_distance_squared_local(&v(-5.0, 0.3, 0.2), &v(5.0, -0.1, 0.0), &half),
+            0.0
+        );
         // A point (degenerate segment).
-        assert!((segment_box_distance_squared_local(&v(0.0, 0.0, 3.0), &v(0.0, 0.0, 3.0), &half) - 4.0).abs() < 1e-15);
-        let cap = Capsule { a: Point3::new(-3.0, 0.0, 2.0), b: Point3::new(3.0, 0.0, 2.0), radius: 0.5 };
+        assert!(
+            (segment_box_distance_squared_local(&v(0.0, 0.0, 3.0), &v(0.0, 0.0, 3.0), &half) - 4.0)
+                .abs()
+                < 1e-15
+        );
+        let cap = Capsule {
+            a: Point3::new(-3.0, 0.0, 2.0),
+            b: Point3::new(3.0, 0.0, 2.0),
+            radius: 0.5,
+        };
         let obb = Obb::from_min_max(-half, half);
         assert!((distance(&cap, &obb) - 0.5).abs() < 1e-15);
         assert!(!intersects(&cap, &obb, 0.49));

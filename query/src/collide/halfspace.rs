@@ -16,7 +16,10 @@ pub struct HalfSpace {
 impl HalfSpace {
     /// The table: everything at or below height `h` (m), `z <= h`.
     pub fn table(h: Real) -> HalfSpace {
-        HalfSpace { normal: Vector3::z_axis(), offset: h }
+        HalfSpace {
+            normal: Vector3::z_axis(),
+            offset: h,
+        }
     }
 
     /// Signed distance of a point from the boundary plane, m: negative inside the solid.
@@ -71,9 +74,16 @@ mod tests {
     use crate::collide::test_support::Rng;
 
     fn random_plane(rng: &mut Rng) -> HalfSpace {
-        let n = Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+        let n = Vector3::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        );
         let n = if n.norm() < 1e-3 { Vector3::z() } else { n };
-        HalfSpace { normal: nalgebra::Unit::new_normalize(n), offset: rng.uniform(-0.3, 0.3) }
+        HalfSpace {
+            normal: nalgebra::Unit::new_normalize(n),
+            offset: rng.uniform(-0.3, 0.3),
+        }
     }
 
     #[test]
@@ -82,7 +92,11 @@ mod tests {
         for _ in 0..5_000 {
             let plane = random_plane(&mut rng);
             let b = rng.obb(0.3, 0.4);
-            let lowest = b.corners().iter().map(|c| plane.signed_distance(c)).fold(f64::INFINITY, f64::min);
+            let lowest = b
+                .corners()
+                .iter()
+                .map(|c| plane.signed_distance(c))
+                .fold(f64::INFINITY, f64::min);
             assert!((plane.obb_signed_distance(&b) - lowest).abs() < 1e-12);
             let margin = rng.uniform(0.0, 0.05);
             if (lowest - margin).abs() > 1e-12 {
@@ -108,7 +122,10 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!(inside >= exact - 1e-12, "{inside} below {exact}");
             if inside <= 0.0 {
-                assert!(plane.intersects_capsule(&c, 0.0), "a sampled point is inside, test says free");
+                assert!(
+                    plane.intersects_capsule(&c, 0.0),
+                    "a sampled point is inside, test says free"
+                );
             }
             // The deepest of many points on the end spheres comes within a fifth of the radius.
             let surface = (0..2_000)
@@ -118,10 +135,17 @@ mod tests {
                 })
                 .fold(f64::INFINITY, f64::min);
             assert!(surface >= exact - 1e-12, "{surface} below {exact}");
-            assert!(surface <= exact + 0.2 * c.radius + 1e-12, "{surface} far above {exact}");
+            assert!(
+                surface <= exact + 0.2 * c.radius + 1e-12,
+                "{surface} far above {exact}"
+            );
         }
         let table = HalfSpace::table(0.1);
-        let c = Capsule { a: Point3::new(0.0, 0.0, 0.3), b: Point3::new(1.0, 0.0, 0.2), radius: 0.05 };
+        let c = Capsule {
+            a: Point3::new(0.0, 0.0, 0.3),
+            b: Point3::new(1.0, 0.0, 0.2),
+            radius: 0.05,
+        };
         assert!((table.capsule_distance(&c) - 0.05).abs() < 1e-15);
         assert!(!table.intersects_capsule(&c, 0.04) && table.intersects_capsule(&c, 0.06));
     }

@@ -70,7 +70,10 @@ mod tests {
     /// how much the true distance may lie below it.
     fn sampled_distance(a: &Obb, b: &Obb) -> (f64, f64) {
         let (grid, spacing) = obb_volume_grid(a, 12);
-        let d = grid.iter().map(|p| point_obb_distance(p, b)).fold(f64::INFINITY, f64::min);
+        let d = grid
+            .iter()
+            .map(|p| point_obb_distance(p, b))
+            .fold(f64::INFINITY, f64::min);
         (d, spacing)
     }
 
@@ -89,18 +92,30 @@ mod tests {
             let hit = intersects(&a, &b, 0.0);
             assert_eq!(hit, intersects(&b, &a, 0.0), "case {case}: not symmetric");
             if upper == 0.0 {
-                assert!(hit, "case {case}: a sampled point of one box lies in the other, SAT says free");
+                assert!(
+                    hit,
+                    "case {case}: a sampled point of one box lies in the other, SAT says free"
+                );
             }
             if hit {
-                assert!(lower <= 1e-12, "case {case}: SAT says intersect, sampled distance >= {lower}");
+                assert!(
+                    lower <= 1e-12,
+                    "case {case}: SAT says intersect, sampled distance >= {lower}"
+                );
             }
             let margin = rng.uniform(-0.01, 0.05);
             let m = margin.max(0.0);
             if upper <= m {
-                assert!(intersects(&a, &b, margin), "case {case}: within margin {m} but free");
+                assert!(
+                    intersects(&a, &b, margin),
+                    "case {case}: within margin {m} but free"
+                );
             }
             if intersects(&a, &b, margin) {
-                assert!(lower <= m * 3f64.sqrt() + 1e-12, "case {case}: {lower} beyond grown margin");
+                assert!(
+                    lower <= m * 3f64.sqrt() + 1e-12,
+                    "case {case}: {lower} beyond grown margin"
+                );
             }
             near += (upper > 0.0 && lower < 0.005) as usize;
             if hit {
@@ -110,7 +125,10 @@ mod tests {
             }
         }
         eprintln!("{hits} hits, {misses} misses, {near} near");
-        assert!(hits > 400 && misses > 400 && near > 50, "{hits} hits, {misses} misses, {near} near");
+        assert!(
+            hits > 400 && misses > 400 && near > 50,
+            "{hits} hits, {misses} misses, {near} near"
+        );
     }
 
     #[test]
@@ -121,11 +139,20 @@ mod tests {
         // only the cross axis z_A × y_B (world x) separates the boxes.
         let half = Vector3::new(0.5, 0.5, 0.5);
         let quarter = std::f64::consts::FRAC_PI_4;
-        let a = Obb { pose: Pose::from_parts(Vector3::zeros().into(), Quat::from_euler_angles(0.0, 0.0, quarter)), half };
+        let a = Obb {
+            pose: Pose::from_parts(
+                Vector3::zeros().into(),
+                Quat::from_euler_angles(0.0, 0.0, quarter),
+            ),
+            half,
+        };
         let contact = 2.0 * 0.5f64.sqrt();
         for (gap, expect) in [(0.01, false), (1e-9, false), (0.0, true), (-0.01, true)] {
             let centre = Vector3::new(contact + gap, 0.0, 0.0);
-            let b = Obb { pose: Pose::from_parts(centre.into(), Quat::from_euler_angles(0.0, quarter, 0.0)), half };
+            let b = Obb {
+                pose: Pose::from_parts(centre.into(), Quat::from_euler_angles(0.0, quarter, 0.0)),
+                half,
+            };
             assert_eq!(intersects(&a, &b, 0.0), expect, "gap {gap}");
             assert_eq!(intersects(&b, &a, 0.0), expect, "gap {gap}, swapped");
             if gap > 0.0 {

@@ -65,7 +65,10 @@ mod tests {
                 continue;
             }
             let (surface, spacing) = rng.obb_surface_grid(&obb, 40);
-            let sampled = surface.iter().map(|s| (s - p).norm()).fold(f64::INFINITY, f64::min);
+            let sampled = surface
+                .iter()
+                .map(|s| (s - p).norm())
+                .fold(f64::INFINITY, f64::min);
             assert!(exact <= sampled + 1e-12, "{exact} > {sampled}");
             assert!(exact >= sampled - spacing, "{exact} << {sampled}");
         }
@@ -75,8 +78,17 @@ mod tests {
     fn point_segment_distance_of_known_points() {
         let a = Point3::new(0.0, 0.0, 0.0);
         let b = Point3::new(2.0, 0.0, 0.0);
-        assert_eq!(point_segment_distance(&Point3::new(1.0, 3.0, 0.0), &a, &b), 3.0);
-        assert_eq!(point_segment_distance(&Point3::new(5.0, 4.0, 0.0), &a, &b), 5.0);
-        assert_eq!(point_segment_distance(&Point3::new(0.0, 0.0, -2.0), &a, &a), 2.0);
+        assert_eq!(
+            point_segment_distance(&Point3::new(1.0, 3.0, 0.0), &a, &b),
+            3.0
+        );
+        assert_eq!(
+            point_segment_distance(&Point3::new(5.0, 4.0, 0.0), &a, &b),
+            5.0
+        );
+        assert_eq!(
+            point_segment_distance(&Point3::new(0.0, 0.0, -2.0), &a, &a),
+            2.0
+        );
     }
 }

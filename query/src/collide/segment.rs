@@ -49,7 +49,11 @@ pub fn closest_points(p1: &Point3, q1: &Point3, p2: &Point3, q2: &Point3) -> Seg
             let b = d1.dot(&d2);
             let denom = a * e - b * b;
             // Parallel (or nearly): any s works once t is clamped and s recomputed from it.
-            let s = if denom > 1e-12 * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+            let s = if denom > 1e-12 * a * e {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let t = (b * s + f) / e;
             if t < 0.0 {
                 ((-c / a).clamp(0.0, 1.0), 0.0)
@@ -60,7 +64,12 @@ pub fn closest_points(p1: &Point3, q1: &Point3, p2: &Point3, q2: &Point3) -> Seg
             }
         }
     };
-    SegmentClosest { s, t, p: p1 + d1 * s, q: p2 + d2 * t }
+    SegmentClosest {
+        s,
+        t,
+        p: p1 + d1 * s,
+        q: p2 + d2 * t,
+    }
 }
 
 /// Distance between segments `p1`–`q1` and `p2`–`q2`, m.
@@ -71,8 +80,8 @@ pub fn distance(p1: &Point3, q1: &Point3, p2: &Point3, q2: &Point3) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collide::test_support::{segment_samples, Rng};
     use crate::collide::point::point_segment_distance;
+    use crate::collide::test_support::{segment_samples, Rng};
 
     #[test]
     fn segment_distance_matches_dense_sampling() {
@@ -99,7 +108,10 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             let d = exact.distance();
             assert!(d <= sampled + 1e-12, "case {case}: {d} > sampled {sampled}");
-            assert!(d >= sampled - step / 2.0 - 1e-12, "case {case}: {d} << sampled {sampled}");
+            assert!(
+                d >= sampled - step / 2.0 - 1e-12,
+                "case {case}: {d} << sampled {sampled}"
+            );
         }
     }
 
@@ -107,14 +119,54 @@ mod tests {
     fn known_configurations() {
         let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
         // Crossing at right angles, 1 apart.
-        assert_eq!(distance(&p(-1.0, 0.0, 0.0), &p(1.0, 0.0, 0.0), &p(0.0, -1.0, 1.0), &p(0.0, 1.0, 1.0)), 1.0);
+        assert_eq!(
+            distance(
+                &p(-1.0, 0.0, 0.0),
+                &p(1.0, 0.0, 0.0),
+                &p(0.0, -1.0, 1.0),
+                &p(0.0, 1.0, 1.0)
+            ),
+            1.0
+        );
         // Collinear, disjoint: end to end.
-        assert_eq!(distance(&p(0.0, 0.0, 0.0), &p(1.0, 0.0, 0.0), &p(3.0, 0.0, 0.0), &p(2.0, 0.0, 0.0)), 1.0);
+        assert_eq!(
+            distance(
+                &p(0.0, 0.0, 0.0),
+                &p(1.0, 0.0, 0.0),
+                &p(3.0, 0.0, 0.0),
+                &p(2.0, 0.0, 0.0)
+            ),
+            1.0
+        );
         // Parallel, overlapping in projection.
-        assert_eq!(distance(&p(0.0, 0.0, 0.0), &p(2.0, 0.0, 0.0), &p(1.0, 0.5, 0.0), &p(3.0, 0.5, 0.0)), 0.5);
+        assert_eq!(
+            distance(
+                &p(0.0, 0.0, 0.0),
+                &p(2.0, 0.0, 0.0),
+                &p(1.0, 0.5, 0.0),
+                &p(3.0, 0.5, 0.0)
+            ),
+            0.5
+        );
         // Both degenerate.
-        assert_eq!(distance(&p(0.0, 0.0, 0.0), &p(0.0, 0.0, 0.0), &p(0.0, 3.0, 4.0), &p(0.0, 3.0, 4.0)), 5.0);
+        assert_eq!(
+            distance(
+                &p(0.0, 0.0, 0.0),
+                &p(0.0, 0.0, 0.0),
+                &p(0.0, 3.0, 4.0),
+                &p(0.0, 3.0, 4.0)
+            ),
+            5.0
+        );
         // Intersecting.
-        assert_eq!(distance(&p(-1.0, 0.0, 0.0), &p(1.0, 0.0, 0.0), &p(0.0, -1.0, 0.0), &p(0.0, 1.0, 0.0)), 0.0);
+        assert_eq!(
+            distance(
+                &p(-1.0, 0.0, 0.0),
+                &p(1.0, 0.0, 0.0),
+                &p(0.0, -1.0, 0.0),
+                &p(0.0, 1.0, 0.0)
+            ),
+            0.0
+        );
     }
 }

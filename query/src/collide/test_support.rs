@@ -21,7 +21,11 @@ impl Rng {
 
     /// A point uniform in the cube [-r, r]^3.
     pub fn point(&mut self, r: Real) -> Point3 {
-        Point3::new(self.uniform(-r, r), self.uniform(-r, r), self.uniform(-r, r))
+        Point3::new(
+            self.uniform(-r, r),
+            self.uniform(-r, r),
+            self.uniform(-r, r),
+        )
     }
 
     pub fn rotation(&mut self) -> Quat {
@@ -42,27 +46,46 @@ impl Rng {
             self.uniform(0.01, max_half),
             self.uniform(0.01, max_half),
         );
-        let rotation = if self.next_u64() % 8 == 0 { Quat::identity() } else { self.rotation() };
+        let rotation = if self.next_u64() & 7 == 0 {
+            Quat::identity()
+        } else {
+            self.rotation()
+        };
         let c = self.point(spread);
-        Obb { pose: Pose::from_parts(c.into(), rotation), half }
+        Obb {
+            pose: Pose::from_parts(c.into(), rotation),
+            half,
+        }
     }
 
     /// A capsule with a random segment (one in ten degenerate to a sphere) near the origin.
     pub fn capsule(&mut self, max_len: Real, max_radius: Real, spread: Real) -> Capsule {
         let a = self.point(spread);
-        let b = if self.next_u64() % 10 == 0 {
+        let b = if self.next_u64() < u64::MAX / 10 {
             a
         } else {
-            let d = Vector3::new(self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0));
+            let d = Vector3::new(
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+            );
             a + d * (max_len / 3f64.sqrt()) * self.uniform(0.0, 1.0)
         };
-        Capsule { a, b, radius: self.uniform(0.0, max_radius) }
+        Capsule {
+            a,
+            b,
+            radius: self.uniform(0.0, max_radius),
+        }
     }
 
     /// A uniformly random unit vector.
     pub fn unit_vector(&mut self) -> Vector3 {
         loop {
-            let d = Vector3::new(self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0));
+            let d = Vector3::new(
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+            );
             let n = d.norm();
             if n > 1e-3 && n <= 1.0 {
                 return d / n;
@@ -74,7 +97,11 @@ impl Rng {
     /// the ball of its radius.
     pub fn point_in_capsule(&mut self, c: &Capsule) -> Point3 {
         loop {
-            let d = Vector3::new(self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0));
+            let d = Vector3::new(
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+            );
             if d.norm_squared() <= 1.0 {
                 return c.a + (c.b - c.a) * self.uniform(0.0, 1.0) + d * c.radius;
             }

@@ -104,7 +104,11 @@ pub(super) fn extended_capsule(a: Point3, b: Point3, radius: f64, extend: f64) -
         return Capsule { a, b, radius };
     }
     let step = d * (extend / len);
-    Capsule { a: a - step, b: b + step, radius }
+    Capsule {
+        a: a - step,
+        b: b + step,
+        radius,
+    }
 }
 
 impl Arm {
@@ -167,7 +171,10 @@ mod tests {
         assert!((cap.a - Point3::new(0.03, 0.0, 0.712)).norm() < 1e-12);
         assert!((cap.b - Point3::new(0.49, 0.0, 0.712)).norm() < 1e-12);
         assert_eq!(cap.radius, 0.06);
-        let unknown = LinkCapsule { to: "hand".into(), ..link };
+        let unknown = LinkCapsule {
+            to: "hand".into(),
+            ..link
+        };
         assert!(c.capsule(&unknown).is_none());
         for p in ChainPoint::ALL {
             assert_eq!(ChainPoint::from_name(p.name()), Some(p));

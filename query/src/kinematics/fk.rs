@@ -5,11 +5,12 @@ use crate::math::{Matrix3, Pose, Quat, Vector3};
 
 /// `Rz(θ1) Ry(θ23)`: the orientation of the wrist base, from the sines and cosines.
 #[inline]
+#[rustfmt::skip]
 pub(super) fn r0c(s1: f64, c1: f64, s23: f64, c23: f64) -> Matrix3 {
     Matrix3::new(
-        c1 * c23, -s1, c1 * s23, //
-        s1 * c23, c1, s1 * s23, //
-        -s23, 0.0, c23,
+        c1 * c23, -s1, c1 * s23,
+        s1 * c23,  c1, s1 * s23,
+        -s23,     0.0, c23,
     )
 }
 
@@ -39,7 +40,10 @@ impl Arm {
         let p = &self.opw;
         let (s2, c2) = t2.sin_cos();
         let (sk, ck) = (t2 + t3 + self.psi3).sin_cos();
-        (p.a1 + p.c2 * s2 + self.k * sk, p.c1 + p.c2 * c2 + self.k * ck)
+        (
+            p.a1 + p.c2 * s2 + self.k * sk,
+            p.c1 + p.c2 * c2 + self.k * ck,
+        )
     }
 
     /// Wrist centre (base frame) and flange orientation for OPW angles.
@@ -81,7 +85,10 @@ mod tests {
     #[test]
     fn zero_pose_puts_the_flange_at_the_datasheet_point_facing_forward() {
         let pose = irb140().fk(&[0.0; 6]);
-        assert!(close(pose.translation.vector, Vector3::new(0.515, 0.0, 0.712)), "{pose}");
+        assert!(
+            close(pose.translation.vector, Vector3::new(0.515, 0.0, 0.712)),
+            "{pose}"
+        );
         // ABB tool0 at zero: approach (z) along base +x, x along base -z, y along base +y.
         assert!(close(pose * Vector3::z(), Vector3::x()));
         assert!(close(pose * Vector3::x(), -Vector3::z()));
@@ -93,7 +100,10 @@ mod tests {
         let arm = irb140();
         // J5 = +90°: the flange turns to face down, c4 below the wrist centre (0.45, 0, 0.712).
         let p = arm.fk(&[0.0, 0.0, 0.0, 0.0, FRAC_PI_2, 0.0]);
-        assert!(close(p.translation.vector, Vector3::new(0.45, 0.0, 0.712 - 0.065)), "{p}");
+        assert!(
+            close(p.translation.vector, Vector3::new(0.45, 0.0, 0.712 - 0.065)),
+            "{p}"
+        );
         assert!(close(p * Vector3::z(), -Vector3::z()));
         // J2 = +90°: upper arm leans forward to horizontal, forearm then points down.
         let p = arm.fk(&[0.0, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0]);
@@ -101,10 +111,16 @@ mod tests {
         assert!(close(p.translation.vector, expect), "{p}");
         // J3 = -90°: forearm straight up, the arm fully stretched.
         let p = arm.fk(&[0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0]);
-        assert!(close(p.translation.vector, Vector3::new(0.07, 0.0, 0.352 + 0.36 + 0.38 + 0.065)));
+        assert!(close(
+            p.translation.vector,
+            Vector3::new(0.07, 0.0, 0.352 + 0.36 + 0.38 + 0.065)
+        ));
         // J1 = +90°: everything turns to base +y.
         let p = arm.fk(&[FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0]);
-        assert!(close(p.translation.vector, Vector3::new(0.0, 0.515, 0.712)), "{p}");
+        assert!(
+            close(p.translation.vector, Vector3::new(0.0, 0.515, 0.712)),
+            "{p}"
+        );
         // J6 turns the flange about its own approach axis only.
         let a = arm.fk(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.0]);
         let b = arm.fk(&[0.1, 0.2, 0.3, 0.4, 0.5, 1.0]);

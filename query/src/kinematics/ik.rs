@@ -62,12 +62,14 @@ impl Arm {
             return;
         }
         let n = n2.max(0.0).sqrt();
-        let on_axis = rho2 <= SHOULDER_SINGULAR * SHOULDER_SINGULAR && p.b.abs() <= SHOULDER_SINGULAR;
+        let on_axis =
+            rho2 <= SHOULDER_SINGULAR * SHOULDER_SINGULAR && p.b.abs() <= SHOULDER_SINGULAR;
         let direction = c.y.atan2(c.x);
         for (shoulder, x1) in [(Shoulder::Front, n), (Shoulder::Back, -n)] {
             let dx = x1 - p.a1;
             let dz = c.z - p.c1;
-            let cos_phi = (dx * dx + dz * dz - p.c2 * p.c2 - self.k * self.k) / (2.0 * p.c2 * self.k);
+            let cos_phi =
+                (dx * dx + dz * dz - p.c2 * p.c2 - self.k * self.k) / (2.0 * p.c2 * self.k);
             if cos_phi.abs() > 1.0 + REACH_TOLERANCE {
                 continue;
             }
@@ -94,7 +96,15 @@ impl Arm {
                 ] {
                     out.count_analytic();
                     let theta = [arm[0], arm[1], arm[2], w[0], w[1], w[2]];
-                    self.push_copies(&theta, Branch { shoulder, elbow, wrist }, out);
+                    self.push_copies(
+                        &theta,
+                        Branch {
+                            shoulder,
+                            elbow,
+                            wrist,
+                        },
+                        out,
+                    );
                 }
             }
         }

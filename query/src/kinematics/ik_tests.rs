@@ -43,9 +43,17 @@ fn pose_error(a: &Pose, b: &Pose) -> (f64, f64) {
 fn check_solutions(arm: &Arm, target: &Pose, sols: &IkSolutions) {
     assert_eq!(sols.dropped(), 0);
     for s in sols {
-        assert!(arm.limits().contains(&s.joints), "{:?} outside the limits", s.joints);
+        assert!(
+            arm.limits().contains(&s.joints),
+            "{:?} outside the limits",
+            s.joints
+        );
         let (dp, dr) = pose_error(&arm.fk(&s.joints), target);
-        assert!(dp <= 1e-9 && dr <= 1e-9, "{:?}: errors {dp:e} m, {dr:e} rad", s.joints);
+        assert!(
+            dp <= 1e-9 && dr <= 1e-9,
+            "{:?}: errors {dp:e} m, {dr:e} rad",
+            s.joints
+        );
     }
 }
 
@@ -60,7 +68,10 @@ fn angle_gap(a: f64, b: f64) -> f64 {
 fn singularity_distance(arm: &Arm, q: &[f64; 6]) -> f64 {
     let t = arm.to_opw(q);
     let axis = arm.chain_points(q).wrist.coords.xy().norm();
-    t[4].sin().abs().min((t[2] + arm.psi3).sin().abs()).min(axis)
+    t[4].sin()
+        .abs()
+        .min((t[2] + arm.psi3).sin().abs())
+        .min(axis)
 }
 
 #[test]
@@ -85,7 +96,11 @@ fn ik_round_trips_100k_random_poses_and_finds_the_source_configuration() {
         let found = sols.iter().any(|s| {
             s.branch == arm.branch_of(&q) && (0..6).all(|i| (s.joints[i] - q[i]).abs() < 1e-7)
         });
-        assert!(found, "source configuration {q:?} not among {:?}", sols.as_slice());
+        assert!(
+            found,
+            "source configuration {q:?} not among {:?}",
+            sols.as_slice()
+        );
     }
     eprintln!("{samples} poses: {total_solutions} solutions, {singular} near-singular skipped");
     assert!(singular < samples / 100, "{singular} near-singular samples");
@@ -108,12 +123,19 @@ fn every_in_limit_turn_copy_of_a_solution_is_returned() {
                     }
                     copies_seen += 1;
                     let same = |o: &IkSolution| (0..6).all(|j| (o.joints[j] - c[j]).abs() < 1e-9);
-                    assert!(sols.iter().any(same), "copy {c:?} of {:?} missing", s.joints);
+                    assert!(
+                        sols.iter().any(same),
+                        "copy {c:?} of {:?} missing",
+                        s.joints
+                    );
                 }
             }
         }
     }
-    assert!(copies_seen > 10_000, "J4 and J6 copies must occur often ({copies_seen})");
+    assert!(
+        copies_seen > 10_000,
+        "J4 and J6 copies must occur often ({copies_seen})"
+    );
 }
 
 #[test]
@@ -159,7 +181,10 @@ fn wrist_centre_on_the_j1_axis_still_solves() {
         check_solutions(&arm, &target, &sols);
         solved += !sols.is_empty() as usize;
     }
-    assert_eq!(solved, 2_000, "the source configuration's pose is always reachable");
+    assert_eq!(
+        solved, 2_000,
+        "the source configuration's pose is always reachable"
+    );
 }
 
 #[test]
@@ -192,7 +217,11 @@ fn unreachable_and_invalid_poses_give_no_solution() {
     let mut rng = Rng(0x5EED_0006);
     // The wrist centre is never farther than a1 + c2 + c3 = 0.81 m from (0, 0, c1).
     for _ in 0..10_000 {
-        let dir = Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+        let dir = Vector3::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        );
         if dir.norm() < 1e-3 {
             continue;
         }
@@ -227,7 +256,9 @@ fn reachable_poses_outside_the_limits_fail_on_limits() {
     wide.max[4] = 160f64.to_radians();
     let wide_arm = Arm::new(arm.opw().clone(), wide).unwrap();
     let sols = wide_arm.ik(&wide_arm.fk(&q));
-    assert!(sols.iter().any(|s| (0..6).all(|i| (s.joints[i] - q[i]).abs() < 1e-9)));
+    assert!(sols
+        .iter()
+        .any(|s| (0..6).all(|i| (s.joints[i] - q[i]).abs() < 1e-9)));
 }
 
 #[test]
@@ -242,4 +273,3 @@ fn bad_parameters_are_refused_by_name() {
     let err = Arm::new(arm.opw().clone(), limits).unwrap_err();
     assert!(err.to_string().contains("limits.max[5]"), "{err}");
 }
-

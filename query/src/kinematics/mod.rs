@@ -76,7 +76,11 @@ impl Arm {
     /// the range spans more than four turns.
     pub fn new(opw: OpwParameters, limits: JointLimits) -> Result<Arm, KinematicsError> {
         let bad = |name: &str, value: f64, reason: &'static str| {
-            Err(KinematicsError::BadParameter { name: name.to_string(), value, reason })
+            Err(KinematicsError::BadParameter {
+                name: name.to_string(),
+                value,
+                reason,
+            })
         };
         let lengths = [
             ("opw.a1", opw.a1),
@@ -101,7 +105,11 @@ impl Arm {
         }
         for i in 0..6 {
             if !opw.offsets[i].is_finite() {
-                return bad(&format!("opw.offsets[{i}]"), opw.offsets[i], "must be finite");
+                return bad(
+                    &format!("opw.offsets[{i}]"),
+                    opw.offsets[i],
+                    "must be finite",
+                );
             }
             if opw.signs[i] != 1.0 && opw.signs[i] != -1.0 {
                 return bad(&format!("opw.signs[{i}]"), opw.signs[i], "must be 1 or -1");
@@ -110,15 +118,28 @@ impl Arm {
                 return bad(&format!("limits.min[{i}]"), limits.min[i], "must be finite");
             }
             if !(limits.max[i].is_finite() && limits.max[i] > limits.min[i]) {
-                return bad(&format!("limits.max[{i}]"), limits.max[i], "must be finite and above min");
+                return bad(
+                    &format!("limits.max[{i}]"),
+                    limits.max[i],
+                    "must be finite and above min",
+                );
             }
             // IK keeps at most five ±2π copies of a joint: a range of four turns.
             if limits.max[i] - limits.min[i] > 4.0 * std::f64::consts::TAU {
-                return bad(&format!("limits.max[{i}]"), limits.max[i], "range must not exceed 4 turns");
+                return bad(
+                    &format!("limits.max[{i}]"),
+                    limits.max[i],
+                    "range must not exceed 4 turns",
+                );
             }
         }
         let psi3 = opw.a2.atan2(opw.c3);
-        Ok(Arm { opw, limits, k, psi3 })
+        Ok(Arm {
+            opw,
+            limits,
+            k,
+            psi3,
+        })
     }
 
     /// Builds the arm of a robot description.
@@ -156,9 +177,21 @@ impl Arm {
         let phi = t[2] + self.psi3;
         let cx1 = self.opw.a1 + self.opw.c2 * t[1].sin() + self.k * (t[1] + phi).sin();
         Branch {
-            shoulder: if cx1 >= 0.0 { Shoulder::Front } else { Shoulder::Back },
-            elbow: if phi.sin() >= 0.0 { Elbow::Up } else { Elbow::Down },
-            wrist: if t[4].sin() >= 0.0 { Wrist::NoFlip } else { Wrist::Flip },
+            shoulder: if cx1 >= 0.0 {
+                Shoulder::Front
+            } else {
+                Shoulder::Back
+            },
+            elbow: if phi.sin() >= 0.0 {
+                Elbow::Up
+            } else {
+                Elbow::Down
+            },
+            wrist: if t[4].sin() >= 0.0 {
+                Wrist::NoFlip
+            } else {
+                Wrist::Flip
+            },
         }
     }
 }
@@ -166,6 +199,7 @@ impl Arm {
 /// The reference arm of the tests (`assets/robots/irb140.toml`).
 #[cfg(test)]
 pub(crate) fn irb140() -> Arm {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots/irb140.toml");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots/irb140.toml");
     Arm::from_model(&RobotModel::from_file(&path).unwrap()).unwrap()
 }

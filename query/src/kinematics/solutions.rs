@@ -56,9 +56,17 @@ impl Branch {
             return None;
         }
         Some(Branch {
-            shoulder: if i & 4 == 0 { Shoulder::Front } else { Shoulder::Back },
+            shoulder: if i & 4 == 0 {
+                Shoulder::Front
+            } else {
+                Shoulder::Back
+            },
             elbow: if i & 2 == 0 { Elbow::Up } else { Elbow::Down },
-            wrist: if i & 1 == 0 { Wrist::NoFlip } else { Wrist::Flip },
+            wrist: if i & 1 == 0 {
+                Wrist::NoFlip
+            } else {
+                Wrist::Flip
+            },
         })
     }
 }
@@ -114,8 +122,17 @@ pub struct IkSolutions {
 
 impl Default for IkSolutions {
     fn default() -> Self {
-        let blank = IkSolution { joints: [0.0; 6], branch: Branch::from_index(0).unwrap() };
-        IkSolutions { len: 0, dropped: 0, analytic: 0, failure: None, items: [blank; MAX_SOLUTIONS] }
+        let blank = IkSolution {
+            joints: [0.0; 6],
+            branch: Branch::from_index(0).unwrap(),
+        };
+        IkSolutions {
+            len: 0,
+            dropped: 0,
+            analytic: 0,
+            failure: None,
+            items: [blank; MAX_SOLUTIONS],
+        }
     }
 }
 
@@ -151,7 +168,9 @@ impl IkSolutions {
             self.failure = Some(if self.analytic == 0 {
                 IkFailure::OutOfReach { wrist_centre }
             } else {
-                IkFailure::JointLimits { analytic: self.analytic }
+                IkFailure::JointLimits {
+                    analytic: self.analytic,
+                }
             });
         }
     }
@@ -239,9 +258,18 @@ mod tests {
     fn closest_takes_the_nearest_and_the_first_on_ties() {
         let b = Branch::from_index(3).unwrap();
         let sols = [
-            IkSolution { joints: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0], branch: b },
-            IkSolution { joints: [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0], branch: b },
-            IkSolution { joints: [0.0, 0.0, 0.0, 0.0, 0.0, 0.5], branch: b },
+            IkSolution {
+                joints: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                branch: b,
+            },
+            IkSolution {
+                joints: [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                branch: b,
+            },
+            IkSolution {
+                joints: [0.0, 0.0, 0.0, 0.0, 0.0, 0.5],
+                branch: b,
+            },
         ];
         let r = closest_to(&sols, &[0.0; 6]).unwrap();
         assert_eq!(r.joints[5], 0.5);
@@ -253,7 +281,10 @@ mod tests {
     #[test]
     fn a_full_buffer_counts_what_it_drops() {
         let mut set = IkSolutions::default();
-        let s = IkSolution { joints: [0.0; 6], branch: Branch::from_index(0).unwrap() };
+        let s = IkSolution {
+            joints: [0.0; 6],
+            branch: Branch::from_index(0).unwrap(),
+        };
         for _ in 0..MAX_SOLUTIONS + 3 {
             set.push(s);
         }
@@ -262,6 +293,11 @@ mod tests {
         set.clear();
         assert!(set.is_empty());
         set.finish([1.0, 2.0, 3.0]);
-        assert_eq!(set.failure(), Some(IkFailure::OutOfReach { wrist_centre: [1.0, 2.0, 3.0] }));
+        assert_eq!(
+            set.failure(),
+            Some(IkFailure::OutOfReach {
+                wrist_centre: [1.0, 2.0, 3.0]
+            })
+        );
     }
 }
