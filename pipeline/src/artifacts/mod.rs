@@ -4,7 +4,9 @@
 //! Each file records its provenance (the stage's inputs) in the Parquet key-value metadata, so a
 //! later stage refuses a stale or mismatched input instead of mixing it in silently.
 
+pub mod clusters;
 mod docs;
+pub mod grasps;
 pub mod placements;
 pub mod reach;
 mod provenance;
@@ -23,4 +25,4 @@ pub fn object_dir(data: &Path, object: &str) -> PathBuf {
 
 /// Every artifact schema, in pipeline order.
 pub const ALL_SCHEMAS: &[&Schema] =
-    &[&placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &reach::REACH];
+    &[&grasps::GRASPS, &clusters::CLUSTERS, &placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &reach::REACH];

@@ -1,0 +1,104 @@
+//! `grasps`: force-closure grasps of the gripper on every object, to `<data>/<object>/grasps.parquet`.
+//!
+//! Exit codes: 0 every object got grasps; 1 an object failed (its error is printed, the others are
+//! still written); 3 no object failed but at least one got zero grasps (its artifact, with no rows,
+//! is written and a message says why: the part is too large for the stroke everywhere, or has no
+//! antipodal pair); 2 bad arguments or configuration.
+
+use clap::Parser;
+use regrasp_pipeline::artifacts::grasps::{grasps_table, GRASPS};
+use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
+use regrasp_pipeline::grasps::{plan_grasps, GraspParams, DECLARATIONS};
+use regrasp_pipeline::stage::{load_object, parse_param, run_each, CommonArgs};
+use regrasp_query::cell::Cell;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Compute force-closure grasps of the cell's gripper on each object of the manifest.
+#[derive(Parser)]
+#[command(version, after_help = params_help())]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// The cell description (its gripper is used).
+    #[arg(long, default_value = "assets/cells/default.toml")]
+    cell: PathBuf,
+    /// Override a parameter: --param name=value (repeatable; see the list below).
+    #[arg(long = "param", value_parser = parse_param)]
+    params: Vec<(String, String)>,
+}
+
+fn params_help() -> String {
+    let mut s = String::from("Parameters (--param name=value):\n");
+    for d in DECLARATIONS {
+        s += &format!("  {:<20} default {:.6} {}: {}\n", d.name, d.default, d.unit, d.doc);
+    }
+    s
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("grasps: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> anyhow::Result<u8> {
+    // Configuration first: every error before any computing starts.
+    let cell = Cell::from_file(&args.cell)?;
+    let mut params = GraspParams::default();
+    for (name, value) in &args.params {
+        let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+        params.set(name, v)?;
+    }
+    params.validate()?;
+    let objects = args.common.objects()?;
+    args.common.init_threads()?;
+    let mut recorded: BTreeMap<String, String> =
+        params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    for (k, v) in cell.gripper.describe() {
+        recorded.insert(format!("gripper.{k}"), v.to_string());
+    }
+    let mut empty = Vec::new();
+    let report = run_each("grasps", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
+        let object = load_object(entry)?;
+        let set = plan_grasps(&object.solid.mesh, &cell.gripper, &params)?;
+        let path = object_dir(&args.common.data, &entry.name).join(GRASPS.file_name());
+        let provenance = Provenance {
+            schema: GRASPS.name.into(),
+            schema_version: GRASPS.version,
+            object: entry.name.clone(),
+            mesh_sha256: object.mesh_sha256.clone(),
+            params: recorded.clone(),
+            upstream: BTreeMap::new(),
+        };
+        write_artifact(&path, &GRASPS, &grasps_table(&entry.name, &set.grasps), &provenance)?;
+        if set.grasps.is_empty() {
+            empty.push(entry.name.clone());
+        }
+        Ok(format!(
+            "{:>5} grasps (facet {}, curved {}), {} candidate poses",
+            set.grasps.len(),
+            set.stats.kept_facet,
+            set.stats.kept_curved,
+            set.stats.candidates
+        ))
+    });
+    for name in &empty {
+        eprintln!(
+            "grasps: {name}: zero grasps: no pair of contacts fits the stroke of {} m with force closure and \
+             without collision (is the part too large for the gripper?)",
+            cell.gripper.stroke_max
+        );
+    }
+    Ok(match (report.failed, empty.len()) {
+        (0, 0) => 0,
+        (0, _) => 3,
+        _ => 1,
+    })
+}

@@ -1,0 +1,209 @@
+//! The regrasp graph of one object, in memory: station nodes, their membership per k, and the
+//! edges per k with the number of grasps each carries.
+
+use crate::artifacts::clusters::StoredClustering;
+use crate::artifacts::placements::PlacementRow;
+use crate::artifacts::reach::ReachRow;
+use regrasp_query::ids::{GraspId, PlacementId};
+use regrasp_query::support::Support;
+use std::collections::BTreeMap;
+
+/// A node of the upper layer: a placement at the station with one sampled rotation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// The placement.
+    pub placement: PlacementId,
+    /// The rotation sample.
+    pub sample: u32,
+    /// The rotation about the station's vertical axis, rad.
+    pub yaw: f64,
+    /// The placement's support.
+    pub support: Support,
+}
+
+/// An edge for one k: two nodes (a < b) and how many grasps of the k set are feasible at both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Edge {
+    /// The lower node id.
+    pub a: u32,
+    /// The higher node id.
+    pub b: u32,
+    /// Grasps feasible at both ends.
+    pub grasps: u32,
+}
+
+/// The graph of one object for one k.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KGraph {
+    /// k (0: before clustering, every grasp).
+    pub k: u32,
+    /// The nodes in play for this k, ascending.
+    pub nodes: Vec<u32>,
+    /// The edges, sorted by (a, b).
+    pub edges: Vec<Edge>,
+}
+
+/// The support bit of a mask (plane 1, pin 2, gripper 4).
+pub fn support_bit(s: Support) -> u32 {
+    1 << (s as u32)
+}
+
+/// The station nodes of an object: one per distinct (placement, sample) in the reach rows, in
+/// (placement, sample) order; returns them and the node id of each reach row.
+pub fn station_nodes(placements: &[PlacementRow], reach: &[ReachRow]) -> (Vec<Node>, Vec<u32>) {
+    let mut keys: BTreeMap<(u32, u32), f64> = BTreeMap::new();
+    for r in reach {
+        keys.entry((r.placement.0, r.sample)).or_insert(r.yaw);
+    }
+    let mut index = BTreeMap::new();
+    let nodes: Vec<Node> = keys
+        .iter()
+        .enumerate()
+        .map(|(i, (&(p, s), &yaw))| {
+            index.insert((p, s), i as u32);
+            Node { placement: PlacementId(p), sample: s, yaw, support: placements[p as usize].support }
+        })
+        .collect();
+    let of_row = reach.iter().map(|r| index[&(r.placement.0, r.sample)]).collect();
+    (nodes, of_row)
+}
+
+/// The graphs for k = 0 (every grasp) and every stored clustering.
+///
+/// A node is in the graph of k unless it is a gripper placement whose fixed grasp is not a
+/// representative for k. An edge joins two nodes of the graph when at least one grasp of the
+/// k set is feasible at both.
+pub fn build_graphs(
+    placements: &[PlacementRow],
+    grasp_count: usize,
+    clusterings: &[StoredClustering],
+    nodes: &[Node],
+    feasible: &[(u32, GraspId)],
+) -> Vec<KGraph> {
+    let mut sets: Vec<(u32, Vec<bool>)> = vec![(0, vec![true; grasp_count])];
+    for c in clusterings {
+        let mut member = vec![false; grasp_count];
+        for &g in &c.representatives {
+            member[g as usize] = true;
+        }
+        sets.push((c.k, member));
+    }
+    // Nodes where each grasp is feasible, ascending.
+    let mut by_grasp: Vec<Vec<u32>> = vec![Vec::new(); grasp_count];
+    for &(node, g) in feasible {
+        by_grasp[g.0 as usize].push(node);
+    }
+    for list in &mut by_grasp {
+        list.sort_unstable();
+        list.dedup();
+    }
+    sets.iter()
+        .map(|(k, member)| {
+            let in_graph: Vec<bool> = nodes
+                .iter()
+                .map(|n| match placements[n.placement.0 as usize].fixed_grasp {
+                    Some(f) if n.support == Support::Gripper => member[f.0 as usize],
+                    _ => true,
+                })
+                .collect();
+            let ids: Vec<u32> = (0..nodes.len() as u32).filter(|&i| in_graph[i as usize]).collect();
+            KGraph { k: *k, edges: count_edges(nodes.len(), &in_graph, member, &by_grasp), nodes: ids }
+        })
+        .collect()
+}
+
+/// Pair counts over grasps, in a dense triangular matrix when it fits, else a sorted map.
+fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32>]) -> Vec<Edge> {
+    let mut counts: Vec<u32> = vec![0; n * n.saturating_sub(1) / 2];
+    let tri = |a: usize, b: usize| b * (b - 1) / 2 + a; // a < b
+    let mut list = Vec::new();
+    for (g, nodes) in by_grasp.iter().enumerate() {
+        if !member[g] {
+            continue;
+        }
+        list.clear();
+        list.extend(nodes.iter().map(|&x| x as usize).filter(|&x| in_graph[x]));
+        for (i, &b) in list.iter().enumerate() {
+            for &a in &list[..i] {
+                counts[tri(a, b)] += 1;
+            }
+        }
+    }
+    let mut edges = Vec::new();
+    for b in 1..n {
+        for a in 0..b {
+            let c = counts[tri(a, b)];
+            if c > 0 {
+                edges.push(Edge { a: a as u32, b: b as u32, grasps: c });
+            }
+        }
+    }
+    edges.sort_unstable();
+    edges
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use regrasp_query::math::Pose;
+
+    fn placement(support: Support, fixed: Option<u32>) -> PlacementRow {
+        PlacementRow { support, fixed_grasp: fixed.map(GraspId), support_t_object: Pose::identity(), stability: 1.0 }
+    }
+
+    /// Brute force: for every pair of nodes, count the shared feasible grasps of the set.
+    fn brute(nodes: usize, in_graph: &[bool], member: &[bool], feasible: &[(u32, GraspId)]) -> Vec<Edge> {
+        let at = |n: u32, g: usize| feasible.iter().any(|&(m, h)| m == n && h.0 as usize == g);
+        let mut out = Vec::new();
+        for b in 0..nodes as u32 {
+            for a in 0..b {
+                if !(in_graph[a as usize] && in_graph[b as usize]) {
+                    continue;
+                }
+                let c = (0..member.len()).filter(|&g| member[g] && at(a, g) && at(b, g)).count() as u32;
+                if c > 0 {
+                    out.push(Edge { a, b, grasps: c });
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn edges_match_a_brute_force_count_for_every_k() {
+        let placements = vec![
+            placement(Support::Plane, None),
+            placement(Support::Pin, None),
+            placement(Support::Gripper, Some(0)),
+            placement(Support::Gripper, Some(3)),
+        ];
+        let nodes: Vec<Node> = [(0, 0), (0, 1), (1, 0), (2, 0), (3, 0)]
+            .iter()
+            .map(|&(p, s)| Node { placement: PlacementId(p), sample: s, yaw: s as f64, support: placements[p as usize].support })
+            .collect();
+        let mut rng = 12345u64;
+        let mut feasible = Vec::new();
+        for n in 0..5u32 {
+            for g in 0..6u32 {
+                rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                if (rng >> 33) % 3 != 0 {
+                    feasible.push((n, GraspId(g)));
+                }
+            }
+        }
+        let clusterings = vec![StoredClustering {
+            k: 2,
+            cluster: vec![0, 0, 1, 1, 1, 0],
+            representatives: vec![0, 4],
+            distance_to_centre: vec![0.0; 6],
+        }];
+        let graphs = build_graphs(&placements, 6, &clusterings, &nodes, &feasible);
+        assert_eq!(graphs.len(), 2);
+        assert_eq!(graphs[0].nodes, vec![0, 1, 2, 3, 4]);
+        assert_eq!(graphs[0].edges, brute(5, &[true; 5], &[true; 6], &feasible));
+        // k = 2: representatives 0 and 4; the gripper placement holding grasp 3 drops out.
+        assert_eq!(graphs[1].nodes, vec![0, 1, 2, 3]);
+        let member = [true, false, false, false, true, false];
+        assert_eq!(graphs[1].edges, brute(5, &[true, true, true, true, false], &member, &feasible));
+    }
+}
