@@ -4,5 +4,6 @@
 
 pub mod artifacts;
 pub mod assets;
+pub mod clusters;
 pub mod grasps;
 pub mod mesh;

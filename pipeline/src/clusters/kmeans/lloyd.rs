@@ -1,0 +1,48 @@
+//! Lloyd's assignment step: every point against every centre.
+
+use super::{distance, Assigner, KMeansStats, Points};
+
+/// The reference assignment; keeps no state between iterations.
+pub(super) struct Lloyd;
+
+impl Assigner for Lloyd {
+    fn assign(
+        &mut self,
+        points: &Points,
+        centres: &Points,
+        assignment: &mut [u32],
+        first: bool,
+        stats: &mut KMeansStats,
+    ) -> usize {
+        let mut changed = 0;
+        for (i, a) in assignment.iter_mut().enumerate() {
+            let x = points.row(i);
+            let (mut best, mut best_d) = (0usize, distance(x, centres.row(0)));
+            for c in 1..centres.len() {
+                // Strictly smaller: on equal distances the lowest index stays.
+                let d = distance(x, centres.row(c));
+                if d < best_d {
+                    best = c;
+                    best_d = d;
+                }
+            }
+            if first || *a as usize != best {
+                changed += 1;
+            }
+            *a = best as u32;
+        }
+        stats.point_centre_computed += (points.len() * centres.len()) as u64;
+        changed
+    }
+
+    fn centres_moved(
+        &mut self,
+        _points: &Points,
+        _old: &Points,
+        _new: &Points,
+        _assignment: &[u32],
+        _moved: &[usize],
+        _stats: &mut KMeansStats,
+    ) {
+    }
+}

@@ -1,0 +1,197 @@
+//! Stage-level tests: the clustering of grasp poses.
+
+use super::*;
+use crate::clusters::synthetic::box_grasps;
+use regrasp_query::math::{Quat, Vector3};
+use std::f64::consts::PI;
+
+fn grasps(n: usize, seed: u64) -> (Vec<Pose>, f64) {
+    let half = Vector3::new(0.02, 0.03, 0.015);
+    (box_grasps(half, n, seed), 2.0 * half.norm())
+}
+
+fn with_algorithm(algorithm: Algorithm) -> ClusterParams {
+    ClusterParams {
+        algorithm,
+        ..ClusterParams::default()
+    }
+}
+
+#[test]
+fn elkan_equals_lloyd_on_grasp_sets() {
+    for seed in 0..3 {
+        let (poses, size) = grasps(600, seed);
+        let lloyd =
+            cluster_grasps(&poses, size, &DEFAULT_KS, &with_algorithm(Algorithm::Lloyd)).unwrap();
+        let elkan =
+            cluster_grasps(&poses, size, &DEFAULT_KS, &with_algorithm(Algorithm::Elkan)).unwrap();
+        for (a, b) in lloyd.iter().zip(&elkan) {
+            assert_eq!(a.assignment, b.assignment, "seed {seed} k {}", a.k);
+            assert_eq!(a.representative, b.representative, "seed {seed} k {}", a.k);
+            assert_eq!(
+                a.distance_to_centre, b.distance_to_centre,
+                "seed {seed} k {}",
+                a.k
+            );
+            assert_eq!(a.stats.iterations, b.stats.iterations);
+        }
+    }
+}
+
+#[test]
+fn representative_is_the_member_nearest_its_centre() {
+    let (poses, size) = grasps(500, 8);
+    let params = ClusterParams::default();
+    let points = embed_poses(&poses, size, params.position_weight);
+    for c in cluster_grasps(&poses, size, &DEFAULT_KS, &params).unwrap() {
+        let clusters = c.representative.len();
+        assert_eq!(
+            clusters,
+            c.k.min(poses.len()),
+            "no empty cluster with distinct grasps"
+        );
+        for (cluster, &rep) in c.representative.iter().enumerate() {
+            let members: Vec<usize> = (0..poses.len())
+                .filter(|&i| c.assignment[i] as usize == cluster)
+                .collect();
+            assert!(members.contains(&rep), "k {} cluster {cluster}", c.k);
+            // The centre again, by a sum in a different order, and every member's distance to it.
+            let mut centre = [0.0; EMBED_DIM];
+            for &i in members.iter().rev() {
+                for (s, v) in centre.iter_mut().zip(points.row(i)) {
+                    *s += v / members.len() as f64;
+                }
+            }
+            let d = |i: usize| distance(points.row(i), &centre);
+            for &i in &members {
+                assert!((d(i) - c.distance_to_centre[i]).abs() < 1e-12);
+                assert!(
+                    d(rep) <= d(i) + 1e-12,
+                    "k {} cluster {cluster}: {i} nearer than {rep}",
+                    c.k
+                );
+            }
+            // Ties go to the lowest index.
+            let dist = &c.distance_to_centre;
+            assert!(members
+                .iter()
+                .all(|&i| dist[rep] < dist[i] || (dist[rep] == dist[i] && rep <= i)));
+        }
+    }
+}
+
+#[test]
+fn half_turned_grasps_cluster_the_same() {
+    let (poses, size) = grasps(400, 2);
+    let flipped: Vec<Pose> = poses
+        .iter()
+        .map(|p| {
+            Pose::from_parts(
+                p.translation,
+                p.rotation * Quat::from_axis_angle(&Vector3::z_axis(), PI),
+            )
+        })
+        .collect();
+    let params = ClusterParams::default();
+    for (a, b) in poses.iter().zip(&flipped) {
+        assert!(grasp_distance(a, b, size, params.position_weight) < 1e-12);
+    }
+    let ks = [4, 16, 48];
+    let a = cluster_grasps(&poses, size, &ks, &params).unwrap();
+    let b = cluster_grasps(&flipped, size, &ks, &params).unwrap();
+    for (a, b) in a.iter().zip(&b) {
+        assert_eq!(a.assignment, b.assignment, "k {}", a.k);
+    }
+    // A half turn about x is a different grasp (the approach flips): distance √(1−s) n √3.
+    let x_turn = Pose::from_parts(
+        poses[0].translation,
+        poses[0].rotation * Quat::from_axis_angle(&Vector3::x_axis(), PI),
+    );
+    let expected = (1.0 - params.position_weight).sqrt() * size * 3f64.sqrt();
+    assert!(
+        (grasp_distance(&poses[0], &x_turn, size, params.position_weight) - expected).abs() < 1e-12
+    );
+}
+
+#[test]
+fn small_k_cases_and_bad_inputs() {
+    let (poses, size) = grasps(10, 4);
+    let params = ClusterParams::default();
+    let out = cluster_grasps(&poses, size, &[10, 50], &params).unwrap();
+    for c in &out {
+        assert_eq!(c.assignment, (0..10).collect::<Vec<u32>>());
+        assert_eq!(c.representative, (0..10).collect::<Vec<usize>>());
+        assert!(c.distance_to_centre.iter().all(|&d| d == 0.0));
+    }
+    let one = &cluster_grasps(&poses, size, &[1], &params).unwrap()[0];
+    assert!(one.assignment.iter().all(|&a| a == 0));
+    assert_eq!(one.representative.len(), 1);
+
+    let none = cluster_grasps(&[], size, &DEFAULT_KS, &params).unwrap();
+    assert_eq!(none.len(), DEFAULT_KS.len());
+    assert!(none
+        .iter()
+        .all(|c| c.assignment.is_empty() && c.representative.is_empty()));
+
+    assert_eq!(
+        cluster_grasps(&poses, size, &[3, 0], &params),
+        Err(ClusterError::ZeroK { position: 1 })
+    );
+    assert_eq!(
+        cluster_grasps(&poses, 0.0, &[3], &params),
+        Err(ClusterError::ObjectSize { value: 0.0 })
+    );
+    let mut bad = poses.clone();
+    bad[7].translation.vector.x = f64::NAN;
+    assert_eq!(
+        cluster_grasps(&bad, size, &[3], &params),
+        Err(ClusterError::NonFinitePose { index: 7 })
+    );
+    let bad_s = ClusterParams {
+        position_weight: 0.6,
+        ..params
+    };
+    assert_eq!(
+        cluster_grasps(&poses, size, &[3], &bad_s),
+        Err(ClusterError::PositionWeight { value: 0.6 })
+    );
+}
+
+#[test]
+fn duplicate_grasps_give_fewer_clusters_not_empty_ones() {
+    let (mut poses, size) = grasps(3, 6);
+    let copies = poses.clone();
+    for _ in 0..4 {
+        poses.extend_from_slice(&copies);
+    }
+    for c in cluster_grasps(&poses, size, &[2, 3, 5, 8], &ClusterParams::default()).unwrap() {
+        assert_eq!(c.representative.len(), c.k.min(3), "k {}", c.k);
+        for i in 0..poses.len() {
+            assert_eq!(
+                c.assignment[i],
+                c.assignment[i % 3],
+                "copies together, k {}",
+                c.k
+            );
+        }
+    }
+}
+
+#[test]
+fn output_is_deterministic_across_runs_and_thread_counts() {
+    let (poses, size) = grasps(800, 12);
+    let params = ClusterParams::default();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| cluster_grasps(&poses, size, &DEFAULT_KS, &params).unwrap())
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(1));
+    // A different seed gives a different (valid) clustering for a k > 1.
+    let other = cluster_grasps(&poses, size, &[16], &ClusterParams { seed: 1, ..params }).unwrap();
+    assert_ne!(other[0].assignment, one[5].assignment);
+}
