@@ -166,6 +166,7 @@ mod tests {
                 }
             }
         }
+        out.sort_unstable();
         out
     }
 
