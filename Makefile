@@ -73,6 +73,7 @@ demo: $(call STAMP,graph)
 	  --cell $(CELL) --object el --supports plane,gripper --k 24 --start 0,0.5,0.0,0.0 --goal 1,0.5,0.0,1.57
 
 test:
+	$(CARGO) build --release --bins
 	$(CARGO) test --release --workspace
 
 bench:

@@ -7,7 +7,7 @@ mod objects;
 
 pub use cli::{parse_param, CommonArgs};
 
-pub use objects::{check_mesh, load_object, mesh_sha256, LoadedObject};
+pub use objects::{check_mesh, check_upstream, load_object, mesh_sha256, LoadedObject};
 
 use std::time::Instant;
 

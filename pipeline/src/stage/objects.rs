@@ -66,3 +66,25 @@ pub fn check_mesh(
     }
     Ok(())
 }
+
+/// Refuses an artifact that was not made from the upstream artifact `name` whose provenance digest
+/// is `expected` (another run of that stage wrote it since).
+pub fn check_upstream(
+    path: &std::path::Path,
+    provenance: &crate::artifacts::Provenance,
+    name: &str,
+    expected: &str,
+) -> Result<(), crate::artifacts::ArtifactError> {
+    match provenance.upstream.get(name) {
+        Some(d) if d == expected => Ok(()),
+        found => Err(crate::artifacts::ArtifactError::Stale {
+            path: path.to_path_buf(),
+            stage: provenance.schema.clone(),
+            problem: format!(
+                "it was made from a {name} artifact with digest {}, but the current one has digest {}",
+                found.map_or("(none)", |d| &d[..d.len().min(12)]),
+                &expected[..expected.len().min(12)]
+            ),
+        }),
+    }
+}

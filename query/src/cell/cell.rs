@@ -96,6 +96,10 @@ impl Station {
 pub struct Cell {
     /// The file it was read from.
     pub path: PathBuf,
+    /// The robot file it names, resolved.
+    pub robot_path: PathBuf,
+    /// The gripper file it names, resolved.
+    pub gripper_path: PathBuf,
     /// The robot.
     pub robot: RobotModel,
     /// The gripper on the robot, also used as the fixed support gripper.
@@ -110,6 +114,14 @@ pub struct Cell {
     pub approach_distance: f64,
     /// Height of the lift pose above the grasp pose, m.
     pub lift_height: f64,
+}
+
+impl Cell {
+    /// The three description files (cell, robot, gripper), for recording what an artifact was
+    /// made with.
+    pub fn source_files(&self) -> [&Path; 3] {
+        [&self.path, &self.robot_path, &self.gripper_path]
+    }
 }
 
 #[derive(Deserialize)]
@@ -173,8 +185,10 @@ impl Cell {
         );
         k.finish()?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let robot = RobotModel::from_file(&dir.join(&c.robot))?;
-        let gripper = GripperModel::from_file(&dir.join(&c.gripper))?;
+        let robot_path = dir.join(&c.robot);
+        let gripper_path = dir.join(&c.gripper);
+        let robot = RobotModel::from_file(&robot_path)?;
+        let gripper = GripperModel::from_file(&gripper_path)?;
         let mut k = Checker::new(path);
         let mount_top = c.station.fixed_gripper.tcp_height - gripper.tcp_offset;
         k.require(
@@ -186,6 +200,8 @@ impl Cell {
         k.finish()?;
         Ok(Cell {
             path: path.to_path_buf(),
+            robot_path,
+            gripper_path,
             robot,
             gripper,
             table: c.table,

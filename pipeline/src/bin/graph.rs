@@ -1,0 +1,127 @@
+//! `graph`: loads every object's artifacts into the regrasp graph database (`regrasp.sqlite`).
+//!
+//! Every input is checked first (mesh hash, schema version, and that each artifact was made from
+//! the current upstream artifacts); any stale or mismatched input refuses the whole load, and the
+//! old database stays as it was. Exit codes: 0 written; 1 an input was refused; 2 bad arguments.
+
+use anyhow::Context;
+use clap::Parser;
+use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
+use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
+use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS};
+use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
+use regrasp_pipeline::artifacts::{object_dir, sha256_hex};
+use regrasp_pipeline::assets::ObjectEntry;
+use regrasp_pipeline::graph::{write_database, ObjectGraph};
+use regrasp_pipeline::stage::{check_mesh, check_upstream, load_object, CommonArgs};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Build the regrasp graph database from the Parquet artifacts of every object.
+#[derive(Parser)]
+#[command(version)]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// The cell description the artifacts were made with (its files are recorded in `meta`).
+    #[arg(long, default_value = "assets/cells/default.toml")]
+    cell: PathBuf,
+    /// The database to write (atomically).
+    #[arg(long, default_value = "data/regrasp.sqlite")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("graph: error: {e:#}");
+            eprintln!("graph: nothing written; {} is unchanged", args.out.display());
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: &Args) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let cell = regrasp_query::cell::Cell::from_file(&args.cell)?;
+    let objects = args.common.objects()?;
+    let mut meta = BTreeMap::new();
+    meta.insert("cell_file".to_string(), args.cell.display().to_string());
+    meta.insert("cell_sha256".to_string(), cell_digest(&cell)?);
+    let mut graphs = Vec::new();
+    for entry in &objects {
+        let g = load(&args.common.data, entry, &mut meta).with_context(|| format!("object `{}`", entry.name))?;
+        graphs.push(g);
+    }
+    write_database(&args.out, &graphs, &meta)?;
+    let size = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
+    for g in &graphs {
+        let all = &g.graphs[0];
+        println!(
+            "graph: {:<8} {:>5} grasps {:>4} placements {:>5} station nodes, k=0: {:>7} edges",
+            g.name,
+            g.grasps.len(),
+            g.placements.len(),
+            g.nodes.len(),
+            all.edges.len()
+        );
+    }
+    println!(
+        "graph: wrote {} ({:.1} MB) in {:.2} s",
+        args.out.display(),
+        size as f64 / 1e6,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// SHA-256 over the cell file and the robot and gripper files it names, as read.
+fn cell_digest(cell: &regrasp_query::cell::Cell) -> anyhow::Result<String> {
+    let mut bytes = Vec::new();
+    for f in cell.source_files() {
+        bytes.extend(std::fs::read(f).with_context(|| f.display().to_string())?);
+    }
+    Ok(sha256_hex(&bytes))
+}
+
+fn load(data: &Path, entry: &ObjectEntry, meta: &mut BTreeMap<String, String>) -> anyhow::Result<ObjectGraph> {
+    let object = load_object(entry)?;
+    let dir = object_dir(data, &entry.name);
+    let path = |name: &str| dir.join(format!("{name}.parquet"));
+
+    let (grasps, gp) = read_grasps(&path(GRASPS.name))?;
+    check_mesh(&object, &path(GRASPS.name), &gp)?;
+    let (clusterings, cp) = read_clusters(&path(CLUSTERS.name), grasps.len())?;
+    check_mesh(&object, &path(CLUSTERS.name), &cp)?;
+    check_upstream(&path(CLUSTERS.name), &cp, GRASPS.name, &gp.digest())?;
+    let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len())?;
+    check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
+    check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
+    let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
+    check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
+    check_upstream(&path(PLACEMENT_GRASPS.name), &up, PLACEMENTS.name, &pp.digest())?;
+    let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len())?;
+    check_mesh(&object, &path(REACH.name), &rp)?;
+    check_upstream(&path(REACH.name), &rp, PLACEMENTS.name, &pp.digest())?;
+
+    for (name, p) in [(GRASPS.name, &gp), (CLUSTERS.name, &cp), (PLACEMENTS.name, &pp), (REACH.name, &rp)] {
+        meta.insert(format!("{}.{name}", entry.name), p.digest());
+    }
+    let mass = object.solid.mass;
+    Ok(ObjectGraph::assemble(
+        entry.name.clone(),
+        object.mesh_sha256.clone(),
+        object.solid.mesh.aabb(),
+        mass.volume,
+        mass.centre_of_mass,
+        grasps,
+        clusterings,
+        placements,
+        usable,
+        reach,
+    ))
+}

@@ -1,0 +1,99 @@
+//! The stage binaries end to end on a small input, in a temporary folder: they run, their
+//! artifacts read back, the output does not depend on the thread count, and a stale input is
+//! refused with a message naming the file.
+
+use regrasp::{run, run_ok, workspace};
+use regrasp_pipeline::artifacts::clusters::read_clusters;
+use regrasp_pipeline::artifacts::grasps::read_grasps;
+
+const COMMON: [&str; 4] = ["--manifest", "assets/objects.toml", "--data", "data"];
+
+fn args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    COMMON.iter().copied().chain(extra.iter().copied()).collect()
+}
+
+#[test]
+fn grasps_then_clusters_write_readable_artifacts() {
+    let ws = workspace();
+    let out = run_ok("grasps", &args(&["--only", "el", "--cell", "assets/cells/default.toml"]), ws.path());
+    assert!(out.contains("el"), "{out}");
+    let (grasps, prov) = read_grasps(&ws.path().join("data/el/grasps.parquet")).unwrap();
+    assert!(grasps.len() > 100, "{} grasps on the L", grasps.len());
+    assert_eq!(prov.object, "el");
+    run_ok("clusters", &args(&["--only", "el", "--ks", "4,24"]), ws.path());
+    let (clusterings, cprov) = read_clusters(&ws.path().join("data/el/clusters.parquet"), grasps.len()).unwrap();
+    assert_eq!(clusterings.iter().map(|c| c.k).collect::<Vec<_>>(), vec![4, 24]);
+    assert_eq!(clusterings[1].representatives.len(), 24);
+    assert_eq!(cprov.upstream["grasps"], prov.digest());
+}
+
+#[test]
+fn grasps_are_the_same_bytes_whatever_the_thread_count() {
+    let ws = workspace();
+    let mut files = Vec::new();
+    for threads in ["1", "2"] {
+        let data = format!("data{threads}");
+        run_ok(
+            "grasps",
+            &["--manifest", "assets/objects.toml", "--data", &data, "--only", "screw", "--threads", threads],
+            ws.path(),
+        );
+        files.push(std::fs::read(ws.path().join(&data).join("screw/grasps.parquet")).unwrap());
+    }
+    assert!(files[0] == files[1], "1 and 2 threads wrote different grasps");
+}
+
+#[test]
+fn clusters_refuse_grasps_made_from_another_mesh() {
+    let ws = workspace();
+    run_ok("grasps", &args(&["--only", "el"]), ws.path());
+    // The part changes after its grasps were computed: scale every float of the STL by 1.1 (the
+    // normals too; the loader ignores the stored normals, so only the geometry matters).
+    let stl = ws.path().join("assets/objects/el.stl");
+    let mut bytes = std::fs::read(&stl).unwrap();
+    let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    for t in 0..n {
+        for f in 0..12 {
+            let at = 84 + t * 50 + f * 4;
+            let v = f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) * 1.1;
+            bytes[at..at + 4].copy_from_slice(&v.to_le_bytes());
+        }
+    }
+    std::fs::write(&stl, bytes).unwrap();
+    let out = run("clusters", &args(&["--only", "el"]), ws.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("grasps.parquet") && err.contains("stale"), "{err}");
+    assert!(!ws.path().join("data/el/clusters.parquet").exists(), "nothing written for the stale object");
+}
+
+#[test]
+fn a_part_too_large_for_the_stroke_gets_zero_grasps_and_exit_code_3() {
+    let ws = workspace();
+    // A 20 cm cube, in millimetres: no pair of faces fits the 85 mm stroke.
+    let mut stl = vec![0u8; 80];
+    let corners = |i: usize| [(i & 1) as f32 * 200.0, ((i >> 1) & 1) as f32 * 200.0, ((i >> 2) & 1) as f32 * 200.0];
+    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    stl.extend(12u32.to_le_bytes());
+    for q in quads {
+        for tri in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            stl.extend([0u8; 12]);
+            for v in tri {
+                for c in corners(v) {
+                    stl.extend(c.to_le_bytes());
+                }
+            }
+            stl.extend([0u8; 2]);
+        }
+    }
+    std::fs::write(ws.path().join("assets/objects/crate.stl"), stl).unwrap();
+    let mut manifest = std::fs::read_to_string(ws.path().join("assets/objects.toml")).unwrap();
+    manifest += "\n[[object]]\nname = \"crate\"\nmesh = \"objects/crate.stl\"\nunit = \"mm\"\n";
+    std::fs::write(ws.path().join("assets/objects.toml"), manifest).unwrap();
+    let out = run("grasps", &args(&["--only", "crate"]), ws.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(err.contains("crate") && err.contains("zero grasps"), "{err}");
+    let (grasps, _) = read_grasps(&ws.path().join("data/crate/grasps.parquet")).unwrap();
+    assert!(grasps.is_empty());
+}
