@@ -8,7 +8,8 @@
 use super::GraspParams;
 use crate::mesh::Mesh;
 use parry3d::math::{Isometry as PIso, Point as PPoint, Vector as PVec};
-use parry3d::query::{intersection_test, PointQuery, Ray, RayCast};
+use parry3d::query::details::intersection_test_cuboid_triangle;
+use parry3d::query::{PointQuery, Ray, RayCast};
 use parry3d::shape::{Cuboid, TriMesh, TriMeshFlags};
 use regrasp_query::cell::{GripperModel, Obb};
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
@@ -81,6 +82,10 @@ impl HandCollider {
     }
 
     /// True when the box (object frame) crosses the surface or lies inside the part.
+    ///
+    /// The BVH is walked with an oriented-box-versus-node test (the six face axes): parry's own
+    /// query culls with the box's axis-aligned bounds, which for a tilted box next to a
+    /// tessellated cylinder admits dozens of long strip triangles per query.
     fn box_hits(&self, b: &Obb) -> bool {
         let r = b.pose.rotation.to_rotation_matrix();
         let reach = r.matrix().abs() * b.half;
@@ -90,8 +95,23 @@ impl HandCollider {
             return false;
         }
         let cuboid = Cuboid::new(b.half.cast::<f32>());
-        let pose = to_iso(&b.pose);
-        if intersection_test(&PIso::identity(), &self.mesh, &pose, &cuboid).unwrap_or(true) {
+        let mesh_in_box = to_iso(&b.pose.inverse());
+        let axes = r.matrix().cast::<f32>();
+        let (cf, hf, reachf) = (c.cast::<f32>(), b.half.cast::<f32>(), reach.cast::<f32>());
+        let overlaps = |node: &parry3d::partitioning::BvhNode| {
+            let (mins, maxs) = (node.mins(), node.maxs());
+            let (nc, ne) = ((mins.coords + maxs.coords) * 0.5, (maxs.coords - mins.coords) * 0.5);
+            let d = nc - cf;
+            (0..3).all(|k| d[k].abs() <= ne[k] + reachf[k])
+                && (0..3).all(|k| {
+                    let a = axes.column(k);
+                    d.dot(&a).abs() <= hf[k] + ne.x * a.x.abs() + ne.y * a.y.abs() + ne.z * a.z.abs()
+                })
+        };
+        let crosses = self.mesh.bvh().leaves(overlaps).any(|t| {
+            intersection_test_cuboid_triangle(&mesh_in_box, &cuboid, &self.mesh.triangle(t))
+        });
+        if crosses {
             return true;
         }
         let fits_inside = (0..3).all(|k| blo[k] >= self.lo[k] && bhi[k] <= self.hi[k]);

@@ -30,6 +30,8 @@ mod types;
 mod tests;
 #[cfg(test)]
 mod tests_property;
+#[cfg(test)]
+mod tests_objects;
 
 pub use params::{GraspParams, ParamDecl, DECLARATIONS};
 pub use rng::SplitMix64;

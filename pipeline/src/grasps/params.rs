@@ -66,7 +66,7 @@ grasp_params! {
         "Coulomb friction coefficient at the pads; the friction cone half-angle is atan(friction).";
     clearance = 0.002, "m", [0.0, 0.05],
         "Extra opening beyond the part's width so the fingers pass it: a grasp needs jaw width + clearance <= stroke.";
-    facet_spacing = 0.008, "m", [1e-4, 1.0],
+    facet_spacing = 0.006, "m", [1e-4, 1.0],
         "Spacing of the grid of grasp centres sampled in the overlap of two paired facets.";
     rotation_step = std::f64::consts::PI / 6.0, "rad", [1e-3, std::f64::consts::TAU],
         "Step of the hand rotations sampled about the closing axis (a full turn is covered).";
@@ -78,7 +78,7 @@ grasp_params! {
         "Least fraction of min(pad area, facet overlap area) that the pad rectangle must cover on both facets.";
     curved_facet_width = 0.003, "m", [0.0, 1.0],
         "Facets whose mean width (area / longest extent) is below this are strips of a curved surface: sampled antipodally, not paired.";
-    curved_spacing = 0.004, "m", [1e-4, 1.0],
+    curved_spacing = 0.0042, "m", [1e-4, 1.0],
         "Mean spacing of the antipodal samples on curved regions (samples = curved area / spacing^2).";
     seed = 1.0, "1", [0.0, 9.0e15],
         "Seed of the curved-region sampler (an integer; the same seed gives the same grasps).";

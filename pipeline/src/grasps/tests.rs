@@ -224,3 +224,27 @@ fn parameters_are_declared_once_and_checked() {
     assert!(matches!(plan_grasps(&bad, &gripper(), &p), Err(GraspError::BadMesh { .. })));
     assert!(plan_grasps(&Mesh::default(), &gripper(), &p).unwrap().grasps.is_empty());
 }
+
+#[test]
+fn the_open_fingers_must_pass_the_neighbouring_prong_of_a_u() {
+    // A U in the xy plane, 30 mm thick: prongs 10 mm wide, `gap` apart, on a 15 mm base.
+    let u = |gap: f64| {
+        let w = 0.02 + gap;
+        let poly = [(0.0, 0.0), (w, 0.0), (w, 0.06), (w - 0.01, 0.06), (w - 0.01, 0.015), (0.01, 0.015), (0.01, 0.06), (0.0, 0.06)];
+        super::solids::prism(&poly, 0.0, 0.03).unwrap()
+    };
+    let across_left_prong = |set: &GraspSet| {
+        set.grasps
+            .iter()
+            .filter(|g| axis_y(g).x.abs() > 1.0 - 1e-9 && (g.jaw_width - 0.01).abs() < 1e-9)
+            .filter(|g| g.object_t_tcp.translation.vector.x < 0.01)
+            .count()
+    };
+    // 50 mm gap: the far prong lies where the fingers open (42.5 to 61 mm from the TCP) but not
+    // where they close on the 10 mm prong (11 to 23 mm).
+    let narrow = plan_checked(&u(0.05), &GraspParams::default());
+    assert_eq!(across_left_prong(&narrow), 0);
+    assert!(narrow.grasps.iter().any(|g| g.object_t_tcp.translation.vector.x < 0.01), "the prong is still grasped");
+    let wide = plan_checked(&u(0.08), &GraspParams::default());
+    assert!(across_left_prong(&wide) > 0, "with an 80 mm gap the open fingers pass");
+}
