@@ -25,7 +25,7 @@ pub const PLACEMENTS: Schema = Schema {
             name: "px",
             kind: F64,
             unit: "m",
-            doc: "Pose of the object in its support frame (`support_t_object`), x. Plane: a frame on the table top, z up, the centre of mass above its origin. Pin: the pin's foot on the table, z up the pin axis. Gripper: the station frame (on the table at the station, axes as the world's).",
+            doc: "Pose of the object in the station frame (`station_t_object`; origin on the table at the station, axes as the world's; the pin's foot is its origin and the fixed gripper stands on its z axis), x. Plane and pin placements leave the yaw about the station z axis free: their yaw is canonical.",
         },
         ColumnSpec { name: "py", kind: F64, unit: "m", doc: "Position y." },
         ColumnSpec { name: "pz", kind: F64, unit: "m", doc: "Position z." },
@@ -65,15 +65,15 @@ pub struct PlacementRow {
     pub support: Support,
     /// The fixed gripper's grasp, for the gripper support.
     pub fixed_grasp: Option<GraspId>,
-    /// `support_t_object` (see the schema).
-    pub support_t_object: Pose,
+    /// `station_t_object` (see the schema).
+    pub station_t_object: Pose,
     /// The stability figure (see the schema).
     pub stability: f64,
 }
 
 /// The placements table, ids in row order.
 pub fn placements_table(object: &str, rows: &[PlacementRow]) -> Table {
-    let parts: Vec<_> = rows.iter().map(|r| pose_to_parts(&r.support_t_object)).collect();
+    let parts: Vec<_> = rows.iter().map(|r| pose_to_parts(&r.station_t_object)).collect();
     let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
     let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
     Table::new(
@@ -128,7 +128,7 @@ pub fn read_placements(path: &Path, grasp_count: usize) -> Result<(Vec<Placement
         };
         let pose = pose_from_parts([px[r], py[r], pz[r]], [qw[r], qx[r], qy[r], qz[r]])
             .ok_or_else(|| t.row_error(r, "qw", "the pose is not finite or its quaternion is not unit"))?;
-        out.push(PlacementRow { support: s, fixed_grasp, support_t_object: pose, stability: stability[r] });
+        out.push(PlacementRow { support: s, fixed_grasp, station_t_object: pose, stability: stability[r] });
     }
     Ok((out, prov))
 }

@@ -31,7 +31,7 @@ const HEAD: [ColumnSpec; 7] = [
         name: "yaw",
         kind: F64,
         unit: "rad",
-        doc: "The rotation: world_T_object = world_T_station * Rz(yaw) * support_t_object.",
+        doc: "The rotation: world_T_object = world_T_station * Rz(yaw) * station_t_object.",
     },
     ColumnSpec { name: "grasp_id", kind: U32, unit: "", doc: "The robot grasp (usable at the placement)." },
     ColumnSpec { name: "feasible", kind: Bool, unit: "", doc: "True when approach, grasp and lift are all reachable on one IK branch without collision." },

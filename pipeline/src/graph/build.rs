@@ -148,7 +148,7 @@ mod tests {
     use regrasp_query::math::Pose;
 
     fn placement(support: Support, fixed: Option<u32>) -> PlacementRow {
-        PlacementRow { support, fixed_grasp: fixed.map(GraspId), support_t_object: Pose::identity(), stability: 1.0 }
+        PlacementRow { support, fixed_grasp: fixed.map(GraspId), station_t_object: Pose::identity(), stability: 1.0 }
     }
 
     /// Brute force: for every pair of nodes, count the shared feasible grasps of the set.

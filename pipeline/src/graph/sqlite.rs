@@ -97,7 +97,7 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
     }
     let mut p = tx.prepare("INSERT INTO placements VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)")?;
     for (i, pl) in o.placements.iter().enumerate() {
-        let (t, q) = pose_to_parts(&pl.support_t_object);
+        let (t, q) = pose_to_parts(&pl.station_t_object);
         let fixed = pl.fixed_grasp.map(|g| g.0 as i64);
         p.execute(params![oid, i as i64, pl.support.name(), fixed, t[0], t[1], t[2], q[0], q[1], q[2], q[3], pl.stability])?;
     }

@@ -66,7 +66,7 @@ CREATE TABLE support_sets (
   mask INTEGER NOT NULL UNIQUE
 );
 -- Nodes of the upper layer: a placement at the station with one sampled rotation about the
--- station's vertical axis (world_T_object = world_T_station * Rz(yaw) * support_T_object).
+-- station's vertical axis (world_T_object = world_T_station * Rz(yaw) * station_T_object).
 CREATE TABLE nodes (
   object_id    INTEGER NOT NULL,
   node_id      INTEGER NOT NULL,
