@@ -7,3 +7,4 @@ pub mod assets;
 pub mod clusters;
 pub mod grasps;
 pub mod mesh;
+pub mod placements;

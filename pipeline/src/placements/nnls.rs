@@ -1,0 +1,122 @@
+//! Non-negative least squares (Lawson and Hanson 1974, algorithm NNLS): min ‖A x − b‖, x ≥ 0.
+//!
+//! Sized for the equilibrium problems of the pin: six rows, a few dozen columns. The
+//! unconstrained sub-problems on the passive set are solved by SVD, which stays well defined when
+//! nearly dependent columns (friction cone generators at one point) enter together.
+
+use nalgebra::{DMatrix, DVector};
+
+/// The solution of [`nnls`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct NnlsSolution {
+    /// The minimiser, every entry >= 0.
+    pub x: DVector<f64>,
+    /// ‖A x − b‖.
+    pub residual: f64,
+}
+
+/// Solves min ‖A x − b‖ subject to x ≥ 0.
+///
+/// Deterministic (ties go to the lowest column). Stops after `3 n` outer iterations at most,
+/// returning the best point found; the caller judges the residual.
+pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> NnlsSolution {
+    let n = a.ncols();
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300) * b.norm().max(1e-300);
+    let tol = 1e-13 * scale;
+    let mut x = DVector::<f64>::zeros(n);
+    let mut passive = vec![false; n];
+    let mut w = a.transpose() * (b - a * &x);
+    for _ in 0..3 * n.max(1) {
+        // The most promising column not yet in the passive set.
+        let mut best: Option<(usize, f64)> = None;
+        for j in 0..n {
+            if !passive[j] && w[j] > tol && best.is_none_or(|(_, v)| w[j] > v) {
+                best = Some((j, w[j]));
+            }
+        }
+        let Some((j, _)) = best else { break };
+        passive[j] = true;
+        for _ in 0..3 * n {
+            let s = solve_passive(a, b, &passive);
+            if (0..n).all(|i| !passive[i] || s[i] > 0.0) {
+                x = s;
+                break;
+            }
+            // Step towards s as far as feasibility allows, then drop the columns that hit zero.
+            let mut alpha = f64::INFINITY;
+            for i in 0..n {
+                if passive[i] && s[i] <= 0.0 {
+                    alpha = alpha.min(x[i] / (x[i] - s[i]));
+                }
+            }
+            for i in 0..n {
+                if passive[i] {
+                    x[i] += alpha * (s[i] - x[i]);
+                    if x[i] <= 1e-15 {
+                        x[i] = 0.0;
+                        passive[i] = false;
+                    }
+                }
+            }
+        }
+        w = a.transpose() * (b - a * &x);
+    }
+    let residual = (a * &x - b).norm();
+    NnlsSolution { x, residual }
+}
+
+/// The least-squares solution on the passive columns, zero elsewhere.
+fn solve_passive(a: &DMatrix<f64>, b: &DVector<f64>, passive: &[bool]) -> DVector<f64> {
+    let cols: Vec<usize> = (0..passive.len()).filter(|&i| passive[i]).collect();
+    let sub = DMatrix::from_fn(a.nrows(), cols.len(), |r, c| a[(r, cols[c])]);
+    let svd = sub.svd(true, true);
+    let eps = 1e-12 * svd.singular_values.max().max(1e-300);
+    let y = svd.solve(b, eps).unwrap_or_else(|_| DVector::zeros(cols.len()));
+    let mut s = DVector::zeros(passive.len());
+    for (k, &c) in cols.iter().enumerate() {
+        s[c] = y[k];
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::placements::tests_support::Rng;
+
+    #[test]
+    fn feasible_systems_are_solved_exactly() {
+        let mut rng = Rng::new(1);
+        for _ in 0..200 {
+            let a = DMatrix::from_fn(6, 24, |_, _| rng.uniform(-1.0, 1.0));
+            let x0 = DVector::from_fn(24, |i, _| if i % 3 == 0 { rng.uniform(0.0, 2.0) } else { 0.0 });
+            let b = &a * &x0;
+            let sol = nnls(&a, &b);
+            assert!(sol.residual < 1e-10, "residual {}", sol.residual);
+            assert!(sol.x.iter().all(|&v| v >= 0.0));
+        }
+    }
+
+    #[test]
+    fn infeasible_systems_satisfy_the_kkt_conditions() {
+        let mut rng = Rng::new(2);
+        for _ in 0..200 {
+            // Columns all in the half-space y1 >= 0, target in y1 < 0: no exact solution.
+            let mut a = DMatrix::from_fn(4, 10, |_, _| rng.uniform(-1.0, 1.0));
+            for j in 0..10 {
+                a[(0, j)] = a[(0, j)].abs();
+            }
+            let b = DVector::from_fn(4, |i, _| if i == 0 { -1.0 } else { rng.uniform(-1.0, 1.0) });
+            let sol = nnls(&a, &b);
+            assert!(sol.residual >= 1.0 - 1e-9, "the first row alone leaves at least 1");
+            // KKT: gradient w = A^T (b - A x) <= 0, and w_j = 0 where x_j > 0.
+            let w = a.transpose() * (&b - &a * &sol.x);
+            for j in 0..10 {
+                assert!(w[j] < 1e-9);
+                if sol.x[j] > 1e-12 {
+                    assert!(w[j].abs() < 1e-9);
+                }
+            }
+        }
+    }
+}
