@@ -9,5 +9,6 @@ pub mod collide;
 pub mod ids;
 pub mod kinematics;
 pub mod math;
+pub mod pick;
 pub mod shapes;
 pub mod support;

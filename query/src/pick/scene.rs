@@ -1,0 +1,235 @@
+//! The static obstacles of a pick: the table and the geometry of the support in use.
+
+use super::bounds::Aabb;
+use crate::cell::{Cell, GRIPPER_PARTS};
+use crate::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
+use crate::math::{pose_xyz_yaw, Point3, Real, Vector3};
+use crate::shapes::{Capsule, Obb};
+use crate::support::Support;
+use std::sync::Arc;
+
+/// A vertical cylinder standing on the table (the pin): axis through world (x, y), from `bottom`
+/// to `top`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VerticalCylinder {
+    /// World (x, y) of the axis, m.
+    pub centre: [Real; 2],
+    /// z of the bottom face, m.
+    pub bottom: Real,
+    /// z of the top face, m.
+    pub top: Real,
+    /// Radius, m.
+    pub radius: Real,
+}
+
+impl VerticalCylinder {
+    /// The capsule around the axis from `bottom` to `top`: it holds the cylinder.
+    pub fn hull(&self) -> Capsule {
+        let [x, y] = self.centre;
+        Capsule { a: Point3::new(x, y, self.bottom), b: Point3::new(x, y, self.top), radius: self.radius }
+    }
+
+    /// Whether the z range `[lo, hi]` meets the cylinder's slab grown by `margin`.
+    fn slab_meets(&self, lo: Real, hi: Real, margin: Real) -> bool {
+        let m = margin.max(0.0);
+        lo <= self.top + m && hi >= self.bottom - m
+    }
+}
+
+/// The geometry of an obstacle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// An oriented box.
+    Obb(Obb),
+    /// A capsule.
+    Capsule(Capsule),
+    /// A vertical cylinder.
+    Cylinder(VerticalCylinder),
+}
+
+impl Shape {
+    /// Whether the capsule `c` comes within `margin` (m) of this shape.
+    ///
+    /// Exact for boxes and capsules. A cylinder is tested as its capsule hull intersected with its
+    /// z slab: never "free" when the capsule meets the cylinder; it may report contact near the
+    /// rims, up to one radius above the top (or below the bottom) face.
+    pub fn hits_capsule(&self, c: &Capsule, margin: Real) -> bool {
+        match self {
+            Shape::Obb(b) => capsule_obb::intersects(c, b, margin),
+            Shape::Capsule(k) => capsule_capsule::intersects(c, k, margin),
+            Shape::Cylinder(y) => {
+                y.slab_meets(c.min_z(), c.a.z.max(c.b.z) + c.radius, margin)
+                    && capsule_capsule::intersects(c, &y.hull(), margin)
+            }
+        }
+    }
+
+    /// Whether the box `b` comes within `margin` (m) of this shape (cylinders as in
+    /// [`Shape::hits_capsule`]; box–box with a margin as in `obb_obb::intersects`).
+    pub fn hits_obb(&self, b: &Obb, margin: Real) -> bool {
+        match self {
+            Shape::Obb(o) => obb_obb::intersects(b, o, margin),
+            Shape::Capsule(k) => capsule_obb::intersects(k, b, margin),
+            Shape::Cylinder(y) => {
+                let bb = Aabb::of_obb(b);
+                y.slab_meets(bb.min.z, bb.max.z, margin) && capsule_obb::intersects(&y.hull(), b, margin)
+            }
+        }
+    }
+
+    fn bounds(&self) -> Aabb {
+        match self {
+            Shape::Obb(b) => Aabb::of_obb(b),
+            Shape::Capsule(c) => Aabb::of_capsule(c),
+            Shape::Cylinder(y) => {
+                let r = Vector3::new(y.radius, y.radius, 0.0);
+                let [x, yy] = y.centre;
+                Aabb { min: Vector3::new(x, yy, y.bottom) - r, max: Vector3::new(x, yy, y.top) + r }
+            }
+        }
+    }
+
+    fn is_valid(&self) -> bool {
+        let finite = |v: &Vector3| v.iter().all(|x| x.is_finite());
+        match self {
+            Shape::Obb(b) => {
+                finite(&b.pose.translation.vector)
+                    && b.pose.rotation.coords.iter().all(|x| x.is_finite())
+                    && finite(&b.half)
+                    && b.half.iter().all(|h| *h >= 0.0)
+            }
+            Shape::Capsule(c) => finite(&c.a.coords) && finite(&c.b.coords) && c.radius.is_finite() && c.radius >= 0.0,
+            Shape::Cylinder(y) => {
+                y.centre.iter().chain([&y.bottom, &y.top, &y.radius]).all(|v| v.is_finite())
+                    && y.radius >= 0.0
+                    && y.bottom <= y.top
+            }
+        }
+    }
+}
+
+/// A named obstacle with its bounding box (for the cheap rejection).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Obstacle {
+    /// The name used in infeasibility reasons (`pin`, `mount`, `fixed-pad+`, ...).
+    pub name: Arc<str>,
+    /// The geometry, world frame.
+    pub shape: Shape,
+    pub(super) bounds: Aabb,
+}
+
+/// A bad scene description.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SceneError {
+    /// The fixed-gripper support needs the jaw width of the grasp that holds the part.
+    #[error("the gripper support needs the fixed gripper's jaw width")]
+    MissingJawWidth,
+    /// The fixed gripper's jaw width is outside its stroke.
+    #[error("fixed gripper jaw width {value} m is outside the stroke [{min}, {max}] m")]
+    JawWidth {
+        /// The bad width, m.
+        value: Real,
+        /// Smallest stroke, m.
+        min: Real,
+        /// Largest stroke, m.
+        max: Real,
+    },
+    /// An obstacle has a non-finite coordinate or a negative size.
+    #[error("obstacle `{name}`: not finite or of negative size")]
+    BadShape {
+        /// The obstacle's name.
+        name: String,
+    },
+}
+
+/// The static obstacles of a pick, world frame: the table (the half-space `z <= 0`) and any number
+/// of named boxes, capsules and vertical cylinders.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub(super) table: HalfSpace,
+    pub(super) obstacles: Vec<Obstacle>,
+}
+
+impl Scene {
+    /// The table alone: the cell's table top at world z = 0 (DESIGN.md), as a half-space, so the
+    /// arm and the gripper may not go below the table top anywhere (also past its rectangle).
+    pub fn table_only(_cell: &Cell) -> Scene {
+        Scene { table: HalfSpace::table(0.0), obstacles: Vec::new() }
+    }
+
+    /// The table and the station geometry of `support`:
+    /// - plane: nothing more;
+    /// - pin: `pin`, a vertical cylinder from the table to the pin's height at the station;
+    /// - gripper: the fixed gripper's five boxes closed to `fixed_jaw_width` at
+    ///   `station.world_t_fixed_tcp()` (named `fixed-palm`, `fixed-finger+`, `fixed-finger-`,
+    ///   `fixed-pad+`, `fixed-pad-`) and `mount`, the square box (side `mount_side`, turned with
+    ///   the gripper) from the table up to the fixed gripper's flange (`tcp_height - tcp_offset`).
+    ///
+    /// `fixed_jaw_width` is used only by the gripper support, which fails without it or when it
+    /// lies outside the stroke.
+    pub fn for_station(cell: &Cell, support: Support, fixed_jaw_width: Option<Real>) -> Result<Scene, SceneError> {
+        let mut scene = Scene::table_only(cell);
+        let st = &cell.station;
+        match support {
+            Support::Plane => {}
+            Support::Pin => scene.add_cylinder(
+                "pin",
+                VerticalCylinder { centre: st.position, bottom: 0.0, top: st.pin.height, radius: st.pin.radius },
+            )?,
+            Support::Gripper => {
+                let w = fixed_jaw_width.ok_or(SceneError::MissingJawWidth)?;
+                let g = &cell.gripper;
+                if !(w.is_finite() && w >= g.stroke_min && w <= g.stroke_max) {
+                    return Err(SceneError::JawWidth { value: w, min: g.stroke_min, max: g.stroke_max });
+                }
+                let tcp = st.world_t_fixed_tcp();
+                for (b, part) in g.boxes(w).iter().zip(GRIPPER_PARTS) {
+                    let name = format!("fixed-{}", super::gripper_part_name(part));
+                    scene.add_obb(&name, b.transformed(&tcp))?;
+                }
+                let f = &st.fixed_gripper;
+                let top = f.tcp_height - g.tcp_offset;
+                let mount = Obb {
+                    pose: pose_xyz_yaw(st.position[0], st.position[1], top / 2.0, f.yaw),
+                    half: Vector3::new(f.mount_side / 2.0, f.mount_side / 2.0, top / 2.0),
+                };
+                scene.add_obb("mount", mount)?;
+            }
+        }
+        Ok(scene)
+    }
+
+    /// Adds a named obstacle; fails on a non-finite coordinate or a negative size.
+    pub fn add(&mut self, name: &str, shape: Shape) -> Result<(), SceneError> {
+        if !shape.is_valid() {
+            return Err(SceneError::BadShape { name: name.to_string() });
+        }
+        self.obstacles.push(Obstacle { name: Arc::from(name), shape, bounds: shape.bounds() });
+        Ok(())
+    }
+
+    /// Adds a box (see [`Scene::add`]).
+    pub fn add_obb(&mut self, name: &str, obb: Obb) -> Result<(), SceneError> {
+        self.add(name, Shape::Obb(obb))
+    }
+
+    /// Adds a capsule (see [`Scene::add`]).
+    pub fn add_capsule(&mut self, name: &str, capsule: Capsule) -> Result<(), SceneError> {
+        self.add(name, Shape::Capsule(capsule))
+    }
+
+    /// Adds a vertical cylinder (see [`Scene::add`]).
+    pub fn add_cylinder(&mut self, name: &str, cylinder: VerticalCylinder) -> Result<(), SceneError> {
+        self.add(name, Shape::Cylinder(cylinder))
+    }
+
+    /// The table half-space.
+    pub fn table(&self) -> &HalfSpace {
+        &self.table
+    }
+
+    /// The obstacles besides the table, in the order they were added.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+}
