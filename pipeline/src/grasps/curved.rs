@@ -9,13 +9,11 @@
 //! that approaches along and across the axis are both among them.
 
 use super::closure::force_closure;
-use super::collide::HandCollider;
 use super::facets::Facet;
 use super::frame::{rotation_angles, tcp_pose};
 use super::rng::SplitMix64;
-use super::{Grasp, GraspFamily, GraspParams, GraspStats};
+use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
-use regrasp_query::cell::GripperModel;
 use regrasp_query::math::{Point3, Real, Vector3};
 
 /// A surface sample: its index, the triangle it lies on and the point.
@@ -82,16 +80,8 @@ pub fn facet_references(mesh: &Mesh, facets: &[Facet]) -> Vec<Option<Vector3>> {
 }
 
 /// The grasps of one sample; adds its counts to `stats`.
-pub fn plan_sample(
-    sample: &Sample,
-    mesh: &Mesh,
-    collider: &HandCollider,
-    gripper: &GripperModel,
-    params: &GraspParams,
-    diagonal: Real,
-    reference: Option<Vector3>,
-    stats: &mut GraspStats,
-) -> Vec<Grasp> {
+pub fn plan_sample(sample: &Sample, reference: Option<Vector3>, cx: &Context, stats: &mut GraspStats) -> Vec<Grasp> {
+    let Context { mesh, collider, gripper, params, diagonal } = *cx;
     let n0 = mesh.normal(sample.triangle);
     let p = sample.point;
     let dir = -n0;

@@ -4,11 +4,10 @@
 //! cover enough of both facets and whose hand does not hit the part.
 
 use super::closure::force_closure;
-use super::collide::HandCollider;
 use super::facets::Facet;
 use super::frame::{rotation_angles, tcp_pose};
 use super::poly2d::{ccw_triangle, clip_convex, contains_convex, covered_area, Piece, P2};
-use super::{Grasp, GraspFamily, GraspParams, GraspStats};
+use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
 use regrasp_query::cell::GripperModel;
 use regrasp_query::math::{Point3, Real, Vector3};
@@ -86,15 +85,8 @@ fn reference_direction(mesh: &Mesh, facet: &Facet, axis: &Vector3) -> Vector3 {
 }
 
 /// Samples the grasps of one facet pair; adds its counts to `stats`.
-pub fn plan_pair(
-    job: &PairJob,
-    mesh: &Mesh,
-    facets: &[Facet],
-    collider: &HandCollider,
-    gripper: &GripperModel,
-    params: &GraspParams,
-    stats: &mut GraspStats,
-) -> Vec<Grasp> {
+pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut GraspStats) -> Vec<Grasp> {
+    let Context { mesh, collider, gripper, params, .. } = *cx;
     let (fa, fb) = (&facets[job.a], &facets[job.b]);
     let y = job.axis;
     let u = reference_direction(mesh, fa, &y);

@@ -71,27 +71,27 @@ pub fn plan_grasps(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) ->
     let collider = collide::HandCollider::new(mesh, gripper, params)
         .ok_or_else(|| GraspError::BadMesh { reason: "parry3d refused the triangle mesh".into() })?;
 
+    let (lo, hi) = mesh.aabb();
+    let cx = Context { mesh, collider: &collider, gripper, params, diagonal: (hi - lo).norm() };
     let jobs = facet_pairs::pair_jobs(mesh, &facets, gripper, params, &mut stats);
     let per_pair: Vec<(Vec<Grasp>, GraspStats)> = jobs
         .par_iter()
         .map(|job| {
             let mut s = GraspStats::default();
-            let g = facet_pairs::plan_pair(job, mesh, &facets, &collider, gripper, params, &mut s);
+            let g = facet_pairs::plan_pair(job, &facets, &cx, &mut s);
             (g, s)
         })
         .collect();
 
     let samples = curved::draw_samples(mesh, &facets, &facet_of, params);
     stats.curved_samples = samples.len() as u64;
-    let (lo, hi) = mesh.aabb();
-    let diagonal = (hi - lo).norm();
     let references = curved::facet_references(mesh, &facets);
     let per_sample: Vec<(Vec<Grasp>, GraspStats)> = samples
         .par_iter()
         .map(|sample| {
             let mut s = GraspStats::default();
             let reference = references[facet_of[sample.triangle]];
-            let g = curved::plan_sample(sample, mesh, &collider, gripper, params, diagonal, reference, &mut s);
+            let g = curved::plan_sample(sample, reference, &cx, &mut s);
             (g, s)
         })
         .collect();
@@ -106,6 +106,17 @@ pub fn plan_grasps(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) ->
     stats.kept_facet = grasps.iter().filter(|g| g.family == GraspFamily::Facet).count() as u64;
     stats.kept_curved = grasps.iter().filter(|g| g.family == GraspFamily::Curved).count() as u64;
     Ok(GraspSet { grasps, stats })
+}
+
+/// What every work item reads: the part, its collision model, the gripper and the parameters.
+#[derive(Clone, Copy)]
+struct Context<'a> {
+    mesh: &'a Mesh,
+    collider: &'a collide::HandCollider,
+    gripper: &'a GripperModel,
+    params: &'a GraspParams,
+    /// The diagonal of the part's bounding box, m (the longest ray worth casting).
+    diagonal: f64,
 }
 
 /// Refuses non-finite vertices and triangle indices out of range.

@@ -198,7 +198,7 @@ fn duplicates_and_pad_swapped_twins_are_dropped() {
         let mut t = g.clone();
         t.contacts.swap(0, 1);
         t.normals.swap(0, 1);
-        t.object_t_tcp = t.object_t_tcp * regrasp_query::math::Pose::rotation(Vector3::z() * std::f64::consts::PI);
+        t.object_t_tcp *= regrasp_query::math::Pose::rotation(Vector3::z() * std::f64::consts::PI);
         twice.push(t);
     }
     let (kept, dropped) = dedup::dedup(twice, 0.001, 0.05);
