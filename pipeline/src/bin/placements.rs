@@ -1,0 +1,146 @@
+//! `placements`: stable placements of each object on the plane, the pin and the fixed gripper at
+//! the station, and the robot grasps usable at each, to `<data>/<object>/placements.parquet` and
+//! `placement_grasps.parquet`.
+//!
+//! Gripper placements and usable grasps are computed for every grasp (the graph stage keeps, for
+//! each k, the representatives). Exit codes: 0 all objects done; 1 an object failed (reported; the
+//! others are still written); 2 bad arguments or configuration.
+
+use anyhow::Context;
+use clap::Parser;
+use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
+use regrasp_pipeline::artifacts::placements::{
+    placement_grasps_table, placements_table, PlacementRow, PLACEMENTS, PLACEMENT_GRASPS,
+};
+use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
+use regrasp_pipeline::placements::{
+    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
+    DECLARATIONS,
+};
+use regrasp_pipeline::stage::{check_mesh, load_object, parse_param, run_each, CommonArgs};
+use regrasp_query::cell::Cell;
+use regrasp_query::ids::{GraspId, PlacementId};
+use regrasp_query::support::Support;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Find each object's placements on the station's supports and the grasps usable at each.
+#[derive(Parser)]
+#[command(version, after_help = params_help())]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// The cell description (table, pin, fixed gripper, gripper model).
+    #[arg(long, default_value = "assets/cells/default.toml")]
+    cell: PathBuf,
+    /// Override a parameter: --param name=value (repeatable; see the list below).
+    #[arg(long = "param", value_parser = parse_param)]
+    params: Vec<(String, String)>,
+}
+
+fn params_help() -> String {
+    let mut s = String::from("Parameters (--param name=value):\n");
+    for d in DECLARATIONS {
+        s += &format!("  {:<24} default {} {}: {}\n", d.name, d.default, d.unit, d.doc);
+    }
+    s
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("placements: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> anyhow::Result<u8> {
+    let cell = Cell::from_file(&args.cell)?;
+    let mut params = PlacementParams::default();
+    for (name, value) in &args.params {
+        let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+        params.set(name, v)?;
+    }
+    params.validate()?;
+    let objects = args.common.objects()?;
+    args.common.init_threads()?;
+    let mut recorded: BTreeMap<String, String> =
+        params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    for f in cell.source_files() {
+        let text = std::fs::read(f).with_context(|| f.display().to_string())?;
+        recorded.insert(format!("file.{}", f.display()), regrasp_pipeline::artifacts::sha256_hex(&text));
+    }
+    let report = run_each("placements", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
+        let object = load_object(entry)?;
+        let dir = object_dir(&args.common.data, &entry.name);
+        let grasps_path = dir.join(GRASPS.file_name());
+        let (grasps, upstream) = read_grasps(&grasps_path).context("run `make grasps` first")?;
+        check_mesh(&object, &grasps_path, &upstream)?;
+        let refs: Vec<GraspRef> = grasps
+            .iter()
+            .enumerate()
+            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
+            .collect();
+        let part = Part::new(&object.solid.mesh, &object.solid.mass, &params)?;
+        let (mut all, _) = plane_placements(&part, &params);
+        let (pin, _) = pin_placements(&part, &cell.station, &params);
+        let (gripper, _) = gripper_placements(&part, &cell, &refs, &params)?;
+        all.extend(pin);
+        all.extend(gripper);
+        let (usable, _) = usable_grasps(&cell, &all, &refs, &params)?;
+        let rows: Vec<PlacementRow> = all
+            .iter()
+            .map(|p| {
+                let fixed_grasp = match p.origin {
+                    Origin::Grasp { grasp, .. } => Some(grasp),
+                    _ => None,
+                };
+                let stability = match (p.stability, fixed_grasp) {
+                    (Some(s), _) => s,
+                    (None, Some(g)) => grasps[g.0 as usize].quality,
+                    (None, None) => f64::NAN,
+                };
+                PlacementRow { support: p.support, fixed_grasp, station_t_object: p.station_t_object, stability }
+            })
+            .collect();
+        let pairs: Vec<(PlacementId, GraspId)> =
+            usable.iter().map(|u| (PlacementId(u.placement), GraspId(u.grasp))).collect();
+        let provenance = Provenance {
+            schema: PLACEMENTS.name.into(),
+            schema_version: PLACEMENTS.version,
+            object: entry.name.clone(),
+            mesh_sha256: object.mesh_sha256.clone(),
+            params: recorded.clone(),
+            upstream: BTreeMap::from([(GRASPS.name.to_string(), upstream.digest())]),
+        };
+        write_artifact(&dir.join(PLACEMENTS.file_name()), &PLACEMENTS, &placements_table(&entry.name, &rows), &provenance)?;
+        let pg_provenance = Provenance {
+            schema: PLACEMENT_GRASPS.name.into(),
+            schema_version: PLACEMENT_GRASPS.version,
+            upstream: BTreeMap::from([(PLACEMENTS.name.to_string(), provenance.digest())]),
+            ..provenance.clone()
+        };
+        write_artifact(
+            &dir.join(PLACEMENT_GRASPS.file_name()),
+            &PLACEMENT_GRASPS,
+            &placement_grasps_table(&entry.name, &pairs),
+            &pg_provenance,
+        )?;
+        let count = |s: Support| rows.iter().filter(|r| r.support == s).count();
+        let usable_at = |s: Support| pairs.iter().filter(|(p, _)| rows[p.0 as usize].support == s).count();
+        Ok(format!(
+            "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}",
+            count(Support::Plane),
+            count(Support::Pin),
+            count(Support::Gripper),
+            usable_at(Support::Plane),
+            usable_at(Support::Pin),
+            usable_at(Support::Gripper)
+        ))
+    });
+    Ok(report.exit_code() as u8)
+}
