@@ -1,0 +1,152 @@
+//! A plan's key frames (the paper's Fig. 1): for each step, the arm (one capsule per link at the
+//! step's joints), the gripper at the flange, the part, the table and the station's support.
+
+use super::placements::{add_support, StationView};
+use super::{render_framed, PART_COLOUR, TABLE_COLOUR};
+use crate::mesh::Mesh;
+use crate::render::meshes::{add_capsule, add_gripper, add_obb};
+use crate::render::{compose_grid, Image, RenderError, Rgb, Scene, View};
+use regrasp_query::cell::{Cell, GripperModel, LinkCapsule};
+use regrasp_query::kinematics::Arm;
+use regrasp_query::math::{Point3, Pose, Vector3};
+use regrasp_query::shapes::Obb;
+use regrasp_query::support::Support;
+
+mod json;
+pub use json::frames_from_plan_json;
+
+/// The arm's colour.
+pub const ARM_COLOUR: Rgb = Rgb::hex(0xe8a33c);
+
+/// One key frame of a plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanFrame {
+    /// What happens ("pick plane", "place gripper"...), shown on the panel.
+    pub label: String,
+    /// The robot's joint values, rad.
+    pub joints: [f64; 6],
+    /// `world_T_object` of the part.
+    pub world_t_object: Pose,
+    /// The robot gripper's jaw width, m.
+    pub jaw_width: f64,
+    /// The support the step happens at, when it is one of the station's (or the plane).
+    pub support: Option<Support>,
+}
+
+/// The cell as the key frames draw it.
+#[derive(Clone, Debug)]
+pub struct PlanCell {
+    /// The arm's kinematics (robot base at the world origin).
+    pub arm: Arm,
+    /// The link capsules.
+    pub links: Vec<LinkCapsule>,
+    /// The robot's gripper.
+    pub gripper: GripperModel,
+    /// The table top (world x and y ranges).
+    pub table: Obb,
+    /// The station frame in the world.
+    pub world_t_station: Pose,
+    /// The station's hardware.
+    pub station: StationView,
+    /// The supports to draw at the station (the plan's support set less the plane).
+    pub supports: Vec<Support>,
+    /// The jaw width of the fixed gripper when drawn, m.
+    pub fixed_jaw: f64,
+}
+
+impl PlanCell {
+    /// The cell of a description, drawing the given supports at the station.
+    pub fn from_cell(cell: &Cell, supports: &[Support]) -> Result<PlanCell, RenderError> {
+        let arm = Arm::from_model(&cell.robot).map_err(|e| RenderError::BadInput(e.to_string()))?;
+        let t = &cell.table;
+        Ok(PlanCell {
+            arm,
+            links: cell.robot.links.clone(),
+            gripper: cell.gripper.clone(),
+            table: Obb::from_min_max(Vector3::new(t.x[0], t.y[0], -0.03), Vector3::new(t.x[1], t.y[1], 0.0)),
+            world_t_station: cell.station.world_t_station(),
+            station: StationView::from_cell(cell),
+            supports: supports.iter().copied().filter(|s| *s != Support::Plane).collect(),
+            fixed_jaw: cell.gripper.stroke_max,
+        })
+    }
+
+    /// The robot's TCP in the world at joints `q`.
+    pub fn world_t_tcp(&self, q: &[f64; 6]) -> Pose {
+        self.arm.fk(q) * self.gripper.flange_t_tcp()
+    }
+}
+
+/// What does not move: the table and the station's supports.
+pub fn static_scene(cell: &PlanCell) -> Scene {
+    let mut s = Scene::new();
+    add_obb(&mut s, "table", &cell.table, TABLE_COLOUR);
+    for sup in &cell.supports {
+        add_support(&mut s, *sup, &cell.station, cell.fixed_jaw, &cell.world_t_station);
+    }
+    s
+}
+
+/// What moves in a frame: the arm's links (named as in the robot file), the gripper and the part.
+pub fn moving_scene(cell: &PlanCell, mesh: &Mesh, frame: &PlanFrame) -> Scene {
+    let mut s = Scene::new();
+    let points = cell.arm.chain_points(&frame.joints);
+    for link in &cell.links {
+        if let Some(c) = points.capsule(link) {
+            add_capsule(&mut s, &link.name, &c, ARM_COLOUR);
+        }
+    }
+    add_gripper(&mut s, "gripper", &cell.gripper, &cell.world_t_tcp(&frame.joints), frame.jaw_width);
+    s.add_mesh("part", mesh.clone(), frame.world_t_object, PART_COLOUR);
+    s
+}
+
+/// The points every key frame is framed on: the moving parts of all frames, the station and the
+/// robot's base.
+fn frames_points(cell: &PlanCell, mesh: &Mesh, frames: &[PlanFrame]) -> Vec<Point3> {
+    let mut pts: Vec<Point3> = Vec::new();
+    for f in frames {
+        pts.extend(moving_scene(cell, mesh, f).points());
+    }
+    let st = Point3::from(cell.world_t_station.translation.vector);
+    pts.extend([st, st + Vector3::new(0.0, 0.0, cell.station.fixed_t_tcp.translation.z)]);
+    pts.push(Point3::origin());
+    pts
+}
+
+/// A sheet of key frames, one panel per frame labelled `<n> <label>`, all seen by the same camera.
+pub fn keyframes_sheet(
+    cell: &PlanCell,
+    mesh: &Mesh,
+    frames: &[PlanFrame],
+    panel: (u32, u32),
+    columns: u32,
+) -> Result<Image, RenderError> {
+    if frames.is_empty() {
+        return Err(RenderError::BadInput("a plan with no steps".into()));
+    }
+    let points = frames_points(cell, mesh, frames);
+    let fixed = static_scene(cell);
+    let view = View { margin: 0.02, ..View::three_quarter() };
+    let panels = frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let mut s = fixed.clone();
+            s.extend(moving_scene(cell, mesh, f));
+            render_framed(&s, &points, &view, panel.0, panel.1, Some(&format!("{} {}", i + 1, f.label)))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(compose_grid(&panels, columns, 4, Rgb::hex(0xe8e8e8)))
+}
+
+/// The plan as binary glTF: the static cell and one node group per step (arm links, gripper,
+/// part), named `step <n>: <label>`.
+pub fn plan_glb(cell: &PlanCell, mesh: &Mesh, frames: &[PlanFrame]) -> Result<Vec<u8>, RenderError> {
+    let steps: Vec<(String, Scene)> = frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (format!("step {}: {}", i + 1, f.label), moving_scene(cell, mesh, f)))
+        .collect();
+    crate::render::glb::scenes_glb(&static_scene(cell), &steps)
+}
