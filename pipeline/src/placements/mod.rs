@@ -153,3 +153,7 @@ pub(crate) fn check_grasp(g: &GraspRef, stroke: (Real, Real)) -> Result<(), Plac
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_pin;
+#[cfg(test)]
+mod tests_usable;

@@ -17,7 +17,7 @@ pub struct NnlsSolution {
 
 /// Solves min ‖A x − b‖ subject to x ≥ 0.
 ///
-/// Deterministic (ties go to the lowest column). Stops after `3 n` outer iterations at most,
+/// Deterministic (ties go to the lowest column). Stops after `10 n + 50` outer iterations at most,
 /// returning the best point found; the caller judges the residual.
 pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> NnlsSolution {
     let n = a.ncols();
@@ -25,21 +25,29 @@ pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> NnlsSolution {
     let tol = 1e-13 * scale;
     let mut x = DVector::<f64>::zeros(n);
     let mut passive = vec![false; n];
+    // Columns that entered and at once came out non-positive: barred until x moves (Lawson and
+    // Hanson's step 6 guard; without it the same column is tried again forever).
+    let mut barred = vec![false; n];
     let mut w = a.transpose() * (b - a * &x);
-    for _ in 0..3 * n.max(1) {
+    for _ in 0..10 * n + 50 {
         // The most promising column not yet in the passive set.
         let mut best: Option<(usize, f64)> = None;
         for j in 0..n {
-            if !passive[j] && w[j] > tol && best.is_none_or(|(_, v)| w[j] > v) {
+            if !passive[j] && !barred[j] && w[j] > tol && best.is_none_or(|(_, v)| w[j] > v) {
                 best = Some((j, w[j]));
             }
         }
         let Some((j, _)) = best else { break };
         passive[j] = true;
+        let first = solve_passive(a, b, &passive);
+        if first[j] <= 0.0 {
+            passive[j] = false;
+            barred[j] = true;
+            continue;
+        }
+        let mut s = first;
         for _ in 0..3 * n {
-            let s = solve_passive(a, b, &passive);
             if (0..n).all(|i| !passive[i] || s[i] > 0.0) {
-                x = s;
                 break;
             }
             // Step towards s as far as feasibility allows, then drop the columns that hit zero.
@@ -58,7 +66,12 @@ pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> NnlsSolution {
                     }
                 }
             }
+            s = solve_passive(a, b, &passive);
         }
+        for i in 0..n {
+            x[i] = if passive[i] { s[i].max(0.0) } else { 0.0 };
+        }
+        barred.iter_mut().for_each(|v| *v = false);
         w = a.transpose() * (b - a * &x);
     }
     let residual = (a * &x - b).norm();

@@ -117,3 +117,9 @@ pub fn tee_outline(s: Real) -> Vec<[Real; 2]> {
         .map(|p| [p[0] * s, p[1] * s])
         .collect()
 }
+
+/// The reference cell of `assets/cells/default.toml`.
+pub fn default_cell() -> regrasp_query::cell::Cell {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
+    regrasp_query::cell::Cell::from_file(&path).expect("the default cell loads")
+}

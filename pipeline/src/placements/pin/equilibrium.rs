@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use regrasp_query::math::{Point3, Real, Vector3};
 
 /// The residual below which the wrench balance counts as exact (unit weight, torques over size).
-pub const BALANCE_TOLERANCE: Real = 1e-10;
+pub const BALANCE_TOLERANCE: Real = 1e-12;
 
 /// A point contact on the part.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,15 +20,12 @@ pub struct Contact {
     pub point: Point3,
     /// The unit normal along which the support pushes the part.
     pub normal: Vector3,
+    /// A unit tangent (perpendicular to `normal`) on which one edge of the friction pyramid lies.
+    /// Taken from the geometry (the table edge, the pin axis) so that the pyramid, and hence the
+    /// answer, does not depend on the frame the contacts are written in.
+    pub tangent: Vector3,
     /// The Coulomb friction coefficient.
     pub friction: Real,
-}
-
-/// Two unit tangents completing `n` to an orthonormal basis.
-fn tangents(n: &Vector3) -> (Vector3, Vector3) {
-    let helper = if n.z.abs() < 0.9 { Vector3::z() } else { Vector3::x() };
-    let t1 = helper.cross(n).normalize();
-    (t1, n.cross(&t1))
 }
 
 /// The forces, one per contact, that hold the part of unit weight at `com` in equilibrium with
@@ -36,13 +33,31 @@ fn tangents(n: &Vector3) -> (Vector3, Vector3) {
 ///
 /// `sides` is the number of edges of each friction pyramid, `size` the torque scale (m).
 pub fn equilibrium_forces(contacts: &[Contact], com: &Point3, size: Real, sides: usize, divisor: Real) -> Option<Vec<Vector3>> {
+    let (residual, forces) = least_squares_forces(contacts, com, size, sides, divisor)?;
+    if residual > BALANCE_TOLERANCE {
+        return None;
+    }
+    let check = balance(contacts, com, &forces);
+    let in_cones = contacts.iter().zip(&forces).all(|(c, f)| cone_excess(c, f, divisor) <= 1e-12);
+    (check.0 <= 1e-9 && check.1 <= 1e-9 * size && in_cones).then_some(forces)
+}
+
+/// The contact forces inside the pyramids closest to balancing gravity, and the residual of the
+/// balance (force and torque / size); `None` without contacts.
+pub fn least_squares_forces(
+    contacts: &[Contact],
+    com: &Point3,
+    size: Real,
+    sides: usize,
+    divisor: Real,
+) -> Option<(Real, Vec<Vector3>)> {
     if contacts.is_empty() {
         return None;
     }
     let mut gens: Vec<Vector3> = Vec::with_capacity(contacts.len() * sides);
     let mut a = DMatrix::<f64>::zeros(6, contacts.len() * sides);
     for (i, c) in contacts.iter().enumerate() {
-        let (t1, t2) = tangents(&c.normal);
+        let (t1, t2) = (c.tangent, c.normal.cross(&c.tangent));
         let mu = c.friction / divisor;
         let arm = (c.point - com) / size;
         for k in 0..sides {
@@ -59,15 +74,10 @@ pub fn equilibrium_forces(contacts: &[Contact], com: &Point3, size: Real, sides:
     }
     let b = DVector::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
     let sol = nnls(&a, &b);
-    if sol.residual > BALANCE_TOLERANCE {
-        return None;
-    }
     let forces: Vec<Vector3> = (0..contacts.len())
         .map(|i| (0..sides).map(|k| gens[i * sides + k] * sol.x[i * sides + k]).sum())
         .collect();
-    let check = balance(contacts, com, &forces);
-    let in_cones = contacts.iter().zip(&forces).all(|(c, f)| cone_excess(c, f, divisor) <= 1e-12);
-    (check.0 <= 1e-9 && check.1 <= 1e-9 * size && in_cones).then_some(forces)
+    Some((sol.residual, forces))
 }
 
 /// The residual of the balance of `forces` with unit gravity at `com`: (|sum of forces + gravity|,
@@ -114,7 +124,7 @@ mod tests {
     use super::*;
 
     fn table(p: [Real; 3], mu: Real) -> Contact {
-        Contact { point: Point3::from(p), normal: Vector3::z(), friction: mu }
+        Contact { point: Point3::from(p), normal: Vector3::z(), tangent: Vector3::y(), friction: mu }
     }
 
     #[test]
@@ -134,13 +144,13 @@ mod tests {
             let a = deg.to_radians();
             let need = 1.0 / (2.0 * a.tan());
             let com = Point3::new(0.5 * a.cos(), 0.0, 0.5 * a.sin());
-            let wall = |mu| Contact { point: Point3::new(0.0, 0.0, a.sin()), normal: Vector3::x(), friction: mu };
+            let wall = |mu| Contact { point: Point3::new(0.0, 0.0, a.sin()), normal: Vector3::x(), tangent: Vector3::z(), friction: mu };
             // Two floor points side by side so the ladder cannot roll about its own axis.
             let foot = |mu, y| table([a.cos(), y, 0.0], mu);
             let with = |mu: Real| vec![foot(mu, -0.05), foot(mu, 0.05), wall(0.0)];
             let com = Point3::new(com.x, 0.0, com.z);
             // The pyramid's inscribed radius is mu cos(pi/8) in the worst direction; here the
-            // friction acts along a generator (the -x direction is k = 4), so mu is exact.
+            // friction acts along a generator (t1 = y, t2 = -x at k = 2), so mu is exact.
             assert!(equilibrium_forces(&with(need * 1.01), &com, 1.0, 8, 1.0).is_some(), "{deg}");
             assert!(equilibrium_forces(&with(need * 0.99), &com, 1.0, 8, 1.0).is_none(), "{deg}");
             let k = largest_divisor(&with(need * 2.0), &com, 1.0, 8, 1.0, 10.0);

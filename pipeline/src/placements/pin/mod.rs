@@ -171,11 +171,14 @@ fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32
                 continue;
             }
             let axis = Vector3::new(s * dir[0], s * dir[1], 0.0);
-            let mut contacts: Vec<Contact> =
-                table.iter().map(|&p| Contact { point: p, normal: Vector3::z(), friction: station.table_friction }).collect();
+            // Pyramids aligned with the geometry: along the table edge (+x here), along the pin axis.
+            let mut contacts: Vec<Contact> = table
+                .iter()
+                .map(|&p| Contact { point: p, normal: Vector3::z(), tangent: Vector3::x(), friction: station.table_friction })
+                .collect();
             for p in &touch {
                 let n = Vector3::new(p.x - axis.x, p.y - axis.y, 0.0).normalize();
-                contacts.push(Contact { point: *p, normal: n, friction: pin.friction });
+                contacts.push(Contact { point: *p, normal: n, tangent: Vector3::z(), friction: pin.friction });
             }
             let safety = params.pin_safety_factor;
             let Some(forces) = equilibrium_forces(&contacts, &com, part.size, sides, safety) else {

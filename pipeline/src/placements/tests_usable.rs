@@ -1,0 +1,191 @@
+//! Tests of the gripper placements and the usable-grasp lists: poses re-derived, and every pair
+//! judged again by brute-force point sampling of the gripper boxes against the table, the pin and
+//! the fixed gripper (a usable pair must show no sample inside; a rejected one must show samples
+//! inside or within the sampling spacing).
+
+use super::tests::part_of;
+use super::tests_support::{box_solid, default_cell, Rng};
+use super::usable::swept_open_boxes;
+use super::*;
+use regrasp_query::cell::Cell;
+use regrasp_query::ids::GraspId;
+use regrasp_query::math::{Point3, Pose, Real, Vector3};
+use regrasp_query::shapes::Obb;
+
+/// Random grasps around the origin: random TCP orientation, position within `spread`, jaw width
+/// in the stroke.
+fn random_grasps(rng: &mut Rng, n: usize, spread: Real) -> Vec<GraspRef> {
+    (0..n)
+        .map(|i| GraspRef {
+            id: GraspId(i as u32),
+            object_t_tcp: Pose::new(
+                Vector3::new(rng.uniform(-spread, spread), rng.uniform(-spread, spread), rng.uniform(-spread, spread)),
+                rng.unit_vector() * rng.uniform(0.0, std::f64::consts::PI),
+            ),
+            jaw_width: rng.uniform(0.0, 0.085),
+        })
+        .collect()
+}
+
+/// A grid of points over a box (faces and inside), `n` steps per axis, and its spacing.
+fn box_grid(b: &Obb, n: usize) -> (Vec<Point3>, Real) {
+    let mut out = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            for k in 0..=n {
+                let f = |m: usize, h: Real| (2.0 * m as Real / n as Real - 1.0) * h;
+                out.push(b.pose * Point3::new(f(i, b.half.x), f(j, b.half.y), f(k, b.half.z)));
+            }
+        }
+    }
+    (out, 2.0 * b.half.max() / n as Real)
+}
+
+/// The gripper of a grasp as boxes in the station frame: closed at its width, then the open
+/// boxes swept along the approach.
+fn robot_boxes(cell: &Cell, p: &Placement, g: &GraspRef) -> Vec<Obb> {
+    let closed = cell.gripper.boxes(g.jaw_width);
+    closed
+        .iter()
+        .chain(swept_open_boxes(cell).iter())
+        .map(|b| b.transformed(&(p.station_t_object * g.object_t_tcp)))
+        .collect()
+}
+
+/// How deep a point is inside a box (negative outside: minus the largest axis excess).
+fn depth(b: &Obb, q: &Point3) -> Real {
+    let l = b.pose.inverse_transform_point(q);
+    (0..3).map(|i| b.half[i] - l[i].abs()).fold(Real::INFINITY, Real::min)
+}
+
+/// Brute-force depth of the worst sample of the robot's boxes in the support (and the table),
+/// positive when a sample is inside something.
+fn worst_penetration(cell: &Cell, p: &Placement, g: &GraspRef, params: &PlacementParams) -> (Real, Real) {
+    let fixed: Vec<Obb> = match &p.origin {
+        Origin::Grasp { jaw_width, .. } => {
+            let tcp = super::gripper::station_t_fixed_tcp(cell);
+            let mut v: Vec<Obb> = cell.gripper.boxes(*jaw_width).iter().map(|b| b.transformed(&tcp)).collect();
+            v.push(super::gripper::mount_box(cell));
+            v
+        }
+        _ => Vec::new(),
+    };
+    let (r, h) = (cell.station.pin.radius, cell.station.pin.height);
+    let mut worst: Real = Real::NEG_INFINITY;
+    let mut spacing: Real = 0.0;
+    for b in robot_boxes(cell, p, g) {
+        let (pts, s) = box_grid(&b, 16);
+        spacing = spacing.max(s);
+        for q in &pts {
+            worst = worst.max(params.grasp_table_clearance - q.z);
+            if p.support == Support::Pin && q.z >= 0.0 && q.z <= h {
+                worst = worst.max(r - q.x.hypot(q.y));
+            }
+            for f in &fixed {
+                worst = worst.max(depth(f, q));
+            }
+        }
+    }
+    (worst, spacing)
+}
+
+#[test]
+fn usable_grasps_are_collision_free_by_point_sampling() {
+    let cell = default_cell();
+    let params = PlacementParams::default();
+    let mut rng = Rng::new(21);
+    let v = box_solid(0.03, 0.04, 0.05, Vector3::zeros());
+    let part = part_of(&v);
+    let mut placements = plane_placements(&part, &params).0;
+    placements.extend(pin_placements(&part, &cell.station, &params).0.into_iter().step_by(40));
+    let fixed = random_grasps(&mut rng, 40, 0.01);
+    placements.extend(gripper_placements(&part, &cell, &fixed, &params).unwrap().0.into_iter().take(6));
+    let grasps = random_grasps(&mut rng, 150, 0.03);
+    let (usable, stats) = usable_grasps(&cell, &placements, &grasps, &params).unwrap();
+    assert_eq!(stats.usable as usize, usable.len());
+    assert_eq!(stats.pairs, stats.usable + stats.rejected_table + stats.rejected_support + stats.rejected_pads);
+    assert!(usable.windows(2).all(|w| w[0] < w[1]), "sorted by placement then grasp");
+    let ok: std::collections::BTreeSet<(u32, u32)> = usable.iter().map(|u| (u.placement, u.grasp)).collect();
+    let mut seen = [0usize; 2];
+    for (pi, p) in placements.iter().enumerate() {
+        for (gi, g) in grasps.iter().enumerate() {
+            let (worst, spacing) = worst_penetration(&cell, p, g, &params);
+            if ok.contains(&(pi as u32, gi as u32)) {
+                assert!(worst <= 1e-9, "{:?} placement {pi} grasp {gi}: usable but a sample is {worst} m deep", p.support);
+                seen[0] += 1;
+            } else if worst < 0.0 {
+                // Rejected without a sample inside: it must be the pads' clearance, or a contact
+                // finer than the sampling.
+                assert!(worst > -spacing - params.pad_clearance * 2.0, "{:?} placement {pi} grasp {gi}: rejected but {worst} m clear", p.support);
+                seen[1] += 1;
+            } else {
+                seen[1] += 1;
+            }
+        }
+    }
+    assert!(seen[0] > 100 && seen[1] > 100, "{seen:?}");
+    for s in [Support::Plane, Support::Pin, Support::Gripper] {
+        assert!(usable.iter().any(|u| placements[u.placement as usize].support == s), "{s}: some grasp usable");
+    }
+}
+
+#[test]
+fn gripper_placements_hold_the_part_at_the_fixed_tcp_and_drop_deep_grasps() {
+    let cell = default_cell();
+    let params = PlacementParams::default();
+    // A long bar held across its 30 mm width from the side: its long axis along the approach
+    // reaches into the palm when the TCP is at its middle, not when the TCP is near its far end.
+    let v = box_solid(0.03, 0.03, 0.16, Vector3::zeros());
+    let part = part_of(&v);
+    // TCP frame: closing y along object x, approach z along object -z.
+    let rot = nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[
+        Vector3::y(),
+        Vector3::x(),
+        -Vector3::z(),
+    ]));
+    let grasp = |id, z: Real| GraspRef {
+        id: GraspId(id),
+        object_t_tcp: Pose::from_parts(nalgebra::Translation3::new(0.0, 0.0, z), nalgebra::UnitQuaternion::from_rotation_matrix(&rot)),
+        jaw_width: 0.03,
+    };
+    let grasps = [grasp(0, 0.0), grasp(1, 0.07)];
+    let (placed, stats) = gripper_placements(&part, &cell, &grasps, &params).unwrap();
+    assert_eq!(stats.rejected_mount, 1, "{stats:?}");
+    assert_eq!(placed.len(), 1);
+    let p = &placed[0];
+    assert_eq!(p.origin, Origin::Grasp { grasp: GraspId(1), jaw_width: 0.03 });
+    let tcp = p.station_t_object * grasps[1].object_t_tcp;
+    let want = super::gripper::station_t_fixed_tcp(&cell);
+    assert!((tcp.to_homogeneous() - want.to_homogeneous()).norm() < 1e-12);
+    // Held 10 mm from its end, the bar reaches 15 cm up from the TCP and 10 mm down.
+    let low = v.mesh.vertices.iter().map(|q| (p.station_t_object * q).z).fold(Real::INFINITY, Real::min);
+    assert!((low - (cell.station.fixed_gripper.tcp_height - 0.01)).abs() < 1e-12, "{low}");
+    // A bad jaw width is an error naming the grasp.
+    let mut bad = grasps[1];
+    bad.jaw_width = 0.2;
+    let e = gripper_placements(&part, &cell, &[bad], &params).unwrap_err().to_string();
+    assert!(e.contains("grasp 1") && e.contains("0.2"), "{e}");
+}
+
+#[test]
+fn a_held_part_reaching_down_to_the_table_is_dropped() {
+    let cell = default_cell();
+    let params = PlacementParams::default();
+    // A 400 x 10 x 50 mm plate gripped across its thickness near one corner, its long side
+    // pointing 45 deg down beside the gripper's base and mount: its far end goes 0.28 m below the
+    // TCP, which is 0.25 m above the table.
+    let v = box_solid(0.4, 0.01, 0.05, Vector3::zeros());
+    let part = part_of(&v);
+    let object_r_tcp = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -std::f64::consts::FRAC_PI_4);
+    let g = GraspRef {
+        id: GraspId(0),
+        object_t_tcp: Pose::from_parts(nalgebra::Translation3::new(-0.195, 0.0, -0.02), object_r_tcp),
+        jaw_width: 0.01,
+    };
+    let (placed, stats) = gripper_placements(&part, &cell, &[g], &params).unwrap();
+    assert!(placed.is_empty() && stats.rejected_table == 1 && stats.rejected_mount == 0, "{stats:?}");
+    // Shorter, it stays clear of everything.
+    let short = box_solid(0.2, 0.01, 0.05, Vector3::new(-0.1, 0.0, 0.0));
+    let (placed, stats) = gripper_placements(&part_of(&short), &cell, &[g], &params).unwrap();
+    assert_eq!(placed.len(), 1, "{stats:?}");
+}
