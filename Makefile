@@ -20,7 +20,7 @@ CELLS    := $(CELL) $(wildcard assets/robots/*.toml assets/grippers/*.toml)
 MESHES   := $(wildcard assets/objects/*.stl assets/objects/*.obj)
 STAMP     = $(DATA)/.stamps/$(1)
 
-.PHONY: all assets test bench demo clean build $(STAGES)
+.PHONY: all assets test bench demo clean build render $(STAGES)
 .DELETE_ON_ERROR:
 
 all: experiment
@@ -71,6 +71,12 @@ demo: $(call STAMP,graph)
 	  echo "make: the query CLI is not built yet (no query/src/bin/query.rs)" >&2; exit 1; fi
 	$(CARGO) run --release -q -p regrasp-query --bin query -- plan --db $(DATA)/regrasp.sqlite \
 	  --cell $(CELL) --object el --supports plane,gripper --k 24 --start 0,0.5,0.0,0.0 --goal 1,0.5,0.0,1.57
+
+# Pictures under $(DATA)/render/<object>/: grasps, the k = 24 representatives (once clustered) and
+# the placements on each support (once placed). Cheap, so it always reruns.
+render: $(call STAMP,grasps)
+	$(CARGO) build --release --bin render
+	$(BIN)/render all --manifest $(MANIFEST) --cell $(CELL) --data $(DATA) --out $(DATA)/render
 
 test:
 	$(CARGO) build --release --bins

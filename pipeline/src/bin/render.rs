@@ -6,6 +6,8 @@
 //! - `render placements`: `placements_<support>.png`, a sheet of panels per support.
 //! - `render plan --plan FILE --object NAME`: `plan_keyframes.png` and `plan.glb` from a plan in
 //!   its JSON form.
+//! - `render graph --object NAME --supports plane,gripper --k 24`: `graph_<set>_k<k>.svg` and
+//!   `.png` from `regrasp.sqlite`.
 //! - `render all`: grasps, and placements where `placements.parquet` exists.
 //!
 //! Exit codes: 0 every picture was written; 1 an object failed (its error is printed, the others
@@ -21,6 +23,8 @@ use regrasp_pipeline::grasps::Grasp;
 use regrasp_pipeline::render::pictures::grasps::{grasps_picture, representatives_picture, representatives_sheet};
 use regrasp_pipeline::render::pictures::placements::{placements_sheet, PlacementView, StationView};
 use regrasp_pipeline::render::pictures::plan::{frames_from_plan_json, keyframes_sheet, plan_glb, PlanCell};
+use regrasp_pipeline::render::graph_db::read_graph;
+use regrasp_pipeline::render::pictures::graph::{graph_png, graph_svg};
 use regrasp_pipeline::render::{write_atomic, write_png};
 use regrasp_pipeline::stage::{check_mesh, load_object, run_each, CommonArgs, LoadedObject};
 use regrasp_query::cell::Cell;
@@ -46,6 +50,30 @@ enum Command {
     All(Options),
     /// Key frames and a glTF file of a plan (JSON, as the query CLI writes it).
     Plan(PlanOptions),
+    /// The regrasp graph of an object for a support set and k, as SVG and PNG.
+    Graph(GraphOptions),
+}
+
+#[derive(clap::Args)]
+struct GraphOptions {
+    /// The graph database.
+    #[arg(long, default_value = "data/regrasp.sqlite")]
+    db: PathBuf,
+    /// The object.
+    #[arg(long, value_name = "NAME")]
+    object: String,
+    /// The support set, e.g. plane,gripper (the plane is always in it).
+    #[arg(long, default_value = "plane,pin,gripper")]
+    supports: String,
+    /// The clustering (0: every grasp).
+    #[arg(long, default_value_t = 24)]
+    k: u32,
+    /// Where the files go: <out>/<object>/.
+    #[arg(long, default_value = "data/render")]
+    out: PathBuf,
+    /// Picture size, px.
+    #[arg(long, default_value_t = 600)]
+    size: u32,
 }
 
 #[derive(clap::Args)]
@@ -103,6 +131,7 @@ fn main() -> ExitCode {
         Command::Placements(o) => run_objects(o, false, true, true),
         Command::All(o) => run_objects(o, true, true, false),
         Command::Plan(o) => run_plan(o),
+        Command::Graph(o) => run_graph(o),
     };
     match result {
         Ok(code) => ExitCode::from(code),
@@ -228,5 +257,20 @@ fn run_plan(o: &PlanOptions) -> anyhow::Result<u8> {
     write_png(&dir.join("plan_keyframes.png"), &sheet)?;
     write_atomic(&dir.join("plan.glb"), &plan_glb(&pc, &object.solid.mesh, &frames)?)?;
     println!("render: {} steps -> {}/plan_keyframes.png, plan.glb", frames.len(), dir.display());
+    Ok(0)
+}
+
+fn run_graph(o: &GraphOptions) -> anyhow::Result<u8> {
+    let mut set = SupportSet::from_name(&o.supports)
+        .ok_or_else(|| anyhow::anyhow!("--supports {}: not a list of plane, pin, gripper", o.supports))?;
+    // Tasks start and end on the table: the plane is in every set.
+    set = SupportSet::of(&Support::ALL.into_iter().filter(|s| *s == Support::Plane || set.contains(*s)).collect::<Vec<_>>());
+    let (nodes, edges) = read_graph(&o.db, &o.object, set, o.k)?;
+    let title = format!("{} {} k={}: {} nodes, {} edges", o.object, set.name(), o.k, nodes.len(), edges.len());
+    let dir = o.out.join(&o.object);
+    let stem = format!("graph_{}_k{}", set.name(), o.k);
+    write_atomic(&dir.join(format!("{stem}.svg")), graph_svg(&nodes, &edges, &title, o.size, o.size)?.as_bytes())?;
+    write_png(&dir.join(format!("{stem}.png")), &graph_png(&nodes, &edges, &title, o.size, o.size)?)?;
+    println!("render: {title} -> {}/{stem}.svg, .png", dir.display());
     Ok(0)
 }

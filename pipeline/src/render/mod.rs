@@ -17,6 +17,7 @@
 mod camera;
 mod font;
 pub mod glb;
+pub mod graph_db;
 mod image;
 pub mod meshes;
 pub mod pictures;

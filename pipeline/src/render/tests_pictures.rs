@@ -226,3 +226,12 @@ fn graph_png_draws_nodes_in_their_support_colour_and_edges_between() {
     let mid = img.get(((p[0] + q[0]) / 2.0) as u32, ((p[1] + q[1]) / 2.0) as u32).unwrap();
     assert!(mid[0] < 200, "the heavy edge passes through its midpoint: {mid:?}");
 }
+
+#[test]
+fn panels_are_spread_over_long_lists() {
+    use super::pictures::placements::spread;
+    assert_eq!(spread(3, 24), [0, 1, 2]);
+    let s = spread(1000, 4);
+    assert_eq!(s, [0, 250, 500, 750]);
+    assert!(spread(25, 24).windows(2).all(|w| w[0] < w[1]));
+}

@@ -98,13 +98,16 @@ pub fn placement_scene(mesh: &Mesh, p: &PlacementView, station: &StationView) ->
     };
     let mut scene = Scene::new();
     let c = nalgebra::center(&lo, &hi);
-    add_obb(&mut scene, "table", &table_box(c.x, c.y, 2.0 * size.max(0.05)), TABLE_COLOUR);
+    add_obb(&mut scene, "table", &table_box(c.x, c.y, 6.0 * size.max(0.05)), TABLE_COLOUR);
     add_support(&mut scene, p.support, station, jaw, &Pose::identity());
     scene.add_mesh("part", mesh.clone(), p.station_t_object, PART_COLOUR);
     // Frame the part and what holds it: the pin's top, the fixed gripper's pads; never the whole
     // table or mount, which would shrink the part to a dot.
     let mut frame: Vec<_> = part;
-    frame.push(Point3::new(c.x, c.y, 0.0));
+    if p.support != Support::Gripper {
+        // The table under the part, so a part resting on it is seen on it.
+        frame.push(Point3::new(c.x, c.y, 0.0));
+    }
     match p.support {
         Support::Pin => {
             frame.push(Point3::new(0.0, 0.0, station.pin_height));
@@ -126,8 +129,8 @@ pub fn placement_panel(mesh: &Mesh, p: &PlacementView, station: &StationView, wi
     render_framed(&scene, &frame, &View::three_quarter(), width, height, Some(&label))
 }
 
-/// A sheet of panels for the given placements (at most `max_panels`, the first ones), in a grid of
-/// `columns`.
+/// A sheet of panels for the given placements in a grid of `columns`: all of them, or when there
+/// are more than `max_panels`, that many spread evenly over the list (the first always among them).
 pub fn placements_sheet(
     mesh: &Mesh,
     placements: &[PlacementView],
@@ -136,10 +139,17 @@ pub fn placements_sheet(
     columns: u32,
     max_panels: usize,
 ) -> Result<Image, RenderError> {
-    let panels = placements
-        .iter()
-        .take(max_panels)
-        .map(|p| placement_panel(mesh, p, station, panel.0, panel.1))
+    let panels = spread(placements.len(), max_panels)
+        .into_iter()
+        .map(|i| placement_panel(mesh, &placements[i], station, panel.0, panel.1))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(compose_grid(&panels, columns, 4, Rgb::hex(0xe8e8e8)))
+}
+
+/// `m` indices spread evenly over 0..n (all of them when n <= m), increasing.
+pub fn spread(n: usize, m: usize) -> Vec<usize> {
+    if n <= m {
+        return (0..n).collect();
+    }
+    (0..m).map(|j| j * n / m).collect()
 }
