@@ -8,3 +8,4 @@ pub mod clusters;
 pub mod grasps;
 pub mod mesh;
 pub mod placements;
+pub mod reach;

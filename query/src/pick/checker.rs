@@ -30,7 +30,7 @@ pub struct PickChecker {
     pub(super) arm: Arm,
     pub(super) gripper: GripperModel,
     pub(super) flange_t_tcp: Pose,
-    tcp_t_flange: Pose,
+    pub(super) tcp_t_flange: Pose,
     pub(super) links: Vec<Link>,
     home: [f64; 6],
     approach_distance: f64,

@@ -5,7 +5,7 @@ use super::checker::{Link, PickChecker};
 use super::{Collision, Scene};
 use crate::collide::capsule_obb;
 use crate::kinematics::ChainPoints;
-use crate::math::Pose;
+use crate::math::{Point3, Pose, Vector3};
 use crate::shapes::{Capsule, Obb};
 use std::sync::Arc;
 
@@ -37,6 +37,27 @@ impl Link {
 }
 
 impl PickChecker {
+    /// The chain points of `q` when its flange pose is known: the wrist centre and the flange
+    /// from the pose, the shoulder and the elbow from θ1 and θ2 (as `Arm::chain_points`, which
+    /// runs the whole FK again).
+    pub(super) fn chain_at(&self, q: &[f64; 6], world_t_flange: &Pose) -> ChainPoints {
+        let t = self.arm.to_opw(q);
+        let p = self.arm.opw();
+        let (s1, c1) = t[0].sin_cos();
+        let (s2, c2) = t[1].sin_cos();
+        let turn = |x: f64, z: f64| Point3::new(x * c1, x * s1, z);
+        let flange: Point3 = world_t_flange.translation.vector.into();
+        let approach = world_t_flange.rotation * Vector3::z();
+        ChainPoints {
+            base: Point3::origin(),
+            shoulder_base: Point3::new(0.0, 0.0, p.c1),
+            shoulder: turn(p.a1, p.c1),
+            elbow: turn(p.a1 + p.c2 * s2, p.c1 + p.c2 * c2),
+            wrist: flange - approach * p.c4,
+            flange,
+        }
+    }
+
     /// The first contact of the arm at joints `q` (rad) and of the gripper at jaw width
     /// `jaw_width` (m) with the table, the scene's obstacles or the part, with the clearances of
     /// [`PickChecker::params`]; `None` when the configuration is free.
@@ -60,7 +81,7 @@ impl PickChecker {
     ) -> Option<Collision> {
         let p = &self.params;
         let hit = |part: &Arc<str>, obstacle: &Arc<str>| Some(Collision { part: part.clone(), obstacle: obstacle.clone() });
-        let chain = self.arm.chain_points(q);
+        let chain = self.chain_at(q, &(world_t_tcp * self.tcp_t_flange));
         for link in &self.links {
             let cap = link.capsule(&chain);
             if !link.on_base && scene.table.intersects_capsule(&cap, p.link_clearance) {

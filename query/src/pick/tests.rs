@@ -201,3 +201,19 @@ fn the_cylinder_test_never_misses_a_point_inside() {
     }
     assert!(hits > 300 && misses > 300, "{hits} hits, {misses} misses");
 }
+
+#[test]
+fn chain_points_from_the_flange_pose_match_the_full_fk() {
+    let cell = cell();
+    let checker = PickChecker::new(&cell).unwrap();
+    let arm = checker.arm();
+    let mut rng = Rng(21);
+    for _ in 0..2000 {
+        let q: [f64; 6] = std::array::from_fn(|i| rng.uniform(cell.robot.limits.min[i], cell.robot.limits.max[i]));
+        let fast = checker.chain_at(&q, &arm.fk(&q));
+        let full = arm.chain_points(&q);
+        for p in crate::kinematics::ChainPoint::ALL {
+            assert!((fast.get(p) - full.get(p)).norm() < 1e-12, "{p:?} at {q:?}");
+        }
+    }
+}

@@ -1,0 +1,120 @@
+//! `reach`: IK and collision results at the support station, to `<data>/<object>/reach.parquet`.
+//!
+//! Reads `grasps.parquet`, `placements.parquet` and `placement_grasps.parquet` (refused when made
+//! from another mesh, or from another grasps artifact than the current one). Exit codes: 0 all
+//! objects done; 1 an object failed (reported; the others are still written); 2 bad arguments or
+//! configuration.
+
+use anyhow::Context;
+use clap::Parser;
+use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
+use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS};
+use regrasp_pipeline::artifacts::reach::{reach_table, REACH};
+use regrasp_pipeline::artifacts::{object_dir, sha256_hex, write_artifact, Provenance};
+use regrasp_pipeline::reach::{part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary, REACH_PARAMS};
+use regrasp_pipeline::stage::{check_mesh, check_upstream, load_object, parse_param, run_each, CommonArgs};
+use regrasp_query::cell::Cell;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Check approach, grasp and lift of every usable grasp at every placement of the support station.
+#[derive(Parser)]
+#[command(version, after_help = params_help())]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// The cell description (robot, gripper, station).
+    #[arg(long, default_value = "assets/cells/default.toml")]
+    cell: PathBuf,
+    /// Override a parameter: --param name=value (repeatable; see the list below).
+    #[arg(long = "param", value_parser = parse_param)]
+    params: Vec<(String, String)>,
+}
+
+fn params_help() -> String {
+    let mut s = String::from("Parameters (--param name=value):\n");
+    for d in REACH_PARAMS {
+        s += &format!("  {:<27} default {} {}: {}\n", d.name, d.default, d.unit, d.doc);
+    }
+    s
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("reach: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> anyhow::Result<u8> {
+    // Configuration first: every error before any computing starts.
+    let cell = Cell::from_file(&args.cell)?;
+    let mut params = ReachParams::default();
+    for (name, value) in &args.params {
+        let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+        params.set(name, v)?;
+    }
+    params.validate()?;
+    let objects = args.common.objects()?;
+    args.common.init_threads()?;
+    let mut recorded: BTreeMap<String, String> =
+        params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let mut cell_bytes = Vec::new();
+    for f in cell.source_files() {
+        cell_bytes.extend(std::fs::read(f).with_context(|| f.display().to_string())?);
+    }
+    recorded.insert("cell_sha256".into(), sha256_hex(&cell_bytes));
+    recorded.insert("approach_distance".into(), cell.approach_distance.to_string());
+    recorded.insert("lift_height".into(), cell.lift_height.to_string());
+    let report = run_each("reach", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
+        let object = load_object(entry)?;
+        let dir = object_dir(&args.common.data, &entry.name);
+        let path = |name: &str| dir.join(format!("{name}.parquet"));
+        let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
+        check_mesh(&object, &path(GRASPS.name), &gp)?;
+        let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len()).context("run `make placements` first")?;
+        check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
+        let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())
+            .context("run `make placements` first")?;
+        check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
+        // Grasp ids must mean the grasps the placements were made with.
+        for (p, prov) in [(PLACEMENTS.name, &pp), (PLACEMENT_GRASPS.name, &up)] {
+            if prov.upstream.contains_key(GRASPS.name) {
+                check_upstream(&path(p), prov, GRASPS.name, &gp.digest())?;
+            }
+        }
+        let started = std::time::Instant::now();
+        let reach_grasps: Vec<ReachGrasp> =
+            grasps.iter().map(|g| ReachGrasp { object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();
+        let input = ReachInput {
+            placements: &placements,
+            usable: &usable,
+            grasps: &reach_grasps,
+            part_box: part_box(&object.solid.mesh),
+        };
+        let rows = reach_rows(&cell, &input, &params)?;
+        let compute = started.elapsed().as_secs_f64();
+        let provenance = Provenance {
+            schema: REACH.name.into(),
+            schema_version: REACH.version,
+            object: entry.name.clone(),
+            mesh_sha256: object.mesh_sha256.clone(),
+            params: recorded.clone(),
+            upstream: BTreeMap::from([
+                (GRASPS.name.to_string(), gp.digest()),
+                (PLACEMENTS.name.to_string(), pp.digest()),
+                (PLACEMENT_GRASPS.name.to_string(), up.digest()),
+            ]),
+        };
+        write_artifact(&path(REACH.name), &REACH, &reach_table(&entry.name, &rows), &provenance)?;
+        let summary = ReachSummary::of(&placements, &rows);
+        let rate = if compute > 0.0 { rows.len() as f64 / compute / 1e3 } else { 0.0 };
+        Ok(format!("{summary}; checks {compute:.2} s ({rate:.0} k rows/s)"))
+    });
+    Ok(report.exit_code() as u8)
+}

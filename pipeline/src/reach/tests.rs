@@ -1,0 +1,153 @@
+//! The reach stage on a hand-made box at the station: row order and yaws, feasible rows re-checked
+//! by an independent path, infeasible rows by IK, thread-count determinism, input errors.
+
+use super::tests_support::*;
+use super::*;
+use crate::artifacts::reach::ReachRow;
+use regrasp_query::kinematics::Arm;
+use regrasp_query::math::{Pose, Quat, Vector3};
+
+const FIXED: u32 = 2; // a grasp on the +x face, closing along z
+
+fn run(cell: &Cell, params: &ReachParams) -> (Vec<PlacementRow>, Vec<ReachGrasp>, Vec<ReachRow>) {
+    let placements = placements(cell, FIXED);
+    let grasps = box_grasps();
+    let usable: Vec<_> = (0..3u32).flat_map(|p| (0..grasps.len() as u32).rev().map(move |g| (PlacementId(p), GraspId(g)))).collect();
+    let input = ReachInput { placements: &placements, usable: &usable, grasps: &grasps, part_box: part() };
+    let rows = reach_rows(cell, &input, params).unwrap();
+    (placements, grasps, rows)
+}
+
+#[test]
+fn rows_come_in_placement_sample_grasp_order_with_the_sampled_yaws() {
+    let cell = cell();
+    let params = ReachParams { yaw_samples: 6.0, azimuth_samples: 4.0, ..ReachParams::default() };
+    let (_, grasps, rows) = run(&cell, &params);
+    let n = grasps.len();
+    assert_eq!(rows.len(), (6 + 4 + 1) * n);
+    let mut expected = Vec::new();
+    for (p, samples) in [(0u32, 6u32), (1, 4), (2, 1)] {
+        for s in 0..samples {
+            for g in 0..n as u32 {
+                expected.push((p, s, g, std::f64::consts::TAU * s as f64 / samples as f64));
+            }
+        }
+    }
+    for (r, (p, s, g, yaw)) in rows.iter().zip(expected) {
+        assert_eq!((r.placement.0, r.sample, r.grasp.0), (p, s, g));
+        assert!((r.yaw - yaw).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn feasible_rows_hold_up_to_fk_and_an_independent_collision_check() {
+    let cell = cell();
+    let arm = Arm::from_model(&cell.robot).unwrap();
+    let (placements, grasps, rows) = run(&cell, &ReachParams::default());
+    let [sx, sy] = cell.station.position;
+    let (mut feasible, mut infeasible) = (0, 0);
+    for r in &rows {
+        let p = &placements[r.placement.0 as usize];
+        let g = &grasps[r.grasp.0 as usize];
+        // world_T_object = translation to the station, then the turn about its vertical axis.
+        let turn = Pose::from_parts(nalgebra::Translation3::new(sx, sy, 0.0), Quat::from_axis_angle(&Vector3::z_axis(), r.yaw));
+        let object = turn * p.station_t_object;
+        let grasp_tcp = object * g.object_t_tcp;
+        let approach_tcp = grasp_tcp * Pose::translation(0.0, 0.0, -cell.approach_distance);
+        let lift_tcp = Pose::translation(0.0, 0.0, cell.lift_height) * grasp_tcp;
+        let flange_t_tcp = Pose::translation(0.0, 0.0, cell.gripper.tcp_offset);
+        match &r.reason {
+            None => {
+                feasible += 1;
+                let fixed_jaw = p.fixed_grasp.map_or(0.0, |f| grasps[f.0 as usize].jaw_width);
+                let (boxes, pin) = obstacles(&cell, p.support, fixed_jaw);
+                let rest = part().transformed(&object);
+                let lifted = part().transformed(&(Pose::translation(0.0, 0.0, cell.lift_height) * object));
+                let poses = [
+                    (approach_tcp, cell.gripper.stroke_max, rest, false),
+                    (grasp_tcp, g.jaw_width, rest, false),
+                    (lift_tcp, g.jaw_width, lifted, true),
+                ];
+                for (q, (tcp, jaw, part_box, carried)) in r.joints.iter().zip(poses) {
+                    let fk = arm.fk(q) * flange_t_tcp;
+                    let err = (fk.translation.vector - tcp.translation.vector).norm() + fk.rotation.angle_to(&tcp.rotation);
+                    assert!(err < 1e-9, "{r:?}: FK off by {err:e}");
+                    assert!(cell.robot.limits.contains(q));
+                    assert_eq!(arm.branch_of(q).index() as u32, r.branch);
+                    assert!(!touches(&cell, &arm, q, jaw, &boxes, pin, &part_box, carried), "{r:?} touches");
+                }
+            }
+            Some(why) => {
+                infeasible += 1;
+                assert!(r.joints.iter().flatten().all(|v| v.is_nan()));
+                let (pose, what) = why.split_once(": ").expect("pose: failure");
+                assert!(["approach", "grasp", "lift"].contains(&pose), "{why}");
+                if what == "unreachable" || what == "joint limits" {
+                    let tcp = match pose {
+                        "approach" => approach_tcp,
+                        "grasp" => grasp_tcp,
+                        _ => lift_tcp,
+                    };
+                    assert!(arm.ik(&(tcp * flange_t_tcp.inverse())).is_empty(), "{why} but IK solves");
+                } else {
+                    assert!(what == "no common branch" || what.starts_with("collision "), "{why}");
+                }
+            }
+        }
+    }
+    assert!(feasible >= 50 && infeasible >= 50, "{feasible} feasible, {infeasible} infeasible");
+    let s = ReachSummary::of(&placements, &rows);
+    println!("{s}");
+    assert_eq!(s.rows(), rows.len());
+    assert_eq!(s.supports.iter().map(|t| t.feasible).sum::<usize>(), feasible);
+    assert_eq!(s.reasons.values().sum::<usize>(), infeasible);
+    assert!(s.supports.iter().all(|t| t.rows > 0));
+}
+
+#[test]
+fn the_rows_do_not_depend_on_the_thread_count() {
+    let cell = cell();
+    let at = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let rows = pool.install(|| run(&cell, &ReachParams::default()).2);
+        // Bit patterns, so that NaN joints compare equal.
+        rows.iter()
+            .map(|r| (r.placement, r.sample, r.yaw.to_bits(), r.grasp, r.reason.clone(), r.branch, r.joints.map(|q| q.map(f64::to_bits))))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(at(1), at(2));
+}
+
+#[test]
+fn bad_inputs_are_named() {
+    let cell = cell();
+    let mut placements = placements(&cell, FIXED);
+    let grasps = box_grasps();
+    let params = ReachParams::default();
+    let call = |placements: &[PlacementRow], usable: &[(PlacementId, GraspId)]| {
+        let input = ReachInput { placements, usable, grasps: &grasps, part_box: part() };
+        reach_rows(&cell, &input, &params).map(|_| ()).unwrap_err().to_string()
+    };
+    let e = call(&placements, &[(PlacementId(0), GraspId(99))]);
+    assert!(e.contains("grasp 99") && e.contains("no such grasp"), "{e}");
+    let e = call(&placements, &[(PlacementId(7), GraspId(0))]);
+    assert!(e.contains("placement 7"), "{e}");
+    let e = call(&placements, &[(PlacementId(1), GraspId(3)), (PlacementId(1), GraspId(3))]);
+    assert!(e.contains("listed twice"), "{e}");
+    placements[2].fixed_grasp = Some(GraspId(500));
+    let e = call(&placements, &[]);
+    assert!(e.contains("placement 2") && e.contains("500"), "{e}");
+    let bad = ReachParams { azimuth_samples: 0.0, ..params };
+    let input = ReachInput { placements: &placements[..2], usable: &[], grasps: &grasps, part_box: part() };
+    assert!(reach_rows(&cell, &input, &bad).unwrap_err().to_string().contains("azimuth_samples"));
+}
+
+#[test]
+fn the_part_box_is_the_mesh_bounds() {
+    let mesh = crate::mesh::tests_support::box_mesh(0.04, 0.06, 0.02, Vector3::new(0.01, -0.02, 0.03));
+    let b = part_box(&mesh);
+    let c = b.pose.translation.vector;
+    assert!((c - Vector3::new(0.01, -0.02, 0.03)).norm() < 1e-15);
+    assert!((b.half - Vector3::new(0.02, 0.03, 0.01)).norm() < 1e-15);
+    assert_eq!(b.pose.rotation, Quat::identity());
+}
