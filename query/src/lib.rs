@@ -6,9 +6,13 @@
 
 pub mod cell;
 pub mod collide;
+pub mod ffi;
 pub mod ids;
 pub mod kinematics;
 pub mod math;
 pub mod pick;
+pub mod plan;
+pub mod planner;
 pub mod shapes;
+pub mod store;
 pub mod support;

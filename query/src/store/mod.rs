@@ -1,4 +1,16 @@
 //! The regrasp graph database (`regrasp.sqlite`): its schema, and the read-only reader the
 //! planner uses.
 
+mod error;
+mod graph;
+mod load;
+mod reader;
 pub mod schema;
+
+pub use error::StoreError;
+pub use graph::{
+    EdgeData, EdgeGrasp, GraspData, Graph, Motion, ObjectData, PlacementData, StationNode,
+    StationOption,
+};
+pub use load::support_mask;
+pub use reader::{GraphDb, Loaded};

@@ -1,0 +1,97 @@
+//! Plans 10,000 seeded random tasks (the paper's kind) per object and support set at k = 24 on
+//! `data/regrasp.sqlite` and prints latency (median, p99, max), success rate and the lazy work.
+//!
+//! Run: `cargo bench -p regrasp-query --bench planner`. Skips with a message when the database
+//! is absent (`make graph` writes it). Environment: `REGRASP_BENCH_TASKS` (default 10000),
+//! `REGRASP_BENCH_OBJECTS` (comma-separated names; default every object), `REGRASP_BENCH_K`
+//! (default 24). Targets: median < 1 ms, p99 < 10 ms per query with a warm cache.
+
+use regrasp_query::planner::tasks::random_tasks;
+use regrasp_query::planner::{PlanRequest, Planner};
+use regrasp_query::support::SupportSet;
+use std::path::Path;
+use std::time::Instant;
+
+fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+fn quantile(sorted: &[f64], f: f64) -> f64 {
+    sorted.get(((sorted.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(f64::NAN)
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let db = root.join("data/regrasp.sqlite");
+    let cell = root.join("assets/cells/default.toml");
+    if !db.is_file() {
+        println!("planner bench: skipped, {} is absent (run `make graph`)", db.display());
+        return;
+    }
+    let mut planner = match Planner::open(&db, &cell) {
+        Ok(p) => p,
+        Err(e) => {
+            println!("planner bench: skipped, {e}");
+            return;
+        }
+    };
+    let n: usize = env_or("REGRASP_BENCH_TASKS", 10_000);
+    let k: u32 = env_or("REGRASP_BENCH_K", 24);
+    let objects: Vec<String> = match std::env::var("REGRASP_BENCH_OBJECTS") {
+        Ok(v) => v.split(',').map(|s| s.trim().to_string()).collect(),
+        Err(_) => planner.db().object_names().iter().map(|s| s.to_string()).collect(),
+    };
+    println!("planner bench: {n} seeded random tasks per object and support set, k = {k}, {}", db.display());
+    println!(
+        "{:<10} {:<22} {:>9} {:>9} {:>10} {:>10} {:>10} {:>8} {:>9} {:>9}",
+        "object", "supports", "load ms", "success", "median us", "p99 us", "max us", "regrasp", "lazy/q", "searches"
+    );
+    let mut all: Vec<(SupportSet, Vec<f64>)> = SupportSet::PAPER.iter().map(|s| (*s, Vec::new())).collect();
+    for name in &objects {
+        for (set, pooled) in all.iter_mut() {
+            let t = Instant::now();
+            let loaded = match planner.db().graph(name, *set, k) {
+                Ok(l) => l,
+                Err(e) => {
+                    println!("{name:<10} {:<22} skipped: {e}", set.name());
+                    continue;
+                }
+            };
+            let load_ms = t.elapsed().as_secs_f64() * 1e3;
+            let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
+            let (mut found, mut regrasps, mut lazy, mut searches) = (0usize, 0u64, 0u64, 0u64);
+            let mut lat = Vec::with_capacity(tasks.len());
+            for task in &tasks {
+                let req = PlanRequest { object: name.clone(), supports: *set, k, start: task.start, goal: task.goal };
+                let t = Instant::now();
+                let plan = planner.plan(&req).expect("random tasks are valid requests");
+                lat.push(t.elapsed().as_secs_f64() * 1e6);
+                lazy += plan.timing.lazy_checks as u64;
+                searches += plan.timing.re_searches as u64 + 1;
+                if plan.found {
+                    found += 1;
+                    regrasps += plan.regrasps.unwrap_or(0) as u64;
+                }
+            }
+            pooled.extend(&lat);
+            lat.sort_by(f64::total_cmp);
+            let q = tasks.len().max(1) as f64;
+            println!(
+                "{name:<10} {:<22} {load_ms:>9.2} {:>8.1}% {:>10.1} {:>10.1} {:>10.1} {:>8.2} {:>9.1} {:>9.2}",
+                set.name(),
+                100.0 * found as f64 / q,
+                quantile(&lat, 0.5),
+                quantile(&lat, 0.99),
+                quantile(&lat, 1.0),
+                regrasps as f64 / found.max(1) as f64,
+                lazy as f64 / q,
+                searches as f64 / q
+            );
+        }
+    }
+    println!("pooled over objects:");
+    for (set, mut lat) in all {
+        lat.sort_by(f64::total_cmp);
+        println!("  {:<22} {:>8} queries  median {:>8.1} us  p99 {:>8.1} us", set.name(), lat.len(), quantile(&lat, 0.5), quantile(&lat, 0.99));
+    }
+}

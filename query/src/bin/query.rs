@@ -1,0 +1,200 @@
+//! `query`: plan regrasp tasks on `regrasp.sqlite` from the command line.
+//!
+//! - `query plan --db D --cell C --object el --supports plane,gripper --k 24 --start P,X,Y,YAW
+//!   --goal P,X,Y,YAW`: one plan as JSON on stdout (exit 0 when found, 2 when not found).
+//! - `query inspect --db D --object el`: placements per support, node degrees per support set
+//!   and k.
+//! - `query random --db D --cell C --object el --supports plane,pin --k 24 --n 1000 --seed 1`:
+//!   seeded random tasks of the paper's kind; a JSON summary (success rate, regrasps histogram,
+//!   failure reasons, latency median and p99).
+//!
+//! Errors (bad input, unreadable files) go to stderr with exit code 1.
+
+use clap::{Args, Parser, Subcommand};
+use regrasp_query::planner::tasks::random_tasks;
+use regrasp_query::planner::{PlanRequest, Planner, QueryError, TablePose};
+use regrasp_query::store::GraphDb;
+use regrasp_query::support::{Support, SupportSet};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "query", about = "Plan regrasp tasks on the regrasp graph database.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args)]
+struct Common {
+    /// The graph database.
+    #[arg(long, default_value = "data/regrasp.sqlite")]
+    db: PathBuf,
+    /// The cell description (robot, gripper, table, station).
+    #[arg(long, default_value = "assets/cells/default.toml")]
+    cell: PathBuf,
+    /// The object's name.
+    #[arg(long)]
+    object: String,
+    /// The supports the station offers, e.g. "plane,gripper" (names: plane, pin, gripper).
+    #[arg(long, default_value = "plane")]
+    supports: String,
+    /// The grasp set: 0 for every grasp, else the number of clusters.
+    #[arg(long, default_value_t = 24)]
+    k: u32,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan one task; prints the plan as JSON.
+    Plan {
+        #[command(flatten)]
+        common: Common,
+        /// Start pose: PLACEMENT,X,Y,YAW (a plane placement id, metres, radians).
+        #[arg(long, allow_hyphen_values = true)]
+        start: String,
+        /// Goal pose: PLACEMENT,X,Y,YAW.
+        #[arg(long, allow_hyphen_values = true)]
+        goal: String,
+        /// Indent the JSON.
+        #[arg(long)]
+        pretty: bool,
+    },
+    /// Placements per support and node degrees per support set and k.
+    Inspect {
+        /// The graph database.
+        #[arg(long, default_value = "data/regrasp.sqlite")]
+        db: PathBuf,
+        /// The object's name.
+        #[arg(long)]
+        object: String,
+    },
+    /// Plan seeded random tasks and summarise.
+    Random {
+        #[command(flatten)]
+        common: Common,
+        /// Number of tasks.
+        #[arg(long, default_value_t = 1000)]
+        n: usize,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+}
+
+fn supports(text: &str) -> Result<SupportSet, QueryError> {
+    SupportSet::from_name(text).ok_or_else(|| QueryError::BadSupports(text.to_string()))
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse().command) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("query: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(command: Command) -> Result<ExitCode, QueryError> {
+    match command {
+        Command::Plan { common, start, goal, pretty } => {
+            let request = PlanRequest {
+                object: common.object.clone(),
+                supports: supports(&common.supports)?,
+                k: common.k,
+                start: TablePose::parse(&start)?,
+                goal: TablePose::parse(&goal)?,
+            };
+            let mut planner = Planner::open(&common.db, &common.cell)?;
+            let plan = planner.plan(&request)?;
+            println!("{}", if pretty { plan.to_json_pretty() } else { plan.to_json() });
+            Ok(if plan.found { ExitCode::SUCCESS } else { ExitCode::from(2) })
+        }
+        Command::Inspect { db, object } => inspect(&db, &object),
+        Command::Random { common, n, seed } => random(&common, n, seed),
+    }
+}
+
+fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
+    let mut db = GraphDb::open(path)?;
+    let object = db.object(name)?;
+    println!("object {name}: {} grasps, {} placements, k in {:?}", object.grasps.len(), object.placements.len(), object.ks);
+    for s in Support::ALL {
+        let ids: Vec<usize> = (0..object.placements.len()).filter(|&i| object.placements[i].support == s).collect();
+        println!("  {:<8} {:>4} placements {:?}", s.name(), ids.len(), ids);
+    }
+    println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
+    for set in SupportSet::PAPER {
+        for &k in &object.ks {
+            let g = db.graph(name, set, k)?.graph;
+            let mut d = g.degrees();
+            d.sort_unstable();
+            let at = |f: f64| d.get(((d.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0);
+            let isolated = d.iter().filter(|&&x| x == 0).count();
+            println!(
+                "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}",
+                set.name(),
+                k,
+                g.nodes.len(),
+                g.edges.len(),
+                isolated,
+                at(0.0),
+                at(0.5),
+                at(1.0)
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
+    let set = supports(&c.supports)?;
+    let mut planner = Planner::open(&c.db, &c.cell)?;
+    let t = Instant::now();
+    let object = planner.db().graph(&c.object, set, c.k)?.object;
+    let load_us = t.elapsed().as_secs_f64() * 1e6;
+    let tasks = random_tasks(&planner.cell().grid, &object, n, seed);
+    let mut found = 0usize;
+    let mut regrasps: BTreeMap<u32, usize> = BTreeMap::new();
+    let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
+    let mut latency = Vec::with_capacity(tasks.len());
+    let mut lazy = 0u64;
+    for task in &tasks {
+        let request = PlanRequest { object: c.object.clone(), supports: set, k: c.k, start: task.start, goal: task.goal };
+        let t = Instant::now();
+        let plan = planner.plan(&request)?;
+        latency.push(t.elapsed().as_secs_f64() * 1e6);
+        lazy += plan.timing.lazy_checks as u64;
+        match plan.regrasps {
+            Some(r) if plan.found => {
+                found += 1;
+                *regrasps.entry(r).or_insert(0) += 1;
+            }
+            _ => {
+                let code = serde_json::to_value(plan.reason_code).unwrap_or_default();
+                *reasons.entry(code.as_str().unwrap_or("unknown").to_string()).or_insert(0) += 1;
+            }
+        }
+    }
+    latency.sort_by(f64::total_cmp);
+    let q = |f: f64| latency.get(((latency.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0.0);
+    let summary = serde_json::json!({
+        "object": c.object,
+        "supports": set.name(),
+        "k": c.k,
+        "tasks": tasks.len(),
+        "seed": seed,
+        "found": found,
+        "success_rate": if tasks.is_empty() { 0.0 } else { found as f64 / tasks.len() as f64 },
+        "regrasps": regrasps.iter().map(|(k, v)| (k.to_string(), *v)).collect::<BTreeMap<_, _>>(),
+        "failures": reasons,
+        "load_us": load_us,
+        "latency_us": { "median": q(0.5), "p99": q(0.99), "max": q(1.0) },
+        "mean_lazy_checks": if tasks.is_empty() { 0.0 } else { lazy as f64 / tasks.len() as f64 },
+    });
+    println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,187 @@
+//! A plan: the steps of a regrasp sequence, or why there is none, with timing figures; and its
+//! JSON form (DESIGN.md, "Plan output").
+
+use crate::math::{pose_to_rows, Pose};
+use serde::{Deserialize, Serialize};
+
+/// What a step does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Action {
+    /// Approach with the gripper open, close at the grasp pose, lift.
+    Pick,
+    /// The pick reversed: lower from the lift pose, open at the grasp pose, retreat to approach.
+    Place,
+}
+
+/// One pick or place.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Step {
+    /// Pick or place.
+    pub action: Action,
+    /// Where: "start" (a pick from the task's start pose), "goal" (a place at its goal pose), or
+    /// the station support: "plane", "pin" or "gripper".
+    pub support: String,
+    /// The placement: at the start or goal, the task's plane placement; at the station, the
+    /// station node's placement.
+    pub placement: u32,
+    /// The station node, for a step at the station.
+    pub node: Option<u32>,
+    /// The robot grasp.
+    pub grasp: u32,
+    /// The part in the world (world_T_object), row-major 4x4.
+    pub object_pose: [[f64; 4]; 4],
+    /// The TCP in the world at the grasp pose (world_T_tcp), row-major 4x4.
+    pub tcp_pose: [[f64; 4]; 4],
+    /// Jaw width at the grasp, m.
+    pub jaw_width: f64,
+    /// Joints at the grasp pose, rad.
+    pub joints: [f64; 6],
+    /// Joints at the approach pose (gripper open, retreated along the approach axis), rad.
+    pub approach_joints: [f64; 6],
+    /// Joints at the lift pose (raised in world z), rad.
+    pub lift_joints: [f64; 6],
+    /// The IK branch of the three configurations (bit 2 back shoulder, bit 1 elbow down, bit 0
+    /// wrist flip).
+    pub branch: u8,
+}
+
+impl Step {
+    /// The row-major form of a pose, for `object_pose` and `tcp_pose`.
+    pub fn rows(pose: &Pose) -> [[f64; 4]; 4] {
+        pose_to_rows(pose)
+    }
+}
+
+/// Timing figures of one query, microseconds, and counts of the lazy work.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Reading the graph (0 when it came from the cache), µs.
+    pub load_us: f64,
+    /// Graph searches, µs.
+    pub search_us: f64,
+    /// Validating found paths, including the lazy pick checks, µs.
+    pub validation_us: f64,
+    /// The whole query, µs.
+    pub total_us: f64,
+    /// Whether the graph came from the cache.
+    pub cached: bool,
+    /// Pick checks run at the start and goal poses.
+    pub lazy_checks: u32,
+    /// Searches run after a found path failed validation.
+    pub re_searches: u32,
+    /// Station options (node, grasp) whose stored joints failed validation.
+    pub rejected_station_options: u32,
+}
+
+/// Why no plan was found (machine-readable; `Plan::reason` says it in words).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureCode {
+    /// The start placement has no usable grasp in the k set.
+    NoUsableGraspAtStart,
+    /// The goal placement has no usable grasp in the k set.
+    NoUsableGraspAtGoal,
+    /// No candidate grasp is feasible at the start pose.
+    StartUnreachable,
+    /// No candidate grasp is feasible at the goal pose.
+    GoalUnreachable,
+    /// Both ends are reachable but no sequence of placements connects them.
+    Disconnected,
+}
+
+/// The answer to a planning request.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Whether a plan was found.
+    pub found: bool,
+    /// The object.
+    pub object: String,
+    /// The support set, e.g. "plane+gripper".
+    pub supports: String,
+    /// k (0: every grasp).
+    pub k: u32,
+    /// Intermediate placements used (0: one direct pick and place); `None` when not found.
+    pub regrasps: Option<u32>,
+    /// The motion cost (sum over transfers of the lift-to-lift joint distance, rad).
+    pub cost: Option<f64>,
+    /// The steps in order: pick, place, pick, place, ...
+    pub steps: Vec<Step>,
+    /// Why there is no plan (when not found).
+    pub reason: Option<String>,
+    /// The same, as a code.
+    pub reason_code: Option<FailureCode>,
+    /// Timing figures.
+    pub timing: Timing,
+}
+
+impl Plan {
+    /// The plan as compact JSON.
+    pub fn to_json(&self) -> String {
+        // Serialising plain data with finite numbers cannot fail; NaN would become `null`.
+        serde_json::to_string(self).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+
+    /// The plan as indented JSON.
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::pose_xyz_yaw;
+
+    #[test]
+    fn json_has_the_documented_fields_and_round_trips() {
+        let pose = pose_xyz_yaw(0.5, -0.1, 0.02, 0.3);
+        let step = Step {
+            action: Action::Place,
+            support: "goal".into(),
+            placement: 2,
+            node: None,
+            grasp: 7,
+            object_pose: Step::rows(&pose),
+            tcp_pose: Step::rows(&pose),
+            jaw_width: 0.04,
+            joints: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+            approach_joints: [0.0; 6],
+            lift_joints: [1.0; 6],
+            branch: 3,
+        };
+        let plan = Plan {
+            found: true,
+            object: "el".into(),
+            supports: "plane+gripper".into(),
+            k: 24,
+            regrasps: Some(0),
+            cost: Some(1.5),
+            steps: vec![step],
+            reason: None,
+            reason_code: None,
+            timing: Timing::default(),
+        };
+        let v: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
+        assert_eq!(v["found"], true);
+        assert_eq!(v["regrasps"], 0);
+        let s = &v["steps"][0];
+        assert_eq!(s["action"], "place");
+        assert_eq!(s["support"], "goal");
+        assert_eq!(s["object_pose"][0][3], 0.5);
+        assert_eq!(s["object_pose"][3][3], 1.0);
+        assert_eq!(s["joints"].as_array().unwrap().len(), 6);
+        assert!(v["timing"]["total_us"].is_number());
+        // serde_json may round the last bit of a float: compare poses within 1e-15.
+        let mut back: Plan = serde_json::from_str(&plan.to_json_pretty()).unwrap();
+        let (a, b) = (&mut back.steps[0], &plan.steps[0]);
+        for (x, y) in a.object_pose.iter().flatten().zip(b.object_pose.iter().flatten()) {
+            assert!((x - y).abs() < 1e-15);
+        }
+        (a.object_pose, a.tcp_pose) = (b.object_pose, b.tcp_pose);
+        assert_eq!(back, plan);
+        let failed = Plan { found: false, reason_code: Some(FailureCode::StartUnreachable), ..plan };
+        let v: serde_json::Value = serde_json::from_str(&failed.to_json()).unwrap();
+        assert_eq!(v["reason_code"], "start_unreachable");
+    }
+}

@@ -1,0 +1,110 @@
+//! The interface of the pick feasibility check the planner runs, lazily, at the task's start
+//! and goal poses, and its implementation for a cell (`CellPickCheck`, over `crate::pick`).
+
+use crate::cell::Cell;
+use crate::ids::GraspId;
+use crate::kinematics::Branch;
+use crate::math::Pose;
+use super::QueryError;
+use crate::pick::{PickChecker, Scene, SceneError, Workspace};
+use crate::shapes::Obb;
+use crate::store::Motion;
+use crate::support::{Support, SupportSet};
+use std::cell::RefCell;
+
+/// One pick (or place, the same motion reversed) to check: the part at a world pose on the
+/// table, taken with one robot grasp.
+#[derive(Clone, Copy, Debug)]
+pub struct PickQuery<'a> {
+    /// The part in the world.
+    pub world_t_object: &'a Pose,
+    /// The grasp's id (for the checker's own bookkeeping and messages).
+    pub grasp: GraspId,
+    /// The grasp: the TCP in the object frame.
+    pub object_t_tcp: &'a Pose,
+    /// Jaw width at the grasp, m.
+    pub jaw_width: f64,
+    /// The part's box in the object frame (the held part's collision model).
+    pub part_box: &'a Obb,
+    /// The supports in play (which station fixtures stand in the cell).
+    pub supports: SupportSet,
+}
+
+/// A feasible pick: the TCP pose used and the joints at approach, grasp and lift.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckedPick {
+    /// The TCP in the world at the grasp pose.
+    pub world_t_tcp: Pose,
+    /// Joints at the three poses, on one IK branch.
+    pub motion: Motion,
+}
+
+/// Checks one pick: IK at the approach, grasp and lift poses on one consistent branch within
+/// the joint limits, and no collision of the arm, the gripper or the held part with the table
+/// and the station. The planner calls it through this trait so that tests can count or replace
+/// it; `CellPickCheck` is the real one.
+pub trait PickCheck {
+    /// The joints of a feasible pick, or the reason there is none (short and stable, e.g.
+    /// `grasp: unreachable`: the planner counts reasons).
+    fn check(&self, query: &PickQuery) -> Result<CheckedPick, String>;
+}
+
+/// The pick check of a cell: `pick::PickChecker` against the table and the station fixtures of
+/// the support set (the pin when the set has it; the fixed gripper, open and empty, and its
+/// mount when the set has it), since they stand in the cell while the arm works at the table.
+pub struct CellPickCheck {
+    checker: PickChecker,
+    /// Scenes by support mask (index 0..8).
+    scenes: Vec<Scene>,
+    ws: RefCell<Box<Workspace>>,
+}
+
+impl CellPickCheck {
+    /// The check of a cell with the default clearances.
+    pub fn new(cell: &Cell) -> Result<CellPickCheck, QueryError> {
+        let checker = PickChecker::new(cell)?;
+        let scenes = (0u8..8).map(|mask| task_scene(cell, mask)).collect::<Result<_, _>>()?;
+        Ok(CellPickCheck { checker, scenes, ws: RefCell::new(Box::default()) })
+    }
+
+    /// The underlying checker.
+    pub fn checker(&self) -> &PickChecker {
+        &self.checker
+    }
+
+    /// The scene used at the task poses for a support set.
+    pub fn scene(&self, supports: SupportSet) -> &Scene {
+        &self.scenes[crate::store::support_mask(supports) as usize]
+    }
+}
+
+/// The table with the fixtures of the supports in `mask` (plane 1, pin 2, gripper 4).
+fn task_scene(cell: &Cell, mask: u8) -> Result<Scene, SceneError> {
+    let mut scene = Scene::table_only(cell);
+    let open = cell.gripper.stroke_max;
+    for (bit, support, width) in [(2u8, Support::Pin, None), (4, Support::Gripper, Some(open))] {
+        if mask & bit != 0 {
+            for o in Scene::for_station(cell, support, width)?.obstacles() {
+                scene.add(&o.name, o.shape)?;
+            }
+        }
+    }
+    Ok(scene)
+}
+
+impl PickCheck for CellPickCheck {
+    fn check(&self, q: &PickQuery) -> Result<CheckedPick, String> {
+        let mut ws = self.ws.borrow_mut();
+        let scene = self.scene(q.supports);
+        match self.checker.check(&mut ws, scene, q.world_t_object, q.part_box, q.object_t_tcp, q.jaw_width) {
+            Ok(s) => {
+                let branch = Branch::from_index(s.branch as u8).ok_or_else(|| format!("bad branch {}", s.branch))?;
+                Ok(CheckedPick {
+                    world_t_tcp: q.world_t_object * q.object_t_tcp,
+                    motion: Motion { branch, approach: s.approach, grasp: s.grasp, lift: s.lift },
+                })
+            }
+            Err(e) => Err(e.to_string()),
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! Errors of the graph database reader.
+
+use std::path::PathBuf;
+
+/// Why the graph database could not be read, or a request named something it does not hold.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The file does not exist or cannot be opened.
+    #[error("{path}: cannot open the regrasp database: {message}")]
+    Open {
+        /// The database file.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// The file is an SQLite database without the `meta` table or its `schema_version`.
+    #[error("{path}: not a regrasp database (no meta.schema_version): {message}")]
+    NotRegraspDb {
+        /// The database file.
+        path: PathBuf,
+        /// What SQLite said.
+        message: String,
+    },
+    /// The database was written with another schema version.
+    #[error(
+        "{path}: schema version {found}, this reader needs version {expected}; rebuild it with `make graph`"
+    )]
+    SchemaVersion {
+        /// The database file.
+        path: PathBuf,
+        /// The version stored in `meta` (as text, it may not even be a number).
+        found: String,
+        /// The version this reader understands (`schema::SCHEMA_VERSION`).
+        expected: u32,
+    },
+    /// An SQL statement failed.
+    #[error("{path}: SQLite: {source}")]
+    Sql {
+        /// The database file.
+        path: PathBuf,
+        /// The cause.
+        source: rusqlite::Error,
+    },
+    /// A row holds a value the schema does not allow (a bad quaternion, an unknown support, a
+    /// dangling id).
+    #[error("{path}: corrupt database: {what}")]
+    Corrupt {
+        /// The database file.
+        path: PathBuf,
+        /// The offending table, row and value.
+        what: String,
+    },
+    /// No object of that name.
+    #[error("unknown object `{name}` (the database holds: {known})")]
+    UnknownObject {
+        /// The name asked for.
+        name: String,
+        /// The names the database holds, comma separated.
+        known: String,
+    },
+    /// The object has no graph for that k.
+    #[error("object `{object}` has no graph for k = {k} (available: {available})")]
+    UnknownK {
+        /// The object.
+        object: String,
+        /// The k asked for.
+        k: u32,
+        /// The k values the object has, comma separated.
+        available: String,
+    },
+    /// A placement id beyond the object's placements.
+    #[error("object `{object}` has no placement {placement} (it has {count}, ids 0..{count})")]
+    BadPlacement {
+        /// The object.
+        object: String,
+        /// The id asked for.
+        placement: u32,
+        /// How many placements the object has.
+        count: usize,
+    },
+}

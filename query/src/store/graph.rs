@@ -1,0 +1,149 @@
+//! The in-memory form of one object's data and of its regrasp graph for one support set and k,
+//! as the planner reads them.
+
+use crate::ids::{GraspId, PlacementId};
+use crate::kinematics::Branch;
+use crate::math::{Pose, Vector3};
+use crate::shapes::Obb;
+use crate::support::{Support, SupportSet};
+
+/// A robot grasp of the object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraspData {
+    /// The TCP in the object frame.
+    pub object_t_tcp: Pose,
+    /// Jaw width at the grasp (pad to pad), m.
+    pub jaw_width: f64,
+}
+
+/// A stable placement of the object on a support.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacementData {
+    /// The support.
+    pub support: Support,
+    /// The object in the station frame (origin on the table at the station, axes as the
+    /// world's; the pin's foot is its origin, the fixed gripper stands on its z axis). Plane and
+    /// pin placements may turn freely about its z axis (their yaw here is canonical).
+    pub station_t_object: Pose,
+    /// For a gripper placement, the grasp of the fixed gripper holding the part.
+    pub fixed_grasp: Option<GraspId>,
+}
+
+/// What the database holds for one object, independent of support set and k.
+#[derive(Clone, Debug)]
+pub struct ObjectData {
+    /// `objects.object_id`.
+    pub id: u32,
+    /// The object's name.
+    pub name: String,
+    /// The part's bounding box in the object frame, used for the held part's collisions, m.
+    pub part_box: Obb,
+    /// Grasps, indexed by `GraspId`.
+    pub grasps: Vec<GraspData>,
+    /// Placements, indexed by `PlacementId`.
+    pub placements: Vec<PlacementData>,
+    /// For each placement, its usable grasps (gripper clear of table and support), ascending;
+    /// filled for plane placements only (the others are only used through `reach`).
+    pub usable: Vec<Vec<GraspId>>,
+    /// The k values with a graph, ascending (0 first).
+    pub ks: Vec<u32>,
+}
+
+impl ObjectData {
+    /// The part box from the object-frame corners stored in `objects`.
+    pub(crate) fn part_box_of(min: [f64; 3], max: [f64; 3]) -> Obb {
+        Obb::from_min_max(Vector3::from(min), Vector3::from(max))
+    }
+}
+
+/// Joint values at the three poses of one pick or place, on one IK branch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// The IK branch used at all three poses.
+    pub branch: Branch,
+    /// At the approach pose (TCP retreated along its approach axis, gripper open), rad.
+    pub approach: [f64; 6],
+    /// At the grasp pose, rad.
+    pub grasp: [f64; 6],
+    /// At the lift pose (raised in world z), rad.
+    pub lift: [f64; 6],
+}
+
+/// A feasible robot grasp at a station node (a `reach` row).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StationOption {
+    /// The robot grasp.
+    pub grasp: GraspId,
+    /// The stored joint values.
+    pub motion: Motion,
+}
+
+/// A node of the upper layer: a placement at the station with one sampled rotation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StationNode {
+    /// `nodes.node_id`.
+    pub id: u32,
+    /// The placement.
+    pub placement: PlacementId,
+    /// Its support.
+    pub support: Support,
+    /// The rotation about the station's vertical axis, rad.
+    pub yaw: f64,
+    /// `Rz(yaw) * station_T_object` of the placement: the object in the station frame at this
+    /// node (world_T_object is the cell's world_T_station times this).
+    pub station_t_object: Pose,
+    /// The feasible grasps of the k set, ascending by grasp id.
+    pub options: Vec<StationOption>,
+}
+
+/// A grasp carried by an edge: the grasp and its option index at each end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeGrasp {
+    /// The robot grasp.
+    pub grasp: GraspId,
+    /// Index into the first node's options.
+    pub at_a: u32,
+    /// Index into the second node's options.
+    pub at_b: u32,
+    /// The transfer cost from one end to the other (see `planner::cost`).
+    pub cost: f64,
+}
+
+/// An edge of the upper layer between two station nodes (local indices, a < b).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EdgeData {
+    /// The first node (local index).
+    pub a: u32,
+    /// The second node (local index).
+    pub b: u32,
+    /// The grasps of the k set feasible at both ends, cheapest transfer first.
+    pub grasps: Vec<EdgeGrasp>,
+}
+
+/// The regrasp graph of one object for one support set and k.
+#[derive(Clone, Debug)]
+pub struct Graph {
+    /// The support set.
+    pub supports: SupportSet,
+    /// k (0: every grasp).
+    pub k: u32,
+    /// Whether each grasp id is in the k set.
+    pub in_k: Vec<bool>,
+    /// Station nodes whose support is in the set and that belong to the graph of k.
+    pub nodes: Vec<StationNode>,
+    /// Edges between them.
+    pub edges: Vec<EdgeData>,
+    /// Per node (local index): (neighbour, edge index), ascending by neighbour.
+    pub adjacency: Vec<Vec<(u32, u32)>>,
+    /// Per grasp id: the (node, option index) pairs where it is feasible, ascending by node.
+    pub nodes_of_grasp: Vec<Vec<(u32, u32)>>,
+    /// Per placement id: its usable grasps in the k set (plane placements only), ascending.
+    pub candidates: Vec<Vec<GraspId>>,
+}
+
+impl Graph {
+    /// The node degrees (number of neighbours), by local index.
+    pub fn degrees(&self) -> Vec<usize> {
+        self.adjacency.iter().map(Vec::len).collect()
+    }
+}

@@ -1,0 +1,330 @@
+//! Loading one object's data and one graph from the database, with cached prepared statements
+//! and indexed lookups only (primary keys and `reach_by_grasp`).
+
+use super::graph::{
+    EdgeData, EdgeGrasp, GraspData, Graph, Motion, ObjectData, PlacementData, StationNode,
+    StationOption,
+};
+use super::StoreError;
+use crate::ids::{GraspId, PlacementId};
+use crate::kinematics::Branch;
+use crate::math::{pose_from_parts, pose_xyz_yaw, Pose};
+use crate::planner::cost::transfer_cost;
+use crate::support::{Support, SupportSet};
+use rusqlite::{params, Connection, Row};
+use std::path::Path;
+
+/// The mask of a support set in the schema's convention (plane 1, pin 2, gripper 4).
+pub fn support_mask(set: SupportSet) -> i64 {
+    Support::ALL.iter().filter(|s| set.contains(**s)).map(|s| 1i64 << (*s as u8)).sum()
+}
+
+/// Context for errors: the file, and a helper to wrap SQLite errors.
+pub(super) struct Ctx<'a> {
+    pub path: &'a Path,
+    pub conn: &'a Connection,
+}
+
+impl Ctx<'_> {
+    pub fn sql(&self, source: rusqlite::Error) -> StoreError {
+        StoreError::Sql { path: self.path.to_path_buf(), source }
+    }
+    pub fn corrupt(&self, what: String) -> StoreError {
+        StoreError::Corrupt { path: self.path.to_path_buf(), what }
+    }
+}
+
+fn pose_at(row: &Row, first: usize) -> rusqlite::Result<Option<Pose>> {
+    let f = |i: usize| row.get::<_, f64>(first + i);
+    Ok(pose_from_parts([f(0)?, f(1)?, f(2)?], [f(3)?, f(4)?, f(5)?, f(6)?]))
+}
+
+fn joints_at(row: &Row, first: usize) -> rusqlite::Result<[f64; 6]> {
+    let mut q = [0.0; 6];
+    for (i, v) in q.iter_mut().enumerate() {
+        *v = row.get(first + i)?;
+    }
+    Ok(q)
+}
+
+/// Loads an object's grasps, placements, usable plane grasps and k values.
+pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, StoreError> {
+    let sql = |e| c.sql(e);
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT box_min_x, box_min_y, box_min_z, box_max_x, box_max_y, box_max_z \
+             FROM objects WHERE object_id = ?1",
+        )
+        .map_err(sql)?;
+    let (lo, hi) = st
+        .query_row([id], |r| Ok(([r.get(0)?, r.get(1)?, r.get(2)?], [r.get(3)?, r.get(4)?, r.get(5)?])))
+        .map_err(sql)?;
+    let part_box = ObjectData::part_box_of(lo, hi);
+
+    let mut grasps = Vec::new();
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT grasp_id, px, py, pz, qw, qx, qy, qz, jaw_width FROM grasps \
+             WHERE object_id = ?1 ORDER BY grasp_id",
+        )
+        .map_err(sql)?;
+    let mut rows = st.query([id]).map_err(sql)?;
+    while let Some(r) = rows.next().map_err(sql)? {
+        let gid: i64 = r.get(0).map_err(sql)?;
+        let pose = pose_at(r, 1).map_err(sql)?;
+        let jaw_width: f64 = r.get(8).map_err(sql)?;
+        match pose {
+            Some(object_t_tcp) if gid == grasps.len() as i64 && jaw_width.is_finite() => {
+                grasps.push(GraspData { object_t_tcp, jaw_width })
+            }
+            _ => return Err(c.corrupt(format!("grasps: object {name} grasp {gid}: bad pose, width or id"))),
+        }
+    }
+
+    let mut placements = Vec::new();
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT placement_id, support, fixed_grasp_id, px, py, pz, qw, qx, qy, qz FROM placements \
+             WHERE object_id = ?1 ORDER BY placement_id",
+        )
+        .map_err(sql)?;
+    let mut rows = st.query([id]).map_err(sql)?;
+    while let Some(r) = rows.next().map_err(sql)? {
+        let pid: i64 = r.get(0).map_err(sql)?;
+        let support: String = r.get(1).map_err(sql)?;
+        let fixed: Option<i64> = r.get(2).map_err(sql)?;
+        let pose = pose_at(r, 3).map_err(sql)?;
+        let bad = |what: &str| c.corrupt(format!("placements: object {name} placement {pid}: {what}"));
+        if pid != placements.len() as i64 {
+            return Err(bad("ids are not dense from 0"));
+        }
+        let support = Support::from_name(&support).ok_or_else(|| bad(&format!("unknown support `{support}`")))?;
+        let station_t_object = pose.ok_or_else(|| bad("bad pose"))?;
+        let fixed_grasp = match fixed {
+            Some(g) if g >= 0 && (g as usize) < grasps.len() => Some(GraspId(g as u32)),
+            Some(g) if g >= 0 => return Err(bad(&format!("fixed grasp {g} out of range"))),
+            _ => None,
+        };
+        placements.push(PlacementData { support, station_t_object, fixed_grasp });
+    }
+
+    let mut usable = vec![Vec::new(); placements.len()];
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT pg.placement_id, pg.grasp_id FROM placement_grasps pg \
+             JOIN placements p ON p.object_id = pg.object_id AND p.placement_id = pg.placement_id \
+             WHERE pg.object_id = ?1 AND p.support = 'plane' ORDER BY pg.placement_id, pg.grasp_id",
+        )
+        .map_err(sql)?;
+    let mut rows = st.query([id]).map_err(sql)?;
+    while let Some(r) = rows.next().map_err(sql)? {
+        let (p, g): (i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?);
+        if g < 0 || g as usize >= grasps.len() || p < 0 || p as usize >= usable.len() {
+            return Err(c.corrupt(format!("placement_grasps: object {name} placement {p}: grasp {g} out of range")));
+        }
+        usable[p as usize].push(GraspId(g as u32));
+    }
+
+    let mut ks = vec![0u32];
+    let mut st = c
+        .conn
+        .prepare_cached("SELECT DISTINCT k FROM cluster_members WHERE object_id = ?1 ORDER BY k")
+        .map_err(sql)?;
+    let mut rows = st.query([id]).map_err(sql)?;
+    while let Some(r) = rows.next().map_err(sql)? {
+        let k: i64 = r.get(0).map_err(sql)?;
+        if k > 0 {
+            ks.push(k as u32);
+        }
+    }
+    Ok(ObjectData { id, name: name.to_string(), part_box, grasps, placements, usable, ks })
+}
+
+/// The grasp ids of the k set, as a membership vector.
+fn k_set(c: &Ctx, object: &ObjectData, k: u32) -> Result<Vec<bool>, StoreError> {
+    let n = object.grasps.len();
+    if k == 0 {
+        return Ok(vec![true; n]);
+    }
+    let mut in_k = vec![false; n];
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT grasp_id FROM cluster_members WHERE object_id = ?1 AND k = ?2 AND representative = 1",
+        )
+        .map_err(|e| c.sql(e))?;
+    let mut rows = st.query(params![object.id, k]).map_err(|e| c.sql(e))?;
+    while let Some(r) = rows.next().map_err(|e| c.sql(e))? {
+        let g: i64 = r.get(0).map_err(|e| c.sql(e))?;
+        match in_k.get_mut(g as usize) {
+            Some(slot) if g >= 0 => *slot = true,
+            _ => return Err(c.corrupt(format!("cluster_members: object {} k {k}: grasp {g} out of range", object.name))),
+        }
+    }
+    Ok(in_k)
+}
+
+/// Loads the graph of `object` for a support set and k (k must be one of `object.ks`).
+pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: u32) -> Result<Graph, StoreError> {
+    let sql = |e| c.sql(e);
+    let mask = support_mask(supports);
+    let in_k = k_set(c, object, k)?;
+
+    // Nodes of the graph of k whose support is in the set; `local` maps node ids to indices.
+    let mut nodes: Vec<StationNode> = Vec::new();
+    let mut local: Vec<u32> = Vec::new();
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT n.node_id, n.placement_id, n.yaw FROM graph_nodes g \
+             JOIN nodes n ON n.object_id = g.object_id AND n.node_id = g.node_id \
+             WHERE g.object_id = ?1 AND g.k = ?2 AND (g.mask & ?3) = g.mask ORDER BY n.node_id",
+        )
+        .map_err(sql)?;
+    let mut rows = st.query(params![object.id, k, mask]).map_err(sql)?;
+    while let Some(r) = rows.next().map_err(sql)? {
+        let (id, pid, yaw): (i64, i64, f64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?, r.get(2).map_err(sql)?);
+        let p = object
+            .placements
+            .get(pid as usize)
+            .filter(|_| pid >= 0 && id >= 0 && yaw.is_finite())
+            .ok_or_else(|| c.corrupt(format!("nodes: object {} node {id}: placement {pid} or yaw {yaw} invalid", object.name)))?;
+        let idx = id as usize;
+        if local.len() <= idx {
+            local.resize(idx + 1, u32::MAX);
+        }
+        local[idx] = nodes.len() as u32;
+        nodes.push(StationNode {
+            id: id as u32,
+            placement: PlacementId(pid as u32),
+            support: p.support,
+            yaw,
+            station_t_object: pose_xyz_yaw(0.0, 0.0, 0.0, yaw) * p.station_t_object,
+            options: Vec::new(),
+        });
+    }
+    load_options(c, object, &in_k, &local, &mut nodes)?;
+
+    let mut nodes_of_grasp: Vec<Vec<(u32, u32)>> = vec![Vec::new(); object.grasps.len()];
+    for (n, node) in nodes.iter().enumerate() {
+        for (i, o) in node.options.iter().enumerate() {
+            nodes_of_grasp[o.grasp.0 as usize].push((n as u32, i as u32));
+        }
+    }
+
+    let mut edges = Vec::new();
+    let mut adjacency = vec![Vec::new(); nodes.len()];
+    let mut st = c
+        .conn
+        .prepare_cached(
+            "SELECT node_a, node_b FROM edges WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask",
+        )
+        .map_err(sql)?;
+    let mut rows = st.query(params![object.id, k, mask]).map_err(sql)?;
+    while let Some(r) = rows.next().map_err(sql)? {
+        let (na, nb): (i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?);
+        let find = |id: i64| local.get(id as usize).copied().filter(|&l| id >= 0 && l != u32::MAX);
+        let (Some(a), Some(b)) = (find(na), find(nb)) else {
+            return Err(c.corrupt(format!("edges: object {} k {k}: edge {na}-{nb} joins a node outside the graph", object.name)));
+        };
+        let grasps = shared_grasps(&nodes[a as usize], &nodes[b as usize]);
+        if grasps.is_empty() {
+            return Err(c.corrupt(format!("edges: object {} k {k}: edge {na}-{nb} carries no feasible grasp", object.name)));
+        }
+        adjacency[a as usize].push((b, edges.len() as u32));
+        adjacency[b as usize].push((a, edges.len() as u32));
+        edges.push(EdgeData { a, b, grasps });
+    }
+    for list in &mut adjacency {
+        list.sort_unstable();
+    }
+    let candidates = object
+        .usable
+        .iter()
+        .map(|u| u.iter().copied().filter(|g| in_k[g.0 as usize]).collect())
+        .collect();
+    Ok(Graph { supports, k, in_k, nodes, edges, adjacency, nodes_of_grasp, candidates })
+}
+
+/// The reach rows of the graph's nodes, restricted to the k set. For k > 0 one indexed lookup
+/// per representative grasp (`reach_by_grasp`); for k = 0 one scan of the object's rows.
+fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &[u32], nodes: &mut [StationNode]) -> Result<(), StoreError> {
+    const COLS: &str = "node_id, grasp_id, branch, approach_q1, approach_q2, approach_q3, approach_q4, \
+        approach_q5, approach_q6, grasp_q1, grasp_q2, grasp_q3, grasp_q4, grasp_q5, grasp_q6, \
+        lift_q1, lift_q2, lift_q3, lift_q4, lift_q5, lift_q6";
+    let sql = |e| c.sql(e);
+    let mut add = |r: &Row| -> Result<(), StoreError> {
+        let (id, g, b): (i64, i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?, r.get(2).map_err(sql)?);
+        let Some(&n) = local.get(id as usize).filter(|&&l| id >= 0 && l != u32::MAX) else {
+            return Ok(()); // a node outside this support set or k
+        };
+        if g < 0 || g as usize >= in_k.len() || !in_k[g as usize] {
+            return Ok(());
+        }
+        let bad = |what: &str| c.corrupt(format!("reach: object {} node {id} grasp {g}: {what}", object.name));
+        let branch = Branch::from_index(u8::try_from(b).unwrap_or(u8::MAX)).ok_or_else(|| bad(&format!("branch {b}")))?;
+        let motion = Motion {
+            branch,
+            approach: joints_at(r, 3).map_err(sql)?,
+            grasp: joints_at(r, 9).map_err(sql)?,
+            lift: joints_at(r, 15).map_err(sql)?,
+        };
+        if ![motion.approach, motion.grasp, motion.lift].iter().flatten().all(|q| q.is_finite()) {
+            return Err(bad("non-finite joint value"));
+        }
+        nodes[n as usize].options.push(StationOption { grasp: GraspId(g as u32), motion });
+        Ok(())
+    };
+    if in_k.iter().all(|&b| b) {
+        let mut st = c
+            .conn
+            .prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1"))
+            .map_err(sql)?;
+        let mut rows = st.query([object.id]).map_err(sql)?;
+        while let Some(r) = rows.next().map_err(sql)? {
+            add(r)?;
+        }
+    } else {
+        let mut st = c
+            .conn
+            .prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1 AND grasp_id = ?2"))
+            .map_err(sql)?;
+        for g in (0..in_k.len()).filter(|&g| in_k[g]) {
+            let mut rows = st.query(params![object.id, g as i64]).map_err(sql)?;
+            while let Some(r) = rows.next().map_err(sql)? {
+                add(r)?;
+            }
+        }
+    }
+    for node in nodes.iter_mut() {
+        node.options.sort_unstable_by_key(|o| o.grasp);
+        node.options.dedup_by_key(|o| o.grasp);
+    }
+    Ok(())
+}
+
+/// The grasps feasible at both nodes (a merge of their sorted options), cheapest transfer
+/// first, then by grasp id.
+fn shared_grasps(a: &StationNode, b: &StationNode) -> Vec<EdgeGrasp> {
+    let (mut i, mut j) = (0, 0);
+    let mut out = Vec::new();
+    while i < a.options.len() && j < b.options.len() {
+        let (oa, ob) = (&a.options[i], &b.options[j]);
+        match oa.grasp.cmp(&ob.grasp) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                let cost = transfer_cost(&oa.motion, &ob.motion);
+                out.push(EdgeGrasp { grasp: oa.grasp, at_a: i as u32, at_b: j as u32, cost });
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out.sort_by(|x, y| x.cost.total_cmp(&y.cost).then(x.grasp.cmp(&y.grasp)));
+    out
+}

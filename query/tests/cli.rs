@@ -1,0 +1,75 @@
+//! The `query` binary on the fixture, in a temporary folder.
+
+mod support;
+
+use std::process::Command;
+use support::fixture;
+
+fn query(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_query")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+#[test]
+fn plan_prints_a_checked_plan_and_errors_exit_1() {
+    let (_dir, f) = fixture::current();
+    let db = f.path.to_str().unwrap();
+    let cell = fixture::cell_path();
+    let cell = cell.to_str().unwrap();
+    let base = ["plan", "--db", db, "--cell", cell, "--object", "bar", "--supports", "plane,gripper", "--k", "0"];
+    let (code, out, err) = query(&[&base[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let task = support::checker::Task { start: (2, 0.5, 0.1, 0.0), goal: (4, 0.5, 0.1, 0.0) };
+    support::checker::Checker::new(&f.path, &fixture::cell()).check(&task, "plane+gripper", &plan).unwrap();
+    // Not found: exit 2, still a JSON plan with its reason.
+    let (code, out, _) = query(&[&base[..], &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"]].concat());
+    assert_eq!(code, 2);
+    assert!(out.contains("\"reason_code\":\"start_unreachable\""), "{out}");
+    // Bad input: exit 1, a message naming the problem.
+    let (code, out, err) = query(&[&base[..], &["--start", "6,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
+    assert_eq!((code, out.as_str()), (1, ""));
+    assert!(err.contains("start placement 6 of `bar` is a gripper placement"), "{err}");
+    let (code, _, err) = query(&[&base[..], &["--start", "2,0.5", "--goal", "4,0.5,0.1,0"]].concat());
+    assert_eq!(code, 1);
+    assert!(err.contains("bad task pose `2,0.5`"), "{err}");
+    let (code, _, err) = query(&["plan", "--db", "/nonexistent.sqlite", "--cell", cell, "--object", "bar", "--start", "0,0.5,0,0", "--goal", "0,0.5,0,0"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("/nonexistent.sqlite"), "{err}");
+}
+
+#[test]
+fn inspect_lists_placements_and_degrees() {
+    let (_dir, f) = fixture::current();
+    let (code, out, err) = query(&["inspect", "--db", f.path.to_str().unwrap(), "--object", "bar"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("16 grasps, 7 placements, k in [0, 3, 6]"), "{out}");
+    assert!(out.lines().any(|l| l.trim_start().starts_with("plane") && l.contains("6 placements [0, 1, 2, 3, 4, 5]")), "{out}");
+    assert!(out.lines().any(|l| l.trim_start().starts_with("gripper") && l.contains("1 placements [6]")), "{out}");
+    // plane+gripper at k = 0: 24 plane nodes and the gripper node.
+    assert!(out.lines().any(|l| l.split_whitespace().take(3).collect::<Vec<_>>() == ["plane+gripper", "0", "25"]), "{out}");
+}
+
+#[test]
+fn random_is_seeded_and_summarises() {
+    let (_dir, f) = fixture::current();
+    let cell = fixture::cell_path();
+    let args = ["random", "--db", f.path.to_str().unwrap(), "--cell", cell.to_str().unwrap(), "--object", "bar", "--supports", "plane,gripper", "--k", "6", "--n", "60", "--seed", "3"];
+    let run = || {
+        let (code, out, err) = query(&args);
+        assert_eq!(code, 0, "{err}");
+        let mut v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        for key in ["latency_us", "load_us"] {
+            v.as_object_mut().unwrap().remove(key);
+        }
+        v
+    };
+    let a = run();
+    assert_eq!(a, run(), "same seed, same tasks and outcomes");
+    assert_eq!(a["tasks"], 60);
+    let found = a["found"].as_u64().unwrap();
+    let hist: u64 = a["regrasps"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+    let failed: u64 = a["failures"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+    assert_eq!((hist, hist + failed), (found, 60));
+    assert!(found > 0);
+}

@@ -1,0 +1,93 @@
+//! The C ABI: a C program compiled with `cc` against `include/regrasp.h` and the cdylib plans a
+//! task on the fixture and exercises the error paths; the header declares every exported symbol.
+
+mod support;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use support::checker::{Checker, Task};
+use support::fixture;
+
+fn manifest() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The folder holding the cdylib built with this test (`target/release/deps`), or its parent.
+fn cdylib_dir() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let deps = exe.parent().unwrap().to_path_buf();
+    let name = if cfg!(target_os = "macos") { "libregrasp_query.dylib" } else { "libregrasp_query.so" };
+    [deps.clone(), deps.parent().unwrap().to_path_buf()]
+        .into_iter()
+        .find(|d| d.join(name).is_file())
+        .unwrap_or_else(|| panic!("{name} not found beside {}", deps.display()))
+}
+
+#[test]
+fn a_c_program_plans_through_the_abi() {
+    let (dir, f) = fixture::current();
+    let lib = cdylib_dir();
+    let exe = dir.path().join("plan");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = Command::new(&cc)
+        .arg(manifest().join("tests/c/plan.c"))
+        .arg("-I")
+        .arg(manifest().join("include"))
+        .arg("-L")
+        .arg(&lib)
+        .arg(format!("-Wl,-rpath,{}", lib.display()))
+        .arg("-lregrasp_query")
+        .arg("-Wall")
+        .arg("-Werror")
+        .arg("-o")
+        .arg(&exe)
+        .output()
+        .expect("cc runs");
+    assert!(out.status.success(), "cc failed: {}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(&exe).arg(&f.path).arg(fixture::cell_path()).output().unwrap();
+    assert!(run.status.success(), "plan failed: {}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    let line = |label: &str| -> String {
+        stdout.lines().find_map(|l| l.strip_prefix(&format!("{label} "))).unwrap_or_else(|| panic!("no {label} line in\n{stdout}")).to_string()
+    };
+    let json = |label: &str| -> serde_json::Value { serde_json::from_str(&line(label)).unwrap() };
+
+    let plan = json("plan");
+    assert_eq!(plan["found"], true, "{plan}");
+    assert_eq!(plan["regrasps"], 1);
+    let task = Task { start: (2, 0.5, 0.1, 0.0), goal: (4, 0.5, 0.1, 0.0) };
+    Checker::new(&f.path, &fixture::cell()).check(&task, "plane+gripper", &plan).unwrap();
+
+    assert!(json("bad_object")["error"].as_str().unwrap().contains("unknown object `nut`"));
+    assert!(json("bad_pose")["error"].as_str().unwrap().contains("start x = NaN is not finite"));
+    assert_eq!(json("null_planner")["error"], "planner is NULL");
+    assert_eq!(json("null_pose")["error"], "start is NULL");
+    let open = line("open_error");
+    assert!(open.starts_with("null ") && open.contains("/nonexistent/regrasp.sqlite") && open.contains("cannot open"), "{open}");
+    assert_eq!(line("schema"), regrasp_query::store::schema::SCHEMA_VERSION.to_string());
+}
+
+/// Every `#[no_mangle]` function of `src/ffi` is declared in the header.
+#[test]
+fn the_header_declares_every_exported_function() {
+    let header = std::fs::read_to_string(manifest().join("include/regrasp.h")).unwrap();
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(manifest().join("src/ffi")).unwrap() {
+        let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
+        let mut exported = false;
+        for l in text.lines().map(str::trim) {
+            if l.starts_with("#[no_mangle]") || l.starts_with("#[unsafe(no_mangle)]") {
+                exported = true;
+            } else if exported && l.contains("extern \"C\" fn ") {
+                let name = l.split("fn ").nth(1).unwrap().split('(').next().unwrap().trim().to_string();
+                names.push(name);
+                exported = false;
+            }
+        }
+    }
+    assert!(names.len() >= 5, "{names:?}");
+    for n in &names {
+        assert!(header.contains(&format!("{n}(")), "{n} is exported but not declared in include/regrasp.h");
+    }
+    assert!(Path::new(&manifest().join("tests/c/plan.c")).is_file());
+}

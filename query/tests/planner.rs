@@ -1,0 +1,339 @@
+//! The planner on the fixture: every found plan passes the independent checker, the regrasp
+//! counts equal a brute-force search, failures carry their reasons, bad input is an error.
+
+mod support;
+
+use regrasp_query::ids::PlacementId;
+use regrasp_query::plan::{FailureCode, Plan};
+use regrasp_query::planner::tasks::random_tasks;
+use regrasp_query::planner::{CellPickCheck, CheckedPick, PickCheck, PickQuery, PlanRequest, Planner, QueryError, TablePose};
+use regrasp_query::store::{GraphDb, StoreError};
+use regrasp_query::support::{Support, SupportSet};
+use support::checker::{Checker, Task};
+use support::fixture::{self, IN_GRIPPER, ON_MINUS_X, ON_MINUS_Y, ON_PLUS_X, UPRIGHT, UPSIDE_DOWN};
+
+fn set(s: &str) -> SupportSet {
+    SupportSet::from_name(s).unwrap()
+}
+
+fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
+    TablePose { placement: PlacementId(p), x, y, yaw }
+}
+
+fn request(supports: &str, k: u32, start: TablePose, goal: TablePose) -> PlanRequest {
+    PlanRequest { object: "bar".into(), supports: set(supports), k, start, goal }
+}
+
+fn task_of(r: &PlanRequest) -> Task {
+    let t = |p: &TablePose| (p.placement.0, p.x, p.y, p.yaw);
+    Task { start: t(&r.start), goal: t(&r.goal) }
+}
+
+fn planner(path: &std::path::Path) -> Planner {
+    Planner::open(path, &fixture::cell_path()).unwrap()
+}
+
+/// Plans and, when found, checks the plan with the independent checker.
+fn plan_checked(p: &mut Planner, checker: &Checker, r: &PlanRequest) -> Plan {
+    let plan = p.plan(r).unwrap();
+    if plan.found {
+        let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
+        if let Err(e) = checker.check(&task_of(r), &r.supports.name(), &json) {
+            panic!("plan for {r:?} fails the checker: {e}\n{}", plan.to_json_pretty());
+        }
+    }
+    plan
+}
+
+/// Brute force over the tables: the fewest regrasps, with the pick check as the oracle at the
+/// task poses and `reach` at the station (no search code of the planner).
+fn brute_regrasps(db: &std::path::Path, r: &PlanRequest) -> Option<u32> {
+    let cell = fixture::cell();
+    let check = CellPickCheck::new(&cell).unwrap();
+    let sql = rusqlite::Connection::open(db).unwrap();
+    let ids = |q: &str, a: i64| -> Vec<u32> {
+        let mut st = sql.prepare(q).unwrap();
+        st.query_map([a], |row| row.get(0)).unwrap().map(Result::unwrap).collect()
+    };
+    let in_k: Vec<u32> = if r.k == 0 { (0..16).collect() } else { ids("SELECT grasp_id FROM cluster_members WHERE representative = 1 AND k = ?1", r.k as i64) };
+    let grasps = fixture::grasps();
+    let feasible_at = |p: &TablePose| -> Vec<u32> {
+        let station_t_object = fixture::plane_placements()[p.placement.0 as usize];
+        let world = p.world_t_object(&station_t_object);
+        ids("SELECT grasp_id FROM placement_grasps WHERE placement_id = ?1", p.placement.0 as i64)
+            .into_iter()
+            .filter(|g| in_k.contains(g))
+            .filter(|&g| {
+                let (gp, w) = grasps[g as usize];
+                let q = PickQuery { world_t_object: &world, grasp: regrasp_query::ids::GraspId(g), object_t_tcp: &gp, jaw_width: w, part_box: &fixture::part_box(), supports: r.supports };
+                check.check(&q).is_ok()
+            })
+            .collect()
+    };
+    let (s, g) = (feasible_at(&r.start), feasible_at(&r.goal));
+    if s.iter().any(|x| g.contains(x)) {
+        return Some(0);
+    }
+    let nodes: Vec<Vec<u32>> = (0..25)
+        .map(|n| {
+            let support: String = sql.query_row("SELECT support FROM nodes WHERE node_id = ?1", [n], |row| row.get(0)).unwrap();
+            let s = Support::from_name(&support).unwrap();
+            let in_graph = r.supports.contains(s) && (s != Support::Gripper || in_k.contains(&13));
+            let f = ids("SELECT grasp_id FROM reach WHERE node_id = ?1", n);
+            if in_graph { f.into_iter().filter(|x| in_k.contains(x)).collect() } else { Vec::new() }
+        })
+        .collect();
+    let share = |a: &[u32], b: &[u32]| a.iter().any(|x| b.contains(x));
+    let mut dist: Vec<Option<u32>> = nodes.iter().map(|f| share(f, &s).then_some(1)).collect();
+    for level in 1..25 {
+        if (0..25).any(|n| dist[n] == Some(level) && share(&nodes[n], &g)) {
+            return Some(level);
+        }
+        for a in 0..25 {
+            if dist[a] == Some(level) {
+                for b in 0..25 {
+                    if dist[b].is_none() && share(&nodes[a], &nodes[b]) {
+                        dist[b] = Some(level + 1);
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn plans_pass_the_checker_and_have_the_fewest_regrasps() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let checker = Checker::new(&f.path, &fixture::cell());
+    let places = [UPRIGHT, UPSIDE_DOWN, ON_MINUS_X, ON_PLUS_X, ON_MINUS_Y, 5];
+    let spots = [(0.5, 0.0, 0.3), (0.4, 0.25, -1.2), (0.65, -0.3, 2.5)];
+    let mut found_by_regrasps = [0usize; 4];
+    for supports in ["plane", "plane+pin", "plane+gripper", "plane+pin+gripper"] {
+        for k in [0, 6] {
+            for (i, &a) in places.iter().enumerate() {
+                for (j, &b) in places.iter().enumerate() {
+                    let (x, y, yaw) = spots[(i + j) % spots.len()];
+                    let r = request(supports, k, pose(a, x, y, yaw), pose(b, x, y, -yaw));
+                    let plan = plan_checked(&mut p, &checker, &r);
+                    let brute = brute_regrasps(&f.path, &r);
+                    assert_eq!(plan.regrasps, brute, "{r:?}: {}", plan.to_json_pretty());
+                    assert_eq!(plan.found, brute.is_some());
+                    if let Some(n) = plan.regrasps {
+                        found_by_regrasps[(n as usize).min(3)] += 1;
+                    }
+                }
+            }
+        }
+    }
+    // The fixture exercises direct moves, one regrasp and longer sequences.
+    assert!(found_by_regrasps[..3].iter().all(|&n| n > 0), "{found_by_regrasps:?}");
+}
+
+#[test]
+fn the_route_follows_the_supports_in_play() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let checker = Checker::new(&f.path, &fixture::cell());
+    // Flipping the lying bar over takes three plane regrasps from this spot.
+    let flip = request("plane", 0, pose(ON_MINUS_X, 0.7, 0.3, 0.0), pose(ON_PLUS_X, 0.7, 0.3, 0.0));
+    let plan = plan_checked(&mut p, &checker, &flip);
+    assert_eq!(plan.regrasps, Some(3), "{}", plan.to_json_pretty());
+    assert!(plan.steps[1..7].iter().all(|s| s.support == "plane" && s.node.is_some()));
+    // With the fixed gripper alone, turning it from one side to the other goes through it.
+    let turn = request("gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let plan = plan_checked(&mut p, &checker, &turn);
+    assert_eq!(plan.regrasps, Some(1), "{}", plan.to_json_pretty());
+    assert_eq!((plan.steps[1].support.as_str(), plan.steps[1].placement), ("gripper", IN_GRIPPER));
+    assert_eq!((plan.steps[2].support.as_str(), plan.steps[2].node), ("gripper", plan.steps[1].node));
+    assert_ne!(plan.steps[1].grasp, plan.steps[2].grasp, "a regrasp changes the grasp");
+    assert_eq!(plan.steps.len(), 4);
+}
+
+#[test]
+fn start_equal_to_goal_is_a_direct_pick_and_place() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let checker = Checker::new(&f.path, &fixture::cell());
+    for placement in [UPRIGHT, UPSIDE_DOWN, ON_MINUS_X, ON_PLUS_X, ON_MINUS_Y] {
+        for (x, y, yaw) in [(0.5, 0.0, 0.0), (0.3, -0.2, 1.0), (0.7, 0.3, -2.0)] {
+            let t = pose(placement, x, y, yaw);
+            let plan = plan_checked(&mut p, &checker, &request("plane+pin+gripper", 0, t, t));
+            assert_eq!(plan.regrasps, Some(0), "{}", plan.to_json_pretty());
+            assert_eq!(plan.steps[0].object_pose, plan.steps[1].object_pose);
+        }
+    }
+}
+
+#[test]
+fn unreachable_ends_and_missing_grasps_are_reported_with_their_reason() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let near = pose(UPRIGHT, 0.5, 0.0, 0.0);
+    let far = pose(UPRIGHT, 1.15, 0.9, 0.0);
+    let plan = p.plan(&request("plane", 0, far, near)).unwrap();
+    assert!(!plan.found && plan.steps.is_empty());
+    assert_eq!(plan.reason_code, Some(FailureCode::StartUnreachable));
+    assert!(plan.reason.as_deref().unwrap().contains("start unreachable"), "{:?}", plan.reason);
+    assert!(plan.reason.as_deref().unwrap().contains("unreachable"));
+    let plan = p.plan(&request("plane", 0, near, far)).unwrap();
+    assert_eq!(plan.reason_code, Some(FailureCode::GoalUnreachable));
+    // k = 3 keeps the +x, +y and +z representatives: lying on +x, only -x grasps clear the table.
+    let plan = p.plan(&request("plane", 3, pose(ON_PLUS_X, 0.5, 0.0, 0.0), near)).unwrap();
+    assert_eq!(plan.reason_code, Some(FailureCode::NoUsableGraspAtStart), "{:?}", plan.reason);
+    // The pin has no placement in the fixture: flipping the bar needs a regrasp it cannot give.
+    let flip = request("pin", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_PLUS_X, 0.5, 0.1, 0.0));
+    let plan = p.plan(&flip).unwrap();
+    assert_eq!(plan.reason_code, Some(FailureCode::Disconnected), "{:?}", plan.reason);
+    let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
+    assert_eq!(json["found"], false);
+    assert_eq!(json["reason_code"], "disconnected");
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_plan() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let ok = pose(UPRIGHT, 0.5, 0.0, 0.0);
+    let err = |p: &mut Planner, r: PlanRequest| p.plan(&r).expect_err("an error");
+    let mut r = request("plane", 0, ok, ok);
+    r.object = "nut".into();
+    assert!(matches!(err(&mut p, r), QueryError::Store(StoreError::UnknownObject { .. })));
+    assert!(matches!(err(&mut p, request("plane", 7, ok, ok)), QueryError::Store(StoreError::UnknownK { k: 7, .. })));
+    let e = err(&mut p, request("plane", 0, pose(99, 0.5, 0.0, 0.0), ok));
+    assert!(matches!(e, QueryError::Store(StoreError::BadPlacement { placement: 99, count: 7, .. })), "{e}");
+    let e = err(&mut p, request("plane", 0, ok, pose(IN_GRIPPER, 0.5, 0.0, 0.0)));
+    assert!(matches!(e, QueryError::NotPlanePlacement { end: "goal", support: Support::Gripper, .. }), "{e}");
+    let e = err(&mut p, request("plane", 0, pose(UPRIGHT, f64::NAN, 0.0, 0.0), ok));
+    assert_eq!(e.to_string(), "start x = NaN is not finite");
+    let e = err(&mut p, request("plane", 0, ok, pose(UPRIGHT, 0.5, 0.0, f64::INFINITY)));
+    assert!(matches!(e, QueryError::NonFinite { end: "goal", field: "yaw", .. }));
+    assert!(matches!(err(&mut p, request("plane", 0, pose(UPRIGHT, 5.0, 0.0, 0.0), ok)), QueryError::OffTable { .. }));
+    assert!(matches!(err(&mut p, request("plane", 0, ok, ok).with_supports(SupportSet::of(&[]))), QueryError::EmptySupports));
+}
+
+trait WithSupports {
+    fn with_supports(self, s: SupportSet) -> Self;
+}
+impl WithSupports for PlanRequest {
+    fn with_supports(mut self, s: SupportSet) -> Self {
+        self.supports = s;
+        self
+    }
+}
+
+/// Counts the pick checks it passes on.
+struct Counting {
+    inner: CellPickCheck,
+    calls: std::cell::Cell<u32>,
+}
+
+impl PickCheck for Counting {
+    fn check(&self, q: &PickQuery) -> Result<CheckedPick, String> {
+        self.calls.set(self.calls.get() + 1);
+        self.inner.check(q)
+    }
+}
+
+#[test]
+fn start_and_goal_grasps_are_checked_lazily_and_once() {
+    let (_dir, f) = fixture::current();
+    let cell = fixture::cell();
+    let counting = Counting { inner: CellPickCheck::new(&cell).unwrap(), calls: Default::default() };
+    let mut p = Planner::new(GraphDb::open(&f.path).unwrap(), cell, counting).unwrap();
+    // Upright to upright: ten candidates at each end, a direct move needs a couple of checks.
+    let t = pose(UPRIGHT, 0.5, 0.0, 0.0);
+    let plan = p.plan(&request("plane", 0, t, pose(UPRIGHT, 0.5, 0.0, 1.0))).unwrap();
+    assert_eq!(plan.regrasps, Some(0));
+    let calls = plan.timing.lazy_checks;
+    assert!((2..20).contains(&calls), "{calls} of 20 candidates checked");
+    // Every check is counted once (the cache holds within the query).
+    let flip = request("plane+gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let before = plan.timing.lazy_checks;
+    let plan = p.plan(&flip).unwrap();
+    assert!(plan.found && plan.timing.lazy_checks <= 6, "three candidates at each end: {}", plan.timing.lazy_checks);
+    assert!(before > 0);
+    assert!(plan.timing.cached || plan.timing.load_us > 0.0);
+}
+
+#[test]
+fn repeated_queries_give_identical_plans_from_the_cache() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let r = request("plane+gripper", 6, pose(ON_MINUS_X, 0.5, 0.1, 0.4), pose(ON_MINUS_Y, 0.45, -0.1, 2.0));
+    let a = p.plan(&r).unwrap();
+    let b = p.plan(&r).unwrap();
+    assert!(!a.timing.cached && b.timing.cached);
+    assert_eq!((a.found, &a.steps, a.regrasps, a.cost), (b.found, &b.steps, b.regrasps, b.cost));
+}
+
+#[test]
+fn seeded_random_tasks_give_checked_plans() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let checker = Checker::new(&f.path, &fixture::cell());
+    let object = p.db().object("bar").unwrap();
+    let tasks = random_tasks(&p.cell().grid.clone(), &object, 150, 42);
+    assert_eq!(tasks, random_tasks(&p.cell().grid.clone(), &object, 150, 42));
+    let mut found = 0;
+    for t in &tasks {
+        let plan = plan_checked(&mut p, &checker, &request("plane+gripper", 0, t.start, t.goal));
+        found += plan.found as usize;
+    }
+    assert!(found > 75, "{found} of 150 found");
+}
+
+#[test]
+fn station_joints_from_another_cell_are_rejected_not_used() {
+    let (dir, f) = fixture::current();
+    // The same cell with a lower lift: the stored lift joints no longer match.
+    let root = fixture::cell_path().parent().unwrap().to_path_buf();
+    let text = std::fs::read_to_string(fixture::cell_path()).unwrap();
+    let text = text
+        .replace("\"../robots/irb140.toml\"", &format!("{:?}", root.join("../robots/irb140.toml")))
+        .replace("\"../grippers/robotiq_2f85.toml\"", &format!("{:?}", root.join("../grippers/robotiq_2f85.toml")))
+        .replace("lift_height = 0.08", "lift_height = 0.07");
+    let other = dir.path().join("other.toml");
+    std::fs::write(&other, text).unwrap();
+    let mut p = Planner::open(&f.path, &other).unwrap();
+    let turn = request("plane+gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let plan = p.plan(&turn).unwrap();
+    assert!(!plan.found, "{}", plan.to_json_pretty());
+    assert_eq!(plan.reason_code, Some(FailureCode::Disconnected));
+    assert!(plan.timing.rejected_station_options > 0 && plan.timing.re_searches > 0);
+}
+
+#[test]
+fn the_checker_rejects_tampered_plans() {
+    let (_dir, f) = fixture::current();
+    let mut p = planner(&f.path);
+    let checker = Checker::new(&f.path, &fixture::cell());
+    let r = request("gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let plan = p.plan(&r).unwrap();
+    let good: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
+    assert!(checker.check(&task_of(&r), "gripper", &good).is_ok());
+    let tamper = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = good.clone();
+        f(&mut v);
+        checker.check(&task_of(&r), "gripper", &v)
+    };
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit)> = vec![
+        ("a joint", Box::new(|v| v["steps"][0]["joints"][1] = (v["steps"][0]["joints"][1].as_f64().unwrap() + 0.01).into())),
+        ("the lift joints", Box::new(|v| v["steps"][1]["lift_joints"] = v["steps"][1]["joints"].clone())),
+        ("the grasp of a place", Box::new(|v| v["steps"][1]["grasp"] = (v["steps"][1]["grasp"].as_u64().unwrap() + 1).into())),
+        ("the part between place and pick", Box::new(|v| v["steps"][2]["object_pose"][0][3] = 0.3.into())),
+        ("the goal pose", Box::new(|v| v["steps"][3]["object_pose"][1][3] = 0.2.into())),
+        ("the jaw width", Box::new(|v| v["steps"][0]["jaw_width"] = 0.05.into())),
+        ("the regrasp count", Box::new(|v| v["regrasps"] = 0.into())),
+        ("the node's support", Box::new(|v| v["steps"][1]["support"] = "plane".into())),
+        ("the branch", Box::new(|v| v["steps"][0]["branch"] = 7.into())),
+    ];
+    for (what, f) in cases {
+        assert!(tamper(&*f).is_err(), "tampering with {what} goes unnoticed");
+    }
+    // A plan through the fixed gripper where it is not offered is caught as well.
+    assert_eq!(good["steps"][1]["support"], "gripper");
+    assert!(checker.check(&task_of(&r), "plane+pin", &good).is_err());
+}

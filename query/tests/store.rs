@@ -1,0 +1,107 @@
+//! The graph database reader on the fixture: schema checks, typed errors, and graphs that
+//! match a brute-force reading of the tables.
+
+mod support;
+
+use regrasp_query::ids::GraspId;
+use regrasp_query::store::{GraphDb, StoreError};
+use regrasp_query::support::{Support, SupportSet};
+use rusqlite::Connection;
+use support::fixture;
+
+#[test]
+fn another_schema_version_is_refused_naming_file_and_versions() {
+    let (_dir, f) = fixture::temp(999);
+    let e = GraphDb::open(&f.path).err().expect("refused");
+    assert!(matches!(e, StoreError::SchemaVersion { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(msg.contains(&f.path.display().to_string()) && msg.contains("999") && msg.contains("version 1"), "{msg}");
+}
+
+#[test]
+fn missing_and_foreign_files_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("none.sqlite");
+    assert!(matches!(GraphDb::open(&missing), Err(StoreError::Open { .. })));
+    let other = dir.path().join("other.sqlite");
+    Connection::open(&other).unwrap().execute_batch("CREATE TABLE t (x INTEGER);").unwrap();
+    let e = GraphDb::open(&other).err().unwrap();
+    assert!(matches!(e, StoreError::NotRegraspDb { .. }), "{e}");
+}
+
+#[test]
+fn unknown_object_and_k_are_typed_errors() {
+    let (_dir, f) = fixture::current();
+    let mut db = GraphDb::open(&f.path).unwrap();
+    assert_eq!(db.object_names(), vec!["bar"]);
+    let e = db.graph("nut", SupportSet::PAPER[0], 0).unwrap_err();
+    assert!(matches!(&e, StoreError::UnknownObject { name, known } if name == "nut" && known == "bar"), "{e}");
+    let e = db.graph("bar", SupportSet::PAPER[0], 5).unwrap_err();
+    assert!(matches!(&e, StoreError::UnknownK { k: 5, available, .. } if available == "0, 3, 6"), "{e}");
+}
+
+#[test]
+fn graphs_match_a_brute_force_reading_of_the_tables() {
+    let (_dir, f) = fixture::current();
+    let mut db = GraphDb::open(&f.path).unwrap();
+    let sql = Connection::open(&f.path).unwrap();
+    for set in SupportSet::PAPER {
+        for k in [0u32, 3, 6] {
+            let loaded = db.graph("bar", set, k).unwrap();
+            assert!(!loaded.cached);
+            let g = &loaded.graph;
+            let in_k: Vec<u32> = if k == 0 {
+                (0..16).collect()
+            } else {
+                let mut st = sql.prepare("SELECT grasp_id FROM cluster_members WHERE k = ?1 AND representative = 1 ORDER BY grasp_id").unwrap();
+                st.query_map([k], |r| r.get(0)).unwrap().map(Result::unwrap).collect()
+            };
+            // Nodes: every node of the support set, gripper nodes only when their fixed grasp is in k.
+            let want_nodes: Vec<u32> = (0..f.nodes as u32)
+                .filter(|&n| {
+                    let support: String = sql.query_row("SELECT support FROM nodes WHERE node_id = ?1", [n], |r| r.get(0)).unwrap();
+                    let s = Support::from_name(&support).unwrap();
+                    set.contains(s) && (s != Support::Gripper || in_k.contains(&f.fixed_grasp))
+                })
+                .collect();
+            assert_eq!(g.nodes.iter().map(|n| n.id).collect::<Vec<_>>(), want_nodes, "{} k {k}", set.name());
+            let feasible = |n: u32| -> Vec<u32> {
+                let mut st = sql.prepare("SELECT grasp_id FROM reach WHERE node_id = ?1 ORDER BY grasp_id").unwrap();
+                st.query_map([n], |r| r.get(0)).unwrap().map(Result::unwrap).filter(|g| in_k.contains(g)).collect()
+            };
+            for node in &g.nodes {
+                assert_eq!(node.options.iter().map(|o| o.grasp.0).collect::<Vec<_>>(), feasible(node.id));
+            }
+            // Edges: every pair of graph nodes sharing a feasible grasp of k, with those grasps.
+            let mut count = 0;
+            for (i, a) in g.nodes.iter().enumerate() {
+                for b in &g.nodes[i + 1..] {
+                    let fb = feasible(b.id);
+                    let shared: Vec<u32> = feasible(a.id).into_iter().filter(|x| fb.contains(x)).collect();
+                    let edge = g.adjacency[i].iter().find(|(v, _)| g.nodes[*v as usize].id == b.id);
+                    match edge {
+                        None => assert!(shared.is_empty(), "missing edge {}-{}", a.id, b.id),
+                        Some(&(_, e)) => {
+                            count += 1;
+                            let mut got: Vec<u32> = g.edges[e as usize].grasps.iter().map(|x| x.grasp.0).collect();
+                            got.sort_unstable();
+                            assert_eq!(got, shared);
+                            let costs: Vec<f64> = g.edges[e as usize].grasps.iter().map(|x| x.cost).collect();
+                            assert!(costs.windows(2).all(|w| w[0] <= w[1]), "cheapest first");
+                        }
+                    }
+                }
+            }
+            assert_eq!(count, g.edges.len());
+            // Candidates of plane placements: usable grasps in the k set.
+            for p in 0..6u32 {
+                let mut st = sql.prepare("SELECT grasp_id FROM placement_grasps WHERE placement_id = ?1 ORDER BY grasp_id").unwrap();
+                let want: Vec<GraspId> =
+                    st.query_map([p], |r| r.get(0)).unwrap().map(Result::unwrap).filter(|g| in_k.contains(g)).map(GraspId).collect();
+                assert_eq!(g.candidates[p as usize], want);
+            }
+            assert!(db.graph("bar", set, k).unwrap().cached, "second load comes from the cache");
+        }
+    }
+    assert!(f.reach_rows > 20, "the fixture has a graph worth searching: {} reach rows", f.reach_rows);
+}

@@ -1,0 +1,4 @@
+//! Shared test support: the fixture database and the independent plan checker.
+
+pub mod checker;
+pub mod fixture;
