@@ -67,10 +67,11 @@ $(call STAMP,experiment): $(call STAMP,graph)
 	$(call run_stage,experiment,--cell $(CELL) --db $(DATA)/regrasp.sqlite --out $(DATA)/results)
 
 demo: $(call STAMP,graph)
-	@if [ ! -f query/src/bin/query.rs ]; then \
-	  echo "make: the query CLI is not built yet (no query/src/bin/query.rs)" >&2; exit 1; fi
-	$(CARGO) run --release -q -p regrasp-query --bin query -- plan --db $(DATA)/regrasp.sqlite \
-	  --cell $(CELL) --object el --supports plane,gripper --k 24 --start 0,0.5,0.0,0.0 --goal 1,0.5,0.0,1.57
+	$(CARGO) build --release -q -p regrasp-query --bin query
+	$(BIN)/query inspect --db $(DATA)/regrasp.sqlite --object el
+	@# Exit code 2 means "no plan" (the JSON says why): still a successful demo.
+	$(BIN)/query plan --db $(DATA)/regrasp.sqlite --cell $(CELL) --object el --supports plane,gripper \
+	  --k 24 --start 0,0.5,0.0,0.0 --goal 1,0.5,0.0,1.57 --pretty || test $$? -eq 2
 
 # Pictures under $(DATA)/render/<object>/: grasps, the k = 24 representatives (once clustered) and
 # the placements on each support (once placed). Cheap, so it always reruns.
