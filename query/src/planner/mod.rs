@@ -20,8 +20,11 @@
 mod checker;
 pub mod cost;
 mod ends;
+mod layers;
 mod request;
 mod search;
+#[cfg(test)]
+mod search_tests;
 pub mod tasks;
 mod validate;
 

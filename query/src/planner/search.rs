@@ -8,6 +8,7 @@
 
 use super::cost::transfer_cost;
 use super::ends::End;
+use super::layers::{layers, FAR};
 use crate::ids::GraspId;
 use crate::store::Graph;
 use std::cmp::Ordering;
@@ -90,12 +91,45 @@ fn goal_links(graph: &Graph, goal: &End, removed: &Removed) -> Vec<Option<(Grasp
     links
 }
 
+/// The nodes a search may use: those on a path with the fewest regrasps (`r`), by their
+/// layers from the start (`ds`) and from the goal (`dg`).
+struct Filter {
+    ds: Vec<u32>,
+    dg: Vec<u32>,
+}
+
+impl Filter {
+    /// Whether v may be the `hops`-th station node of a fewest-regrasp path.
+    fn allows(&self, v: u32, hops: u32, r: u32) -> bool {
+        let (a, b) = (self.ds[v as usize], self.dg[v as usize]);
+        a == hops && b != FAR && a + b - 1 == r
+    }
+}
+
 /// Searches the fewest-regrasp, then cheapest, path; `None` when the goal cannot be reached
 /// even optimistically.
 ///
-/// Performance: Dijkstra on (hops, cost) over the station graph plus two vertices:
-/// O((V + E) log V) plus the start and goal links, no SQL.
+/// Performance: the fewest regrasps come from breadth-first layers over grasps (O(reach
+/// entries)); the cost search (Dijkstra on (hops, cost)) then visits only the nodes on such
+/// paths. Should the stored edges miss a pair of nodes sharing a grasp, the restricted search
+/// fails and a search over the whole graph runs instead. No SQL.
 pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Option<Path> {
+    let ds = layers(graph, start, removed);
+    let dg = layers(graph, goal, removed);
+    let direct = start.candidates.iter().enumerate().any(|(s, g)| start.alive(s) && goal.slot(*g).is_some_and(|t| goal.alive(t)));
+    let r = if direct {
+        0
+    } else {
+        (0..ds.len()).filter(|&v| ds[v] != FAR && dg[v] != FAR).map(|v| ds[v] + dg[v] - 1).min()?
+    };
+    let filter = Filter { ds, dg };
+    dijkstra(graph, start, goal, removed, Some((&filter, r))).or_else(|| dijkstra(graph, start, goal, removed, None))
+}
+
+/// Dijkstra on (hops, cost), over the nodes the filter allows (all without one).
+fn dijkstra(graph: &Graph, start: &End, goal: &End, removed: &Removed, filter: Option<(&Filter, u32)>) -> Option<Path> {
+    let allowed = |v: u32, hops: u32| filter.is_none_or(|(f, r)| f.allows(v, hops, r));
+    let to_goal = |u: u32| filter.is_none_or(|(f, _)| f.dg[u as usize] == 1);
     let n = graph.nodes.len();
     let (s_ix, g_ix) = (n as u32, n as u32 + 1);
     let to_vertex = |i: u32| match i {
@@ -137,6 +171,9 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
                     if removed.contains(&(node, g)) {
                         continue;
                     }
+                    if !allowed(node, 1) {
+                        continue;
+                    }
                     let m = &graph.nodes[node as usize].options[opt as usize].motion;
                     let c = sm.map_or(0.0, |sm| transfer_cost(sm, m));
                     relax(&mut heap, &mut best, s_ix, node, 1, c, g);
@@ -152,7 +189,16 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
             continue;
         }
         let u = vertex as usize;
+        if let Some((g, c)) = links[u].filter(|_| to_goal(vertex)) {
+            relax(&mut heap, &mut best, vertex, g_ix, hops + 1, cost + c, g);
+        }
+        if filter.is_some() && to_goal(vertex) {
+            continue; // on a fewest-regrasp path, the last station node leads to the goal only
+        }
         for &(v, e) in &graph.adjacency[u] {
+            if !allowed(v, hops + 1) {
+                continue;
+            }
             let edge = &graph.edges[e as usize];
             let pick = edge
                 .grasps
@@ -161,9 +207,6 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
             if let Some(eg) = pick {
                 relax(&mut heap, &mut best, vertex, v, hops + 1, cost + eg.cost, eg.grasp);
             }
-        }
-        if let Some((g, c)) = links[u] {
-            relax(&mut heap, &mut best, vertex, g_ix, hops + 1, cost + c, g);
         }
     }
     if !done[g_ix as usize] {
