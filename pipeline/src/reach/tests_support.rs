@@ -106,7 +106,9 @@ fn z_range(b: &Obb) -> (f64, f64) {
 /// Whether configuration `q` touches anything, by the collide primitives and the cell figures:
 /// links (the base column excepted from the table) against the table, the obstacles and the
 /// part (`part`, with `carried` sparing the wrist link); the gripper at `jaw` against the table
-/// and the obstacles. Clearances are the stage defaults.
+/// and the obstacles. Clearances are the stage defaults. The pin is taken as its capsule hull cut
+/// at its top, which is conservative for the gripper's boxes (the stage tests them exactly): a
+/// grazing row could fail here; this input has none.
 #[allow(clippy::too_many_arguments)]
 pub fn touches(cell: &Cell, arm: &Arm, q: &[f64; 6], jaw: f64, boxes: &[Obb], pin: Option<(Capsule, f64)>, part: &Obb, carried: bool) -> bool {
     let (link_m, table_m) = (0.005, 0.001);

@@ -52,6 +52,7 @@
 mod bounds;
 mod checker;
 mod collision;
+mod cylinder;
 mod infeasible;
 mod scene;
 

@@ -1,6 +1,7 @@
 //! The static obstacles of a pick: the table and the geometry of the support in use.
 
 use super::bounds::Aabb;
+use super::cylinder::obb_cylinder;
 use crate::cell::{Cell, GRIPPER_PARTS};
 use crate::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
 use crate::math::{pose_xyz_yaw, Point3, Real, Vector3};
@@ -52,7 +53,8 @@ impl Shape {
     ///
     /// Exact for boxes and capsules. A cylinder is tested as its capsule hull intersected with its
     /// z slab: never "free" when the capsule meets the cylinder; it may report contact near the
-    /// rims, up to one radius above the top (or below the bottom) face.
+    /// rims, up to one radius above the top (or below the bottom) face. (Arm links rarely come
+    /// near the pin; the gripper's boxes, which do, are tested exactly.)
     pub fn hits_capsule(&self, c: &Capsule, margin: Real) -> bool {
         match self {
             Shape::Obb(b) => capsule_obb::intersects(c, b, margin),
@@ -64,16 +66,14 @@ impl Shape {
         }
     }
 
-    /// Whether the box `b` comes within `margin` (m) of this shape (cylinders as in
-    /// [`Shape::hits_capsule`]; box–box with a margin as in `obb_obb::intersects`).
+    /// Whether the box `b` comes within `margin` (m) of this shape: box–box as
+    /// `obb_obb::intersects`, box–capsule exact, box–cylinder exact at margin 0 (with a margin the
+    /// grown cylinder is tested, see `obb_cylinder`).
     pub fn hits_obb(&self, b: &Obb, margin: Real) -> bool {
         match self {
             Shape::Obb(o) => obb_obb::intersects(b, o, margin),
             Shape::Capsule(k) => capsule_obb::intersects(k, b, margin),
-            Shape::Cylinder(y) => {
-                let bb = Aabb::of_obb(b);
-                y.slab_meets(bb.min.z, bb.max.z, margin) && capsule_obb::intersects(&y.hull(), b, margin)
-            }
+            Shape::Cylinder(y) => obb_cylinder(b, y, margin),
         }
     }
 

@@ -87,14 +87,42 @@ fn capsule_hits(c: &Capsule, o: &RefObstacle, m: f64) -> bool {
 fn box_hits(b: &Obb, o: &RefObstacle, m: f64) -> bool {
     match *o {
         RefObstacle::Box(f) => obb_obb::intersects(b, &f, m),
-        RefObstacle::Pin { x, y, radius, height } => {
-            let zs = b.corners().map(|c| c.z);
-            let lo = zs.iter().cloned().fold(f64::INFINITY, f64::min);
-            let hi = zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            let axis = Capsule { a: Point3::new(x, y, 0.0), b: Point3::new(x, y, height), radius };
-            lo <= height + m && hi >= -m && capsule_obb::intersects(&axis, b, m)
+        RefObstacle::Pin { x, y, radius, height } => box_pin_distance(b, x, y, -m, height + m) <= radius + m + 1e-9,
+    }
+}
+
+/// Horizontal distance from the axis (x, y) to the part of the box between heights `lo` and `hi`
+/// (infinite when there is none), by support functions over 3600 directions: the clipped box's
+/// vertices are the corners in the slab and the edges' crossings of its planes.
+pub fn box_pin_distance(b: &Obb, x: f64, y: f64, lo: f64, hi: f64) -> f64 {
+    let c = b.corners();
+    let mut pts: Vec<[f64; 2]> = c.iter().filter(|p| p.z >= lo && p.z <= hi).map(|p| [p.x, p.y]).collect();
+    for i in 0..8usize {
+        for j in i + 1..8 {
+            if (i ^ j).count_ones() != 1 {
+                continue;
+            }
+            for z in [lo, hi] {
+                let (a, e) = (c[i], c[j]);
+                if (a.z < z) != (e.z < z) && a.z != e.z {
+                    let t = (z - a.z) / (e.z - a.z);
+                    pts.push([a.x + t * (e.x - a.x), a.y + t * (e.y - a.y)]);
+                }
+            }
         }
     }
+    if pts.is_empty() {
+        return f64::INFINITY;
+    }
+    // Separation of the axis point from the shadow: the largest gap over directions u.
+    let gap = (0..3600)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 3600.0;
+            let u = [a.cos(), a.sin()];
+            pts.iter().map(|q| u[0] * (x - q[0]) + u[1] * (y - q[1])).fold(f64::INFINITY, f64::min)
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    gap.max(0.0)
 }
 
 /// The reference TCP poses: approach = grasp moved by -d along its z axis, lift = grasp moved
