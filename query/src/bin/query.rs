@@ -13,7 +13,7 @@
 use clap::{Args, Parser, Subcommand};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner, QueryError, TablePose};
-use regrasp_query::store::GraphDb;
+use regrasp_query::store::{support_mask, GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -129,25 +129,33 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
     println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
     for set in SupportSet::PAPER {
         for &k in &object.ks {
-            let g = db.graph(name, set, k)?.graph;
-            let mut d = g.degrees();
+            // Straight from the tables (no graph is loaded: k = 0 can be large).
+            let (nodes, mut d) = degrees(&db, object.id, support_mask(set), k).map_err(|source| StoreError::Sql { path: path.to_path_buf(), source })?;
+            d.resize(nodes.max(d.len()), 0);
             d.sort_unstable();
             let at = |f: f64| d.get(((d.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0);
             let isolated = d.iter().filter(|&&x| x == 0).count();
-            println!(
-                "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}",
-                set.name(),
-                k,
-                g.nodes.len(),
-                g.edges.len(),
-                isolated,
-                at(0.0),
-                at(0.5),
-                at(1.0)
-            );
+            let edges = d.iter().sum::<usize>() / 2;
+            println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, isolated, at(0.0), at(0.5), at(1.0));
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The node count and the degrees of the nodes with at least one edge, for a support mask and k.
+fn degrees(db: &GraphDb, object: u32, mask: i64, k: u32) -> rusqlite::Result<(usize, Vec<usize>)> {
+    let c = db.connection();
+    let nodes: i64 = c.query_row(
+        "SELECT COUNT(*) FROM graph_nodes WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask",
+        rusqlite::params![object, k, mask],
+        |r| r.get(0),
+    )?;
+    let mut st = c.prepare(
+        "SELECT COUNT(*) FROM (SELECT node_a AS n FROM edges WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask \
+         UNION ALL SELECT node_b FROM edges WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask) GROUP BY n",
+    )?;
+    let d = st.query_map(rusqlite::params![object, k, mask], |r| r.get::<_, i64>(0))?.map(|x| x.map(|v| v as usize)).collect::<Result<_, _>>()?;
+    Ok((nodes as usize, d))
 }
 
 fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {

@@ -4,7 +4,8 @@
 //! Rules: every function checks its pointers for NULL, never unwinds across the boundary (a
 //! panic becomes an error), and returns errors as JSON `{"error": "..."}` (or, for
 //! `regrasp_open`, through its `error` out-parameter). Every string the library returns is
-//! freed with `regrasp_string_free`. A planner is not thread-safe: use one per thread.
+//! freed with `regrasp_string_free`. A planner is not thread-safe: use one per thread (it may
+//! move between threads).
 
 use crate::planner::{PlanRequest, Planner, QueryError, TablePose};
 use crate::store::schema::SCHEMA_VERSION;
@@ -17,6 +18,12 @@ use std::path::Path;
 pub struct RegraspPlanner {
     planner: Planner,
 }
+
+// A planner may be handed from one thread to another (not shared between them).
+const _: fn() = || {
+    fn send<T: Send>() {}
+    send::<RegraspPlanner>();
+};
 
 /// A newly allocated C string (JSON text has no interior NUL; one would be replaced).
 fn c_string(s: String) -> *mut c_char {
