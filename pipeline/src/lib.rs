@@ -5,6 +5,7 @@
 pub mod artifacts;
 pub mod assets;
 pub mod clusters;
+pub mod experiment;
 pub mod grasps;
 pub mod mesh;
 pub mod placements;

@@ -9,6 +9,7 @@ mod docs;
 pub mod grasps;
 pub mod placements;
 pub mod reach;
+pub mod results;
 mod provenance;
 mod table;
 
@@ -25,4 +26,4 @@ pub fn object_dir(data: &Path, object: &str) -> PathBuf {
 
 /// Every artifact schema, in pipeline order.
 pub const ALL_SCHEMAS: &[&Schema] =
-    &[&grasps::GRASPS, &clusters::CLUSTERS, &placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &reach::REACH];
+    &[&grasps::GRASPS, &clusters::CLUSTERS, &placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &reach::REACH, &results::TRIALS];

@@ -1,0 +1,157 @@
+//! The physical checks of one plan step, from forward kinematics and the collision primitives
+//! directly: TCP and joints agree at approach, grasp and lift, joints in limits on one IK branch,
+//! and neither the arm's links nor the gripper's boxes touch the table or the station fixtures.
+//!
+//! Margins are zero (touching counts as a collision), weaker than the planner's clearances, so a
+//! complaint here is a real defect and not a difference of margins. The pin is modelled by the
+//! capsule inscribed in it, which reports no contact the pin itself has not.
+
+use regrasp_query::cell::{Cell, LinkCapsule};
+use regrasp_query::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
+use regrasp_query::kinematics::Arm;
+use regrasp_query::math::{pose_xyz_yaw, Point3, Pose, Vector3};
+use regrasp_query::plan::Step;
+use regrasp_query::shapes::{Capsule, Obb};
+
+/// Position tolerance (m) and rotation tolerance (rad) of pose comparisons.
+pub const TOLERANCE: f64 = 1e-6;
+
+/// A station fixture standing in the cell during a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fixture {
+    /// The pin.
+    Pin,
+    /// The fixed gripper (with its mount), open or closed to this jaw width, m.
+    FixedGripper(f64),
+}
+
+/// The pose of a row-major 4x4, if it is rigid.
+pub fn pose_of(rows: &[[f64; 4]; 4]) -> Result<Pose, String> {
+    let m = nalgebra::Matrix4::from_fn(|r, c| rows[r][c]);
+    let r3 = m.fixed_view::<3, 3>(0, 0).into_owned();
+    let orthonormal = (r3.transpose() * r3 - nalgebra::Matrix3::identity()).norm() < 1e-9 && (r3.determinant() - 1.0).abs() < 1e-9;
+    let last = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]] == [0.0, 0.0, 0.0, 1.0];
+    if !(m.iter().all(|v| v.is_finite()) && orthonormal && last) {
+        return Err(format!("pose {rows:?} is not rigid"));
+    }
+    let rot = nalgebra::Rotation3::from_matrix_unchecked(r3);
+    Ok(Pose::from_parts(Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]).into(), rot.into()))
+}
+
+/// Whether two poses agree within [`TOLERANCE`]; else what differs.
+pub fn agree(a: &Pose, b: &Pose, what: &str) -> Result<(), String> {
+    let dp = (a.translation.vector - b.translation.vector).norm();
+    let dr = a.rotation.angle_to(&b.rotation);
+    if dp > TOLERANCE || dr > TOLERANCE {
+        return Err(format!("{what}: off by {dp:.3e} m and {dr:.3e} rad"));
+    }
+    Ok(())
+}
+
+/// The geometry of the cell the checks need.
+pub struct Geometry {
+    cell: Cell,
+    arm: Arm,
+    table: HalfSpace,
+}
+
+impl Geometry {
+    /// From a cell.
+    pub fn new(cell: &Cell) -> Result<Geometry, regrasp_query::kinematics::KinematicsError> {
+        Ok(Geometry { arm: Arm::from_model(&cell.robot)?, cell: cell.clone(), table: HalfSpace::table(0.0) })
+    }
+
+    /// The cell.
+    pub fn cell(&self) -> &Cell {
+        &self.cell
+    }
+
+    /// The TCP poses of a step at approach, grasp and lift, from its grasp pose.
+    fn tcp_poses(&self, tcp: &Pose) -> [Pose; 3] {
+        let approach = tcp * Pose::translation(0.0, 0.0, -self.cell.approach_distance);
+        let lift = Pose::translation(0.0, 0.0, self.cell.lift_height) * tcp;
+        [approach, *tcp, lift]
+    }
+
+    /// FK of the step's three joint vectors against its TCP poses; limits; one branch.
+    pub fn kinematics(&self, s: &Step, tcp: &Pose) -> Result<(), String> {
+        let flange_t_tcp = self.cell.gripper.flange_t_tcp();
+        let joints = [("approach", &s.approach_joints), ("grasp", &s.joints), ("lift", &s.lift_joints)];
+        for ((name, q), want) in joints.iter().zip(self.tcp_poses(tcp)) {
+            agree(&(self.arm.fk(q) * flange_t_tcp), &want, &format!("FK of the {name} joints vs the {name} pose"))?;
+            if !self.cell.robot.limits.contains(q) {
+                return Err(format!("{name} joints {q:?} outside the joint limits"));
+            }
+            let b = self.arm.branch_of(q).index();
+            if b != s.branch {
+                return Err(format!("{name} joints on IK branch {b}, the step says {}", s.branch));
+            }
+        }
+        Ok(())
+    }
+
+    /// Arm and gripper against the table and `fixtures` at the step's three poses.
+    pub fn collisions(&self, s: &Step, tcp: &Pose, fixtures: &[Fixture]) -> Result<(), String> {
+        let (boxes, pins) = self.fixture_shapes(fixtures);
+        let g = &self.cell.gripper;
+        let on_base = |l: &LinkCapsule| [&l.from, &l.to].iter().all(|p| *p == "base" || *p == "shoulder_base");
+        let poses = self.tcp_poses(tcp);
+        let stages = [("approach", &s.approach_joints, poses[0], g.stroke_max), ("grasp", &s.joints, poses[1], s.jaw_width), ("lift", &s.lift_joints, poses[2], s.jaw_width)];
+        for (name, q, at, width) in stages {
+            let chain = self.arm.chain_points(q);
+            for link in &self.cell.robot.links {
+                let cap = chain.capsule(link).ok_or_else(|| format!("link {} names an unknown chain point", link.name))?;
+                if !on_base(link) && self.table.intersects_capsule(&cap, 0.0) {
+                    return Err(format!("{name}: arm link {} touches the table", link.name));
+                }
+                if let Some((what, _)) = boxes.iter().find(|(_, b)| capsule_obb::intersects(&cap, b, 0.0)) {
+                    return Err(format!("{name}: arm link {} touches the {what}", link.name));
+                }
+                if pins.iter().any(|p| capsule_capsule::intersects(&cap, p, 0.0)) {
+                    return Err(format!("{name}: arm link {} touches the pin", link.name));
+                }
+            }
+            for b in g.boxes(width) {
+                let wb = b.transformed(&at);
+                if self.table.intersects_obb(&wb, 0.0) {
+                    return Err(format!("{name}: the gripper touches the table"));
+                }
+                if let Some((what, _)) = boxes.iter().find(|(_, o)| obb_obb::intersects(&wb, o, 0.0)) {
+                    return Err(format!("{name}: the gripper touches the {what}"));
+                }
+                if pins.iter().any(|p| capsule_obb::intersects(p, &wb, 0.0)) {
+                    return Err(format!("{name}: the gripper touches the pin"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// World boxes of the fixed gripper and its mount, and the pin's inscribed capsule.
+    fn fixture_shapes(&self, fixtures: &[Fixture]) -> (Vec<(&'static str, Obb)>, Vec<Capsule>) {
+        let st = &self.cell.station;
+        let g = &self.cell.gripper;
+        let (mut boxes, mut pins) = (Vec::new(), Vec::new());
+        for f in fixtures {
+            match *f {
+                Fixture::Pin => {
+                    let r = st.pin.radius;
+                    let (x, y) = (st.position[0], st.position[1]);
+                    pins.push(Capsule { a: Point3::new(x, y, r), b: Point3::new(x, y, (st.pin.height - r).max(r)), radius: r });
+                }
+                Fixture::FixedGripper(w) => {
+                    let tcp = st.world_t_fixed_tcp();
+                    boxes.extend(g.boxes(w).iter().map(|b| ("fixed gripper", b.transformed(&tcp))));
+                    let f = &st.fixed_gripper;
+                    let top = f.tcp_height - g.tcp_offset;
+                    let mount = Obb {
+                        pose: pose_xyz_yaw(st.position[0], st.position[1], top / 2.0, f.yaw),
+                        half: Vector3::new(f.mount_side / 2.0, f.mount_side / 2.0, top / 2.0),
+                    };
+                    boxes.push(("fixed gripper's mount", mount));
+                }
+            }
+        }
+        (boxes, pins)
+    }
+}

@@ -1,0 +1,89 @@
+//! The figures of the report, from the study's rows.
+
+use super::super::plot::charts::{grouped_bars, heat_maps, line_chart, Panel, Series};
+use super::super::plot::{Colour, Figure};
+use super::super::stats::{grid_success, Tally};
+use super::super::study::{gripper_set, Study};
+use super::{k_label, Tallies};
+use regrasp_query::support::SupportSet;
+
+/// The colour of a support set in every figure (the paper: red plane, green gripper).
+pub fn set_colour(set: SupportSet) -> Colour {
+    match set.name().as_str() {
+        "plane" => Colour(214, 39, 40),
+        "plane+pin" => Colour(31, 119, 180),
+        "plane+gripper" => Colour(44, 160, 44),
+        _ => Colour(148, 103, 189),
+    }
+}
+
+/// A distinct colour per object.
+fn object_colour(i: usize) -> Colour {
+    const C: [Colour; 10] = [
+        Colour(31, 119, 180),
+        Colour(255, 127, 14),
+        Colour(44, 160, 44),
+        Colour(214, 39, 40),
+        Colour(148, 103, 189),
+        Colour(140, 86, 75),
+        Colour(227, 119, 194),
+        Colour(127, 127, 127),
+        Colour(188, 189, 34),
+        Colour(23, 190, 207),
+    ];
+    C[i % C.len()]
+}
+
+fn success(t: &Tallies, object: &str, set: SupportSet, k: u32) -> f64 {
+    t.get(&(object.to_string(), set.name(), k)).map_or(f64::NAN, Tally::success)
+}
+
+/// The object whose heat maps are drawn: the one with the lowest mean success over the support
+/// sets at the default k (where failures are most visible); ties by name.
+pub fn heat_map_object(study: &Study, t: &Tallies) -> Option<String> {
+    let mean = |o: &str| SupportSet::PAPER.iter().map(|s| success(t, o, *s, study.options.k)).sum::<f64>() / 4.0;
+    study.objects.iter().min_by(|a, b| mean(a).total_cmp(&mean(b)).then(a.cmp(b))).cloned()
+}
+
+/// (file stem, figure) of every figure.
+pub fn figures(study: &Study, t: &Tallies) -> Vec<(String, Figure)> {
+    let k = study.options.k;
+    let mut out = Vec::new();
+    let series: Vec<Series> = SupportSet::PAPER
+        .iter()
+        .map(|&s| Series { name: s.name(), values: study.objects.iter().map(|o| success(t, o, s, k)).collect(), colour: set_colour(s), width: 1.0 })
+        .collect();
+    let title = format!("Success rate per object and support set (k = {k}, {} trials each)", study.grid.nx * study.grid.ny * study.options.trials);
+    out.push(("success_by_support".to_string(), grouped_bars(&title, &study.objects, &series, "success rate")));
+    if !study.ks.is_empty() {
+        // k ascending, with k = 0 (every grasp) last: "before clustering" is the most grasps.
+        let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
+        if study.ks.contains(&0) {
+            ks.push(0);
+        }
+        let labels: Vec<String> = ks.iter().map(|&k| k_label(k)).collect();
+        let mut lines: Vec<Series> = study
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Series { name: o.clone(), values: ks.iter().map(|&k| success(t, o, gripper_set(), k)).collect(), colour: object_colour(i), width: 1.5 })
+            .collect();
+        let mean: Vec<f64> = (0..ks.len()).map(|i| lines.iter().map(|s| s.values[i]).sum::<f64>() / lines.len().max(1) as f64).collect();
+        lines.push(Series { name: "mean".into(), values: mean, colour: Colour::BLACK, width: 3.0 });
+        out.push(("success_vs_k".to_string(), line_chart("Success rate against k, support set plane+gripper", &labels, &lines, "k (number of grasp clusters; all = before clustering)", "success rate")));
+    }
+    if let Some(object) = heat_map_object(study, t) {
+        let (nx, ny) = (study.grid.nx, study.grid.ny);
+        let panels: Vec<Panel> = SupportSet::PAPER
+            .iter()
+            .map(|&s| {
+                let key = (object.clone(), s.name(), k);
+                Panel { title: format!("{} ({:.0} %)", s.name(), 100.0 * success(t, &object, s, k)), shares: grid_success(&study.rows, &key, nx, ny) }
+            })
+            .collect();
+        let title = format!("Where tasks of `{object}` fail: success per grid square (k = {k})");
+        let note = format!("top view: world x up, y left; {} trials per square", study.options.trials);
+        out.push((format!("success_grid_{object}"), heat_maps(&title, &panels, nx as usize, ny as usize, &note)));
+    }
+    out
+}

@@ -1,0 +1,174 @@
+//! The report's Table I (build and search times), Table II (graph complexity), the k sweep and
+//! the grid section.
+
+use super::super::complexity::mean_complexity;
+use super::super::stats::{grid_success, median_mean, quantile};
+use super::super::study::{gripper_set, Study};
+use super::{heat_map_object, k_label, mean_over, pct, success, table, Tallies, SECTIONS};
+use regrasp_query::support::{Support, SupportSet};
+use std::fmt::Write;
+
+/// The paper's Table I: (support set, build s, search s).
+pub const PAPER_TABLE_I: [(&str, f64, f64); 3] = [("plane", 41.1284, 0.0735), ("plane+pin", 84.4023, 0.2248), ("plane+gripper", 359.6374, 0.3794)];
+/// The paper's Table II (gripper support, k = 24): nodes and edges before and after clustering.
+pub const PAPER_TABLE_II: [f64; 4] = [169.7, 29974.2, 25.2, 582.7];
+
+fn paper_row(set: SupportSet) -> Option<(f64, f64)> {
+    PAPER_TABLE_I.iter().find(|(n, _, _)| *n == set.name()).map(|(_, b, s)| (*b, *s))
+}
+
+/// Latencies (µs) of every trial of a support set at k.
+pub fn latencies(study: &Study, set: SupportSet, k: u32) -> Vec<f64> {
+    let name = set.name();
+    study.rows.iter().filter(|r| r.supports == name && r.k == k).map(|r| r.latency_us).collect()
+}
+
+/// Table I.
+pub fn table_one(study: &Study, _t: &Tallies) -> String {
+    let k = study.options.k;
+    let mut s = format!("{}\n\n", SECTIONS[5]);
+    let ok: Vec<_> = study.builds.iter().filter_map(|b| b.as_ref().ok()).collect();
+    let header: Vec<String> = ["support set", "paper build (s)", "build (s, mean per object)", "placements", "usable grasps", "reach", "graph", "paper search (s)", "search median (ms)", "search mean (ms)", "p99 (ms)"].iter().map(|x| x.to_string()).collect();
+    let rows: Vec<Vec<String>> = SupportSet::PAPER
+        .iter()
+        .map(|&set| {
+            let (pb, ps) = paper_row(set).map_or(("–".into(), "–".into()), |(b, s)| (format!("{b:.1}"), format!("{s:.4}")));
+            let mean = |f: &dyn Fn(&super::super::build::BuildTimes) -> f64| if ok.is_empty() { "–".to_string() } else { format!("{:.2}", ok.iter().map(|b| f(b)).sum::<f64>() / ok.len() as f64) };
+            let part = |g: fn(&super::super::build::SupportBuild) -> f64| mean(&|b| Support::ALL.iter().filter(|x| set.contains(**x)).map(|x| g(&b.supports[*x as usize])).sum());
+            let lat = latencies(study, set, k);
+            let (med, avg) = median_mean(&lat);
+            vec![
+                set.name(),
+                pb,
+                mean(&|b| b.set_total_s(set)),
+                part(|x| x.placements_s),
+                part(|x| x.usable_s),
+                part(|x| x.reach_s),
+                mean(&|b| b.graph_s.iter().find(|(x, _)| *x == set).map_or(0.0, |(_, v)| *v)),
+                ps,
+                format!("{:.3}", med / 1e3),
+                format!("{:.3}", avg / 1e3),
+                format!("{:.3}", quantile(&lat, 0.99) / 1e3),
+            ]
+        })
+        .collect();
+    s += &table(&header, &rows);
+    if study.builds.is_empty() {
+        s += "\nBuild times were not measured in this run (the binary's `--skip-build-times`).\n";
+    }
+    for (name, b) in study.objects.iter().zip(&study.builds) {
+        if let Err(e) = b {
+            let _ = writeln!(s, "\n- `{name}`: build not measured: {e}");
+        }
+    }
+    if !ok.is_empty() {
+        s += "\nPer object and support (placements + usable grasps + reach, s; reach rows checked, feasible share):\n\n";
+        let header: Vec<String> = ["object", "plane (s)", "pin (s)", "gripper (s)", "plane rows", "pin rows", "gripper rows"].iter().map(|x| x.to_string()).collect();
+        let rows: Vec<Vec<String>> = ok
+            .iter()
+            .map(|b| {
+                let mut r = vec![b.name.clone()];
+                r.extend(b.supports.iter().map(|x| format!("{:.2}", x.total_s())));
+                r.extend(b.supports.iter().map(|x| format!("{} ({})", x.reach_rows, pct(x.feasible as f64 / x.reach_rows.max(1) as f64))));
+                r
+            })
+            .collect();
+        s += &table(&header, &rows);
+    }
+    let _ = writeln!(s, "\nSearch times are over every object's trials at k = {k}.\n");
+    s
+}
+
+/// Table II.
+pub fn table_two(study: &Study) -> String {
+    let k = study.options.k;
+    let mut s = format!("{}\n\n", SECTIONS[6]);
+    let c = &study.complexity;
+    let fmt = |v: Option<(f64, f64)>| v.map_or(("–".to_string(), "–".to_string()), |(n, e)| (format!("{n:.1}"), format!("{e:.1}")));
+    let header: Vec<String> = ["support set", "nodes before (k = all)", "edges before", "nodes after (k = 24)", "edges after", "edge reduction"].iter().map(|x| x.replace("24", &k.to_string())).collect();
+    let mut rows = vec![vec!["paper: gripper".to_string(), format!("{}", PAPER_TABLE_II[0]), format!("{}", PAPER_TABLE_II[1]), format!("{}", PAPER_TABLE_II[2]), format!("{}", PAPER_TABLE_II[3]), format!("{:.0}x", PAPER_TABLE_II[1] / PAPER_TABLE_II[3])]];
+    for set in SupportSet::PAPER {
+        let (before, after) = (mean_complexity(c, &study.objects, set, 0), mean_complexity(c, &study.objects, set, k));
+        let red = match (before, after) {
+            (Some((_, b)), Some((_, a))) if a > 0.0 => format!("{:.0}x", b / a),
+            _ => "–".into(),
+        };
+        let ((nb, eb), (na, ea)) = (fmt(before), fmt(after));
+        rows.push(vec![set.name(), nb, eb, na, ea, red]);
+    }
+    s += &table(&header, &rows);
+    let _ = writeln!(s, "\nMeans over the objects of the `graph_complexity` view. Our nodes are station placements with sampled rotations about the station's axis (plane and pin placements several times), so the counts are not the paper's placements one for one.\n\nPer object, plane+gripper:\n");
+    let header: Vec<String> = ["object", "nodes (all)", "edges (all)", "nodes (k)", "edges (k)"].iter().map(|x| x.replace("(k)", &format!("(k = {k})"))).collect();
+    let rows: Vec<Vec<String>> = study
+        .objects
+        .iter()
+        .map(|o| {
+            let one = |kk: u32| fmt(mean_complexity(c, std::slice::from_ref(o), gripper_set(), kk));
+            let ((nb, eb), (na, ea)) = (one(0), one(k));
+            vec![o.clone(), nb, eb, na, ea]
+        })
+        .collect();
+    s += &table(&header, &rows);
+    s.push('\n');
+    s
+}
+
+/// The k values of the sweep in plotting order: ascending, k = 0 (every grasp) last.
+pub fn sweep_order(study: &Study) -> Vec<u32> {
+    let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
+    if study.ks.contains(&0) {
+        ks.push(0);
+    }
+    ks
+}
+
+/// The k sweep table.
+pub fn k_sweep(study: &Study, t: &Tallies) -> String {
+    let mut s = format!("{}\n\n", SECTIONS[7]);
+    let ks = sweep_order(study);
+    if ks.is_empty() {
+        s += "The k sweep was not run.\n\n";
+        return s;
+    }
+    let header: Vec<String> = std::iter::once("object".to_string()).chain(ks.iter().map(|&k| format!("k = {}", k_label(k)))).collect();
+    let mut rows: Vec<Vec<String>> = study.objects.iter().map(|o| std::iter::once(o.clone()).chain(ks.iter().map(|&k| pct(success(t, o, gripper_set(), k)))).collect()).collect();
+    rows.push(std::iter::once("**mean**".to_string()).chain(ks.iter().map(|&k| format!("**{}**", pct(mean_over(&study.objects, |o| success(t, o, gripper_set(), k)))))).collect());
+    s += &table(&header, &rows);
+    s += "\n![success against k](success_vs_k.svg)\n\nPaper: success increases with k for every object, but slowly after k = 8.\n\n";
+    s
+}
+
+/// The grid section: the heat map and success by distance from the robot.
+pub fn grid_section(study: &Study, t: &Tallies) -> String {
+    let k = study.options.k;
+    let mut s = format!("{}\n\n", SECTIONS[8]);
+    let Some(object) = heat_map_object(study, t) else { return s };
+    let _ = writeln!(s, "![success over the grid](success_grid_{object}.svg)\n\n`{object}` has the lowest mean success over the support sets, so its maps show the most failures. Success by distance of the task position from the robot's base axis, in thirds of the squares (near, middle, far), and squares where no trial succeeded:\n");
+    let g = &study.grid;
+    let mut squares: Vec<(f64, u32, u32)> = (0..g.nx).flat_map(|i| (0..g.ny).map(move |j| (i, j))).map(|(i, j)| {
+        let [x, y] = g.position(i, j);
+        ((x * x + y * y).sqrt(), i, j)
+    }).collect();
+    squares.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let third = squares.len().div_ceil(3).max(1);
+    let header: Vec<String> = ["support set", "near", "middle", "far", "squares with no success"].iter().map(|x| x.to_string()).collect();
+    let rows: Vec<Vec<String>> = SupportSet::PAPER
+        .iter()
+        .map(|&set| {
+            let map = grid_success(&study.rows, &(object.clone(), set.name(), k), g.nx, g.ny);
+            let share = |part: &[(f64, u32, u32)]| {
+                let v: Vec<f64> = part.iter().filter_map(|&(_, i, j)| map[j as usize][i as usize]).collect();
+                if v.is_empty() { f64::NAN } else { v.iter().sum::<f64>() / v.len() as f64 }
+            };
+            let zero = map.iter().flatten().filter(|v| **v == Some(0.0)).count();
+            let mut r = vec![set.name()];
+            r.extend(squares.chunks(third).map(|c| pct(share(c))));
+            r.resize(4, "–".into());
+            r.push(format!("{zero} of {}", g.nx * g.ny));
+            r
+        })
+        .collect();
+    s += &table(&header, &rows);
+    s.push('\n');
+    s
+}
