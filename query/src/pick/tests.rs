@@ -217,3 +217,13 @@ fn chain_points_from_the_flange_pose_match_the_full_fk() {
         }
     }
 }
+
+#[test]
+fn the_checker_and_scenes_can_be_shared_between_threads() {
+    fn shared<T: Send + Sync>() {}
+    shared::<PickChecker>();
+    shared::<Scene>();
+    shared::<Infeasible>();
+    fn sendable<T: Send>() {}
+    sendable::<Workspace>();
+}
