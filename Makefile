@@ -26,20 +26,20 @@ STAMP     = $(DATA)/.stamps/$(1)
 all: experiment
 
 build:
-	$(CARGO) build --release --bins
+	$(CARGO) build --release --workspace --bins
 
 # Runs stage $(1) with the given arguments, or fails saying the stage is not built yet.
 define run_stage
 	@if [ ! -f pipeline/src/bin/$(1).rs ]; then \
 	  echo "make: the $(1) stage is not built yet (no pipeline/src/bin/$(1).rs); nothing written" >&2; exit 1; fi
-	$(CARGO) build --release --bin $(1)
+	$(CARGO) build --release -p regrasp-pipeline --bin $(1)
 	$(BIN)/$(1) $(2)
 	@mkdir -p $(DATA)/.stamps && touch $(call STAMP,$(1))
 endef
 
 # The committed meshes are the embedded default; `make assets` regenerates them byte for byte.
 assets: $(CODE) $(MANIFEST)
-	$(CARGO) build --release --bin assets
+	$(CARGO) build --release -p regrasp-pipeline --bin assets
 	$(BIN)/assets --manifest $(MANIFEST)
 
 grasps: $(call STAMP,grasps)
@@ -60,7 +60,7 @@ $(call STAMP,reach): $(call STAMP,placements)
 
 graph: $(call STAMP,graph)
 $(call STAMP,graph): $(call STAMP,reach)
-	$(call run_stage,graph,--manifest $(MANIFEST) --data $(DATA) --out $(DATA)/regrasp.sqlite)
+	$(call run_stage,graph,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA) --out $(DATA)/regrasp.sqlite)
 
 experiment: $(call STAMP,experiment)
 $(call STAMP,experiment): $(call STAMP,graph)
@@ -76,11 +76,11 @@ demo: $(call STAMP,graph)
 # Pictures under $(DATA)/render/<object>/: grasps, the k = 24 representatives (once clustered) and
 # the placements on each support (once placed). Cheap, so it always reruns.
 render: $(call STAMP,grasps)
-	$(CARGO) build --release --bin render
+	$(CARGO) build --release -p regrasp-pipeline --bin render
 	$(BIN)/render all --manifest $(MANIFEST) --cell $(CELL) --data $(DATA) --out $(DATA)/render
 
 test:
-	$(CARGO) build --release --bins
+	$(CARGO) build --release --workspace --bins
 	$(CARGO) test --release --workspace
 
 bench:

@@ -16,7 +16,7 @@ pub fn root() -> PathBuf {
 pub fn bin(name: &str) -> PathBuf {
     let dir = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
     let p = dir.join("release").join(name);
-    assert!(p.exists(), "{} is missing: run `cargo build --release --bins` first (make test does)", p.display());
+    assert!(p.exists(), "{} is missing: run `cargo build --release --workspace --bins` first (make test does)", p.display());
     p
 }
 
