@@ -11,6 +11,11 @@
 //! - **usable grasps** ([`usable_grasps`]): for each placement, the robot grasps whose gripper,
 //!   closed on the part and open along its approach, hits neither the table nor the support.
 //!
+//! [`place`] runs all four for one part. Plane and pin placements do not depend on the grasps;
+//! gripper placements from a subset of grasps (a k's representatives) are the matching subset of
+//! those from all grasps, and so are the usable pairs, so a caller may compute once for all grasps
+//! and select per k.
+//!
 //! Frames: every placement is `station_T_object`, the part in the station frame (origin on the
 //! table at the station, axes as the world's; the pin's foot is its origin and the fixed gripper
 //! stands on its z axis). Plane and pin placements leave the yaw about the station z axis free
@@ -26,6 +31,7 @@ mod part;
 mod pin;
 mod plane;
 mod plane2d;
+mod stage;
 mod usable;
 #[cfg(test)]
 mod tests_support;
@@ -37,6 +43,7 @@ pub use params::{ParamDecl, PlacementParams, DECLARATIONS};
 pub use part::Part;
 pub use pin::{pin_placements, Lean, PinStats, MAX_FRICTION_DIVISOR};
 pub use plane::{plane_placements, PlaneStats};
+pub use stage::{place, PlacementSet, PlacementStats};
 pub use usable::{usable_grasps, Usable, UsableStats};
 
 pub use regrasp_query::support::Support;

@@ -1,8 +1,8 @@
 //! Non-negative least squares (Lawson and Hanson 1974, algorithm NNLS): min ‖A x − b‖, x ≥ 0.
 //!
 //! Sized for the equilibrium problems of the pin: six rows, a few dozen columns. The
-//! unconstrained sub-problems on the passive set are solved by SVD, which stays well defined when
-//! nearly dependent columns (friction cone generators at one point) enter together.
+//! unconstrained sub-problems on the passive set are solved by Householder QR on the stack, or by
+//! SVD when nearly dependent columns (friction cone generators at one point) enter together.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -28,7 +28,7 @@ pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> NnlsSolution {
     // Columns that entered and at once came out non-positive: barred until x moves (Lawson and
     // Hanson's step 6 guard; without it the same column is tried again forever).
     let mut barred = vec![false; n];
-    let mut w = a.transpose() * (b - a * &x);
+    let mut w = a.tr_mul(&(b - a * &x));
     for _ in 0..10 * n + 50 {
         // The most promising column not yet in the passive set.
         let mut best: Option<(usize, f64)> = None;
@@ -72,24 +72,85 @@ pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> NnlsSolution {
             x[i] = if passive[i] { s[i].max(0.0) } else { 0.0 };
         }
         barred.iter_mut().for_each(|v| *v = false);
-        w = a.transpose() * (b - a * &x);
+        w = a.tr_mul(&(b - a * &x));
     }
     let residual = (a * &x - b).norm();
     NnlsSolution { x, residual }
 }
 
 /// The least-squares solution on the passive columns, zero elsewhere.
+///
+/// Householder QR on the stack when there are at most `MAX_QR` rows and no more passive columns
+/// than rows, and the columns are well conditioned (every pivot above 1e-9 of the largest column
+/// norm); SVD with a small-singular-value cut otherwise.
 fn solve_passive(a: &DMatrix<f64>, b: &DVector<f64>, passive: &[bool]) -> DVector<f64> {
     let cols: Vec<usize> = (0..passive.len()).filter(|&i| passive[i]).collect();
-    let sub = DMatrix::from_fn(a.nrows(), cols.len(), |r, c| a[(r, cols[c])]);
-    let svd = sub.svd(true, true);
-    let eps = 1e-12 * svd.singular_values.max().max(1e-300);
-    let y = svd.solve(b, eps).unwrap_or_else(|_| DVector::zeros(cols.len()));
     let mut s = DVector::zeros(passive.len());
+    let y = qr_solve(a, b, &cols).unwrap_or_else(|| svd_solve(a, b, &cols));
     for (k, &c) in cols.iter().enumerate() {
         s[c] = y[k];
     }
     s
+}
+
+const MAX_QR: usize = 8;
+
+fn qr_solve(a: &DMatrix<f64>, b: &DVector<f64>, cols: &[usize]) -> Option<Vec<f64>> {
+    let (m, k) = (a.nrows(), cols.len());
+    if m > MAX_QR || k > m || k == 0 {
+        return None;
+    }
+    // Column-major copy: r[c][row].
+    let mut r = [[0.0f64; MAX_QR]; MAX_QR];
+    let mut y = [0.0f64; MAX_QR];
+    let mut biggest = 0.0f64;
+    for (c, &col) in cols.iter().enumerate() {
+        let mut n2 = 0.0;
+        for row in 0..m {
+            r[c][row] = a[(row, col)];
+            n2 += r[c][row] * r[c][row];
+        }
+        biggest = biggest.max(n2.sqrt());
+    }
+    y[..m].copy_from_slice(&b.as_slice()[..m]);
+    for j in 0..k {
+        let norm = (j..m).map(|i| r[j][i] * r[j][i]).sum::<f64>().sqrt();
+        if norm <= 1e-9 * biggest {
+            return None;
+        }
+        let alpha = if r[j][j] > 0.0 { -norm } else { norm };
+        // v = x - alpha e1, stored in place of column j below the diagonal.
+        let mut v = [0.0f64; MAX_QR];
+        v[j..m].copy_from_slice(&r[j][j..m]);
+        v[j] -= alpha;
+        let vv: f64 = (j..m).map(|i| v[i] * v[i]).sum();
+        for c in j..k {
+            let d: f64 = (j..m).map(|i| v[i] * r[c][i]).sum::<f64>() * 2.0 / vv;
+            for i in j..m {
+                r[c][i] -= d * v[i];
+            }
+        }
+        let d: f64 = (j..m).map(|i| v[i] * y[i]).sum::<f64>() * 2.0 / vv;
+        for i in j..m {
+            y[i] -= d * v[i];
+        }
+    }
+    let mut x = vec![0.0; k];
+    for j in (0..k).rev() {
+        let acc: f64 = ((j + 1)..k).map(|c| r[c][j] * x[c]).sum();
+        x[j] = (y[j] - acc) / r[j][j];
+    }
+    Some(x)
+}
+
+fn svd_solve(a: &DMatrix<f64>, b: &DVector<f64>, cols: &[usize]) -> Vec<f64> {
+    let sub = DMatrix::from_fn(a.nrows(), cols.len(), |r, c| a[(r, cols[c])]);
+    let svd = sub.svd(true, true);
+    let eps = 1e-12 * svd.singular_values.max().max(1e-300);
+    match svd.solve(b, eps) {
+        Ok(y) => y.iter().copied().collect(),
+        Err(_) => vec![0.0; cols.len()],
+    }
 }
 
 #[cfg(test)]
@@ -108,6 +169,23 @@ mod tests {
             assert!(sol.residual < 1e-10, "residual {}", sol.residual);
             assert!(sol.x.iter().all(|&v| v >= 0.0));
         }
+    }
+
+    #[test]
+    fn qr_and_svd_sub_solves_agree() {
+        let mut rng = Rng::new(4);
+        for k in 1..=6 {
+            let a = DMatrix::from_fn(6, 10, |_, _| rng.uniform(-1.0, 1.0));
+            let b = DVector::from_fn(6, |_, _| rng.uniform(-1.0, 1.0));
+            let cols: Vec<usize> = (0..k).map(|i| (3 * i) % 10).collect();
+            let q = qr_solve(&a, &b, &cols).unwrap();
+            let s = svd_solve(&a, &b, &cols);
+            assert!(q.iter().zip(&s).all(|(x, y)| (x - y).abs() < 1e-9), "{q:?} {s:?}");
+        }
+        // Two equal columns: QR refuses, SVD takes over.
+        let mut a = DMatrix::from_fn(6, 2, |r, _| r as f64 + 1.0);
+        a[(0, 1)] = a[(0, 0)];
+        assert!(qr_solve(&a, &DVector::from_element(6, 1.0), &[0, 1]).is_none());
     }
 
     #[test]

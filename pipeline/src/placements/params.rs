@@ -71,7 +71,9 @@ placement_params! {
         "Largest tilt of a facet about one of its edges when leaning against the pin.";
     pin_tilt_step = 5.0, "deg", [0.1, 90.0],
         "Step of the sampled tilts.";
-    pin_azimuth_step = 10.0, "deg", [1.0, 90.0],
+    pin_min_edge_angle = 20.0, "deg", [0.0, 90.0],
+        "A hull edge the part stands on must join facets whose normals differ by at least this; blunter edges approximate a curved surface (a tessellated shank or rim), on which the real part would roll.";
+    pin_azimuth_step = 20.0, "deg", [1.0, 90.0],
         "Step of the sampled directions from the object to the pin, within 90 deg either side of the side the object falls to.";
     pin_cone_sides = 8.0, "1", [3.0, 64.0],
         "Sides of the linearised friction cones (inscribed pyramids).";
@@ -144,7 +146,7 @@ mod tests {
         p.validate().unwrap();
         assert_eq!(p.describe().len(), DECLARATIONS.len());
         assert_eq!(p.tilts().len(), 16, "5..80 deg step 5");
-        assert_eq!(p.azimuths().len(), 17, "-80..80 deg step 10");
+        assert_eq!(p.azimuths().len(), 9, "-80..80 deg step 20");
         let mut q = p;
         q.set("pin_safety_factor", 0.5).unwrap();
         let e = q.validate().unwrap_err().to_string();

@@ -189,3 +189,46 @@ fn a_held_part_reaching_down_to_the_table_is_dropped() {
     let (placed, stats) = gripper_placements(&part_of(&short), &cell, &[g], &params).unwrap();
     assert_eq!(placed.len(), 1, "{stats:?}");
 }
+
+#[test]
+fn place_orders_the_supports_and_does_not_depend_on_the_thread_count() {
+    let cell = default_cell();
+    let params = PlacementParams::default();
+    let mut rng = Rng::new(8);
+    let v = box_solid(0.03, 0.04, 0.05, Vector3::zeros());
+    let part = part_of(&v);
+    let fixed = random_grasps(&mut rng, 30, 0.01);
+    let robot = random_grasps(&mut rng, 60, 0.03);
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| place(&part, &cell, &fixed, &robot, &params).unwrap())
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a, b);
+    let order: Vec<Support> = a.placements.iter().map(|p| p.support).collect();
+    assert!(order.windows(2).all(|w| w[0] <= w[1]), "plane, then pin, then gripper");
+    let s = &a.stats;
+    assert_eq!(a.placements.len() as u64, s.plane.kept + s.pin.kept + s.gripper.kept);
+    assert_eq!(s.usable.pairs, (a.placements.len() * robot.len()) as u64);
+    // A subset of the fixed grasps gives the matching subset of gripper placements and pairs.
+    let half: Vec<GraspRef> = fixed.iter().step_by(2).copied().collect();
+    let c = place(&part, &cell, &half, &robot, &params).unwrap();
+    let grip = |set: &PlacementSet| -> Vec<(GraspId, Vec<u32>)> {
+        set.placements
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| match p.origin {
+                Origin::Grasp { grasp, .. } => Some((
+                    grasp,
+                    set.usable.iter().filter(|u| u.placement as usize == i).map(|u| u.grasp).collect(),
+                )),
+                _ => None,
+            })
+            .collect()
+    };
+    let all = grip(&a);
+    for entry in grip(&c) {
+        assert!(all.contains(&entry), "{:?}", entry.0);
+    }
+    assert!(s.describe().iter().any(|(k, v)| *k == "usable.usable" && *v == a.usable.len() as u64));
+}

@@ -9,12 +9,12 @@
 //! yaw; the table and the pin are symmetric about the station's z axis, so any yaw gives the same.
 
 use super::collide::{aabb_overlap, obb_aabb, obb_vertical_cylinder};
-use regrasp_query::collide::{halfspace::HalfSpace, obb_obb};
+use regrasp_query::collide::obb_obb;
 use super::gripper::{mount_box, station_t_fixed_tcp};
 use super::{check_grasp, GraspRef, Origin, Placement, PlacementError, PlacementParams, Support};
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
-use regrasp_query::math::{Point3, Real};
+use regrasp_query::math::{Matrix3, Point3, Pose, Real, Vector3};
 use regrasp_query::shapes::Obb;
 
 /// One usable (placement, grasp) pair: indices into the slices given to [`usable_grasps`].
@@ -42,9 +42,11 @@ pub struct UsableStats {
 }
 
 /// The robot gripper of one grasp in the object frame: the closed boxes (base, fingers, pads),
-/// then the open boxes swept along the approach.
+/// then the open boxes swept along the approach; with each box's axes as a matrix, so that the
+/// table test needs no quaternion arithmetic.
 struct Hand {
-    boxes: Vec<Obb>,
+    boxes: [Obb; 10],
+    axes: [Matrix3; 10],
 }
 
 /// The open gripper's boxes swept back by `d` along the approach axis (TCP -z): each box is
@@ -61,16 +63,17 @@ pub(crate) fn swept_open_boxes(cell: &Cell) -> [Obb; 5] {
 
 fn hand(cell: &Cell, g: &GraspRef) -> Hand {
     let closed = cell.gripper.boxes(g.jaw_width);
-    let mut boxes: Vec<Obb> = closed.iter().map(|b| b.transformed(&g.object_t_tcp)).collect();
-    boxes.extend(swept_open_boxes(cell).iter().map(|b| b.transformed(&g.object_t_tcp)));
-    Hand { boxes }
+    let open = swept_open_boxes(cell);
+    let boxes: [Obb; 10] = std::array::from_fn(|i| if i < 5 { closed[i] } else { open[i - 5] }.transformed(&g.object_t_tcp));
+    let axes = boxes.map(|b| *b.pose.rotation.to_rotation_matrix().matrix());
+    Hand { boxes, axes }
 }
 
 /// What a placement's support is made of, in the station frame.
 enum Obstacle {
     None,
     Pin { radius: Real, height: Real },
-    Gripper { boxes: Vec<Obb>, bounds: (Point3, Point3), pads: [Obb; 2] },
+    Gripper { boxes: Vec<(Obb, (Point3, Point3))>, bounds: (Point3, Point3), pads: [Obb; 2] },
 }
 
 fn obstacle(cell: &Cell, p: &Placement) -> Obstacle {
@@ -81,10 +84,10 @@ fn obstacle(cell: &Cell, p: &Placement) -> Obstacle {
             let mut boxes: Vec<Obb> = cell.gripper.boxes(*jaw_width).iter().map(|b| b.transformed(&tcp)).collect();
             let pads = [boxes[3], boxes[4]];
             boxes.push(mount_box(cell));
-            let mut bounds = obb_aabb(&boxes[0]);
-            for b in &boxes[1..] {
-                let (lo, hi) = obb_aabb(b);
-                bounds = (bounds.0.inf(&lo), bounds.1.sup(&hi));
+            let boxes: Vec<(Obb, (Point3, Point3))> = boxes.iter().map(|b| (*b, obb_aabb(b))).collect();
+            let mut bounds = boxes[0].1;
+            for (_, (lo, hi)) in &boxes[1..] {
+                bounds = (bounds.0.inf(lo), bounds.1.sup(hi));
             }
             Obstacle::Gripper { boxes, bounds, pads }
         }
@@ -100,29 +103,56 @@ enum Reject {
     Pads,
 }
 
-fn check(hand: &Hand, place: &regrasp_query::math::Pose, obstacle: &Obstacle, p: &PlacementParams) -> Option<Reject> {
-    let boxes: Vec<Obb> = hand.boxes.iter().map(|b| b.transformed(place)).collect();
-    let table = HalfSpace::table(0.0);
-    if boxes.iter().any(|b| table.intersects_obb(b, p.grasp_table_clearance)) {
-        return Some(Reject::Table);
+/// A placement's pose, also as a matrix.
+struct Place {
+    pose: Pose,
+    r: Matrix3,
+}
+
+fn check(hand: &Hand, place: &Place, obstacle: &Obstacle, p: &PlacementParams) -> Option<Reject> {
+    // The table first, from the z row alone: a box within the clearance of z <= 0 (the same
+    // support-point test as `HalfSpace::intersects_obb`).
+    let rz = place.r.row(2);
+    let tz = place.pose.translation.vector.z;
+    for (b, axes) in hand.boxes.iter().zip(&hand.axes) {
+        let z = rz.dot(&b.pose.translation.vector.transpose()) + tz;
+        let reach: Real = (0..3).map(|i| b.half[i] * rz.dot(&axes.column(i).transpose()).abs()).sum();
+        if z - reach <= p.grasp_table_clearance.max(0.0) {
+            return Some(Reject::Table);
+        }
     }
+    // Each box's bounds from the matrices; its posed `Obb` only for the exact tests.
+    let bounds = |i: usize| {
+        let b = &hand.boxes[i];
+        let c = place.r * b.pose.translation.vector + place.pose.translation.vector;
+        let m = place.r * hand.axes[i];
+        let e = Vector3::from_fn(|r, _| (0..3).map(|k| (m[(r, k)] * b.half[k]).abs()).sum());
+        (Point3::from(c - e), Point3::from(c + e))
+    };
+    let posed = |i: usize| hand.boxes[i].transformed(&place.pose);
     match obstacle {
         Obstacle::None => None,
         Obstacle::Pin { radius, height } => {
-            boxes.iter().any(|b| obb_vertical_cylinder(b, *radius, *height)).then_some(Reject::Support)
+            let (r, h) = (*radius, *height);
+            let pin = (Point3::new(-r, -r, 0.0), Point3::new(r, r, h));
+            (0..10)
+                .any(|i| aabb_overlap(&bounds(i), &pin) && obb_vertical_cylinder(&posed(i), r, h))
+                .then_some(Reject::Support)
         }
-        Obstacle::Gripper { boxes: fixed, bounds, pads } => {
-            for b in &boxes {
-                let bb = obb_aabb(b);
-                if aabb_overlap(&bb, bounds)
-                    && fixed.iter().any(|f| aabb_overlap(&bb, &obb_aabb(f)) && obb_obb::intersects(b, f, 0.0))
-                {
+        Obstacle::Gripper { boxes: fixed, bounds: all, pads } => {
+            for i in 0..10 {
+                let bb = bounds(i);
+                if !aabb_overlap(&bb, all) {
+                    continue;
+                }
+                let b = posed(i);
+                if fixed.iter().any(|(f, fb)| aabb_overlap(&bb, fb) && obb_obb::intersects(&b, f, 0.0)) {
                     return Some(Reject::Support);
                 }
             }
-            // The closed pads are boxes 3 and 4.
-            let near = |m: &Obb| pads.iter().any(|f| obb_obb::intersects(m, f, p.pad_clearance));
-            boxes[3..5].iter().any(near).then_some(Reject::Pads)
+            // The closed pads (boxes 3 and 4) against the fixed pads, with the pad clearance.
+            let near = |i: usize| pads.iter().any(|f| obb_obb::intersects(&posed(i), f, p.pad_clearance));
+            (near(3) || near(4)).then_some(Reject::Pads)
         }
     }
 }
@@ -148,10 +178,11 @@ pub fn usable_grasps(
         .enumerate()
         .map(|(pi, p)| {
             let obs = obstacle(cell, p);
+            let place = Place { pose: p.station_t_object, r: *p.station_t_object.rotation.to_rotation_matrix().matrix() };
             let mut counts = [0u64; 3];
             let mut ok = Vec::new();
             for (gi, h) in hands.iter().enumerate() {
-                match check(h, &p.station_t_object, &obs, params) {
+                match check(h, &place, &obs, params) {
                     None => ok.push(Usable { placement: pi as u32, grasp: gi as u32 }),
                     Some(r) => counts[r as usize] += 1,
                 }

@@ -99,6 +99,11 @@ pub fn first_contact(segs: &[Segment], dir: P2, r: Real, tol: Real) -> Option<(R
         if best.is_some_and(|b| seg.reach + r < b - tol) {
             break;
         }
+        // Both ends more than r to the same side of the ray's line: no contact.
+        let (da, db) = (dir[0] * seg.a.y - dir[1] * seg.a.x, dir[0] * seg.b.y - dir[1] * seg.b.x);
+        if (da > r && db > r) || (da < -r && db < -r) {
+            continue;
+        }
         let Some(s) = plane2d::ray_last_within(dir, xy(&seg.a), xy(&seg.b), r) else { continue };
         if best.is_none_or(|b| s > b) {
             best = Some(s);
@@ -142,6 +147,16 @@ pub fn clearance_to_axis(verts: &[Point3], triangles: &[[u32; 3]], axis: P2, h: 
     for t in triangles {
         let c = t.map(|i| verts[i as usize]);
         if c.iter().all(|p| p.z > h) {
+            continue;
+        }
+        // The shadow's bounding box is at least as far from the axis as the shadow: skip the
+        // triangles that cannot beat the best distance so far.
+        let gap = |k: usize| {
+            let lo = c[0][k].min(c[1][k]).min(c[2][k]);
+            let hi = c[0][k].max(c[1][k]).max(c[2][k]);
+            (lo - axis[k]).max(axis[k] - hi).max(0.0)
+        };
+        if gap(0).hypot(gap(1)) >= best {
             continue;
         }
         let mut poly: Vec<Point3> = c.to_vec();

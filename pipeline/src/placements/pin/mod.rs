@@ -2,8 +2,9 @@
 //!
 //! Candidates are enumerated systematically. For every hull facet and every edge of it, the part
 //! is turned so that the facet lies on the table, then tilted about the edge by the sampled tilts
-//! (only while the edge stays the lowest feature: below the dihedral angle to the neighbouring
-//! facet). The part falls towards the side of the edge its centre of mass is on, so the pin must
+//! (only while the edge stays the lowest feature: below the angle to the neighbouring facet).
+//! Edges blunter than `pin_min_edge_angle` are skipped: they are the seams of a tessellated curved
+//! surface, where the faceted mesh would stand but the real part rolls. The part falls towards the side of the edge its centre of mass is on, so the pin must
 //! stand on that side: for each sampled direction within 90° of it, the pin slides in from far
 //! away along the ray from the projected centre of mass until it first touches the part (exact:
 //! [`contact::first_contact`]). A candidate is kept when the contact is below the pin top, static
@@ -54,6 +55,8 @@ pub struct Lean {
 pub struct PinStats {
     /// (facet, edge) pairs with a neighbouring facet across the edge.
     pub edges: u64,
+    /// Of those, edges blunter than `pin_min_edge_angle` (curved surface), not stood on.
+    pub blunt_edges: u64,
     /// Tilted orientations (facet, edge, tilt) below the dihedral limit.
     pub orientations: u64,
     /// Orientations with the centre of mass right above the edge (no falling side).
@@ -76,6 +79,7 @@ pub struct PinStats {
 
 impl PinStats {
     fn add(&mut self, o: &PinStats) {
+        self.blunt_edges += o.blunt_edges;
         self.orientations += o.orientations;
         self.balanced += o.balanced;
         self.candidates += o.candidates;
@@ -131,6 +135,10 @@ fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32
     let nf = facet.normal;
     let ng = part.facets[g_index as usize].normal;
     let dihedral = nf.dot(&ng).clamp(-1.0, 1.0).acos();
+    if dihedral < params.pin_min_edge_angle.to_radians() {
+        stats.blunt_edges += 1;
+        return (out, stats);
+    }
     let corners = facet.corners(&part.hull);
     let (a, b) = (corners[k as usize], corners[(k as usize + 1) % corners.len()]);
     let edge = (b - a).normalize();

@@ -1,0 +1,130 @@
+//! Benchmark of the placements stage on the eight objects of `assets/objects.toml` (loaded,
+//! validated and converted from mm as the stage does) at the reference cell, with the grasps the
+//! grasp stage plans for each object (their planning is not timed).
+//!
+//! Per object it times the whole stage in its widest form, which covers every k: plane and pin
+//! placements, one gripper placement per grasp (any k's representatives are a subset of them),
+//! and the usable robot grasps, all grasps at every placement. It then times the per-k form the
+//! graph needs (the k representatives as fixed grasps and as robot grasps, for each k of `KS`).
+//! Counts per support, rejection reasons, and the best of two runs in ms.
+//!
+//! Run: `cargo bench -p regrasp-pipeline --bench placements` (append `-- name=value` to override
+//! a parameter of `PlacementParams`).
+
+use regrasp_pipeline::assets::Manifest;
+use regrasp_pipeline::clusters::{cluster_grasps, ClusterParams};
+use regrasp_pipeline::grasps::{plan_grasps, GraspParams};
+use regrasp_pipeline::mesh::load_mesh;
+use regrasp_pipeline::placements::{
+    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Part, Placement, PlacementParams,
+    Support,
+};
+use regrasp_query::cell::Cell;
+use regrasp_query::ids::GraspId;
+use std::path::Path;
+use std::time::Instant;
+
+const KS: [usize; 6] = [8, 16, 24, 32, 48, 64];
+
+fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (T, f64) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..runs {
+        let start = Instant::now();
+        let v = f();
+        best = best.min(start.elapsed().as_secs_f64());
+        out = Some(v);
+    }
+    (out.expect("at least one run"), best)
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cell = Cell::from_file(&root.join("assets/cells/default.toml")).expect("cell file");
+    let mut params = PlacementParams::default();
+    for arg in std::env::args().skip(1).filter(|a| a.contains('=')) {
+        let (k, v) = arg.split_once('=').expect("contains =");
+        let v: f64 = v.parse().unwrap_or_else(|_| panic!("{arg}: not a number"));
+        params.set(k, v).unwrap_or_else(|e| panic!("{e}"));
+    }
+    params.validate().unwrap_or_else(|e| panic!("{e}"));
+    println!("params: {:?}", params.describe());
+    println!("rayon threads: {}", rayon::current_num_threads());
+    let manifest = Manifest::from_file(&root.join("assets/objects.toml")).expect("objects manifest");
+    println!(
+        "{:<8} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8} {:>9}",
+        "object", "tris", "facets", "grasps", "plane", "pin", "grip", "use/plane", "use/pin", "use/grip",
+        "plane ms", "pin ms", "grip ms", "usable ms"
+    );
+    let (mut total, mut total_k) = (0.0, 0.0);
+    let mut details = Vec::new();
+    for entry in manifest.objects() {
+        let v = match load_mesh(&entry.mesh_path, entry.unit) {
+            Ok(v) => v,
+            Err(e) => {
+                println!("{}: skipped: {e}", entry.name);
+                continue;
+            }
+        };
+        let grasps = plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).expect("grasps plan");
+        let refs: Vec<GraspRef> = grasps
+            .grasps
+            .iter()
+            .enumerate()
+            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
+            .collect();
+        let (part, t_part) = best_of(2, || Part::new(&v.mesh, &v.mass, &params).expect("part"));
+        let ((plane, plane_stats), t_plane) = best_of(2, || plane_placements(&part, &params));
+        let ((pin, pin_stats), t_pin) = best_of(2, || pin_placements(&part, &cell.station, &params));
+        let ((grip, grip_stats), t_grip) =
+            best_of(2, || gripper_placements(&part, &cell, &refs, &params).expect("grasps valid"));
+        let all: Vec<Placement> = plane.iter().chain(&pin).chain(&grip).cloned().collect();
+        let ((usable, use_stats), t_use) =
+            best_of(2, || usable_grasps(&cell, &all, &refs, &params).expect("grasps valid"));
+        let per = |s: Support| {
+            let n = all.iter().filter(|p| p.support == s).count().max(1);
+            usable.iter().filter(|u| all[u.placement as usize].support == s).count() as f64 / n as f64
+        };
+        let t = t_part + t_plane + t_pin + t_grip + t_use;
+        total += t;
+        println!(
+            "{:<8} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6} {:>9.1} {:>9.1} {:>9.1} {:>8.2} {:>8.1} {:>8.1} {:>9.1}",
+            entry.name,
+            v.mesh.triangles.len(),
+            part.facets.len(),
+            refs.len(),
+            plane.len(),
+            pin.len(),
+            grip.len(),
+            per(Support::Plane),
+            per(Support::Pin),
+            per(Support::Gripper),
+            (t_part + t_plane) * 1e3,
+            t_pin * 1e3,
+            t_grip * 1e3,
+            t_use * 1e3
+        );
+        details.push(format!("{}: {plane_stats:?}\n    {pin_stats:?}\n    {grip_stats:?}\n    {use_stats:?}", entry.name));
+        // The per-k form: k representatives as fixed and robot grasps, plane and pin reused.
+        let poses: Vec<_> = refs.iter().map(|g| g.object_t_tcp).collect();
+        let (lo, hi) = v.mesh.aabb();
+        let clusterings = cluster_grasps(&poses, (hi - lo).norm(), &KS, &ClusterParams::default()).expect("clusters");
+        let mut line = format!("    per k (placements grip/usable pairs, ms):");
+        for c in &clusterings {
+            let reps: Vec<GraspRef> = c.representative.iter().map(|&i| refs[i]).collect();
+            let start = Instant::now();
+            let (g, _) = gripper_placements(&part, &cell, &reps, &params).expect("valid");
+            let placed: Vec<Placement> = plane.iter().chain(&pin).chain(&g).cloned().collect();
+            let (u, _) = usable_grasps(&cell, &placed, &reps, &params).expect("valid");
+            let dt = start.elapsed().as_secs_f64();
+            total_k += dt;
+            line += &format!(" k={}: {}/{} {:.1}", c.k, g.len(), u.len(), dt * 1e3);
+        }
+        println!("{line}");
+    }
+    println!("whole stage, all grasps at every placement: {:.2} s", total);
+    println!("per-k stage for k in {KS:?} (plane and pin not recomputed): {:.2} s", total_k);
+    for d in details {
+        println!("{d}");
+    }
+}
