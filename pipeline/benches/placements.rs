@@ -16,8 +16,8 @@ use regrasp_pipeline::clusters::{cluster_grasps, ClusterParams};
 use regrasp_pipeline::grasps::{plan_grasps, GraspParams};
 use regrasp_pipeline::mesh::load_mesh;
 use regrasp_pipeline::placements::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Part, Placement, PlacementParams,
-    Support,
+    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Part, Placement,
+    PlacementParams, Support,
 };
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::GraspId;
@@ -50,11 +50,24 @@ fn main() {
     params.validate().unwrap_or_else(|e| panic!("{e}"));
     println!("params: {:?}", params.describe());
     println!("rayon threads: {}", rayon::current_num_threads());
-    let manifest = Manifest::from_file(&root.join("assets/objects.toml")).expect("objects manifest");
+    let manifest =
+        Manifest::from_file(&root.join("assets/objects.toml")).expect("objects manifest");
     println!(
         "{:<8} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8} {:>9}",
-        "object", "tris", "facets", "grasps", "plane", "pin", "grip", "use/plane", "use/pin", "use/grip",
-        "plane ms", "pin ms", "grip ms", "usable ms"
+        "object",
+        "tris",
+        "facets",
+        "grasps",
+        "plane",
+        "pin",
+        "grip",
+        "use/plane",
+        "use/pin",
+        "use/grip",
+        "plane ms",
+        "pin ms",
+        "grip ms",
+        "usable ms"
     );
     let (mut total, mut total_k) = (0.0, 0.0);
     let mut details = Vec::new();
@@ -66,24 +79,36 @@ fn main() {
                 continue;
             }
         };
-        let grasps = plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).expect("grasps plan");
+        let grasps =
+            plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).expect("grasps plan");
         let refs: Vec<GraspRef> = grasps
             .grasps
             .iter()
             .enumerate()
-            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
+            .map(|(i, g)| GraspRef {
+                id: GraspId(i as u32),
+                object_t_tcp: g.object_t_tcp,
+                jaw_width: g.jaw_width,
+            })
             .collect();
         let (part, t_part) = best_of(2, || Part::new(&v.mesh, &v.mass, &params).expect("part"));
         let ((plane, plane_stats), t_plane) = best_of(2, || plane_placements(&part, &params));
-        let ((pin, pin_stats), t_pin) = best_of(2, || pin_placements(&part, &cell.station, &params));
-        let ((grip, grip_stats), t_grip) =
-            best_of(2, || gripper_placements(&part, &cell, &refs, &params).expect("grasps valid"));
+        let ((pin, pin_stats), t_pin) =
+            best_of(2, || pin_placements(&part, &cell.station, &params));
+        let ((grip, grip_stats), t_grip) = best_of(2, || {
+            gripper_placements(&part, &cell, &refs, &params).expect("grasps valid")
+        });
         let all: Vec<Placement> = plane.iter().chain(&pin).chain(&grip).cloned().collect();
-        let ((usable, use_stats), t_use) =
-            best_of(2, || usable_grasps(&cell, &all, &refs, &params).expect("grasps valid"));
+        let ((usable, use_stats), t_use) = best_of(2, || {
+            usable_grasps(&cell, &all, &refs, &params).expect("grasps valid")
+        });
         let per = |s: Support| {
             let n = all.iter().filter(|p| p.support == s).count().max(1);
-            usable.iter().filter(|u| all[u.placement as usize].support == s).count() as f64 / n as f64
+            usable
+                .iter()
+                .filter(|u| all[u.placement as usize].support == s)
+                .count() as f64
+                / n as f64
         };
         let t = t_part + t_plane + t_pin + t_grip + t_use;
         total += t;
@@ -104,12 +129,16 @@ fn main() {
             t_grip * 1e3,
             t_use * 1e3
         );
-        details.push(format!("{}: {plane_stats:?}\n    {pin_stats:?}\n    {grip_stats:?}\n    {use_stats:?}", entry.name));
+        details.push(format!(
+            "{}: {plane_stats:?}\n    {pin_stats:?}\n    {grip_stats:?}\n    {use_stats:?}",
+            entry.name
+        ));
         // The per-k form: k representatives as fixed and robot grasps, plane and pin reused.
         let poses: Vec<_> = refs.iter().map(|g| g.object_t_tcp).collect();
         let (lo, hi) = v.mesh.aabb();
-        let clusterings = cluster_grasps(&poses, (hi - lo).norm(), &KS, &ClusterParams::default()).expect("clusters");
-        let mut line = format!("    per k (placements grip/usable pairs, ms):");
+        let clusterings = cluster_grasps(&poses, (hi - lo).norm(), &KS, &ClusterParams::default())
+            .expect("clusters");
+        let mut line = String::from("    per k (placements grip/usable pairs, ms):");
         for c in &clusterings {
             let reps: Vec<GraspRef> = c.representative.iter().map(|&i| refs[i]).collect();
             let start = Instant::now();
@@ -123,7 +152,10 @@ fn main() {
         println!("{line}");
     }
     println!("whole stage, all grasps at every placement: {:.2} s", total);
-    println!("per-k stage for k in {KS:?} (plane and pin not recomputed): {:.2} s", total_k);
+    println!(
+        "per-k stage for k in {KS:?} (plane and pin not recomputed): {:.2} s",
+        total_k
+    );
     for d in details {
         println!("{d}");
     }

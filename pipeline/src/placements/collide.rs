@@ -11,12 +11,17 @@ const MARGIN: Real = 1e-12;
 
 /// The box's axes (columns) and centre.
 fn frame(b: &Obb) -> (Matrix3, Vector3) {
-    (*b.pose.rotation.to_rotation_matrix().matrix(), b.pose.translation.vector)
+    (
+        *b.pose.rotation.to_rotation_matrix().matrix(),
+        b.pose.translation.vector,
+    )
 }
 
 /// The radius of the box's projection on a unit or non-unit axis.
 fn radius(axes: &Matrix3, half: &Vector3, axis: &Vector3) -> Real {
-    (0..3).map(|i| half[i] * axes.column(i).dot(axis).abs()).sum()
+    (0..3)
+        .map(|i| half[i] * axes.column(i).dot(axis).abs())
+        .sum()
 }
 
 /// The axis-aligned bounds (min, max) of a box.
@@ -71,7 +76,11 @@ pub fn obb_vertical_cylinder(b: &Obb, r: Real, h: Real) -> bool {
         return false;
     }
     let corners = b.corners();
-    let mut shadow: Vec<P2> = corners.iter().filter(|p| p.z >= 0.0 && p.z <= h).map(|p| [p.x, p.y]).collect();
+    let mut shadow: Vec<P2> = corners
+        .iter()
+        .filter(|p| p.z >= 0.0 && p.z <= h)
+        .map(|p| [p.x, p.y])
+        .collect();
     // Box edges join corners differing in one bit of their index (see `Obb::corners`).
     for i in 0..8 {
         for bit in [1, 2, 4] {
@@ -88,7 +97,10 @@ pub fn obb_vertical_cylinder(b: &Obb, r: Real, h: Real) -> bool {
             }
         }
     }
-    let hull: Vec<P2> = plane2d::convex_hull_2d(&shadow, 0.0).into_iter().map(|i| shadow[i]).collect();
+    let hull: Vec<P2> = plane2d::convex_hull_2d(&shadow, 0.0)
+        .into_iter()
+        .map(|i| shadow[i])
+        .collect();
     plane2d::convex_distance(&hull, [0.0, 0.0]) <= r + MARGIN
 }
 
@@ -99,10 +111,18 @@ mod tests {
     use regrasp_query::math::Pose;
 
     fn random_box(rng: &mut Rng, spread: Real) -> Obb {
-        let t = Vector3::new(rng.uniform(-spread, spread), rng.uniform(-spread, spread), rng.uniform(-spread, spread));
+        let t = Vector3::new(
+            rng.uniform(-spread, spread),
+            rng.uniform(-spread, spread),
+            rng.uniform(-spread, spread),
+        );
         Obb {
             pose: Pose::new(t, rng.unit_vector() * rng.uniform(0.0, 3.0)),
-            half: Vector3::new(rng.uniform(0.01, 0.3), rng.uniform(0.01, 0.3), rng.uniform(0.01, 0.3)),
+            half: Vector3::new(
+                rng.uniform(0.01, 0.3),
+                rng.uniform(0.01, 0.3),
+                rng.uniform(0.01, 0.3),
+            ),
         }
     }
 
@@ -131,12 +151,20 @@ mod tests {
         let (mut tri_hits, mut cyl_hits, mut cyl_misses) = (0, 0, 0);
         for _ in 0..400 {
             let b = random_box(&mut rng, 0.4);
-            let tri = [0, 1, 2].map(|_| Point3::new(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)));
+            let tri = [0, 1, 2].map(|_| {
+                Point3::new(
+                    rng.uniform(-0.6, 0.6),
+                    rng.uniform(-0.6, 0.6),
+                    rng.uniform(-0.6, 0.6),
+                )
+            });
             let mut on_tri = Vec::new();
             for i in 0..=80 {
                 for j in 0..=(80 - i) {
                     let (u, v) = (i as Real / 80.0, j as Real / 80.0);
-                    on_tri.push(Point3::from(tri[0].coords * (1.0 - u - v) + tri[1].coords * u + tri[2].coords * v));
+                    on_tri.push(Point3::from(
+                        tri[0].coords * (1.0 - u - v) + tri[1].coords * u + tri[2].coords * v,
+                    ));
                 }
             }
             let sampled = on_tri.iter().any(|p| inside(&b, p));
@@ -144,10 +172,15 @@ mod tests {
                 tri_hits += 1;
                 assert!(triangle_obb(&tri, &b));
             } else if triangle_obb(&tri, &b) {
-                let near = on_tri.iter().map(|p| {
-                    let l = b.pose.inverse_transform_point(p);
-                    (0..3).map(|i| (l[i].abs() - b.half[i]).max(0.0)).fold(0.0, Real::max)
-                }).fold(Real::INFINITY, Real::min);
+                let near = on_tri
+                    .iter()
+                    .map(|p| {
+                        let l = b.pose.inverse_transform_point(p);
+                        (0..3)
+                            .map(|i| (l[i].abs() - b.half[i]).max(0.0))
+                            .fold(0.0, Real::max)
+                    })
+                    .fold(Real::INFINITY, Real::min);
                 assert!(near < 0.02, "reported hit is {near} away from the box");
             }
             let (r, h) = (0.1, 0.3);
@@ -158,11 +191,16 @@ mod tests {
                 cyl_hits += 1;
                 assert!(exact);
             } else if exact {
-                assert!(samples(&b, 120).iter().any(|p| p.z >= -1e-9 && p.z <= h + 1e-9 && p.x.hypot(p.y) <= r + 0.01));
+                assert!(samples(&b, 120)
+                    .iter()
+                    .any(|p| p.z >= -1e-9 && p.z <= h + 1e-9 && p.x.hypot(p.y) <= r + 0.01));
             } else {
                 cyl_misses += 1;
             }
         }
-        assert!(tri_hits > 30 && cyl_hits > 30 && cyl_misses > 30, "{tri_hits} {cyl_hits} {cyl_misses}");
+        assert!(
+            tri_hits > 30 && cyl_hits > 30 && cyl_misses > 30,
+            "{tri_hits} {cyl_hits} {cyl_misses}"
+        );
     }
 }

@@ -27,7 +27,11 @@ impl Facet {
     /// in (u, v) is counter-clockwise seen from outside.
     pub fn basis(&self) -> (Vector3, Vector3) {
         let n = self.normal;
-        let helper = if n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let helper = if n.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
         let u = helper.cross(&n).normalize();
         (u, n.cross(&u))
     }
@@ -46,7 +50,10 @@ impl Facet {
 
     /// The polygon's corners as points.
     pub fn corners(&self, hull: &Hull) -> Vec<Point3> {
-        self.polygon.iter().map(|&i| hull.points[i as usize]).collect()
+        self.polygon
+            .iter()
+            .map(|&i| hull.points[i as usize])
+            .collect()
     }
 }
 
@@ -62,7 +69,11 @@ pub fn merge_facets(hull: &Hull, tol: Real) -> Vec<Facet> {
         (b - a).cross(&(c - a))
     };
     let mut order: Vec<usize> = (0..hull.triangles.len()).collect();
-    let areas: Vec<Real> = hull.triangles.iter().map(|t| tri_normal(t).norm()).collect();
+    let areas: Vec<Real> = hull
+        .triangles
+        .iter()
+        .map(|t| tri_normal(t).norm())
+        .collect();
     order.sort_by(|&i, &j| areas[j].total_cmp(&areas[i]).then(i.cmp(&j)));
     let mut assigned = vec![false; hull.triangles.len()];
     let mut facets = Vec::new();
@@ -74,19 +85,36 @@ pub fn merge_facets(hull: &Hull, tol: Real) -> Vec<Facet> {
         let d = n.dot(&hull.points[hull.triangles[seed][0] as usize].coords);
         let on_plane = |p: &Point3| (n.dot(&p.coords) - d).abs() <= tol;
         for (t, tri) in hull.triangles.iter().enumerate() {
-            if !assigned[t] && tri_normal(tri).dot(&n) > 0.0 && tri.iter().all(|&i| on_plane(&hull.points[i as usize])) {
+            if !assigned[t]
+                && tri_normal(tri).dot(&n) > 0.0
+                && tri.iter().all(|&i| on_plane(&hull.points[i as usize]))
+            {
                 assigned[t] = true;
             }
         }
         assigned[seed] = true;
-        let members: Vec<u32> = (0..hull.points.len() as u32).filter(|&i| on_plane(&hull.points[i as usize])).collect();
-        let mut facet = Facet { normal: n, offset: d, polygon: Vec::new(), neighbours: Vec::new(), area: 0.0 };
+        let members: Vec<u32> = (0..hull.points.len() as u32)
+            .filter(|&i| on_plane(&hull.points[i as usize]))
+            .collect();
+        let mut facet = Facet {
+            normal: n,
+            offset: d,
+            polygon: Vec::new(),
+            neighbours: Vec::new(),
+            area: 0.0,
+        };
         let (u, v) = facet.basis();
-        let pts: Vec<P2> = members.iter().map(|&i| {
-            let p = hull.points[i as usize].coords;
-            [u.dot(&p), v.dot(&p)]
-        }).collect();
-        facet.polygon = plane2d::convex_hull_2d(&pts, tol).into_iter().map(|k| members[k]).collect();
+        let pts: Vec<P2> = members
+            .iter()
+            .map(|&i| {
+                let p = hull.points[i as usize].coords;
+                [u.dot(&p), v.dot(&p)]
+            })
+            .collect();
+        facet.polygon = plane2d::convex_hull_2d(&pts, tol)
+            .into_iter()
+            .map(|k| members[k])
+            .collect();
         facet.area = 0.5 * plane2d::area2(&facet.polygon_2d(hull));
         if facet.polygon.len() >= 3 {
             facets.push(facet);
@@ -103,7 +131,10 @@ fn link_neighbours(facets: &mut [Facet]) {
         let m = facet.polygon.len();
         for i in 0..m {
             let (a, b) = (facet.polygon[i], facet.polygon[(i + 1) % m]);
-            by_edge.entry((a.min(b), a.max(b))).or_default().push(f as u32);
+            by_edge
+                .entry((a.min(b), a.max(b)))
+                .or_default()
+                .push(f as u32);
         }
     }
     for (f, facet) in facets.iter_mut().enumerate() {
@@ -125,7 +156,7 @@ fn link_neighbours(facets: &mut [Facet]) {
 mod tests {
     use super::*;
     use crate::placements::hull::convex_hull;
-    use crate::placements::tests_support::{box_solid, star_prism, el_outline, stepped_cylinder};
+    use crate::placements::tests_support::{box_solid, el_outline, star_prism, stepped_cylinder};
 
     fn facets_of(mesh: &crate::mesh::Mesh) -> (Hull, Vec<Facet>) {
         let hull = convex_hull(&mesh.vertices).unwrap();
@@ -144,8 +175,15 @@ mod tests {
             assert_eq!(f.polygon.len(), 4);
             for (k, nb) in f.neighbours.iter().enumerate() {
                 let g = &facets[nb.expect("every box edge has a neighbour") as usize];
-                assert!(f.normal.dot(&g.normal).abs() < 1e-12, "neighbours are perpendicular");
-                let back = g.neighbours.iter().filter(|x| **x == Some(i as u32)).count();
+                assert!(
+                    f.normal.dot(&g.normal).abs() < 1e-12,
+                    "neighbours are perpendicular"
+                );
+                let back = g
+                    .neighbours
+                    .iter()
+                    .filter(|x| **x == Some(i as u32))
+                    .count();
                 assert_eq!(back, 1, "facet {i} edge {k}");
             }
             for c in f.corners(&hull) {
@@ -163,6 +201,8 @@ mod tests {
         let cyl = stepped_cylinder(&[(0.01, 0.0, 0.05)], 32);
         let (_, facets) = facets_of(&cyl.mesh);
         assert_eq!(facets.len(), 34);
-        assert!(facets.iter().all(|f| f.neighbours.iter().all(Option::is_some)));
+        assert!(facets
+            .iter()
+            .all(|f| f.neighbours.iter().all(Option::is_some)));
     }
 }

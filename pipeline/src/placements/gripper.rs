@@ -7,7 +7,9 @@
 //! grasp stage, which built the grasp.
 
 use super::collide::{aabb_overlap, obb_aabb, triangle_obb};
-use super::{check_grasp, GraspRef, Origin, Part, Placement, PlacementError, PlacementParams, Support};
+use super::{
+    check_grasp, GraspRef, Origin, Part, Placement, PlacementError, PlacementParams, Support,
+};
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
 use regrasp_query::math::{pose_xyz_yaw, Point3, Pose, Vector3};
@@ -68,7 +70,12 @@ pub fn gripper_placements(
         .par_iter()
         .map(|g| {
             let station_t_object = fixed * g.object_t_tcp.inverse();
-            let lowest = part.mesh.vertices.iter().map(|p| (station_t_object * p).z).fold(f64::INFINITY, f64::min);
+            let lowest = part
+                .mesh
+                .vertices
+                .iter()
+                .map(|p| (station_t_object * p).z)
+                .fold(f64::INFINITY, f64::min);
             if lowest < params.held_table_clearance {
                 return Err(true);
             }
@@ -76,8 +83,9 @@ pub fn gripper_placements(
             let base = cell.gripper.boxes(g.jaw_width)[0].transformed(&g.object_t_tcp);
             for b in [mount.transformed(&object_t_station), base] {
                 let bb = obb_aabb(&b);
-                let hit = (0..part.mesh.triangles.len())
-                    .any(|t| aabb_overlap(&tri_boxes[t], &bb) && triangle_obb(&part.mesh.corners(t), &b));
+                let hit = (0..part.mesh.triangles.len()).any(|t| {
+                    aabb_overlap(&tri_boxes[t], &bb) && triangle_obb(&part.mesh.corners(t), &b)
+                });
                 if hit {
                     return Err(false);
                 }
@@ -86,11 +94,17 @@ pub fn gripper_placements(
                 support: Support::Gripper,
                 station_t_object,
                 stability: None,
-                origin: Origin::Grasp { grasp: g.id, jaw_width: g.jaw_width },
+                origin: Origin::Grasp {
+                    grasp: g.id,
+                    jaw_width: g.jaw_width,
+                },
             })
         })
         .collect();
-    let mut stats = GripperStats { grasps: grasps.len() as u64, ..Default::default() };
+    let mut stats = GripperStats {
+        grasps: grasps.len() as u64,
+        ..Default::default()
+    };
     let mut out = Vec::new();
     for v in verdicts {
         match v {

@@ -31,7 +31,13 @@ impl Face {
     fn new(pts: &[Point3], v: [u32; 3]) -> Face {
         let [a, b, c] = v.map(|i| pts[i as usize]);
         let n = (b - a).cross(&(c - a)).normalize();
-        Face { v, n, d: n.dot(&a.coords), alive: true, outside: Vec::new() }
+        Face {
+            v,
+            n,
+            d: n.dot(&a.coords),
+            alive: true,
+            outside: Vec::new(),
+        }
     }
 
     fn dist(&self, p: &Point3) -> Real {
@@ -44,7 +50,9 @@ impl Face {
 /// Returns an error when the points span no volume (fewer than four, or all within `eps` of a
 /// plane). `eps` is 1e-8 of the bounding-box diagonal.
 pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
-    let flat = |what: &str| PlacementError::FlatHull { reason: what.to_string() };
+    let flat = |what: &str| PlacementError::FlatHull {
+        reason: what.to_string(),
+    };
     if points.len() < 4 {
         return Err(flat("fewer than four points"));
     }
@@ -126,7 +134,9 @@ pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
             let v = faces[visible[k]].v;
             for e in 0..3 {
                 let (a, b) = (v[e], v[(e + 1) % 3]);
-                let Some(&nb) = edges.get(&(b, a)) else { continue };
+                let Some(&nb) = edges.get(&(b, a)) else {
+                    continue;
+                };
                 if !faces[nb].alive {
                     continue;
                 }
@@ -165,7 +175,12 @@ pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
     Ok(compact(points, &faces, eps))
 }
 
-fn add_face(faces: &mut Vec<Face>, edges: &mut HashMap<(u32, u32), usize>, pts: &[Point3], v: [u32; 3]) {
+fn add_face(
+    faces: &mut Vec<Face>,
+    edges: &mut HashMap<(u32, u32), usize>,
+    pts: &[Point3],
+    v: [u32; 3],
+) {
     let id = faces.len();
     faces.push(Face::new(pts, v));
     for e in 0..3 {
@@ -183,7 +198,11 @@ fn compact(points: &[Point3], faces: &[Face], eps: Real) -> Hull {
     }
     Hull {
         points: used.iter().map(|&i| points[i as usize]).collect(),
-        triangles: faces.iter().filter(|f| f.alive).map(|f| f.v.map(|i| remap[i as usize])).collect(),
+        triangles: faces
+            .iter()
+            .filter(|f| f.alive)
+            .map(|f| f.v.map(|i| remap[i as usize]))
+            .collect(),
         eps,
     }
 }
@@ -204,14 +223,22 @@ mod tests {
             let [a, b, c] = t.map(|i| hull.points[i as usize]);
             let n = (b - a).cross(&(c - a)).normalize();
             for p in points {
-                assert!(n.dot(&(p - a)) <= 4.0 * hull.eps, "point outside a hull face by {}", n.dot(&(p - a)));
+                assert!(
+                    n.dot(&(p - a)) <= 4.0 * hull.eps,
+                    "point outside a hull face by {}",
+                    n.dot(&(p - a))
+                );
             }
         }
         for (&(a, b), &c) in &count {
             assert_eq!(c, 1);
             assert_eq!(count.get(&(b, a)), Some(&1), "edge {a}-{b} has no twin");
         }
-        let (v, e, f) = (hull.points.len() as i64, count.len() as i64 / 2, hull.triangles.len() as i64);
+        let (v, e, f) = (
+            hull.points.len() as i64,
+            count.len() as i64 / 2,
+            hull.triangles.len() as i64,
+        );
         assert_eq!(v - e + f, 2);
     }
 
@@ -220,7 +247,13 @@ mod tests {
         let mut rng = Rng::new(7);
         for n in [4, 10, 100, 1000] {
             let pts: Vec<Point3> = (0..n)
-                .map(|_| Point3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-0.2, 0.2)))
+                .map(|_| {
+                    Point3::new(
+                        rng.uniform(-1.0, 1.0),
+                        rng.uniform(-1.0, 1.0),
+                        rng.uniform(-0.2, 0.2),
+                    )
+                })
                 .collect();
             check_hull(&pts, &convex_hull(&pts).unwrap());
         }
@@ -229,7 +262,9 @@ mod tests {
     #[test]
     fn points_on_a_sphere_are_all_hull_vertices() {
         let mut rng = Rng::new(3);
-        let pts: Vec<Point3> = (0..300).map(|_| Point3::from(rng.unit_vector() * 0.05)).collect();
+        let pts: Vec<Point3> = (0..300)
+            .map(|_| Point3::from(rng.unit_vector() * 0.05))
+            .collect();
         let hull = convex_hull(&pts).unwrap();
         check_hull(&pts, &hull);
         assert_eq!(hull.points.len(), 300);
@@ -241,7 +276,11 @@ mod tests {
         for i in 0..5 {
             for j in 0..5 {
                 for k in 0..5 {
-                    pts.push(Point3::new(i as f64 * 0.01, j as f64 * 0.02, k as f64 * 0.005));
+                    pts.push(Point3::new(
+                        i as f64 * 0.01,
+                        j as f64 * 0.02,
+                        k as f64 * 0.005,
+                    ));
                 }
             }
         }
@@ -250,12 +289,26 @@ mod tests {
         // Points on edges may stay as hull vertices (ties in quickhull), face interiors may not.
         for p in &hull.points {
             let on = |v: f64, hi: f64| (v.abs() < 1e-12) as u32 + ((v - hi).abs() < 1e-12) as u32;
-            assert!(on(p.x, 0.04) + on(p.y, 0.08) + on(p.z, 0.02) >= 2, "{p:?} is not on a box edge");
+            assert!(
+                on(p.x, 0.04) + on(p.y, 0.08) + on(p.z, 0.02) >= 2,
+                "{p:?} is not on a box edge"
+            );
         }
-        for corner in [[0.0, 0.0, 0.0], [0.04, 0.08, 0.02], [0.04, 0.0, 0.02], [0.0, 0.08, 0.0]] {
-            assert!(hull.points.iter().any(|p| (p.coords - Vector3::from(corner)).norm() < 1e-12));
+        for corner in [
+            [0.0, 0.0, 0.0],
+            [0.04, 0.08, 0.02],
+            [0.04, 0.0, 0.02],
+            [0.0, 0.08, 0.0],
+        ] {
+            assert!(hull
+                .points
+                .iter()
+                .any(|p| (p.coords - Vector3::from(corner)).norm() < 1e-12));
         }
         let flat: Vec<Point3> = pts.iter().map(|p| Point3::new(p.x, p.y, 0.0)).collect();
-        assert!(matches!(convex_hull(&flat), Err(PlacementError::FlatHull { .. })));
+        assert!(matches!(
+            convex_hull(&flat),
+            Err(PlacementError::FlatHull { .. })
+        ));
     }
 }

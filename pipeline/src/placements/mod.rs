@@ -32,9 +32,9 @@ mod pin;
 mod plane;
 mod plane2d;
 mod stage;
-mod usable;
 #[cfg(test)]
 mod tests_support;
+mod usable;
 
 pub use facets::Facet;
 pub use gripper::{gripper_placements, GripperStats};
@@ -46,9 +46,9 @@ pub use plane::{plane_placements, PlaneStats};
 pub use stage::{place, PlacementSet, PlacementStats};
 pub use usable::{usable_grasps, Usable, UsableStats};
 
-pub use regrasp_query::support::Support;
 use regrasp_query::ids::GraspId;
 use regrasp_query::math::{Pose, Real};
+pub use regrasp_query::support::Support;
 
 /// A robot or fixed-gripper grasp as this stage needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,14 +145,24 @@ pub enum PlacementError {
 
 /// Checks a grasp's jaw width against the stroke and its pose for finiteness.
 pub(crate) fn check_grasp(g: &GraspRef, stroke: (Real, Real)) -> Result<(), PlacementError> {
-    let finite = g.object_t_tcp.to_homogeneous().iter().all(|v| v.is_finite());
+    let finite = g
+        .object_t_tcp
+        .to_homogeneous()
+        .iter()
+        .all(|v| v.is_finite());
     if !finite {
-        return Err(PlacementError::BadGrasp { id: g.id, reason: "non-finite pose".into() });
+        return Err(PlacementError::BadGrasp {
+            id: g.id,
+            reason: "non-finite pose".into(),
+        });
     }
     if !(g.jaw_width >= stroke.0 && g.jaw_width <= stroke.1) {
         return Err(PlacementError::BadGrasp {
             id: g.id,
-            reason: format!("jaw width {} m outside the stroke [{}, {}] m", g.jaw_width, stroke.0, stroke.1),
+            reason: format!(
+                "jaw width {} m outside the stroke [{}, {}] m",
+                g.jaw_width, stroke.0, stroke.1
+            ),
         });
     }
     Ok(())

@@ -119,15 +119,15 @@ fn qr_solve(a: &DMatrix<f64>, b: &DVector<f64>, cols: &[usize]) -> Option<Vec<f6
             return None;
         }
         let alpha = if r[j][j] > 0.0 { -norm } else { norm };
-        // v = x - alpha e1, stored in place of column j below the diagonal.
+        // The reflector v = x - alpha e1 of column j, applied to the remaining columns and y.
         let mut v = [0.0f64; MAX_QR];
         v[j..m].copy_from_slice(&r[j][j..m]);
         v[j] -= alpha;
         let vv: f64 = (j..m).map(|i| v[i] * v[i]).sum();
-        for c in j..k {
-            let d: f64 = (j..m).map(|i| v[i] * r[c][i]).sum::<f64>() * 2.0 / vv;
+        for col in r.iter_mut().take(k).skip(j) {
+            let d: f64 = (j..m).map(|i| v[i] * col[i]).sum::<f64>() * 2.0 / vv;
             for i in j..m {
-                r[c][i] -= d * v[i];
+                col[i] -= d * v[i];
             }
         }
         let d: f64 = (j..m).map(|i| v[i] * y[i]).sum::<f64>() * 2.0 / vv;
@@ -163,7 +163,13 @@ mod tests {
         let mut rng = Rng::new(1);
         for _ in 0..200 {
             let a = DMatrix::from_fn(6, 24, |_, _| rng.uniform(-1.0, 1.0));
-            let x0 = DVector::from_fn(24, |i, _| if i % 3 == 0 { rng.uniform(0.0, 2.0) } else { 0.0 });
+            let x0 = DVector::from_fn(24, |i, _| {
+                if i % 3 == 0 {
+                    rng.uniform(0.0, 2.0)
+                } else {
+                    0.0
+                }
+            });
             let b = &a * &x0;
             let sol = nnls(&a, &b);
             assert!(sol.residual < 1e-10, "residual {}", sol.residual);
@@ -180,7 +186,10 @@ mod tests {
             let cols: Vec<usize> = (0..k).map(|i| (3 * i) % 10).collect();
             let q = qr_solve(&a, &b, &cols).unwrap();
             let s = svd_solve(&a, &b, &cols);
-            assert!(q.iter().zip(&s).all(|(x, y)| (x - y).abs() < 1e-9), "{q:?} {s:?}");
+            assert!(
+                q.iter().zip(&s).all(|(x, y)| (x - y).abs() < 1e-9),
+                "{q:?} {s:?}"
+            );
         }
         // Two equal columns: QR refuses, SVD takes over.
         let mut a = DMatrix::from_fn(6, 2, |r, _| r as f64 + 1.0);
@@ -199,7 +208,10 @@ mod tests {
             }
             let b = DVector::from_fn(4, |i, _| if i == 0 { -1.0 } else { rng.uniform(-1.0, 1.0) });
             let sol = nnls(&a, &b);
-            assert!(sol.residual >= 1.0 - 1e-9, "the first row alone leaves at least 1");
+            assert!(
+                sol.residual >= 1.0 - 1e-9,
+                "the first row alone leaves at least 1"
+            );
             // KKT: gradient w = A^T (b - A x) <= 0, and w_j = 0 where x_j > 0.
             let w = a.transpose() * (&b - &a * &sol.x);
             for j in 0..10 {

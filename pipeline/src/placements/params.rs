@@ -125,14 +125,19 @@ impl PlacementParams {
 
     /// The sampled tilts, rad, from `pin_tilt_min` to `pin_tilt_max` (inclusive, up to rounding).
     pub(crate) fn tilts(&self) -> Vec<f64> {
-        let n = ((self.pin_tilt_max - self.pin_tilt_min) / self.pin_tilt_step + 1e-9).floor() as usize;
-        (0..=n).map(|i| (self.pin_tilt_min + i as f64 * self.pin_tilt_step).to_radians()).collect()
+        let n =
+            ((self.pin_tilt_max - self.pin_tilt_min) / self.pin_tilt_step + 1e-9).floor() as usize;
+        (0..=n)
+            .map(|i| (self.pin_tilt_min + i as f64 * self.pin_tilt_step).to_radians())
+            .collect()
     }
 
     /// The sampled azimuths, rad, symmetric about 0 and strictly inside (-90, 90) deg.
     pub(crate) fn azimuths(&self) -> Vec<f64> {
         let n = ((90.0 - 1e-9) / self.pin_azimuth_step).floor() as i64;
-        (-n..=n).map(|i| (i as f64 * self.pin_azimuth_step).to_radians()).collect()
+        (-n..=n)
+            .map(|i| (i as f64 * self.pin_azimuth_step).to_radians())
+            .collect()
     }
 }
 
@@ -151,9 +156,17 @@ mod tests {
         q.set("pin_safety_factor", 0.5).unwrap();
         let e = q.validate().unwrap_err().to_string();
         assert!(e.contains("pin_safety_factor") && e.contains("0.5"), "{e}");
-        assert!(q.set("no_such", 1.0).unwrap_err().to_string().contains("no_such"));
+        assert!(q
+            .set("no_such", 1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("no_such"));
         let mut r = p;
         r.pin_tilt_max = 2.0;
-        assert!(r.validate().unwrap_err().to_string().contains("pin_tilt_max"));
+        assert!(r
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("pin_tilt_max"));
     }
 }

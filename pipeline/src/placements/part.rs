@@ -29,16 +29,28 @@ impl Part {
     ///
     /// Errors when the mesh spans no volume, or the centre of mass is not strictly inside the
     /// hull (mass properties of another mesh, or an inside-out mesh).
-    pub fn new(mesh: &Mesh, mass: &MassProperties, params: &PlacementParams) -> Result<Part, PlacementError> {
+    pub fn new(
+        mesh: &Mesh,
+        mass: &MassProperties,
+        params: &PlacementParams,
+    ) -> Result<Part, PlacementError> {
         params.validate()?;
         let hull = convex_hull(&mesh.vertices)?;
         let facets = merge_facets(&hull, params.facet_offset);
         let c = mass.centre_of_mass;
         let (lo, hi) = mesh.aabb();
         let size = (hi - lo).norm();
-        let inside = facets.iter().all(|f| f.offset - f.normal.dot(&c.coords) > 1e-9 * size);
-        if !(mass.volume > 0.0) || !inside {
-            return Err(PlacementError::BadMass { volume: mass.volume, x: c.x, y: c.y, z: c.z });
+        let inside = facets
+            .iter()
+            .all(|f| f.offset - f.normal.dot(&c.coords) > 1e-9 * size);
+        let positive = mass.volume > 0.0; // false for NaN too
+        if !positive || !inside {
+            return Err(PlacementError::BadMass {
+                volume: mass.volume,
+                x: c.x,
+                y: c.y,
+                z: c.z,
+            });
         }
         let mut edges: Vec<[u32; 2]> = mesh
             .triangles
@@ -47,6 +59,13 @@ impl Part {
             .collect();
         edges.sort_unstable();
         edges.dedup();
-        Ok(Part { mesh: mesh.clone(), centre_of_mass: c, hull, facets, size, edges })
+        Ok(Part {
+            mesh: mesh.clone(),
+            centre_of_mass: c,
+            hull,
+            facets,
+            size,
+            edges,
+        })
     }
 }

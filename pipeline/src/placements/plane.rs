@@ -24,14 +24,19 @@ pub fn facet_margin(part: &Part, facet: &Facet) -> Real {
     let c = part.centre_of_mass.coords;
     let height = facet.offset - facet.normal.dot(&c);
     let (u, v) = facet.basis();
-    let d = plane2d::signed_boundary_distance(&facet.polygon_2d(&part.hull), [u.dot(&c), v.dot(&c)]);
+    let d =
+        plane2d::signed_boundary_distance(&facet.polygon_2d(&part.hull), [u.dot(&c), v.dot(&c)]);
     d / height
 }
 
 /// The rotation taking object vectors to the station: `edge` to +x and `down` to -z (`edge`
 /// must be a unit vector perpendicular to the unit vector `down`).
 pub(crate) fn rotation_edge_down(edge: &Vector3, down: &Vector3) -> Quat {
-    let m = Matrix3::from_rows(&[edge.transpose(), edge.cross(down).transpose(), (-down).transpose()]);
+    let m = Matrix3::from_rows(&[
+        edge.transpose(),
+        edge.cross(down).transpose(),
+        (-down).transpose(),
+    ]);
     Quat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m))
 }
 
@@ -58,11 +63,15 @@ pub fn facet_pose(part: &Part, facet: &Facet) -> Pose {
 /// A facet is a placement when the centre of mass projects strictly inside its polygon and the
 /// margin ([`facet_margin`]) is at least `params.plane_min_margin`.
 pub fn plane_placements(part: &Part, params: &PlacementParams) -> (Vec<Placement>, PlaneStats) {
-    let mut stats = PlaneStats { facets: part.facets.len() as u64, ..Default::default() };
+    let mut stats = PlaneStats {
+        facets: part.facets.len() as u64,
+        ..Default::default()
+    };
     let mut out = Vec::new();
     for (i, facet) in part.facets.iter().enumerate() {
         let margin = facet_margin(part, facet);
-        if !(margin > 0.0) {
+        let inside = margin > 0.0; // false for NaN too
+        if !inside {
             stats.rejected_outside += 1;
         } else if margin < params.plane_min_margin {
             stats.rejected_margin += 1;

@@ -28,7 +28,12 @@ fn norm(a: P2) -> Real {
 /// the hull is strictly convex up to `tol`.
 pub fn convex_hull_2d(points: &[P2], tol: Real) -> Vec<usize> {
     let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&i, &j| points[i].partial_cmp(&points[j]).unwrap_or(std::cmp::Ordering::Equal).then(i.cmp(&j)));
+    order.sort_by(|&i, &j| {
+        points[i]
+            .partial_cmp(&points[j])
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(i.cmp(&j))
+    });
     order.dedup_by(|a, b| points[*a] == points[*b]);
     if order.len() < 3 {
         return order;
@@ -38,11 +43,18 @@ pub fn convex_hull_2d(points: &[P2], tol: Real) -> Vec<usize> {
     let mut hull: Vec<usize> = Vec::with_capacity(2 * order.len());
     for pass in 0..2 {
         let start = hull.len();
-        let seq: Box<dyn Iterator<Item = &usize>> =
-            if pass == 0 { Box::new(order.iter()) } else { Box::new(order.iter().rev()) };
+        let seq: Box<dyn Iterator<Item = &usize>> = if pass == 0 {
+            Box::new(order.iter())
+        } else {
+            Box::new(order.iter().rev())
+        };
         for &i in seq {
             while hull.len() >= start + 2
-                && !keeps(points[hull[hull.len() - 2]], points[hull[hull.len() - 1]], points[i])
+                && !keeps(
+                    points[hull[hull.len() - 2]],
+                    points[hull[hull.len() - 1]],
+                    points[i],
+                )
             {
                 hull.pop();
             }
@@ -55,14 +67,20 @@ pub fn convex_hull_2d(points: &[P2], tol: Real) -> Vec<usize> {
 
 /// Twice the signed area of a polygon (positive when counter-clockwise).
 pub fn area2(poly: &[P2]) -> Real {
-    (0..poly.len()).map(|i| cross(poly[i], poly[(i + 1) % poly.len()])).sum()
+    (0..poly.len())
+        .map(|i| cross(poly[i], poly[(i + 1) % poly.len()]))
+        .sum()
 }
 
 /// Distance from `p` to the segment `a`-`b`, and the closest point.
 pub fn segment_distance(p: P2, a: P2, b: P2) -> (Real, P2) {
     let ab = sub(b, a);
     let len2 = dot(ab, ab);
-    let t = if len2 > 0.0 { (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
     (norm(sub(p, q)), q)
 }
@@ -169,7 +187,11 @@ mod tests {
 
     #[test]
     fn ray_last_within_agrees_with_dense_sampling() {
-        let cases = [([1.0, 0.0], [2.0, -1.0], [3.0, 1.0]), ([0.6, 0.8], [0.0, 2.0], [2.0, 2.0]), ([0.0, 1.0], [0.2, -3.0], [0.2, 3.0])];
+        let cases = [
+            ([1.0, 0.0], [2.0, -1.0], [3.0, 1.0]),
+            ([0.6, 0.8], [0.0, 2.0], [2.0, 2.0]),
+            ([0.0, 1.0], [0.2, -3.0], [0.2, 3.0]),
+        ];
         let r = 0.3;
         for (dir, a, b) in cases {
             let exact = ray_last_within(dir, a, b, r).unwrap();

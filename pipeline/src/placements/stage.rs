@@ -1,8 +1,8 @@
 //! The whole stage for one part: the placements on the three supports and the usable grasps.
 
 use super::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, GripperStats, Part, PinStats,
-    Placement, PlacementError, PlacementParams, PlaneStats, Usable, UsableStats,
+    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, GripperStats,
+    Part, PinStats, Placement, PlacementError, PlacementParams, PlaneStats, Usable, UsableStats,
 };
 use regrasp_query::cell::Cell;
 
@@ -84,5 +84,14 @@ pub fn place(
     placements.extend(pins);
     placements.extend(grips);
     let (usable, usable_stats) = usable_grasps(cell, &placements, robot, params)?;
-    Ok(PlacementSet { placements, usable, stats: PlacementStats { plane, pin, gripper, usable: usable_stats } })
+    Ok(PlacementSet {
+        placements,
+        usable,
+        stats: PlacementStats {
+            plane,
+            pin,
+            gripper,
+            usable: usable_stats,
+        },
+    })
 }

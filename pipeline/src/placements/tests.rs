@@ -1,7 +1,9 @@
 //! Tests of the plane placements against independent paths: half-plane stability, the exit face
 //! of the gravity ray, and a quasi-static descent of the centre of mass from random orientations.
 
-use super::tests_support::{box_solid, el_outline, solid, star_prism, stepped_cylinder, tee_outline, Rng};
+use super::tests_support::{
+    box_solid, el_outline, solid, star_prism, stepped_cylinder, tee_outline, Rng,
+};
 use super::*;
 use crate::mesh::{Mesh, Validated};
 use regrasp_query::math::{Point3, Real, Vector3};
@@ -14,20 +16,35 @@ pub(super) fn part_of(v: &Validated) -> Part {
 /// A random convex polytope: the hull of random points, as a closed mesh.
 fn random_polytope(rng: &mut Rng, n: usize) -> Validated {
     let pts: Vec<Point3> = (0..n)
-        .map(|_| Point3::new(rng.uniform(-0.03, 0.03), rng.uniform(-0.02, 0.02), rng.uniform(-0.01, 0.015)))
+        .map(|_| {
+            Point3::new(
+                rng.uniform(-0.03, 0.03),
+                rng.uniform(-0.02, 0.02),
+                rng.uniform(-0.01, 0.015),
+            )
+        })
         .collect();
     let hull = hull::convex_hull(&pts).unwrap();
-    solid(Mesh { vertices: hull.points, triangles: hull.triangles })
+    solid(Mesh {
+        vertices: hull.points,
+        triangles: hull.triangles,
+    })
 }
 
 /// The test solids: box, L and T prisms, a stepped cylinder (a screw-like part), random polytopes.
 fn solids() -> Vec<(&'static str, Validated)> {
     let mut rng = Rng::new(42);
     vec![
-        ("box", box_solid(0.04, 0.05, 0.06, Vector3::new(0.01, -0.02, 0.03))),
+        (
+            "box",
+            box_solid(0.04, 0.05, 0.06, Vector3::new(0.01, -0.02, 0.03)),
+        ),
         ("el", star_prism(&el_outline(0.01), [0.005, 0.005], 0.01)),
         ("tee", star_prism(&tee_outline(0.01), [0.015, 0.025], 0.01)),
-        ("screw", stepped_cylinder(&[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)], 24)),
+        (
+            "screw",
+            stepped_cylinder(&[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)], 24),
+        ),
         ("poly1", random_polytope(&mut rng, 30)),
         ("poly2", random_polytope(&mut rng, 60)),
     ]
@@ -92,7 +109,10 @@ fn plane_placements_match_half_planes_and_gravity_ray_exit() {
             if m >= params.plane_min_margin {
                 expect.insert(i as u32);
             }
-            assert!((m - plane::facet_margin(&part, f)).abs() < 1e-9 || m < 0.0, "{name}: facet {i} margins differ");
+            assert!(
+                (m - plane::facet_margin(&part, f)).abs() < 1e-9 || m < 0.0,
+                "{name}: facet {i} margins differ"
+            );
         }
         assert_eq!(found, expect, "{name}");
         assert_eq!(stats.kept as usize, found.len());
@@ -118,10 +138,17 @@ fn plane_poses_put_the_facet_on_the_table_under_the_centre_of_mass() {
     for (name, v) in solids() {
         let part = part_of(&v);
         for p in plane_placements(&part, &PlacementParams::default()).0 {
-            let Origin::Facet { facet } = p.origin else { unreachable!() };
+            let Origin::Facet { facet } = p.origin else {
+                unreachable!()
+            };
             let f = &part.facets[facet as usize];
             let t = &p.station_t_object;
-            let low = v.mesh.vertices.iter().map(|q| (t * q).z).fold(Real::INFINITY, Real::min);
+            let low = v
+                .mesh
+                .vertices
+                .iter()
+                .map(|q| (t * q).z)
+                .fold(Real::INFINITY, Real::min);
             assert!(low.abs() < 1e-12, "{name}: lowest point at {low}");
             for c in f.corners(&part.hull) {
                 assert!((t * c).z.abs() < 1e-12);
@@ -144,15 +171,23 @@ fn settle(part: &Part, mut g: Vector3) -> Vector3 {
     let c = part.centre_of_mass.coords;
     let r: Vec<Vector3> = part.hull.points.iter().map(|p| p.coords - c).collect();
     let reach = r.iter().map(|v| v.norm()).fold(0.0, Real::max);
-    let h = |g: &Vector3| r.iter().map(|v| g.dot(v)).fold(Real::NEG_INFINITY, Real::max);
+    let h = |g: &Vector3| {
+        r.iter()
+            .map(|v| g.dot(v))
+            .fold(Real::NEG_INFINITY, Real::max)
+    };
     let mut step = 0.05;
     for _ in 0..20_000 {
         let top = h(&g);
-        let active: Vec<Vector3> =
-            r.iter().filter(|v| g.dot(v) >= top - 2.0 * step * reach - 1e-12).map(|v| v - g * g.dot(v)).collect();
+        let active: Vec<Vector3> = r
+            .iter()
+            .filter(|v| g.dot(v) >= top - 2.0 * step * reach - 1e-12)
+            .map(|v| v - g * g.dot(v))
+            .collect();
         let k = active.len();
         let w = 1e3 * reach;
-        let a = nalgebra::DMatrix::from_fn(4, k, |row, col| if row < 3 { active[col][row] } else { w });
+        let a =
+            nalgebra::DMatrix::from_fn(4, k, |row, col| if row < 3 { active[col][row] } else { w });
         let b = nalgebra::DVector::from_column_slice(&[0.0, 0.0, 0.0, w]);
         let lambda = nnls::nnls(&a, &b).x;
         let d: Vector3 = (0..k).map(|i| active[i] * lambda[i]).sum::<Vector3>() / lambda.sum();
@@ -202,12 +237,21 @@ fn random_drops_settle_only_on_stable_facets_and_stable_facets_hold() {
         let placed: BTreeSet<u32> = plane_placements(&part, &params)
             .0
             .iter()
-            .map(|p| if let Origin::Facet { facet } = p.origin { facet } else { unreachable!() })
+            .map(|p| {
+                if let Origin::Facet { facet } = p.origin {
+                    facet
+                } else {
+                    unreachable!()
+                }
+            })
             .collect();
         let mut reached = BTreeSet::new();
         for _ in 0..400 {
             let i = settled_facet(&part, &settle(&part, rng.unit_vector()), name);
-            assert!(half_plane_margin(&part, &part.facets[i]) > 0.0, "{name}: settled on unstable facet {i}");
+            assert!(
+                half_plane_margin(&part, &part.facets[i]) > 0.0,
+                "{name}: settled on unstable facet {i}"
+            );
             reached.insert(i as u32);
         }
         assert!(reached.iter().any(|i| placed.contains(i)), "{name}");
@@ -220,11 +264,18 @@ fn random_drops_settle_only_on_stable_facets_and_stable_facets_hold() {
                 let start = (f.normal * tip.cos() + side * tip.sin()).normalize();
                 let end = settled_facet(&part, &settle(&part, start), name);
                 if placed.contains(&(i as u32)) {
-                    assert_eq!(end, i, "{name}: tipped off stable facet {i}, settled on {end}");
+                    assert_eq!(
+                        end, i,
+                        "{name}: tipped off stable facet {i}, settled on {end}"
+                    );
                 }
             }
             if half_plane_margin(&part, f) < -1e-6 {
-                assert_ne!(settled_facet(&part, &settle(&part, f.normal), name), i, "{name}: unstable facet {i} held");
+                assert_ne!(
+                    settled_facet(&part, &settle(&part, f.normal), name),
+                    i,
+                    "{name}: unstable facet {i} held"
+                );
             }
         }
     }
@@ -235,5 +286,8 @@ fn mass_properties_of_another_mesh_are_refused() {
     let b = box_solid(0.04, 0.05, 0.06, Vector3::zeros());
     let mut mass = b.mass;
     mass.centre_of_mass = Point3::new(0.5, 0.0, 0.0);
-    assert!(matches!(Part::new(&b.mesh, &mass, &PlacementParams::default()), Err(PlacementError::BadMass { .. })));
+    assert!(matches!(
+        Part::new(&b.mesh, &mass, &PlacementParams::default()),
+        Err(PlacementError::BadMass { .. })
+    ));
 }

@@ -5,7 +5,7 @@
 
 use super::pin::equilibrium::{equilibrium_forces, Contact};
 use super::tests::part_of;
-use super::tests_support::{box_solid, el_outline, star_prism, stepped_cylinder, default_cell};
+use super::tests_support::{box_solid, default_cell, el_outline, star_prism, stepped_cylinder};
 use super::*;
 use crate::mesh::Validated;
 use regrasp_query::cell::Station;
@@ -13,10 +13,16 @@ use regrasp_query::math::{Point3, Real, Vector3};
 
 fn lean_solids() -> Vec<(&'static str, Validated)> {
     vec![
-        ("box", box_solid(0.03, 0.04, 0.05, Vector3::new(0.0, 0.01, 0.0))),
+        (
+            "box",
+            box_solid(0.03, 0.04, 0.05, Vector3::new(0.0, 0.01, 0.0)),
+        ),
         ("plate", box_solid(0.06, 0.04, 0.006, Vector3::zeros())),
         ("el", star_prism(&el_outline(0.012), [0.006, 0.006], 0.012)),
-        ("screw", stepped_cylinder(&[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)], 24)),
+        (
+            "screw",
+            stepped_cylinder(&[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)], 24),
+        ),
     ]
 }
 
@@ -26,39 +32,76 @@ fn triangle_samples(t: &[Point3; 3], n: usize) -> Vec<Point3> {
     for i in 0..=n {
         for j in 0..=(n - i) {
             let (u, v) = (i as Real / n as Real, j as Real / n as Real);
-            out.push(Point3::from(t[0].coords * (1.0 - u - v) + t[1].coords * u + t[2].coords * v));
+            out.push(Point3::from(
+                t[0].coords * (1.0 - u - v) + t[1].coords * u + t[2].coords * v,
+            ));
         }
     }
     out
 }
 
-fn recheck(name: &str, v: &Validated, part: &Part, station: &Station, params: &PlacementParams, p: &Placement) {
-    let Origin::Lean(lean) = &p.origin else { panic!("{name}: a pin placement leans") };
+fn recheck(
+    name: &str,
+    v: &Validated,
+    part: &Part,
+    station: &Station,
+    params: &PlacementParams,
+    p: &Placement,
+) {
+    let Origin::Lean(lean) = &p.origin else {
+        panic!("{name}: a pin placement leans")
+    };
     let (r, h) = (station.pin.radius, station.pin.height);
     let pose = &p.station_t_object;
     let com = pose * part.centre_of_mass;
-    assert!(com.y.abs() < 1e-9 && com.x > 0.0, "{name}: canonical yaw puts the centre of mass on +x");
+    assert!(
+        com.y.abs() < 1e-9 && com.x > 0.0,
+        "{name}: canonical yaw puts the centre of mass on +x"
+    );
     // Table contacts: re-derived from the posed mesh.
     let posed: Vec<Point3> = v.mesh.vertices.iter().map(|q| pose * q).collect();
     let on_table: Vec<&Point3> = posed.iter().filter(|q| q.z <= 1e-6).collect();
     assert!(on_table.len() >= 2, "{name}: stands on an edge");
     for c in &lean.table_contacts {
-        assert!(on_table.iter().any(|q| (*q - c).norm() < 1e-9), "{name}: table contact is a posed vertex");
+        assert!(
+            on_table.iter().any(|q| (*q - c).norm() < 1e-9),
+            "{name}: table contact is a posed vertex"
+        );
     }
     // The table edge's direction, for the pyramids (the stage aligns one generator with it).
-    let (first, last) = (lean.table_contacts[0], lean.table_contacts[lean.table_contacts.len() - 1]);
+    let (first, last) = (
+        lean.table_contacts[0],
+        lean.table_contacts[lean.table_contacts.len() - 1],
+    );
     let along = Vector3::new(last.x - first.x, last.y - first.y, 0.0).normalize();
     let mut contacts: Vec<Contact> = lean
         .table_contacts
         .iter()
-        .map(|&q| Contact { point: q, normal: Vector3::z(), tangent: along, friction: station.table_friction })
+        .map(|&q| Contact {
+            point: q,
+            normal: Vector3::z(),
+            tangent: along,
+            friction: station.table_friction,
+        })
         .collect();
     for c in &lean.pin_contacts {
         let d = c.x.hypot(c.y);
-        assert!((d - r).abs() < 1e-7, "{name}: pin contact at {d} m from the axis");
-        assert!(c.z >= -1e-9 && c.z <= h - params.pin_top_margin, "{name}: pin contact at z = {}", c.z);
+        assert!(
+            (d - r).abs() < 1e-7,
+            "{name}: pin contact at {d} m from the axis"
+        );
+        assert!(
+            c.z >= -1e-9 && c.z <= h - params.pin_top_margin,
+            "{name}: pin contact at z = {}",
+            c.z
+        );
         let normal = Vector3::new(c.x / d, c.y / d, 0.0);
-        contacts.push(Contact { point: *c, normal, tangent: Vector3::z(), friction: station.pin.friction });
+        contacts.push(Contact {
+            point: *c,
+            normal,
+            tangent: Vector3::z(),
+            friction: station.pin.friction,
+        });
     }
     // Forces: balance unit gravity at the centre of mass, each in its reduced friction cone.
     assert_eq!(lean.forces.len(), contacts.len());
@@ -70,17 +113,33 @@ fn recheck(name: &str, v: &Validated, part: &Part, station: &Station, params: &P
         let normal = force.dot(&c.normal);
         let tangential = (force - c.normal * normal).norm();
         assert!(normal >= -1e-12, "{name}: pulling contact");
-        assert!(tangential <= c.friction / params.pin_safety_factor * normal + 1e-12, "{name}: force outside its cone");
+        assert!(
+            tangential <= c.friction / params.pin_safety_factor * normal + 1e-12,
+            "{name}: force outside its cone"
+        );
     }
-    assert!(f.norm() < 1e-9 && t.norm() < 1e-9, "{name}: unbalanced by {} N, {} N m", f.norm(), t.norm());
-    assert!(lean.forces[lean.table_contacts.len()..].iter().any(|x| x.norm() > 1e-6), "{name}: the pin carries load");
+    assert!(
+        f.norm() < 1e-9 && t.norm() < 1e-9,
+        "{name}: unbalanced by {} N, {} N m",
+        f.norm(),
+        t.norm()
+    );
+    assert!(
+        lean.forces[lean.table_contacts.len()..]
+            .iter()
+            .any(|x| x.norm() > 1e-6),
+        "{name}: the pin carries load"
+    );
     // No penetration: every sample of every triangle above the table and outside the pin.
     for tri in &v.mesh.triangles {
         let corners = tri.map(|i| posed[i as usize]);
         for q in triangle_samples(&corners, 12) {
             assert!(q.z >= -1e-9, "{name}: below the table");
             if q.z <= h {
-                assert!(q.x.hypot(q.y) >= r - 1e-9, "{name}: inside the pin at {q:?}");
+                assert!(
+                    q.x.hypot(q.y) >= r - 1e-9,
+                    "{name}: inside the pin at {q:?}"
+                );
             }
         }
     }
@@ -90,10 +149,16 @@ fn recheck(name: &str, v: &Validated, part: &Part, station: &Station, params: &P
     let step = 0.01 * (MAX_FRICTION_DIVISOR - params.pin_safety_factor);
     assert!(k >= params.pin_safety_factor);
     let below = (k - 0.2 * step).max(1.0);
-    assert!(equilibrium_forces(&contacts, &com, part.size, 8, below).is_some(), "{name}: infeasible below its figure {k}");
+    assert!(
+        equilibrium_forces(&contacts, &com, part.size, 8, below).is_some(),
+        "{name}: infeasible below its figure {k}"
+    );
     if k < MAX_FRICTION_DIVISOR {
         let beyond = k + 2.0 * step;
-        assert!(equilibrium_forces(&contacts, &com, part.size, 8, beyond).is_none(), "{name}: feasible beyond {k}");
+        assert!(
+            equilibrium_forces(&contacts, &com, part.size, 8, beyond).is_none(),
+            "{name}: feasible beyond {k}"
+        );
     }
 }
 
@@ -105,7 +170,10 @@ fn every_pin_placement_holds_under_independent_rechecks() {
         let part = part_of(&v);
         let (placed, stats) = pin_placements(&part, &cell.station, &params);
         assert_eq!(stats.kept as usize, placed.len());
-        assert_eq!(stats.penetrating, 0, "{name}: the first contact never penetrates");
+        assert_eq!(
+            stats.penetrating, 0,
+            "{name}: the first contact never penetrates"
+        );
         if name != "screw" {
             assert!(!placed.is_empty(), "{name} can lean on the pin: {stats:?}");
         }
@@ -115,9 +183,17 @@ fn every_pin_placement_holds_under_independent_rechecks() {
         // No two kept placements are near-duplicates.
         for (i, a) in placed.iter().enumerate() {
             for b in &placed[..i] {
-                let dt = (a.station_t_object.translation.vector - b.station_t_object.translation.vector).norm();
-                let da = a.station_t_object.rotation.angle_to(&b.station_t_object.rotation);
-                assert!(dt >= params.pin_duplicate_distance || da >= params.pin_duplicate_angle.to_radians());
+                let dt = (a.station_t_object.translation.vector
+                    - b.station_t_object.translation.vector)
+                    .norm();
+                let da = a
+                    .station_t_object
+                    .rotation
+                    .angle_to(&b.station_t_object.rotation);
+                assert!(
+                    dt >= params.pin_duplicate_distance
+                        || da >= params.pin_duplicate_angle.to_radians()
+                );
             }
         }
     }
@@ -129,8 +205,12 @@ fn frictionless_supports_hold_nothing() {
     cell.station.table_friction = 0.0;
     cell.station.pin.friction = 0.0;
     for (name, v) in lean_solids() {
-        let (placed, stats) = pin_placements(&part_of(&v), &cell.station, &PlacementParams::default());
-        assert!(placed.is_empty(), "{name}: without friction nothing leans: {stats:?}");
+        let (placed, stats) =
+            pin_placements(&part_of(&v), &cell.station, &PlacementParams::default());
+        assert!(
+            placed.is_empty(),
+            "{name}: without friction nothing leans: {stats:?}"
+        );
         assert!(stats.candidates > 0);
     }
 }
@@ -141,12 +221,13 @@ fn results_do_not_depend_on_the_thread_count() {
     let v = star_prism(&el_outline(0.012), [0.006, 0.006], 0.012);
     let part = part_of(&v);
     let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| pin_placements(&part, &cell.station, &PlacementParams::default()))
     };
     let (a, b) = (run(1), run(3));
     assert_eq!(a.0, b.0);
     assert_eq!(a.1, b.1);
 }
-
-

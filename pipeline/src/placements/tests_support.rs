@@ -27,7 +27,11 @@ impl Rng {
     /// Uniform on the unit sphere.
     pub fn unit_vector(&mut self) -> Vector3 {
         loop {
-            let v = Vector3::new(self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0));
+            let v = Vector3::new(
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+            );
             let n = v.norm();
             if n > 0.1 && n <= 1.0 {
                 return v / n;
@@ -65,7 +69,10 @@ pub fn star_prism(outline: &[[Real; 2]], kernel: [Real; 2], depth: Real) -> Vali
         triangles.push([i, j, n + j]);
         triangles.push([i, n + j, n + i]);
     }
-    solid(Mesh { vertices, triangles })
+    solid(Mesh {
+        vertices,
+        triangles,
+    })
 }
 
 /// A solid of revolution about z made of stacked cylinders: `steps` are (radius, z_bottom,
@@ -99,27 +106,47 @@ pub fn stepped_cylinder(steps: &[(Real, Real, Real)], n: u32) -> Validated {
             triangles.push([lo + k, hi + k1, hi + k]);
         }
     }
-    solid(Mesh { vertices, triangles })
+    solid(Mesh {
+        vertices,
+        triangles,
+    })
 }
 
 /// The L outline of the tests: [0,3]x[0,1] and [0,1]x[0,3] in units of `s`.
 pub fn el_outline(s: Real) -> Vec<[Real; 2]> {
-    [[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [1.0, 1.0], [1.0, 3.0], [0.0, 3.0]]
-        .iter()
-        .map(|p| [p[0] * s, p[1] * s])
-        .collect()
+    [
+        [0.0, 0.0],
+        [3.0, 0.0],
+        [3.0, 1.0],
+        [1.0, 1.0],
+        [1.0, 3.0],
+        [0.0, 3.0],
+    ]
+    .iter()
+    .map(|p| [p[0] * s, p[1] * s])
+    .collect()
 }
 
 /// The T outline of the tests: a bar [0,3]x[2,3] over a stem [1,2]x[0,2], in units of `s`.
 pub fn tee_outline(s: Real) -> Vec<[Real; 2]> {
-    [[1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [3.0, 2.0], [3.0, 3.0], [0.0, 3.0], [0.0, 2.0], [1.0, 2.0]]
-        .iter()
-        .map(|p| [p[0] * s, p[1] * s])
-        .collect()
+    [
+        [1.0, 0.0],
+        [2.0, 0.0],
+        [2.0, 2.0],
+        [3.0, 2.0],
+        [3.0, 3.0],
+        [0.0, 3.0],
+        [0.0, 2.0],
+        [1.0, 2.0],
+    ]
+    .iter()
+    .map(|p| [p[0] * s, p[1] * s])
+    .collect()
 }
 
 /// The reference cell of `assets/cells/default.toml`.
 pub fn default_cell() -> regrasp_query::cell::Cell {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
     regrasp_query::cell::Cell::from_file(&path).expect("the default cell loads")
 }

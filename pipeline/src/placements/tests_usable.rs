@@ -19,7 +19,11 @@ fn random_grasps(rng: &mut Rng, n: usize, spread: Real) -> Vec<GraspRef> {
         .map(|i| GraspRef {
             id: GraspId(i as u32),
             object_t_tcp: Pose::new(
-                Vector3::new(rng.uniform(-spread, spread), rng.uniform(-spread, spread), rng.uniform(-spread, spread)),
+                Vector3::new(
+                    rng.uniform(-spread, spread),
+                    rng.uniform(-spread, spread),
+                    rng.uniform(-spread, spread),
+                ),
                 rng.unit_vector() * rng.uniform(0.0, std::f64::consts::PI),
             ),
             jaw_width: rng.uniform(0.0, 0.085),
@@ -55,16 +59,28 @@ fn robot_boxes(cell: &Cell, p: &Placement, g: &GraspRef) -> Vec<Obb> {
 /// How deep a point is inside a box (negative outside: minus the largest axis excess).
 fn depth(b: &Obb, q: &Point3) -> Real {
     let l = b.pose.inverse_transform_point(q);
-    (0..3).map(|i| b.half[i] - l[i].abs()).fold(Real::INFINITY, Real::min)
+    (0..3)
+        .map(|i| b.half[i] - l[i].abs())
+        .fold(Real::INFINITY, Real::min)
 }
 
 /// Brute-force depth of the worst sample of the robot's boxes in the support (and the table),
 /// positive when a sample is inside something.
-fn worst_penetration(cell: &Cell, p: &Placement, g: &GraspRef, params: &PlacementParams) -> (Real, Real) {
+fn worst_penetration(
+    cell: &Cell,
+    p: &Placement,
+    g: &GraspRef,
+    params: &PlacementParams,
+) -> (Real, Real) {
     let fixed: Vec<Obb> = match &p.origin {
         Origin::Grasp { jaw_width, .. } => {
             let tcp = super::gripper::station_t_fixed_tcp(cell);
-            let mut v: Vec<Obb> = cell.gripper.boxes(*jaw_width).iter().map(|b| b.transformed(&tcp)).collect();
+            let mut v: Vec<Obb> = cell
+                .gripper
+                .boxes(*jaw_width)
+                .iter()
+                .map(|b| b.transformed(&tcp))
+                .collect();
             v.push(super::gripper::mount_box(cell));
             v
         }
@@ -97,26 +113,52 @@ fn usable_grasps_are_collision_free_by_point_sampling() {
     let v = box_solid(0.03, 0.04, 0.05, Vector3::zeros());
     let part = part_of(&v);
     let mut placements = plane_placements(&part, &params).0;
-    placements.extend(pin_placements(&part, &cell.station, &params).0.into_iter().step_by(40));
+    placements.extend(
+        pin_placements(&part, &cell.station, &params)
+            .0
+            .into_iter()
+            .step_by(40),
+    );
     let fixed = random_grasps(&mut rng, 40, 0.01);
-    placements.extend(gripper_placements(&part, &cell, &fixed, &params).unwrap().0.into_iter().take(6));
+    placements.extend(
+        gripper_placements(&part, &cell, &fixed, &params)
+            .unwrap()
+            .0
+            .into_iter()
+            .take(6),
+    );
     let grasps = random_grasps(&mut rng, 150, 0.03);
     let (usable, stats) = usable_grasps(&cell, &placements, &grasps, &params).unwrap();
     assert_eq!(stats.usable as usize, usable.len());
-    assert_eq!(stats.pairs, stats.usable + stats.rejected_table + stats.rejected_support + stats.rejected_pads);
-    assert!(usable.windows(2).all(|w| w[0] < w[1]), "sorted by placement then grasp");
-    let ok: std::collections::BTreeSet<(u32, u32)> = usable.iter().map(|u| (u.placement, u.grasp)).collect();
+    assert_eq!(
+        stats.pairs,
+        stats.usable + stats.rejected_table + stats.rejected_support + stats.rejected_pads
+    );
+    assert!(
+        usable.windows(2).all(|w| w[0] < w[1]),
+        "sorted by placement then grasp"
+    );
+    let ok: std::collections::BTreeSet<(u32, u32)> =
+        usable.iter().map(|u| (u.placement, u.grasp)).collect();
     let mut seen = [0usize; 2];
     for (pi, p) in placements.iter().enumerate() {
         for (gi, g) in grasps.iter().enumerate() {
             let (worst, spacing) = worst_penetration(&cell, p, g, &params);
             if ok.contains(&(pi as u32, gi as u32)) {
-                assert!(worst <= 1e-9, "{:?} placement {pi} grasp {gi}: usable but a sample is {worst} m deep", p.support);
+                assert!(
+                    worst <= 1e-9,
+                    "{:?} placement {pi} grasp {gi}: usable but a sample is {worst} m deep",
+                    p.support
+                );
                 seen[0] += 1;
             } else if worst < 0.0 {
                 // Rejected without a sample inside: it must be the pads' clearance, or a contact
                 // finer than the sampling.
-                assert!(worst > -spacing - params.pad_clearance * 2.0, "{:?} placement {pi} grasp {gi}: rejected but {worst} m clear", p.support);
+                assert!(
+                    worst > -spacing - params.pad_clearance * 2.0,
+                    "{:?} placement {pi} grasp {gi}: rejected but {worst} m clear",
+                    p.support
+                );
                 seen[1] += 1;
             } else {
                 seen[1] += 1;
@@ -125,7 +167,12 @@ fn usable_grasps_are_collision_free_by_point_sampling() {
     }
     assert!(seen[0] > 100 && seen[1] > 100, "{seen:?}");
     for s in [Support::Plane, Support::Pin, Support::Gripper] {
-        assert!(usable.iter().any(|u| placements[u.placement as usize].support == s), "{s}: some grasp usable");
+        assert!(
+            usable
+                .iter()
+                .any(|u| placements[u.placement as usize].support == s),
+            "{s}: some grasp usable"
+        );
     }
 }
 
@@ -145,7 +192,10 @@ fn gripper_placements_hold_the_part_at_the_fixed_tcp_and_drop_deep_grasps() {
     ]));
     let grasp = |id, z: Real| GraspRef {
         id: GraspId(id),
-        object_t_tcp: Pose::from_parts(nalgebra::Translation3::new(0.0, 0.0, z), nalgebra::UnitQuaternion::from_rotation_matrix(&rot)),
+        object_t_tcp: Pose::from_parts(
+            nalgebra::Translation3::new(0.0, 0.0, z),
+            nalgebra::UnitQuaternion::from_rotation_matrix(&rot),
+        ),
         jaw_width: 0.03,
     };
     let grasps = [grasp(0, 0.0), grasp(1, 0.07)];
@@ -153,17 +203,33 @@ fn gripper_placements_hold_the_part_at_the_fixed_tcp_and_drop_deep_grasps() {
     assert_eq!(stats.rejected_mount, 1, "{stats:?}");
     assert_eq!(placed.len(), 1);
     let p = &placed[0];
-    assert_eq!(p.origin, Origin::Grasp { grasp: GraspId(1), jaw_width: 0.03 });
+    assert_eq!(
+        p.origin,
+        Origin::Grasp {
+            grasp: GraspId(1),
+            jaw_width: 0.03
+        }
+    );
     let tcp = p.station_t_object * grasps[1].object_t_tcp;
     let want = super::gripper::station_t_fixed_tcp(&cell);
     assert!((tcp.to_homogeneous() - want.to_homogeneous()).norm() < 1e-12);
     // Held 10 mm from its end, the bar reaches 15 cm up from the TCP and 10 mm down.
-    let low = v.mesh.vertices.iter().map(|q| (p.station_t_object * q).z).fold(Real::INFINITY, Real::min);
-    assert!((low - (cell.station.fixed_gripper.tcp_height - 0.01)).abs() < 1e-12, "{low}");
+    let low = v
+        .mesh
+        .vertices
+        .iter()
+        .map(|q| (p.station_t_object * q).z)
+        .fold(Real::INFINITY, Real::min);
+    assert!(
+        (low - (cell.station.fixed_gripper.tcp_height - 0.01)).abs() < 1e-12,
+        "{low}"
+    );
     // A bad jaw width is an error naming the grasp.
     let mut bad = grasps[1];
     bad.jaw_width = 0.2;
-    let e = gripper_placements(&part, &cell, &[bad], &params).unwrap_err().to_string();
+    let e = gripper_placements(&part, &cell, &[bad], &params)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("grasp 1") && e.contains("0.2"), "{e}");
 }
 
@@ -176,14 +242,21 @@ fn a_held_part_reaching_down_to_the_table_is_dropped() {
     // TCP, which is 0.25 m above the table.
     let v = box_solid(0.4, 0.01, 0.05, Vector3::zeros());
     let part = part_of(&v);
-    let object_r_tcp = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -std::f64::consts::FRAC_PI_4);
+    let object_r_tcp =
+        nalgebra::UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -std::f64::consts::FRAC_PI_4);
     let g = GraspRef {
         id: GraspId(0),
-        object_t_tcp: Pose::from_parts(nalgebra::Translation3::new(-0.195, 0.0, -0.02), object_r_tcp),
+        object_t_tcp: Pose::from_parts(
+            nalgebra::Translation3::new(-0.195, 0.0, -0.02),
+            object_r_tcp,
+        ),
         jaw_width: 0.01,
     };
     let (placed, stats) = gripper_placements(&part, &cell, &[g], &params).unwrap();
-    assert!(placed.is_empty() && stats.rejected_table == 1 && stats.rejected_mount == 0, "{stats:?}");
+    assert!(
+        placed.is_empty() && stats.rejected_table == 1 && stats.rejected_mount == 0,
+        "{stats:?}"
+    );
     // Shorter, it stays clear of everything.
     let short = box_solid(0.2, 0.01, 0.05, Vector3::new(-0.1, 0.0, 0.0));
     let (placed, stats) = gripper_placements(&part_of(&short), &cell, &[g], &params).unwrap();
@@ -200,15 +273,24 @@ fn place_orders_the_supports_and_does_not_depend_on_the_thread_count() {
     let fixed = random_grasps(&mut rng, 30, 0.01);
     let robot = random_grasps(&mut rng, 60, 0.03);
     let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| place(&part, &cell, &fixed, &robot, &params).unwrap())
     };
     let (a, b) = (run(1), run(2));
     assert_eq!(a, b);
     let order: Vec<Support> = a.placements.iter().map(|p| p.support).collect();
-    assert!(order.windows(2).all(|w| w[0] <= w[1]), "plane, then pin, then gripper");
+    assert!(
+        order.windows(2).all(|w| w[0] <= w[1]),
+        "plane, then pin, then gripper"
+    );
     let s = &a.stats;
-    assert_eq!(a.placements.len() as u64, s.plane.kept + s.pin.kept + s.gripper.kept);
+    assert_eq!(
+        a.placements.len() as u64,
+        s.plane.kept + s.pin.kept + s.gripper.kept
+    );
     assert_eq!(s.usable.pairs, (a.placements.len() * robot.len()) as u64);
     // A subset of the fixed grasps gives the matching subset of gripper placements and pairs.
     let half: Vec<GraspRef> = fixed.iter().step_by(2).copied().collect();
@@ -220,7 +302,11 @@ fn place_orders_the_supports_and_does_not_depend_on_the_thread_count() {
             .filter_map(|(i, p)| match p.origin {
                 Origin::Grasp { grasp, .. } => Some((
                     grasp,
-                    set.usable.iter().filter(|u| u.placement as usize == i).map(|u| u.grasp).collect(),
+                    set.usable
+                        .iter()
+                        .filter(|u| u.placement as usize == i)
+                        .map(|u| u.grasp)
+                        .collect(),
                 )),
                 _ => None,
             })
@@ -230,5 +316,8 @@ fn place_orders_the_supports_and_does_not_depend_on_the_thread_count() {
     for entry in grip(&c) {
         assert!(all.contains(&entry), "{:?}", entry.0);
     }
-    assert!(s.describe().iter().any(|(k, v)| *k == "usable.usable" && *v == a.usable.len() as u64));
+    assert!(s
+        .describe()
+        .iter()
+        .any(|(k, v)| *k == "usable.usable" && *v == a.usable.len() as u64));
 }

@@ -9,11 +9,11 @@
 //! yaw; the table and the pin are symmetric about the station's z axis, so any yaw gives the same.
 
 use super::collide::{aabb_overlap, obb_aabb, obb_vertical_cylinder};
-use regrasp_query::collide::obb_obb;
 use super::gripper::{mount_box, station_t_fixed_tcp};
 use super::{check_grasp, GraspRef, Origin, Placement, PlacementError, PlacementParams, Support};
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
+use regrasp_query::collide::obb_obb;
 use regrasp_query::math::{Matrix3, Point3, Pose, Real, Vector3};
 use regrasp_query::shapes::Obb;
 
@@ -64,7 +64,9 @@ pub(crate) fn swept_open_boxes(cell: &Cell) -> [Obb; 5] {
 fn hand(cell: &Cell, g: &GraspRef) -> Hand {
     let closed = cell.gripper.boxes(g.jaw_width);
     let open = swept_open_boxes(cell);
-    let boxes: [Obb; 10] = std::array::from_fn(|i| if i < 5 { closed[i] } else { open[i - 5] }.transformed(&g.object_t_tcp));
+    let boxes: [Obb; 10] = std::array::from_fn(|i| {
+        if i < 5 { closed[i] } else { open[i - 5] }.transformed(&g.object_t_tcp)
+    });
     let axes = boxes.map(|b| *b.pose.rotation.to_rotation_matrix().matrix());
     Hand { boxes, axes }
 }
@@ -73,23 +75,44 @@ fn hand(cell: &Cell, g: &GraspRef) -> Hand {
 enum Obstacle {
     None,
     Pin { radius: Real, height: Real },
-    Gripper { boxes: Vec<(Obb, (Point3, Point3))>, bounds: (Point3, Point3), pads: [Obb; 2] },
+    Gripper(Box<Fixed>),
+}
+
+/// The fixed gripper closed at a placement's jaw width, and its mount: each box with its bounds,
+/// the bounds of all, and the two pads.
+struct Fixed {
+    boxes: Vec<(Obb, (Point3, Point3))>,
+    bounds: (Point3, Point3),
+    pads: [Obb; 2],
 }
 
 fn obstacle(cell: &Cell, p: &Placement) -> Obstacle {
     match (p.support, &p.origin) {
-        (Support::Pin, _) => Obstacle::Pin { radius: cell.station.pin.radius, height: cell.station.pin.height },
+        (Support::Pin, _) => Obstacle::Pin {
+            radius: cell.station.pin.radius,
+            height: cell.station.pin.height,
+        },
         (Support::Gripper, Origin::Grasp { jaw_width, .. }) => {
             let tcp = station_t_fixed_tcp(cell);
-            let mut boxes: Vec<Obb> = cell.gripper.boxes(*jaw_width).iter().map(|b| b.transformed(&tcp)).collect();
+            let mut boxes: Vec<Obb> = cell
+                .gripper
+                .boxes(*jaw_width)
+                .iter()
+                .map(|b| b.transformed(&tcp))
+                .collect();
             let pads = [boxes[3], boxes[4]];
             boxes.push(mount_box(cell));
-            let boxes: Vec<(Obb, (Point3, Point3))> = boxes.iter().map(|b| (*b, obb_aabb(b))).collect();
+            let boxes: Vec<(Obb, (Point3, Point3))> =
+                boxes.iter().map(|b| (*b, obb_aabb(b))).collect();
             let mut bounds = boxes[0].1;
             for (_, (lo, hi)) in &boxes[1..] {
                 bounds = (bounds.0.inf(lo), bounds.1.sup(hi));
             }
-            Obstacle::Gripper { boxes, bounds, pads }
+            Obstacle::Gripper(Box::new(Fixed {
+                boxes,
+                bounds,
+                pads,
+            }))
         }
         _ => Obstacle::None,
     }
@@ -116,7 +139,9 @@ fn check(hand: &Hand, place: &Place, obstacle: &Obstacle, p: &PlacementParams) -
     let tz = place.pose.translation.vector.z;
     for (b, axes) in hand.boxes.iter().zip(&hand.axes) {
         let z = rz.dot(&b.pose.translation.vector.transpose()) + tz;
-        let reach: Real = (0..3).map(|i| b.half[i] * rz.dot(&axes.column(i).transpose()).abs()).sum();
+        let reach: Real = (0..3)
+            .map(|i| b.half[i] * rz.dot(&axes.column(i).transpose()).abs())
+            .sum();
         if z - reach <= p.grasp_table_clearance.max(0.0) {
             return Some(Reject::Table);
         }
@@ -139,19 +164,26 @@ fn check(hand: &Hand, place: &Place, obstacle: &Obstacle, p: &PlacementParams) -
                 .any(|i| aabb_overlap(&bounds(i), &pin) && obb_vertical_cylinder(&posed(i), r, h))
                 .then_some(Reject::Support)
         }
-        Obstacle::Gripper { boxes: fixed, bounds: all, pads } => {
+        Obstacle::Gripper(g) => {
+            let (fixed, all, pads) = (&g.boxes, &g.bounds, &g.pads);
             for i in 0..10 {
                 let bb = bounds(i);
                 if !aabb_overlap(&bb, all) {
                     continue;
                 }
                 let b = posed(i);
-                if fixed.iter().any(|(f, fb)| aabb_overlap(&bb, fb) && obb_obb::intersects(&b, f, 0.0)) {
+                if fixed
+                    .iter()
+                    .any(|(f, fb)| aabb_overlap(&bb, fb) && obb_obb::intersects(&b, f, 0.0))
+                {
                     return Some(Reject::Support);
                 }
             }
             // The closed pads (boxes 3 and 4) against the fixed pads, with the pad clearance.
-            let near = |i: usize| pads.iter().any(|f| obb_obb::intersects(&posed(i), f, p.pad_clearance));
+            let near = |i: usize| {
+                pads.iter()
+                    .any(|f| obb_obb::intersects(&posed(i), f, p.pad_clearance))
+            };
             (near(3) || near(4)).then_some(Reject::Pads)
         }
     }
@@ -178,19 +210,28 @@ pub fn usable_grasps(
         .enumerate()
         .map(|(pi, p)| {
             let obs = obstacle(cell, p);
-            let place = Place { pose: p.station_t_object, r: *p.station_t_object.rotation.to_rotation_matrix().matrix() };
+            let place = Place {
+                pose: p.station_t_object,
+                r: *p.station_t_object.rotation.to_rotation_matrix().matrix(),
+            };
             let mut counts = [0u64; 3];
             let mut ok = Vec::new();
             for (gi, h) in hands.iter().enumerate() {
                 match check(h, &place, &obs, params) {
-                    None => ok.push(Usable { placement: pi as u32, grasp: gi as u32 }),
+                    None => ok.push(Usable {
+                        placement: pi as u32,
+                        grasp: gi as u32,
+                    }),
                     Some(r) => counts[r as usize] += 1,
                 }
             }
             (ok, counts)
         })
         .collect();
-    let mut stats = UsableStats { pairs: (placements.len() * grasps.len()) as u64, ..Default::default() };
+    let mut stats = UsableStats {
+        pairs: (placements.len() * grasps.len()) as u64,
+        ..Default::default()
+    };
     let mut out = Vec::new();
     for (ok, c) in per {
         stats.rejected_table += c[0];

@@ -56,7 +56,12 @@ fn clip(p: &Point3, q: &Point3, lo: Real, hi: Real) -> Option<(Point3, Point3)> 
 }
 
 /// The slab segments of a posed mesh, sorted by decreasing `reach` (ties keep mesh order).
-pub fn slab_segments(verts: &[Point3], edges: &[[u32; 2]], triangles: &[[u32; 3]], h: Real) -> Vec<Segment> {
+pub fn slab_segments(
+    verts: &[Point3],
+    edges: &[[u32; 2]],
+    triangles: &[[u32; 3]],
+    h: Real,
+) -> Vec<Segment> {
     let mut out = Vec::new();
     let mut push = |a: Point3, b: Point3| {
         let reach = plane2d_norm(xy(&a)).max(plane2d_norm(xy(&b)));
@@ -100,11 +105,16 @@ pub fn first_contact(segs: &[Segment], dir: P2, r: Real, tol: Real) -> Option<(R
             break;
         }
         // Both ends more than r to the same side of the ray's line: no contact.
-        let (da, db) = (dir[0] * seg.a.y - dir[1] * seg.a.x, dir[0] * seg.b.y - dir[1] * seg.b.x);
+        let (da, db) = (
+            dir[0] * seg.a.y - dir[1] * seg.a.x,
+            dir[0] * seg.b.y - dir[1] * seg.b.x,
+        );
         if (da > r && db > r) || (da < -r && db < -r) {
             continue;
         }
-        let Some(s) = plane2d::ray_last_within(dir, xy(&seg.a), xy(&seg.b), r) else { continue };
+        let Some(s) = plane2d::ray_last_within(dir, xy(&seg.a), xy(&seg.b), r) else {
+            continue;
+        };
         if best.is_none_or(|b| s > b) {
             best = Some(s);
         }
@@ -167,7 +177,10 @@ pub fn clearance_to_axis(verts: &[Point3], triangles: &[[u32; 3]], axis: P2, h: 
             continue;
         }
         let shadow: Vec<P2> = poly.iter().map(xy).collect();
-        let hull: Vec<P2> = plane2d::convex_hull_2d(&shadow, 0.0).into_iter().map(|i| shadow[i]).collect();
+        let hull: Vec<P2> = plane2d::convex_hull_2d(&shadow, 0.0)
+            .into_iter()
+            .map(|i| shadow[i])
+            .collect();
         best = best.min(plane2d::convex_distance(&hull, axis));
     }
     best
@@ -199,15 +212,25 @@ mod tests {
     fn box_slides_onto_the_pin_face_first() {
         // A 4 x 2 x 1 cm box on the table, centred at the origin; the pin comes from +x.
         let b = box_solid(0.04, 0.02, 0.01, Vector3::new(0.0, 0.0, 0.005));
-        let mut edges: Vec<[u32; 2]> = b.mesh.triangles.iter()
+        let mut edges: Vec<[u32; 2]> = b
+            .mesh
+            .triangles
+            .iter()
             .flat_map(|t| (0..3).map(move |i| [t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3])]))
             .collect();
         edges.sort_unstable();
         edges.dedup();
         let segs = slab_segments(&b.mesh.vertices, &edges, &b.mesh.triangles, 0.08);
         let (s, pts) = first_contact(&segs, [1.0, 0.0], 0.008, 1e-9).unwrap();
-        assert!((s - 0.028).abs() < 1e-12, "face at x = 0.02 plus the radius: {s}");
-        assert!(pts.iter().all(|p| (p.x - 0.02).abs() < 1e-12 && p.y.abs() < 1e-12), "{pts:?}");
+        assert!(
+            (s - 0.028).abs() < 1e-12,
+            "face at x = 0.02 plus the radius: {s}"
+        );
+        assert!(
+            pts.iter()
+                .all(|p| (p.x - 0.02).abs() < 1e-12 && p.y.abs() < 1e-12),
+            "{pts:?}"
+        );
         assert!(pts.len() >= 2, "the vertical face touches along a line");
         let clear = clearance_to_axis(&b.mesh.vertices, &b.mesh.triangles, [s, 0.0], 0.08);
         assert!((clear - 0.008).abs() < 1e-12);
@@ -217,11 +240,22 @@ mod tests {
         let corner = [0.02, 0.01];
         let dist = ((s * d[0] - corner[0]).powi(2) + (s * d[1] - corner[1]).powi(2)).sqrt();
         assert!(dist >= 0.008 - 1e-12);
-        assert!(clearance_to_axis(&b.mesh.vertices, &b.mesh.triangles, [s * d[0], s * d[1]], 0.08) >= 0.008 - 1e-12);
+        assert!(
+            clearance_to_axis(
+                &b.mesh.vertices,
+                &b.mesh.triangles,
+                [s * d[0], s * d[1]],
+                0.08
+            ) >= 0.008 - 1e-12
+        );
         assert!(!pts.is_empty());
         // A pin lower than the box still meets it; one that passes beside it does not.
         assert!(first_contact(&segs, [0.0, -1.0], 0.008, 1e-9).is_some());
-        let far = Segment { a: Point3::new(1.0, 1.0, 0.0), b: Point3::new(1.0, 2.0, 0.0), reach: 5f64.sqrt() };
+        let far = Segment {
+            a: Point3::new(1.0, 1.0, 0.0),
+            b: Point3::new(1.0, 2.0, 0.0),
+            reach: 5f64.sqrt(),
+        };
         assert!(first_contact(&[far], [1.0, 0.0], 0.008, 1e-9).is_none());
     }
 }

@@ -32,13 +32,22 @@ pub struct Contact {
 /// every friction coefficient divided by `divisor`, or `None` when there are none.
 ///
 /// `sides` is the number of edges of each friction pyramid, `size` the torque scale (m).
-pub fn equilibrium_forces(contacts: &[Contact], com: &Point3, size: Real, sides: usize, divisor: Real) -> Option<Vec<Vector3>> {
+pub fn equilibrium_forces(
+    contacts: &[Contact],
+    com: &Point3,
+    size: Real,
+    sides: usize,
+    divisor: Real,
+) -> Option<Vec<Vector3>> {
     let (residual, forces) = least_squares_forces(contacts, com, size, sides, divisor)?;
     if residual > BALANCE_TOLERANCE {
         return None;
     }
     let check = balance(contacts, com, &forces);
-    let in_cones = contacts.iter().zip(&forces).all(|(c, f)| cone_excess(c, f, divisor) <= 1e-12);
+    let in_cones = contacts
+        .iter()
+        .zip(&forces)
+        .all(|(c, f)| cone_excess(c, f, divisor) <= 1e-12);
     (check.0 <= 1e-9 && check.1 <= 1e-9 * size && in_cones).then_some(forces)
 }
 
@@ -75,7 +84,11 @@ pub fn least_squares_forces(
     let b = DVector::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
     let sol = nnls(&a, &b);
     let forces: Vec<Vector3> = (0..contacts.len())
-        .map(|i| (0..sides).map(|k| gens[i * sides + k] * sol.x[i * sides + k]).sum())
+        .map(|i| {
+            (0..sides)
+                .map(|k| gens[i * sides + k] * sol.x[i * sides + k])
+                .sum()
+        })
         .collect();
     Some((sol.residual, forces))
 }
@@ -103,7 +116,14 @@ pub fn cone_excess(c: &Contact, f: &Vector3, divisor: Real) -> Real {
 /// The largest divisor of every friction coefficient, between `known` (feasible) and `cap`, at
 /// which equilibrium still holds: bisection to 1 % of the interval, feasibility being monotone in
 /// the divisor (the cones shrink as it grows).
-pub fn largest_divisor(contacts: &[Contact], com: &Point3, size: Real, sides: usize, known: Real, cap: Real) -> Real {
+pub fn largest_divisor(
+    contacts: &[Contact],
+    com: &Point3,
+    size: Real,
+    sides: usize,
+    known: Real,
+    cap: Real,
+) -> Real {
     if equilibrium_forces(contacts, com, size, sides, cap).is_some() {
         return cap;
     }
@@ -124,12 +144,21 @@ mod tests {
     use super::*;
 
     fn table(p: [Real; 3], mu: Real) -> Contact {
-        Contact { point: Point3::from(p), normal: Vector3::z(), tangent: Vector3::y(), friction: mu }
+        Contact {
+            point: Point3::from(p),
+            normal: Vector3::z(),
+            tangent: Vector3::y(),
+            friction: mu,
+        }
     }
 
     #[test]
     fn a_block_on_three_table_points_needs_the_com_inside_their_triangle() {
-        let feet = [table([0.0, 0.0, 0.0], 0.5), table([0.1, 0.0, 0.0], 0.5), table([0.0, 0.1, 0.0], 0.5)];
+        let feet = [
+            table([0.0, 0.0, 0.0], 0.5),
+            table([0.1, 0.0, 0.0], 0.5),
+            table([0.0, 0.1, 0.0], 0.5),
+        ];
         let f = equilibrium_forces(&feet, &Point3::new(0.02, 0.03, 0.05), 0.1, 8, 1.0).unwrap();
         let (rf, rt) = balance(&feet, &Point3::new(0.02, 0.03, 0.05), &f);
         assert!(rf < 1e-9 && rt < 1e-10);
@@ -144,15 +173,26 @@ mod tests {
             let a = deg.to_radians();
             let need = 1.0 / (2.0 * a.tan());
             let com = Point3::new(0.5 * a.cos(), 0.0, 0.5 * a.sin());
-            let wall = |mu| Contact { point: Point3::new(0.0, 0.0, a.sin()), normal: Vector3::x(), tangent: Vector3::z(), friction: mu };
+            let wall = |mu| Contact {
+                point: Point3::new(0.0, 0.0, a.sin()),
+                normal: Vector3::x(),
+                tangent: Vector3::z(),
+                friction: mu,
+            };
             // Two floor points side by side so the ladder cannot roll about its own axis.
             let foot = |mu, y| table([a.cos(), y, 0.0], mu);
             let with = |mu: Real| vec![foot(mu, -0.05), foot(mu, 0.05), wall(0.0)];
             let com = Point3::new(com.x, 0.0, com.z);
             // The pyramid's inscribed radius is mu cos(pi/8) in the worst direction; here the
             // friction acts along a generator (t1 = y, t2 = -x at k = 2), so mu is exact.
-            assert!(equilibrium_forces(&with(need * 1.01), &com, 1.0, 8, 1.0).is_some(), "{deg}");
-            assert!(equilibrium_forces(&with(need * 0.99), &com, 1.0, 8, 1.0).is_none(), "{deg}");
+            assert!(
+                equilibrium_forces(&with(need * 1.01), &com, 1.0, 8, 1.0).is_some(),
+                "{deg}"
+            );
+            assert!(
+                equilibrium_forces(&with(need * 0.99), &com, 1.0, 8, 1.0).is_none(),
+                "{deg}"
+            );
             let k = largest_divisor(&with(need * 2.0), &com, 1.0, 8, 1.0, 10.0);
             assert!((k - 2.0).abs() < 0.1, "{deg}: {k}");
         }

@@ -93,27 +93,43 @@ impl PinStats {
 /// The pin placements of `part` at the station's pin, in enumeration order.
 ///
 /// Parallel over (facet, edge) pairs; the result does not depend on the number of threads.
-pub fn pin_placements(part: &Part, station: &Station, params: &PlacementParams) -> (Vec<Placement>, PinStats) {
+pub fn pin_placements(
+    part: &Part,
+    station: &Station,
+    params: &PlacementParams,
+) -> (Vec<Placement>, PinStats) {
     let pairs: Vec<(u32, u32)> = part
         .facets
         .iter()
         .enumerate()
         .flat_map(|(f, facet)| {
-            (0..facet.polygon.len() as u32).filter(move |&k| facet.neighbours[k as usize].is_some()).map(move |k| (f as u32, k))
+            (0..facet.polygon.len() as u32)
+                .filter(move |&k| facet.neighbours[k as usize].is_some())
+                .map(move |k| (f as u32, k))
         })
         .collect();
-    let results: Vec<(Vec<Placement>, PinStats)> =
-        pairs.par_iter().map(|&(f, k)| lean_on_edge(part, station, params, f, k)).collect();
-    let mut stats = PinStats { edges: pairs.len() as u64, ..Default::default() };
+    let results: Vec<(Vec<Placement>, PinStats)> = pairs
+        .par_iter()
+        .map(|&(f, k)| lean_on_edge(part, station, params, f, k))
+        .collect();
+    let mut stats = PinStats {
+        edges: pairs.len() as u64,
+        ..Default::default()
+    };
     let mut kept: Vec<Placement> = Vec::new();
     let max_angle = params.pin_duplicate_angle.to_radians();
     for (found, s) in results {
         stats.add(&s);
         for p in found {
             let dup = kept.iter().any(|q| {
-                let dt = (p.station_t_object.translation.vector - q.station_t_object.translation.vector).norm();
+                let dt = (p.station_t_object.translation.vector
+                    - q.station_t_object.translation.vector)
+                    .norm();
                 dt < params.pin_duplicate_distance
-                    && p.station_t_object.rotation.angle_to(&q.station_t_object.rotation) < max_angle
+                    && p.station_t_object
+                        .rotation
+                        .angle_to(&q.station_t_object.rotation)
+                        < max_angle
             });
             if dup {
                 stats.duplicates += 1;
@@ -127,11 +143,19 @@ pub fn pin_placements(part: &Part, station: &Station, params: &PlacementParams) 
 }
 
 /// All kept candidates of one (facet, edge) pair.
-fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32, k: u32) -> (Vec<Placement>, PinStats) {
+fn lean_on_edge(
+    part: &Part,
+    station: &Station,
+    params: &PlacementParams,
+    f: u32,
+    k: u32,
+) -> (Vec<Placement>, PinStats) {
     let mut stats = PinStats::default();
     let mut out = Vec::new();
     let facet = &part.facets[f as usize];
-    let Some(g_index) = facet.neighbours[k as usize] else { return (out, stats) };
+    let Some(g_index) = facet.neighbours[k as usize] else {
+        return (out, stats);
+    };
     let nf = facet.normal;
     let ng = part.facets[g_index as usize].normal;
     let dihedral = nf.dot(&ng).clamp(-1.0, 1.0).acos();
@@ -140,7 +164,10 @@ fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32
         return (out, stats);
     }
     let corners = facet.corners(&part.hull);
-    let (a, b) = (corners[k as usize], corners[(k as usize + 1) % corners.len()]);
+    let (a, b) = (
+        corners[k as usize],
+        corners[(k as usize + 1) % corners.len()],
+    );
     let edge = (b - a).normalize();
     let towards = (ng - nf * ng.dot(&nf)).normalize();
     let (pin, h) = (&station.pin, station.pin.height);
@@ -154,7 +181,12 @@ fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32
         let down = nf * tilt.cos() + towards * tilt.sin();
         let q = rotation_edge_down(&edge, &down);
         let rc = q * c.coords;
-        let lowest = part.hull.points.iter().map(|p| down.dot(&p.coords)).fold(Real::NEG_INFINITY, Real::max);
+        let lowest = part
+            .hull
+            .points
+            .iter()
+            .map(|p| down.dot(&p.coords))
+            .fold(Real::NEG_INFINITY, Real::max);
         let lean = Pose::from_parts(nalgebra::Translation3::new(-rc.x, -rc.y, lowest), q);
         let com = lean * c;
         let side = (lean * a).y;
@@ -165,7 +197,13 @@ fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32
         // The part falls away from the edge, towards its centre of mass: w = sign(0 - side) y.
         let w = -side.signum();
         let verts: Vec<Point3> = part.mesh.vertices.iter().map(|p| lean * p).collect();
-        let table: Vec<Point3> = part.hull.points.iter().map(|p| lean * p).filter(|p| p.z <= TABLE_CONTACT).collect();
+        let table: Vec<Point3> = part
+            .hull
+            .points
+            .iter()
+            .map(|p| lean * p)
+            .filter(|p| p.z <= TABLE_CONTACT)
+            .collect();
         let segs = contact::slab_segments(&verts, &part.edges, &part.mesh.triangles, h);
         for azimuth in params.azimuths() {
             stats.candidates += 1;
@@ -182,26 +220,45 @@ fn lean_on_edge(part: &Part, station: &Station, params: &PlacementParams, f: u32
             // Pyramids aligned with the geometry: along the table edge (+x here), along the pin axis.
             let mut contacts: Vec<Contact> = table
                 .iter()
-                .map(|&p| Contact { point: p, normal: Vector3::z(), tangent: Vector3::x(), friction: station.table_friction })
+                .map(|&p| Contact {
+                    point: p,
+                    normal: Vector3::z(),
+                    tangent: Vector3::x(),
+                    friction: station.table_friction,
+                })
                 .collect();
             for p in &touch {
                 let n = Vector3::new(p.x - axis.x, p.y - axis.y, 0.0).normalize();
-                contacts.push(Contact { point: *p, normal: n, tangent: Vector3::z(), friction: pin.friction });
+                contacts.push(Contact {
+                    point: *p,
+                    normal: n,
+                    tangent: Vector3::z(),
+                    friction: pin.friction,
+                });
             }
             let safety = params.pin_safety_factor;
             let Some(forces) = equilibrium_forces(&contacts, &com, part.size, sides, safety) else {
                 stats.unstable += 1;
                 continue;
             };
-            let clear = contact::clearance_to_axis(&verts, &part.mesh.triangles, [axis.x, axis.y], h);
+            let clear =
+                contact::clearance_to_axis(&verts, &part.mesh.triangles, [axis.x, axis.y], h);
             if clear < pin.radius - 1e-9 || verts.iter().any(|p| p.z < -1e-9) {
                 stats.penetrating += 1;
                 continue;
             }
-            let divisor = largest_divisor(&contacts, &com, part.size, sides, safety, MAX_FRICTION_DIVISOR);
+            let divisor = largest_divisor(
+                &contacts,
+                &com,
+                part.size,
+                sides,
+                safety,
+                MAX_FRICTION_DIVISOR,
+            );
             // Pin at the origin, then the projected centre of mass turned onto +x.
             let yaw = -(-dir[1]).atan2(-dir[0]);
-            let place = Pose::rotation(Vector3::z() * yaw) * Pose::translation(-axis.x, -axis.y, 0.0);
+            let place =
+                Pose::rotation(Vector3::z() * yaw) * Pose::translation(-axis.x, -axis.y, 0.0);
             out.push(Placement {
                 support: Support::Pin,
                 station_t_object: place * lean,
