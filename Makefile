@@ -71,7 +71,7 @@ demo: $(call STAMP,graph)
 	$(BIN)/query inspect --db $(DATA)/regrasp.sqlite --object el
 	@# Exit code 2 means "no plan" (the JSON says why): still a successful demo.
 	$(BIN)/query plan --db $(DATA)/regrasp.sqlite --cell $(CELL) --object el --supports plane,gripper \
-	  --k 24 --start 0,0.5,0.0,0.0 --goal 1,0.5,0.0,1.57 --pretty || test $$? -eq 2
+	  --k 24 --start 2,0.5,0.0,0.0 --goal 3,0.5,0.0,1.57 --pretty || test $$? -eq 2
 
 # Pictures under $(DATA)/render/<object>/: grasps, the k = 24 representatives (once clustered) and
 # the placements on each support (once placed). Cheap, so it always reruns.

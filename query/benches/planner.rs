@@ -2,7 +2,8 @@
 //! `data/regrasp.sqlite` and prints latency (median, p99, max), success rate and the lazy work.
 //!
 //! Run: `cargo bench -p regrasp-query --bench planner`. Skips with a message when the database
-//! is absent (`make graph` writes it). Environment: `REGRASP_BENCH_TASKS` (default 10000),
+//! is absent (`make graph` writes it). Environment: `REGRASP_BENCH_DB` (another database),
+//! `REGRASP_BENCH_TASKS` (default 10000),
 //! `REGRASP_BENCH_OBJECTS` (comma-separated names; default every object), `REGRASP_BENCH_K`
 //! (default 24). Targets: median < 1 ms, p99 < 10 ms per query with a warm cache.
 
@@ -22,7 +23,7 @@ fn quantile(sorted: &[f64], f: f64) -> f64 {
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let db = root.join("data/regrasp.sqlite");
+    let db = std::env::var("REGRASP_BENCH_DB").map(Into::into).unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
     let cell = root.join("assets/cells/default.toml");
     if !db.is_file() {
         println!("planner bench: skipped, {} is absent (run `make graph`)", db.display());
@@ -43,8 +44,8 @@ fn main() {
     };
     println!("planner bench: {n} seeded random tasks per object and support set, k = {k}, {}", db.display());
     println!(
-        "{:<10} {:<22} {:>9} {:>9} {:>10} {:>10} {:>10} {:>8} {:>9} {:>9}",
-        "object", "supports", "load ms", "success", "median us", "p99 us", "max us", "regrasp", "lazy/q", "searches"
+        "{:<10} {:<22} {:>9} {:>9} {:>10} {:>10} {:>10} {:>12} {:>9} {:>9} {:>9}",
+        "object", "supports", "load ms", "success", "median us", "p99 us", "max us", "found med us", "regrasps", "lazy/q", "searches"
     );
     let mut all: Vec<(SupportSet, Vec<f64>)> = SupportSet::PAPER.iter().map(|s| (*s, Vec::new())).collect();
     for name in &objects {
@@ -61,6 +62,7 @@ fn main() {
             let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
             let (mut found, mut regrasps, mut lazy, mut searches) = (0usize, 0u64, 0u64, 0u64);
             let mut lat = Vec::with_capacity(tasks.len());
+            let mut found_lat = Vec::new();
             for task in &tasks {
                 let req = PlanRequest { object: name.clone(), supports: *set, k, start: task.start, goal: task.goal };
                 let t = Instant::now();
@@ -69,20 +71,23 @@ fn main() {
                 lazy += plan.timing.lazy_checks as u64;
                 searches += plan.timing.re_searches as u64 + 1;
                 if plan.found {
+                    found_lat.push(*lat.last().unwrap());
                     found += 1;
                     regrasps += plan.regrasps.unwrap_or(0) as u64;
                 }
             }
             pooled.extend(&lat);
             lat.sort_by(f64::total_cmp);
+            found_lat.sort_by(f64::total_cmp);
             let q = tasks.len().max(1) as f64;
             println!(
-                "{name:<10} {:<22} {load_ms:>9.2} {:>8.1}% {:>10.1} {:>10.1} {:>10.1} {:>8.2} {:>9.1} {:>9.2}",
+                "{name:<10} {:<22} {load_ms:>9.2} {:>8.1}% {:>10.1} {:>10.1} {:>10.1} {:>12.1} {:>9.2} {:>9.1} {:>9.2}",
                 set.name(),
                 100.0 * found as f64 / q,
                 quantile(&lat, 0.5),
                 quantile(&lat, 0.99),
                 quantile(&lat, 1.0),
+                quantile(&found_lat, 0.5),
                 regrasps as f64 / found.max(1) as f64,
                 lazy as f64 / q,
                 searches as f64 / q

@@ -103,8 +103,12 @@ pub struct Plan {
     pub k: u32,
     /// Intermediate placements used (0: one direct pick and place); `None` when not found.
     pub regrasps: Option<u32>,
-    /// The motion cost (sum over transfers of the lift-to-lift joint distance, rad).
-    pub cost: Option<f64>,
+    /// IK branch changes between consecutive arm configurations (the tie-breaking cost, see
+    /// `planner::cost`).
+    pub branch_changes: Option<u32>,
+    /// Joint travel: the sum of joint-space distances between consecutive configurations
+    /// (approach, grasp, lift of each pick; lift, grasp, approach of each place), rad.
+    pub joint_travel: Option<f64>,
     /// The steps in order: pick, place, pick, place, ...
     pub steps: Vec<Step>,
     /// Why there is no plan (when not found).
@@ -156,7 +160,8 @@ mod tests {
             supports: "plane+gripper".into(),
             k: 24,
             regrasps: Some(0),
-            cost: Some(1.5),
+            branch_changes: Some(1),
+            joint_travel: Some(1.5),
             steps: vec![step],
             reason: None,
             reason_code: None,

@@ -44,7 +44,7 @@ fn inspect_lists_placements_and_degrees() {
     let (code, out, err) = query(&["inspect", "--db", f.path.to_str().unwrap(), "--object", "bar"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("16 grasps, 7 placements, k in [0, 3, 6]"), "{out}");
-    assert!(out.lines().any(|l| l.trim_start().starts_with("plane") && l.contains("6 placements [0, 1, 2, 3, 4, 5]")), "{out}");
+    assert!(out.lines().any(|l| l.trim_start().starts_with("plane") && l.contains("6 placements [0-5]")), "{out}");
     assert!(out.lines().any(|l| l.trim_start().starts_with("gripper") && l.contains("1 placements [6]")), "{out}");
     // plane+gripper at k = 0: 24 plane nodes and the gripper node.
     assert!(out.lines().any(|l| l.split_whitespace().take(3).collect::<Vec<_>>() == ["plane+gripper", "0", "25"]), "{out}");

@@ -265,7 +265,7 @@ fn repeated_queries_give_identical_plans_from_the_cache() {
     let a = p.plan(&r).unwrap();
     let b = p.plan(&r).unwrap();
     assert!(!a.timing.cached && b.timing.cached);
-    assert_eq!((a.found, &a.steps, a.regrasps, a.cost), (b.found, &b.steps, b.regrasps, b.cost));
+    assert_eq!((a.found, &a.steps, a.regrasps, a.branch_changes), (b.found, &b.steps, b.regrasps, b.branch_changes));
 }
 
 #[test]

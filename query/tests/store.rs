@@ -72,27 +72,22 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
             for node in &g.nodes {
                 assert_eq!(node.options.iter().map(|o| o.grasp.0).collect::<Vec<_>>(), feasible(node.id));
             }
-            // Edges: every pair of graph nodes sharing a feasible grasp of k, with those grasps.
-            let mut count = 0;
+            // Neighbours: the nodes sharing a feasible grasp of k, which is what the pipeline's
+            // edges table stores (edges whose two supports are in the set).
+            let mask = regrasp_query::store::support_mask(set);
+            let mut st = sql.prepare("SELECT node_a, node_b FROM edges WHERE k = ?1 AND (mask & ?2) = mask").unwrap();
+            let stored: std::collections::BTreeSet<(u32, u32)> =
+                st.query_map(rusqlite::params![k, mask], |r| Ok((r.get(0)?, r.get(1)?))).unwrap().map(Result::unwrap).collect();
+            let mut walked = std::collections::BTreeSet::new();
             for (i, a) in g.nodes.iter().enumerate() {
-                for b in &g.nodes[i + 1..] {
-                    let fb = feasible(b.id);
-                    let shared: Vec<u32> = feasible(a.id).into_iter().filter(|x| fb.contains(x)).collect();
-                    let edge = g.adjacency[i].iter().find(|(v, _)| g.nodes[*v as usize].id == b.id);
-                    match edge {
-                        None => assert!(shared.is_empty(), "missing edge {}-{}", a.id, b.id),
-                        Some(&(_, e)) => {
-                            count += 1;
-                            let mut got: Vec<u32> = g.edges[e as usize].grasps.iter().map(|x| x.grasp.0).collect();
-                            got.sort_unstable();
-                            assert_eq!(got, shared);
-                            let costs: Vec<f64> = g.edges[e as usize].grasps.iter().map(|x| x.cost).collect();
-                            assert!(costs.windows(2).all(|w| w[0] <= w[1]), "cheapest first");
-                        }
-                    }
+                let fa = feasible(a.id);
+                for v in g.neighbours(i as u32) {
+                    let b = &g.nodes[v as usize];
+                    assert!(feasible(b.id).iter().any(|x| fa.contains(x)), "{}-{} share no grasp", a.id, b.id);
+                    walked.insert((a.id.min(b.id), a.id.max(b.id)));
                 }
             }
-            assert_eq!(count, g.edges.len());
+            assert_eq!(walked, stored, "{} k {k}", set.name());
             // Candidates of plane placements: usable grasps in the k set.
             for p in 0..6u32 {
                 let mut st = sql.prepare("SELECT grasp_id FROM placement_grasps WHERE placement_id = ?1 ORDER BY grasp_id").unwrap();

@@ -124,7 +124,7 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
     println!("object {name}: {} grasps, {} placements, k in {:?}", object.grasps.len(), object.placements.len(), object.ks);
     for s in Support::ALL {
         let ids: Vec<usize> = (0..object.placements.len()).filter(|&i| object.placements[i].support == s).collect();
-        println!("  {:<8} {:>4} placements {:?}", s.name(), ids.len(), ids);
+        println!("  {:<8} {:>4} placements {}", s.name(), ids.len(), ranges(&ids));
     }
     println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
     for set in SupportSet::PAPER {
@@ -140,6 +140,21 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Ascending ids as runs: "[0, 1, 2, 5]" becomes "[0-2, 5]".
+fn ranges(ids: &[usize]) -> String {
+    let mut runs: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < ids.len() {
+        let mut j = i;
+        while j + 1 < ids.len() && ids[j + 1] == ids[j] + 1 {
+            j += 1;
+        }
+        runs.push(if j > i { format!("{}-{}", ids[i], ids[j]) } else { ids[i].to_string() });
+        i = j + 1;
+    }
+    format!("[{}]", runs.join(", "))
 }
 
 /// The node count and the degrees of the nodes with at least one edge, for a support mask and k.

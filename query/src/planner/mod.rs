@@ -7,8 +7,8 @@
 //!    grasps of their plane placement in the k set (`placement_grasps`, valid wherever the
 //!    placement sits on the table); whether the arm can actually pick there is checked lazily,
 //!    only for the grasps a found path uses, and remembered for the rest of the query.
-//! 3. The search minimises the number of regrasps, then the motion cost (`cost`), assuming
-//!    unchecked start and goal grasps feasible at no cost.
+//! 3. The search minimises the number of regrasps, then the IK branch changes (`cost`),
+//!    assuming unchecked start and goal grasps feasible with no change.
 //! 4. The found path is validated step by step (`validate`); any failing option is ruled out
 //!    and the search runs again. Only a validated plan is returned.
 //! 5. When no path remains, the reason is found by checking the remaining candidates: start
@@ -111,7 +111,8 @@ impl<C: PickCheck> Planner<C> {
             supports: req.supports.name(),
             k: req.k,
             regrasps: None,
-            cost: None,
+            branch_changes: None,
+            joint_travel: None,
             steps: Vec::new(),
             reason: None,
             reason_code: None,
@@ -140,7 +141,8 @@ impl<C: PickCheck> Planner<C> {
             if let Some(steps) = steps {
                 plan.found = true;
                 plan.regrasps = Some(path.hops.len() as u32 - 1);
-                plan.cost = Some(steps.chunks(2).map(|s| cost::joint_distance(&s[0].lift_joints, &s[1].lift_joints)).sum());
+                plan.branch_changes = Some(steps.windows(2).filter(|w| w[0].branch != w[1].branch).count() as u32);
+                plan.joint_travel = Some(joint_travel(&steps));
                 plan.steps = steps;
                 break;
             }
@@ -150,6 +152,18 @@ impl<C: PickCheck> Planner<C> {
         plan.timing = timing;
         Ok(plan)
     }
+}
+
+/// The joint travel of a plan's configuration sequence, rad.
+fn joint_travel(steps: &[crate::plan::Step]) -> f64 {
+    let seq: Vec<&[f64; 6]> = steps
+        .iter()
+        .flat_map(|s| match s.action {
+            crate::plan::Action::Pick => [&s.approach_joints, &s.joints, &s.lift_joints],
+            crate::plan::Action::Place => [&s.lift_joints, &s.joints, &s.approach_joints],
+        })
+        .collect();
+    seq.windows(2).map(|w| cost::joint_distance(w[0], w[1])).sum()
 }
 
 /// The start or goal of a request: its placement checked, its candidates from the graph.
@@ -194,11 +208,10 @@ fn classify<C: PickCheck>(ctx: &Ctx<C>, start: &mut End, goal: &mut End, timing:
     (
         FailureCode::Disconnected,
         format!(
-            "graph disconnected: start and goal are both reachable, but no sequence of station placements of {} at k = {} connects them ({} station nodes, {} edges)",
+            "graph disconnected: start and goal are both reachable, but no sequence of station placements of {} at k = {} connects them ({} station nodes)",
             g.supports.name(),
             g.k,
-            g.nodes.len(),
-            g.edges.len()
+            g.nodes.len()
         ),
     )
 }

@@ -1,23 +1,23 @@
 //! The search against exhaustive enumeration on small random graphs.
 
 use super::checker::CheckedPick;
-use super::cost::transfer_cost;
 use super::ends::{End, Status};
 use super::search::{search, Removed, Vertex};
 use super::tasks::SplitMix64;
 use crate::ids::{GraspId, PlacementId};
 use crate::kinematics::Branch;
 use crate::math::Pose;
-use crate::store::{EdgeData, EdgeGrasp, Graph, Motion, StationNode, StationOption};
+use crate::store::{Graph, Motion, StationNode, StationOption};
 use crate::support::{Support, SupportSet};
 
 fn motion(rng: &mut SplitMix64) -> Motion {
     let q = |rng: &mut SplitMix64| std::array::from_fn(|_| rng.unit() * 2.0 - 1.0);
-    Motion { branch: Branch::from_index(0).unwrap(), approach: q(rng), grasp: q(rng), lift: q(rng) }
+    let branch = Branch::from_index(rng.below(3) as u8).unwrap();
+    Motion { branch, approach: q(rng), grasp: q(rng), lift: q(rng) }
 }
 
-/// A random graph of `n` nodes over `grasps` grasps; `drop_edge` leaves one stored edge out.
-fn graph(rng: &mut SplitMix64, n: usize, grasps: usize, drop_edge: bool) -> Graph {
+/// A random graph of `n` nodes over `grasps` grasps.
+fn graph(rng: &mut SplitMix64, n: usize, grasps: usize) -> Graph {
     let mut options = Vec::new();
     for _ in 0..n {
         let mut o = Vec::new();
@@ -28,13 +28,11 @@ fn graph(rng: &mut SplitMix64, n: usize, grasps: usize, drop_edge: bool) -> Grap
         }
         options.push(o);
     }
-    graph_of(options, grasps, drop_edge.then_some((0, 1)))
+    graph_of(options, grasps)
 }
 
-/// The graph of the given options per node, with the stored edge between `drop` left out (as a
-/// database missing an edge would).
-fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize, drop: Option<(usize, usize)>) -> Graph {
-    let n = options.len();
+/// The graph of the given options per node.
+fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize) -> Graph {
     let nodes: Vec<StationNode> = options
         .into_iter()
         .enumerate()
@@ -47,32 +45,13 @@ fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize, drop: Option<(usize
             options,
         })
         .collect();
-    let mut edges = Vec::new();
-    let mut adjacency = vec![Vec::new(); n];
-    for b in 0..n {
-        for a in 0..b {
-            let mut shared: Vec<EdgeGrasp> = Vec::new();
-            for (i, oa) in nodes[a].options.iter().enumerate() {
-                if let Some(j) = nodes[b].options.iter().position(|o| o.grasp == oa.grasp) {
-                    let cost = transfer_cost(&oa.motion, &nodes[b].options[j].motion);
-                    shared.push(EdgeGrasp { grasp: oa.grasp, at_a: i as u32, at_b: j as u32, cost });
-                }
-            }
-            shared.sort_by(|x, y| x.cost.total_cmp(&y.cost));
-            if !shared.is_empty() && drop != Some((a, b)) {
-                adjacency[a].push((b as u32, edges.len() as u32));
-                adjacency[b].push((a as u32, edges.len() as u32));
-                edges.push(EdgeData { a: a as u32, b: b as u32, grasps: shared });
-            }
-        }
-    }
     let mut nodes_of_grasp = vec![Vec::new(); grasps];
     for (v, node) in nodes.iter().enumerate() {
         for (i, o) in node.options.iter().enumerate() {
             nodes_of_grasp[o.grasp.0 as usize].push((v as u32, i as u32));
         }
     }
-    Graph { supports: SupportSet::PAPER[0], k: 0, in_k: vec![true; grasps], nodes, edges, adjacency, nodes_of_grasp, candidates: Vec::new() }
+    Graph { supports: SupportSet::PAPER[0], k: 0, in_k: vec![true; grasps], nodes, nodes_of_grasp, candidates: Vec::new() }
 }
 
 fn end(rng: &mut SplitMix64, grasps: usize) -> End {
@@ -88,43 +67,72 @@ fn end(rng: &mut SplitMix64, grasps: usize) -> End {
     e
 }
 
-/// The best (hops, cost) by enumerating every simple path over the stored adjacency.
-fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, f64)> {
-    let known = |e: &End, gr: GraspId| e.slot(gr).filter(|&i| e.alive(i)).map(|i| e.motion(i).copied());
-    let link = |e: &End, v: usize| -> Option<f64> {
-        g.nodes[v].options.iter().filter_map(|o| known(e, o.grasp).map(|m| m.map_or(0.0, |m| transfer_cost(&m, &o.motion)))).min_by(f64::total_cmp)
-    };
-    let mut best: Option<(usize, f64)> = None;
-    let mut consider = |c: (usize, f64)| {
-        if best.is_none_or(|b| c.0 < b.0 || (c.0 == b.0 && c.1 < b.1 - 1e-12)) {
+/// The best (hops, branch changes) by enumerating every simple node path and every grasp choice
+/// along it, with the cost model of `cost` written out directly.
+fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
+    // A live end candidate: Some(known branch or None).
+    let at_end = |e: &End, gr: GraspId| e.slot(gr).filter(|&i| e.alive(i)).map(|i| e.motion(i).map(|m| m.branch));
+    let differ = |a: Option<Branch>, b: Option<Branch>| matches!((a, b), (Some(a), Some(b)) if a != b) as u32;
+    let mut best: Option<(usize, u32)> = None;
+    let mut consider = |c: (usize, u32)| {
+        if best.is_none_or(|b| c < b) {
             best = Some(c);
         }
     };
     for &gr in &s.candidates {
-        if let (Some(a), Some(b)) = (known(s, gr), known(t, gr)) {
-            consider((1, a.zip(b).map_or(0.0, |(a, b)| transfer_cost(&a, &b))));
+        if let (Some(a), Some(b)) = (at_end(s, gr), at_end(t, gr)) {
+            consider((1, differ(a, b)));
         }
     }
-    fn dfs(g: &Graph, path: &mut Vec<usize>, cost: f64, out: &mut dyn FnMut(&[usize], f64)) {
-        out(path, cost);
+    // State: the path so far, the branch the part was placed with at its last node, the cost.
+    fn dfs(g: &Graph, t: &End, path: &mut Vec<usize>, placed: Branch, cost: u32, out: &mut dyn FnMut(usize, u32), at_end: &dyn Fn(&End, GraspId) -> Option<Option<Branch>>) {
         let u = *path.last().unwrap();
-        for &(v, e) in &g.adjacency[u] {
-            if !path.contains(&(v as usize)) {
-                path.push(v as usize);
-                dfs(g, path, cost + g.edges[e as usize].grasps[0].cost, out);
-                path.pop();
+        let differ = |a: Branch, b: Branch| (a != b) as u32;
+        for o in &g.nodes[u].options {
+            let transit = differ(placed, o.motion.branch);
+            if let Some(goal_branch) = at_end(t, o.grasp) {
+                let to_goal = goal_branch.map_or(0, |b| differ(o.motion.branch, b));
+                out(path.len() + 1, cost + transit + to_goal);
+            }
+            for v in 0..g.nodes.len() {
+                if path.contains(&v) {
+                    continue;
+                }
+                if let Some(ov) = g.nodes[v].options.iter().find(|x| x.grasp == o.grasp) {
+                    path.push(v);
+                    let c = cost + transit + differ(o.motion.branch, ov.motion.branch);
+                    dfs(g, t, path, ov.motion.branch, c, out, at_end);
+                    path.pop();
+                }
             }
         }
     }
     for v in 0..g.nodes.len() {
-        let Some(c0) = link(s, v) else { continue };
-        dfs(g, &mut vec![v], c0, &mut |path, c| {
-            if let Some(c1) = link(t, *path.last().unwrap()) {
-                consider((path.len() + 1, c + c1));
+        for o in &g.nodes[v].options {
+            if let Some(sb) = at_end(s, o.grasp) {
+                let c0 = sb.map_or(0, |b| (b != o.motion.branch) as u32);
+                dfs(g, t, &mut vec![v], o.motion.branch, c0, &mut |h, c| consider((h, c)), &at_end);
             }
-        });
+        }
     }
     best
+}
+
+/// The branch changes of a found path, recounted from its hops.
+fn recount(g: &Graph, s: &End, t: &End, p: &super::search::Path) -> u32 {
+    let branch = |v: Vertex, gr: GraspId| -> Option<Branch> {
+        match v {
+            Vertex::Start => s.slot(gr).and_then(|i| s.motion(i)).map(|m| m.branch),
+            Vertex::Goal => t.slot(gr).and_then(|i| t.motion(i)).map(|m| m.branch),
+            Vertex::Station(n) => g.nodes[n as usize].options.iter().find(|o| o.grasp == gr).map(|o| o.motion.branch),
+        }
+    };
+    let mut seq = Vec::new();
+    for h in &p.hops {
+        seq.push(branch(h.from, h.grasp));
+        seq.push(branch(h.to, h.grasp));
+    }
+    seq.windows(2).map(|w| super::cost::branch_change(w[0], w[1])).sum()
 }
 
 #[test]
@@ -133,16 +141,16 @@ fn search_matches_exhaustive_enumeration() {
     let mut found = 0;
     for case in 0..400 {
         let (n, grasps) = (2 + rng.below(6) as usize, 3 + rng.below(6) as usize);
-        let g = graph(&mut rng, n, grasps, case % 5 == 0);
+        let g = graph(&mut rng, n, grasps);
         let (s, t) = (end(&mut rng, grasps), end(&mut rng, grasps));
         let got = search(&g, &s, &t, &Removed::new());
         let want = brute(&g, &s, &t);
         match (&got, want) {
             (None, None) => {}
-            (Some(p), Some((hops, cost))) => {
+            (Some(p), Some((hops, changes))) => {
                 found += 1;
-                assert_eq!(p.hops.len(), hops, "case {case}");
-                assert!((p.cost - cost).abs() < 1e-9, "case {case}: cost {} vs {cost}", p.cost);
+                assert_eq!((p.hops.len(), p.changes), (hops, changes), "case {case}");
+                assert_eq!(recount(&g, &s, &t, p), p.changes, "case {case}: the path's own count");
                 assert_eq!((p.hops[0].from, p.hops.last().unwrap().to), (Vertex::Start, Vertex::Goal));
                 for w in p.hops.windows(2) {
                     assert_eq!(w[0].to, w[1].from);
@@ -155,22 +163,24 @@ fn search_matches_exhaustive_enumeration() {
 }
 
 #[test]
-fn a_missing_stored_edge_falls_back_to_the_whole_graph() {
-    // Start -g0- n0 -g1- n1 -g2- goal, with the stored edge n0-n1 missing; the detour
-    // n0 -g3- n2 -g4- n1 remains.
+fn removed_options_reroute_or_cut_the_path() {
+    // Start -g0- n0 -g1- n1 -g2- goal, and a detour n0 -g3- n2 -g4- n1.
     let o = |gs: &[u32]| -> Vec<StationOption> {
         gs.iter().map(|&g| StationOption { grasp: GraspId(g), motion: motion(&mut SplitMix64(g as u64)) }).collect()
     };
-    let g = graph_of(vec![o(&[0, 1, 3]), o(&[1, 2, 4]), o(&[3, 4])], 5, Some((0, 1)));
+    let g = graph_of(vec![o(&[0, 1, 3]), o(&[1, 2, 4]), o(&[3, 4])], 5);
     let s = End::new(PlacementId(0), Pose::identity(), vec![GraspId(0)]);
     let t = End::new(PlacementId(0), Pose::identity(), vec![GraspId(2)]);
-    let p = search(&g, &s, &t, &Removed::new()).expect("the detour");
+    let p = search(&g, &s, &t, &Removed::new()).unwrap();
+    let stations: Vec<Vertex> = p.hops.iter().map(|h| h.to).collect();
+    assert_eq!(stations, vec![Vertex::Station(0), Vertex::Station(1), Vertex::Goal]);
+    // Without (n1, g1) the part goes round through n2.
+    let removed: Removed = [(1, GraspId(1))].into_iter().collect();
+    let p = search(&g, &s, &t, &removed).unwrap();
     let stations: Vec<Vertex> = p.hops.iter().map(|h| h.to).collect();
     assert_eq!(stations, vec![Vertex::Station(0), Vertex::Station(2), Vertex::Station(1), Vertex::Goal]);
-    // With the edge stored, the direct chain is taken.
-    let g = graph_of(vec![o(&[0, 1, 3]), o(&[1, 2, 4]), o(&[3, 4])], 5, None);
-    assert_eq!(search(&g, &s, &t, &Removed::new()).unwrap().hops.len(), 3);
-    // Removing the option (n1, g2) cuts the goal off.
+    assert_eq!(p.hops.iter().map(|h| h.grasp.0).collect::<Vec<_>>(), vec![0, 3, 4, 2]);
+    // Without (n1, g2) the goal is cut off.
     let removed: Removed = [(1, GraspId(2))].into_iter().collect();
     assert!(search(&g, &s, &t, &removed).is_none());
 }

@@ -96,31 +96,10 @@ pub struct StationNode {
     pub options: Vec<StationOption>,
 }
 
-/// A grasp carried by an edge: the grasp and its option index at each end.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EdgeGrasp {
-    /// The robot grasp.
-    pub grasp: GraspId,
-    /// Index into the first node's options.
-    pub at_a: u32,
-    /// Index into the second node's options.
-    pub at_b: u32,
-    /// The transfer cost from one end to the other (see `planner::cost`).
-    pub cost: f64,
-}
-
-/// An edge of the upper layer between two station nodes (local indices, a < b).
-#[derive(Clone, Debug, PartialEq)]
-pub struct EdgeData {
-    /// The first node (local index).
-    pub a: u32,
-    /// The second node (local index).
-    pub b: u32,
-    /// The grasps of the k set feasible at both ends, cheapest transfer first.
-    pub grasps: Vec<EdgeGrasp>,
-}
-
-/// The regrasp graph of one object for one support set and k.
+/// The regrasp graph of one object for one support set and k, as its two layers: station
+/// nodes, and inside each the grasps feasible there. Two nodes are joined (the `edges` table)
+/// exactly when they share a grasp, so the planner walks the graph through `nodes_of_grasp`
+/// and never holds the edge list (millions of rows for k = 0).
 #[derive(Clone, Debug)]
 pub struct Graph {
     /// The support set.
@@ -131,10 +110,6 @@ pub struct Graph {
     pub in_k: Vec<bool>,
     /// Station nodes whose support is in the set and that belong to the graph of k.
     pub nodes: Vec<StationNode>,
-    /// Edges between them.
-    pub edges: Vec<EdgeData>,
-    /// Per node (local index): (neighbour, edge index), ascending by neighbour.
-    pub adjacency: Vec<Vec<(u32, u32)>>,
     /// Per grasp id: the (node, option index) pairs where it is feasible, ascending by node.
     pub nodes_of_grasp: Vec<Vec<(u32, u32)>>,
     /// Per placement id: its usable grasps in the k set (plane placements only), ascending.
@@ -142,8 +117,18 @@ pub struct Graph {
 }
 
 impl Graph {
-    /// The node degrees (number of neighbours), by local index.
-    pub fn degrees(&self) -> Vec<usize> {
-        self.adjacency.iter().map(Vec::len).collect()
+    /// The neighbours of a node (local indices, ascending): the nodes sharing a grasp with it.
+    ///
+    /// Performance: O(sum over its grasps of their node counts); for inspection and tests.
+    pub fn neighbours(&self, node: u32) -> Vec<u32> {
+        let mut out: Vec<u32> = self.nodes[node as usize]
+            .options
+            .iter()
+            .flat_map(|o| self.nodes_of_grasp[o.grasp.0 as usize].iter().map(|&(v, _)| v))
+            .filter(|&v| v != node)
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
     }
 }

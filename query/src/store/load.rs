@@ -1,15 +1,11 @@
 //! Loading one object's data and one graph from the database, with cached prepared statements
 //! and indexed lookups only (primary keys and `reach_by_grasp`).
 
-use super::graph::{
-    EdgeData, EdgeGrasp, GraspData, Graph, Motion, ObjectData, PlacementData, StationNode,
-    StationOption,
-};
+use super::graph::{GraspData, Graph, Motion, ObjectData, PlacementData, StationNode, StationOption};
 use super::StoreError;
 use crate::ids::{GraspId, PlacementId};
 use crate::kinematics::Branch;
 use crate::math::{pose_from_parts, pose_xyz_yaw, Pose};
-use crate::planner::cost::transfer_cost;
 use crate::support::{Support, SupportSet};
 use rusqlite::{params, Connection, Row};
 use std::path::Path;
@@ -111,22 +107,24 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
         placements.push(PlacementData { support, station_t_object, fixed_grasp });
     }
 
+    // Per plane placement, a primary-key range (a join over placements scans every row).
     let mut usable = vec![Vec::new(); placements.len()];
     let mut st = c
         .conn
-        .prepare_cached(
-            "SELECT pg.placement_id, pg.grasp_id FROM placement_grasps pg \
-             JOIN placements p ON p.object_id = pg.object_id AND p.placement_id = pg.placement_id \
-             WHERE pg.object_id = ?1 AND p.support = 'plane' ORDER BY pg.placement_id, pg.grasp_id",
-        )
+        .prepare_cached("SELECT grasp_id FROM placement_grasps WHERE object_id = ?1 AND placement_id = ?2 ORDER BY grasp_id")
         .map_err(sql)?;
-    let mut rows = st.query([id]).map_err(sql)?;
-    while let Some(r) = rows.next().map_err(sql)? {
-        let (p, g): (i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?);
-        if g < 0 || g as usize >= grasps.len() || p < 0 || p as usize >= usable.len() {
-            return Err(c.corrupt(format!("placement_grasps: object {name} placement {p}: grasp {g} out of range")));
+    for (p, pl) in placements.iter().enumerate() {
+        if pl.support != Support::Plane {
+            continue;
         }
-        usable[p as usize].push(GraspId(g as u32));
+        let mut rows = st.query(params![id, p as i64]).map_err(sql)?;
+        while let Some(r) = rows.next().map_err(sql)? {
+            let g: i64 = r.get(0).map_err(sql)?;
+            if g < 0 || g as usize >= grasps.len() {
+                return Err(c.corrupt(format!("placement_grasps: object {name} placement {p}: grasp {g} out of range")));
+            }
+            usable[p].push(GraspId(g as u32));
+        }
     }
 
     let mut ks = vec![0u32];
@@ -216,47 +214,25 @@ pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: 
         }
     }
 
-    let mut edges = Vec::new();
-    let mut adjacency = vec![Vec::new(); nodes.len()];
-    let mut st = c
-        .conn
-        .prepare_cached(
-            "SELECT node_a, node_b FROM edges WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask",
-        )
-        .map_err(sql)?;
-    let mut rows = st.query(params![object.id, k, mask]).map_err(sql)?;
-    while let Some(r) = rows.next().map_err(sql)? {
-        let (na, nb): (i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?);
-        let find = |id: i64| local.get(id as usize).copied().filter(|&l| id >= 0 && l != u32::MAX);
-        let (Some(a), Some(b)) = (find(na), find(nb)) else {
-            return Err(c.corrupt(format!("edges: object {} k {k}: edge {na}-{nb} joins a node outside the graph", object.name)));
-        };
-        let grasps = shared_grasps(&nodes[a as usize], &nodes[b as usize]);
-        if grasps.is_empty() {
-            return Err(c.corrupt(format!("edges: object {} k {k}: edge {na}-{nb} carries no feasible grasp", object.name)));
-        }
-        adjacency[a as usize].push((b, edges.len() as u32));
-        adjacency[b as usize].push((a, edges.len() as u32));
-        edges.push(EdgeData { a, b, grasps });
-    }
-    for list in &mut adjacency {
-        list.sort_unstable();
-    }
     let candidates = object
         .usable
         .iter()
         .map(|u| u.iter().copied().filter(|g| in_k[g.0 as usize]).collect())
         .collect();
-    Ok(Graph { supports, k, in_k, nodes, edges, adjacency, nodes_of_grasp, candidates })
+    Ok(Graph { supports, k, in_k, nodes, nodes_of_grasp, candidates })
 }
 
-/// The reach rows of the graph's nodes, restricted to the k set. For k > 0 one indexed lookup
-/// per representative grasp (`reach_by_grasp`); for k = 0 one scan of the object's rows.
+/// The reach rows of the graph's nodes, restricted to the k set, read by whichever index
+/// touches fewer rows: per node (a primary-key range; few nodes, e.g. the plane alone) or per
+/// grasp of the k set (`reach_by_grasp`; few grasps, e.g. k = 24 with the pin), or one scan of
+/// the object's rows when both would read most of them (k = 0 with every support).
 fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &[u32], nodes: &mut [StationNode]) -> Result<(), StoreError> {
     const COLS: &str = "node_id, grasp_id, branch, approach_q1, approach_q2, approach_q3, approach_q4, \
         approach_q5, approach_q6, grasp_q1, grasp_q2, grasp_q3, grasp_q4, grasp_q5, grasp_q6, \
         lift_q1, lift_q2, lift_q3, lift_q4, lift_q5, lift_q6";
     let sql = |e| c.sql(e);
+    let ids: Vec<u32> = nodes.iter().map(|n| n.id).collect();
+    let node_count = nodes.len();
     let mut add = |r: &Row| -> Result<(), StoreError> {
         let (id, g, b): (i64, i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?, r.get(2).map_err(sql)?);
         let Some(&n) = local.get(id as usize).filter(|&&l| id >= 0 && l != u32::MAX) else {
@@ -279,19 +255,39 @@ fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &[u32], node
         nodes[n as usize].options.push(StationOption { grasp: GraspId(g as u32), motion });
         Ok(())
     };
-    if in_k.iter().all(|&b| b) {
-        let mut st = c
-            .conn
-            .prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1"))
-            .map_err(sql)?;
+    let all_nodes: i64 = c
+        .conn
+        .prepare_cached("SELECT COALESCE(MAX(node_id), -1) + 1 FROM nodes WHERE object_id = ?1")
+        .and_then(|mut st| st.query_row([object.id], |r| r.get(0)))
+        .map_err(sql)?;
+    let k_grasps = in_k.iter().filter(|&&b| b).count();
+    // Fractions of the object's reach rows each way reads; an index lookup costs about three
+    // sequential rows (the index, then the table's primary key).
+    let by_node = node_count as f64 / all_nodes.max(1) as f64;
+    let by_grasp = 3.0 * k_grasps as f64 / in_k.len().max(1) as f64;
+    if by_node.min(by_grasp) > 0.7 {
+        let mut st = c.conn.prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1")).map_err(sql)?;
         let mut rows = st.query([object.id]).map_err(sql)?;
         while let Some(r) = rows.next().map_err(sql)? {
             add(r)?;
         }
-    } else {
+    } else if by_node <= by_grasp {
         let mut st = c
             .conn
-            .prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1 AND grasp_id = ?2"))
+            .prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1 AND node_id = ?2"))
+            .map_err(sql)?;
+        for &id in &ids {
+            let mut rows = st.query(params![object.id, id]).map_err(sql)?;
+            while let Some(r) = rows.next().map_err(sql)? {
+                add(r)?;
+            }
+        }
+    } else {
+        // SQLite's planner prefers a primary-key scan of the whole object here; the index is
+        // part of the schema, so name it.
+        let mut st = c
+            .conn
+            .prepare_cached(&format!("SELECT {COLS} FROM reach INDEXED BY reach_by_grasp WHERE object_id = ?1 AND grasp_id = ?2"))
             .map_err(sql)?;
         for g in (0..in_k.len()).filter(|&g| in_k[g]) {
             let mut rows = st.query(params![object.id, g as i64]).map_err(sql)?;
@@ -307,24 +303,3 @@ fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &[u32], node
     Ok(())
 }
 
-/// The grasps feasible at both nodes (a merge of their sorted options), cheapest transfer
-/// first, then by grasp id.
-fn shared_grasps(a: &StationNode, b: &StationNode) -> Vec<EdgeGrasp> {
-    let (mut i, mut j) = (0, 0);
-    let mut out = Vec::new();
-    while i < a.options.len() && j < b.options.len() {
-        let (oa, ob) = (&a.options[i], &b.options[j]);
-        match oa.grasp.cmp(&ob.grasp) {
-            std::cmp::Ordering::Less => i += 1,
-            std::cmp::Ordering::Greater => j += 1,
-            std::cmp::Ordering::Equal => {
-                let cost = transfer_cost(&oa.motion, &ob.motion);
-                out.push(EdgeGrasp { grasp: oa.grasp, at_a: i as u32, at_b: j as u32, cost });
-                i += 1;
-                j += 1;
-            }
-        }
-    }
-    out.sort_by(|x, y| x.cost.total_cmp(&y.cost).then(x.grasp.cmp(&y.grasp)));
-    out
-}

@@ -8,9 +8,6 @@ mod reader;
 pub mod schema;
 
 pub use error::StoreError;
-pub use graph::{
-    EdgeData, EdgeGrasp, GraspData, Graph, Motion, ObjectData, PlacementData, StationNode,
-    StationOption,
-};
+pub use graph::{GraspData, Graph, Motion, ObjectData, PlacementData, StationNode, StationOption};
 pub use load::support_mask;
 pub use reader::{GraphDb, Loaded};

@@ -58,16 +58,29 @@ pub struct Checker {
     db: Connection,
     cell: Cell,
     arm: Arm,
+    object: i64,
 }
 
 impl Checker {
+    /// The checker of the fixture's only object.
     pub fn new(db_path: &Path, cell: &Cell) -> Checker {
+        Checker::for_object(db_path, cell, "bar")
+    }
+
+    /// The checker of plans for one object of a database.
+    pub fn for_object(db_path: &Path, cell: &Cell, name: &str) -> Checker {
         let db = Connection::open_with_flags(db_path, OpenFlags::SQLITE_OPEN_READ_ONLY).unwrap();
-        Checker { db, arm: Arm::from_model(&cell.robot).unwrap(), cell: cell.clone() }
+        let object = db.query_row("SELECT object_id FROM objects WHERE name = ?1", [name], |r| r.get(0)).unwrap();
+        Checker { db, arm: Arm::from_model(&cell.robot).unwrap(), cell: cell.clone(), object }
+    }
+
+    /// SQL with the object's id in place of `OBJECT`.
+    fn q(&self, sql: &str) -> String {
+        sql.replace("OBJECT", &self.object.to_string())
     }
 
     fn station_t_object(&self, placement: u32) -> Pose {
-        pose_row(&self.db, "SELECT px, py, pz, qw, qx, qy, qz FROM placements WHERE object_id = 0 AND placement_id = ?1", placement as i64)
+        pose_row(&self.db, &self.q("SELECT px, py, pz, qw, qx, qy, qz FROM placements WHERE object_id = OBJECT AND placement_id = ?1"), placement as i64)
     }
 
     fn task_pose(&self, (p, x, y, yaw): (u32, f64, f64, f64)) -> Pose {
@@ -142,7 +155,7 @@ impl Checker {
         let node = s["node"].as_i64().ok_or("station step without a node")?;
         let (placement, yaw, support): (i64, f64, String) = self
             .db
-            .query_row("SELECT placement_id, yaw, support FROM nodes WHERE object_id = 0 AND node_id = ?1", [node], |r| {
+            .query_row(&self.q("SELECT placement_id, yaw, support FROM nodes WHERE object_id = OBJECT AND node_id = ?1"), [node], |r| {
                 Ok((r.get(0)?, r.get(1)?, r.get(2)?))
             })
             .map_err(|e| format!("node {node}: {e}"))?;
@@ -157,8 +170,10 @@ impl Checker {
                 let w: f64 = self
                     .db
                     .query_row(
-                        "SELECT g.jaw_width FROM placements p JOIN grasps g ON g.object_id = p.object_id AND g.grasp_id = p.fixed_grasp_id \
-                         WHERE p.object_id = 0 AND p.placement_id = ?1",
+                        &self.q(
+                            "SELECT g.jaw_width FROM placements p JOIN grasps g ON g.object_id = p.object_id AND g.grasp_id = p.fixed_grasp_id \
+                             WHERE p.object_id = OBJECT AND p.placement_id = ?1",
+                        ),
                         [placement],
                         |r| r.get(0),
                     )
@@ -172,8 +187,8 @@ impl Checker {
     /// TCP pose, jaw width, FK at the three configurations, limits and one branch.
     fn kinematics(&self, s: &Value) -> Result<(), String> {
         let g = s["grasp"].as_i64().ok_or("no grasp")?;
-        let object_t_tcp = pose_row(&self.db, "SELECT px, py, pz, qw, qx, qy, qz FROM grasps WHERE object_id = 0 AND grasp_id = ?1", g);
-        let w: f64 = self.db.query_row("SELECT jaw_width FROM grasps WHERE object_id = 0 AND grasp_id = ?1", [g], |r| r.get(0)).unwrap();
+        let object_t_tcp = pose_row(&self.db, &self.q("SELECT px, py, pz, qw, qx, qy, qz FROM grasps WHERE object_id = OBJECT AND grasp_id = ?1"), g);
+        let w: f64 = self.db.query_row(&self.q("SELECT jaw_width FROM grasps WHERE object_id = OBJECT AND grasp_id = ?1"), [g], |r| r.get(0)).unwrap();
         if (s["jaw_width"].as_f64().unwrap() - w).abs() > 1e-12 {
             return Err(format!("jaw width {} instead of {w}", s["jaw_width"]));
         }
