@@ -29,9 +29,11 @@ pub fn facet_margin(part: &Part, facet: &Facet) -> Real {
     d / height
 }
 
-/// The rotation taking object vectors to the station: `edge` to +x and `down` to -z (`edge`
-/// must be a unit vector perpendicular to the unit vector `down`).
+/// The rotation taking object vectors to the station: the unit vector `down` exactly to -z, and
+/// `edge` (nearly perpendicular to it: a facet edge, whose facets' planes are merged within a
+/// tolerance) to +x after removing its component along `down`.
 pub(crate) fn rotation_edge_down(edge: &Vector3, down: &Vector3) -> Quat {
+    let edge = (edge - down * edge.dot(down)).normalize();
     let m = Matrix3::from_rows(&[
         edge.transpose(),
         edge.cross(down).transpose(),

@@ -181,11 +181,13 @@ fn lean_on_edge(
         let down = nf * tilt.cos() + towards * tilt.sin();
         let q = rotation_edge_down(&edge, &down);
         let rc = q * c.coords;
+        // Lowest point on the table, measured after the rotation (the same, up to rounding, as
+        // the largest `down · p`).
         let lowest = part
             .hull
             .points
             .iter()
-            .map(|p| down.dot(&p.coords))
+            .map(|p| -(q * p.coords).z)
             .fold(Real::NEG_INFINITY, Real::max);
         let lean = Pose::from_parts(nalgebra::Translation3::new(-rc.x, -rc.y, lowest), q);
         let com = lean * c;
