@@ -17,14 +17,20 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
-use regrasp_pipeline::artifacts::placements::{read_placements, PLACEMENTS};
 use regrasp_pipeline::artifacts::object_dir;
+use regrasp_pipeline::artifacts::placements::{read_placements, PLACEMENTS};
 use regrasp_pipeline::grasps::Grasp;
-use regrasp_pipeline::render::pictures::grasps::{grasps_picture, representatives_picture, representatives_sheet};
-use regrasp_pipeline::render::pictures::placements::{placements_sheet, PlacementView, StationView};
-use regrasp_pipeline::render::pictures::plan::{frames_from_plan_json, keyframes_sheet, plan_glb, PlanCell};
 use regrasp_pipeline::render::graph_db::read_graph;
-use regrasp_pipeline::render::pictures::graph::{graph_png, graph_svg};
+use regrasp_pipeline::render::pictures::graph::{graph_png, graph_svg, heaviest_edges};
+use regrasp_pipeline::render::pictures::grasps::{
+    grasps_picture, representatives_picture, representatives_sheet,
+};
+use regrasp_pipeline::render::pictures::placements::{
+    placements_sheet, PlacementView, StationView,
+};
+use regrasp_pipeline::render::pictures::plan::{
+    frames_from_plan_json, keyframes_sheet, plan_glb, PlanCell,
+};
 use regrasp_pipeline::render::{write_atomic, write_png};
 use regrasp_pipeline::stage::{check_mesh, load_object, run_each, CommonArgs, LoadedObject};
 use regrasp_query::cell::Cell;
@@ -74,6 +80,10 @@ struct GraphOptions {
     /// Picture size, px.
     #[arg(long, default_value_t = 600)]
     size: u32,
+    /// Draw at most this many edges, the heaviest (a dense graph is otherwise a solid disc and
+    /// a huge SVG).
+    #[arg(long, default_value_t = 3000)]
+    max_edges: usize,
 }
 
 #[derive(clap::Args)]
@@ -151,17 +161,24 @@ fn run_objects(o: &Options, grasps: bool, placements: bool, required: bool) -> a
         common.only = o.object.clone();
     }
     let objects = common.objects()?;
-    let report = run_each("render", &objects, |e| e.name.clone(), |entry| -> anyhow::Result<String> {
-        let object = load_object(entry)?;
-        let dir = o.out.join(&entry.name);
-        let data = object_dir(&o.common.data, &entry.name);
-        let all = read_checked_grasps(&object, &data)?;
-        let mut written = Vec::new();
-        if grasps {
-            let mesh = &object.solid.mesh;
-            write_png(&dir.join("grasps.png"), &grasps_picture(&entry.name, mesh, &all, o.width, o.height)?)?;
-            written.push("grasps.png".to_string());
-            match representatives(&data, &all, o.k)? {
+    let report = run_each(
+        "render",
+        &objects,
+        |e| e.name.clone(),
+        |entry| -> anyhow::Result<String> {
+            let object = load_object(entry)?;
+            let dir = o.out.join(&entry.name);
+            let data = object_dir(&o.common.data, &entry.name);
+            let all = read_checked_grasps(&object, &data)?;
+            let mut written = Vec::new();
+            if grasps {
+                let mesh = &object.solid.mesh;
+                write_png(
+                    &dir.join("grasps.png"),
+                    &grasps_picture(&entry.name, mesh, &all, o.width, o.height)?,
+                )?;
+                written.push("grasps.png".to_string());
+                match representatives(&data, &all, o.k)? {
                 Some(reps) => {
                     let name = format!("representatives_k{}.png", o.k);
                     let img = representatives_picture(&entry.name, mesh, &reps, &cell.gripper, o.width, o.height)?;
@@ -174,23 +191,25 @@ fn run_objects(o: &Options, grasps: bool, placements: bool, required: bool) -> a
                 }
                 None => eprintln!("render: {}: no clusters for k = {} (run `make clusters`); representatives skipped", entry.name, o.k),
             }
-        }
-        if placements {
-            let path = data.join(PLACEMENTS.file_name());
-            if path.exists() {
-                written.extend(placement_sheets(o, &cell, &object, &path, &all, &dir)?);
-            } else if required {
-                anyhow::bail!("{}: not found (run `make placements`)", path.display());
             }
-        }
-        Ok(format!("{} -> {}", written.join(", "), dir.display()))
-    });
+            if placements {
+                let path = data.join(PLACEMENTS.file_name());
+                if path.exists() {
+                    written.extend(placement_sheets(o, &cell, &object, &path, &all, &dir)?);
+                } else if required {
+                    anyhow::bail!("{}: not found (run `make placements`)", path.display());
+                }
+            }
+            Ok(format!("{} -> {}", written.join(", "), dir.display()))
+        },
+    );
     Ok(if report.failed == 0 { 0 } else { 1 })
 }
 
 fn read_checked_grasps(object: &LoadedObject, data: &Path) -> anyhow::Result<Vec<Grasp>> {
     let path = data.join(GRASPS.file_name());
-    let (grasps, prov) = read_grasps(&path).with_context(|| "run `make grasps` first".to_string())?;
+    let (grasps, prov) =
+        read_grasps(&path).with_context(|| "run `make grasps` first".to_string())?;
     check_mesh(object, &path, &prov)?;
     Ok(grasps)
 }
@@ -202,13 +221,22 @@ fn representatives(data: &Path, grasps: &[Grasp], k: u32) -> anyhow::Result<Opti
         return Ok(None);
     }
     let (clusterings, _) = read_clusters(&path, grasps.len())?;
-    Ok(clusterings
-        .iter()
-        .find(|c| c.k == k)
-        .map(|c| c.representatives.iter().map(|&g| grasps[g as usize].clone()).collect()))
+    Ok(clusterings.iter().find(|c| c.k == k).map(|c| {
+        c.representatives
+            .iter()
+            .map(|&g| grasps[g as usize].clone())
+            .collect()
+    }))
 }
 
-fn placement_sheets(o: &Options, cell: &Cell, object: &LoadedObject, path: &Path, grasps: &[Grasp], dir: &Path) -> anyhow::Result<Vec<String>> {
+fn placement_sheets(
+    o: &Options,
+    cell: &Cell,
+    object: &LoadedObject,
+    path: &Path,
+    grasps: &[Grasp],
+    dir: &Path,
+) -> anyhow::Result<Vec<String>> {
     let (rows, prov) = read_placements(path, grasps.len())?;
     check_mesh(object, path, &prov)?;
     let station = StationView::from_cell(cell);
@@ -228,24 +256,44 @@ fn placement_sheets(o: &Options, cell: &Cell, object: &LoadedObject, path: &Path
         if views.is_empty() {
             continue;
         }
-        let sheet = placements_sheet(&object.solid.mesh, &views, &station, (200, 150), 4, o.max_panels)?;
+        let sheet = placements_sheet(
+            &object.solid.mesh,
+            &views,
+            &station,
+            (200, 150),
+            4,
+            o.max_panels,
+        )?;
         let name = format!("placements_{}.png", support.name());
         write_png(&dir.join(&name), &sheet)?;
-        written.push(format!("{name} ({} of {})", views.len().min(o.max_panels), views.len()));
+        written.push(format!(
+            "{name} ({} of {})",
+            views.len().min(o.max_panels),
+            views.len()
+        ));
     }
     Ok(written)
 }
 
 fn run_plan(o: &PlanOptions) -> anyhow::Result<u8> {
     let cell = Cell::from_file(&o.cell)?;
-    let text = std::fs::read_to_string(&o.plan).with_context(|| format!("{}: cannot read", o.plan.display()))?;
+    let text = std::fs::read_to_string(&o.plan)
+        .with_context(|| format!("{}: cannot read", o.plan.display()))?;
     let frames = frames_from_plan_json(&text).with_context(|| o.plan.display().to_string())?;
     let supports: Vec<Support> = match &o.supports {
         Some(s) => {
-            let set = SupportSet::from_name(s).ok_or_else(|| anyhow::anyhow!("--supports {s}: not a list of plane, pin, gripper"))?;
-            Support::ALL.into_iter().filter(|x| set.contains(*x)).collect()
+            let set = SupportSet::from_name(s).ok_or_else(|| {
+                anyhow::anyhow!("--supports {s}: not a list of plane, pin, gripper")
+            })?;
+            Support::ALL
+                .into_iter()
+                .filter(|x| set.contains(*x))
+                .collect()
         }
-        None => Support::ALL.into_iter().filter(|x| frames.iter().any(|f| f.support == Some(*x))).collect(),
+        None => Support::ALL
+            .into_iter()
+            .filter(|x| frames.iter().any(|f| f.support == Some(*x)))
+            .collect(),
     };
     let mut common = o.common.clone();
     common.only = Some(o.object.clone());
@@ -255,22 +303,57 @@ fn run_plan(o: &PlanOptions) -> anyhow::Result<u8> {
     let dir = o.out.join(&entry.name);
     let sheet = keyframes_sheet(&pc, &object.solid.mesh, &frames, (320, 240), 3)?;
     write_png(&dir.join("plan_keyframes.png"), &sheet)?;
-    write_atomic(&dir.join("plan.glb"), &plan_glb(&pc, &object.solid.mesh, &frames)?)?;
-    println!("render: {} steps -> {}/plan_keyframes.png, plan.glb", frames.len(), dir.display());
+    write_atomic(
+        &dir.join("plan.glb"),
+        &plan_glb(&pc, &object.solid.mesh, &frames)?,
+    )?;
+    println!(
+        "render: {} steps -> {}/plan_keyframes.png, plan.glb",
+        frames.len(),
+        dir.display()
+    );
     Ok(0)
 }
 
 fn run_graph(o: &GraphOptions) -> anyhow::Result<u8> {
-    let mut set = SupportSet::from_name(&o.supports)
-        .ok_or_else(|| anyhow::anyhow!("--supports {}: not a list of plane, pin, gripper", o.supports))?;
+    let mut set = SupportSet::from_name(&o.supports).ok_or_else(|| {
+        anyhow::anyhow!(
+            "--supports {}: not a list of plane, pin, gripper",
+            o.supports
+        )
+    })?;
     // Tasks start and end on the table: the plane is in every set.
-    set = SupportSet::of(&Support::ALL.into_iter().filter(|s| *s == Support::Plane || set.contains(*s)).collect::<Vec<_>>());
-    let (nodes, edges) = read_graph(&o.db, &o.object, set, o.k)?;
-    let title = format!("{} {} k={}: {} nodes, {} edges", o.object, set.name(), o.k, nodes.len(), edges.len());
+    set = SupportSet::of(
+        &Support::ALL
+            .into_iter()
+            .filter(|s| *s == Support::Plane || set.contains(*s))
+            .collect::<Vec<_>>(),
+    );
+    let (nodes, all) = read_graph(&o.db, &o.object, set, o.k)?;
+    let edges = heaviest_edges(&all, o.max_edges);
+    let shown = if edges.len() < all.len() {
+        format!(" (heaviest {} drawn)", edges.len())
+    } else {
+        String::new()
+    };
+    let title = format!(
+        "{} {} k={}: {} nodes, {} edges{shown}",
+        o.object,
+        set.name(),
+        o.k,
+        nodes.len(),
+        all.len()
+    );
     let dir = o.out.join(&o.object);
     let stem = format!("graph_{}_k{}", set.name(), o.k);
-    write_atomic(&dir.join(format!("{stem}.svg")), graph_svg(&nodes, &edges, &title, o.size, o.size)?.as_bytes())?;
-    write_png(&dir.join(format!("{stem}.png")), &graph_png(&nodes, &edges, &title, o.size, o.size)?)?;
+    write_atomic(
+        &dir.join(format!("{stem}.svg")),
+        graph_svg(&nodes, &edges, &title, o.size, o.size)?.as_bytes(),
+    )?;
+    write_png(
+        &dir.join(format!("{stem}.png")),
+        &graph_png(&nodes, &edges, &title, o.size, o.size)?,
+    )?;
     println!("render: {title} -> {}/{stem}.svg, .png", dir.display());
     Ok(0)
 }

@@ -65,12 +65,25 @@ impl Camera {
         let view = target - eye;
         let dist = view.norm();
         if !(dist.is_finite() && dist > 1e-12) {
-            return Err(bad("camera eye-target distance", dist, "must be positive and finite"));
+            return Err(bad(
+                "camera eye-target distance",
+                dist,
+                "must be positive and finite",
+            ));
         }
         let forward = view / dist;
         let right = forward.cross(&up);
-        if !(right.norm() > 1e-9 * up.norm().max(1e-300)) || !right.norm().is_finite() {
-            return Err(bad("camera up", format!("{up:?}"), "must not be parallel to the view direction"));
+        let sideways = right.norm();
+        // Also catches a NaN `up` (the comparison is false).
+        let parallel = !sideways.is_finite()
+            || sideways.partial_cmp(&(1e-9 * up.norm().max(1e-300)))
+                != Some(std::cmp::Ordering::Greater);
+        if parallel {
+            return Err(bad(
+                "camera up",
+                format!("{up:?}"),
+                "must not be parallel to the view direction",
+            ));
         }
         let right = right.normalize();
         let up = right.cross(&forward);
@@ -78,8 +91,14 @@ impl Camera {
             Projection::Perspective { fov_y } if !(fov_y > 0.0 && fov_y < std::f64::consts::PI) => {
                 return Err(bad("camera fov_y", fov_y, "must be in (0, pi) rad"));
             }
-            Projection::Orthographic { half_height } if !(half_height > 0.0 && half_height.is_finite()) => {
-                return Err(bad("camera half_height", half_height, "must be positive and finite"));
+            Projection::Orthographic { half_height }
+                if !(half_height > 0.0 && half_height.is_finite()) =>
+            {
+                return Err(bad(
+                    "camera half_height",
+                    half_height,
+                    "must be positive and finite",
+                ));
             }
             _ => {}
         }
@@ -93,7 +112,16 @@ impl Camera {
             // A parallel camera sees everything in front of the eye plane.
             Projection::Orthographic { .. } => 0.0,
         };
-        Ok(Camera { eye, right, up, forward, projection, width, height, near })
+        Ok(Camera {
+            eye,
+            right,
+            up,
+            forward,
+            projection,
+            width,
+            height,
+            near,
+        })
     }
 
     /// A camera looking along `view.direction` that fits `points` in the image, with
@@ -102,22 +130,48 @@ impl Camera {
     /// inside (a pinhole camera), or the parallel view is sized to their extent.
     ///
     /// Fails when there are no points, a point is not finite, or `view.up` is parallel to the view.
-    pub fn framing(points: &[Point3], view: &View, width: u32, height: u32) -> Result<Camera, RenderError> {
-        if points.is_empty() || points.iter().any(|p| !p.coords.iter().all(|c| c.is_finite())) {
-            return Err(bad("points to frame", points.len(), "must be at least one, all finite"));
+    pub fn framing(
+        points: &[Point3],
+        view: &View,
+        width: u32,
+        height: u32,
+    ) -> Result<Camera, RenderError> {
+        if points.is_empty()
+            || points
+                .iter()
+                .any(|p| !p.coords.iter().all(|c| c.is_finite()))
+        {
+            return Err(bad(
+                "points to frame",
+                points.len(),
+                "must be at least one, all finite",
+            ));
         }
-        let f = view
-            .direction
-            .try_normalize(1e-12)
-            .ok_or_else(|| bad("view direction", format!("{:?}", view.direction), "must not be zero"))?;
-        let r = f
-            .cross(&view.up)
-            .try_normalize(1e-9)
-            .ok_or_else(|| bad("camera up", format!("{:?}", view.up), "must not be parallel to the view direction"))?;
+        let f = view.direction.try_normalize(1e-12).ok_or_else(|| {
+            bad(
+                "view direction",
+                format!("{:?}", view.direction),
+                "must not be zero",
+            )
+        })?;
+        let r = f.cross(&view.up).try_normalize(1e-9).ok_or_else(|| {
+            bad(
+                "camera up",
+                format!("{:?}", view.up),
+                "must not be parallel to the view direction",
+            )
+        })?;
         let u = r.cross(&f);
-        let coords: Vec<[f64; 3]> = points.iter().map(|p| [p.coords.dot(&r), p.coords.dot(&u), p.coords.dot(&f)]).collect();
+        let coords: Vec<[f64; 3]> = points
+            .iter()
+            .map(|p| [p.coords.dot(&r), p.coords.dot(&u), p.coords.dot(&f)])
+            .collect();
         let range = |k: usize| {
-            coords.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| (lo.min(c[k]), hi.max(c[k])))
+            coords
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                    (lo.min(c[k]), hi.max(c[k]))
+                })
         };
         let ((x0, x1), (y0, y1), (z0, z1)) = (range(0), range(1), range(2));
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
@@ -131,14 +185,30 @@ impl Camera {
             let (ty, tx) = ((fov_y / 2.0).tan(), (fov_y / 2.0).tan() * aspect);
             let z_eye = coords
                 .iter()
-                .map(|c| (c[2] - grow * (c[0] - cx).abs() / tx).min(c[2] - grow * (c[1] - cy).abs() / ty))
+                .map(|c| {
+                    (c[2] - grow * (c[0] - cx).abs() / tx).min(c[2] - grow * (c[1] - cy).abs() / ty)
+                })
                 .fold(z0 - 0.05 * size, f64::min);
             let eye = across(z_eye);
-            Camera::look_at(eye, eye + f, view.up, Projection::Perspective { fov_y }, width, height)
+            Camera::look_at(
+                eye,
+                eye + f,
+                view.up,
+                Projection::Perspective { fov_y },
+                width,
+                height,
+            )
         } else {
             let half_height = (grow * ((y1 - y0) / 2.0).max((x1 - x0) / 2.0 / aspect)).max(1e-6);
             let eye = across(z0 - size);
-            Camera::look_at(eye, eye + f, view.up, Projection::Orthographic { half_height }, width, height)
+            Camera::look_at(
+                eye,
+                eye + f,
+                view.up,
+                Projection::Orthographic { half_height },
+                width,
+                height,
+            )
         }
     }
 
@@ -201,11 +271,21 @@ impl View {
     pub fn three_quarter() -> View {
         let (az, el) = ((-60f64).to_radians(), 35f64.to_radians());
         let towards_eye = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
-        View { direction: -towards_eye, up: Vector3::z(), perspective: true, margin: 0.08 }
+        View {
+            direction: -towards_eye,
+            up: Vector3::z(),
+            perspective: true,
+            margin: 0.08,
+        }
     }
 
     /// Straight down the world z axis, x to the right and y up the image, parallel projection.
     pub fn top() -> View {
-        View { direction: -Vector3::z(), up: Vector3::y(), perspective: false, margin: 0.05 }
+        View {
+            direction: -Vector3::z(),
+            up: Vector3::y(),
+            perspective: false,
+            margin: 0.05,
+        }
     }
 }

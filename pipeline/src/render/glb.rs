@@ -18,7 +18,12 @@ const FLOAT: u32 = 5126;
 const ARRAY_BUFFER: u32 = 34962;
 
 /// z up (world) to y up (glTF): a quarter turn about x, as (x, y, z, w).
-const Z_UP_TO_Y_UP: [f64; 4] = [-std::f64::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f64::consts::FRAC_1_SQRT_2];
+const Z_UP_TO_Y_UP: [f64; 4] = [
+    -std::f64::consts::FRAC_1_SQRT_2,
+    0.0,
+    0.0,
+    std::f64::consts::FRAC_1_SQRT_2,
+];
 
 #[derive(Default)]
 struct Builder {
@@ -33,14 +38,22 @@ struct Builder {
 
 impl Builder {
     /// Appends f32 data as a buffer view and an accessor of `kind` ("SCALAR", "VEC3"); returns the
-    /// accessor index. `bounds` adds the min and max glTF requires for positions and times.
-    fn floats(&mut self, data: &[f32], kind: &str, width: usize, bounds: bool) -> usize {
+    /// accessor index. `bounds` adds the min and max glTF requires for positions and times;
+    /// `vertex` marks the view as vertex data (animation data must not be marked).
+    fn floats(
+        &mut self,
+        data: &[f32],
+        kind: &str,
+        width: usize,
+        bounds: bool,
+        vertex: bool,
+    ) -> usize {
         let offset = self.bin.len();
         for v in data {
             self.bin.extend(v.to_le_bytes());
         }
         let mut view = json!({"buffer": 0, "byteOffset": offset, "byteLength": data.len() * 4});
-        if kind == "VEC3" {
+        if vertex {
             view["target"] = json!(ARRAY_BUFFER);
         }
         self.views.push(view);
@@ -79,7 +92,9 @@ impl Builder {
             for t in 0..m.mesh.triangles.len() {
                 let c = m.mesh.corners(t);
                 let n = (c[1] - c[0]).cross(&(c[2] - c[0]));
-                let Some(n) = n.try_normalize(0.0) else { continue };
+                let Some(n) = n.try_normalize(0.0) else {
+                    continue;
+                };
                 for p in c {
                     pos.extend([p.x as f32, p.y as f32, p.z as f32]);
                     nor.extend([n.x as f32, n.y as f32, n.z as f32]);
@@ -88,7 +103,10 @@ impl Builder {
             if pos.is_empty() {
                 continue;
             }
-            let (pa, na) = (self.floats(&pos, "VEC3", 3, true), self.floats(&nor, "VEC3", 3, false));
+            let (pa, na) = (
+                self.floats(&pos, "VEC3", 3, true, true),
+                self.floats(&nor, "VEC3", 3, false, true),
+            );
             let material = self.material(m.colour.to_u8());
             self.meshes.push(json!({"name": m.name, "primitives": [{"attributes": {"POSITION": pa, "NORMAL": na}, "material": material, "mode": 4}]}));
             let q = m.pose.rotation.coords;
@@ -120,7 +138,9 @@ pub fn scenes_glb(static_scene: &Scene, steps: &[(String, Scene)]) -> Result<Vec
     if b.meshes.is_empty() {
         return Err(RenderError::BadInput("glb: no triangles to export".into()));
     }
-    let mut scenes = vec![json!({"name": "plan", "nodes": std::iter::once(fixed).chain(roots.iter().copied()).collect::<Vec<_>>()})];
+    let mut scenes = vec![
+        json!({"name": "plan", "nodes": std::iter::once(fixed).chain(roots.iter().copied()).collect::<Vec<_>>()}),
+    ];
     for (r, (name, _)) in roots.iter().zip(steps) {
         scenes.push(json!({"name": name, "nodes": [fixed, *r]}));
     }
@@ -134,11 +154,13 @@ pub fn scenes_glb(static_scene: &Scene, steps: &[(String, Scene)]) -> Result<Vec
     });
     if !roots.is_empty() {
         let times: Vec<f32> = (0..roots.len()).map(|i| i as f32).collect();
-        let input = b.floats(&times, "SCALAR", 1, true);
+        let input = b.floats(&times, "SCALAR", 1, true, false);
         let (mut samplers, mut channels) = (Vec::new(), Vec::new());
         for (k, r) in roots.iter().enumerate() {
-            let scales: Vec<f32> = (0..roots.len()).flat_map(|j| [if j == k { 1.0 } else { 0.0 }; 3]).collect();
-            let output = b.floats(&scales, "VEC3", 3, false);
+            let scales: Vec<f32> = (0..roots.len())
+                .flat_map(|j| [if j == k { 1.0 } else { 0.0 }; 3])
+                .collect();
+            let output = b.floats(&scales, "VEC3", 3, false, false);
             samplers.push(json!({"input": input, "output": output, "interpolation": "STEP"}));
             channels.push(json!({"sampler": k, "target": {"node": r, "path": "scale"}}));
         }
@@ -148,7 +170,8 @@ pub fn scenes_glb(static_scene: &Scene, steps: &[(String, Scene)]) -> Result<Vec
     doc["accessors"] = json!(b.accessors);
     doc["bufferViews"] = json!(b.views);
     doc["buffers"] = json!([{"byteLength": b.bin.len()}]);
-    let mut text = serde_json::to_vec(&doc).map_err(|e| RenderError::BadInput(format!("glb JSON: {e}")))?;
+    let mut text =
+        serde_json::to_vec(&doc).map_err(|e| RenderError::BadInput(format!("glb JSON: {e}")))?;
     while text.len() % 4 != 0 {
         text.push(b' ');
     }

@@ -15,16 +15,36 @@ use std::path::Path;
 ///
 /// Fails naming the database when it cannot be opened or read, the object is not in it, or a
 /// node has an unknown support.
-pub fn read_graph(db: &Path, object: &str, supports: SupportSet, k: u32) -> Result<(Vec<GraphNode>, Vec<GraphEdge>), RenderError> {
+pub fn read_graph(
+    db: &Path,
+    object: &str,
+    supports: SupportSet,
+    k: u32,
+) -> Result<(Vec<GraphNode>, Vec<GraphEdge>), RenderError> {
     let fail = |e: rusqlite::Error| RenderError::BadInput(format!("{}: {e}", db.display()));
     let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY).map_err(fail)?;
-    let mask: i64 = Support::ALL.iter().filter(|s| supports.contains(**s)).map(|s| 1i64 << (*s as u8)).sum();
+    let mask: i64 = Support::ALL
+        .iter()
+        .filter(|s| supports.contains(**s))
+        .map(|s| 1i64 << (*s as u8))
+        .sum();
     let object_id: Option<i64> = conn
-        .query_row("SELECT object_id FROM objects WHERE name = ?1", params![object], |r| r.get(0))
+        .query_row(
+            "SELECT object_id FROM objects WHERE name = ?1",
+            params![object],
+            |r| r.get(0),
+        )
         .map(Some)
-        .or_else(|e| if e == rusqlite::Error::QueryReturnedNoRows { Ok(None) } else { Err(e) })
+        .or_else(|e| {
+            if e == rusqlite::Error::QueryReturnedNoRows {
+                Ok(None)
+            } else {
+                Err(e)
+            }
+        })
         .map_err(fail)?;
-    let object_id = object_id.ok_or_else(|| RenderError::BadInput(format!("{}: no object `{object}`", db.display())))?;
+    let object_id = object_id
+        .ok_or_else(|| RenderError::BadInput(format!("{}: no object `{object}`", db.display())))?;
     let mut stmt = conn
         .prepare(
             "SELECT n.node_id, n.placement_id, n.yaw, n.support FROM graph_nodes g \
@@ -34,16 +54,31 @@ pub fn read_graph(db: &Path, object: &str, supports: SupportSet, k: u32) -> Resu
         .map_err(fail)?;
     let rows = stmt
         .query_map(params![object_id, k, mask], |r| {
-            Ok((r.get::<_, i64>(0)?, r.get::<_, i64>(1)?, r.get::<_, f64>(2)?, r.get::<_, String>(3)?))
+            Ok((
+                r.get::<_, i64>(0)?,
+                r.get::<_, i64>(1)?,
+                r.get::<_, f64>(2)?,
+                r.get::<_, String>(3)?,
+            ))
         })
         .map_err(fail)?;
     let (mut nodes, mut index) = (Vec::new(), BTreeMap::new());
     for row in rows {
         let (id, placement, yaw, support) = row.map_err(fail)?;
-        let s = Support::from_name(&support)
-            .ok_or_else(|| RenderError::BadInput(format!("{}: node {id} has support `{support}`", db.display())))?;
+        let s = Support::from_name(&support).ok_or_else(|| {
+            RenderError::BadInput(format!(
+                "{}: node {id} has support `{support}`",
+                db.display()
+            ))
+        })?;
         index.insert(id, nodes.len() as u32);
-        nodes.push(GraphNode { support: s, label: format!("node {id}: placement {placement} yaw {:.0}", yaw.to_degrees()) });
+        nodes.push(GraphNode {
+            support: s,
+            label: format!(
+                "node {id}: placement {placement} yaw {:.0}",
+                yaw.to_degrees()
+            ),
+        });
     }
     let mut stmt = conn
         .prepare(
@@ -52,14 +87,24 @@ pub fn read_graph(db: &Path, object: &str, supports: SupportSet, k: u32) -> Resu
         )
         .map_err(fail)?;
     let rows = stmt
-        .query_map(params![object_id, k, mask], |r| Ok((r.get::<_, i64>(0)?, r.get::<_, i64>(1)?, r.get::<_, i64>(2)?)))
+        .query_map(params![object_id, k, mask], |r| {
+            Ok((
+                r.get::<_, i64>(0)?,
+                r.get::<_, i64>(1)?,
+                r.get::<_, i64>(2)?,
+            ))
+        })
         .map_err(fail)?;
     let mut edges = Vec::new();
     for row in rows {
         let (a, b, w) = row.map_err(fail)?;
         // An edge whose end is not a node of this graph (it should not happen) is not drawn.
         if let (Some(&a), Some(&b)) = (index.get(&a), index.get(&b)) {
-            edges.push(GraphEdge { a, b, weight: w.clamp(0, u32::MAX as i64) as u32 });
+            edges.push(GraphEdge {
+                a,
+                b,
+                weight: w.clamp(0, u32::MAX as i64) as u32,
+            });
         }
     }
     Ok((nodes, edges))
@@ -74,7 +119,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("g.sqlite");
         let conn = Connection::open(&path).unwrap();
-        conn.execute_batch(regrasp_query::store::schema::DDL).unwrap();
+        conn.execute_batch(regrasp_query::store::schema::DDL)
+            .unwrap();
         conn.execute_batch(
             "INSERT INTO objects VALUES (0, 'el', 'x', 3, 1.0, 0,0,0, 0,0,0, 1,1,1);
              INSERT INTO nodes VALUES (0, 0, 0, 0, 0.0, 'plane', 1), (0, 1, 1, 0, 0.0, 'plane', 1),
@@ -87,11 +133,36 @@ mod tests {
         let set = SupportSet::from_name("plane,gripper").unwrap();
         let (nodes, edges) = read_graph(&path, "el", set, 24).unwrap();
         let sup: Vec<_> = nodes.iter().map(|n| n.support).collect();
-        assert_eq!(sup, [Support::Plane, Support::Plane, Support::Gripper], "the pin node is left out");
-        assert_eq!(edges, [GraphEdge { a: 0, b: 1, weight: 5 }, GraphEdge { a: 1, b: 2, weight: 2 }]);
+        assert_eq!(
+            sup,
+            [Support::Plane, Support::Plane, Support::Gripper],
+            "the pin node is left out"
+        );
+        assert_eq!(
+            edges,
+            [
+                GraphEdge {
+                    a: 0,
+                    b: 1,
+                    weight: 5
+                },
+                GraphEdge {
+                    a: 1,
+                    b: 2,
+                    weight: 2
+                }
+            ]
+        );
         assert!(nodes[2].label.contains("placement 5") && nodes[2].label.contains("yaw 57"));
         let (n0, e0) = read_graph(&path, "el", set, 0).unwrap();
-        assert_eq!((n0.len(), e0.len()), (1, 0), "k = 0 has its own nodes; edge 0-1 needs node 1");
-        assert!(read_graph(&path, "cross", set, 24).unwrap_err().to_string().contains("no object `cross`"));
+        assert_eq!(
+            (n0.len(), e0.len()),
+            (1, 0),
+            "k = 0 has its own nodes; edge 0-1 needs node 1"
+        );
+        assert!(read_graph(&path, "cross", set, 24)
+            .unwrap_err()
+            .to_string()
+            .contains("no object `cross`"));
     }
 }

@@ -95,7 +95,11 @@ pub struct Image {
 impl Image {
     /// An image filled with one colour.
     pub fn filled(width: u32, height: u32, colour: Rgb) -> Image {
-        Image { width, height, pixels: vec![colour.to_u8(); width as usize * height as usize] }
+        Image {
+            width,
+            height,
+            pixels: vec![colour.to_u8(); width as usize * height as usize],
+        }
     }
 
     /// The pixel at column `x`, row `y` (from the top); `None` outside the image.
@@ -115,7 +119,11 @@ impl Image {
     pub fn blit(&mut self, other: &Image, x: i64, y: i64) {
         for oy in 0..other.height {
             for ox in 0..other.width {
-                self.set(x + ox as i64, y + oy as i64, other.pixels[(oy * other.width + ox) as usize]);
+                self.set(
+                    x + ox as i64,
+                    y + oy as i64,
+                    other.pixels[(oy * other.width + ox) as usize],
+                );
             }
         }
     }
@@ -138,7 +146,11 @@ pub fn compose_grid(panels: &[Image], columns: u32, gap: u32, background: Rgb) -
     let mut out = Image::filled(gap + cols * (pw + gap), gap + rows * (ph + gap), background);
     for (i, p) in panels.iter().enumerate() {
         let (c, r) = (i as u32 % cols, i as u32 / cols);
-        out.blit(p, (gap + c * (pw + gap)) as i64, (gap + r * (ph + gap)) as i64);
+        out.blit(
+            p,
+            (gap + c * (pw + gap)) as i64,
+            (gap + r * (ph + gap)) as i64,
+        );
     }
     out
 }

@@ -43,13 +43,25 @@ pub fn box_mesh(half: Vector3) -> Mesh {
                 }
                 i
             };
-            let quad = [corner(false, false), corner(true, false), corner(true, true), corner(false, true)];
-            let q = if positive { quad } else { [quad[0], quad[3], quad[2], quad[1]] };
+            let quad = [
+                corner(false, false),
+                corner(true, false),
+                corner(true, true),
+                corner(false, true),
+            ];
+            let q = if positive {
+                quad
+            } else {
+                [quad[0], quad[3], quad[2], quad[1]]
+            };
             triangles.push([q[0], q[1], q[2]]);
             triangles.push([q[0], q[2], q[3]]);
         }
     }
-    Mesh { vertices, triangles }
+    Mesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// A solid of revolution about z from a profile of (radius, z) points, first and last on the
@@ -69,7 +81,10 @@ pub fn lathe_mesh(profile: &[(Real, Real)], segments: usize) -> Mesh {
     let ring = |j: usize, i: usize| (1 + j * n + i % n) as u32;
     let mut triangles = Vec::new();
     if rings.is_empty() {
-        return Mesh { vertices, triangles };
+        return Mesh {
+            vertices,
+            triangles,
+        };
     }
     for i in 0..n {
         triangles.push([0, ring(0, i + 1), ring(0, i)]);
@@ -84,12 +99,18 @@ pub fn lathe_mesh(profile: &[(Real, Real)], segments: usize) -> Mesh {
     for i in 0..n {
         triangles.push([top, ring(last, i), ring(last, i + 1)]);
     }
-    Mesh { vertices, triangles }
+    Mesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// A closed cylinder of `radius` about z from z = `z0` to z = `z1`.
 pub fn cylinder_mesh(radius: Real, z0: Real, z1: Real, segments: usize) -> Mesh {
-    lathe_mesh(&[(0.0, z0), (radius, z0), (radius, z1), (0.0, z1)], segments)
+    lathe_mesh(
+        &[(0.0, z0), (radius, z0), (radius, z1), (0.0, z1)],
+        segments,
+    )
 }
 
 /// A capsule in the world frame (the mesh's vertices are already placed), `segments` around and
@@ -115,7 +136,10 @@ pub fn capsule_mesh(capsule: &Capsule, segments: usize) -> Mesh {
     profile.push((0.0, len + r));
     let mesh = lathe_mesh(&profile, segments);
     let pose = Pose::from_parts(capsule.a.coords.into(), align_z(&axis));
-    Mesh { vertices: mesh.vertices.iter().map(|p| pose * p).collect(), triangles: mesh.triangles }
+    Mesh {
+        vertices: mesh.vertices.iter().map(|p| pose * p).collect(),
+        triangles: mesh.triangles,
+    }
 }
 
 /// A rotation taking z to the direction of `d` (the identity for a zero vector).
@@ -135,8 +159,13 @@ pub fn disc_mesh(radius: Real, segments: usize) -> Mesh {
         let a = std::f64::consts::TAU * i as f64 / n as f64;
         Point3::new(radius * a.cos(), radius * a.sin(), 0.0)
     }));
-    let triangles = (0..n as u32).map(|i| [0, 1 + i, 1 + (i + 1) % n as u32]).collect();
-    Mesh { vertices, triangles }
+    let triangles = (0..n as u32)
+        .map(|i| [0, 1 + i, 1 + (i + 1) % n as u32])
+        .collect();
+    Mesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// The 12 edges of a box, in its parent frame.
@@ -163,13 +192,24 @@ pub fn add_obb(scene: &mut Scene, name: &str, obb: &Obb, colour: Rgb) {
 /// Adds a box's 12 edges as lines.
 pub fn add_obb_wireframe(scene: &mut Scene, obb: &Obb, colour: Rgb, width: f64, hidden_alpha: f32) {
     for (a, b) in box_edges(obb) {
-        scene.lines.push(Line { a, b, colour, width, hidden_alpha });
+        scene.lines.push(Line {
+            a,
+            b,
+            colour,
+            width,
+            hidden_alpha,
+        });
     }
 }
 
 /// Adds a capsule as a shaded mesh.
 pub fn add_capsule(scene: &mut Scene, name: &str, capsule: &Capsule, colour: Rgb) {
-    scene.add_mesh(name, capsule_mesh(capsule, ROUND_SEGMENTS), Pose::identity(), colour);
+    scene.add_mesh(
+        name,
+        capsule_mesh(capsule, ROUND_SEGMENTS),
+        Pose::identity(),
+        colour,
+    );
 }
 
 /// The gripper's five boxes (base, finger+, finger-, pad+, pad-) at jaw width `jaw`, placed with
@@ -182,7 +222,13 @@ pub fn gripper_boxes(gripper: &GripperModel, world_t_tcp: &Pose, jaw: Real) -> [
 pub const GRIPPER_COLOURS: [Rgb; 3] = [Rgb::hex(0x4a4f57), Rgb::hex(0x8a9099), Rgb::hex(0x2b2b2b)];
 
 /// Adds the gripper as five shaded boxes named `<name>/base`, `<name>/finger+`, ...
-pub fn add_gripper(scene: &mut Scene, name: &str, gripper: &GripperModel, world_t_tcp: &Pose, jaw: Real) {
+pub fn add_gripper(
+    scene: &mut Scene,
+    name: &str,
+    gripper: &GripperModel,
+    world_t_tcp: &Pose,
+    jaw: Real,
+) {
     let parts = regrasp_query::cell::GRIPPER_PARTS;
     for (i, b) in gripper_boxes(gripper, world_t_tcp, jaw).iter().enumerate() {
         let colour = GRIPPER_COLOURS[match i {
@@ -222,10 +268,22 @@ pub fn add_grasp_lines(
     hidden_alpha: f32,
 ) {
     let [c0, c1] = grasp.contacts.map(|c| world_t_object * c);
-    scene.lines.push(Line { a: c0, b: c1, colour, width, hidden_alpha });
+    scene.lines.push(Line {
+        a: c0,
+        b: c1,
+        colour,
+        width,
+        hidden_alpha,
+    });
     let tcp = world_t_object * grasp.object_t_tcp;
     let z = tcp.rotation * Vector3::z();
     let end = Point3::from(tcp.translation.vector);
     let colour = colour.scale(0.7);
-    scene.lines.push(Line { a: end - z * approach, b: end, colour, width: width * 0.7, hidden_alpha });
+    scene.lines.push(Line {
+        a: end - z * approach,
+        b: end,
+        colour,
+        width: width * 0.7,
+        hidden_alpha,
+    });
 }

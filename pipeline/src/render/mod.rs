@@ -27,6 +27,10 @@ mod scene;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
+mod tests_glb;
+#[cfg(test)]
+mod tests_lines;
+#[cfg(test)]
 mod tests_pictures;
 
 pub use camera::{Camera, Projection, View};
@@ -67,6 +71,14 @@ pub enum RenderError {
     Png(String),
 }
 
-pub(crate) fn bad(what: &'static str, value: impl std::fmt::Display, reason: &'static str) -> RenderError {
-    RenderError::BadParameter { what, value: value.to_string(), reason }
+pub(crate) fn bad(
+    what: &'static str,
+    value: impl std::fmt::Display,
+    reason: &'static str,
+) -> RenderError {
+    RenderError::BadParameter {
+        what,
+        value: value.to_string(),
+        reason,
+    }
 }

@@ -8,7 +8,11 @@ use std::path::Path;
 /// The image as PNG bytes (RGB, 8 bits per channel, adaptive filtering, balanced compression).
 pub fn encode_png(image: &Image) -> Result<Vec<u8>, RenderError> {
     if image.width == 0 || image.height == 0 {
-        return Err(super::bad("image size", format!("{}x{}", image.width, image.height), "must not be empty"));
+        return Err(super::bad(
+            "image size",
+            format!("{}x{}", image.width, image.height),
+            "must not be empty",
+        ));
     }
     let mut out = Vec::new();
     {
@@ -16,8 +20,11 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, RenderError> {
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         enc.set_compression(png::Compression::Balanced);
-        let mut w = enc.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
-        w.write_image_data(&image.bytes()).map_err(|e| RenderError::Png(e.to_string()))?;
+        let mut w = enc
+            .write_header()
+            .map_err(|e| RenderError::Png(e.to_string()))?;
+        w.write_image_data(&image.bytes())
+            .map_err(|e| RenderError::Png(e.to_string()))?;
         w.finish().map_err(|e| RenderError::Png(e.to_string()))?;
     }
     Ok(out)
@@ -32,7 +39,10 @@ pub fn write_png(path: &Path, image: &Image) -> Result<(), RenderError> {
 /// Writes bytes to `path` through a temporary file in the same folder and a rename, so a reader
 /// never sees half a file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
-    let io = |source| RenderError::Io { path: path.to_path_buf(), source };
+    let io = |source| RenderError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -45,7 +55,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644)).map_err(io)?;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))
+            .map_err(io)?;
     }
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())

@@ -27,7 +27,12 @@ pub struct Light {
 impl Default for Light {
     /// From the upper left behind the camera, 35 % ambient.
     fn default() -> Light {
-        Light { direction: Vector3::new(-0.4, 0.7, -1.0), follows_camera: true, ambient: 0.35, diffuse: 0.65 }
+        Light {
+            direction: Vector3::new(-0.4, 0.7, -1.0),
+            follows_camera: true,
+            ambient: 0.35,
+            diffuse: 0.65,
+        }
     }
 }
 
@@ -67,7 +72,11 @@ struct Frame {
 /// Renders the scene as the camera sees it, at the camera's image size.
 ///
 /// Fails when `supersample` is not in 1..=8 or the line tolerance is negative or not finite.
-pub fn render(scene: &Scene, camera: &Camera, options: &RenderOptions) -> Result<Image, RenderError> {
+pub fn render(
+    scene: &Scene,
+    camera: &Camera,
+    options: &RenderOptions,
+) -> Result<Image, RenderError> {
     let s = options.supersample;
     if !(1..=8).contains(&s) {
         return Err(bad("supersample", s, "must be in 1..=8"));
@@ -76,13 +85,24 @@ pub fn render(scene: &Scene, camera: &Camera, options: &RenderOptions) -> Result
     if !(tol >= 0.0 && tol.is_finite()) {
         return Err(bad("line_depth_tolerance", tol, "must be finite and >= 0"));
     }
-    let (w, h) = (camera.width as usize * s as usize, camera.height as usize * s as usize);
-    let mut fb = Frame { w, h, colour: vec![options.background; w * h], depth: vec![f64::INFINITY; w * h] };
+    let (w, h) = (
+        camera.width as usize * s as usize,
+        camera.height as usize * s as usize,
+    );
+    let mut fb = Frame {
+        w,
+        h,
+        colour: vec![options.background; w * h],
+        depth: vec![f64::INFINITY; w * h],
+    };
     let light = light_direction(camera, &options.light);
     for m in &scene.meshes {
         for t in 0..m.mesh.triangles.len() {
             let world = m.mesh.corners(t).map(|p| m.pose * p);
-            let Some(mut n) = (world[1] - world[0]).cross(&(world[2] - world[0])).try_normalize(0.0) else {
+            let Some(mut n) = (world[1] - world[0])
+                .cross(&(world[2] - world[0]))
+                .try_normalize(0.0)
+            else {
                 continue;
             };
             // Two-sided: light the side the camera sees, whatever the winding.
@@ -93,11 +113,15 @@ pub fn render(scene: &Scene, camera: &Camera, options: &RenderOptions) -> Result
                 Shading::Unlit => m.colour,
                 Shading::Lambert => {
                     let l = &options.light;
-                    m.colour.scale(l.ambient + l.diffuse * n.dot(&light).max(0.0) as f32)
+                    m.colour
+                        .scale(l.ambient + l.diffuse * n.dot(&light).max(0.0) as f32)
                 }
             };
             let (poly, len) = clip_near(world.map(|p| camera.to_view(&p)), camera.near);
-            let proj: Vec<[f64; 3]> = poly[..len].iter().map(|v| camera.project_view(v, s as f64)).collect();
+            let proj: Vec<[f64; 3]> = poly[..len]
+                .iter()
+                .map(|v| camera.project_view(v, s as f64))
+                .collect();
             fill_convex(&proj, w, h, |i, key| {
                 let z = camera.depth_of_key(key);
                 if z < fb.depth[i] {
@@ -115,7 +139,9 @@ pub fn render(scene: &Scene, camera: &Camera, options: &RenderOptions) -> Result
 
 fn light_direction(camera: &Camera, light: &Light) -> Vector3 {
     let d = if light.follows_camera {
-        camera.right * light.direction.x + camera.up * light.direction.y + camera.forward * light.direction.z
+        camera.right * light.direction.x
+            + camera.up * light.direction.y
+            + camera.forward * light.direction.z
     } else {
         light.direction
     };
@@ -138,7 +164,11 @@ fn draw_line(fb: &mut Frame, camera: &Camera, line: &super::Line, s: f64, tol: f
     let half = (line.width * s / 2.0).max(0.5);
     let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
     let len = dx.hypot(dy);
-    let (ux, uy) = if len > 1e-9 { (dx / len, dy / len) } else { (1.0, 0.0) };
+    let (ux, uy) = if len > 1e-9 {
+        (dx / len, dy / len)
+    } else {
+        (1.0, 0.0)
+    };
     // A zero-length segment becomes a square dot; otherwise a quad with butt ends.
     let ext = if len > 1e-9 { 0.0 } else { half };
     let (ox, oy) = (-uy * half, ux * half);
@@ -186,14 +216,22 @@ pub(crate) fn fill_convex(poly: &[[f64; 3]], w: usize, h: usize, mut plot: impl 
     if poly.len() < 3 || poly.iter().flatten().any(|v| !v.is_finite()) {
         return;
     }
-    let cross = |o: &[f64; 3], a: &[f64; 3], b: &[f64; 3]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    let area: f64 = (1..poly.len() - 1).map(|i| cross(&poly[0], &poly[i], &poly[i + 1])).sum();
+    let cross = |o: &[f64; 3], a: &[f64; 3], b: &[f64; 3]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let area: f64 = (1..poly.len() - 1)
+        .map(|i| cross(&poly[0], &poly[i], &poly[i + 1]))
+        .sum();
     if area.abs() < 1e-12 {
         return;
     }
     // The key's plane from the fan triangle of largest area (the best conditioned).
     let i = (1..poly.len() - 1)
-        .max_by(|&i, &j| cross(&poly[0], &poly[i], &poly[i + 1]).abs().total_cmp(&cross(&poly[0], &poly[j], &poly[j + 1]).abs()))
+        .max_by(|&i, &j| {
+            cross(&poly[0], &poly[i], &poly[i + 1])
+                .abs()
+                .total_cmp(&cross(&poly[0], &poly[j], &poly[j + 1]).abs())
+        })
         .unwrap_or(1);
     let (p0, p1, p2) = (poly[0], poly[i], poly[i + 1]);
     let a2 = cross(&p0, &p1, &p2);
@@ -255,7 +293,8 @@ fn downsample(fb: &Frame, width: u32, height: u32, s: usize) -> Image {
                     acc[2] += c.b;
                 }
             }
-            out.pixels[y * width as usize + x] = Rgb::new(acc[0] * norm, acc[1] * norm, acc[2] * norm).to_u8();
+            out.pixels[y * width as usize + x] =
+                Rgb::new(acc[0] * norm, acc[1] * norm, acc[2] * norm).to_u8();
         }
     }
     out

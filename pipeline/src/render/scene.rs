@@ -65,12 +65,24 @@ impl Scene {
 
     /// Adds a Lambert-shaded mesh.
     pub fn add_mesh(&mut self, name: impl Into<String>, mesh: Mesh, pose: Pose, colour: Rgb) {
-        self.meshes.push(SceneMesh { name: name.into(), mesh, pose, colour, shading: Shading::Lambert });
+        self.meshes.push(SceneMesh {
+            name: name.into(),
+            mesh,
+            pose,
+            colour,
+            shading: Shading::Lambert,
+        });
     }
 
     /// Adds a line that is fully hidden behind surfaces.
     pub fn add_line(&mut self, a: Point3, b: Point3, colour: Rgb, width: f64) {
-        self.lines.push(Line { a, b, colour, width, hidden_alpha: 0.0 });
+        self.lines.push(Line {
+            a,
+            b,
+            colour,
+            width,
+            hidden_alpha: 0.0,
+        });
     }
 
     /// Appends another scene's meshes and lines.

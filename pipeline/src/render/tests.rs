@@ -1,30 +1,42 @@
 //! Rasteriser tests: known scenes whose covered and empty pixels follow from the camera model by
-//! hand, depth order, clipping, lines, supersampling and byte-for-byte determinism.
+//! hand, depth order and near-plane clipping (lines, supersampling and output: `tests_lines`).
 
 use super::meshes::box_mesh;
 use super::*;
 use regrasp_query::math::{pose_xyz_yaw, Point3, Pose, Vector3};
+use regrasp_query::shapes::Obb;
 
-const RED: Rgb = Rgb::new(1.0, 0.0, 0.0);
-const BLUE: Rgb = Rgb::new(0.0, 0.0, 1.0);
-const BG: [u8; 3] = [255, 255, 255];
+pub(super) const RED: Rgb = Rgb::new(1.0, 0.0, 0.0);
+pub(super) const BLUE: Rgb = Rgb::new(0.0, 0.0, 1.0);
+pub(super) const BG: [u8; 3] = [255, 255, 255];
 
-fn crisp() -> RenderOptions {
-    RenderOptions { supersample: 1, ..RenderOptions::default() }
+pub(super) fn crisp() -> RenderOptions {
+    RenderOptions {
+        supersample: 1,
+        ..RenderOptions::default()
+    }
 }
 
-fn unit_box(scene: &mut Scene, pose: Pose, colour: Rgb) {
+pub(super) fn unit_box(scene: &mut Scene, pose: Pose, colour: Rgb) {
     scene.add_mesh("box", box_mesh(Vector3::new(0.5, 0.5, 0.5)), pose, colour);
 }
 
 /// A parallel camera looking straight down at (x, y) from z = 5, 100 x 100 px, ±1 m: 50 px per
 /// metre, world +x to the right, world +y up the image.
-fn top_camera(x: f64, y: f64) -> Camera {
+pub(super) fn top_camera(x: f64, y: f64) -> Camera {
     let p = Projection::Orthographic { half_height: 1.0 };
-    Camera::look_at(Point3::new(x, y, 5.0), Point3::new(x, y, 0.0), Vector3::y(), p, 100, 100).unwrap()
+    Camera::look_at(
+        Point3::new(x, y, 5.0),
+        Point3::new(x, y, 0.0),
+        Vector3::y(),
+        p,
+        100,
+        100,
+    )
+    .unwrap()
 }
 
-fn covered(img: &Image, x: u32, y: u32) -> bool {
+pub(super) fn covered(img: &Image, x: u32, y: u32) -> bool {
     img.get(x, y).unwrap() != BG
 }
 
@@ -34,7 +46,15 @@ fn unit_box_from_above_covers_its_square_and_nothing_else() {
     unit_box(&mut s, Pose::translation(2.0, -1.0, 0.3), RED);
     let img = render(&s, &top_camera(2.0, -1.0), &crisp()).unwrap();
     // The box spans x, y in [-0.5, 0.5] m about the view centre: pixels 25..75 both ways.
-    for (x, y) in [(50, 50), (26, 50), (73, 50), (50, 26), (50, 73), (25, 25), (74, 74)] {
+    for (x, y) in [
+        (50, 50),
+        (26, 50),
+        (73, 50),
+        (50, 26),
+        (50, 73),
+        (25, 25),
+        (74, 74),
+    ] {
         assert!(covered(&img, x, y), "({x}, {y}) should show the box");
     }
     for (x, y) in [(23, 50), (76, 50), (50, 23), (50, 76), (5, 5), (95, 95)] {
@@ -48,7 +68,11 @@ fn unit_box_from_above_covers_its_square_and_nothing_else() {
 #[test]
 fn a_turned_box_shows_a_diamond() {
     let mut s = Scene::new();
-    unit_box(&mut s, pose_xyz_yaw(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_4), RED);
+    unit_box(
+        &mut s,
+        pose_xyz_yaw(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_4),
+        RED,
+    );
     let img = render(&s, &top_camera(0.0, 0.0), &crisp()).unwrap();
     // Along the image x axis the diamond reaches 0.707 m (35 px); its old corner (0.4, 0.4) m is
     // now outside it.
@@ -62,11 +86,27 @@ fn a_turned_box_shows_a_diamond() {
 fn image_axes_follow_the_camera_frame() {
     // Red at +x must be on the right, blue at +y at the top: a mirrored or turned camera fails.
     let mut s = Scene::new();
-    s.add_mesh("r", box_mesh(Vector3::new(0.1, 0.1, 0.1)), Pose::translation(0.6, 0.0, 0.0), RED);
-    s.add_mesh("b", box_mesh(Vector3::new(0.1, 0.1, 0.1)), Pose::translation(0.0, 0.6, 0.0), BLUE);
+    s.add_mesh(
+        "r",
+        box_mesh(Vector3::new(0.1, 0.1, 0.1)),
+        Pose::translation(0.6, 0.0, 0.0),
+        RED,
+    );
+    s.add_mesh(
+        "b",
+        box_mesh(Vector3::new(0.1, 0.1, 0.1)),
+        Pose::translation(0.0, 0.6, 0.0),
+        BLUE,
+    );
     let img = render(&s, &top_camera(0.0, 0.0), &crisp()).unwrap();
-    assert!(img.get(80, 50).unwrap()[0] > 100, "red box at image (80, 50)");
-    assert!(img.get(50, 20).unwrap()[2] > 100, "blue box at image (50, 20)");
+    assert!(
+        img.get(80, 50).unwrap()[0] > 100,
+        "red box at image (80, 50)"
+    );
+    assert!(
+        img.get(50, 20).unwrap()[2] > 100,
+        "blue box at image (50, 20)"
+    );
     assert!(!covered(&img, 20, 50) && !covered(&img, 50, 80));
 }
 
@@ -74,8 +114,18 @@ fn image_axes_follow_the_camera_frame() {
 fn perspective_box_projects_where_the_pinhole_model_says() {
     // 90° field of view on 100 px: focal length 50 px. The top face (z = 0.5) is 4.5 m from the
     // eye, so its half side of 0.5 m spans 50 * 0.5 / 4.5 = 5.56 px about the centre (50, 50).
-    let p = Projection::Perspective { fov_y: std::f64::consts::FRAC_PI_2 };
-    let cam = Camera::look_at(Point3::new(1.0, 2.0, 5.0), Point3::new(1.0, 2.0, 0.0), Vector3::y(), p, 100, 100).unwrap();
+    let p = Projection::Perspective {
+        fov_y: std::f64::consts::FRAC_PI_2,
+    };
+    let cam = Camera::look_at(
+        Point3::new(1.0, 2.0, 5.0),
+        Point3::new(1.0, 2.0, 0.0),
+        Vector3::y(),
+        p,
+        100,
+        100,
+    )
+    .unwrap();
     let mut s = Scene::new();
     unit_box(&mut s, Pose::translation(1.0, 2.0, 0.0), RED);
     let img = render(&s, &cam, &crisp()).unwrap();
@@ -105,7 +155,10 @@ fn the_nearer_box_hides_the_farther_in_either_drawing_order() {
         }
         let img = render(&s, &top_camera(0.0, 0.0), &crisp()).unwrap();
         let [r, _, b] = img.get(50, 50).unwrap();
-        assert!(r > 100 && b == 0, "near_first {near_first}: centre is {r}, {b}");
+        assert!(
+            r > 100 && b == 0,
+            "near_first {near_first}: centre is {r}, {b}"
+        );
         // Only the far box reaches x = -0.55 m.
         assert!(img.get(23, 50).unwrap()[2] > 100);
     }
@@ -116,118 +169,29 @@ fn geometry_crossing_the_eye_plane_is_clipped_not_scrambled() {
     // A floor reaching far behind the camera, seen at a slant: the bottom of the image is floor,
     // the top (above the horizon) background.
     let mut s = Scene::new();
-    let floor = Obb::from_min_max(Vector3::new(-20.0, -20.0, -0.1), Vector3::new(20.0, 20.0, 0.0));
+    let floor = Obb::from_min_max(
+        Vector3::new(-20.0, -20.0, -0.1),
+        Vector3::new(20.0, 20.0, 0.0),
+    );
     meshes::add_obb(&mut s, "floor", &floor, BLUE);
-    let p = Projection::Perspective { fov_y: 60f64.to_radians() };
-    let cam = Camera::look_at(Point3::new(0.0, 0.0, 1.0), Point3::new(2.0, 0.0, 0.0), Vector3::z(), p, 80, 60).unwrap();
+    let p = Projection::Perspective {
+        fov_y: 60f64.to_radians(),
+    };
+    let cam = Camera::look_at(
+        Point3::new(0.0, 0.0, 1.0),
+        Point3::new(2.0, 0.0, 0.0),
+        Vector3::z(),
+        p,
+        80,
+        60,
+    )
+    .unwrap();
     let img = render(&s, &cam, &crisp()).unwrap();
     for x in [0, 40, 79] {
-        assert!(img.get(x, 59).unwrap()[2] > 50 && img.get(x, 59).unwrap()[0] < 50, "floor at ({x}, 59)");
+        assert!(
+            img.get(x, 59).unwrap()[2] > 50 && img.get(x, 59).unwrap()[0] < 50,
+            "floor at ({x}, 59)"
+        );
         assert_eq!(img.get(x, 0).unwrap(), BG, "sky at ({x}, 0)");
     }
-}
-
-use regrasp_query::shapes::Obb;
-
-#[test]
-fn lines_show_in_front_hide_behind_and_see_through_when_asked() {
-    let mut s = Scene::new();
-    unit_box(&mut s, Pose::identity(), BLUE);
-    let green = Rgb::new(0.0, 1.0, 0.0);
-    // In front (z = 1) along y = 0.2 m; behind (z = -1) along y = -0.2 m, opaque and see-through.
-    s.add_line(Point3::new(-0.9, 0.2, 1.0), Point3::new(0.9, 0.2, 1.0), green, 3.0);
-    s.add_line(Point3::new(-0.9, -0.2, -1.0), Point3::new(0.9, -0.2, -1.0), green, 3.0);
-    s.lines.push(Line { a: Point3::new(-0.9, -0.4, -1.0), b: Point3::new(0.9, -0.4, -1.0), colour: green, width: 3.0, hidden_alpha: 0.5 });
-    let img = render(&s, &top_camera(0.0, 0.0), &crisp()).unwrap();
-    assert_eq!(img.get(50, 40).unwrap()[1], 255, "front line over the box");
-    assert_eq!(img.get(10, 60).unwrap()[1], 255, "behind line where nothing hides it");
-    assert_eq!(img.get(50, 60).unwrap()[1], 0, "behind line hidden by the box");
-    let [_, g, b] = img.get(50, 70).unwrap();
-    assert!(g > 100 && g < 160 && b > 50, "see-through line blended: g {g}, b {b}");
-    // An edge lying on the top face shows (the depth tolerance).
-    let mut s = Scene::new();
-    unit_box(&mut s, Pose::identity(), BLUE);
-    s.add_line(Point3::new(-0.5, 0.0, 0.5), Point3::new(0.5, 0.0, 0.5), green, 3.0);
-    let img = render(&s, &top_camera(0.0, 0.0), &crisp()).unwrap();
-    assert_eq!(img.get(50, 50).unwrap()[1], 255);
-}
-
-#[test]
-fn supersampling_blends_a_half_covered_pixel() {
-    let mut s = Scene::new();
-    s.meshes.push(SceneMesh {
-        name: "b".into(),
-        mesh: box_mesh(Vector3::new(0.5, 0.5, 0.5)),
-        // Left edge at x = -0.49 m: image x = 25.5, the middle of pixel column 25.
-        pose: Pose::translation(0.01, 0.0, 0.0),
-        colour: Rgb::BLACK,
-        shading: Shading::Unlit,
-    });
-    let one = render(&s, &top_camera(0.0, 0.0), &crisp()).unwrap();
-    let four = render(&s, &top_camera(0.0, 0.0), &RenderOptions { supersample: 4, ..RenderOptions::default() }).unwrap();
-    assert!(one.get(25, 50) == Some([0, 0, 0]) || one.get(25, 50) == Some(BG));
-    assert_eq!(four.get(25, 50), Some([128, 128, 128]), "2 of 4 sample columns covered");
-    assert_eq!(four.get(27, 50), Some([0, 0, 0]));
-    assert_eq!(four.get(24, 50), Some(BG));
-}
-
-#[test]
-fn the_same_scene_gives_the_same_png_bytes_and_decodes_to_its_pixels() {
-    let mut s = Scene::new();
-    unit_box(&mut s, pose_xyz_yaw(0.0, 0.0, 0.0, 0.3), RED);
-    s.add_line(Point3::new(-1.0, -1.0, 0.2), Point3::new(1.0, 0.8, 0.9), BLUE, 1.5);
-    let cam = Camera::framing(&s.points(), &View::three_quarter(), 120, 90).unwrap();
-    let a = render(&s, &cam, &RenderOptions::default()).unwrap();
-    let b = render(&s, &cam, &RenderOptions::default()).unwrap();
-    let (pa, pb) = (encode_png(&a).unwrap(), encode_png(&b).unwrap());
-    assert_eq!(pa, pb);
-    let mut reader = png::Decoder::new(std::io::Cursor::new(pa)).read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height, info.color_type), (120, 90, png::ColorType::Rgb));
-    assert_eq!(&buf[..info.buffer_size()], &a.bytes()[..]);
-    assert!(a.pixels.iter().any(|p| *p != BG), "something was drawn");
-}
-
-#[test]
-fn png_files_are_written_whole_and_bad_parameters_are_named() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("sub/pic.png");
-    write_png(&path, &Image::filled(3, 2, RED)).unwrap();
-    assert_eq!(&std::fs::read(&path).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
-    assert_eq!(std::fs::read_dir(path.parent().unwrap()).unwrap().count(), 1, "no temporary left");
-    let o = Point3::origin();
-    let ortho = Projection::Orthographic { half_height: 1.0 };
-    let e = Camera::look_at(Point3::new(0.0, 0.0, 1.0), o, Vector3::z(), ortho, 10, 10).unwrap_err();
-    assert!(e.to_string().contains("camera up"), "{e}");
-    let e = Camera::look_at(Point3::new(1.0, 0.0, 0.0), o, Vector3::z(), Projection::Perspective { fov_y: 0.0 }, 10, 10);
-    assert!(e.unwrap_err().to_string().contains("fov_y"));
-    assert!(Camera::look_at(Point3::new(1.0, 0.0, 0.0), o, Vector3::z(), ortho, 0, 10).is_err());
-    let cam = top_camera(0.0, 0.0);
-    let e = render(&Scene::new(), &cam, &RenderOptions { supersample: 0, ..RenderOptions::default() }).unwrap_err();
-    assert!(e.to_string().contains("supersample"));
-    assert!(encode_png(&Image::filled(0, 0, RED)).is_err());
-}
-
-#[test]
-fn framing_fits_every_point_tightly() {
-    let pts: Vec<Point3> = (0..40)
-        .map(|i| {
-            let t = i as f64;
-            Point3::new(0.3 * (t * 0.7).sin() + 2.0, 0.1 * (t * 1.3).cos() - 1.0, 0.05 * (t * 0.4).sin())
-        })
-        .collect();
-    for view in [View::three_quarter(), View::top()] {
-        let cam = Camera::framing(&pts, &View { margin: 0.0, ..view }, 200, 100).unwrap();
-        let proj: Vec<[f64; 3]> = pts.iter().map(|p| cam.project_view(&cam.to_view(p), 1.0)).collect();
-        let mut closest_to_border = f64::INFINITY;
-        for p in &proj {
-            assert!(p[0] >= -1e-6 && p[0] <= 200.0 + 1e-6 && p[1] >= -1e-6 && p[1] <= 100.0 + 1e-6, "{p:?} outside");
-            closest_to_border = closest_to_border.min(p[0].min(200.0 - p[0]).min(p[1]).min(100.0 - p[1]));
-        }
-        // Tight: some point touches a border (no margin asked).
-        assert!(closest_to_border < 0.5, "{view:?}: nearest point {closest_to_border} px from a border");
-        assert!(cam.to_view(&pts[0]).z > cam.near);
-    }
-    assert!(Camera::framing(&[], &View::top(), 10, 10).is_err());
 }

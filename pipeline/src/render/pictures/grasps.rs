@@ -4,7 +4,9 @@
 use super::{render_framed, scene_points, PART_COLOUR};
 use crate::grasps::{Grasp, GraspFamily};
 use crate::mesh::Mesh;
-use crate::render::meshes::{add_grasp_lines, add_gripper, add_obb, add_obb_wireframe, gripper_boxes};
+use crate::render::meshes::{
+    add_grasp_lines, add_gripper, add_obb, add_obb_wireframe, gripper_boxes,
+};
 use crate::render::{compose_grid, Image, Line, RenderError, Rgb, Scene, View};
 use regrasp_query::cell::{GripperModel, GRIPPER_PARTS};
 use regrasp_query::math::Pose;
@@ -41,7 +43,15 @@ pub fn grasps_scene(mesh: &Mesh, grasps: &[Grasp]) -> Scene {
     let mut s = part_scene(mesh);
     let len = approach_length(mesh);
     for g in grasps {
-        add_grasp_lines(&mut s, &Pose::identity(), g, len, family_colour(g.family), 1.0, 0.3);
+        add_grasp_lines(
+            &mut s,
+            &Pose::identity(),
+            g,
+            len,
+            family_colour(g.family),
+            1.0,
+            0.3,
+        );
     }
     s
 }
@@ -49,27 +59,62 @@ pub fn grasps_scene(mesh: &Mesh, grasps: &[Grasp]) -> Scene {
 /// The part with each representative grasp's gripper at its jaw width, one hue per
 /// representative: the fingers and pads solid (they show where the part is held), the base as the
 /// edges of its box (so it hides nothing), and the contact line.
-pub fn representatives_scene(mesh: &Mesh, representatives: &[Grasp], gripper: &GripperModel) -> Scene {
+pub fn representatives_scene(
+    mesh: &Mesh,
+    representatives: &[Grasp],
+    gripper: &GripperModel,
+) -> Scene {
     let mut s = part_scene(mesh);
     for (i, g) in representatives.iter().enumerate() {
         let colour = Rgb::hue_sequence(i);
         let boxes = gripper_boxes(gripper, &g.object_t_tcp, g.jaw_width);
         add_obb_wireframe(&mut s, &boxes[0], colour, 1.0, 0.12);
         for (k, b) in boxes[1..].iter().enumerate() {
-            add_obb(&mut s, &format!("grasp{i}/{}", GRIPPER_PARTS[k + 1]), b, colour);
+            add_obb(
+                &mut s,
+                &format!("grasp{i}/{}", GRIPPER_PARTS[k + 1]),
+                b,
+                colour,
+            );
         }
         let [a, b] = g.contacts;
-        s.lines.push(Line { a, b, colour: colour.scale(0.6), width: 2.0, hidden_alpha: 0.6 });
+        s.lines.push(Line {
+            a,
+            b,
+            colour: colour.scale(0.6),
+            width: 2.0,
+            hidden_alpha: 0.6,
+        });
     }
     s
 }
 
 /// The all-grasps picture, labelled with the object's name and the counts per family.
-pub fn grasps_picture(name: &str, mesh: &Mesh, grasps: &[Grasp], width: u32, height: u32) -> Result<Image, RenderError> {
+pub fn grasps_picture(
+    name: &str,
+    mesh: &Mesh,
+    grasps: &[Grasp],
+    width: u32,
+    height: u32,
+) -> Result<Image, RenderError> {
     let scene = grasps_scene(mesh, grasps);
-    let facet = grasps.iter().filter(|g| g.family == GraspFamily::Facet).count();
-    let label = format!("{name}: {} grasps ({facet} facet, {} curved)", grasps.len(), grasps.len() - facet);
-    render_framed(&scene, &scene_points(&scene, name)?, &View::three_quarter(), width, height, Some(&label))
+    let facet = grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Facet)
+        .count();
+    let label = format!(
+        "{name}: {} grasps ({facet} facet, {} curved)",
+        grasps.len(),
+        grasps.len() - facet
+    );
+    render_framed(
+        &scene,
+        &scene_points(&scene, name)?,
+        &View::three_quarter(),
+        width,
+        height,
+        Some(&label),
+    )
 }
 
 /// The representatives picture (k grippers), labelled with the object's name and k.
@@ -83,7 +128,14 @@ pub fn representatives_picture(
 ) -> Result<Image, RenderError> {
     let scene = representatives_scene(mesh, representatives, gripper);
     let label = format!("{name}: k = {} representatives", representatives.len());
-    render_framed(&scene, &scene_points(&scene, name)?, &View::three_quarter(), width, height, Some(&label))
+    render_framed(
+        &scene,
+        &scene_points(&scene, name)?,
+        &View::three_quarter(),
+        width,
+        height,
+        Some(&label),
+    )
 }
 
 /// One panel per representative: the part with that grasp's gripper drawn solid (pads in the
@@ -102,11 +154,22 @@ pub fn representatives_sheet(
             let mut s = part_scene(mesh);
             add_gripper(&mut s, "gripper", gripper, &g.object_t_tcp, g.jaw_width);
             let colour = Rgb::hue_sequence(i);
-            for m in s.meshes.iter_mut().filter(|m| m.name.starts_with("gripper/pad")) {
+            for m in s
+                .meshes
+                .iter_mut()
+                .filter(|m| m.name.starts_with("gripper/pad"))
+            {
                 m.colour = colour;
             }
             let label = format!("#{i} w={:.0}mm", g.jaw_width * 1000.0);
-            render_framed(&s, &scene_points(&s, "representative")?, &View::three_quarter(), panel.0, panel.1, Some(&label))
+            render_framed(
+                &s,
+                &scene_points(&s, "representative")?,
+                &View::three_quarter(),
+                panel.0,
+                panel.1,
+                Some(&label),
+            )
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(compose_grid(&panels, columns, 4, Rgb::hex(0xe8e8e8)))

@@ -9,7 +9,9 @@ pub mod grasps;
 pub mod placements;
 pub mod plan;
 
-use super::{draw_text, render, text_width, Camera, Image, RenderError, RenderOptions, Rgb, Scene, View};
+use super::{
+    draw_text, render, text_width, Camera, Image, RenderError, RenderOptions, Rgb, Scene, View,
+};
 use regrasp_query::math::Point3;
 
 /// The colour of parts.

@@ -62,7 +62,13 @@ pub struct PlacementView {
 }
 
 /// Adds the support's hardware (not the table) in the station frame.
-pub fn add_support(scene: &mut Scene, support: Support, station: &StationView, fixed_jaw: f64, world_t_station: &Pose) {
+pub fn add_support(
+    scene: &mut Scene,
+    support: Support,
+    station: &StationView,
+    fixed_jaw: f64,
+    world_t_station: &Pose,
+) {
     match support {
         Support::Plane => {}
         Support::Pin => {
@@ -70,7 +76,12 @@ pub fn add_support(scene: &mut Scene, support: Support, station: &StationView, f
             scene.add_mesh("pin", pin, *world_t_station, STEEL_COLOUR);
         }
         Support::Gripper => {
-            add_obb(scene, "mount", &station.mount.transformed(world_t_station), STEEL_COLOUR);
+            add_obb(
+                scene,
+                "mount",
+                &station.mount.transformed(world_t_station),
+                STEEL_COLOUR,
+            );
             let tcp = world_t_station * station.fixed_t_tcp;
             add_gripper(scene, "fixed_gripper", &station.gripper, &tcp, fixed_jaw);
         }
@@ -80,25 +91,45 @@ pub fn add_support(scene: &mut Scene, support: Support, station: &StationView, f
 /// A table top patch: a flat box whose top is the z = 0 plane, `half` metres each way about
 /// (x, y).
 pub fn table_box(x: f64, y: f64, half: f64) -> Obb {
-    Obb::from_min_max(Vector3::new(x - half, y - half, -0.01), Vector3::new(x + half, y + half, 0.0))
+    Obb::from_min_max(
+        Vector3::new(x - half, y - half, -0.01),
+        Vector3::new(x + half, y + half, 0.0),
+    )
 }
 
 /// The scene of one placement, with the points to frame (the part and the support's parts near it).
-pub fn placement_scene(mesh: &Mesh, p: &PlacementView, station: &StationView) -> Result<(Scene, Vec<Point3>), RenderError> {
-    let part: Vec<_> = mesh.vertices.iter().map(|v| p.station_t_object * v).collect();
-    let (lo, hi) = bounds_of(part.iter().copied())
-        .ok_or_else(|| RenderError::BadInput(format!("placement {}: the mesh has no vertices", p.id)))?;
+pub fn placement_scene(
+    mesh: &Mesh,
+    p: &PlacementView,
+    station: &StationView,
+) -> Result<(Scene, Vec<Point3>), RenderError> {
+    let part: Vec<_> = mesh
+        .vertices
+        .iter()
+        .map(|v| p.station_t_object * v)
+        .collect();
+    let (lo, hi) = bounds_of(part.iter().copied()).ok_or_else(|| {
+        RenderError::BadInput(format!("placement {}: the mesh has no vertices", p.id))
+    })?;
     let size = (hi - lo).norm();
     let jaw = match (p.support, p.fixed_jaw) {
         (Support::Gripper, Some(w)) if w.is_finite() && w >= 0.0 => w,
         (Support::Gripper, other) => {
-            return Err(RenderError::BadInput(format!("placement {}: gripper placement without a jaw width ({other:?})", p.id)))
+            return Err(RenderError::BadInput(format!(
+                "placement {}: gripper placement without a jaw width ({other:?})",
+                p.id
+            )))
         }
         _ => 0.0,
     };
     let mut scene = Scene::new();
     let c = nalgebra::center(&lo, &hi);
-    add_obb(&mut scene, "table", &table_box(c.x, c.y, 6.0 * size.max(0.05)), TABLE_COLOUR);
+    add_obb(
+        &mut scene,
+        "table",
+        &table_box(c.x, c.y, 6.0 * size.max(0.05)),
+        TABLE_COLOUR,
+    );
     add_support(&mut scene, p.support, station, jaw, &Pose::identity());
     scene.add_mesh("part", mesh.clone(), p.station_t_object, PART_COLOUR);
     // Frame the part and what holds it: the pin's top, the fixed gripper's pads; never the whole
@@ -123,10 +154,23 @@ pub fn placement_scene(mesh: &Mesh, p: &PlacementView, station: &StationView) ->
 }
 
 /// One panel, labelled `<support> <id>`.
-pub fn placement_panel(mesh: &Mesh, p: &PlacementView, station: &StationView, width: u32, height: u32) -> Result<Image, RenderError> {
+pub fn placement_panel(
+    mesh: &Mesh,
+    p: &PlacementView,
+    station: &StationView,
+    width: u32,
+    height: u32,
+) -> Result<Image, RenderError> {
     let (scene, frame) = placement_scene(mesh, p, station)?;
     let label = format!("{} {}", p.support.name(), p.id);
-    render_framed(&scene, &frame, &View::three_quarter(), width, height, Some(&label))
+    render_framed(
+        &scene,
+        &frame,
+        &View::three_quarter(),
+        width,
+        height,
+        Some(&label),
+    )
 }
 
 /// A sheet of panels for the given placements in a grid of `columns`: all of them, or when there

@@ -13,7 +13,7 @@ use regrasp_query::shapes::Obb;
 use regrasp_query::support::Support;
 
 mod json;
-pub use json::frames_from_plan_json;
+pub use json::{frames_from_plan, frames_from_plan_json, pose_from_rows};
 
 /// The arm's colour.
 pub const ARM_COLOUR: Rgb = Rgb::hex(0xe8a33c);
@@ -63,10 +63,17 @@ impl PlanCell {
             arm,
             links: cell.robot.links.clone(),
             gripper: cell.gripper.clone(),
-            table: Obb::from_min_max(Vector3::new(t.x[0], t.y[0], -0.03), Vector3::new(t.x[1], t.y[1], 0.0)),
+            table: Obb::from_min_max(
+                Vector3::new(t.x[0], t.y[0], -0.03),
+                Vector3::new(t.x[1], t.y[1], 0.0),
+            ),
             world_t_station: cell.station.world_t_station(),
             station: StationView::from_cell(cell),
-            supports: supports.iter().copied().filter(|s| *s != Support::Plane).collect(),
+            supports: supports
+                .iter()
+                .copied()
+                .filter(|s| *s != Support::Plane)
+                .collect(),
             fixed_jaw: cell.gripper.stroke_max,
         })
     }
@@ -82,7 +89,13 @@ pub fn static_scene(cell: &PlanCell) -> Scene {
     let mut s = Scene::new();
     add_obb(&mut s, "table", &cell.table, TABLE_COLOUR);
     for sup in &cell.supports {
-        add_support(&mut s, *sup, &cell.station, cell.fixed_jaw, &cell.world_t_station);
+        add_support(
+            &mut s,
+            *sup,
+            &cell.station,
+            cell.fixed_jaw,
+            &cell.world_t_station,
+        );
     }
     s
 }
@@ -96,7 +109,13 @@ pub fn moving_scene(cell: &PlanCell, mesh: &Mesh, frame: &PlanFrame) -> Scene {
             add_capsule(&mut s, &link.name, &c, ARM_COLOUR);
         }
     }
-    add_gripper(&mut s, "gripper", &cell.gripper, &cell.world_t_tcp(&frame.joints), frame.jaw_width);
+    add_gripper(
+        &mut s,
+        "gripper",
+        &cell.gripper,
+        &cell.world_t_tcp(&frame.joints),
+        frame.jaw_width,
+    );
     s.add_mesh("part", mesh.clone(), frame.world_t_object, PART_COLOUR);
     s
 }
@@ -109,7 +128,10 @@ fn frames_points(cell: &PlanCell, mesh: &Mesh, frames: &[PlanFrame]) -> Vec<Poin
         pts.extend(moving_scene(cell, mesh, f).points());
     }
     let st = Point3::from(cell.world_t_station.translation.vector);
-    pts.extend([st, st + Vector3::new(0.0, 0.0, cell.station.fixed_t_tcp.translation.z)]);
+    pts.extend([
+        st,
+        st + Vector3::new(0.0, 0.0, cell.station.fixed_t_tcp.translation.z),
+    ]);
     pts.push(Point3::origin());
     pts
 }
@@ -127,14 +149,24 @@ pub fn keyframes_sheet(
     }
     let points = frames_points(cell, mesh, frames);
     let fixed = static_scene(cell);
-    let view = View { margin: 0.02, ..View::three_quarter() };
+    let view = View {
+        margin: 0.02,
+        ..View::three_quarter()
+    };
     let panels = frames
         .iter()
         .enumerate()
         .map(|(i, f)| {
             let mut s = fixed.clone();
             s.extend(moving_scene(cell, mesh, f));
-            render_framed(&s, &points, &view, panel.0, panel.1, Some(&format!("{} {}", i + 1, f.label)))
+            render_framed(
+                &s,
+                &points,
+                &view,
+                panel.0,
+                panel.1,
+                Some(&format!("{} {}", i + 1, f.label)),
+            )
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(compose_grid(&panels, columns, 4, Rgb::hex(0xe8e8e8)))
@@ -142,11 +174,20 @@ pub fn keyframes_sheet(
 
 /// The plan as binary glTF: the static cell and one node group per step (arm links, gripper,
 /// part), named `step <n>: <label>`.
-pub fn plan_glb(cell: &PlanCell, mesh: &Mesh, frames: &[PlanFrame]) -> Result<Vec<u8>, RenderError> {
+pub fn plan_glb(
+    cell: &PlanCell,
+    mesh: &Mesh,
+    frames: &[PlanFrame],
+) -> Result<Vec<u8>, RenderError> {
     let steps: Vec<(String, Scene)> = frames
         .iter()
         .enumerate()
-        .map(|(i, f)| (format!("step {}: {}", i + 1, f.label), moving_scene(cell, mesh, f)))
+        .map(|(i, f)| {
+            (
+                format!("step {}: {}", i + 1, f.label),
+                moving_scene(cell, mesh, f),
+            )
+        })
         .collect();
     crate::render::glb::scenes_glb(&static_scene(cell), &steps)
 }

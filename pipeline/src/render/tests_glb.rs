@@ -1,0 +1,229 @@
+//! Tests of the glTF export (structure checked by parsing the bytes back) and of the plan key
+//! frames it exports.
+
+use super::meshes::*;
+use super::pictures::plan::{moving_scene, plan_glb, PlanCell, PlanFrame};
+use super::*;
+use regrasp_query::cell::Cell;
+use regrasp_query::math::{Point3, Pose, Vector3};
+use regrasp_query::shapes::Capsule;
+use regrasp_query::support::Support;
+use serde_json::Value;
+
+fn u32_at(b: &[u8], i: usize) -> usize {
+    u32::from_le_bytes(b[i..i + 4].try_into().unwrap()) as usize
+}
+
+/// Parses a GLB and checks its structure; returns the JSON document.
+fn check_glb(bytes: &[u8]) -> Value {
+    assert_eq!(&bytes[0..4], b"glTF");
+    assert_eq!(u32_at(bytes, 4), 2);
+    assert_eq!(u32_at(bytes, 8), bytes.len());
+    let json_len = u32_at(bytes, 12);
+    assert_eq!(&bytes[16..20], b"JSON");
+    assert_eq!(json_len % 4, 0);
+    let doc: Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    let bin_at = 20 + json_len;
+    let bin_len = u32_at(bytes, bin_at);
+    assert_eq!(&bytes[bin_at + 4..bin_at + 8], b"BIN\0");
+    assert_eq!(bin_len % 4, 0);
+    assert_eq!(bin_at + 8 + bin_len, bytes.len());
+    let bin = &bytes[bin_at + 8..];
+    assert_eq!(doc["asset"]["version"], "2.0");
+    assert_eq!(
+        doc["buffers"][0]["byteLength"].as_u64().unwrap() as usize,
+        bin_len
+    );
+    let views = doc["bufferViews"].as_array().unwrap();
+    for v in views {
+        let (o, l) = (
+            v["byteOffset"].as_u64().unwrap() as usize,
+            v["byteLength"].as_u64().unwrap() as usize,
+        );
+        assert!(o % 4 == 0 && o + l <= bin_len);
+    }
+    let accessors = doc["accessors"].as_array().unwrap();
+    for a in accessors {
+        let v = &views[a["bufferView"].as_u64().unwrap() as usize];
+        let width = match a["type"].as_str().unwrap() {
+            "SCALAR" => 1,
+            "VEC3" => 3,
+            t => panic!("type {t}"),
+        };
+        let count = a["count"].as_u64().unwrap() as usize;
+        assert!(count >= 1);
+        assert_eq!(
+            count * width * 4,
+            v["byteLength"].as_u64().unwrap() as usize
+        );
+        if let Some(min) = a.get("min") {
+            // The bounds must be those of the stored floats.
+            let o = v["byteOffset"].as_u64().unwrap() as usize;
+            for c in 0..width {
+                let vals: Vec<f32> = (0..count)
+                    .map(|i| {
+                        f32::from_le_bytes(bin[o + 4 * (i * width + c)..][..4].try_into().unwrap())
+                    })
+                    .collect();
+                let lo = vals.iter().copied().fold(f32::INFINITY, f32::min);
+                let hi = vals.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                assert_eq!(min[c].as_f64().unwrap() as f32, lo);
+                assert_eq!(a["max"][c].as_f64().unwrap() as f32, hi);
+            }
+        }
+    }
+    let nodes = doc["nodes"].as_array().unwrap();
+    for m in doc["meshes"].as_array().unwrap() {
+        let p = &m["primitives"][0];
+        let pos = &accessors[p["attributes"]["POSITION"].as_u64().unwrap() as usize];
+        let nor = &accessors[p["attributes"]["NORMAL"].as_u64().unwrap() as usize];
+        assert!(pos.get("min").is_some() && pos["count"] == nor["count"]);
+        assert_eq!(pos["count"].as_u64().unwrap() % 3, 0);
+        assert!(
+            (p["material"].as_u64().unwrap() as usize) < doc["materials"].as_array().unwrap().len()
+        );
+    }
+    // Animation data lives in views without a vertex-buffer target (the validator's
+    // BUFFER_VIEW_TARGET_OVERRIDE); vertex attributes in views with one.
+    for anim in doc
+        .get("animations")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+    {
+        for sm in anim["samplers"].as_array().unwrap() {
+            for key in ["input", "output"] {
+                let a = &accessors[sm[key].as_u64().unwrap() as usize];
+                assert!(views[a["bufferView"].as_u64().unwrap() as usize]
+                    .get("target")
+                    .is_none());
+            }
+        }
+    }
+    for n in nodes {
+        for c in n
+            .get("children")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
+            assert!((c.as_u64().unwrap() as usize) < nodes.len());
+        }
+    }
+    doc
+}
+
+#[test]
+fn glb_export_has_valid_chunks_accessors_and_step_nodes() {
+    let mut fixed = Scene::new();
+    add_obb(
+        &mut fixed,
+        "table",
+        &regrasp_query::shapes::Obb {
+            pose: Pose::identity(),
+            half: Vector3::new(1.0, 1.0, 0.01),
+        },
+        Rgb::WHITE,
+    );
+    let steps: Vec<(String, Scene)> = (0..3)
+        .map(|i| {
+            let mut s = Scene::new();
+            let cap = Capsule {
+                a: Point3::new(0.0, 0.0, 0.1 * i as f64),
+                b: Point3::new(0.3, 0.0, 0.5),
+                radius: 0.04,
+            };
+            add_capsule(&mut s, "link", &cap, Rgb::hex(0xff8800));
+            add_obb(
+                &mut s,
+                "part",
+                &regrasp_query::shapes::Obb {
+                    pose: Pose::translation(0.2, 0.1, 0.05),
+                    half: Vector3::new(0.05, 0.05, 0.05),
+                },
+                Rgb::WHITE,
+            );
+            (format!("step {}", i + 1), s)
+        })
+        .collect();
+    let bytes = glb::scenes_glb(&fixed, &steps).unwrap();
+    assert_eq!(
+        bytes,
+        glb::scenes_glb(&fixed, &steps).unwrap(),
+        "deterministic"
+    );
+    let doc = check_glb(&bytes);
+    assert_eq!(doc["meshes"].as_array().unwrap().len(), 1 + 3 * 2);
+    assert_eq!(
+        doc["materials"].as_array().unwrap().len(),
+        2,
+        "one material per colour"
+    );
+    assert_eq!(doc["scenes"].as_array().unwrap().len(), 4);
+    let names: Vec<&str> = doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["name"].as_str().unwrap())
+        .collect();
+    for want in [
+        "static",
+        "static/table",
+        "step 1",
+        "step 2/link",
+        "step 3/part",
+    ] {
+        assert!(names.contains(&want), "no node {want} in {names:?}");
+    }
+    let anim = &doc["animations"][0];
+    assert_eq!(anim["channels"].as_array().unwrap().len(), 3);
+    assert!(glb::scenes_glb(&Scene::new(), &[]).is_err());
+}
+
+pub(super) fn cell() -> Cell {
+    Cell::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml"),
+    )
+    .unwrap()
+}
+
+#[test]
+fn key_frame_scene_puts_the_gripper_at_the_forward_kinematics_tcp() {
+    let cell = cell();
+    let pc = PlanCell::from_cell(&cell, &[Support::Plane, Support::Gripper]).unwrap();
+    let part = box_mesh(Vector3::new(0.02, 0.02, 0.02));
+    let frame = PlanFrame {
+        label: "pick plane".into(),
+        joints: [0.0; 6],
+        world_t_object: Pose::translation(0.7, 0.0, 0.02),
+        jaw_width: 0.04,
+        support: Some(Support::Plane),
+    };
+    let s = moving_scene(&pc, &part, &frame);
+    // All joints zero: flange at (0.515, 0, 0.712) pointing along +x, so the TCP is tcp_offset further.
+    let pad = s.meshes.iter().find(|m| m.name == "gripper/pad+").unwrap();
+    let centre = pad.pose.translation.vector;
+    assert!(
+        (centre.x - (0.515 + cell.gripper.tcp_offset)).abs() < 1e-9,
+        "{centre:?}"
+    );
+    assert!(
+        (centre.z - 0.712).abs() < 0.03
+            && (centre.y.abs() - (0.02 + cell.gripper.pad_thickness / 2.0)).abs() < 1e-9
+    );
+    let forearm = s.meshes.iter().find(|m| m.name == "forearm").unwrap();
+    let (lo, hi) = super::scene::bounds_of(forearm.mesh.vertices.iter().copied()).unwrap();
+    assert!(lo.x < 0.07 && hi.x > 0.45 && (hi.z - (0.712 + 0.06)).abs() < 1e-9);
+    let glb = plan_glb(&pc, &part, &[frame.clone(), frame]).unwrap();
+    let doc = check_glb(&glb);
+    let names: Vec<&str> = doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"step 2: pick plane/upper_arm") && names.contains(&"static/mount"),
+        "{names:?}"
+    );
+}
