@@ -10,7 +10,7 @@
 use crate::artifacts::clusters::StoredClustering;
 use crate::artifacts::placements::PlacementRow;
 use crate::artifacts::reach::ReachRow;
-use crate::graph::{build_graphs, station_nodes, ObjectGraph};
+use crate::graph::{build_graphs, Node, ObjectGraph};
 use crate::grasps::Grasp;
 use crate::mesh::Validated;
 use crate::placements::{gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, Placement, PlacementError, PlacementParams};
@@ -18,6 +18,7 @@ use crate::reach::{part_box, reach_rows, ReachError, ReachGrasp, ReachInput, Rea
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::{Support, SupportSet};
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 /// The cost of one support for one object, s, and what it produced.
@@ -92,9 +93,41 @@ fn secs(t: Instant) -> f64 {
     t.elapsed().as_secs_f64()
 }
 
-/// Builds one object support by support (see the module doc), with the stages' default
-/// parameters. Placement ids come out in the placements stage's order: plane, pin, gripper.
+/// What the reach rows of a support leave for the graph: the node keys (placement, sample) with
+/// their yaw, and the feasible (placement, sample, grasp) triples (a few bytes per row, so the
+/// largest objects' tens of millions of rows need not stay in memory).
+#[derive(Default)]
+struct Lean {
+    keys: BTreeMap<(u32, u32), f64>,
+    feasible: Vec<(u32, u32, GraspId)>,
+}
+
+/// Builds one object support by support (see the module doc) and assembles its whole graph,
+/// keeping every reach row (for small objects: the tests' databases).
 pub fn build_object(cell: &Cell, name: &str, mesh_sha256: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering]) -> Result<ObjectBuild, BuildError> {
+    let mut kept = Some(Kept::default());
+    let times = run(cell, name, solid, grasps, clusterings, &mut kept)?;
+    let k = kept.expect("kept above");
+    let mass = solid.mass;
+    let graph = ObjectGraph::assemble(name.to_string(), mesh_sha256.to_string(), solid.mesh.aabb(), mass.volume, mass.centre_of_mass, grasps.to_vec(), clusterings.to_vec(), k.rows, k.usable, k.reach);
+    Ok(ObjectBuild { times, graph })
+}
+
+/// Times the build of one object support by support (see the module doc), keeping only what the
+/// graph needs of the reach rows.
+pub fn time_object(cell: &Cell, name: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering]) -> Result<BuildTimes, BuildError> {
+    run(cell, name, solid, grasps, clusterings, &mut None)
+}
+
+/// The rows [`build_object`] keeps.
+#[derive(Default)]
+struct Kept {
+    rows: Vec<PlacementRow>,
+    usable: Vec<(PlacementId, GraspId)>,
+    reach: Vec<ReachRow>,
+}
+
+fn run(cell: &Cell, name: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering], kept: &mut Option<Kept>) -> Result<BuildTimes, BuildError> {
     let pp = PlacementParams::default();
     let rp = ReachParams::default();
     let refs: Vec<GraspRef> = grasps.iter().enumerate().map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();
@@ -104,7 +137,8 @@ pub fn build_object(cell: &Cell, name: &str, mesh_sha256: &str, solid: &Validate
     let part_s = secs(t);
     let pbox = part_box(&solid.mesh);
     let mut supports: [SupportBuild; 3] = Default::default();
-    let (mut rows, mut usable, mut reach): (Vec<PlacementRow>, Vec<(PlacementId, GraspId)>, Vec<ReachRow>) = Default::default();
+    let mut rows: Vec<PlacementRow> = Vec::new();
+    let mut lean = Lean::default();
     for s in Support::ALL {
         let b = &mut supports[s as usize];
         let t = Instant::now();
@@ -125,41 +159,48 @@ pub fn build_object(cell: &Cell, name: &str, mesh_sha256: &str, solid: &Validate
         b.reach_s = secs(t);
         (b.placements, b.usable, b.reach_rows) = (own.len(), own_pairs.len(), own_reach.len());
         b.feasible = own_reach.iter().filter(|r| r.reason.is_none()).count();
-        // Renumber into the object's placement ids.
+        // Renumber into the object's placement ids (plane, pin, gripper: the stage's order).
         let offset = rows.len() as u32;
-        usable.extend(own_pairs.iter().map(|(p, g)| (PlacementId(p.0 + offset), *g)));
-        reach.extend(own_reach.into_iter().map(|mut r| {
-            r.placement = PlacementId(r.placement.0 + offset);
-            r
-        }));
+        for r in &own_reach {
+            let p = r.placement.0 + offset;
+            lean.keys.entry((p, r.sample)).or_insert(r.yaw);
+            if r.reason.is_none() {
+                lean.feasible.push((p, r.sample, r.grasp));
+            }
+        }
+        if let Some(k) = kept.as_mut() {
+            k.usable.extend(own_pairs.iter().map(|(p, g)| (PlacementId(p.0 + offset), *g)));
+            k.reach.extend(own_reach.into_iter().map(|mut r| {
+                r.placement = PlacementId(r.placement.0 + offset);
+                r
+            }));
+            k.rows.extend(own.iter().cloned());
+        }
         rows.extend(own);
     }
     let graph_s = SupportSet::PAPER
         .iter()
         .map(|&set| {
             let t = Instant::now();
-            let mine: Vec<ReachRow> = reach.iter().filter(|r| set.contains(rows[r.placement.0 as usize].support)).cloned().collect();
-            let (nodes, of_row) = station_nodes(&rows, &mine);
-            let feasible: Vec<(u32, GraspId)> = mine.iter().zip(&of_row).filter(|(r, _)| r.reason.is_none()).map(|(r, &n)| (n, r.grasp)).collect();
-            let graphs = build_graphs(&rows, grasps.len(), clusterings, &nodes, &feasible);
-            std::hint::black_box(graphs);
+            let (nodes, feasible) = set_nodes(&rows, &lean, set);
+            std::hint::black_box(build_graphs(&rows, grasps.len(), clusterings, &nodes, &feasible));
             (set, secs(t))
         })
         .collect();
-    let mass = solid.mass;
-    let graph = ObjectGraph::assemble(
-        name.to_string(),
-        mesh_sha256.to_string(),
-        solid.mesh.aabb(),
-        mass.volume,
-        mass.centre_of_mass,
-        grasps.to_vec(),
-        clusterings.to_vec(),
-        rows,
-        usable,
-        reach,
-    );
-    Ok(ObjectBuild { times: BuildTimes { name: name.to_string(), supports, graph_s }, graph })
+    Ok(BuildTimes { name: name.to_string(), supports, graph_s })
+}
+
+/// The station nodes of a support set's placements, in (placement, sample) order as the graph
+/// stage numbers them (`graph::station_nodes`), and the feasible (node, grasp) pairs.
+fn set_nodes(rows: &[PlacementRow], lean: &Lean, set: SupportSet) -> (Vec<Node>, Vec<(u32, GraspId)>) {
+    let mut index = BTreeMap::new();
+    let mut nodes = Vec::new();
+    for (&(p, sample), &yaw) in lean.keys.iter().filter(|((p, _), _)| set.contains(rows[*p as usize].support)) {
+        index.insert((p, sample), nodes.len() as u32);
+        nodes.push(Node { placement: PlacementId(p), sample, yaw, support: rows[p as usize].support });
+    }
+    let feasible = lean.feasible.iter().filter_map(|&(p, s, g)| index.get(&(p, s)).map(|&n| (n, g))).collect();
+    (nodes, feasible)
 }
 
 /// The stored row of a placement (as the placements stage writes it).
@@ -174,4 +215,37 @@ fn placement_row(p: &Placement, grasps: &[Grasp]) -> PlacementRow {
         (None, None) => f64::NAN,
     };
     PlacementRow { support: p.support, fixed_grasp, station_t_object: p.station_t_object, stability }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::station_nodes;
+
+    /// The lean node grouping of the timing path gives the graph stage's nodes and graphs.
+    #[test]
+    fn lean_nodes_match_the_graph_stage() {
+        let dir = tempfile::tempdir().unwrap();
+        let (_, build) = super::super::tests_fixture::bar_db(dir.path());
+        let g = &build.graph;
+        let mut lean = Lean::default();
+        for r in &g.reach {
+            lean.keys.entry((r.placement.0, r.sample)).or_insert(r.yaw);
+            if r.reason.is_none() {
+                lean.feasible.push((r.placement.0, r.sample, r.grasp));
+            }
+        }
+        let all = SupportSet::of(&Support::ALL);
+        let (nodes, feasible) = set_nodes(&g.placements, &lean, all);
+        let (want, of_row) = station_nodes(&g.placements, &g.reach);
+        assert_eq!(nodes, want);
+        let want_feasible: Vec<(u32, GraspId)> = g.reach.iter().zip(&of_row).filter(|(r, _)| r.reason.is_none()).map(|(r, &n)| (n, r.grasp)).collect();
+        assert_eq!(feasible, want_feasible);
+        assert_eq!(build_graphs(&g.placements, g.grasps.len(), &g.clusterings, &nodes, &feasible), g.graphs);
+        // A smaller set keeps only its supports' nodes.
+        let plane = SupportSet::of(&[Support::Plane]);
+        let (mine, _) = set_nodes(&g.placements, &lean, plane);
+        assert!(!mine.is_empty() && mine.iter().all(|n| n.support == Support::Plane));
+        assert_eq!(mine.len(), want.iter().filter(|n| n.support == Support::Plane).count());
+    }
 }

@@ -1,6 +1,6 @@
 //! The whole study: configurations, trials, build times, graph complexity, and the outputs.
 
-use super::build::{build_object, BuildTimes};
+use super::build::{time_object, BuildTimes};
 use super::complexity::{read_complexity, read_placement_counts, Complexity};
 use super::run::{Config, Runner};
 use super::trials::paper_trials;
@@ -163,7 +163,7 @@ pub fn measure_builds(cell: &Cell, manifest: &Path, data: &Path, objects: &[Stri
                 let (grasps, gp) = read_grasps(&dir.join(GRASPS.file_name()))?;
                 check_mesh(&object, &dir.join(GRASPS.file_name()), &gp)?;
                 let (clusterings, _) = read_clusters(&dir.join(CLUSTERS.file_name()), grasps.len())?;
-                Ok(build_object(cell, name, &object.mesh_sha256, &object.solid, &grasps, &clusterings)?.times)
+                Ok(time_object(cell, name, &object.solid, &grasps, &clusterings)?)
             };
             let r = one().map_err(|e| format!("{e:#}"));
             match &r {

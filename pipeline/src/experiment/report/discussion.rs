@@ -33,7 +33,7 @@ pub fn discussion(study: &Study, t: &Tallies) -> String {
 
     // 1. The gripper support is best on most objects.
     let best: Vec<&String> = objs.iter().filter(|o| sx(o, grip) + 1e-9 >= sx(o, plane).max(sx(o, pin))).collect();
-    let _ = writeln!(s, "1. *The fixed gripper gives the highest success on most objects.* plane+gripper is at least as good as plane and plane+pin on {} of {} objects ({}); mean success plane {}, plane+pin {}, plane+gripper {}, all three {}: {}.",
+    let _ = writeln!(s, "- *The fixed gripper gives the highest success on most objects.* plane+gripper is at least as good as plane and plane+pin on {} of {} objects ({}); mean success plane {}, plane+pin {}, plane+gripper {}, all three {}: {}.",
         best.len(), objs.len(), best.iter().map(|o| o.as_str()).collect::<Vec<_>>().join(", "),
         pct(mean_over(objs, |o| sx(o, plane))), pct(mean_over(objs, |o| sx(o, pin))), pct(mean_over(objs, |o| sx(o, grip))), pct(mean_over(objs, |o| sx(o, all))),
         verdict(2 * best.len() > objs.len()));
@@ -46,14 +46,14 @@ pub fn discussion(study: &Study, t: &Tallies) -> String {
     };
     if let Some(r) = rank("1t1p", plane) {
         let others = mean_over(&objs.iter().filter(|o| *o != "1t1p").cloned().collect::<Vec<_>>(), |o| sx(o, plane));
-        let _ = writeln!(s, "2. *1t1p is hard for the plane alone.* 1t1p with the plane: {} (rank {r} from the lowest of {}; the other objects' mean {}), {} plane placements: {}.",
+        let _ = writeln!(s, "- *1t1p is hard for the plane alone.* 1t1p with the plane: {} (rank {r} from the lowest of {}; the other objects' mean {}), {} plane placements: {}.",
             pct(sx("1t1p", plane)), objs.len(), pct(others), placements(study, "1t1p", "plane"), verdict(r <= 2 || sx("1t1p", plane) < others - 0.1));
     }
     // 3. The screw is hard for the pin.
     if let Some(r) = rank("screw", pin) {
         let gain = |o: &str| sx(o, pin) - sx(o, plane);
         let others = mean_over(&objs.iter().filter(|o| *o != "screw").cloned().collect::<Vec<_>>(), gain);
-        let _ = writeln!(s, "3. *The pin does poorly on the screw.* screw with plane+pin: {} (rank {r} from the lowest), a gain of {:+.1} points over the plane alone against {:+.1} for the other objects on average; the screw has {} pin placements (mean of the others {:.1}): {}.",
+        let _ = writeln!(s, "- *The pin does poorly on the screw.* screw with plane+pin: {} (rank {r} from the lowest), a gain of {:+.1} points over the plane alone against {:+.1} for the other objects on average; the screw has {} pin placements (mean of the others {:.1}): {}.",
             pct(sx("screw", pin)), 100.0 * gain("screw"), 100.0 * others, placements(study, "screw", "pin"),
             mean_over(&objs.iter().filter(|o| *o != "screw").cloned().collect::<Vec<_>>(), |o| placements(study, o, "pin") as f64),
             verdict(r <= 2 || gain("screw") < others - 0.05));
@@ -61,7 +61,7 @@ pub fn discussion(study: &Study, t: &Tallies) -> String {
     // 4. 3t > 3ts > 3t2s.
     if ["3t", "3ts", "3t2s"].iter().all(|o| objs.iter().any(|x| x == o)) {
         let holds: Vec<String> = SupportSet::PAPER.iter().filter(|&&x| sx("3t", x) >= sx("3ts", x) && sx("3ts", x) >= sx("3t2s", x)).map(|x| x.name()).collect();
-        let _ = writeln!(s, "4. *3t > 3ts > 3t2s for every support.* The order holds for {} of 4 support sets ({}): {}.", holds.len(), if holds.is_empty() { "none".into() } else { holds.join(", ") }, verdict(holds.len() == 4));
+        let _ = writeln!(s, "- *3t > 3ts > 3t2s for every support.* The order holds for {} of 4 support sets ({}): {}.", holds.len(), if holds.is_empty() { "none".into() } else { holds.join(", ") }, verdict(holds.len() == 4));
     }
     // 5. Saturation after k = 8.
     let ks = sweep_order(study);
@@ -73,7 +73,7 @@ pub fn discussion(study: &Study, t: &Tallies) -> String {
         let at8 = mean_k(8);
         let reached = if best > low { (at8 - low) / (best - low) } else { 1.0 };
         let rising = values.windows(2).filter(|w| w[1].1 + 0.005 >= w[0].1).count();
-        let _ = writeln!(s, "5. *Success rises with k and saturates after k = 8.* Mean success over objects: {}. By k = 8 the mean reaches {} of its rise from k = {} to the best ({} points left); {} of {} steps in k do not lower it: {}.",
+        let _ = writeln!(s, "- *Success rises with k and saturates after k = 8.* Mean success over objects: {}. By k = 8 the mean reaches {} of its rise from k = {} to the best ({} points left); {} of {} steps in k do not lower it: {}.",
             values.iter().map(|(k, v)| format!("k = {} {}", super::k_label(*k), pct(*v))).collect::<Vec<_>>().join(", "),
             pct(reached), ks[0], format!("{:.1}", 100.0 * (best - at8)), rising, values.len().saturating_sub(1), verdict(reached >= 0.8));
     }
@@ -82,7 +82,7 @@ pub fn discussion(study: &Study, t: &Tallies) -> String {
     let build_ok: Vec<_> = study.builds.iter().filter_map(|b| b.as_ref().ok()).collect();
     let build = |x: SupportSet| build_ok.iter().map(|b| b.set_total_s(x)).sum::<f64>() / build_ok.len().max(1) as f64;
     let search_order = med(plane) <= med(pin) && med(pin) <= med(grip);
-    let _ = write!(s, "6. *The gripper support costs the most, offline and online (Table I).* Median search {:.2} / {:.2} / {:.2} ms for plane / plane+pin / plane+gripper ({})",
+    let _ = write!(s, "- *The gripper support costs the most, offline and online (Table I).* Median search {:.2} / {:.2} / {:.2} ms for plane / plane+pin / plane+gripper ({})",
         med(plane) / 1e3, med(pin) / 1e3, med(grip) / 1e3, if search_order { "same order" } else { "another order" });
     if build_ok.is_empty() {
         let _ = writeln!(s, "; build times not measured: {}.", verdict(search_order));
