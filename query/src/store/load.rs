@@ -1,10 +1,9 @@
 //! Loading one object's data and one graph from the database, with cached prepared statements
 //! and indexed lookups only (primary keys and `reach_by_grasp`).
 
-use super::graph::{GraspData, Graph, Motion, ObjectData, PlacementData, StationNode, StationOption};
+use super::graph::{GraspData, Graph, ObjectData, PlacementData, StationNode};
 use super::StoreError;
 use crate::ids::{GraspId, PlacementId};
-use crate::kinematics::Branch;
 use crate::math::{pose_from_parts, pose_xyz_yaw, Pose};
 use crate::support::{Support, SupportSet};
 use rusqlite::{params, Connection, Row};
@@ -35,7 +34,7 @@ fn pose_at(row: &Row, first: usize) -> rusqlite::Result<Option<Pose>> {
     Ok(pose_from_parts([f(0)?, f(1)?, f(2)?], [f(3)?, f(4)?, f(5)?, f(6)?]))
 }
 
-fn joints_at(row: &Row, first: usize) -> rusqlite::Result<[f64; 6]> {
+pub(super) fn joints_at(row: &Row, first: usize) -> rusqlite::Result<[f64; 6]> {
     let mut q = [0.0; 6];
     for (i, v) in q.iter_mut().enumerate() {
         *v = row.get(first + i)?;
@@ -205,7 +204,7 @@ pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: 
             options: Vec::new(),
         });
     }
-    load_options(c, object, &in_k, &local, &mut nodes)?;
+    super::reach::load_options(c, object, &in_k, &local, &mut nodes)?;
 
     let mut nodes_of_grasp: Vec<Vec<(u32, u32)>> = vec![Vec::new(); object.grasps.len()];
     for (n, node) in nodes.iter().enumerate() {
@@ -221,85 +220,3 @@ pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: 
         .collect();
     Ok(Graph { supports, k, in_k, nodes, nodes_of_grasp, candidates })
 }
-
-/// The reach rows of the graph's nodes, restricted to the k set, read by whichever index
-/// touches fewer rows: per node (a primary-key range; few nodes, e.g. the plane alone) or per
-/// grasp of the k set (`reach_by_grasp`; few grasps, e.g. k = 24 with the pin), or one scan of
-/// the object's rows when both would read most of them (k = 0 with every support).
-fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &[u32], nodes: &mut [StationNode]) -> Result<(), StoreError> {
-    const COLS: &str = "node_id, grasp_id, branch, approach_q1, approach_q2, approach_q3, approach_q4, \
-        approach_q5, approach_q6, grasp_q1, grasp_q2, grasp_q3, grasp_q4, grasp_q5, grasp_q6, \
-        lift_q1, lift_q2, lift_q3, lift_q4, lift_q5, lift_q6";
-    let sql = |e| c.sql(e);
-    let ids: Vec<u32> = nodes.iter().map(|n| n.id).collect();
-    let node_count = nodes.len();
-    let mut add = |r: &Row| -> Result<(), StoreError> {
-        let (id, g, b): (i64, i64, i64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?, r.get(2).map_err(sql)?);
-        let Some(&n) = local.get(id as usize).filter(|&&l| id >= 0 && l != u32::MAX) else {
-            return Ok(()); // a node outside this support set or k
-        };
-        if g < 0 || g as usize >= in_k.len() || !in_k[g as usize] {
-            return Ok(());
-        }
-        let bad = |what: &str| c.corrupt(format!("reach: object {} node {id} grasp {g}: {what}", object.name));
-        let branch = Branch::from_index(u8::try_from(b).unwrap_or(u8::MAX)).ok_or_else(|| bad(&format!("branch {b}")))?;
-        let motion = Motion {
-            branch,
-            approach: joints_at(r, 3).map_err(sql)?,
-            grasp: joints_at(r, 9).map_err(sql)?,
-            lift: joints_at(r, 15).map_err(sql)?,
-        };
-        if ![motion.approach, motion.grasp, motion.lift].iter().flatten().all(|q| q.is_finite()) {
-            return Err(bad("non-finite joint value"));
-        }
-        nodes[n as usize].options.push(StationOption { grasp: GraspId(g as u32), motion });
-        Ok(())
-    };
-    let all_nodes: i64 = c
-        .conn
-        .prepare_cached("SELECT COALESCE(MAX(node_id), -1) + 1 FROM nodes WHERE object_id = ?1")
-        .and_then(|mut st| st.query_row([object.id], |r| r.get(0)))
-        .map_err(sql)?;
-    let k_grasps = in_k.iter().filter(|&&b| b).count();
-    // Fractions of the object's reach rows each way reads; an index lookup costs about three
-    // sequential rows (the index, then the table's primary key).
-    let by_node = node_count as f64 / all_nodes.max(1) as f64;
-    let by_grasp = 3.0 * k_grasps as f64 / in_k.len().max(1) as f64;
-    if by_node.min(by_grasp) > 0.7 {
-        let mut st = c.conn.prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1")).map_err(sql)?;
-        let mut rows = st.query([object.id]).map_err(sql)?;
-        while let Some(r) = rows.next().map_err(sql)? {
-            add(r)?;
-        }
-    } else if by_node <= by_grasp {
-        let mut st = c
-            .conn
-            .prepare_cached(&format!("SELECT {COLS} FROM reach WHERE object_id = ?1 AND node_id = ?2"))
-            .map_err(sql)?;
-        for &id in &ids {
-            let mut rows = st.query(params![object.id, id]).map_err(sql)?;
-            while let Some(r) = rows.next().map_err(sql)? {
-                add(r)?;
-            }
-        }
-    } else {
-        // SQLite's planner prefers a primary-key scan of the whole object here; the index is
-        // part of the schema, so name it.
-        let mut st = c
-            .conn
-            .prepare_cached(&format!("SELECT {COLS} FROM reach INDEXED BY reach_by_grasp WHERE object_id = ?1 AND grasp_id = ?2"))
-            .map_err(sql)?;
-        for g in (0..in_k.len()).filter(|&g| in_k[g]) {
-            let mut rows = st.query(params![object.id, g as i64]).map_err(sql)?;
-            while let Some(r) = rows.next().map_err(sql)? {
-                add(r)?;
-            }
-        }
-    }
-    for node in nodes.iter_mut() {
-        node.options.sort_unstable_by_key(|o| o.grasp);
-        node.options.dedup_by_key(|o| o.grasp);
-    }
-    Ok(())
-}
-

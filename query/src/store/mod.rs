@@ -4,6 +4,7 @@
 mod error;
 mod graph;
 mod load;
+mod reach;
 mod reader;
 pub mod schema;
 

@@ -1,4 +1,5 @@
 //! Shared test support: the fixture database and the independent plan checker.
 
+pub mod brute;
 pub mod checker;
 pub mod fixture;
