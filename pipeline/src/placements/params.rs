@@ -69,8 +69,8 @@ placement_params! {
         "Smallest tilt of a facet about one of its edges when leaning against the pin.";
     pin_tilt_max = 80.0, "deg", [0.1, 179.0],
         "Largest tilt of a facet about one of its edges when leaning against the pin.";
-    pin_tilt_step = 5.0, "deg", [0.1, 90.0],
-        "Step of the sampled tilts.";
+    pin_tilt_step = 15.0, "deg", [0.1, 90.0],
+        "Step of the sampled tilts (15 deg keeps the pin graph to a few hundred nodes per part; finer steps add near-copies).";
     pin_min_edge_angle = 20.0, "deg", [0.0, 90.0],
         "A hull edge the part stands on must join facets whose normals differ by at least this; blunter edges approximate a curved surface (a tessellated shank or rim), on which the real part would roll.";
     pin_azimuth_step = 20.0, "deg", [1.0, 90.0],
@@ -81,9 +81,9 @@ placement_params! {
         "Both friction coefficients are divided by this and equilibrium must still hold.";
     pin_top_margin = 0.001, "m", [0.0, 0.1],
         "A pin contact must be at least this far below the pin top (a contact on the rim does not count).";
-    pin_duplicate_distance = 0.001, "m", [0.0, 0.1],
+    pin_duplicate_distance = 0.01, "m", [0.0, 0.1],
         "Pin placements whose positions differ by less than this and rotations by less than pin_duplicate_angle are one.";
-    pin_duplicate_angle = 1.0, "deg", [0.0, 45.0],
+    pin_duplicate_angle = 10.0, "deg", [0.0, 45.0],
         "Rotation part of the pin placement duplicate test.";
     held_table_clearance = 0.002, "m", [0.0, 0.5],
         "A part held by the fixed gripper must stay this far above the table.";
@@ -150,7 +150,7 @@ mod tests {
         let p = PlacementParams::default();
         p.validate().unwrap();
         assert_eq!(p.describe().len(), DECLARATIONS.len());
-        assert_eq!(p.tilts().len(), 16, "5..80 deg step 5");
+        assert_eq!(p.tilts().len(), 6, "5..80 deg step 15");
         assert_eq!(p.azimuths().len(), 9, "-80..80 deg step 20");
         let mut q = p;
         q.set("pin_safety_factor", 0.5).unwrap();
