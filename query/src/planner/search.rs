@@ -6,8 +6,8 @@
 //! goal grasps are assumed feasible, with no branch change (optimistic): validation checks the
 //! ones a found path uses, and a failure removes that option before the next search.
 //!
-//! Method: breadth-first layers from both ends (`layers`) give the fewest regrasps r and the
-//! nodes on such paths, layer by layer; a dynamic programme over (node, arrival branch) then
+//! Method: breadth-first layers from the start, until one touches the goal, give the fewest
+//! regrasps r; layers from the goal, r deep, then give the nodes on such paths, layer by layer; a dynamic programme over (node, arrival branch) then
 //! minimises the branch changes exactly, expanding each grasp once per layer.
 
 use super::cost::branch_change;
@@ -51,6 +51,12 @@ pub struct Path {
 
 /// The (node, grasp) options at the station ruled out during this query.
 pub type Removed = HashSet<(u32, GraspId)>;
+
+/// Whether an option is ruled out (without hashing in the usual case of none).
+#[inline]
+pub fn is_removed(removed: &Removed, node: u32, g: GraspId) -> bool {
+    !removed.is_empty() && removed.contains(&(node, g))
+}
 
 const INF: u32 = u32::MAX;
 const START: u32 = u32::MAX;
@@ -120,9 +126,16 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
     if let Some((changes, grasp)) = direct {
         return Some(Path { hops: vec![Hop { from: Vertex::Start, to: Vertex::Goal, grasp }], changes });
     }
-    let ds = layers(graph, start, removed);
-    let dg = layers(graph, goal, removed);
-    let r = (0..ds.len()).filter(|&v| ds[v] != FAR && dg[v] != FAR).map(|v| ds[v] + dg[v] - 1).min()?;
+    // The fewest regrasps r: the first start layer touching a live goal grasp. The goal's
+    // layers are then needed r deep only.
+    let mut goal_grasps = vec![false; graph.nodes_of_grasp.len()];
+    for (t, g) in goal.candidates.iter().enumerate() {
+        goal_grasps[g.0 as usize] = goal.alive(t);
+    }
+    let from_start = layers(graph, start, removed, u32::MAX, Some(&goal_grasps));
+    let r = from_start.touched?;
+    let ds = from_start.dist;
+    let dg = layers(graph, goal, removed, r, None).dist;
     // The nodes of each layer 1..=r on a fewest-regrasp path, and their states.
     let mut layer: Vec<Vec<u32>> = vec![Vec::new(); r as usize + 1];
     let mut slot = vec![u32::MAX; ds.len()];
@@ -134,14 +147,14 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
             states.push(State::EMPTY);
         }
     }
-    let options = |v: u32| graph.nodes[v as usize].options.iter().filter(move |o| !removed.contains(&(v, o.grasp)));
+    let options = |v: u32| graph.nodes[v as usize].options.iter().filter(move |o| !is_removed(removed, v, o.grasp));
     // Layer 1: placed from the start.
     for (s, &g) in start.candidates.iter().enumerate() {
         if !start.alive(s) {
             continue;
         }
         for &(v, opt) in &graph.nodes_of_grasp[g.0 as usize] {
-            if slot[v as usize] != u32::MAX && ds[v as usize] == 1 && !removed.contains(&(v, g)) {
+            if slot[v as usize] != u32::MAX && ds[v as usize] == 1 && !is_removed(removed, v, g) {
                 let b = graph.nodes[v as usize].options[opt as usize].motion.branch;
                 let c = branch_change(branch_of(start, s), Some(b));
                 states[slot[v as usize] as usize].offer(b, c, Back { from: START, from_branch: 0, grasp: g });
