@@ -74,7 +74,12 @@ impl Progress for Bar {
         self.0.inc(1);
     }
     fn note(&self, line: &str) {
-        self.0.println(format!("experiment: {line}"));
+        // A hidden bar (output not a terminal) prints nothing, not even its lines.
+        if self.0.is_hidden() {
+            println!("experiment: {line}");
+        } else {
+            self.0.println(format!("experiment: {line}"));
+        }
     }
 }
 

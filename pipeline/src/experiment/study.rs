@@ -128,7 +128,22 @@ pub fn run_study(options: Options, progress: &dyn Progress) -> Result<Study, Exp
             let t = Instant::now();
             let got = runner.run(c, tasks, &|| progress.tick());
             let found = got.iter().filter(|r| r.found).count();
-            progress.note(&format!("{:<8} {:<20} k = {:>2}: {:>5.1} % of {} ({:.1} s)", c.object, c.supports.name(), c.k, 100.0 * found as f64 / got.len().max(1) as f64, got.len(), t.elapsed().as_secs_f64()));
+            let lat: Vec<f64> = got.iter().map(|r| r.latency_us).collect();
+            let (median, mean) = super::stats::median_mean(&lat);
+            let load: f64 = got.iter().map(|r| r.load_us).sum::<f64>() / 1e6;
+            progress.note(&format!(
+                "{:<8} {:<20} k = {:>2}: {:>5.1} % of {} ({:.1} s; query median {:.3} ms, mean {:.3} ms, max {:.1} ms; graph reads {:.1} s)",
+                c.object,
+                c.supports.name(),
+                c.k,
+                100.0 * found as f64 / got.len().max(1) as f64,
+                got.len(),
+                t.elapsed().as_secs_f64(),
+                median / 1e3,
+                mean / 1e3,
+                super::stats::quantile(&lat, 1.0) / 1e3,
+                load
+            ));
             rows.extend(got);
         }
     }

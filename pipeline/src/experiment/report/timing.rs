@@ -28,15 +28,13 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
     let k = study.options.k;
     let mut s = format!("{}\n\n", SECTIONS[5]);
     let ok: Vec<_> = study.builds.iter().filter_map(|b| b.as_ref().ok()).collect();
-    let header: Vec<String> = ["support set", "paper build (s)", "build (s, mean per object)", "placements", "usable grasps", "reach", "graph", "paper search (s)", "search median (ms)", "search mean (ms)", "p99 (ms)"].iter().map(|x| x.to_string()).collect();
+    let header: Vec<String> = ["support set", "paper build (s)", "build (s, mean per object)", "placements", "usable grasps", "reach", "graph"].iter().map(|x| x.to_string()).collect();
     let rows: Vec<Vec<String>> = SupportSet::PAPER
         .iter()
         .map(|&set| {
-            let (pb, ps) = paper_row(set).map_or(("–".into(), "–".into()), |(b, s)| (format!("{b:.1}"), format!("{s:.4}")));
+            let pb = paper_row(set).map_or("–".into(), |(b, _)| format!("{b:.1}"));
             let mean = |f: &dyn Fn(&super::super::build::BuildTimes) -> f64| if ok.is_empty() { "–".to_string() } else { format!("{:.2}", ok.iter().map(|b| f(b)).sum::<f64>() / ok.len() as f64) };
             let part = |g: fn(&super::super::build::SupportBuild) -> f64| mean(&|b| Support::ALL.iter().filter(|x| set.contains(**x)).map(|x| g(&b.supports[*x as usize])).sum());
-            let lat = latencies(study, set, k);
-            let (med, avg) = median_mean(&lat);
             vec![
                 set.name(),
                 pb,
@@ -45,13 +43,10 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
                 part(|x| x.usable_s),
                 part(|x| x.reach_s),
                 mean(&|b| b.graph_s.iter().find(|(x, _)| *x == set).map_or(0.0, |(_, v)| *v)),
-                ps,
-                format!("{:.3}", med / 1e3),
-                format!("{:.3}", avg / 1e3),
-                format!("{:.3}", quantile(&lat, 0.99) / 1e3),
             ]
         })
         .collect();
+    s += "Offline build, seconds (placements, usable grasps and reach of the set's supports, then its graph):\n\n";
     s += &table(&header, &rows);
     if study.builds.is_empty() {
         s += "\nBuild times were not measured in this run (the binary's `--skip-build-times`).\n";
@@ -75,7 +70,29 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
             .collect();
         s += &table(&header, &rows);
     }
-    let _ = writeln!(s, "\nSearch times are over every object's trials at k = {k}.\n");
+    let _ = writeln!(s, "\nOnline search, per query over every object's trials at k = {k} (lazy checks: pick checks at the start and goal; re-searches: searches after a found path failed validation):\n");
+    let header: Vec<String> = ["support set", "paper search (s)", "median (ms)", "mean (ms)", "p99 (ms)", "max (ms)", "lazy checks", "re-searches"].iter().map(|x| x.to_string()).collect();
+    let rows: Vec<Vec<String>> = SupportSet::PAPER
+        .iter()
+        .map(|&set| {
+            let lat = latencies(study, set, k);
+            let (med, avg) = median_mean(&lat);
+            let mine: Vec<_> = study.rows.iter().filter(|r| r.supports == set.name() && r.k == k).collect();
+            let per = |f: fn(&crate::artifacts::results::TrialRow) -> u32| format!("{:.1}", mine.iter().map(|r| f(r) as f64).sum::<f64>() / mine.len().max(1) as f64);
+            vec![
+                set.name(),
+                paper_row(set).map_or("–".into(), |(_, s)| format!("{s:.4}")),
+                format!("{:.3}", med / 1e3),
+                format!("{:.3}", avg / 1e3),
+                format!("{:.3}", quantile(&lat, 0.99) / 1e3),
+                format!("{:.1}", quantile(&lat, 1.0) / 1e3),
+                per(|r| r.lazy_checks),
+                per(|r| r.re_searches),
+            ]
+        })
+        .collect();
+    s += &table(&header, &rows);
+    s.push('\n');
     s
 }
 
