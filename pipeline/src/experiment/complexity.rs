@@ -46,3 +46,31 @@ pub fn read_placement_counts(db: &Path) -> rusqlite::Result<Vec<(String, String,
     let rows = st.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64)))?;
     rows.collect()
 }
+
+/// Reach rows per (object, support name): (checked, feasible), from `reach` (the feasible rows)
+/// and `reach_failures` (the infeasible ones, counted by reason).
+pub fn read_reach_counts(db: &Path) -> rusqlite::Result<Vec<(String, String, u64, u64)>> {
+    let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
+    let query = |sql: &str| -> rusqlite::Result<Vec<(String, String, u64)>> {
+        let mut st = conn.prepare(sql)?;
+        let rows = st.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64)))?;
+        rows.collect()
+    };
+    let feasible = query(
+        "SELECT o.name, n.support, COUNT(*) FROM reach r JOIN nodes n ON n.object_id = r.object_id AND n.node_id = r.node_id \
+         JOIN objects o ON o.object_id = r.object_id GROUP BY o.name, n.support",
+    )?;
+    let failed = query(
+        "SELECT o.name, n.support, SUM(f.count) FROM reach_failures f JOIN nodes n ON n.object_id = f.object_id AND n.node_id = f.node_id \
+         JOIN objects o ON o.object_id = f.object_id GROUP BY o.name, n.support",
+    )?;
+    let mut out: Vec<(String, String, u64, u64)> = feasible.iter().map(|(o, s, n)| (o.clone(), s.clone(), *n, *n)).collect();
+    for (o, s, n) in failed {
+        match out.iter_mut().find(|r| r.0 == o && r.1 == s) {
+            Some(r) => r.2 += n,
+            None => out.push((o, s, n, 0)),
+        }
+    }
+    out.sort();
+    Ok(out)
+}

@@ -56,6 +56,18 @@ pub fn success(t: &Tallies, object: &str, set: SupportSet, k: u32) -> f64 {
     t.get(&(object.to_string(), set.name(), k)).map_or(f64::NAN, Tally::success)
 }
 
+/// Trials whose start and goal placements have a usable grasp in the k set.
+pub fn graspable(t: &Tally) -> u32 {
+    let no = |r: &str| t.reasons.get(r).copied().unwrap_or(0);
+    t.trials - no("no_usable_grasp_at_start") - no("no_usable_grasp_at_goal")
+}
+
+/// Success among [`graspable`] trials (NaN when none).
+pub fn success_graspable(t: &Tally) -> f64 {
+    let n = graspable(t);
+    if n == 0 { f64::NAN } else { t.found as f64 / n as f64 }
+}
+
 /// Mean over objects of `f` (NaN values skipped; NaN when none).
 pub fn mean_over(objects: &[String], f: impl Fn(&str) -> f64) -> f64 {
     let v: Vec<f64> = objects.iter().map(|o| f(o)).filter(|v| v.is_finite()).collect();
@@ -105,6 +117,18 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
         .map(|ob| std::iter::once(ob.clone()).chain(SupportSet::PAPER.iter().map(|&x| pct(success(&t, ob, x, k)))).collect())
         .collect();
     rows.push(std::iter::once("**mean**".to_string()).chain(SupportSet::PAPER.iter().map(|&x| format!("**{}**", pct(mean_over(&study.objects, |ob| success(&t, ob, x, k)))))).collect());
+    s += &table(&header, &rows);
+    let _ = writeln!(s, "\nThe same trials without those whose start or goal placement has no usable grasp in the grasp set of k = {k} (`no_usable_grasp_at_*`: the same trials for every support set, and no support can help them), i.e. success among the tasks whose ends can be grasped at all:\n");
+    let mut rows: Vec<Vec<String>> = study
+        .objects
+        .iter()
+        .map(|ob| {
+            std::iter::once(ob.clone())
+                .chain(SupportSet::PAPER.iter().map(|&x| t.get(&(ob.clone(), x.name(), k)).map_or("–".into(), |y| format!("{} of {}", pct(success_graspable(y)), graspable(y)))))
+                .collect()
+        })
+        .collect();
+    rows.push(std::iter::once("**mean**".to_string()).chain(SupportSet::PAPER.iter().map(|&x| format!("**{}**", pct(mean_over(&study.objects, |ob| t.get(&(ob.to_string(), x.name(), k)).map_or(f64::NAN, success_graspable)))))).collect());
     s += &table(&header, &rows);
     let _ = writeln!(s, "\n![success per object and support set](success_by_support.svg)\n\nPaper (Fig. 7, read qualitatively from its bar chart): the fixed gripper gives the highest success for most objects, close to 100 % for some; the plane alone does poorly on 1t1p and the pin does poorly on the screw; for el and 1t1p the gripper does not clearly beat the pin, for 3t2s it is slightly lower; 3t > 3ts > 3t2s for every support.\n");
 

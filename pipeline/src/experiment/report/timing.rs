@@ -57,14 +57,20 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
         }
     }
     if !ok.is_empty() {
-        s += "\nPer object and support (placements + usable grasps + reach, s; reach rows checked, feasible share):\n\n";
-        let header: Vec<String> = ["object", "plane (s)", "pin (s)", "gripper (s)", "plane rows", "pin rows", "gripper rows"].iter().map(|x| x.to_string()).collect();
+        s += "\nPer object and support (placements + usable grasps + reach, s; reach rows checked, feasible share). The last column says whether the re-run's reach rows (checked and feasible, per support) are exactly the database's, i.e. whether the timed work is the work that built the database:\n\n";
+        let header: Vec<String> = ["object", "plane (s)", "pin (s)", "gripper (s)", "plane rows", "pin rows", "gripper rows", "same as the database"].iter().map(|x| x.to_string()).collect();
         let rows: Vec<Vec<String>> = ok
             .iter()
             .map(|b| {
                 let mut r = vec![b.name.clone()];
                 r.extend(b.supports.iter().map(|x| format!("{:.2}", x.total_s())));
                 r.extend(b.supports.iter().map(|x| format!("{} ({})", x.reach_rows, pct(x.feasible as f64 / x.reach_rows.max(1) as f64))));
+                let same = Support::ALL.iter().all(|sp| {
+                    let x = &b.supports[*sp as usize];
+                    let db = study.reach_counts.iter().find(|c| c.0 == b.name && c.1 == sp.name()).map_or((0, 0), |c| (c.2, c.3));
+                    db == (x.reach_rows as u64, x.feasible as u64)
+                });
+                r.push(if same { "yes".into() } else { "**no**".into() });
                 r
             })
             .collect();
