@@ -228,9 +228,10 @@ fn seeded_random_tasks_give_checked_plans() {
 }
 
 #[test]
-fn station_joints_from_another_cell_are_rejected_not_used() {
+fn station_steps_are_rechecked_against_the_cell_in_use() {
     let (dir, f) = fixture::current();
-    // The same cell with a lower lift: the stored lift joints no longer match.
+    // The same cell with a lower lift: the database's reach was computed for the other lift, so
+    // every station step must be recomputed for this cell, and the plan must hold for it.
     let root = fixture::cell_path().parent().unwrap().to_path_buf();
     let text = std::fs::read_to_string(fixture::cell_path()).unwrap();
     let text = text
@@ -239,12 +240,18 @@ fn station_joints_from_another_cell_are_rejected_not_used() {
         .replace("lift_height = 0.08", "lift_height = 0.07");
     let other = dir.path().join("other.toml");
     std::fs::write(&other, text).unwrap();
+    let other_cell = regrasp_query::cell::Cell::from_file(&other).unwrap();
     let mut p = Planner::open(&f.path, &other).unwrap();
+    let checker = Checker::new(&f.path, &other_cell);
     let turn = request("plane+gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
-    let plan = p.plan(&turn).unwrap();
-    assert!(!plan.found, "{}", plan.to_json_pretty());
-    assert_eq!(plan.reason_code, Some(FailureCode::Disconnected));
-    assert!(plan.timing.rejected_station_options > 0 && plan.timing.re_searches > 0);
+    let plan = plan_checked(&mut p, &checker, &turn);
+    assert!(plan.found, "{}", plan.to_json_pretty());
+    for step in plan.steps.iter().filter(|s| s.node.is_some()) {
+        let tcp = regrasp_query::kinematics::Arm::from_model(&other_cell.robot).unwrap().fk(&step.lift_joints)
+            * other_cell.gripper.flange_t_tcp();
+        let grasp_tcp = tcp.translation.vector.z - step.tcp_pose[2][3];
+        assert!((grasp_tcp - 0.07).abs() < 1e-9, "the lift is this cell's 7 cm, not the database's 8 cm");
+    }
 }
 
 #[test]

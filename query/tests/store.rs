@@ -15,7 +15,7 @@ fn another_schema_version_is_refused_naming_file_and_versions() {
     let e = GraphDb::open(&f.path).err().expect("refused");
     assert!(matches!(e, StoreError::SchemaVersion { .. }), "{e}");
     let msg = e.to_string();
-    assert!(msg.contains(&f.path.display().to_string()) && msg.contains("999") && msg.contains("version 1"), "{msg}");
+    assert!(msg.contains(&f.path.display().to_string()) && msg.contains("999") && msg.contains(&format!("version {}", regrasp_query::store::schema::SCHEMA_VERSION)), "{msg}");
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! `reach.parquet`: for every placement at the station, every sampled rotation about the station's
 //! vertical axis, and every usable grasp there: can the arm do approach, grasp and lift?
 
-use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use super::{read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
 use regrasp_query::ids::{GraspId, PlacementId};
 use std::path::Path;
 
@@ -105,14 +105,24 @@ pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
     Table::new(&REACH, cols)
 }
 
-/// Reads `reach.parquet`, checking ids against the placement and grasp counts.
-pub fn read_reach(path: &Path, placement_count: usize, grasp_count: usize) -> Result<(Vec<ReachRow>, Provenance), ArtifactError> {
-    let (t, prov) = read_artifact(path, &REACH)?;
+/// Reads `reach.parquet`, checking ids against the placement and grasp counts. Without
+/// `with_joints` the 18 joint columns are not read (the rows' joints are NaN): the graph stage
+/// needs only the outcomes.
+pub fn read_reach(
+    path: &Path,
+    placement_count: usize,
+    grasp_count: usize,
+    with_joints: bool,
+) -> Result<(Vec<ReachRow>, Provenance), ArtifactError> {
+    let outcome: Vec<&str> = COLUMNS[..8].iter().map(|c| c.name).collect();
+    let (t, prov) = read_artifact_columns(path, &REACH, (!with_joints).then_some(&outcome[..]))?;
     let (ps, ss, ys, gs) = (t.u32("placement_id")?, t.u32("sample")?, t.f64("yaw")?, t.u32("grasp_id")?);
     let (fs, rs, bs) = (t.bool("feasible")?, t.utf8("reason")?, t.u32("branch")?);
     let mut q: Vec<&[f64]> = Vec::with_capacity(18);
-    for spec in &COLUMNS[8..] {
-        q.push(t.f64(spec.name)?);
+    if with_joints {
+        for spec in &COLUMNS[8..] {
+            q.push(t.f64(spec.name)?);
+        }
     }
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
@@ -122,11 +132,11 @@ pub fn read_reach(path: &Path, placement_count: usize, grasp_count: usize) -> Re
         if gs[r] as usize >= grasp_count {
             return Err(t.row_error(r, "grasp_id", format!("{} but there are {grasp_count} grasps", gs[r])));
         }
-        let mut joints = [[0.0; 6]; 3];
+        let mut joints = [[f64::NAN; 6]; 3];
         for (i, col) in q.iter().enumerate() {
             joints[i / 6][i % 6] = col[r];
         }
-        if fs[r] && joints.iter().flatten().any(|v| !v.is_finite()) {
+        if with_joints && fs[r] && joints.iter().flatten().any(|v| !v.is_finite()) {
             return Err(t.row_error(r, "grasp_q1", "a feasible row has non-finite joints"));
         }
         if fs[r] != rs[r].is_empty() {

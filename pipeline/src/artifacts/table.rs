@@ -300,6 +300,16 @@ pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &
 /// Reads the artifact at `path`, checking its columns against `schema` by name and its recorded
 /// schema name and version; returns the table and the provenance.
 pub fn read_artifact(path: &Path, schema: &Schema) -> Result<(Table, Provenance), ArtifactError> {
+    read_artifact_columns(path, schema, None)
+}
+
+/// As [`read_artifact`], reading only the named columns of the schema (all when `None`): the
+/// others are not decoded, and are absent from the table.
+pub fn read_artifact_columns(
+    path: &Path,
+    schema: &Schema,
+    only: Option<&[&str]>,
+) -> Result<(Table, Provenance), ArtifactError> {
     let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet { path: path.to_path_buf(), message: e.to_string() };
     let file = std::fs::File::open(path).map_err(|source| ArtifactError::Io { path: path.to_path_buf(), source })?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| pq(&e))?;
@@ -318,13 +328,26 @@ pub fn read_artifact(path: &Path, schema: &Schema) -> Result<(Table, Provenance)
             provenance.schema, provenance.schema_version, schema.name, schema.version
         )));
     }
+    let wanted = |name: &str| only.is_none_or(|o| o.contains(&name));
+    let builder = match only {
+        None => builder,
+        Some(names) => {
+            let present: Vec<&str> = names
+                .iter()
+                .copied()
+                .filter(|n| builder.schema().fields().iter().any(|f| f.name() == n))
+                .collect();
+            let mask = parquet::arrow::ProjectionMask::columns(builder.parquet_schema(), present);
+            builder.with_projection(mask)
+        }
+    };
     let reader = builder.build().map_err(|e| pq(&e))?;
     let mut batches = Vec::new();
     for b in reader {
         batches.push(b.map_err(|e| pq(&e))?);
     }
     let mut columns = Vec::with_capacity(schema.columns.len());
-    for spec in schema.columns {
+    for spec in schema.columns.iter().filter(|c| wanted(c.name)) {
         let col_err = |problem: String| ArtifactError::Column { path: path.to_path_buf(), column: spec.name.into(), problem };
         let mut data = empty(spec.kind);
         for batch in &batches {

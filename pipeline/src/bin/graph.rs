@@ -17,6 +17,7 @@ use regrasp_pipeline::stage::{check_mesh, check_upstream, load_object, CommonArg
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Build the regrasp graph database from the Parquet artifacts of every object.
@@ -52,12 +53,30 @@ fn run(args: &Args) -> anyhow::Result<()> {
     let mut meta = BTreeMap::new();
     meta.insert("cell_file".to_string(), args.cell.display().to_string());
     meta.insert("cell_sha256".to_string(), cell_digest(&cell)?);
+    args.common.init_threads()?;
+    // Objects in parallel; results in manifest order, so the database does not depend on the
+    // thread count.
+    let loaded: Vec<anyhow::Result<(ObjectGraph, BTreeMap<String, String>, f64, f64)>> = objects
+        .par_iter()
+        .map(|entry| {
+            let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
+            let g = load(&args.common.data, entry, &mut m, &mut read_s, &mut build_s)
+                .with_context(|| format!("object `{}`", entry.name))?;
+            Ok((g, m, read_s, build_s))
+        })
+        .collect();
     let mut graphs = Vec::new();
-    for entry in &objects {
-        let g = load(&args.common.data, entry, &mut meta).with_context(|| format!("object `{}`", entry.name))?;
+    let (mut read_s, mut build_s) = (0.0, 0.0);
+    for r in loaded {
+        let (g, m, rs, bs) = r?;
+        meta.extend(m);
+        read_s += rs;
+        build_s += bs;
         graphs.push(g);
     }
+    let written = Instant::now();
     write_database(&args.out, &graphs, &meta)?;
+    let write_s = written.elapsed().as_secs_f64();
     let size = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
     for g in &graphs {
         let all = &g.graphs[0];
@@ -71,10 +90,13 @@ fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     println!(
-        "graph: wrote {} ({:.1} MB) in {:.2} s",
+        "graph: wrote {} ({:.1} MB) in {:.2} s (CPU time reading artifacts {:.2} s, building graphs {:.2} s; writing SQLite {:.2} s)",
         args.out.display(),
         size as f64 / 1e6,
-        started.elapsed().as_secs_f64()
+        started.elapsed().as_secs_f64(),
+        read_s,
+        build_s,
+        write_s
     );
     Ok(())
 }
@@ -88,7 +110,14 @@ fn cell_digest(cell: &regrasp_query::cell::Cell) -> anyhow::Result<String> {
     Ok(sha256_hex(&bytes))
 }
 
-fn load(data: &Path, entry: &ObjectEntry, meta: &mut BTreeMap<String, String>) -> anyhow::Result<ObjectGraph> {
+fn load(
+    data: &Path,
+    entry: &ObjectEntry,
+    meta: &mut BTreeMap<String, String>,
+    read_s: &mut f64,
+    build_s: &mut f64,
+) -> anyhow::Result<ObjectGraph> {
+    let t = Instant::now();
     let object = load_object(entry)?;
     let dir = object_dir(data, &entry.name);
     let path = |name: &str| dir.join(format!("{name}.parquet"));
@@ -104,7 +133,7 @@ fn load(data: &Path, entry: &ObjectEntry, meta: &mut BTreeMap<String, String>) -
     let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
     check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
     check_upstream(&path(PLACEMENT_GRASPS.name), &up, PLACEMENTS.name, &pp.digest())?;
-    let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len())?;
+    let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len(), false)?;
     check_mesh(&object, &path(REACH.name), &rp)?;
     check_upstream(&path(REACH.name), &rp, PLACEMENTS.name, &pp.digest())?;
 
@@ -112,7 +141,9 @@ fn load(data: &Path, entry: &ObjectEntry, meta: &mut BTreeMap<String, String>) -
         meta.insert(format!("{}.{name}", entry.name), p.digest());
     }
     let mass = object.solid.mass;
-    Ok(ObjectGraph::assemble(
+    *read_s += t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let graph = ObjectGraph::assemble(
         entry.name.clone(),
         object.mesh_sha256.clone(),
         object.solid.mesh.aabb(),
@@ -123,5 +154,7 @@ fn load(data: &Path, entry: &ObjectEntry, meta: &mut BTreeMap<String, String>) -
         placements,
         usable,
         reach,
-    ))
+    );
+    *build_s += t.elapsed().as_secs_f64();
+    Ok(graph)
 }

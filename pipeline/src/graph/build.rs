@@ -112,29 +112,31 @@ pub fn build_graphs(
         .collect()
 }
 
-/// Pair counts over grasps, in a dense triangular matrix when it fits, else a sorted map.
+/// The edges: for every pair of nodes in the graph, the grasps of the set feasible at both, as
+/// the popcount of the AND of the two nodes' grasp bitsets (one word per 64 grasps: the k = 0
+/// graph of a part has millions of pairs).
 fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32>]) -> Vec<Edge> {
-    let mut counts: Vec<u32> = vec![0; n * n.saturating_sub(1) / 2];
-    let tri = |a: usize, b: usize| b * (b - 1) / 2 + a; // a < b
-    let mut list = Vec::new();
+    // Bit positions over the set's grasps only (k = 24 fits one word).
+    let words = member.iter().filter(|&&m| m).count().div_ceil(64).max(1);
+    let mut bits = vec![0u64; n * words];
+    let mut bit = 0usize;
     for (g, nodes) in by_grasp.iter().enumerate() {
-        if !member[g] {
-            continue;
-        }
-        list.clear();
-        list.extend(nodes.iter().map(|&x| x as usize).filter(|&x| in_graph[x]));
-        for (i, &b) in list.iter().enumerate() {
-            for &a in &list[..i] {
-                counts[tri(a, b)] += 1;
+        if member[g] {
+            for &v in nodes {
+                bits[v as usize * words + bit / 64] |= 1 << (bit % 64);
             }
+            bit += 1;
         }
     }
+    let row = |v: usize| &bits[v * words..(v + 1) * words];
+    let nodes: Vec<usize> = (0..n).filter(|&v| in_graph[v] && row(v).iter().any(|&w| w != 0)).collect();
     let mut edges = Vec::new();
-    for b in 1..n {
-        for a in 0..b {
-            let c = counts[tri(a, b)];
-            if c > 0 {
-                edges.push(Edge { a: a as u32, b: b as u32, grasps: c });
+    for (i, &b) in nodes.iter().enumerate() {
+        let rb = row(b);
+        for &a in &nodes[..i] {
+            let shared: u32 = row(a).iter().zip(rb).map(|(x, y)| (x & y).count_ones()).sum();
+            if shared > 0 {
+                edges.push(Edge { a: a as u32, b: b as u32, grasps: shared });
             }
         }
     }

@@ -5,8 +5,8 @@
 use super::build::{support_bit, KGraph, Node};
 use super::ObjectGraph;
 use regrasp_query::math::pose_to_parts;
-use regrasp_query::store::schema::{DDL, SCHEMA_VERSION};
-use regrasp_query::support::SupportSet;
+use regrasp_query::store::schema::{INDEXES, SCHEMA_VERSION, TABLES};
+use regrasp_query::support::{Support, SupportSet};
 use rusqlite::{params, Connection};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -41,12 +41,19 @@ pub fn write_database(path: &Path, objects: &[ObjectGraph], meta: &BTreeMap<Stri
     {
         let sql = |source| GraphDbError::Sql { path: tmp.path().to_path_buf(), source };
         let mut db = Connection::open(tmp.path()).map_err(sql)?;
-        db.execute_batch("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA page_size = 8192;").map_err(sql)?;
+        db.execute_batch(
+            "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA page_size = 8192; \
+             PRAGMA cache_size = -262144; PRAGMA temp_store = MEMORY;",
+        )
+        .map_err(sql)?;
         let tx = db.transaction().map_err(sql)?;
-        tx.execute_batch(DDL).map_err(sql)?;
+        tx.execute_batch(TABLES).map_err(sql)?;
         fill(&tx, objects, meta).map_err(sql)?;
+        // Indexes after the rows: one sort instead of row-by-row maintenance.
+        tx.execute_batch(INDEXES).map_err(sql)?;
         tx.commit().map_err(sql)?;
-        db.execute_batch("PRAGMA journal_mode = DELETE; VACUUM;").map_err(sql)?;
+        // Built in one transaction into a fresh file: nothing to vacuum.
+        db.execute_batch("PRAGMA journal_mode = DELETE;").map_err(sql)?;
     }
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
@@ -61,8 +68,7 @@ fn fill(tx: &rusqlite::Transaction, objects: &[ObjectGraph], meta: &BTreeMap<Str
     }
     let mut s = tx.prepare("INSERT INTO support_sets (name, mask) VALUES (?1, ?2)")?;
     for set in SupportSet::PAPER {
-        let mask: u32 = regrasp_query::support::Support::ALL.iter().filter(|x| set.contains(**x)).map(|x| support_bit(*x)).sum();
-        s.execute(params![set.name(), mask])?;
+        s.execute(params![set.name(), set_mask(set)])?;
     }
     let mut ks: Vec<u32> = objects.iter().flat_map(|o| o.graphs.iter().map(|g| g.k)).collect();
     ks.sort_unstable();
@@ -101,43 +107,68 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
         let fixed = pl.fixed_grasp.map(|g| g.0 as i64);
         p.execute(params![oid, i as i64, pl.support.name(), fixed, t[0], t[1], t[2], q[0], q[1], q[2], q[3], pl.stability])?;
     }
+    // Plane placements only: they are the start and goal candidates. For the station supports
+    // the feasible pairs are in reach (the usable ones stay in placement_grasps.parquet).
     let mut pg = tx.prepare("INSERT INTO placement_grasps VALUES (?1, ?2, ?3)")?;
     for (pl, gr) in &o.placement_grasps {
-        pg.execute(params![oid, pl.0, gr.0])?;
+        if o.placements[pl.0 as usize].support == Support::Plane {
+            pg.execute(params![oid, pl.0, gr.0])?;
+        }
     }
     let mut n = tx.prepare("INSERT INTO nodes VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")?;
     for (i, node) in o.nodes.iter().enumerate() {
         let Node { placement, sample, yaw, support } = node;
         n.execute(params![oid, i as i64, placement.0, sample, yaw, support.name(), support_bit(*support)])?;
     }
-    let mut r = tx.prepare(
-        "INSERT INTO reach VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)",
-    )?;
     let mut failures: BTreeMap<(u32, &str), i64> = BTreeMap::new();
+    let mut feasible: Vec<[i64; 4]> = Vec::new();
     for (row, &node) in o.reach.iter().zip(&o.reach_nodes) {
         match &row.reason {
             Some(reason) => *failures.entry((node, reason.as_str())).or_insert(0) += 1,
-            None => {
-                let mut values: Vec<rusqlite::types::Value> = vec![oid.into(), (node as i64).into(), (row.grasp.0 as i64).into(), (row.branch as i64).into()];
-                values.extend(row.joints.iter().flatten().map(|&q| q.into()));
-                r.execute(rusqlite::params_from_iter(values))?;
-            }
+            None => feasible.push([oid, node as i64, row.grasp.0 as i64, row.branch as i64]),
         }
     }
+    insert_batched(tx, "reach", &feasible)?;
     let mut f = tx.prepare("INSERT INTO reach_failures VALUES (?1, ?2, ?3, ?4)")?;
     for ((node, reason), count) in failures {
         f.execute(params![oid, node, reason, count])?;
     }
     let mut gn = tx.prepare("INSERT INTO graph_nodes VALUES (?1, ?2, ?3, ?4)")?;
-    let mut e = tx.prepare("INSERT INTO edges VALUES (?1, ?2, ?3, ?4, ?5, ?6)")?;
+    let mut counts = tx.prepare("INSERT INTO graph_counts VALUES (?1, ?2, ?3, ?4, ?5)")?;
+    let node_mask = |id: u32| support_bit(o.nodes[id as usize].support);
     for KGraph { k, nodes, edges } in &o.graphs {
         for &id in nodes {
-            gn.execute(params![oid, k, id, support_bit(o.nodes[id as usize].support)])?;
+            gn.execute(params![oid, k, id, node_mask(id)])?;
         }
-        for edge in edges {
-            let mask = support_bit(o.nodes[edge.a as usize].support) | support_bit(o.nodes[edge.b as usize].support);
-            e.execute(params![oid, k, edge.a, edge.b, edge.grasps, mask])?;
+        let masks: Vec<u32> = edges.iter().map(|edge| node_mask(edge.a) | node_mask(edge.b)).collect();
+        for set in SupportSet::PAPER {
+            let set_mask = set_mask(set);
+            let n = nodes.iter().filter(|&&id| node_mask(id) & set_mask == node_mask(id)).count();
+            let m = masks.iter().filter(|&&m| m & set_mask == m).count();
+            counts.execute(params![oid, set.name(), k, n as i64, m as i64])?;
         }
+    }
+    Ok(())
+}
+
+/// The support bits of a set.
+fn set_mask(set: SupportSet) -> u32 {
+    Support::ALL.iter().filter(|s| set.contains(**s)).map(|s| support_bit(*s)).sum()
+}
+
+/// Inserts rows of four integers, many rows per statement (millions of reach rows: one
+/// statement per row would dominate the stage).
+fn insert_batched(tx: &rusqlite::Transaction, table: &str, rows: &[[i64; 4]]) -> rusqlite::Result<()> {
+    const BATCH: usize = 200;
+    let sql = |n: usize| format!("INSERT INTO {table} VALUES {}", vec!["(?, ?, ?, ?)"; n].join(", "));
+    let mut full = tx.prepare(&sql(BATCH))?;
+    let mut chunks = rows.chunks_exact(BATCH);
+    for chunk in &mut chunks {
+        full.execute(rusqlite::params_from_iter(chunk.iter().flatten()))?;
+    }
+    let rest = chunks.remainder();
+    if !rest.is_empty() {
+        tx.prepare(&sql(rest.len()))?.execute(rusqlite::params_from_iter(rest.iter().flatten()))?;
     }
     Ok(())
 }

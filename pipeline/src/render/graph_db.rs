@@ -126,9 +126,22 @@ mod tests {
              INSERT INTO nodes VALUES (0, 0, 0, 0, 0.0, 'plane', 1), (0, 1, 1, 0, 0.0, 'plane', 1),
                                       (0, 2, 5, 0, 1.0, 'gripper', 4), (0, 3, 7, 0, 0.0, 'pin', 2);
              INSERT INTO graph_nodes VALUES (0, 24, 0, 1), (0, 24, 1, 1), (0, 24, 2, 4), (0, 24, 3, 2), (0, 0, 0, 1);
-             INSERT INTO edges VALUES (0, 24, 0, 1, 5, 1), (0, 24, 1, 2, 2, 5), (0, 24, 0, 3, 9, 3), (0, 0, 0, 1, 50, 1);",
+             INSERT INTO ks VALUES (0), (24);",
         )
         .unwrap();
+        // Edges are a view over reach: node 0 holds grasps 0-4 and 10-18, node 1 grasps 0-4 and
+        // 20-21, node 2 grasps 20-21, node 3 grasps 10-18; all of them represent their cluster
+        // for k = 24. So edges 0-1 (5 grasps), 1-2 (2) and 0-3 (9, through the pin).
+        let held: [(i64, Vec<i64>); 4] =
+            [(0, (0..5).chain(10..19).collect()), (1, (0..5).chain(20..22).collect()), (2, vec![20, 21]), (3, (10..19).collect())];
+        for (node, grasps) in &held {
+            for g in grasps {
+                conn.execute("INSERT INTO reach VALUES (0, ?1, ?2, 0)", params![node, g]).unwrap();
+            }
+        }
+        for g in (0..5).chain(10..19).chain(20..22) {
+            conn.execute("INSERT INTO cluster_members VALUES (0, 24, ?1, ?1, 1)", params![g]).unwrap();
+        }
         drop(conn);
         let set = SupportSet::from_name("plane,gripper").unwrap();
         let (nodes, edges) = read_graph(&path, "el", set, 24).unwrap();

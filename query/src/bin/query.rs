@@ -13,7 +13,7 @@
 use clap::{Args, Parser, Subcommand};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner, QueryError, TablePose};
-use regrasp_query::store::{support_mask, GraphDb, StoreError};
+use regrasp_query::store::{GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -129,13 +129,24 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
     println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
     for set in SupportSet::PAPER {
         for &k in &object.ks {
-            // Straight from the tables (no graph is loaded: k = 0 can be large).
-            let (nodes, mut d) = degrees(&db, object.id, support_mask(set), k).map_err(|source| StoreError::Sql { path: path.to_path_buf(), source })?;
-            d.resize(nodes.max(d.len()), 0);
+            let (nodes, edges): (i64, i64) = db
+                .connection()
+                .query_row(
+                    "SELECT nodes, edges FROM graph_counts WHERE object_id = ?1 AND support_set = ?2 AND k = ?3",
+                    rusqlite::params![object.id, set.name(), k],
+                    |r| Ok((r.get(0)?, r.get(1)?)),
+                )
+                .map_err(|source| StoreError::Sql { path: path.to_path_buf(), source })?;
+            if k == 0 {
+                // Before clustering the graph is large: counts only.
+                println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, "-", "-", "-", "-");
+                continue;
+            }
+            let graph = db.graph(name, set, k)?.graph;
+            let mut d: Vec<usize> = (0..graph.nodes.len() as u32).map(|n| graph.neighbours(n).len()).collect();
             d.sort_unstable();
             let at = |f: f64| d.get(((d.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0);
             let isolated = d.iter().filter(|&&x| x == 0).count();
-            let edges = d.iter().sum::<usize>() / 2;
             println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, isolated, at(0.0), at(0.5), at(1.0));
         }
     }
@@ -155,22 +166,6 @@ fn ranges(ids: &[usize]) -> String {
         i = j + 1;
     }
     format!("[{}]", runs.join(", "))
-}
-
-/// The node count and the degrees of the nodes with at least one edge, for a support mask and k.
-fn degrees(db: &GraphDb, object: u32, mask: i64, k: u32) -> rusqlite::Result<(usize, Vec<usize>)> {
-    let c = db.connection();
-    let nodes: i64 = c.query_row(
-        "SELECT COUNT(*) FROM graph_nodes WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask",
-        rusqlite::params![object, k, mask],
-        |r| r.get(0),
-    )?;
-    let mut st = c.prepare(
-        "SELECT COUNT(*) FROM (SELECT node_a AS n FROM edges WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask \
-         UNION ALL SELECT node_b FROM edges WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask) GROUP BY n",
-    )?;
-    let d = st.query_map(rusqlite::params![object, k, mask], |r| r.get::<_, i64>(0))?.map(|x| x.map(|v| v as usize)).collect::<Result<_, _>>()?;
-    Ok((nodes as usize, d))
 }
 
 fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {

@@ -1,5 +1,6 @@
 //! The interface of the pick feasibility check the planner runs, lazily, at the task's start
-//! and goal poses, and its implementation for a cell (`CellPickCheck`, over `crate::pick`).
+//! and goal poses and at the station steps of a found path, and its implementation for a cell
+//! (`CellPickCheck`, over `crate::pick`).
 
 use crate::cell::Cell;
 use crate::ids::GraspId;
@@ -12,8 +13,24 @@ use crate::store::Motion;
 use crate::support::{Support, SupportSet};
 use std::cell::RefCell;
 
-/// One pick (or place, the same motion reversed) to check: the part at a world pose on the
-/// table, taken with one robot grasp.
+/// Where a pick happens, which decides the obstacles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PickScene {
+    /// At a task pose on the table, with the station fixtures of the support set standing (the
+    /// pin; the fixed gripper, open and empty, and its mount).
+    Task(SupportSet),
+    /// At the station, on one support: the pin; or the fixed gripper closed on the part at
+    /// `fixed_jaw_width` (m); or the plane spot (the table alone).
+    Station {
+        /// The support the part is on.
+        support: Support,
+        /// The fixed gripper's jaw width, for the gripper support.
+        fixed_jaw_width: Option<f64>,
+    },
+}
+
+/// One pick (or place, the same motion reversed) to check: the part at a world pose, taken with
+/// one robot grasp.
 #[derive(Clone, Copy, Debug)]
 pub struct PickQuery<'a> {
     /// The part in the world.
@@ -26,8 +43,8 @@ pub struct PickQuery<'a> {
     pub jaw_width: f64,
     /// The part's box in the object frame (the held part's collision model).
     pub part_box: &'a Obb,
-    /// The supports in play (which station fixtures stand in the cell).
-    pub supports: SupportSet,
+    /// Where: a task pose (with the supports in play) or a station support.
+    pub scene: PickScene,
 }
 
 /// A feasible pick: the TCP pose used and the joints at approach, grasp and lift.
@@ -53,6 +70,7 @@ pub trait PickCheck {
 /// the support set (the pin when the set has it; the fixed gripper, open and empty, and its
 /// mount when the set has it), since they stand in the cell while the arm works at the table.
 pub struct CellPickCheck {
+    cell: Cell,
     checker: PickChecker,
     /// Scenes by support mask (index 0..8).
     scenes: Vec<Scene>,
@@ -64,7 +82,7 @@ impl CellPickCheck {
     pub fn new(cell: &Cell) -> Result<CellPickCheck, QueryError> {
         let checker = PickChecker::new(cell)?;
         let scenes = (0u8..8).map(|mask| task_scene(cell, mask)).collect::<Result<_, _>>()?;
-        Ok(CellPickCheck { checker, scenes, ws: RefCell::new(Box::default()) })
+        Ok(CellPickCheck { cell: cell.clone(), checker, scenes, ws: RefCell::new(Box::default()) })
     }
 
     /// The underlying checker.
@@ -75,6 +93,18 @@ impl CellPickCheck {
     /// The scene used at the task poses for a support set.
     pub fn scene(&self, supports: SupportSet) -> &Scene {
         &self.scenes[crate::store::support_mask(supports) as usize]
+    }
+
+    /// The obstacles of a pick's scene: a task scene is prebuilt; a station scene is built for
+    /// the call (the fixed gripper's boxes depend on its jaw width).
+    fn with_scene<T>(&self, scene: PickScene, f: impl FnOnce(&Scene) -> T) -> Result<T, String> {
+        match scene {
+            PickScene::Task(supports) => Ok(f(self.scene(supports))),
+            PickScene::Station { support, fixed_jaw_width } => {
+                let s = Scene::for_station(&self.cell, support, fixed_jaw_width).map_err(|e| e.to_string())?;
+                Ok(f(&s))
+            }
+        }
     }
 }
 
@@ -95,8 +125,10 @@ fn task_scene(cell: &Cell, mask: u8) -> Result<Scene, SceneError> {
 impl PickCheck for CellPickCheck {
     fn check(&self, q: &PickQuery) -> Result<CheckedPick, String> {
         let mut ws = self.ws.borrow_mut();
-        let scene = self.scene(q.supports);
-        match self.checker.check(&mut ws, scene, q.world_t_object, q.part_box, q.object_t_tcp, q.jaw_width) {
+        let result = self.with_scene(q.scene, |scene| {
+            self.checker.check(&mut ws, scene, q.world_t_object, q.part_box, q.object_t_tcp, q.jaw_width)
+        })?;
+        match result {
             Ok(s) => {
                 let branch = Branch::from_index(s.branch as u8).ok_or_else(|| format!("bad branch {}", s.branch))?;
                 Ok(CheckedPick {

@@ -28,7 +28,7 @@ mod search_tests;
 pub mod tasks;
 mod validate;
 
-pub use checker::{CellPickCheck, CheckedPick, PickCheck, PickQuery};
+pub use checker::{CellPickCheck, CheckedPick, PickCheck, PickQuery, PickScene};
 pub use request::{PlanRequest, QueryError, TablePose};
 
 use crate::cell::Cell;

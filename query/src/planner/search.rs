@@ -155,7 +155,7 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         }
         for &(v, opt) in &graph.nodes_of_grasp[g.0 as usize] {
             if slot[v as usize] != u32::MAX && ds[v as usize] == 1 && !is_removed(removed, v, g) {
-                let b = graph.nodes[v as usize].options[opt as usize].motion.branch;
+                let b = graph.nodes[v as usize].options[opt as usize].branch;
                 let c = branch_change(branch_of(start, s), Some(b));
                 states[slot[v as usize] as usize].offer(b, c, Back { from: START, from_branch: 0, grasp: g });
             }
@@ -167,8 +167,8 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         for &u in &layer[h] {
             let st = states[slot[u as usize] as usize];
             for o in options(u) {
-                let Some((c, from_branch)) = st.ready(o.motion.branch) else { continue };
-                let e = &mut best.entry(o.grasp).or_insert([(INF, 0, 0); 8])[o.motion.branch.index() as usize];
+                let Some((c, from_branch)) = st.ready(o.branch) else { continue };
+                let e = &mut best.entry(o.grasp).or_insert([(INF, 0, 0); 8])[o.branch.index() as usize];
                 if c < e.0 {
                     *e = (c, u, from_branch);
                 }
@@ -179,8 +179,8 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
                 let Some(picks) = best.get(&o.grasp) else { continue };
                 for (beta, &(c, u, from_branch)) in picks.iter().enumerate() {
                     if c != INF {
-                        let change = (beta != o.motion.branch.index() as usize) as u32;
-                        states[slot[v as usize] as usize].offer(o.motion.branch, c + change, Back { from: u, from_branch, grasp: o.grasp });
+                        let change = (beta != o.branch.index() as usize) as u32;
+                        states[slot[v as usize] as usize].offer(o.branch, c + change, Back { from: u, from_branch, grasp: o.grasp });
                     }
                 }
             }
@@ -192,8 +192,8 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         let st = states[slot[v as usize] as usize];
         for o in options(v) {
             let Some(t) = goal.slot(o.grasp).filter(|&t| goal.alive(t)) else { continue };
-            let Some((c, from_branch)) = st.ready(o.motion.branch) else { continue };
-            let c = c + branch_change(Some(o.motion.branch), branch_of(goal, t));
+            let Some((c, from_branch)) = st.ready(o.branch) else { continue };
+            let c = c + branch_change(Some(o.branch), branch_of(goal, t));
             if end.is_none_or(|(best, ..)| c < best) {
                 end = Some((c, v, from_branch, o.grasp));
             }

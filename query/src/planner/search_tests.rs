@@ -23,7 +23,7 @@ fn graph(rng: &mut SplitMix64, n: usize, grasps: usize) -> Graph {
         let mut o = Vec::new();
         for g in 0..grasps as u32 {
             if rng.below(3) == 0 {
-                o.push(StationOption { grasp: GraspId(g), motion: motion(rng) });
+                o.push(StationOption { grasp: GraspId(g), branch: motion(rng).branch });
             }
         }
         options.push(o);
@@ -89,9 +89,9 @@ fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
         let u = *path.last().unwrap();
         let differ = |a: Branch, b: Branch| (a != b) as u32;
         for o in &g.nodes[u].options {
-            let transit = differ(placed, o.motion.branch);
+            let transit = differ(placed, o.branch);
             if let Some(goal_branch) = at_end(t, o.grasp) {
-                let to_goal = goal_branch.map_or(0, |b| differ(o.motion.branch, b));
+                let to_goal = goal_branch.map_or(0, |b| differ(o.branch, b));
                 out(path.len() + 1, cost + transit + to_goal);
             }
             for v in 0..g.nodes.len() {
@@ -100,8 +100,8 @@ fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
                 }
                 if let Some(ov) = g.nodes[v].options.iter().find(|x| x.grasp == o.grasp) {
                     path.push(v);
-                    let c = cost + transit + differ(o.motion.branch, ov.motion.branch);
-                    dfs(g, t, path, ov.motion.branch, c, out, at_end);
+                    let c = cost + transit + differ(o.branch, ov.branch);
+                    dfs(g, t, path, ov.branch, c, out, at_end);
                     path.pop();
                 }
             }
@@ -110,8 +110,8 @@ fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
     for v in 0..g.nodes.len() {
         for o in &g.nodes[v].options {
             if let Some(sb) = at_end(s, o.grasp) {
-                let c0 = sb.map_or(0, |b| (b != o.motion.branch) as u32);
-                dfs(g, t, &mut vec![v], o.motion.branch, c0, &mut |h, c| consider((h, c)), &at_end);
+                let c0 = sb.map_or(0, |b| (b != o.branch) as u32);
+                dfs(g, t, &mut vec![v], o.branch, c0, &mut |h, c| consider((h, c)), &at_end);
             }
         }
     }
@@ -124,7 +124,7 @@ fn recount(g: &Graph, s: &End, t: &End, p: &super::search::Path) -> u32 {
         match v {
             Vertex::Start => s.slot(gr).and_then(|i| s.motion(i)).map(|m| m.branch),
             Vertex::Goal => t.slot(gr).and_then(|i| t.motion(i)).map(|m| m.branch),
-            Vertex::Station(n) => g.nodes[n as usize].options.iter().find(|o| o.grasp == gr).map(|o| o.motion.branch),
+            Vertex::Station(n) => g.nodes[n as usize].options.iter().find(|o| o.grasp == gr).map(|o| o.branch),
         }
     };
     let mut seq = Vec::new();
@@ -166,7 +166,7 @@ fn search_matches_exhaustive_enumeration() {
 fn removed_options_reroute_or_cut_the_path() {
     // Start -g0- n0 -g1- n1 -g2- goal, and a detour n0 -g3- n2 -g4- n1.
     let o = |gs: &[u32]| -> Vec<StationOption> {
-        gs.iter().map(|&g| StationOption { grasp: GraspId(g), motion: motion(&mut SplitMix64(g as u64)) }).collect()
+        gs.iter().map(|&g| StationOption { grasp: GraspId(g), branch: motion(&mut SplitMix64(g as u64)).branch }).collect()
     };
     let g = graph_of(vec![o(&[0, 1, 3]), o(&[1, 2, 4]), o(&[3, 4])], 5);
     let s = End::new(PlacementId(0), Pose::identity(), vec![GraspId(0)]);

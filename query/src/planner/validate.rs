@@ -1,18 +1,19 @@
 //! Validating a found path step by step, and turning it into plan steps.
 //!
 //! At the start and goal the chosen grasp gets its pick check (lazily, once per query). At a
-//! station node the stored `reach` joints are re-derived by forward kinematics: they must put
-//! the TCP at the grasp pose (or its half turn), at the approach and at the lift pose of this
-//! cell, within the joint limits, or the option is ruled out (a database built for another cell
-//! fails here rather than giving a wrong plan).
+//! station node the pick check runs again against that support's scene (the database keeps
+//! which grasps are feasible there and on which IK branch, not the joints): it must succeed on
+//! the stored branch, and its joints must put the TCP at the grasp, approach and lift poses of
+//! this cell by forward kinematics, or the option is ruled out (a database built for another
+//! cell fails here rather than giving a wrong plan).
 
-use super::checker::{PickCheck, PickQuery};
+use super::checker::{PickCheck, PickQuery, PickScene};
 use super::ends::{End, Status};
 use super::search::{Path, Removed, Vertex};
 use crate::cell::Cell;
 use crate::ids::GraspId;
 use crate::kinematics::Arm;
-use crate::math::{Pose, Vector3};
+use crate::math::Pose;
 use crate::plan::{Action, Step, Timing};
 use crate::store::{Graph, Motion, ObjectData};
 use crate::support::SupportSet;
@@ -44,7 +45,7 @@ impl<C: PickCheck> Ctx<'_, C> {
                 object_t_tcp: &grasp.object_t_tcp,
                 jaw_width: grasp.jaw_width,
                 part_box: &self.object.part_box,
-                supports: self.supports,
+                scene: PickScene::Task(self.supports),
             };
             timing.lazy_checks += 1;
             end.status[slot] = match self.checker.check(&query) {
@@ -60,28 +61,39 @@ impl<C: PickCheck> Ctx<'_, C> {
         self.world_t_station * self.graph.nodes[node as usize].station_t_object
     }
 
-    /// The station option of a grasp at a node with its TCP pose, if its stored joints pass
-    /// the FK re-derivation.
+    /// The station option of a grasp at a node with its TCP pose: the pick check redone at the
+    /// node's support, on the branch the reach stage stored, and its joints re-derived by FK.
     pub fn station_option(&self, node: u32, g: GraspId) -> Option<(Pose, Motion)> {
         let n = &self.graph.nodes[node as usize];
         let opt = n.options.binary_search_by_key(&g, |o| o.grasp).ok()?;
-        let m = n.options[opt].motion;
-        let object_t_tcp = self.object.grasps[g.0 as usize].object_t_tcp;
+        let stored_branch = n.options[opt].branch;
+        let grasp = &self.object.grasps[g.0 as usize];
+        let placement = &self.object.placements[n.placement.0 as usize];
+        let fixed_jaw_width = placement.fixed_grasp.map(|f| self.object.grasps[f.0 as usize].jaw_width);
         let w_obj = self.station_object(node);
+        let query = PickQuery {
+            world_t_object: &w_obj,
+            grasp: g,
+            object_t_tcp: &grasp.object_t_tcp,
+            jaw_width: grasp.jaw_width,
+            part_box: &self.object.part_box,
+            scene: PickScene::Station { support: n.support, fixed_jaw_width },
+        };
+        let m = self.checker.check(&query).ok()?.motion;
+        if m.branch != stored_branch {
+            return None;
+        }
         let flange_t_tcp = self.cell.gripper.flange_t_tcp();
         let fk = |q: &[f64; 6]| self.arm.fk(q) * flange_t_tcp;
         let limits = self.arm.limits();
         if ![m.approach, m.grasp, m.lift].iter().all(|q| limits.contains(q)) {
             return None;
         }
-        let half_turn = Pose::rotation(Vector3::z() * std::f64::consts::PI);
-        let at_grasp = fk(&m.grasp);
-        let tcp = [w_obj * object_t_tcp, w_obj * object_t_tcp * half_turn]
-            .into_iter()
-            .find(|t| close(t, &at_grasp))?;
+        let tcp = w_obj * grasp.object_t_tcp;
         let approach = tcp * Pose::translation(0.0, 0.0, -self.cell.approach_distance);
         let lift = Pose::translation(0.0, 0.0, self.cell.lift_height) * tcp;
-        (close(&approach, &fk(&m.approach)) && close(&lift, &fk(&m.lift))).then_some((tcp, m))
+        (close(&tcp, &fk(&m.grasp)) && close(&approach, &fk(&m.approach)) && close(&lift, &fk(&m.lift)))
+            .then_some((tcp, m))
     }
 
     /// Validates every hop of a path. On success returns the plan steps; on failure rules out

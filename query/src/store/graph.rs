@@ -74,8 +74,8 @@ pub struct Motion {
 pub struct StationOption {
     /// The robot grasp.
     pub grasp: GraspId,
-    /// The stored joint values.
-    pub motion: Motion,
+    /// The IK branch the reach stage found (the joints are recomputed online for a plan's steps).
+    pub branch: Branch,
 }
 
 /// A node of the upper layer: a placement at the station with one sampled rotation.

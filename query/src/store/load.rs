@@ -34,14 +34,6 @@ fn pose_at(row: &Row, first: usize) -> rusqlite::Result<Option<Pose>> {
     Ok(pose_from_parts([f(0)?, f(1)?, f(2)?], [f(3)?, f(4)?, f(5)?, f(6)?]))
 }
 
-pub(super) fn joints_at(row: &Row, first: usize) -> rusqlite::Result<[f64; 6]> {
-    let mut q = [0.0; 6];
-    for (i, v) in q.iter_mut().enumerate() {
-        *v = row.get(first + i)?;
-    }
-    Ok(q)
-}
-
 /// Loads an object's grasps, placements, usable plane grasps and k values.
 pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, StoreError> {
     let sql = |e| c.sql(e);

@@ -1,7 +1,7 @@
 //! Reading the `reach` rows of a graph's nodes (the lower layer) by the cheapest index.
 
-use super::graph::{Motion, ObjectData, StationNode, StationOption};
-use super::load::{joints_at, Ctx};
+use super::graph::{ObjectData, StationNode, StationOption};
+use super::load::Ctx;
 use super::StoreError;
 use crate::ids::GraspId;
 use crate::kinematics::Branch;
@@ -12,9 +12,7 @@ use rusqlite::{params, Row};
 /// grasp of the k set (`reach_by_grasp`; few grasps, e.g. k = 24 with the pin), or one scan of
 /// the object's rows when both would read most of them (k = 0 with every support).
 pub(super) fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &[u32], nodes: &mut [StationNode]) -> Result<(), StoreError> {
-    const COLS: &str = "node_id, grasp_id, branch, approach_q1, approach_q2, approach_q3, approach_q4, \
-        approach_q5, approach_q6, grasp_q1, grasp_q2, grasp_q3, grasp_q4, grasp_q5, grasp_q6, \
-        lift_q1, lift_q2, lift_q3, lift_q4, lift_q5, lift_q6";
+    const COLS: &str = "node_id, grasp_id, branch";
     let sql = |e| c.sql(e);
     let ids: Vec<u32> = nodes.iter().map(|n| n.id).collect();
     let node_count = nodes.len();
@@ -28,16 +26,7 @@ pub(super) fn load_options(c: &Ctx, object: &ObjectData, in_k: &[bool], local: &
         }
         let bad = |what: &str| c.corrupt(format!("reach: object {} node {id} grasp {g}: {what}", object.name));
         let branch = Branch::from_index(u8::try_from(b).unwrap_or(u8::MAX)).ok_or_else(|| bad(&format!("branch {b}")))?;
-        let motion = Motion {
-            branch,
-            approach: joints_at(r, 3).map_err(sql)?,
-            grasp: joints_at(r, 9).map_err(sql)?,
-            lift: joints_at(r, 15).map_err(sql)?,
-        };
-        if ![motion.approach, motion.grasp, motion.lift].iter().flatten().all(|q| q.is_finite()) {
-            return Err(bad("non-finite joint value"));
-        }
-        nodes[n as usize].options.push(StationOption { grasp: GraspId(g as u32), motion });
+        nodes[n as usize].options.push(StationOption { grasp: GraspId(g as u32), branch });
         Ok(())
     };
     let all_nodes: i64 = c

@@ -5,10 +5,31 @@
 //! grasp); a support mask has bit 0 for the plane, bit 1 for the pin and bit 2 for the gripper.
 
 /// The schema version stored in `meta`; the reader refuses any other.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
-/// The tables, indexes and views, in creation order.
-pub const DDL: &str = r#"
+/// The tables, indexes and views, in creation order (a writer may fill the tables between
+/// `TABLES` and `INDEXES`, which is faster than maintaining the indexes row by row).
+pub const DDL: &str = concat!(tables!(), indexes!());
+
+/// The indexes of the query's access paths.
+pub const INDEXES: &str = indexes!();
+
+/// The tables and views.
+pub const TABLES: &str = tables!();
+
+macro_rules! indexes {
+    () => {
+        "
+CREATE INDEX reach_by_grasp ON reach (object_id, grasp_id);
+CREATE INDEX placements_by_support ON placements (object_id, support);
+"
+    };
+}
+use indexes;
+
+macro_rules! tables {
+    () => {
+        r#"
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY,
   value TEXT NOT NULL
@@ -54,7 +75,9 @@ CREATE TABLE placements (
   stability REAL NOT NULL,
   PRIMARY KEY (object_id, placement_id)
 ) WITHOUT ROWID;
--- Robot grasps whose gripper hits neither the table nor the support at the placement.
+-- Robot grasps whose gripper hits neither the table nor the support at a plane placement (the
+-- start and goal candidates of a task). For the station's pin and gripper placements the usable
+-- pairs are in placement_grasps.parquet and the feasible ones in reach.
 CREATE TABLE placement_grasps (
   object_id    INTEGER NOT NULL,
   placement_id INTEGER NOT NULL,
@@ -87,17 +110,13 @@ CREATE TABLE graph_nodes (
   PRIMARY KEY (object_id, k, node_id)
 ) WITHOUT ROWID;
 -- Feasible robot grasps at station nodes: approach, grasp and lift on one IK branch, no collision.
+-- The joint values stay in reach.parquet (18 values a row would make the database ten times
+-- larger); the planner recomputes them for the few station steps of a plan, on this branch.
 CREATE TABLE reach (
   object_id INTEGER NOT NULL,
   node_id   INTEGER NOT NULL,
   grasp_id  INTEGER NOT NULL,
   branch    INTEGER NOT NULL,
-  approach_q1 REAL NOT NULL, approach_q2 REAL NOT NULL, approach_q3 REAL NOT NULL,
-  approach_q4 REAL NOT NULL, approach_q5 REAL NOT NULL, approach_q6 REAL NOT NULL,
-  grasp_q1 REAL NOT NULL, grasp_q2 REAL NOT NULL, grasp_q3 REAL NOT NULL,
-  grasp_q4 REAL NOT NULL, grasp_q5 REAL NOT NULL, grasp_q6 REAL NOT NULL,
-  lift_q1 REAL NOT NULL, lift_q2 REAL NOT NULL, lift_q3 REAL NOT NULL,
-  lift_q4 REAL NOT NULL, lift_q5 REAL NOT NULL, lift_q6 REAL NOT NULL,
   PRIMARY KEY (object_id, node_id, grasp_id)
 ) WITHOUT ROWID;
 -- Infeasible (node, grasp) pairs, counted by reason (the rows themselves stay in reach.parquet).
@@ -108,20 +127,17 @@ CREATE TABLE reach_failures (
   count     INTEGER NOT NULL,
   PRIMARY KEY (object_id, node_id, reason)
 ) WITHOUT ROWID;
--- Edges of the upper layer for each k: two nodes sharing at least one grasp of the k set that is
--- feasible at both; node_a < node_b; mask is the union of the two nodes' support bits.
-CREATE TABLE edges (
+-- Nodes and edges of every object's graph for every support set and k (k = 0 included),
+-- counted when the database was built.
+CREATE TABLE graph_counts (
   object_id   INTEGER NOT NULL,
+  support_set TEXT NOT NULL,
   k           INTEGER NOT NULL,
-  node_a      INTEGER NOT NULL,
-  node_b      INTEGER NOT NULL,
-  grasp_count INTEGER NOT NULL,
-  mask        INTEGER NOT NULL,
-  PRIMARY KEY (object_id, k, node_a, node_b)
+  nodes       INTEGER NOT NULL,
+  edges       INTEGER NOT NULL,
+  PRIMARY KEY (object_id, support_set, k)
 ) WITHOUT ROWID;
 
-CREATE INDEX reach_by_grasp ON reach (object_id, grasp_id);
-CREATE INDEX placements_by_support ON placements (object_id, support);
 
 -- The grasps of each k: every grasp for k = 0, the representatives otherwise.
 CREATE VIEW k_grasps AS
@@ -129,22 +145,33 @@ CREATE VIEW k_grasps AS
   UNION ALL
   SELECT object_id, k, grasp_id FROM cluster_members WHERE representative = 1;
 
+-- Edges of the upper layer: two nodes of the graph of k sharing at least one grasp of the k set
+-- feasible at both (node_a < node_b; mask is the union of the two nodes' support bits). A view,
+-- not a table: an object has hundreds of thousands of edges per k (millions for k = 0), all
+-- implied by reach; graph_counts holds their numbers. Filter by object_id and k.
+CREATE VIEW edges AS
+  SELECT a.object_id, kg.k, a.node_id AS node_a, b.node_id AS node_b, COUNT(*) AS grasp_count,
+         (na.mask | nb.mask) AS mask
+  FROM k_grasps kg
+  JOIN reach a ON a.object_id = kg.object_id AND a.grasp_id = kg.grasp_id
+  JOIN reach b ON b.object_id = kg.object_id AND b.grasp_id = kg.grasp_id AND b.node_id > a.node_id
+  JOIN graph_nodes na ON na.object_id = a.object_id AND na.k = kg.k AND na.node_id = a.node_id
+  JOIN graph_nodes nb ON nb.object_id = b.object_id AND nb.k = kg.k AND nb.node_id = b.node_id
+  GROUP BY a.object_id, kg.k, a.node_id, b.node_id;
+
 -- The grasps an edge carries (feasible at both ends, in the k set).
 CREATE VIEW edge_grasps AS
-  SELECT e.object_id, e.k, e.node_a, e.node_b, ra.grasp_id
-  FROM edges e
-  JOIN reach ra ON ra.object_id = e.object_id AND ra.node_id = e.node_a
-  JOIN reach rb ON rb.object_id = e.object_id AND rb.node_id = e.node_b AND rb.grasp_id = ra.grasp_id
-  JOIN k_grasps kg ON kg.object_id = e.object_id AND kg.k = e.k AND kg.grasp_id = ra.grasp_id;
+  SELECT a.object_id, kg.k, a.node_id AS node_a, b.node_id AS node_b, kg.grasp_id
+  FROM k_grasps kg
+  JOIN reach a ON a.object_id = kg.object_id AND a.grasp_id = kg.grasp_id
+  JOIN reach b ON b.object_id = kg.object_id AND b.grasp_id = kg.grasp_id AND b.node_id > a.node_id
+  JOIN graph_nodes na ON na.object_id = a.object_id AND na.k = kg.k AND na.node_id = a.node_id
+  JOIN graph_nodes nb ON nb.object_id = b.object_id AND nb.k = kg.k AND nb.node_id = b.node_id;
 
 -- Graph complexity per object, support set and k: the paper's Table II is one query on it.
 CREATE VIEW graph_complexity AS
-  SELECT o.name AS object, s.name AS support_set, kk.k AS k,
-    (SELECT COUNT(*) FROM graph_nodes n
-       WHERE n.object_id = o.object_id AND n.k = kk.k AND (n.mask & s.mask) = n.mask) AS nodes,
-    (SELECT COUNT(*) FROM edges e
-       WHERE e.object_id = o.object_id AND e.k = kk.k AND (e.mask & s.mask) = e.mask) AS edges
-  FROM objects o CROSS JOIN support_sets s CROSS JOIN ks kk;
+  SELECT o.name AS object, c.support_set, c.k, c.nodes, c.edges
+  FROM graph_counts c JOIN objects o USING (object_id);
 
 -- Placements per object and support.
 CREATE VIEW placement_counts AS
@@ -159,4 +186,7 @@ CREATE VIEW node_grasps AS
        WHERE pg.object_id = n.object_id AND pg.placement_id = n.placement_id) AS usable,
     (SELECT COUNT(*) FROM reach r WHERE r.object_id = n.object_id AND r.node_id = n.node_id) AS feasible
   FROM nodes n JOIN objects o USING (object_id);
-"#;
+"#
+    };
+}
+use tables;

@@ -5,7 +5,7 @@
 #![allow(dead_code)]
 
 use super::fixture;
-use regrasp_query::planner::{CellPickCheck, PickCheck, PickQuery, PlanRequest, TablePose};
+use regrasp_query::planner::{CellPickCheck, PickCheck, PickQuery, PickScene, PlanRequest, TablePose};
 use regrasp_query::support::Support;
 
 /// Brute force over the tables: the fewest regrasps, with the pick check as the oracle at the
@@ -28,7 +28,7 @@ pub fn fewest_regrasps(db: &std::path::Path, r: &PlanRequest) -> Option<u32> {
             .filter(|g| in_k.contains(g))
             .filter(|&g| {
                 let (gp, w) = grasps[g as usize];
-                let q = PickQuery { world_t_object: &world, grasp: regrasp_query::ids::GraspId(g), object_t_tcp: &gp, jaw_width: w, part_box: &fixture::part_box(), supports: r.supports };
+                let q = PickQuery { world_t_object: &world, grasp: regrasp_query::ids::GraspId(g), object_t_tcp: &gp, jaw_width: w, part_box: &fixture::part_box(), scene: PickScene::Task(r.supports) };
                 check.check(&q).is_ok()
             })
             .collect()

@@ -245,18 +245,13 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
             .unwrap();
     }
     for (n, g, s) in &reach {
-        let mut v: Vec<rusqlite::types::Value> = vec![0i64.into(), (*n as i64).into(), (*g as i64).into(), (s.branch as i64).into()];
-        v.extend(s.approach.iter().chain(&s.grasp).chain(&s.lift).map(|&q| q.into()));
-        tx.execute(
-            "INSERT INTO reach VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)",
-            rusqlite::params_from_iter(v),
-        )
-        .unwrap();
+        tx.execute("INSERT INTO reach VALUES (0, ?1, ?2, ?3)", params![*n as i64, *g as i64, s.branch as i64]).unwrap();
     }
     for ((n, reason), count) in &failures {
         tx.execute("INSERT INTO reach_failures VALUES (0, ?1, ?2, ?3)", params![*n as i64, reason, count]).unwrap();
     }
     let feasible = |n: usize, g: u32| reach.iter().any(|(m, h, _)| *m == n && *h == g);
+    let mut edge_masks: Vec<(u32, i64)> = Vec::new();
     for (k, member) in std::iter::once((0u32, vec![true; grasps.len()]))
         .chain(clusters.iter().map(|(k, cl)| (*k, (0..grasps.len()).map(|g| rep(cl, g)).collect())))
     {
@@ -272,11 +267,22 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
                     continue;
                 }
                 let count = (0..grasps.len() as u32).filter(|&g| member[g as usize] && feasible(a, g) && feasible(b, g)).count();
+                let mask = bit(nodes[a].3) | bit(nodes[b].3);
                 if count > 0 {
-                    let mask = bit(nodes[a].3) | bit(nodes[b].3);
-                    tx.execute("INSERT INTO edges VALUES (0, ?1, ?2, ?3, ?4, ?5)", params![k, a as i64, b as i64, count as i64, mask]).unwrap();
+                    edge_masks.push((k, mask));
                 }
+
             }
+        }
+    }
+    for set in SupportSet::PAPER {
+        let m = regrasp_query::store::support_mask(set);
+        for (k, _) in std::iter::once((0u32, ())).chain(clusters.iter().map(|(k, _)| (*k, ()))) {
+            let nodes: i64 = tx
+                .query_row("SELECT COUNT(*) FROM graph_nodes WHERE k = ?1 AND (mask & ?2) = mask", params![k, m], |r| r.get(0))
+                .unwrap();
+            let edges = edge_masks.iter().filter(|&&(ek, em)| ek == k && em & m == em).count() as i64;
+            tx.execute("INSERT INTO graph_counts VALUES (0, ?1, ?2, ?3, ?4)", params![set.name(), k, nodes, edges]).unwrap();
         }
     }
     tx.commit().unwrap();
