@@ -97,3 +97,86 @@ fn a_part_too_large_for_the_stroke_gets_zero_grasps_and_exit_code_3() {
     let (grasps, _) = read_grasps(&ws.path().join("data/crate/grasps.parquet")).unwrap();
     assert!(grasps.is_empty());
 }
+
+#[test]
+fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
+    let ws = workspace();
+    let only = ["--only", "el", "--cell", "assets/cells/default.toml"];
+    run_ok("grasps", &args(&only), ws.path());
+    run_ok("clusters", &args(&["--only", "el", "--ks", "8,24"]), ws.path());
+    // A coarser pin search and fewer rotation samples keep the test to seconds.
+    run_ok("placements", &args(&[&only[..], &["--param", "pin_azimuth_step=45"]].concat()), ws.path());
+    run_ok("reach", &args(&[&only[..], &["--param", "yaw_samples=4", "--param", "azimuth_samples=2"]].concat()), ws.path());
+    let out = run_ok("graph", &args(&[&only[..], &["--out", "data/regrasp.sqlite"]].concat()), ws.path());
+    assert!(out.contains("wrote data/regrasp.sqlite"), "{out}");
+
+    // The stored edge counts equal a brute-force count from the Parquet files.
+    use regrasp_pipeline::artifacts::clusters::read_clusters;
+    use regrasp_pipeline::artifacts::placements::read_placements;
+    use regrasp_pipeline::artifacts::reach::read_reach;
+    let dir = ws.path().join("data/el");
+    let (grasps, _) = read_grasps(&dir.join("grasps.parquet")).unwrap();
+    let (clusters, _) = read_clusters(&dir.join("clusters.parquet"), grasps.len()).unwrap();
+    let (placements, _) = read_placements(&dir.join("placements.parquet"), grasps.len()).unwrap();
+    let (reach, _) = read_reach(&dir.join("reach.parquet"), placements.len(), grasps.len(), false).unwrap();
+    let k24 = clusters.iter().find(|c| c.k == 24).unwrap();
+    let rep: std::collections::BTreeSet<u32> = k24.representatives.iter().copied().collect();
+    use regrasp_query::support::Support;
+    // Nodes of the k = 24 graph with the plane and the gripper: (placement, sample) pairs at the
+    // station with a usable grasp, gripper ones only when their fixed grasp represents its cluster.
+    let mut feasible: std::collections::BTreeMap<(u32, u32), std::collections::BTreeSet<u32>> = Default::default();
+    let mut nodes = std::collections::BTreeSet::new();
+    for r in &reach {
+        let p = &placements[r.placement.0 as usize];
+        let in_graph = match p.support {
+            Support::Plane => true,
+            Support::Pin => false,
+            Support::Gripper => rep.contains(&p.fixed_grasp.unwrap().0),
+        };
+        if in_graph {
+            nodes.insert((r.placement.0, r.sample));
+            if r.reason.is_none() && rep.contains(&r.grasp.0) {
+                feasible.entry((r.placement.0, r.sample)).or_default().insert(r.grasp.0);
+            }
+        }
+    }
+    let list: Vec<_> = nodes.iter().collect();
+    let mut edges = 0;
+    for (i, a) in list.iter().enumerate() {
+        for b in &list[..i] {
+            let (fa, fb) = (feasible.get(a), feasible.get(b));
+            if let (Some(fa), Some(fb)) = (fa, fb) {
+                edges += (!fa.is_disjoint(fb)) as i64;
+            }
+        }
+    }
+    let db = rusqlite::Connection::open(ws.path().join("data/regrasp.sqlite")).unwrap();
+    let (n, e): (i64, i64) = db
+        .query_row(
+            "SELECT nodes, edges FROM graph_complexity WHERE object = 'el' AND support_set = 'plane+gripper' AND k = 24",
+            [],
+            |r| Ok((r.get(0)?, r.get(1)?)),
+        )
+        .unwrap();
+    assert_eq!((n, e), (nodes.len() as i64, edges), "graph_complexity against a brute force from Parquet");
+    let view: i64 = db
+        .query_row("SELECT COUNT(*) FROM edges WHERE object_id = 0 AND k = 24 AND (mask & 5) = mask", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(view, edges, "the edges view agrees");
+
+    // The planner plans on it: a task whose start equals its goal needs no regrasp.
+    let start = "0,0.5,0.0,0.3";
+    let out = regrasp::run(
+        "query",
+        &["plan", "--db", "data/regrasp.sqlite", "--cell", "assets/cells/default.toml", "--object", "el", "--supports",
+          "plane,gripper", "--k", "0", "--start", start, "--goal", start],
+        ws.path(),
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(json["found"].is_boolean(), "{json}");
+    if json["found"] == true {
+        assert_eq!(json["regrasps"], 0, "{json}");
+    } else {
+        assert!(json["reason"].is_string(), "{json}");
+    }
+}
