@@ -74,3 +74,17 @@ pub fn read_reach_counts(db: &Path) -> rusqlite::Result<Vec<(String, String, u64
     out.sort();
     Ok(out)
 }
+
+/// For every plane placement: (object, placement id, usable grasps, usable grasps in the k set).
+pub fn read_plane_usable(db: &Path, k: u32) -> rusqlite::Result<Vec<(String, u32, u64, u64)>> {
+    let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
+    let mut st = conn.prepare(
+        "SELECT o.name, p.placement_id, \
+           (SELECT COUNT(*) FROM placement_grasps pg WHERE pg.object_id = p.object_id AND pg.placement_id = p.placement_id), \
+           (SELECT COUNT(*) FROM placement_grasps pg JOIN k_grasps kg ON kg.object_id = pg.object_id AND kg.grasp_id = pg.grasp_id AND kg.k = ?1 \
+              WHERE pg.object_id = p.object_id AND pg.placement_id = p.placement_id) \
+         FROM placements p JOIN objects o USING (object_id) WHERE p.support = 'plane' ORDER BY o.name, p.placement_id",
+    )?;
+    let rows = st.query_map([k], |r| Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64, r.get::<_, i64>(3)? as u64)))?;
+    rows.collect()
+}

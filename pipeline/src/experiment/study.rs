@@ -1,7 +1,7 @@
 //! The whole study: configurations, trials, build times, graph complexity, and the outputs.
 
 use super::build::{time_object, BuildTimes};
-use super::complexity::{read_complexity, read_placement_counts, read_reach_counts, Complexity};
+use super::complexity::{read_complexity, read_placement_counts, read_plane_usable, read_reach_counts, Complexity};
 use super::run::{Config, Runner};
 use super::trials::paper_trials;
 use super::{plot, report, ExperimentError};
@@ -77,6 +77,8 @@ pub struct Study {
     pub placements: Vec<(String, String, u64)>,
     /// Reach rows per (object, support name) in the database: (checked, feasible).
     pub reach_counts: Vec<(String, String, u64, u64)>,
+    /// Plane placements: (object, placement, usable grasps, usable grasps of the default k set).
+    pub plane_usable: Vec<(String, u32, u64, u64)>,
 }
 
 /// The {plane, gripper} set of the k sweep.
@@ -160,7 +162,8 @@ pub fn run_study(options: Options, progress: &dyn Progress) -> Result<Study, Exp
     let complexity = read_complexity(&options.db).map_err(sql)?;
     let placements = read_placement_counts(&options.db).map_err(sql)?;
     let reach_counts = read_reach_counts(&options.db).map_err(sql)?;
-    Ok(Study { grid: cell.grid.clone(), objects, ks: ks_all, rows, threads: runner.threads(), trials_s, builds, build_s, complexity, placements, reach_counts, options })
+    let plane_usable = read_plane_usable(&options.db, options.k).map_err(sql)?;
+    Ok(Study { grid: cell.grid.clone(), objects, ks: ks_all, rows, threads: runner.threads(), trials_s, builds, build_s, complexity, placements, reach_counts, plane_usable, options })
 }
 
 /// Times the build of every support of each object (see `build`), from the manifest's meshes and

@@ -1,6 +1,7 @@
 //! `report.md`: the study's figures beside the paper's, as tables and figures, with a discussion
 //! whose numbers come from the data.
 
+mod claims;
 mod discussion;
 mod figures;
 mod timing;
@@ -134,6 +135,18 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
 
     s += &format!("{}\n\n", SECTIONS[3]);
     s += &reasons_table(study, &t);
+    let _ = writeln!(s, "\nPlane placements (the tasks' start and goal placements) without any usable grasp, with every grasp and with the grasp set of k = {k} (usable: the gripper, open on the approach and closed on the part, clears the table):\n");
+    let header_u: Vec<String> = ["object", "plane placements", "without a usable grasp", &format!("without a usable grasp at k = {k}"), "usable grasps per placement (all / k)"].iter().map(|x| x.to_string()).collect();
+    let rows_u: Vec<Vec<String>> = study
+        .objects
+        .iter()
+        .map(|o| {
+            let mine: Vec<_> = study.plane_usable.iter().filter(|p| &p.0 == o).collect();
+            let list = mine.iter().map(|p| format!("{}/{}", p.2, p.3)).collect::<Vec<_>>().join(", ");
+            vec![o.clone(), mine.len().to_string(), mine.iter().filter(|p| p.2 == 0).count().to_string(), mine.iter().filter(|p| p.3 == 0).count().to_string(), list]
+        })
+        .collect();
+    s += &table(&header_u, &rows_u);
     s.push('\n');
 
     s += &format!("{}\n\n", SECTIONS[4]);
