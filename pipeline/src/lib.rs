@@ -9,6 +9,7 @@ pub mod experiment;
 pub mod graph;
 pub mod grasps;
 pub mod mesh;
+pub mod params;
 pub mod render;
 pub mod placements;
 pub mod reach;

@@ -40,11 +40,7 @@ struct Args {
 }
 
 fn params_help() -> String {
-    let mut s = String::from("Parameters (--param name=value):\n");
-    for d in DECLARATIONS {
-        s += &format!("  {:<24} default {} {}: {}\n", d.name, d.default, d.unit, d.doc);
-    }
-    s
+    regrasp_pipeline::params::help(DECLARATIONS)
 }
 
 fn main() -> ExitCode {

@@ -33,11 +33,7 @@ struct Args {
 }
 
 fn params_help() -> String {
-    let mut s = String::from("Parameters (--param name=value):\n");
-    for d in REACH_PARAMS {
-        s += &format!("  {:<27} default {} {}: {}\n", d.name, d.default, d.unit, d.doc);
-    }
-    s
+    regrasp_pipeline::params::help(REACH_PARAMS)
 }
 
 fn main() -> ExitCode {

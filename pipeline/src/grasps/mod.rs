@@ -33,7 +33,7 @@ mod tests_property;
 #[cfg(test)]
 mod tests_objects;
 
-pub use params::{GraspParams, ParamDecl, DECLARATIONS};
+pub use params::{GraspParams, DECLARATIONS};
 pub use rng::SplitMix64;
 pub use types::{Grasp, GraspError, GraspFamily, GraspSet, GraspStats};
 

@@ -39,7 +39,7 @@ mod usable;
 pub use facets::Facet;
 pub use gripper::{gripper_placements, GripperStats};
 pub use hull::Hull;
-pub use params::{ParamDecl, PlacementParams, DECLARATIONS};
+pub use params::{PlacementParams, DECLARATIONS};
 pub use part::Part;
 pub use pin::{pin_placements, Lean, PinStats, MAX_FRICTION_DIVISOR};
 pub use plane::{plane_placements, PlaneStats};

@@ -4,92 +4,36 @@
 
 use super::PlacementError;
 
-/// One declared parameter, for help texts and recorded inputs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ParamDecl {
-    /// The parameter's name (the struct field and the CLI key).
-    pub name: &'static str,
-    /// The default value, in `unit`.
-    pub default: f64,
-    /// The unit ("m", "deg", "1" for a plain number).
-    pub unit: &'static str,
-    /// The smallest allowed value.
-    pub min: f64,
-    /// The largest allowed value.
-    pub max: f64,
-    /// What the parameter does.
-    pub doc: &'static str,
-}
-
-macro_rules! placement_params {
-    ($( $name:ident = $default:expr, $unit:literal, [$min:expr, $max:expr], $doc:literal; )*) => {
-        /// The parameters of the placement stage; see [`DECLARATIONS`] for units and ranges.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct PlacementParams {
-            $( #[doc = $doc] #[doc = concat!(" Unit: ", $unit, ".")] pub $name: f64, )*
-        }
-
-        impl Default for PlacementParams {
-            fn default() -> Self {
-                PlacementParams { $( $name: $default, )* }
-            }
-        }
-
-        /// Every parameter of the placement stage, in declaration order.
-        pub const DECLARATIONS: &[ParamDecl] = &[
-            $( ParamDecl {
-                name: stringify!($name), default: $default, unit: $unit, min: $min, max: $max, doc: $doc,
-            }, )*
-        ];
-
-        impl PlacementParams {
-            /// The (name, value) pairs to record in the artifact, in declaration order.
-            pub fn describe(&self) -> Vec<(&'static str, f64)> {
-                vec![ $( (stringify!($name), self.$name), )* ]
-            }
-
-            /// Sets the parameter `name` to `value`; an unknown name is an error naming it.
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), PlacementError> {
-                match name {
-                    $( stringify!($name) => self.$name = value, )*
-                    _ => return Err(PlacementError::UnknownParam { name: name.to_string() }),
-                }
-                Ok(())
-            }
-        }
-    };
-}
-
-placement_params! {
-    plane_min_margin = 0.05, "1", [0.0, 10.0],
+crate::declare_params! { PlacementParams, DECLARATIONS, PlacementError::UnknownParam,
+    plane_min_margin = 0.05, "1", [0.0, 10.0], false,
         "Least stability margin of a plane placement: distance from the projected centre of mass to the facet boundary over the height of the centre of mass.";
-    facet_offset = 1e-6, "m", [0.0, 1e-3],
+    facet_offset = 1e-6, "m", [0.0, 1e-3], false,
         "Largest distance of a hull vertex from a facet's plane for it to belong to the facet (merges coplanar hull triangles).";
-    pin_tilt_min = 5.0, "deg", [0.1, 89.0],
+    pin_tilt_min = 5.0, "deg", [0.1, 89.0], false,
         "Smallest tilt of a facet about one of its edges when leaning against the pin.";
-    pin_tilt_max = 80.0, "deg", [0.1, 179.0],
+    pin_tilt_max = 80.0, "deg", [0.1, 179.0], false,
         "Largest tilt of a facet about one of its edges when leaning against the pin.";
-    pin_tilt_step = 15.0, "deg", [0.1, 90.0],
+    pin_tilt_step = 15.0, "deg", [0.1, 90.0], false,
         "Step of the sampled tilts (15 deg keeps the pin graph to a few hundred nodes per part; finer steps add near-copies).";
-    pin_min_edge_angle = 20.0, "deg", [0.0, 90.0],
+    pin_min_edge_angle = 20.0, "deg", [0.0, 90.0], false,
         "A hull edge the part stands on must join facets whose normals differ by at least this; blunter edges approximate a curved surface (a tessellated shank or rim), on which the real part would roll.";
-    pin_azimuth_step = 20.0, "deg", [1.0, 90.0],
+    pin_azimuth_step = 20.0, "deg", [1.0, 90.0], false,
         "Step of the sampled directions from the object to the pin, within 90 deg either side of the side the object falls to.";
-    pin_cone_sides = 8.0, "1", [3.0, 64.0],
+    pin_cone_sides = 8.0, "1", [3.0, 64.0], true,
         "Sides of the linearised friction cones (inscribed pyramids).";
-    pin_safety_factor = 1.5, "1", [1.0, 100.0],
+    pin_safety_factor = 1.5, "1", [1.0, 100.0], false,
         "Both friction coefficients are divided by this and equilibrium must still hold.";
-    pin_top_margin = 0.001, "m", [0.0, 0.1],
+    pin_top_margin = 0.001, "m", [0.0, 0.1], false,
         "A pin contact must be at least this far below the pin top (a contact on the rim does not count).";
-    pin_duplicate_distance = 0.01, "m", [0.0, 0.1],
+    pin_duplicate_distance = 0.01, "m", [0.0, 0.1], false,
         "Pin placements whose positions differ by less than this and rotations by less than pin_duplicate_angle are one.";
-    pin_duplicate_angle = 10.0, "deg", [0.0, 45.0],
+    pin_duplicate_angle = 10.0, "deg", [0.0, 45.0], false,
         "Rotation part of the pin placement duplicate test.";
-    held_table_clearance = 0.002, "m", [0.0, 0.5],
+    held_table_clearance = 0.002, "m", [0.0, 0.5], false,
         "A part held by the fixed gripper must stay this far above the table.";
-    grasp_table_clearance = 0.001, "m", [0.0, 0.1],
+    grasp_table_clearance = 0.001, "m", [0.0, 0.1], false,
         "The robot gripper (closed, open, and on its approach) must stay this far above the table.";
-    pad_clearance = 0.003, "m", [0.0, 0.1],
+    pad_clearance = 0.003, "m", [0.0, 0.1], false,
         "The robot's pads must stay this far from the fixed gripper's pads.";
 }
 
@@ -98,12 +42,8 @@ impl PlacementParams {
     /// an error naming the parameter.
     pub fn validate(&self) -> Result<(), PlacementError> {
         for ((name, value), decl) in self.describe().into_iter().zip(DECLARATIONS) {
-            if !(value.is_finite() && value >= decl.min && value <= decl.max) {
-                return Err(PlacementError::BadParam {
-                    name,
-                    value,
-                    reason: format!("must be within [{}, {}] {}", decl.min, decl.max, decl.unit),
-                });
+            if let Some(reason) = decl.broken_rule(value) {
+                return Err(PlacementError::BadParam { name, value, reason });
             }
         }
         if self.pin_tilt_max < self.pin_tilt_min {
@@ -111,13 +51,6 @@ impl PlacementParams {
                 name: "pin_tilt_max",
                 value: self.pin_tilt_max,
                 reason: format!("must not be below pin_tilt_min = {}", self.pin_tilt_min),
-            });
-        }
-        if self.pin_cone_sides.fract() != 0.0 {
-            return Err(PlacementError::BadParam {
-                name: "pin_cone_sides",
-                value: self.pin_cone_sides,
-                reason: "must be a whole number".into(),
             });
         }
         Ok(())

@@ -21,7 +21,7 @@ mod tests;
 #[cfg(test)]
 mod tests_support;
 
-pub use params::{ReachParamDecl, ReachParams, REACH_PARAMS};
+pub use params::{ReachParams, REACH_PARAMS};
 pub use summary::{ReachSummary, SupportTally};
 
 use crate::artifacts::placements::PlacementRow;

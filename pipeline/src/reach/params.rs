@@ -5,65 +5,7 @@
 use super::ReachError;
 use regrasp_query::pick::PickParams;
 
-/// One declared parameter.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ReachParamDecl {
-    /// The name (the struct field and the `--param` key).
-    pub name: &'static str,
-    /// The default value, in `unit`.
-    pub default: f64,
-    /// The unit ("m", or "1" for a count).
-    pub unit: &'static str,
-    /// The smallest allowed value.
-    pub min: f64,
-    /// The largest allowed value.
-    pub max: f64,
-    /// Whether the value must be a whole number.
-    pub whole: bool,
-    /// What it does.
-    pub doc: &'static str,
-}
-
-macro_rules! reach_params {
-    ($( $name:ident = $default:expr, $unit:literal, [$min:expr, $max:expr], $whole:expr, $doc:literal; )*) => {
-        /// The parameters of the reach stage; see [`REACH_PARAMS`] for units and ranges.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct ReachParams {
-            $( #[doc = $doc] #[doc = concat!(" Unit: ", $unit, ".")] pub $name: f64, )*
-        }
-
-        impl Default for ReachParams {
-            fn default() -> Self {
-                ReachParams { $( $name: $default, )* }
-            }
-        }
-
-        /// Every parameter of the reach stage, in declaration order.
-        pub const REACH_PARAMS: &[ReachParamDecl] = &[
-            $( ReachParamDecl {
-                name: stringify!($name), default: $default, unit: $unit, min: $min, max: $max, whole: $whole, doc: $doc,
-            }, )*
-        ];
-
-        impl ReachParams {
-            /// The (name, value) pairs to record in the artifact, in declaration order.
-            pub fn describe(&self) -> Vec<(&'static str, f64)> {
-                vec![ $( (stringify!($name), self.$name), )* ]
-            }
-
-            /// Sets the parameter `name`; an unknown name is an error naming it.
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), ReachError> {
-                match name {
-                    $( stringify!($name) => self.$name = value, )*
-                    _ => return Err(ReachError::UnknownParam { name: name.to_string() }),
-                }
-                Ok(())
-            }
-        }
-    };
-}
-
-reach_params! {
+crate::declare_params! { ReachParams, REACH_PARAMS, ReachError::UnknownParam,
     yaw_samples = 8.0, "1", [1.0, 360.0], true,
         "Rotations of each plane placement about the station's vertical axis, uniform in [0, 2 pi) from 0.";
     azimuth_samples = 8.0, "1", [1.0, 360.0], true,
@@ -77,17 +19,11 @@ reach_params! {
 }
 
 impl ReachParams {
-    /// Checks every value against its declared range; the first bad one is an error naming it.
+    /// Checks every value against its declaration; the first bad one is an error naming it.
     pub fn validate(&self) -> Result<(), ReachError> {
         for ((name, value), d) in self.describe().into_iter().zip(REACH_PARAMS) {
-            let whole_ok = !d.whole || value.fract() == 0.0;
-            if !(value.is_finite() && value >= d.min && value <= d.max && whole_ok) {
-                let kind = if d.whole { "a whole number" } else { "a value" };
-                return Err(ReachError::BadParam {
-                    name,
-                    value,
-                    reason: format!("must be {kind} within [{}, {}] {}", d.min, d.max, d.unit),
-                });
+            if let Some(reason) = d.broken_rule(value) {
+                return Err(ReachError::BadParam { name, value, reason });
             }
         }
         Ok(())

@@ -1,0 +1,132 @@
+//! Stage parameters declared once: name, default, unit, range, whether whole, and a sentence of
+//! doc each. One declaration (`declare_params!`) gives a stage its parameter struct, its defaults,
+//! the CLI help, the artifact's recorded inputs (`describe`), the setter by name (`set`) and the
+//! range check (`problems`).
+
+/// One declared parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamDecl {
+    /// The name (the struct field and the `--param` key).
+    pub name: &'static str,
+    /// The default value, in `unit`.
+    pub default: f64,
+    /// The unit ("m", "rad", "deg", or "1" for a plain number).
+    pub unit: &'static str,
+    /// The smallest allowed value.
+    pub min: f64,
+    /// The largest allowed value.
+    pub max: f64,
+    /// Whether the value must be a whole number (a count or a seed).
+    pub whole: bool,
+    /// What it does.
+    pub doc: &'static str,
+}
+
+impl ParamDecl {
+    /// The rule `value` breaks ("must be within [0, 1] m", "must be a whole number"), or `None`.
+    pub fn broken_rule(&self, value: f64) -> Option<String> {
+        if !(value.is_finite() && value >= self.min && value <= self.max) {
+            Some(format!("must be within [{}, {}] {}", self.min, self.max, self.unit))
+        } else if self.whole && value.fract() != 0.0 {
+            Some("must be a whole number".to_string())
+        } else {
+            None
+        }
+    }
+
+    /// Why `value` is not allowed, naming the parameter and the value, or `None` when it is.
+    pub fn problem(&self, value: f64) -> Option<String> {
+        self.broken_rule(value).map(|rule| format!("{} = {value}: {rule}", self.name))
+    }
+}
+
+/// Every problem of a set of values against their declarations, in declaration order.
+pub fn problems(decls: &[ParamDecl], values: &[(&'static str, f64)]) -> Vec<String> {
+    decls.iter().zip(values).filter_map(|(d, (_, v))| d.problem(*v)).collect()
+}
+
+/// The CLI help text listing the parameters.
+pub fn help(decls: &[ParamDecl]) -> String {
+    let mut s = String::from("Parameters (--param name=value):\n");
+    for d in decls {
+        s += &format!("  {:<24} default {} {}: {}\n", d.name, d.default, d.unit, d.doc);
+    }
+    s
+}
+
+/// Declares a stage's parameter struct `$ty` and its declarations `$decls`; `set` reports an
+/// unknown name with the struct-like error variant `$err::$variant { name }`.
+#[macro_export]
+macro_rules! declare_params {
+    ($ty:ident, $decls:ident, $err:ident :: $variant:ident,
+     $( $name:ident = $default:expr, $unit:literal, [$min:expr, $max:expr], $whole:expr, $doc:literal; )*) => {
+        #[doc = concat!("The parameters of the stage; see [`", stringify!($decls), "`] for units and ranges.")]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct $ty {
+            $( #[doc = $doc] #[doc = concat!(" Unit: ", $unit, ".")] pub $name: f64, )*
+        }
+
+        impl Default for $ty {
+            fn default() -> Self {
+                $ty { $( $name: $default, )* }
+            }
+        }
+
+        /// Every parameter of the stage, in declaration order.
+        pub const $decls: &[$crate::params::ParamDecl] = &[
+            $( $crate::params::ParamDecl {
+                name: stringify!($name), default: $default, unit: $unit, min: $min, max: $max, whole: $whole, doc: $doc,
+            }, )*
+        ];
+
+        impl $ty {
+            /// The (name, value) pairs to record in the artifact, in declaration order.
+            pub fn describe(&self) -> Vec<(&'static str, f64)> {
+                vec![ $( (stringify!($name), self.$name), )* ]
+            }
+
+            /// Sets the parameter `name` to `value`; an unknown name is an error naming it.
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), $err> {
+                match name {
+                    $( stringify!($name) => self.$name = value, )*
+                    _ => return Err($err::$variant { name: name.to_string() }),
+                }
+                Ok(())
+            }
+
+            /// Every value outside its declared range (or not whole where it must be).
+            pub fn problems(&self) -> Vec<String> {
+                $crate::params::problems($decls, &self.describe())
+            }
+        }
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, PartialEq)]
+    pub enum DemoError {
+        Unknown { name: String },
+    }
+
+    crate::declare_params! { Demo, DEMO, DemoError::Unknown,
+        width = 0.5, "m", [0.0, 1.0], false, "A width.";
+        count = 3.0, "1", [1.0, 10.0], true, "A count.";
+    }
+
+    #[test]
+    fn declarations_feed_defaults_set_and_checks() {
+        let mut d = Demo::default();
+        assert_eq!(d.describe(), vec![("width", 0.5), ("count", 3.0)]);
+        assert!(d.problems().is_empty());
+        d.set("count", 2.5).unwrap();
+        d.set("width", 7.0).unwrap();
+        let p = d.problems();
+        assert_eq!(p.len(), 2, "{p:?}");
+        assert!(p[0].contains("width = 7") && p[1].contains("whole"), "{p:?}");
+        assert_eq!(d.set("depth", 1.0), Err(DemoError::Unknown { name: "depth".into() }));
+        assert!(help(DEMO).contains("count") && help(DEMO).contains("A width."));
+    }
+}
