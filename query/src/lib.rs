@@ -10,6 +10,7 @@ pub mod ffi;
 pub mod ids;
 pub mod kinematics;
 pub mod math;
+pub mod rng;
 pub mod pick;
 pub mod plan;
 pub mod planner;

@@ -8,7 +8,7 @@
 
 use regrasp_query::cell::TaskGrid;
 use regrasp_query::ids::PlacementId;
-use regrasp_query::planner::tasks::SplitMix64;
+use regrasp_query::rng::SplitMix64;
 use regrasp_query::planner::TablePose;
 
 /// The default base seed of the trials.
@@ -59,10 +59,10 @@ pub fn paper_trials(grid: &TaskGrid, object: &str, planes: &[PlacementId], trial
             for t in 0..trials {
                 let mut rng = SplitMix64(trial_seed(seed, object, (i, j), t));
                 let mut pose = || TablePose {
-                    placement: planes[rng.below(planes.len() as u32) as usize],
+                    placement: planes[rng.below(planes.len())],
                     x,
                     y,
-                    yaw: (rng.unit() * 2.0 - 1.0) * std::f64::consts::PI,
+                    yaw: (rng.next_f64() * 2.0 - 1.0) * std::f64::consts::PI,
                 };
                 let start = pose();
                 let goal = pose();

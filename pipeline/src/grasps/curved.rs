@@ -11,7 +11,7 @@
 use super::closure::force_closure;
 use super::facets::Facet;
 use super::frame::{rotation_angles, tcp_pose};
-use super::rng::SplitMix64;
+use regrasp_query::rng::SplitMix64;
 use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
 use regrasp_query::math::{Point3, Real, Vector3};

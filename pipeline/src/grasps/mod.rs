@@ -22,7 +22,6 @@ pub mod facets;
 mod frame;
 mod params;
 pub mod poly2d;
-mod rng;
 pub mod solids;
 mod types;
 
@@ -34,7 +33,7 @@ mod tests_property;
 mod tests_objects;
 
 pub use params::{GraspParams, DECLARATIONS};
-pub use rng::SplitMix64;
+pub use regrasp_query::rng::SplitMix64;
 pub use types::{Grasp, GraspError, GraspFamily, GraspSet, GraspStats};
 
 use crate::mesh::Mesh;

@@ -1,7 +1,7 @@
 //! Property tests on seeded random boxes and prisms in random poses: every grasp passes the
 //! independent re-check, and box axes are grasped exactly when their width fits the stroke.
 
-use super::rng::SplitMix64;
+use regrasp_query::rng::SplitMix64;
 use super::solids::{cuboid, prism, regular_polygon};
 use super::tests::plan_checked;
 use super::GraspParams;

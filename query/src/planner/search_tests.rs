@@ -3,7 +3,7 @@
 use super::checker::CheckedPick;
 use super::ends::{End, Status};
 use super::search::{search, Removed, Vertex};
-use super::tasks::SplitMix64;
+use crate::rng::SplitMix64;
 use crate::ids::{GraspId, PlacementId};
 use crate::kinematics::Branch;
 use crate::math::Pose;
@@ -11,7 +11,7 @@ use crate::store::{Graph, Motion, StationNode, StationOption};
 use crate::support::{Support, SupportSet};
 
 fn motion(rng: &mut SplitMix64) -> Motion {
-    let q = |rng: &mut SplitMix64| std::array::from_fn(|_| rng.unit() * 2.0 - 1.0);
+    let q = |rng: &mut SplitMix64| std::array::from_fn(|_| rng.next_f64() * 2.0 - 1.0);
     let branch = Branch::from_index(rng.below(3) as u8).unwrap();
     Motion { branch, approach: q(rng), grasp: q(rng), lift: q(rng) }
 }

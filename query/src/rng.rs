@@ -1,11 +1,13 @@
-//! SplitMix64: a tiny seeded generator, so that sampling is reproducible without a dependency.
+//! SplitMix64 (Steele, Lea, Flood 2014): the one seeded generator of the project, so that every
+//! sampled quantity (grasp samples, k-means starts, random tasks) is reproducible from a recorded
+//! seed without depending on an external crate's stream.
 
-/// The SplitMix64 generator (Steele, Lea, Flood 2014).
+/// A SplitMix64 generator; the same seed always gives the same stream.
 #[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
+pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
-    /// A generator started from `seed`.
+    /// A generator started at `seed`.
     pub fn new(seed: u64) -> Self {
         SplitMix64(seed)
     }
@@ -23,6 +25,11 @@ impl SplitMix64 {
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
+
+    /// A uniform index in `0..n` (`n > 0`), by the multiply-high method (bias below 2^-64 · n).
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.next_u64() as u128 * n as u128) >> 64) as usize
+    }
 }
 
 #[cfg(test)]
@@ -30,7 +37,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn matches_the_reference_sequence_and_stays_in_the_unit_interval() {
+    fn matches_the_reference_sequence_and_stays_in_range() {
         // First outputs of the reference implementation for seed 1234567.
         let mut r = SplitMix64::new(1234567);
         assert_eq!(r.next_u64(), 6457827717110365317);
@@ -38,5 +45,10 @@ mod tests {
         let mut r = SplitMix64::new(7);
         let mean = (0..10_000).map(|_| r.next_f64()).inspect(|v| assert!((0.0..1.0).contains(v))).sum::<f64>() / 1e4;
         assert!((mean - 0.5).abs() < 0.02, "mean {mean}");
+        let mut counts = [0usize; 5];
+        for _ in 0..10_000 {
+            counts[r.below(5)] += 1;
+        }
+        assert!(counts.iter().all(|&c| (1800..2200).contains(&c)), "{counts:?}");
     }
 }
