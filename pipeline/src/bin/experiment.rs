@@ -163,7 +163,10 @@ fn summary(study: &Study) {
     let grip = SupportSet::PAPER[2];
     if !study.ks.is_empty() {
         println!("\nplane+gripper success against k (mean over objects):");
-        for &kk in &study.ks {
+        // Ascending, with k = 0 (every grasp, the most) last.
+        let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
+        ks.extend(study.ks.iter().copied().filter(|&k| k == 0));
+        for &kk in &ks {
             let v: Vec<f64> = study.objects.iter().filter_map(|o| t.get(&(o.clone(), grip.name(), kk))).map(|x| x.success()).collect();
             println!("  k = {:>3}: {}", k_label(kk), pct(v.iter().sum::<f64>() / v.len().max(1) as f64));
         }
