@@ -92,7 +92,7 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
     let g = &study.grid;
     let _ = writeln!(s, "- Objects: {} ({}).", study.objects.len(), study.objects.join(", "));
     let _ = writeln!(s, "- Task grid: {} x {} squares of {} m from ({}, {}); one task position per square, at its centre; {} trial(s) per square ({} tasks per object), start and goal at the same position with random plane placements and random yaws (seed {}). The same tasks are planned with every support set and k.", g.nx, g.ny, g.square, g.origin[0], g.origin[1], o.trials, g.nx * g.ny * o.trials, o.seed);
-    let _ = writeln!(s, "- Support sets: {} at k = {k}; the k sweep uses plane+gripper at k in {{{}}} (all = k = 0, before clustering).", SupportSet::PAPER.iter().map(|x| x.name()).collect::<Vec<_>>().join(", "), study.ks.iter().map(|&k| k_label(k)).collect::<Vec<_>>().join(", "));
+    let _ = writeln!(s, "- Support sets: {} at k = {k}; the k sweep uses plane+gripper at k in {{{}}} (all = k = 0, before clustering).", SupportSet::PAPER.iter().map(|x| x.name()).collect::<Vec<_>>().join(", "), timing::sweep_order(study).iter().map(|&k| k_label(k)).collect::<Vec<_>>().join(", "));
     let _ = writeln!(s, "- Success: the planner returned a validated plan. Trials: {} in {:.1} s on {} threads ({:.0} trials/s).", study.rows.len(), study.trials_s, study.threads, study.rows.len() as f64 / study.trials_s.max(1e-9));
     let _ = writeln!(s, "- Database `{}`, cell `{}`.\n", o.db.display(), o.cell.display());
 
