@@ -6,6 +6,7 @@
 #   make test        the whole test suite
 #   make bench       the benchmarks (release build, fixed inputs)
 #   make demo        plan one task with the query CLI
+#   make render      pictures of grasps, placements and graphs under data/render/
 #   make clean       remove data/ artifacts (keeps the committed meshes)
 
 CARGO    ?= cargo
@@ -62,9 +63,16 @@ graph: $(call STAMP,graph)
 $(call STAMP,graph): $(call STAMP,reach)
 	$(call run_stage,graph,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA) --out $(DATA)/regrasp.sqlite)
 
+# The PNG figures need a TrueType font (DejaVu, part of this machine kind's image); install it from
+# Debian's packages when it is missing (the SVG figures need none).
+FONT     ?= /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
+
 experiment: $(call STAMP,experiment)
 $(call STAMP,experiment): $(call STAMP,graph)
-	$(call run_stage,experiment,--cell $(CELL) --db $(DATA)/regrasp.sqlite --out $(DATA)/results)
+	@test -f $(FONT) || (apt-get update -q && apt-get install -y -q fonts-dejavu-core) || \
+	  echo "make: no font at $(FONT): the PNG figures will be missing (the SVGs are written)" >&2
+	$(call run_stage,experiment,--cell $(CELL) --manifest $(MANIFEST) --data $(DATA) --font $(FONT) \
+	  --db $(DATA)/regrasp.sqlite --out $(DATA)/results)
 
 demo: $(call STAMP,graph)
 	$(CARGO) build --release -q -p regrasp-query --bin query
