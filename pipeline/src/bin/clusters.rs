@@ -9,7 +9,7 @@ use regrasp_pipeline::artifacts::clusters::{clusters_table, StoredClustering, CL
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::clusters::{cluster_grasps, Algorithm, ClusterParams, CLUSTER_PARAM_SPECS, DEFAULT_KS};
-use regrasp_pipeline::stage::{check_mesh, load_object, run_each, CommonArgs};
+use regrasp_pipeline::stage::{check_mesh, exit_code, load_object, run_each, CommonArgs};
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 
@@ -42,14 +42,7 @@ fn params_help() -> String {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    match run(&args) {
-        Ok(code) => ExitCode::from(code),
-        Err(e) => {
-            eprintln!("clusters: error: {e:#}");
-            ExitCode::from(2)
-        }
-    }
+    exit_code("clusters", run(&Args::parse()))
 }
 
 fn run(args: &Args) -> anyhow::Result<u8> {

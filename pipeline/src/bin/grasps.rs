@@ -9,52 +9,33 @@ use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{grasps_table, GRASPS};
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::grasps::{plan_grasps, GraspParams, DECLARATIONS};
-use regrasp_pipeline::stage::{load_object, parse_param, run_each, CommonArgs};
+use regrasp_pipeline::stage::{exit_code, CellStageArgs, load_object, run_each};
 use regrasp_query::cell::Cell;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Compute force-closure grasps of the cell's gripper on each object of the manifest.
 #[derive(Parser)]
-#[command(version, after_help = params_help())]
+#[command(version, after_help = regrasp_pipeline::params::help(DECLARATIONS))]
 struct Args {
     #[command(flatten)]
-    common: CommonArgs,
-    /// The cell description (its gripper is used).
-    #[arg(long, default_value = "assets/cells/default.toml")]
-    cell: PathBuf,
-    /// Override a parameter: --param name=value (repeatable; see the list below).
-    #[arg(long = "param", value_parser = parse_param)]
-    params: Vec<(String, String)>,
-}
-
-fn params_help() -> String {
-    regrasp_pipeline::params::help(DECLARATIONS)
+    stage: CellStageArgs,
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    match run(&args) {
-        Ok(code) => ExitCode::from(code),
-        Err(e) => {
-            eprintln!("grasps: error: {e:#}");
-            ExitCode::from(2)
-        }
-    }
+    exit_code("grasps", run(&Args::parse()))
 }
 
 fn run(args: &Args) -> anyhow::Result<u8> {
     // Configuration first: every error before any computing starts.
-    let cell = Cell::from_file(&args.cell)?;
+    let cell = Cell::from_file(&args.stage.cell)?;
     let mut params = GraspParams::default();
-    for (name, value) in &args.params {
-        let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+    for (name, v) in args.stage.overrides()? {
         params.set(name, v)?;
     }
     params.validate()?;
-    let objects = args.common.objects()?;
-    args.common.init_threads()?;
+    let objects = args.stage.common.objects()?;
+    args.stage.common.init_threads()?;
     let mut recorded: BTreeMap<String, String> =
         params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     for (k, v) in cell.gripper.describe() {
@@ -64,7 +45,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     let report = run_each("grasps", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
         let object = load_object(entry)?;
         let set = plan_grasps(&object.solid.mesh, &cell.gripper, &params)?;
-        let path = object_dir(&args.common.data, &entry.name).join(GRASPS.file_name());
+        let path = object_dir(&args.stage.common.data, &entry.name).join(GRASPS.file_name());
         let provenance = Provenance {
             schema: GRASPS.name.into(),
             schema_version: GRASPS.version,

@@ -17,53 +17,34 @@ use regrasp_pipeline::placements::{
     gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
     DECLARATIONS,
 };
-use regrasp_pipeline::stage::{check_mesh, load_object, parse_param, run_each, CommonArgs};
+use regrasp_pipeline::stage::{exit_code, CellStageArgs, check_mesh, load_object, run_each};
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Find each object's placements on the station's supports and the grasps usable at each.
 #[derive(Parser)]
-#[command(version, after_help = params_help())]
+#[command(version, after_help = regrasp_pipeline::params::help(DECLARATIONS))]
 struct Args {
     #[command(flatten)]
-    common: CommonArgs,
-    /// The cell description (table, pin, fixed gripper, gripper model).
-    #[arg(long, default_value = "assets/cells/default.toml")]
-    cell: PathBuf,
-    /// Override a parameter: --param name=value (repeatable; see the list below).
-    #[arg(long = "param", value_parser = parse_param)]
-    params: Vec<(String, String)>,
-}
-
-fn params_help() -> String {
-    regrasp_pipeline::params::help(DECLARATIONS)
+    stage: CellStageArgs,
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    match run(&args) {
-        Ok(code) => ExitCode::from(code),
-        Err(e) => {
-            eprintln!("placements: error: {e:#}");
-            ExitCode::from(2)
-        }
-    }
+    exit_code("placements", run(&Args::parse()))
 }
 
 fn run(args: &Args) -> anyhow::Result<u8> {
-    let cell = Cell::from_file(&args.cell)?;
+    let cell = Cell::from_file(&args.stage.cell)?;
     let mut params = PlacementParams::default();
-    for (name, value) in &args.params {
-        let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+    for (name, v) in args.stage.overrides()? {
         params.set(name, v)?;
     }
     params.validate()?;
-    let objects = args.common.objects()?;
-    args.common.init_threads()?;
+    let objects = args.stage.common.objects()?;
+    args.stage.common.init_threads()?;
     let mut recorded: BTreeMap<String, String> =
         params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     for f in cell.source_files() {
@@ -72,7 +53,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     }
     let report = run_each("placements", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
         let object = load_object(entry)?;
-        let dir = object_dir(&args.common.data, &entry.name);
+        let dir = object_dir(&args.stage.common.data, &entry.name);
         let grasps_path = dir.join(GRASPS.file_name());
         let (grasps, upstream) = read_grasps(&grasps_path).context("run `make grasps` first")?;
         check_mesh(&object, &grasps_path, &upstream)?;

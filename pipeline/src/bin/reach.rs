@@ -12,52 +12,33 @@ use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placem
 use regrasp_pipeline::artifacts::reach::{reach_table, REACH};
 use regrasp_pipeline::artifacts::{object_dir, sha256_hex, write_artifact, Provenance};
 use regrasp_pipeline::reach::{part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary, REACH_PARAMS};
-use regrasp_pipeline::stage::{check_mesh, check_upstream, load_object, parse_param, run_each, CommonArgs};
+use regrasp_pipeline::stage::{exit_code, CellStageArgs, check_mesh, check_upstream, load_object, run_each};
 use regrasp_query::cell::Cell;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Check approach, grasp and lift of every usable grasp at every placement of the support station.
 #[derive(Parser)]
-#[command(version, after_help = params_help())]
+#[command(version, after_help = regrasp_pipeline::params::help(REACH_PARAMS))]
 struct Args {
     #[command(flatten)]
-    common: CommonArgs,
-    /// The cell description (robot, gripper, station).
-    #[arg(long, default_value = "assets/cells/default.toml")]
-    cell: PathBuf,
-    /// Override a parameter: --param name=value (repeatable; see the list below).
-    #[arg(long = "param", value_parser = parse_param)]
-    params: Vec<(String, String)>,
-}
-
-fn params_help() -> String {
-    regrasp_pipeline::params::help(REACH_PARAMS)
+    stage: CellStageArgs,
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    match run(&args) {
-        Ok(code) => ExitCode::from(code),
-        Err(e) => {
-            eprintln!("reach: error: {e:#}");
-            ExitCode::from(2)
-        }
-    }
+    exit_code("reach", run(&Args::parse()))
 }
 
 fn run(args: &Args) -> anyhow::Result<u8> {
     // Configuration first: every error before any computing starts.
-    let cell = Cell::from_file(&args.cell)?;
+    let cell = Cell::from_file(&args.stage.cell)?;
     let mut params = ReachParams::default();
-    for (name, value) in &args.params {
-        let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+    for (name, v) in args.stage.overrides()? {
         params.set(name, v)?;
     }
     params.validate()?;
-    let objects = args.common.objects()?;
-    args.common.init_threads()?;
+    let objects = args.stage.common.objects()?;
+    args.stage.common.init_threads()?;
     let mut recorded: BTreeMap<String, String> =
         params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     let mut cell_bytes = Vec::new();
@@ -69,7 +50,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     recorded.insert("lift_height".into(), cell.lift_height.to_string());
     let report = run_each("reach", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
         let object = load_object(entry)?;
-        let dir = object_dir(&args.common.data, &entry.name);
+        let dir = object_dir(&args.stage.common.data, &entry.name);
         let path = |name: &str| dir.join(format!("{name}.parquet"));
         let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
         check_mesh(&object, &path(GRASPS.name), &gp)?;

@@ -46,3 +46,42 @@ pub fn parse_param(s: &str) -> Result<(String, String), String> {
     let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected name=value"))?;
     Ok((k.trim().to_string(), v.trim().to_string()))
 }
+
+/// The options of a stage that reads the cell description and takes parameter overrides.
+#[derive(Clone, Debug, clap::Args)]
+pub struct CellStageArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub common: CommonArgs,
+    /// The cell description (robot, gripper, table and station).
+    #[arg(long, default_value = "assets/cells/default.toml")]
+    pub cell: PathBuf,
+    /// Override a parameter: --param name=value (repeatable; see the list below).
+    #[arg(long = "param", value_parser = parse_param)]
+    pub params: Vec<(String, String)>,
+}
+
+impl CellStageArgs {
+    /// The `--param` overrides as numbers; a value that is not one is an error naming it.
+    pub fn overrides(&self) -> anyhow::Result<Vec<(&str, f64)>> {
+        self.params
+            .iter()
+            .map(|(name, value)| {
+                let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+                Ok((name.as_str(), v))
+            })
+            .collect()
+    }
+}
+
+/// The process exit code of a stage binary: its own code on success, 2 (after printing the
+/// error with the stage's name) when arguments, configuration or inputs were refused.
+pub fn exit_code(stage: &str, result: anyhow::Result<u8>) -> std::process::ExitCode {
+    match result {
+        Ok(code) => std::process::ExitCode::from(code),
+        Err(e) => {
+            eprintln!("{stage}: error: {e:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

@@ -5,7 +5,7 @@
 mod cli;
 mod objects;
 
-pub use cli::{parse_param, CommonArgs};
+pub use cli::{exit_code, parse_param, CellStageArgs, CommonArgs};
 
 pub use objects::{check_mesh, check_upstream, load_object, mesh_sha256, LoadedObject};
 
