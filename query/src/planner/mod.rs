@@ -137,6 +137,17 @@ impl<C: PickCheck> Planner<C> {
                 break;
             };
             let steps = ctx.validate(&path, &mut start, &mut goal, &mut removed, &mut timing);
+            if steps.is_none() && searches == EAGER_AFTER {
+                // Guessing has failed a few times: check every candidate of both ends now, so
+                // the next searches know the ends exactly. On a large graph (k = 0) each search
+                // costs more than all the end checks together, and an optimistic search can
+                // otherwise fail validation dozens of times.
+                for end in [&mut start, &mut goal] {
+                    for slot in 0..end.candidates.len() {
+                        ctx.ensure_checked(end, slot, &mut timing);
+                    }
+                }
+            }
             timing.validation_us += micros(t);
             if let Some(steps) = steps {
                 plan.found = true;
@@ -153,6 +164,10 @@ impl<C: PickCheck> Planner<C> {
         Ok(plan)
     }
 }
+
+/// After this many searches whose path failed validation, every start and goal candidate is
+/// checked at once.
+const EAGER_AFTER: u32 = 8;
 
 /// The joint travel of a plan's configuration sequence, rad.
 fn joint_travel(steps: &[crate::plan::Step]) -> f64 {
