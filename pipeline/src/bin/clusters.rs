@@ -8,6 +8,7 @@ use clap::Parser;
 use regrasp_pipeline::artifacts::clusters::{clusters_table, StoredClustering, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
+use regrasp_pipeline::grasps::GraspFamily;
 use regrasp_pipeline::clusters::{cluster_grasps, Algorithm, ClusterParams, CLUSTER_PARAM_SPECS, DEFAULT_KS};
 use regrasp_pipeline::stage::{check_mesh, exit_code, load_object, run_each, CommonArgs};
 use std::collections::BTreeMap;
@@ -94,8 +95,23 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let skipped: u64 = clusterings.iter().map(|c| c.stats.point_centre_skipped).sum();
         let computed: u64 = clusterings.iter().map(|c| c.stats.point_centre_computed).sum();
         let share = if skipped + computed > 0 { skipped as f64 / (skipped + computed) as f64 } else { 0.0 };
+        // The paper wants every face covered: how many facet pairs keep a representative at k = 24.
+        let coverage = clusterings.iter().find(|c| c.k == 24).map_or(String::new(), |c| {
+            let facet_sources = |ids: &mut dyn Iterator<Item = usize>| {
+                ids.filter(|&i| grasps[i].family == GraspFamily::Facet)
+                    .map(|i| grasps[i].source)
+                    .collect::<std::collections::BTreeSet<_>>()
+                    .len()
+            };
+            let curved = c.representative.iter().filter(|&&i| grasps[i].family == GraspFamily::Curved).count();
+            format!(
+                "; k = 24 covers {} of {} facet pairs (+{curved} curved)",
+                facet_sources(&mut c.representative.iter().copied()),
+                facet_sources(&mut (0..grasps.len()))
+            )
+        });
         Ok(format!(
-            "{:>5} grasps, clusters per k {:?}, Elkan skipped {:.0} % of distances",
+            "{:>5} grasps, clusters per k {:?}, Elkan skipped {:.0} % of distances{coverage}",
             grasps.len(),
             clusterings.iter().map(|c| c.representative.len()).collect::<Vec<_>>(),
             share * 100.0
