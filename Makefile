@@ -13,7 +13,7 @@ CARGO    ?= cargo
 DATA     ?= data
 MANIFEST ?= assets/objects.toml
 CELL     ?= assets/cells/default.toml
-BIN      := target/release
+BIN      := $(or $(CARGO_TARGET_DIR),target)/release
 
 STAGES   := grasps clusters placements reach graph experiment
 CODE     := Cargo.toml Cargo.lock $(shell find pipeline query -name '*.rs' -o -name Cargo.toml 2>/dev/null)

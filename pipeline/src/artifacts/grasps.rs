@@ -2,7 +2,6 @@
 
 use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
 use crate::grasps::{Grasp, GraspFamily};
-use regrasp_query::ids::GraspId;
 use regrasp_query::math::{pose_from_parts, pose_to_parts, Point3, Vector3};
 use std::path::Path;
 
@@ -108,9 +107,4 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
         });
     }
     Ok((out, prov))
-}
-
-/// The id of the grasp at `index` in a grasps artifact.
-pub fn grasp_id(index: usize) -> GraspId {
-    GraspId(index as u32)
 }
