@@ -12,7 +12,7 @@ const fn col(name: &'static str, kind: super::ColumnKind, unit: &'static str, do
 /// The schema of `grasps.parquet`.
 pub const GRASPS: Schema = Schema {
     name: "grasps",
-    version: 1,
+    version: 2,
     columns: &[
         col("grasp_id", U32, "", "Grasp id, dense from 0 in row order."),
         col("object", Utf8, "", "The object's name."),
@@ -24,6 +24,7 @@ pub const GRASPS: Schema = Schema {
         col("qy", F64, "", "Quaternion y."),
         col("qz", F64, "", "Quaternion z."),
         col("jaw_width", F64, "m", "Pad-to-pad distance with the pads on the part."),
+        col("contact_depth", F64, "m", "Offset of the contacts from the TCP (the pads' centre) towards the fingertips, along the approach: the contacts are at (0, -w/2, d) and (0, +w/2, d) in the TCP frame."),
         col("c0x", F64, "m", "Contact of the pad at y = -w/2, object frame, x."),
         col("c0y", F64, "m", "Contact 0, y."),
         col("c0z", F64, "m", "Contact 0, z."),
@@ -55,6 +56,7 @@ pub fn grasps_table(object: &str, grasps: &[Grasp]) -> Table {
             Column::Utf8(vec![object.to_string(); grasps.len()]),
             p(0), p(1), p(2), q(0), q(1), q(2), q(3),
             f(|g| g.jaw_width),
+            f(|g| g.contact_depth),
             f(|g| g.contacts[0].x), f(|g| g.contacts[0].y), f(|g| g.contacts[0].z),
             f(|g| g.contacts[1].x), f(|g| g.contacts[1].y), f(|g| g.contacts[1].z),
             f(|g| g.normals[0].x), f(|g| g.normals[0].y), f(|g| g.normals[0].z),
@@ -74,6 +76,7 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
     let (px, py, pz) = (c("px")?, c("py")?, c("pz")?);
     let (qw, qx, qy, qz) = (c("qw")?, c("qx")?, c("qy")?, c("qz")?);
     let jaw = c("jaw_width")?;
+    let depth = c("contact_depth")?;
     let cs = [[c("c0x")?, c("c0y")?, c("c0z")?], [c("c1x")?, c("c1y")?, c("c1z")?]];
     let ns = [[c("n0x")?, c("n0y")?, c("n0z")?], [c("n1x")?, c("n1y")?, c("n1z")?]];
     let quality = c("quality")?;
@@ -89,6 +92,9 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
         if !(jaw[r].is_finite() && jaw[r] >= 0.0) {
             return Err(t.row_error(r, "jaw_width", format!("{} is not a width", jaw[r])));
         }
+        if !depth[r].is_finite() {
+            return Err(t.row_error(r, "contact_depth", format!("{} is not a depth", depth[r])));
+        }
         let family = match family[r].as_str() {
             "facet" => GraspFamily::Facet,
             "curved" => GraspFamily::Curved,
@@ -99,6 +105,7 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
         out.push(Grasp {
             object_t_tcp: pose,
             jaw_width: jaw[r],
+            contact_depth: depth[r],
             contacts: [pt(0), pt(1)],
             normals: [nv(0), nv(1)],
             quality: quality[r],

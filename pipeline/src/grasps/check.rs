@@ -37,8 +37,8 @@ pub enum CheckFailure {
         /// The recorded quality, rad.
         quality: Real,
     },
-    /// A contact is not at (0, ±w/2, 0) in the TCP frame.
-    #[error("contact {index} is at {local:?} in the TCP frame, expected y = {expected_y}")]
+    /// A contact is not at (0, ±w/2, depth) in the TCP frame.
+    #[error("contact {index} is at {local:?} in the TCP frame, expected (0, {expected_y}, {depth})")]
     Frame {
         /// Which contact.
         index: usize,
@@ -46,6 +46,16 @@ pub enum CheckFailure {
         local: [Real; 3],
         /// The expected y.
         expected_y: Real,
+        /// The recorded contact depth.
+        depth: Real,
+    },
+    /// The recorded depth puts the contacts off the pads (or within the tip margin of their edge).
+    #[error("contact depth {depth} m: the contacts must lie on the pads, within [0, {max}] m")]
+    Depth {
+        /// The recorded depth, m.
+        depth: Real,
+        /// The deepest allowed, m.
+        max: Real,
     },
     /// The jaw width is outside the stroke less the clearance.
     #[error("jaw width {width} m outside [{min}, {max}]")]
@@ -101,11 +111,16 @@ pub fn recheck(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams, grasp:
     if angle > cone + 1e-9 || (grasp.quality - (cone - angle)).abs() > 1e-9 {
         return Err(CheckFailure::Cone { angle, cone, quality: grasp.quality });
     }
+    let depth = grasp.contact_depth;
+    let deepest = gripper.pad_length / 2.0 - params.tip_margin;
+    if !(depth >= -1e-12 && depth <= deepest.max(0.0) + 1e-12) {
+        return Err(CheckFailure::Depth { depth, max: deepest });
+    }
     let inv = grasp.object_t_tcp.inverse();
     for (index, y) in [(0, -w / 2.0), (1, w / 2.0)] {
         let l = inv * grasp.contacts[index];
-        if (l - Point3::new(0.0, y, 0.0)).norm() > 1e-9 {
-            return Err(CheckFailure::Frame { index, local: [l.x, l.y, l.z], expected_y: y });
+        if (l - Point3::new(0.0, y, depth)).norm() > 1e-9 {
+            return Err(CheckFailure::Frame { index, local: [l.x, l.y, l.z], expected_y: y, depth });
         }
     }
     // The part in the TCP frame, where every hand box is axis-aligned.
@@ -121,8 +136,9 @@ pub fn recheck(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams, grasp:
     Ok(())
 }
 
-/// The hand as named axis-aligned boxes (min, max) in the TCP frame: closed at `w` with the pads
-/// pulled back by the contact tolerance, and open to the full stroke, swept along the approach.
+/// The hand as named axis-aligned boxes (min, max) in the TCP frame: the pads and fingers over
+/// their whole closing travel from the full stroke to `w` (the pads pulled back by the contact
+/// tolerance), and open to the full stroke, swept along the approach.
 fn hand_boxes(g: &GripperModel, p: &GraspParams, w: Real) -> Vec<(&'static str, Vector3, Vector3)> {
     let (pw, pl, pt, ft, fw) = (g.pad_width, g.pad_length, g.pad_thickness, g.finger_thickness, g.finger_width);
     let palm = g.base_z - g.tcp_offset;
@@ -131,10 +147,10 @@ fn hand_boxes(g: &GripperModel, p: &GraspParams, w: Real) -> Vec<(&'static str, 
     let mut out = vec![("base (open, swept)", v(-g.base_x / 2.0, -g.base_y / 2.0, -g.tcp_offset - d), v(g.base_x / 2.0, g.base_y / 2.0, palm))];
     for sign in [1.0, -1.0] {
         let span = |a: Real, b: Real| if sign > 0.0 { (a, b) } else { (-b, -a) };
-        let (p0, p1) = span(w / 2.0 + tol, w / 2.0 + pt);
-        out.push(("pad (closed)", v(-pw / 2.0, p0, -pl / 2.0), v(pw / 2.0, p1, pl / 2.0)));
-        let (f0, f1) = span(w / 2.0 + pt, w / 2.0 + pt + ft);
-        out.push(("finger (closed)", v(-fw / 2.0, f0, palm), v(fw / 2.0, f1, pl / 2.0)));
+        let (p0, p1) = span(w / 2.0 + tol, s / 2.0 + pt);
+        out.push(("pad (closing)", v(-pw / 2.0, p0, -pl / 2.0), v(pw / 2.0, p1, pl / 2.0)));
+        let (f0, f1) = span(w / 2.0 + pt, s / 2.0 + pt + ft);
+        out.push(("finger (closing)", v(-fw / 2.0, f0, palm), v(fw / 2.0, f1, pl / 2.0)));
         let (p0, p1) = span(s / 2.0, s / 2.0 + pt);
         out.push(("pad (open, swept)", v(-pw / 2.0, p0, -pl / 2.0 - d), v(pw / 2.0, p1, pl / 2.0)));
         let (f0, f1) = span(s / 2.0 + pt, s / 2.0 + pt + ft);

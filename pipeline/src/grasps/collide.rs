@@ -40,6 +40,13 @@ fn swept(b: &Obb, d: Real) -> Obb {
     out
 }
 
+/// The corners (min, max) of a box that is axis-aligned in its parent frame (the gripper's boxes in
+/// the TCP frame are).
+fn min_max(b: &Obb) -> (Vector3, Vector3) {
+    let c = b.pose.translation.vector;
+    (c - b.half, c + b.half)
+}
+
 impl HandCollider {
     /// Builds the TriMesh of `mesh` (`None` when it has no triangles or parry refuses it).
     pub fn new(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) -> Option<HandCollider> {
@@ -61,24 +68,33 @@ impl HandCollider {
         })
     }
 
-    /// The hand closed at jaw width `w` without the base (the swept open base covers it): the
-    /// two fingers, and the two pads pulled back by the contact tolerance off their contact faces.
-    fn closed(&self, w: Real) -> [Obb; 4] {
-        let b = self.gripper.boxes(w);
-        let pull = |mut pad: Obb, sign: Real| {
-            let t = self.tolerance.min(pad.half.y);
-            pad.half.y -= t / 2.0;
-            pad.pose.translation.vector += pad.pose.rotation * Vector3::new(0.0, sign * t / 2.0, 0.0);
-            pad
+    /// The fingers and pads as they close from the full stroke to jaw width `w`, without the base
+    /// (the swept open base covers it): each box spans along y from its open to its closed place,
+    /// the pads pulled back by the contact tolerance off their contact faces. A part anywhere in
+    /// these boxes would stop a jaw before it reaches its contact, so the jaws close from outside:
+    /// each pad touches the part where the closing line first meets it from that pad's side.
+    fn closing(&self, w: Real) -> [Obb; 4] {
+        let (closed, open) = (self.gripper.boxes(w), self.gripper.boxes(self.gripper.stroke_max));
+        let sweep = |i: usize, pull: Real| {
+            let (a, b) = (min_max(&closed[i]), min_max(&open[i]));
+            let (mut lo, mut hi) = (a.0.inf(&b.0), a.1.sup(&b.1));
+            // The contact face is the one nearer y = 0; pull it back by `pull`.
+            if lo.y >= 0.0 {
+                lo.y = (lo.y + pull).min(hi.y);
+            } else {
+                hi.y = (hi.y - pull).max(lo.y);
+            }
+            Obb::from_min_max(lo, hi)
         };
-        [b[1], b[2], pull(b[3], 1.0), pull(b[4], -1.0)]
+        let t = self.tolerance;
+        [sweep(1, 0.0), sweep(2, 0.0), sweep(3, t), sweep(4, t)]
     }
 
-    /// True when the hand at `object_t_tcp` hits the part, closed at jaw width `w` or open on
-    /// the approach.
+    /// True when the hand at `object_t_tcp` hits the part: open on the approach, closing from
+    /// the full stroke, or closed at jaw width `w`.
     pub fn collides(&self, object_t_tcp: &Pose, w: Real) -> bool {
-        let closed = self.closed(w);
-        self.open.iter().chain(closed.iter()).any(|b| self.box_hits(&b.transformed(object_t_tcp)))
+        let closing = self.closing(w);
+        self.open.iter().chain(closing.iter()).any(|b| self.box_hits(&b.transformed(object_t_tcp)))
     }
 
     /// True when the box (object frame) crosses the surface or lies inside the part.

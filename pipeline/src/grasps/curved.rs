@@ -10,7 +10,7 @@
 
 use super::closure::force_closure;
 use super::facets::Facet;
-use super::frame::{rotation_angles, tcp_pose};
+use super::frame::{at_depth, rotation_angles, tcp_pose};
 use regrasp_query::rng::SplitMix64;
 use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
@@ -80,53 +80,113 @@ pub fn facet_references(mesh: &Mesh, facets: &[Facet]) -> Vec<Option<Vector3>> {
 }
 
 /// The grasps of one sample; adds its counts to `stats`.
+///
+/// The closing line runs from the sample along its inward normal. Every place where that line
+/// leaves the part within the stroke (a surface facing the other way, towards the far jaw) is a
+/// candidate opposite contact: the far side of a solid, or the inner wall of a tube. Which of them
+/// a real gripper can reach is decided by the collision test of the closing jaws, so a jaw never
+/// passes through the part to its contact.
 pub fn plan_sample(sample: &Sample, reference: Option<Vector3>, cx: &Context, stats: &mut GraspStats) -> Vec<Grasp> {
-    let Context { mesh, collider, gripper, params, diagonal } = *cx;
+    let Context { mesh, gripper, params, .. } = *cx;
     let n0 = mesh.normal(sample.triangle);
     let p = sample.point;
     let dir = -n0;
-    // Start a hair inside so that the ray does not hit its own triangle.
-    let lift = 1e-6;
-    let Some((_, hit_t)) = collider.cast_ray(&(p + dir * lift), &dir, diagonal * 2.0) else {
+    let exits = exits_along(cx, &p, &dir);
+    if exits.is_empty() {
         stats.samples_rejected_no_hit += 1;
         return Vec::new();
-    };
-    // Re-intersect in f64 with the hit triangle's plane, so the contact is on the surface exactly.
-    let n1 = mesh.normal(hit_t);
-    let denom = n1.dot(&dir);
-    if denom.abs() < 1e-12 {
-        stats.samples_rejected_cone += 1;
-        return Vec::new();
     }
-    let dist = n1.dot(&(mesh.corners(hit_t)[0] - p)) / denom;
-    let q = p + dir * dist;
-    if dist < gripper.stroke_min.max(1e-9) || dist > params.max_width(gripper) {
-        stats.rejected_stroke += 1;
-        return Vec::new();
-    }
-    let Some(quality) = force_closure(&p, &n0, &q, &n1, params.friction) else {
-        stats.samples_rejected_cone += 1;
-        return Vec::new();
-    };
-    let centre = Point3::from((p.coords + q.coords) * 0.5);
     let reference = reference.unwrap_or_else(|| mesh.corners(sample.triangle)[1] - mesh.corners(sample.triangle)[0]);
     let mut out = Vec::new();
-    for angle in rotation_angles(params.rotation_step) {
-        stats.candidates += 1;
-        let Some(pose) = tcp_pose(&centre, &dir, &reference, angle) else { continue };
-        if collider.collides(&pose, dist) {
-            stats.rejected_collision += 1;
+    for (dist, hit_t) in exits {
+        let n1 = mesh.normal(hit_t);
+        let q = p + dir * dist;
+        if dist < gripper.stroke_min.max(1e-9) {
+            stats.rejected_stroke += 1;
             continue;
         }
-        out.push(Grasp {
-            object_t_tcp: pose,
-            jaw_width: dist,
-            contacts: [p, q],
-            normals: [n0, n1],
-            quality,
-            family: GraspFamily::Curved,
-            source: sample.index,
-        });
+        let Some(quality) = force_closure(&p, &n0, &q, &n1, params.friction) else {
+            stats.samples_rejected_cone += 1;
+            continue;
+        };
+        out.extend(grasps_on_line(cx, sample, &reference, [p, q], [n0, n1], quality, stats));
+    }
+    out
+}
+
+/// The exits of the part along the line from `p` (on the surface) in direction `dir` (into the
+/// part), within the widest grasp: (distance, triangle), nearest first. Each distance is
+/// re-intersected in f64 with the hit triangle's plane, so the contact is on the surface exactly.
+fn exits_along(cx: &Context, p: &Point3, dir: &Vector3) -> Vec<(Real, usize)> {
+    let Context { mesh, collider, gripper, params, diagonal, .. } = *cx;
+    let max = params.max_width(gripper);
+    // Each cast starts a hair past the last hit, so that it does not find the same triangle.
+    let lift = 1e-6;
+    let mut from = 0.0;
+    let mut out = Vec::new();
+    while from <= max {
+        let origin = p + dir * (from + lift);
+        let Some((_, t)) = collider.cast_ray(&origin, dir, diagonal * 2.0) else { break };
+        let n = mesh.normal(t);
+        let denom = n.dot(dir);
+        if denom.abs() < 1e-12 {
+            // Grazing a triangle edge-on: step past it.
+            from += lift * 10.0;
+            continue;
+        }
+        let dist = n.dot(&(mesh.corners(t)[0] - p)) / denom;
+        if !(dist > from) {
+            from += lift * 10.0;
+            continue;
+        }
+        if dist > max {
+            break;
+        }
+        if denom > 0.0 {
+            out.push((dist, t));
+        }
+        from = dist;
+    }
+    out
+}
+
+/// The grasps on one closing line with contacts `c` and outward normals `n`: hand rotations about
+/// the line and contact depths on the pads, each checked for collision.
+fn grasps_on_line(
+    cx: &Context,
+    sample: &Sample,
+    reference: &Vector3,
+    c: [Point3; 2],
+    n: [Vector3; 2],
+    quality: Real,
+    stats: &mut GraspStats,
+) -> Vec<Grasp> {
+    let Context { collider, params, depths, .. } = *cx;
+    let d = c[1] - c[0];
+    let width = d.norm();
+    let axis = d / width;
+    let centre = Point3::from((c[0].coords + c[1].coords) * 0.5);
+    let mut out = Vec::new();
+    for angle in rotation_angles(params.rotation_step) {
+        let Some(pose) = tcp_pose(&centre, &axis, reference, angle) else { continue };
+        for &depth in depths {
+            stats.candidates += 1;
+            let pose = at_depth(&pose, depth);
+            if collider.collides(&pose, width) {
+                stats.rejected_collision += 1;
+                continue;
+            }
+            out.push(Grasp {
+                object_t_tcp: pose,
+                jaw_width: width,
+                contact_depth: depth,
+                contacts: c,
+                normals: n,
+                quality,
+                family: GraspFamily::Curved,
+                source: sample.index,
+            });
+        }
     }
     out
 }

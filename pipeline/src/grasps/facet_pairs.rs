@@ -5,7 +5,7 @@
 
 use super::closure::force_closure;
 use super::facets::Facet;
-use super::frame::{rotation_angles, tcp_pose};
+use super::frame::{at_depth, rotation_angles, tcp_pose};
 use super::poly2d::{ccw_triangle, clip_convex, contains_convex, covered_area, Piece, P2};
 use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
@@ -84,9 +84,31 @@ fn reference_direction(mesh: &Mesh, facet: &Facet, axis: &Vector3) -> Vector3 {
     best.1
 }
 
+/// About the most of an overlap (total area `area`) that one pad can cover: the overlap has a
+/// longest extent L and a mean width m = area / L, and a pad of sides a × b laid along it covers
+/// at most max(min(a, m) · min(b, L), min(b, m) · min(a, L)), and never more than `area`. A long
+/// strip (the 10 mm side of a plate) can then be gripped over its whole width, though half the
+/// strip's area is more than any pad covers.
+fn best_cover(pieces: &[Piece], area: Real, gripper: &GripperModel) -> Real {
+    let pts: Vec<&P2> = pieces.iter().flat_map(|p| p.pts.iter()).collect();
+    let mut longest: Real = 0.0;
+    for (i, a) in pts.iter().enumerate() {
+        for b in &pts[i + 1..] {
+            longest = longest.max((*a - *b).norm());
+        }
+    }
+    if longest <= 0.0 {
+        return area;
+    }
+    let m = area / longest;
+    let (a, b) = (gripper.pad_width, gripper.pad_length);
+    let lay = (a.min(m) * b.min(longest)).max(b.min(m) * a.min(longest));
+    lay.min(area)
+}
+
 /// Samples the grasps of one facet pair; adds its counts to `stats`.
 pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut GraspStats) -> Vec<Grasp> {
-    let Context { mesh, collider, gripper, params, .. } = *cx;
+    let Context { mesh, collider, gripper, params, depths, .. } = *cx;
     let (fa, fb) = (&facets[job.a], &facets[job.b]);
     let y = job.axis;
     let u = reference_direction(mesh, fa, &y);
@@ -128,7 +150,7 @@ pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut Gras
     let s = params.facet_spacing;
     let range = |l: Real, h: Real, c: Real| ((l - c) / s).ceil() as i64..=((h - c) / s).floor() as i64;
     let pad_area = gripper.pad_width * gripper.pad_length;
-    let need = params.min_coverage * pad_area.min(overlap) * (1.0 - 1e-9);
+    let need = params.min_coverage * pad_area.min(best_cover(&pieces, overlap, gripper)) * (1.0 - 1e-9);
     let angles = rotation_angles(params.rotation_step);
     let (hw, hl) = (gripper.pad_width / 2.0, gripper.pad_length / 2.0);
     let mut out = Vec::new();
@@ -152,29 +174,34 @@ pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut Gras
             };
             let centre = Point3::from((c0.coords + c1.coords) * 0.5);
             for &angle in &angles {
-                stats.candidates += 1;
+                let Some(pose) = tcp_pose(&centre, &y, &u, angle) else { continue };
                 // The pad rectangle in plane coordinates: x2 across the pad, z2 along the approach.
                 let z2 = P2::new(angle.cos(), angle.sin());
                 let x2 = P2::new(-angle.sin(), angle.cos());
-                let rect = [g - x2 * hw - z2 * hl, g - x2 * hw + z2 * hl, g + x2 * hw + z2 * hl, g + x2 * hw - z2 * hl];
-                if covered_area(&pieces, &rect) < need {
-                    stats.rejected_coverage += 1;
-                    continue;
+                for &depth in depths {
+                    stats.candidates += 1;
+                    let c = g - z2 * depth;
+                    let rect = [c - x2 * hw - z2 * hl, c - x2 * hw + z2 * hl, c + x2 * hw + z2 * hl, c + x2 * hw - z2 * hl];
+                    if covered_area(&pieces, &rect) < need {
+                        stats.rejected_coverage += 1;
+                        continue;
+                    }
+                    let pose = at_depth(&pose, depth);
+                    if collider.collides(&pose, w) {
+                        stats.rejected_collision += 1;
+                        continue;
+                    }
+                    out.push(Grasp {
+                        object_t_tcp: pose,
+                        jaw_width: w,
+                        contact_depth: depth,
+                        contacts: [c0, c1],
+                        normals: [fa.normal, fb.normal],
+                        quality,
+                        family: GraspFamily::Facet,
+                        source: job.index,
+                    });
                 }
-                let Some(pose) = tcp_pose(&centre, &y, &u, angle) else { continue };
-                if collider.collides(&pose, w) {
-                    stats.rejected_collision += 1;
-                    continue;
-                }
-                out.push(Grasp {
-                    object_t_tcp: pose,
-                    jaw_width: w,
-                    contacts: [c0, c1],
-                    normals: [fa.normal, fb.normal],
-                    quality,
-                    family: GraspFamily::Facet,
-                    source: job.index,
-                });
             }
         }
     }

@@ -31,6 +31,14 @@ pub fn tcp_pose(centre: &Point3, axis: &Vector3, reference: &Vector3, angle: Rea
     ))
 }
 
+/// The TCP pose `pose` (whose origin is the contacts' midpoint) moved back along its approach
+/// axis by `depth`, so that the contacts sit `depth` from the pads' centre towards the fingertips.
+pub fn at_depth(pose: &Pose, depth: Real) -> Pose {
+    let mut out = *pose;
+    out.translation.vector -= pose.rotation * Vector3::new(0.0, 0.0, depth);
+    out
+}
+
 /// A unit vector orthogonal to `axis`, for when no geometric reference is at hand.
 pub fn any_orthogonal(axis: &Vector3) -> Vector3 {
     let pick = if axis.x.abs() < 0.6 { Vector3::x() } else { Vector3::y() };
@@ -57,6 +65,11 @@ mod tests {
         assert!((pose.translation.vector - c.coords).norm() < 1e-15);
         assert!(tcp_pose(&c, &axis, &(axis * 2.0), a).is_none());
         assert_eq!(rotation_angles(std::f64::consts::PI / 6.0).len(), 12);
+        // At depth d the contacts' midpoint is at (0, 0, d) in the TCP frame.
+        let deep = at_depth(&pose, 0.012);
+        let local = deep.inverse() * c;
+        assert!((local.coords - Vector3::new(0.0, 0.0, 0.012)).norm() < 1e-15);
+        assert!((deep.rotation.angle_to(&pose.rotation)).abs() < 1e-15);
         assert_eq!(rotation_angles(1.0).len(), 7);
     }
 }

@@ -5,10 +5,18 @@
 //!   within the stroke get grasp centres on a grid in the overlap of their projections along the
 //!   closing axis, and hand rotations about that axis; the pads must cover enough of both facets;
 //! - curved regions ([`curved`]): thin facets (a tessellated cylinder) get seeded, area-weighted
-//!   surface samples, each paired with the surface opposite along its inward normal.
+//!   surface samples, each paired with every place where its inward normal line leaves the part
+//!   within the stroke.
 //!
-//! Every candidate pose is checked against the part with the whole hand, closed at the jaw width
-//! and open along the approach ([`collide`]). Work items run in parallel with rayon; results are
+//! Each closing line and hand rotation is tried at several contact depths on the pads (from the
+//! pads' centre to near the fingertips, [`GraspParams::contact_depths`]): a real 2F-85 picks a
+//! low part with the fingertip half of its pads. The grasp pose is the TCP (the pads' centre), so
+//! every later check sees the hand where it really is; the depth is recorded with the grasp.
+//!
+//! Every candidate pose is checked against the part with the whole hand, open along the approach,
+//! closing from the full stroke to the jaw width, and closed ([`collide`]); the closing sweep is
+//! what makes the jaws close from outside: a pad whose contact lies behind other material (the
+//! inner wall of a tube seen from outside) cannot get there. Work items run in parallel with rayon; results are
 //! gathered per item and concatenated in item order, so the output does not depend on the number
 //! of threads. [`check`] re-checks a grasp by an independent brute-force path.
 
@@ -71,7 +79,8 @@ pub fn plan_grasps(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) ->
         .ok_or_else(|| GraspError::BadMesh { reason: "parry3d refused the triangle mesh".into() })?;
 
     let (lo, hi) = mesh.aabb();
-    let cx = Context { mesh, collider: &collider, gripper, params, diagonal: (hi - lo).norm() };
+    let depths = params.contact_depths(gripper);
+    let cx = Context { mesh, collider: &collider, gripper, params, diagonal: (hi - lo).norm(), depths: &depths };
     let jobs = facet_pairs::pair_jobs(mesh, &facets, gripper, params, &mut stats);
     let per_pair: Vec<(Vec<Grasp>, GraspStats)> = jobs
         .par_iter()
@@ -116,6 +125,8 @@ struct Context<'a> {
     params: &'a GraspParams,
     /// The diagonal of the part's bounding box, m (the longest ray worth casting).
     diagonal: f64,
+    /// The contact depths sampled on the pads ([`GraspParams::contact_depths`]), m.
+    depths: &'a [f64],
 }
 
 /// Refuses non-finite vertices and triangle indices out of range.

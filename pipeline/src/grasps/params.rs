@@ -18,8 +18,8 @@ crate::declare_params! { GraspParams, DECLARATIONS, GraspError::UnknownParam,
         "Largest angle between a triangle's normal and its facet's normal for the two to merge.";
     coplanar_offset = 0.0002, "m", [0.0, 0.01], false,
         "Largest distance of a triangle's corners from its facet's plane for the two to merge.";
-    min_coverage = 0.5, "1", [0.0, 1.0], false,
-        "Least fraction of min(pad area, facet overlap area) that the pad rectangle must cover on both facets.";
+    min_coverage = 0.4, "1", [0.0, 1.0], false,
+        "Least fraction of the most a pad can cover of the facets' overlap (its area, or a pad laid along a strip narrower than the pad) that the pad rectangle must cover on both facets.";
     curved_facet_width = 0.003, "m", [0.0, 1.0], false,
         "Facets whose mean width (area / longest extent) is below this are strips of a curved surface: sampled antipodally, not paired.";
     curved_spacing = 0.0042, "m", [1e-4, 1.0], false,
@@ -34,6 +34,10 @@ crate::declare_params! { GraspParams, DECLARATIONS, GraspError::UnknownParam,
         "Two grasps whose contacts are this close (either pairing) and approaches this parallel are one.";
     dedup_angle = 0.05, "rad", [0.0, 1.0], false,
         "Largest angle between the approach axes of two grasps that are duplicates.";
+    depth_samples = 3.0, "1", [1.0, 16.0], true,
+        "Contact depths sampled on the pads, evenly from the pads' centre to tip_margin behind the fingertips (1: the centre only).";
+    tip_margin = 0.003, "m", [0.0, 0.05], false,
+        "Least distance of a contact behind the fingertip edge of the pads, along the approach.";
 }
 
 impl GraspParams {
@@ -45,6 +49,29 @@ impl GraspParams {
     /// The widest part the gripper can grasp: the stroke less the clearance, m.
     pub fn max_width(&self, gripper: &GripperModel) -> f64 {
         gripper.stroke_max - self.clearance
+    }
+
+    /// The contact depths sampled: the contacts' offset from the TCP (the pads' centre) towards
+    /// the fingertips along the approach axis, m, from 0 to `pad_length / 2 - tip_margin` in
+    /// `depth_samples` even steps, shallowest first. A margin that leaves no room beyond the centre
+    /// gives the centre alone.
+    ///
+    /// ```
+    /// use regrasp_pipeline::grasps::GraspParams;
+    /// # let gripper: regrasp_query::cell::GripperModel = regrasp_query::cell::GripperModel::from_file(
+    /// #     &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/grippers/robotiq_2f85.toml")).unwrap();
+    /// // The 2F-85's pads are 37.5 mm long: depths 0, 7.875 and 15.75 mm.
+    /// let d = GraspParams::default().contact_depths(&gripper);
+    /// assert_eq!(d.len(), 3);
+    /// assert!((d[2] - 0.01575).abs() < 1e-12 && (d[1] - 0.007875).abs() < 1e-12);
+    /// ```
+    pub fn contact_depths(&self, gripper: &GripperModel) -> Vec<f64> {
+        let deepest = gripper.pad_length / 2.0 - self.tip_margin;
+        let n = self.depth_samples as usize;
+        if n <= 1 || deepest <= 0.0 {
+            return vec![0.0];
+        }
+        (0..n).map(|i| deepest * i as f64 / (n - 1) as f64).collect()
     }
 
     /// The seed as an integer (the declared value is truncated).

@@ -111,6 +111,31 @@ pub fn screw(flats: Real, head: Real, r: Real, length: Real, segments: usize) ->
     Mesh { vertices, triangles: tri }
 }
 
+/// A tube along z from 0 to `length`: outer radius `r`, bore radius `bore`, `segments` sides.
+pub fn tube(r: Real, bore: Real, length: Real, segments: usize) -> Mesh {
+    let outer = regular_polygon(r, segments, 0.0);
+    let inner = regular_polygon(bore, segments, 0.0);
+    let mut vertices = Vec::new();
+    for (ring, z) in [(&outer, 0.0), (&outer, length), (&inner, 0.0), (&inner, length)] {
+        vertices.extend(ring.iter().map(|&(x, y)| Point3::new(x, y, z)));
+    }
+    let n = segments as u32;
+    let (o0, o1, i0, i1) = (0, n, 2 * n, 3 * n);
+    let mut tri = Vec::new();
+    for a in 0..n {
+        let b = (a + 1) % n;
+        tri.push([o0 + a, o0 + b, o1 + b]); // outer wall, facing out
+        tri.push([o0 + a, o1 + b, o1 + a]);
+        tri.push([i0 + a, i1 + b, i0 + b]); // bore wall, facing the axis
+        tri.push([i0 + a, i1 + a, i1 + b]);
+        tri.push([o1 + a, o1 + b, i1 + b]); // top annulus, facing +z
+        tri.push([o1 + a, i1 + b, i1 + a]);
+        tri.push([o0 + a, i0 + b, o0 + b]); // bottom annulus, facing -z
+        tri.push([o0 + a, i0 + a, i0 + b]);
+    }
+    Mesh { vertices, triangles: tri }
+}
+
 /// Triangulates a simple counter-clockwise polygon by ear clipping; `None` if it is not one.
 fn ear_clip(pts: &[Vector2<Real>]) -> Option<Vec<[u32; 3]>> {
     let n = pts.len();

@@ -2,7 +2,7 @@
 
 use super::check::recheck;
 use super::facets::segment_facets;
-use super::solids::{cuboid, cylinder, el, screw};
+use super::solids::{cuboid, cylinder, el, screw, tube};
 use super::*;
 use crate::mesh::{validate, Mesh};
 use regrasp_query::math::{Point3, Vector3};
@@ -127,13 +127,14 @@ fn an_l_is_grasped_across_its_caps_only_over_material() {
     let set = plan_checked(&mesh, &GraspParams::default());
     let caps: Vec<&Grasp> = set.grasps.iter().filter(|g| axis_y(g).z.abs() > 1.0 - 1e-9).collect();
     assert!(!caps.is_empty());
+    let mid = |g: &Grasp| (g.contacts[0].coords + g.contacts[1].coords) * 0.5;
     for g in &caps {
-        let c = g.object_t_tcp.translation.vector;
-        assert!(c.x <= 0.02 + 1e-9 || c.y <= 0.02 + 1e-9, "centre {c:?} lies in the notch");
+        let c = mid(g);
+        assert!(c.x <= 0.02 + 1e-9 || c.y <= 0.02 + 1e-9, "contacts' midpoint {c:?} lies in the notch");
     }
     // Both arms are used.
-    assert!(caps.iter().any(|g| g.object_t_tcp.translation.vector.x > 0.04));
-    assert!(caps.iter().any(|g| g.object_t_tcp.translation.vector.y > 0.04));
+    assert!(caps.iter().any(|g| mid(g).x > 0.04));
+    assert!(caps.iter().any(|g| mid(g).y > 0.04));
 }
 
 #[test]
@@ -247,4 +248,84 @@ fn the_open_fingers_must_pass_the_neighbouring_prong_of_a_u() {
     assert!(narrow.grasps.iter().any(|g| g.object_t_tcp.translation.vector.x < 0.01), "the prong is still grasped");
     let wide = plan_checked(&u(0.08), &GraspParams::default());
     assert!(across_left_prong(&wide) > 0, "with an 80 mm gap the open fingers pass");
+}
+
+#[test]
+fn contacts_are_sampled_from_the_pads_centre_to_near_the_fingertips() {
+    let g = gripper();
+    let p = GraspParams::default();
+    let depths = p.contact_depths(&g);
+    assert_eq!(depths.len(), 3);
+    assert!((depths[2] - (g.pad_length / 2.0 - p.tip_margin)).abs() < 1e-15);
+    let set = plan_checked(&cuboid(0.04, 0.05, 0.06), &p);
+    for &d in &depths {
+        let at: Vec<&Grasp> = set.grasps.iter().filter(|x| (x.contact_depth - d).abs() < 1e-12).collect();
+        assert!(!at.is_empty(), "no grasp at depth {d}");
+        // The TCP lies `d` behind the contacts' midpoint along the approach.
+        for x in at {
+            let mid = Point3::from((x.contacts[0].coords + x.contacts[1].coords) * 0.5);
+            let back = mid - axis_z(x) * d;
+            assert!((back.coords - x.object_t_tcp.translation.vector).norm() < 1e-12);
+        }
+    }
+    // One depth gives the pads' centre only, and a third of the candidates.
+    let one = plan_checked(&cuboid(0.04, 0.05, 0.06), &GraspParams { depth_samples: 1.0, ..p });
+    assert!(one.grasps.iter().all(|x| x.contact_depth == 0.0));
+    assert_eq!(one.stats.candidates * 3, set.stats.candidates);
+}
+
+#[test]
+fn a_thin_plate_lying_low_is_grasped_near_the_fingertips_but_not_at_the_pads_centre_from_its_top() {
+    // A 10 mm thick, 60 x 60 mm plate; grasps across its 60 mm sides approached from its top face
+    // (approach -z) have contacts 5 mm below the top: with the contacts at the pads' centre the
+    // fingertips reach 18.75 mm below them, far under the plate's bottom face. The pads grip the
+    // 10 mm side over its whole height: the coverage asked of them is of what a pad can cover.
+    let set = plan_checked(&cuboid(0.06, 0.06, 0.01), &GraspParams::default());
+    let from_top: Vec<&Grasp> = set.grasps.iter().filter(|x| axis_z(x).z < -1.0 + 1e-9 && axis_y(x).z.abs() < 1e-9).collect();
+    assert!(!from_top.is_empty());
+    let tip = |x: &Grasp| (x.object_t_tcp * Point3::new(0.0, 0.0, gripper().pad_length / 2.0)).z;
+    let deepest = from_top.iter().map(|x| x.contact_depth).fold(0.0, f64::max);
+    assert!(deepest > 0.015, "fingertip contacts are sampled: {deepest}");
+    // The fingertips of the fingertip grasps reach less far below the plate than the centred ones.
+    let reach = |d: f64| from_top.iter().filter(|x| (x.contact_depth - d).abs() < 1e-12).map(|x| tip(x)).fold(f64::INFINITY, f64::min);
+    assert!(reach(deepest) > reach(0.0) + 0.015, "{} vs {}", reach(deepest), reach(0.0));
+}
+
+#[test]
+fn a_thin_walled_tube_is_grasped_from_outside_and_never_through_its_wall() {
+    // 40 mm outside, 2 mm wall, 60 mm long, 64 sides: the first surface along an outer sample's
+    // inward normal is the bore wall; the jaws close on the far outer wall instead.
+    let (r, bore) = (0.02, 0.018);
+    let mesh = tube(r, bore, 0.06, 64);
+    let v = validate(mesh.clone()).expect("the tube is a closed solid");
+    assert!(!v.flipped);
+    let set = plan_checked(&mesh, &GraspParams::default());
+    let curved: Vec<&Grasp> = set.grasps.iter().filter(|g| g.family == GraspFamily::Curved).collect();
+    assert!(curved.len() >= 100, "{} curved grasps", curved.len());
+    let radial = |p: &Point3| p.coords.xy().norm();
+    for g in &set.grasps {
+        for (c, n) in g.contacts.iter().zip(&g.normals) {
+            // A contact on the bore wall (normal towards the axis) needs a pad in the 36 mm bore,
+            // where the 22 mm wide pad does not fit.
+            let on_bore = radial(c) < bore + 1e-4 && n.xy().dot(&c.coords.xy()) < 0.0;
+            assert!(!on_bore, "a contact on the bore wall at {c:?}");
+        }
+    }
+    assert!(curved.iter().all(|g| g.jaw_width > 2.0 * bore), "across the whole tube");
+}
+
+#[test]
+fn a_jaw_cannot_pass_through_material_to_reach_its_contact() {
+    // Two 10 mm plates 20 mm apart along y (a "sandwich" joined by a bridge at one end): a grasp
+    // of the near plate alone would need the far jaw to close through the far plate.
+    let poly = [(0.0, 0.0), (0.06, 0.0), (0.06, 0.04), (0.0, 0.04), (0.0, 0.03), (0.05, 0.03), (0.05, 0.01), (0.0, 0.01)];
+    let mesh = super::solids::prism(&poly, 0.0, 0.03).unwrap();
+    let set = plan_checked(&mesh, &GraspParams::default());
+    let across_one_plate = set
+        .grasps
+        .iter()
+        .filter(|g| axis_y(g).y.abs() > 1.0 - 1e-9 && (g.jaw_width - 0.01).abs() < 1e-9)
+        .count();
+    assert_eq!(across_one_plate, 0, "a pad would sit between the plates");
+    assert!(set.grasps.iter().any(|g| axis_y(g).y.abs() > 1.0 - 1e-9 && (g.jaw_width - 0.04).abs() < 1e-9), "across both plates");
 }

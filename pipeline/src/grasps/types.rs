@@ -25,13 +25,18 @@ impl GraspFamily {
 ///
 /// The TCP frame has y along the closing axis pointing from `contacts[0]` to `contacts[1]`, so the
 /// pad at y = -w/2 ("pad-") touches `contacts[0]` and the pad at y = +w/2 ("pad+") touches
-/// `contacts[1]`; z is the approach (palm towards the part).
+/// `contacts[1]`; z is the approach (palm towards the part). The TCP is the pads' centre; the
+/// contacts are at (0, ∓w/2, `contact_depth`) in the TCP frame, nearer the fingertips for a
+/// positive depth.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grasp {
     /// The TCP pose in the object frame.
     pub object_t_tcp: Pose,
     /// Pad-to-pad distance when the pads touch the part, m.
     pub jaw_width: Real,
+    /// How far the contacts sit from the pads' centre towards the fingertips, along the approach
+    /// axis, m (0 = the pads' centre).
+    pub contact_depth: Real,
     /// The two contact points on the surface, object frame, m.
     pub contacts: [Point3; 2],
     /// The outward unit surface normals at the contacts.
@@ -63,7 +68,7 @@ pub struct GraspStats {
     pub pairs_rejected_no_overlap: u64,
     /// Curved-region surface samples drawn.
     pub curved_samples: u64,
-    /// Samples whose inward ray found no opposite surface.
+    /// Samples whose inward line found no opposite surface facing out within the stroke.
     pub samples_rejected_no_hit: u64,
     /// Samples whose contact line leaves a friction cone.
     pub samples_rejected_cone: u64,
@@ -73,7 +78,8 @@ pub struct GraspStats {
     pub candidates: u64,
     /// Facet candidates whose pads do not cover enough of both facets.
     pub rejected_coverage: u64,
-    /// Candidates whose gripper (closed at the jaw width, or open on the approach) hits the part.
+    /// Candidates whose gripper (open on the approach, closing, or closed at the jaw width) hits
+    /// the part.
     pub rejected_collision: u64,
     /// Valid grasps dropped as near-duplicates of an earlier grasp.
     pub rejected_duplicate: u64,
