@@ -1,5 +1,6 @@
-//! The object manifest (`assets/objects.toml`): one `[[object]]` entry per part, naming its mesh
-//! file and the unit of that file, and for the generated parts the `[object.shape]` they come from.
+//! An object manifest (`assets/objects.toml`, the paper's eight; `assets/catalogue.toml`, further
+//! parts; or a user's own): one `[[object]]` entry per part, naming its mesh file and the unit of
+//! that file, and for the generated parts the `[object.shape]` they come from.
 //!
 //! ```toml
 //! [[object]]

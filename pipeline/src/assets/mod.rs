@@ -1,5 +1,6 @@
 //! Stage 1, assets: the object manifest, and the STL meshes of the paper's eight objects written
-//! from their parametric sources (the paper's meshes are not public).
+//! from their parametric sources (the paper's meshes are not public), and of the catalogue's
+//! further parts (`assets/catalogue.toml`) the same way.
 //!
 //! [`Manifest`] lists every part; [`generate`] builds the mesh of an entry that has a
 //! [`Shape`], checks it with [`crate::mesh::validate`] and writes it as binary STL in the entry's

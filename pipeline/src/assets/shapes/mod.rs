@@ -1,21 +1,32 @@
-//! Parametric sources of the paper's eight objects: one file per family (bars, stars, round
-//! parts), built from two exact primitives, an extruded simple polygon ([`polygon`]) and a stacked
-//! solid of revolution ([`revolve`]).
+//! Parametric sources of the paper's eight objects (bars, stars, round parts) and of the
+//! catalogue of workshop parts (fasteners, tubes, sheet metal, shafts, wedges): one file per
+//! family, built from two exact primitives, an extruded simple polygon ([`polygon`]) and a stacked
+//! solid of revolution ([`revolve`], capped or, for a through-bore, a closed loop).
 //!
 //! Dimensions are in millimetres, as in the manifest; meshes come out in metres, closed,
 //! outward-oriented and with shared vertices, their frame at the centre of their bounding box.
 
 mod bars;
+mod fasteners;
 pub mod polygon;
 pub mod revolve;
 mod round;
+mod shaft;
+mod sheet;
 mod star;
 #[cfg(test)]
 mod tests;
+mod tube;
+mod wedge;
 
 pub use bars::{CrossShape, ElShape, TeeShape};
+pub use fasteners::{HexNutShape, WasherShape};
 pub use round::{LidShape, ScrewShape};
+pub use shaft::{ShaftStep, SteppedShaftShape};
+pub use sheet::BracketShape;
 pub use star::StarShape;
+pub use tube::TubeShape;
+pub use wedge::WedgeShape;
 
 use crate::mesh::Mesh;
 use polygon::PolygonError;
@@ -41,6 +52,18 @@ pub enum Shape {
     Lid(LidShape),
     /// A screw: a hexagon head on a round shank.
     Screw(ScrewShape),
+    /// A hexagon nut with a round through-bore.
+    HexNut(HexNutShape),
+    /// A flat washer: a ring.
+    Washer(WasherShape),
+    /// A thin-walled round tube.
+    Tube(TubeShape),
+    /// A sheet-metal angle bracket: an L of thin plate, extruded.
+    Bracket(BracketShape),
+    /// A round shaft of several diameters.
+    SteppedShaft(SteppedShaftShape),
+    /// A triangular prism (a door wedge).
+    Wedge(WedgeShape),
 }
 
 /// A shape parameter out of range, or an outline that cannot be built.
@@ -49,8 +72,8 @@ pub enum ShapeError {
     /// A dimension is out of its range.
     #[error("field `{field}` = {value}: {reason}")]
     Invalid {
-        /// The field of the shape table.
-        field: &'static str,
+        /// The field of the shape table (`bore`, or `steps[1].diameter` inside a list).
+        field: String,
         /// The bad value.
         value: String,
         /// What is allowed.
@@ -63,7 +86,7 @@ pub enum ShapeError {
 }
 
 /// Checks that a dimension is finite and positive.
-pub(crate) fn positive(field: &'static str, value: Real) -> Result<(), ShapeError> {
+pub(crate) fn positive(field: &str, value: Real) -> Result<(), ShapeError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -71,9 +94,18 @@ pub(crate) fn positive(field: &'static str, value: Real) -> Result<(), ShapeErro
     }
 }
 
+/// Checks the vertex count of a round part's rings.
+pub(crate) fn check_segments(segments: u32) -> Result<(), ShapeError> {
+    if (8..=1024).contains(&segments) {
+        Ok(())
+    } else {
+        Err(invalid("segments", segments, "must be 8 to 1024"))
+    }
+}
+
 /// An `Invalid` error.
-pub(crate) fn invalid(field: &'static str, value: impl ToString, reason: &str) -> ShapeError {
-    ShapeError::Invalid { field, value: value.to_string(), reason: reason.to_string() }
+pub(crate) fn invalid(field: &str, value: impl ToString, reason: &str) -> ShapeError {
+    ShapeError::Invalid { field: field.to_string(), value: value.to_string(), reason: reason.to_string() }
 }
 
 impl Shape {
@@ -86,6 +118,12 @@ impl Shape {
             Shape::Star(_) => "star",
             Shape::Lid(_) => "lid",
             Shape::Screw(_) => "screw",
+            Shape::HexNut(_) => "hex_nut",
+            Shape::Washer(_) => "washer",
+            Shape::Tube(_) => "tube",
+            Shape::Bracket(_) => "bracket",
+            Shape::SteppedShaft(_) => "stepped_shaft",
+            Shape::Wedge(_) => "wedge",
         }
     }
 
@@ -99,6 +137,12 @@ impl Shape {
             Shape::Star(s) => s.check(),
             Shape::Lid(s) => s.check(),
             Shape::Screw(s) => s.check(),
+            Shape::HexNut(s) => s.check(),
+            Shape::Washer(s) => s.check(),
+            Shape::Tube(s) => s.check(),
+            Shape::Bracket(s) => s.check(),
+            Shape::SteppedShaft(s) => s.check(),
+            Shape::Wedge(s) => s.check(),
         }
     }
 
@@ -114,6 +158,12 @@ impl Shape {
             Shape::Star(s) => polygon::extrude(&s.outline(), 0.0, s.thickness * MM)?,
             Shape::Lid(s) => revolve::revolve(&s.profile()),
             Shape::Screw(s) => revolve::revolve(&s.profile()),
+            Shape::HexNut(s) => revolve::revolve_loop(&s.profile()),
+            Shape::Washer(s) => revolve::revolve_loop(&s.profile()),
+            Shape::Tube(s) => revolve::revolve_loop(&s.profile()),
+            Shape::Bracket(s) => polygon::extrude(&s.outline(), 0.0, s.width * MM)?,
+            Shape::SteppedShaft(s) => revolve::revolve(&s.profile()),
+            Shape::Wedge(s) => polygon::extrude(&s.outline(), 0.0, s.width * MM)?,
         };
         Ok(centred(mesh))
     }

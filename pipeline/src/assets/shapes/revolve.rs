@@ -1,5 +1,6 @@
 //! Stacked solids of revolution about z: a profile of regular-polygon rings, lofted ring to ring
-//! and capped at both ends.
+//! and capped at both ends ([`revolve`]), or, for a part with a through-bore, a closed loop of
+//! rings lofted all the way round without caps ([`revolve_loop`]).
 //!
 //! Consecutive rings are joined by a zipper that walks both rings in angular order, so rings of
 //! different vertex counts (a 6-sided hexagon head on a 64-sided shank) join without T-junctions:
@@ -39,12 +40,7 @@ impl Ring {
 /// shrinking). The first and last rings are closed by fans around a centre vertex. At least two
 /// rings; each loft's rings must not cross (the caller's shapes guarantee it).
 pub fn revolve(profile: &[Ring]) -> Mesh {
-    let mut mesh = Mesh::default();
-    let mut starts = Vec::with_capacity(profile.len());
-    for ring in profile {
-        starts.push(mesh.vertices.len() as u32);
-        mesh.vertices.extend(ring.points());
-    }
+    let (mut mesh, starts) = rings(profile);
     for w in 0..profile.len().saturating_sub(1) {
         loft(&mut mesh, starts[w], &profile[w], starts[w + 1], &profile[w + 1]);
     }
@@ -53,6 +49,57 @@ pub fn revolve(profile: &[Ring]) -> Mesh {
         cap(&mut mesh, starts[profile.len() - 1], last, true);
     }
     mesh
+}
+
+/// The closed, outward-oriented solid swept by a closed `profile` loop: a ring of revolution with
+/// a through-bore (a washer, a tube, a nut).
+///
+/// The rings are listed in the order met walking once round the part's cross-section over its
+/// surface, with the solid on the left seen along the rings' tangent, e.g. outside bottom, outside
+/// top, bore top, bore bottom; the last ring is lofted back to the first. With the orientation
+/// rules of [`revolve`] this makes the outer wall face away from the axis, the top annulus (radius
+/// shrinking) face up, the bore wall (going down) face the axis and the bottom annulus (radius
+/// growing) face down. No caps and no centre vertices. At least three rings; no two lofted rings
+/// may cross (the caller's shapes guarantee it).
+pub fn revolve_loop(profile: &[Ring]) -> Mesh {
+    let (mut mesh, starts) = rings(profile);
+    let n = profile.len();
+    for w in 0..n {
+        let v = (w + 1) % n;
+        loft(&mut mesh, starts[w], &profile[w], starts[v], &profile[v]);
+    }
+    mesh
+}
+
+/// The closed loop of a prism of revolution `height` (m) tall standing on z = 0 with a coaxial
+/// through-bore, for [`revolve_loop`]: the outer polygon of `outer_sides` vertices on radius
+/// `outer_radius` and the bore of `inner_sides` on `inner_radius` (m), walked outside bottom,
+/// outside top, bore top, bore bottom. The bore must lie inside the outer polygon's inscribed
+/// circle.
+pub fn bored(
+    outer_sides: usize,
+    outer_radius: Real,
+    inner_sides: usize,
+    inner_radius: Real,
+    height: Real,
+) -> Vec<Ring> {
+    vec![
+        Ring { sides: outer_sides, circumradius: outer_radius, z: 0.0 },
+        Ring { sides: outer_sides, circumradius: outer_radius, z: height },
+        Ring { sides: inner_sides, circumradius: inner_radius, z: height },
+        Ring { sides: inner_sides, circumradius: inner_radius, z: 0.0 },
+    ]
+}
+
+/// A mesh holding the vertices of every ring, and the index of each ring's first vertex.
+fn rings(profile: &[Ring]) -> (Mesh, Vec<u32>) {
+    let mut mesh = Mesh::default();
+    let mut starts = Vec::with_capacity(profile.len());
+    for ring in profile {
+        starts.push(mesh.vertices.len() as u32);
+        mesh.vertices.extend(ring.points());
+    }
+    (mesh, starts)
 }
 
 /// A fan around a new centre vertex, facing +z when `up`, else -z.

@@ -1,18 +1,9 @@
 //! Round parts, as stacked solids of revolution about z: the pot lid and the screw.
 
 use super::revolve::Ring;
-use super::{invalid, positive, ShapeError, MM};
+use super::{check_segments, invalid, positive, ShapeError, MM};
 use serde::Deserialize;
 use std::f64::consts::PI;
-
-/// Checks a ring's vertex count.
-fn check_segments(segments: u32) -> Result<(), ShapeError> {
-    if (8..=1024).contains(&segments) {
-        Ok(())
-    } else {
-        Err(invalid("segments", segments, "must be 8 to 1024"))
-    }
-}
 
 /// A pot lid, mm: a disc lying on z = 0 with a cylinder knob standing on the middle of its top.
 /// Both round parts are `segments`-gons whose vertices lie on the given diameters.
