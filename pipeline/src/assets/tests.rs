@@ -10,6 +10,10 @@ fn committed() -> Manifest {
     Manifest::from_file(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/objects.toml")).unwrap()
 }
 
+fn catalogue() -> Manifest {
+    Manifest::from_file(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/catalogue.toml")).unwrap()
+}
+
 const USER_PART: &str = r#"
 [[object]]
 name = "bracket_2"
@@ -40,6 +44,32 @@ fn the_committed_manifest_lists_the_eight_objects_in_millimetres() {
         assert!(o.shape.is_some(), "{}", o.name);
     }
     assert_eq!(select(&m, None).unwrap().len(), 8);
+}
+
+#[test]
+fn the_committed_catalogue_lists_its_parts_in_millimetres_under_catalogue() {
+    let m = catalogue();
+    let kinds: Vec<(&str, &str)> =
+        m.objects().iter().map(|o| (o.name.as_str(), o.shape.as_ref().unwrap().kind())).collect();
+    assert_eq!(
+        kinds,
+        [
+            ("nut_m16", "hex_nut"),
+            ("washer_m16", "washer"),
+            ("tube_40x2", "tube"),
+            ("angle_bracket", "bracket"),
+            ("stepped_shaft", "stepped_shaft"),
+            ("door_wedge", "wedge"),
+        ]
+    );
+    for o in m.objects() {
+        assert_eq!(o.unit, Unit::Millimetre, "{}", o.name);
+        assert_eq!(o.mesh, PathBuf::from(format!("catalogue/{}.stl", o.name)));
+        assert!(o.mesh_path.ends_with(format!("assets/catalogue/{}.stl", o.name)));
+        // No name of the paper's eight: both sets can share one data folder.
+        assert!(committed().get(&o.name).is_none(), "{}", o.name);
+    }
+    assert_eq!(select(&m, None).unwrap().len(), 6);
 }
 
 #[test]
@@ -102,7 +132,8 @@ fn the_header_is_fixed_text_that_is_not_ascii_stl() {
 
 #[test]
 fn stl_round_trips_through_stl_io_with_the_same_triangles() {
-    for o in committed().objects() {
+    let (paper, parts) = (committed(), catalogue());
+    for o in paper.objects().iter().chain(parts.objects()) {
         let mesh = o.shape.as_ref().unwrap().build().unwrap();
         let bytes = encode_stl(&mesh, o.unit, &o.name).unwrap();
         assert_eq!(bytes.len(), 84 + 50 * mesh.triangles.len());
@@ -130,10 +161,17 @@ fn stl_round_trips_through_stl_io_with_the_same_triangles() {
 
 #[test]
 fn generating_twice_writes_identical_bytes_that_the_loader_reads_back() {
+    for (committed, folder, count) in [(committed(), "objects", 8), (catalogue(), "catalogue", 6)] {
+        generate_twice(&committed, folder, count);
+    }
+}
+
+/// Generates every part of `committed`, copied into a temporary folder, twice, and checks both
+/// runs write the same bytes into `folder`, which then holds `count` STL files and nothing else.
+fn generate_twice(committed: &Manifest, folder: &str, count: usize) {
     let dir = tempfile::tempdir().unwrap();
-    let mut m = committed();
-    let text = std::fs::read_to_string(m.path()).unwrap();
-    m = Manifest::parse(&dir.path().join("objects.toml"), &text).unwrap();
+    let text = std::fs::read_to_string(committed.path()).unwrap();
+    let m = Manifest::parse(&dir.path().join(committed.path().file_name().unwrap()), &text).unwrap();
     for entry in select(&m, None).unwrap() {
         let first = generate(entry).unwrap();
         let a = std::fs::read(&first.path).unwrap();
@@ -145,12 +183,13 @@ fn generating_twice_writes_identical_bytes_that_the_loader_reads_back() {
         assert_eq!(loaded.mesh.triangles.len(), first.triangles);
         assert!((loaded.mass.volume - first.volume).abs() < 1e-6 * first.volume, "{}", entry.name);
     }
-    // Only the eight files: the temporary files were renamed away.
-    let mut files: Vec<String> = std::fs::read_dir(dir.path().join("objects"))
+    // Only the parts' files: the temporary files were renamed away.
+    let mut files: Vec<String> = std::fs::read_dir(dir.path().join(folder))
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     files.sort();
-    assert_eq!(files.len(), 8, "{files:?}");
+    assert_eq!(files.len(), count, "{files:?}");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "only {folder}/ was written");
     assert!(files.iter().all(|f| f.ends_with(".stl") && !f.starts_with('.')));
 }

@@ -1,4 +1,5 @@
-//! `assets`: writes the STL mesh of every manifest entry that has a parametric shape.
+//! `assets`: writes the STL mesh of every manifest entry that has a parametric shape. `make assets`
+//! runs it once per committed manifest (`assets/objects.toml`, `assets/catalogue.toml`).
 //!
 //! One line per object (triangles, volume, bounding box); a failed object is reported and the
 //! others are still written; the exit code is 1 when any failed.
@@ -9,7 +10,7 @@ use regrasp_pipeline::assets::{generate, select, Manifest};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Write the paper's objects as binary STL from the shapes in the manifest.
+/// Write the generated parts of a manifest (the paper's objects, the catalogue) as binary STL.
 #[derive(Parser)]
 #[command(version)]
 struct Args {
@@ -31,7 +32,7 @@ fn run(args: &Args) -> anyhow::Result<bool> {
                 let (lo, hi) = g.aabb;
                 let size = (hi - lo) * 1e3;
                 println!(
-                    "{:<8} {:>6} triangles {:>6} vertices {:>9.3} cm³  bbox {:.2} x {:.2} x {:.2} mm  -> {}",
+                    "{:<14} {:>6} triangles {:>6} vertices {:>9.3} cm³  bbox {:.2} x {:.2} x {:.2} mm  -> {}",
                     g.name,
                     g.triangles,
                     g.vertices,
