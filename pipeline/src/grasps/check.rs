@@ -137,12 +137,12 @@ pub fn recheck(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams, grasp:
 }
 
 /// The hand as named axis-aligned boxes (min, max) in the TCP frame: the pads and fingers over
-/// their whole closing travel from the full stroke to `w` (the pads pulled back by the contact
-/// tolerance), and open to the full stroke, swept along the approach.
+/// their whole closing travel from the pre-grasp width to `w` (the pads pulled back by the contact
+/// tolerance), and open to the pre-grasp width, swept along the approach.
 fn hand_boxes(g: &GripperModel, p: &GraspParams, w: Real) -> Vec<(&'static str, Vector3, Vector3)> {
     let (pw, pl, pt, ft, fw) = (g.pad_width, g.pad_length, g.pad_thickness, g.finger_thickness, g.finger_width);
     let palm = g.base_z - g.tcp_offset;
-    let (d, tol, s) = (p.approach_distance, p.contact_tolerance, g.stroke_max);
+    let (d, tol, s) = (p.approach_distance, p.contact_tolerance, (w + g.pregrasp_opening).min(g.stroke_max));
     let v = Vector3::new;
     let mut out = vec![("base (open, swept)", v(-g.base_x / 2.0, -g.base_y / 2.0, -g.tcp_offset - d), v(g.base_x / 2.0, g.base_y / 2.0, palm))];
     for sign in [1.0, -1.0] {

@@ -19,8 +19,8 @@ pub struct HandCollider {
     mesh: TriMesh,
     lo: Vector3,
     hi: Vector3,
-    /// The open hand swept along the approach: base, fingers and pads (TCP frame).
-    open: Vec<Obb>,
+    /// The length of the approach, m: the open hand is swept back along -z by it.
+    approach: Real,
     gripper: GripperModel,
     tolerance: Real,
 }
@@ -53,28 +53,29 @@ impl HandCollider {
         let vertices: Vec<PPoint<f32>> = mesh.vertices.iter().map(|p| p.cast::<f32>()).collect();
         let trimesh = TriMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED).ok()?;
         let (lo, hi) = mesh.aabb();
-        let open = gripper
-            .boxes(gripper.stroke_max)
-            .iter()
-            .map(|b| swept(b, params.approach_distance))
-            .collect();
         Some(HandCollider {
             mesh: trimesh,
             lo: lo.coords,
             hi: hi.coords,
-            open,
+            approach: params.approach_distance,
             gripper: gripper.clone(),
             tolerance: params.contact_tolerance,
         })
     }
 
-    /// The fingers and pads as they close from the full stroke to jaw width `w`, without the base
+    /// The hand open to its pre-grasp width for jaw width `w`, swept back along the approach: base,
+    /// fingers and pads (TCP frame).
+    fn open(&self, w: Real) -> [Obb; 5] {
+        self.gripper.boxes(self.gripper.open_width(w)).map(|b| swept(&b, self.approach))
+    }
+
+    /// The fingers and pads as they close from the pre-grasp width to jaw width `w`, without the base
     /// (the swept open base covers it): each box spans along y from its open to its closed place,
     /// the pads pulled back by the contact tolerance off their contact faces. A part anywhere in
     /// these boxes would stop a jaw before it reaches its contact, so the jaws close from outside:
     /// each pad touches the part where the closing line first meets it from that pad's side.
     fn closing(&self, w: Real) -> [Obb; 4] {
-        let (closed, open) = (self.gripper.boxes(w), self.gripper.boxes(self.gripper.stroke_max));
+        let (closed, open) = (self.gripper.boxes(w), self.gripper.boxes(self.gripper.open_width(w)));
         let sweep = |i: usize, pull: Real| {
             let (a, b) = (min_max(&closed[i]), min_max(&open[i]));
             let (mut lo, mut hi) = (a.0.inf(&b.0), a.1.sup(&b.1));
@@ -91,10 +92,10 @@ impl HandCollider {
     }
 
     /// True when the hand at `object_t_tcp` hits the part: open on the approach, closing from
-    /// the full stroke, or closed at jaw width `w`.
+    /// the pre-grasp width, or closed at jaw width `w`.
     pub fn collides(&self, object_t_tcp: &Pose, w: Real) -> bool {
-        let closing = self.closing(w);
-        self.open.iter().chain(closing.iter()).any(|b| self.box_hits(&b.transformed(object_t_tcp)))
+        let (open, closing) = (self.open(w), self.closing(w));
+        open.iter().chain(closing.iter()).any(|b| self.box_hits(&b.transformed(object_t_tcp)))
     }
 
     /// True when the box (object frame) crosses the surface or lies inside the part.

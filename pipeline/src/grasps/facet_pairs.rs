@@ -147,7 +147,9 @@ pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut Gras
     let centre2 = pieces.iter().map(|p| p.pts.iter().sum::<P2>() / p.pts.len() as Real * p.area).sum::<P2>() / overlap;
     let lo = pieces.iter().fold(P2::repeat(Real::INFINITY), |m, p| m.inf(&p.lo));
     let hi = pieces.iter().fold(P2::repeat(Real::NEG_INFINITY), |m, p| m.sup(&p.hi));
-    let s = params.facet_spacing;
+    // A small overlap (a nut's face, a short stub) gets a finer grid, so that it still offers
+    // about `facet_min_points` grasp centres.
+    let s = params.facet_spacing.min((overlap / params.facet_min_points).sqrt());
     let range = |l: Real, h: Real, c: Real| ((l - c) / s).ceil() as i64..=((h - c) / s).floor() as i64;
     let pad_area = gripper.pad_width * gripper.pad_length;
     let need = params.min_coverage * pad_area.min(best_cover(&pieces, overlap, gripper)) * (1.0 - 1e-9);

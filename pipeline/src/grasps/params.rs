@@ -11,7 +11,9 @@ crate::declare_params! { GraspParams, DECLARATIONS, GraspError::UnknownParam,
     clearance = 0.002, "m", [0.0, 0.05], false,
         "Extra opening beyond the part's width so the fingers pass it: a grasp needs jaw width + clearance <= stroke.";
     facet_spacing = 0.006, "m", [1e-4, 1.0], false,
-        "Spacing of the grid of grasp centres sampled in the overlap of two paired facets.";
+        "Spacing of the grid of grasp centres sampled in the overlap of two paired facets (finer on a small overlap, see facet_min_points).";
+    facet_min_points = 16.0, "1", [1.0, 10000.0], true,
+        "An overlap smaller than this many grid squares gets a finer grid: spacing = min(facet_spacing, sqrt(overlap area / facet_min_points)).";
     rotation_step = std::f64::consts::PI / 6.0, "rad", [1e-3, std::f64::consts::TAU], false,
         "Step of the hand rotations sampled about the closing axis (a full turn is covered).";
     coplanar_angle = 0.01, "rad", [0.0, 0.5], false,

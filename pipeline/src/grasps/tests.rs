@@ -241,13 +241,15 @@ fn the_open_fingers_must_pass_the_neighbouring_prong_of_a_u() {
             .filter(|g| g.object_t_tcp.translation.vector.x < 0.01)
             .count()
     };
-    // 50 mm gap: the far prong lies where the fingers open (42.5 to 61 mm from the TCP) but not
-    // where they close on the 10 mm prong (11 to 23 mm).
-    let narrow = plan_checked(&u(0.05), &GraspParams::default());
+    // The hand opens 20 mm wider than the 10 mm prong before it closes: its fingers then reach
+    // 15 to 33.35 mm from the TCP at the prong's middle, and 5 to 23.35 mm once closed. A 20 mm
+    // gap puts the far prong 25 mm from the TCP: where the fingers open, not where they close.
+    assert_eq!(gripper().pregrasp_opening, 0.02);
+    let narrow = plan_checked(&u(0.02), &GraspParams::default());
     assert_eq!(across_left_prong(&narrow), 0);
     assert!(narrow.grasps.iter().any(|g| g.object_t_tcp.translation.vector.x < 0.01), "the prong is still grasped");
-    let wide = plan_checked(&u(0.08), &GraspParams::default());
-    assert!(across_left_prong(&wide) > 0, "with an 80 mm gap the open fingers pass");
+    let wide = plan_checked(&u(0.035), &GraspParams::default());
+    assert!(across_left_prong(&wide) > 0, "with a 35 mm gap the open fingers pass");
 }
 
 #[test]

@@ -34,6 +34,7 @@ mod plane2d;
 mod stage;
 #[cfg(test)]
 mod tests_support;
+pub mod unpickable;
 mod usable;
 
 pub use facets::Facet;

@@ -51,7 +51,7 @@ fn robot_boxes(cell: &Cell, p: &Placement, g: &GraspRef) -> Vec<Obb> {
     let closed = cell.gripper.boxes(g.jaw_width);
     closed
         .iter()
-        .chain(swept_open_boxes(cell).iter())
+        .chain(swept_open_boxes(cell, g.jaw_width).iter())
         .map(|b| b.transformed(&(p.station_t_object * g.object_t_tcp)))
         .collect()
 }

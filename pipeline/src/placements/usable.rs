@@ -1,5 +1,5 @@
 //! The robot grasps usable at each placement: the robot's gripper, closed on the part at the
-//! grasp's jaw width and open to its full stroke along the approach (from the grasp pose back by
+//! grasp's jaw width and open to its pre-grasp width along the approach (from the grasp pose back by
 //! `cell.approach_distance` along its approach axis), must hit neither the table nor the support.
 //!
 //! The support is the placement's: nothing more for the plane; the pin's cylinder; the fixed
@@ -49,11 +49,12 @@ struct Hand {
     axes: [Matrix3; 10],
 }
 
-/// The open gripper's boxes swept back by `d` along the approach axis (TCP -z): each box is
-/// axis-aligned in the TCP frame, so the sweep is the box lengthened towards -z.
-pub(crate) fn swept_open_boxes(cell: &Cell) -> [Obb; 5] {
+/// The gripper's boxes open to its pre-grasp width for jaw width `w`, swept back by `d` along the
+/// approach axis (TCP -z): each box is axis-aligned in the TCP frame, so the sweep is the box
+/// lengthened towards -z.
+pub(crate) fn swept_open_boxes(cell: &Cell, w: Real) -> [Obb; 5] {
     let d = cell.approach_distance;
-    cell.gripper.boxes(cell.gripper.stroke_max).map(|b| {
+    cell.gripper.boxes(cell.gripper.open_width(w)).map(|b| {
         let mut s = b;
         s.half.z += d / 2.0;
         s.pose.translation.vector.z -= d / 2.0;
@@ -63,7 +64,7 @@ pub(crate) fn swept_open_boxes(cell: &Cell) -> [Obb; 5] {
 
 fn hand(cell: &Cell, g: &GraspRef) -> Hand {
     let closed = cell.gripper.boxes(g.jaw_width);
-    let open = swept_open_boxes(cell);
+    let open = swept_open_boxes(cell, g.jaw_width);
     let boxes: [Obb; 10] = std::array::from_fn(|i| {
         if i < 5 { closed[i] } else { open[i - 5] }.transformed(&g.object_t_tcp)
     });

@@ -38,6 +38,19 @@ pub struct GripperModel {
     pub base_y: f64,
     /// Base size along z, from the flange towards the fingers, m.
     pub base_z: f64,
+    /// How much wider than a grasp's jaw width the gripper opens before the approach, m (each
+    /// pad then clears the part by half of it); the opening is capped at `stroke_max`. A robot
+    /// program commands this pre-grasp width rather than the full stroke, so that the open
+    /// fingers fit beside a part lying low on the table or in a fixture.
+    #[serde(default = "default_pregrasp_opening")]
+    pub pregrasp_opening: f64,
+}
+
+/// The pre-grasp opening when a gripper file gives none, m.
+pub const DEFAULT_PREGRASP_OPENING: f64 = 0.02;
+
+fn default_pregrasp_opening() -> f64 {
+    DEFAULT_PREGRASP_OPENING
 }
 
 #[derive(Deserialize)]
@@ -76,6 +89,7 @@ impl GripperModel {
             c.range(&format!("gripper.{name}"), v, 0.0005, 0.5);
         }
         c.range("gripper.tcp_offset", g.tcp_offset, 0.01, 1.0);
+        c.range("gripper.pregrasp_opening", g.pregrasp_opening, 0.0, 0.5);
         c.require(
             g.tcp_offset > g.base_z + g.pad_length / 2.0,
             "gripper.tcp_offset",
@@ -101,7 +115,21 @@ impl GripperModel {
             ("base_x", self.base_x),
             ("base_y", self.base_y),
             ("base_z", self.base_z),
+            ("pregrasp_opening", self.pregrasp_opening),
         ]
+    }
+
+    /// The jaw width the gripper opens to before closing on a part of jaw width `w`: `w` plus
+    /// the pre-grasp opening, capped at the stroke, m. The approach is made at this width.
+    ///
+    /// ```
+    /// # let g: regrasp_query::cell::GripperModel = regrasp_query::cell::GripperModel::from_file(
+    /// #     &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/grippers/robotiq_2f85.toml")).unwrap();
+    /// assert!((g.open_width(0.03) - 0.05).abs() < 1e-12);
+    /// assert_eq!(g.open_width(0.08), 0.085); // capped at the 85 mm stroke
+    /// ```
+    pub fn open_width(&self, w: f64) -> f64 {
+        (w + self.pregrasp_opening).min(self.stroke_max)
     }
 
     /// The flange-to-TCP transform (`flange_T_tcp`): a shift along the approach axis.

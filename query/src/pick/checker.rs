@@ -185,7 +185,7 @@ impl PickChecker {
         ws.order[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let part_rest = part_box.transformed(world_t_object);
         let part_lift = part_box.transformed(&(Pose::translation(0.0, 0.0, self.lift_height) * world_t_object));
-        let open = g.boxes(g.stroke_max);
+        let open = g.boxes(g.open_width(jaw_width));
         let closed = g.boxes(jaw_width);
         let mut failed = [false; 8];
         let mut first: Option<Infeasible> = None;

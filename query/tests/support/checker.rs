@@ -251,7 +251,7 @@ impl Checker {
         let approach_tcp = tcp * Pose::translation(0.0, 0.0, -self.cell.approach_distance);
         let lift_tcp = Pose::translation(0.0, 0.0, self.cell.lift_height) * tcp;
         let on_base = |l: &LinkCapsule| [&l.from, &l.to].iter().all(|p| *p == "base" || *p == "shoulder_base");
-        for (key, at, width) in [("approach_joints", approach_tcp, g.stroke_max), ("joints", tcp, w), ("lift_joints", lift_tcp, w)] {
+        for (key, at, width) in [("approach_joints", approach_tcp, g.open_width(w)), ("joints", tcp, w), ("lift_joints", lift_tcp, w)] {
             let chain = self.arm.chain_points(&joints(&s[key]));
             for link in &self.cell.robot.links {
                 let cap = chain.capsule(link).unwrap();

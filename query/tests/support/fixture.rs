@@ -112,7 +112,7 @@ fn gripper_clear(cell: &Cell, world_t_tcp: &Pose, w: f64, obstacles: &[Obb]) -> 
     let g = &cell.gripper;
     let approach = world_t_tcp * Pose::translation(0.0, 0.0, -cell.approach_distance);
     let table = HalfSpace::table(0.0);
-    [(world_t_tcp, g.boxes(w)), (&approach, g.boxes(g.stroke_max))].iter().all(|(tcp, boxes)| {
+    [(world_t_tcp, g.boxes(w)), (&approach, g.boxes(g.open_width(w)))].iter().all(|(tcp, boxes)| {
         boxes.iter().all(|b| {
             let wb = b.transformed(tcp);
             !table.intersects_obb(&wb, 0.001) && obstacles.iter().all(|o| !obb_obb::intersects(&wb, o, 0.0))

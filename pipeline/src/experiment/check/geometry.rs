@@ -96,7 +96,7 @@ impl Geometry {
         let g = &self.cell.gripper;
         let on_base = |l: &LinkCapsule| [&l.from, &l.to].iter().all(|p| *p == "base" || *p == "shoulder_base");
         let poses = self.tcp_poses(tcp);
-        let stages = [("approach", &s.approach_joints, poses[0], g.stroke_max), ("grasp", &s.joints, poses[1], s.jaw_width), ("lift", &s.lift_joints, poses[2], s.jaw_width)];
+        let stages = [("approach", &s.approach_joints, poses[0], g.open_width(s.jaw_width)), ("grasp", &s.joints, poses[1], s.jaw_width), ("lift", &s.lift_joints, poses[2], s.jaw_width)];
         for (name, q, at, width) in stages {
             let chain = self.arm.chain_points(q);
             for link in &self.cell.robot.links {
