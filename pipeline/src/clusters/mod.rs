@@ -38,7 +38,15 @@
 //! run with its own seed ([`ClusterParams::seed_for`]); the runs for different k go in parallel
 //! (rayon) and each is sequential, so the output does not depend on the thread count. The
 //! representative of a cluster is its member nearest the centre (ties: lowest grasp index).
+//!
+//! # Coverage representatives
+//!
+//! [`cover_placements`]: after k-means, extra members of the grasp set of k (the clustering is
+//! not changed) so that every plane placement keeps at least `min(coverage_min, its usable
+//! count)` usable grasps; greedy multi-cover, deterministic. The grasp set of k is the k nearest
+//! representatives plus these extras.
 
+mod coverage;
 mod embed;
 pub mod kmeans;
 mod params;
@@ -47,6 +55,7 @@ pub mod synthetic;
 #[cfg(test)]
 mod tests;
 
+pub use coverage::{cover_placements, Coverage};
 pub use embed::{embed_pose, embed_poses, grasp_distance, orientation_features, EMBED_DIM};
 pub use kmeans::{Algorithm, KMeansStats};
 pub use params::{ClusterParams, ParamSpec, CLUSTER_PARAM_SPECS, DEFAULT_KS};

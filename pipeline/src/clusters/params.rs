@@ -20,7 +20,7 @@ pub struct ParamSpec {
 }
 
 /// The parameters of [`ClusterParams`], in the order of [`ClusterParams::describe`].
-pub const CLUSTER_PARAM_SPECS: [ParamSpec; 4] = [
+pub const CLUSTER_PARAM_SPECS: [ParamSpec; 5] = [
     ParamSpec {
         name: "position_weight",
         default: "0.3",
@@ -46,6 +46,13 @@ pub const CLUSTER_PARAM_SPECS: [ParamSpec; 4] = [
         unit: "-",
         doc: "k-means assignment step: elkan (accelerated) or lloyd (reference); same result.",
     },
+    ParamSpec {
+        name: "coverage_min",
+        default: "3",
+        unit: "1",
+        doc: "Each plane placement keeps at least min(coverage_min, its usable count) usable grasps \
+              in the grasp set of every k, by coverage representatives added after k-means; 0: off.",
+    },
 ];
 
 /// Parameters of the clusters stage (the object size and the k list are inputs, passed
@@ -60,6 +67,9 @@ pub struct ClusterParams {
     pub seed: u64,
     /// Elkan or Lloyd (same result; Elkan is faster).
     pub algorithm: Algorithm,
+    /// The usable grasps each plane placement keeps per k (capped by its usable count), by
+    /// coverage representatives ([`super::cover_placements`]); 0 turns coverage off.
+    pub coverage_min: usize,
 }
 
 impl Default for ClusterParams {
@@ -69,6 +79,7 @@ impl Default for ClusterParams {
             max_iterations: 300,
             seed: 20170904,
             algorithm: Algorithm::Elkan,
+            coverage_min: 3,
         }
     }
 }
@@ -81,6 +92,7 @@ impl ClusterParams {
             self.max_iterations.to_string(),
             self.seed.to_string(),
             self.algorithm.name().to_string(),
+            self.coverage_min.to_string(),
         ];
         CLUSTER_PARAM_SPECS
             .iter()
