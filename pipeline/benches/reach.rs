@@ -166,11 +166,11 @@ fn stage(cell: &Cell, root: &Path) {
             .enumerate()
             .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
             .collect();
-        let reps: Vec<GraspRef> = c24.representatives.iter().map(|&i| refs[i as usize]).collect();
+        let reps: Vec<GraspRef> = c24.grasp_set().iter().map(|&i| refs[i as usize]).collect();
         let start = Instant::now();
         let (placements, all_pairs) = placements_of(cell, &part, &refs, &reps);
         let t_place = start.elapsed().as_secs_f64();
-        let is_rep: Vec<bool> = (0..grasps.len()).map(|i| c24.representatives.contains(&(i as u32))).collect();
+        let is_rep: Vec<bool> = c24.member_mask();
         let pairs24: Vec<_> = all_pairs.iter().copied().filter(|(_, g)| is_rep[g.0 as usize]).collect();
         let reach_grasps: Vec<ReachGrasp> =
             grasps.iter().map(|g| ReachGrasp { object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();

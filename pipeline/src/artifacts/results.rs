@@ -16,7 +16,7 @@ pub const TRIALS: Schema = Schema {
             unit: "",
             doc: "The support set offered at the station, e.g. `plane+gripper` (the plane is always in play).",
         },
-        ColumnSpec { name: "k", kind: U32, unit: "", doc: "The grasp set: 0 for every grasp (before clustering), else the k cluster representatives." },
+        ColumnSpec { name: "k", kind: U32, unit: "", doc: "The grasp set: 0 for every grasp (before clustering), else the k cluster representatives and the coverage representatives of k." },
         ColumnSpec { name: "grid_i", kind: U32, unit: "", doc: "Task grid square index along world x (0 at `cell.grid.origin`)." },
         ColumnSpec { name: "grid_j", kind: U32, unit: "", doc: "Task grid square index along world y." },
         ColumnSpec { name: "x", kind: F64, unit: "m", doc: "World x of the task position: the square's centre (start and goal alike)." },

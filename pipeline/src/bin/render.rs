@@ -214,7 +214,8 @@ fn read_checked_grasps(object: &LoadedObject, data: &Path) -> anyhow::Result<Vec
     Ok(grasps)
 }
 
-/// The representatives of clustering `k`, or `None` when there is no clusters artifact or no such k.
+/// The grasp set of clustering `k` (representatives and coverage representatives), or `None`
+/// when there is no clusters artifact or no such k.
 fn representatives(data: &Path, grasps: &[Grasp], k: u32) -> anyhow::Result<Option<Vec<Grasp>>> {
     let path = data.join(CLUSTERS.file_name());
     if !path.exists() {
@@ -222,7 +223,7 @@ fn representatives(data: &Path, grasps: &[Grasp], k: u32) -> anyhow::Result<Opti
     }
     let (clusterings, _) = read_clusters(&path, grasps.len())?;
     Ok(clusterings.iter().find(|c| c.k == k).map(|c| {
-        c.representatives
+        c.grasp_set()
             .iter()
             .map(|&g| grasps[g as usize].clone())
             .collect()

@@ -36,6 +36,7 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
             k: c.k as u32,
             cluster: c.assignment,
             representatives: c.representative.iter().map(|&r| r as u32).collect(),
+            coverage: Vec::new(),
             distance_to_centre: c.distance_to_centre,
         })
         .collect();

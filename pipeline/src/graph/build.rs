@@ -70,9 +70,10 @@ pub fn station_nodes(placements: &[PlacementRow], reach: &[ReachRow]) -> (Vec<No
 
 /// The graphs for k = 0 (every grasp) and every stored clustering.
 ///
-/// A node is in the graph of k unless it is a gripper placement whose fixed grasp is not a
-/// representative for k. An edge joins two nodes of the graph when at least one grasp of the
-/// k set is feasible at both.
+/// The grasp set of k is its representatives and coverage representatives
+/// ([`StoredClustering::grasp_set`]), for the robot and for the fixed gripper alike. A node is in
+/// the graph of k unless it is a gripper placement whose fixed grasp is not in the set. An edge
+/// joins two nodes of the graph when at least one grasp of the k set is feasible at both.
 pub fn build_graphs(
     placements: &[PlacementRow],
     grasp_count: usize,
@@ -82,10 +83,8 @@ pub fn build_graphs(
 ) -> Vec<KGraph> {
     let mut sets: Vec<(u32, Vec<bool>)> = vec![(0, vec![true; grasp_count])];
     for c in clusterings {
-        let mut member = vec![false; grasp_count];
-        for &g in &c.representatives {
-            member[g as usize] = true;
-        }
+        let mut member = c.member_mask();
+        member.resize(grasp_count, false);
         sets.push((c.k, member));
     }
     // Nodes where each grasp is feasible, ascending.
@@ -194,19 +193,28 @@ mod tests {
                 }
             }
         }
-        let clusterings = vec![StoredClustering {
+        let k2 = StoredClustering {
             k: 2,
             cluster: vec![0, 0, 1, 1, 1, 0],
             representatives: vec![0, 4],
+            coverage: Vec::new(),
             distance_to_centre: vec![0.0; 6],
-        }];
-        let graphs = build_graphs(&placements, 6, &clusterings, &nodes, &feasible);
-        assert_eq!(graphs.len(), 2);
+        };
+        // The same clustering with grasps 1 and 3 as coverage representatives.
+        let covered = StoredClustering { k: 3, coverage: vec![1, 3], ..k2.clone() };
+        let graphs = build_graphs(&placements, 6, &[k2, covered], &nodes, &feasible);
+        assert_eq!(graphs.len(), 3);
         assert_eq!(graphs[0].nodes, vec![0, 1, 2, 3, 4]);
         assert_eq!(graphs[0].edges, brute(5, &[true; 5], &[true; 6], &feasible));
         // k = 2: representatives 0 and 4; the gripper placement holding grasp 3 drops out.
         assert_eq!(graphs[1].nodes, vec![0, 1, 2, 3]);
         let member = [true, false, false, false, true, false];
         assert_eq!(graphs[1].edges, brute(5, &[true, true, true, true, false], &member, &feasible));
+        // With coverage: grasps 1 and 3 are in the set for the robot, and grasp 3 brings its
+        // gripper placement back.
+        assert_eq!(graphs[2].nodes, vec![0, 1, 2, 3, 4]);
+        let member = [true, true, false, true, true, false];
+        assert_eq!(graphs[2].edges, brute(5, &[true; 5], &member, &feasible));
+        assert_ne!(graphs[2].edges, graphs[1].edges);
     }
 }

@@ -95,10 +95,12 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
         g.execute(params![oid, i as i64, p[0], p[1], p[2], q[0], q[1], q[2], q[3], gr.jaw_width, gr.quality, gr.family.name()])?;
     }
     let mut c = tx.prepare("INSERT INTO cluster_members VALUES (?1, ?2, ?3, ?4, ?5)")?;
+    // `representative` = 1 marks the grasp set of k (the planner's `k_grasps`): the nearest
+    // representatives and the coverage representatives alike (clusters.parquet tells them apart).
     for cl in &o.clusterings {
+        let member = cl.member_mask();
         for (gid, &cluster) in cl.cluster.iter().enumerate() {
-            let rep = cl.representatives[cluster as usize] == gid as u32;
-            c.execute(params![oid, cl.k, gid as i64, cluster, rep as i64])?;
+            c.execute(params![oid, cl.k, gid as i64, cluster, member[gid] as i64])?;
         }
     }
     let mut p = tx.prepare("INSERT INTO placements VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)")?;
