@@ -2,7 +2,7 @@
 # (the manifest, the meshes, the cell files, an upstream stage's artifacts, or the code) changed,
 # so a second `make all` does no work. A stage whose binary does not exist yet says so and fails.
 #
-#   make all         assets, grasps, clusters, placements, reach, graph, experiment (embedded default)
+#   make all         assets, grasps, placements, clusters, reach, graph, experiment (embedded default)
 #   make test        the whole test suite
 #   make bench       the benchmarks (release build, fixed inputs)
 #   make demo        plan one task with the query CLI
@@ -15,7 +15,7 @@ MANIFEST ?= assets/objects.toml
 CELL     ?= assets/cells/default.toml
 BIN      := $(or $(CARGO_TARGET_DIR),target)/release
 
-STAGES   := grasps clusters placements reach graph experiment
+STAGES   := grasps placements clusters reach graph experiment
 CODE     := Cargo.toml Cargo.lock $(shell find pipeline query -name '*.rs' -o -name Cargo.toml 2>/dev/null)
 CELLS    := $(CELL) $(wildcard assets/robots/*.toml assets/grippers/*.toml)
 MESHES   := $(wildcard assets/objects/*.stl assets/objects/*.obj)
@@ -47,20 +47,22 @@ grasps: $(call STAMP,grasps)
 $(call STAMP,grasps): $(CODE) $(MANIFEST) $(MESHES) $(CELLS)
 	$(call run_stage,grasps,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA))
 
-clusters: $(call STAMP,clusters)
-$(call STAMP,clusters): $(call STAMP,grasps)
-	$(call run_stage,clusters,--manifest $(MANIFEST) --data $(DATA))
-
+# Placements and reach are computed for every grasp; clusters needs the plane placements' usable
+# grasps (its coverage representatives), and the graph selects each k's grasp set.
 placements: $(call STAMP,placements)
-$(call STAMP,placements): $(call STAMP,clusters)
+$(call STAMP,placements): $(call STAMP,grasps)
 	$(call run_stage,placements,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA))
+
+clusters: $(call STAMP,clusters)
+$(call STAMP,clusters): $(call STAMP,placements)
+	$(call run_stage,clusters,--manifest $(MANIFEST) --data $(DATA))
 
 reach: $(call STAMP,reach)
 $(call STAMP,reach): $(call STAMP,placements)
 	$(call run_stage,reach,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA))
 
 graph: $(call STAMP,graph)
-$(call STAMP,graph): $(call STAMP,reach)
+$(call STAMP,graph): $(call STAMP,reach) $(call STAMP,clusters)
 	$(call run_stage,graph,--manifest $(MANIFEST) --cell $(CELL) --data $(DATA) --out $(DATA)/regrasp.sqlite)
 
 # The PNG figures need a TrueType font (DejaVu, part of this machine kind's image); install it from

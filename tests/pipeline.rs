@@ -12,19 +12,76 @@ fn args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
     COMMON.iter().copied().chain(extra.iter().copied()).collect()
 }
 
+/// The usable grasps of each plane placement, from the placements artifacts under `dir`.
+fn plane_usable(dir: &std::path::Path, grasp_count: usize) -> Vec<(u32, std::collections::BTreeSet<u32>)> {
+    use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements};
+    let (placements, _) = read_placements(&dir.join("placements.parquet"), grasp_count).unwrap();
+    let (pairs, _) = read_placement_grasps(&dir.join("placement_grasps.parquet"), placements.len(), grasp_count).unwrap();
+    (0..placements.len() as u32)
+        .filter(|&p| placements[p as usize].support == regrasp_query::support::Support::Plane)
+        .map(|p| (p, pairs.iter().filter(|(q, _)| q.0 == p).map(|(_, g)| g.0).collect()))
+        .collect()
+}
+
 #[test]
-fn grasps_then_clusters_write_readable_artifacts() {
+fn grasps_placements_then_clusters_write_readable_artifacts_that_cover_every_resting_pose() {
     let ws = workspace();
-    let out = run_ok("grasps", &args(&["--only", "el", "--cell", "assets/cells/default.toml"]), ws.path());
+    let only = ["--only", "el", "--cell", "assets/cells/default.toml"];
+    let out = run_ok("grasps", &args(&only), ws.path());
     assert!(out.contains("el"), "{out}");
-    let (grasps, prov) = read_grasps(&ws.path().join("data/el/grasps.parquet")).unwrap();
+    let dir = ws.path().join("data/el");
+    let (grasps, prov) = read_grasps(&dir.join("grasps.parquet")).unwrap();
     assert!(grasps.len() > 100, "{} grasps on the L", grasps.len());
     assert_eq!(prov.object, "el");
-    run_ok("clusters", &args(&["--only", "el", "--ks", "4,24"]), ws.path());
-    let (clusterings, cprov) = read_clusters(&ws.path().join("data/el/clusters.parquet"), grasps.len()).unwrap();
+    // Clusters needs the placements first, and says so.
+    let early = run("clusters", &args(&["--only", "el"]), ws.path());
+    let err = String::from_utf8_lossy(&early.stderr);
+    assert_eq!(early.status.code(), Some(1), "{err}");
+    assert!(err.contains("placements.parquet") && err.contains("make placements"), "{err}");
+    run_ok("placements", &args(&[&only[..], &["--param", "pin_azimuth_step=45"]].concat()), ws.path());
+    let summary = run_ok("clusters", &args(&["--only", "el", "--ks", "4,24"]), ws.path());
+    let (clusterings, cprov) = read_clusters(&dir.join("clusters.parquet"), grasps.len()).unwrap();
     assert_eq!(clusterings.iter().map(|c| c.k).collect::<Vec<_>>(), vec![4, 24]);
     assert_eq!(clusterings[1].representatives.len(), 24);
     assert_eq!(cprov.upstream["grasps"], prov.digest());
+    assert!(cprov.upstream.contains_key("placements") && cprov.upstream.contains_key("placement_grasps"));
+    assert_eq!(cprov.params["coverage_min"], "3");
+    // Every plane placement keeps min(3, its usable count) usable grasps in the set of each k,
+    // and the summary counts the extras.
+    let usable = plane_usable(&dir, grasps.len());
+    assert!(usable.iter().any(|(_, u)| u.len() >= 3), "{usable:?}");
+    for c in &clusterings {
+        let set: std::collections::BTreeSet<u32> = c.grasp_set().into_iter().collect();
+        for (p, u) in &usable {
+            let kept = u.intersection(&set).count();
+            assert!(kept >= u.len().min(3), "k = {}: plane placement {p} keeps {kept} of {}", c.k, u.len());
+        }
+        assert!(summary.contains(&format!("{}: {}+{}", c.k, c.representatives.len(), c.coverage.len())), "{summary}");
+    }
+    assert!(clusterings[0].coverage.len() > 0, "k = 4 cannot cover every resting pose of the L with 4 grasps");
+    // Coverage off: the same clustering, no extras.
+    run_ok("clusters", &args(&["--only", "el", "--ks", "4,24", "--coverage-min", "0"]), ws.path());
+    let (off, oprov) = read_clusters(&dir.join("clusters.parquet"), grasps.len()).unwrap();
+    assert_eq!(oprov.params["coverage_min"], "0");
+    for (a, b) in off.iter().zip(&clusterings) {
+        assert!(a.coverage.is_empty());
+        assert_eq!((&a.cluster, &a.representatives), (&b.cluster, &b.representatives), "k = {}", a.k);
+    }
+}
+
+#[test]
+fn clusters_refuse_placements_made_from_other_grasps() {
+    let ws = workspace();
+    run_ok("grasps", &args(&["--only", "el"]), ws.path());
+    run_ok("placements", &args(&["--only", "el", "--param", "pin_azimuth_step=45"]), ws.path());
+    // A new grasps artifact (another seed; the L has no curved surface, so the same grasps): the
+    // placements were made from another one.
+    run_ok("grasps", &args(&["--only", "el", "--param", "seed=2"]), ws.path());
+    let out = run("clusters", &args(&["--only", "el"]), ws.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("placements.parquet") && err.contains("stale") && err.contains("grasps"), "{err}");
+    assert!(!ws.path().join("data/el/clusters.parquet").exists(), "nothing written for the stale object");
 }
 
 #[test]
@@ -47,6 +104,7 @@ fn grasps_are_the_same_bytes_whatever_the_thread_count() {
 fn clusters_refuse_grasps_made_from_another_mesh() {
     let ws = workspace();
     run_ok("grasps", &args(&["--only", "el"]), ws.path());
+    run_ok("placements", &args(&["--only", "el", "--param", "pin_azimuth_step=45"]), ws.path());
     // The part changes after its grasps were computed: scale every float of the STL by 1.1 (the
     // normals too; the loader ignores the stored normals, so only the geometry matters).
     let stl = ws.path().join("assets/objects/el.stl");
@@ -103,9 +161,9 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     let ws = workspace();
     let only = ["--only", "el", "--cell", "assets/cells/default.toml"];
     run_ok("grasps", &args(&only), ws.path());
-    run_ok("clusters", &args(&["--only", "el", "--ks", "8,24"]), ws.path());
     // A coarser pin search and fewer rotation samples keep the test to seconds.
     run_ok("placements", &args(&[&only[..], &["--param", "pin_azimuth_step=45"]].concat()), ws.path());
+    run_ok("clusters", &args(&["--only", "el", "--ks", "8,24"]), ws.path());
     run_ok("reach", &args(&[&only[..], &["--param", "yaw_samples=4", "--param", "azimuth_samples=2"]].concat()), ws.path());
     let out = run_ok("graph", &args(&[&only[..], &["--out", "data/regrasp.sqlite"]].concat()), ws.path());
     assert!(out.contains("wrote data/regrasp.sqlite"), "{out}");
@@ -120,10 +178,11 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     let (placements, _) = read_placements(&dir.join("placements.parquet"), grasps.len()).unwrap();
     let (reach, _) = read_reach(&dir.join("reach.parquet"), placements.len(), grasps.len(), false).unwrap();
     let k24 = clusters.iter().find(|c| c.k == 24).unwrap();
-    let rep: std::collections::BTreeSet<u32> = k24.representatives.iter().copied().collect();
+    // The grasp set of k: the representatives and the coverage representatives.
+    let rep: std::collections::BTreeSet<u32> = k24.representatives.iter().chain(&k24.coverage).copied().collect();
     use regrasp_query::support::Support;
     // Nodes of the k = 24 graph with the plane and the gripper: (placement, sample) pairs at the
-    // station with a usable grasp, gripper ones only when their fixed grasp represents its cluster.
+    // station with a usable grasp, gripper ones only when their fixed grasp is in the set.
     let mut feasible: std::collections::BTreeMap<(u32, u32), std::collections::BTreeSet<u32>> = Default::default();
     let mut nodes = std::collections::BTreeSet::new();
     for r in &reach {

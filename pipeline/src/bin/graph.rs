@@ -124,15 +124,17 @@ fn load(
 
     let (grasps, gp) = read_grasps(&path(GRASPS.name))?;
     check_mesh(&object, &path(GRASPS.name), &gp)?;
-    let (clusterings, cp) = read_clusters(&path(CLUSTERS.name), grasps.len())?;
-    check_mesh(&object, &path(CLUSTERS.name), &cp)?;
-    check_upstream(&path(CLUSTERS.name), &cp, GRASPS.name, &gp.digest())?;
     let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len())?;
     check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
     check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
     let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
     check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
     check_upstream(&path(PLACEMENT_GRASPS.name), &up, PLACEMENTS.name, &pp.digest())?;
+    // The coverage representatives were chosen from these placements' usable grasps.
+    let (clusterings, cp) = read_clusters(&path(CLUSTERS.name), grasps.len())?;
+    check_mesh(&object, &path(CLUSTERS.name), &cp)?;
+    check_upstream(&path(CLUSTERS.name), &cp, GRASPS.name, &gp.digest())?;
+    check_upstream(&path(CLUSTERS.name), &cp, PLACEMENT_GRASPS.name, &up.digest())?;
     let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len(), false)?;
     check_mesh(&object, &path(REACH.name), &rp)?;
     check_upstream(&path(REACH.name), &rp, PLACEMENTS.name, &pp.digest())?;

@@ -2,8 +2,9 @@
 //! the station, and the robot grasps usable at each, to `<data>/<object>/placements.parquet` and
 //! `placement_grasps.parquet`.
 //!
-//! Gripper placements and usable grasps are computed for every grasp (the graph stage keeps, for
-//! each k, the representatives). Exit codes: 0 all objects done; 1 an object failed (reported; the
+//! Gripper placements and usable grasps are computed for every grasp (the clusters stage, which
+//! runs next, covers the plane placements' usable grasps; the graph stage keeps, for each k, its
+//! grasp set). Exit codes: 0 all objects done; 1 an object failed (reported; the
 //! others are still written); 2 bad arguments or configuration.
 
 use anyhow::Context;
