@@ -82,12 +82,13 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let path = |name: &str| dir.join(format!("{name}.parquet"));
         let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
         check_mesh(&object, &path(GRASPS.name), &gp)?;
+        let first = |name: &str| format!("{}: cannot read it; run `make placements` first", path(name).display());
         let (placements, pp) =
-            read_placements(&path(PLACEMENTS.name), grasps.len()).context("run `make placements` first")?;
+            read_placements(&path(PLACEMENTS.name), grasps.len()).with_context(|| first(PLACEMENTS.name))?;
         check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
         check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
         let (pairs, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())
-            .context("run `make placements` first")?;
+            .with_context(|| first(PLACEMENT_GRASPS.name))?;
         check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
         check_upstream(&path(PLACEMENT_GRASPS.name), &up, PLACEMENTS.name, &pp.digest())?;
         // The usable grasps of each plane placement, in placement id order.
