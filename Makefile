@@ -83,7 +83,7 @@ demo: $(call STAMP,graph)
 	$(BIN)/query plan --db $(DATA)/regrasp.sqlite --cell $(CELL) --object el --supports plane,gripper \
 	  --k 24 --start 2,0.5,0.0,0.0 --goal 3,0.5,0.0,1.57 --pretty || test $$? -eq 2
 
-# Pictures under $(DATA)/render/<object>/: grasps, the k = 24 representatives (once clustered) and
+# Pictures under $(DATA)/render/<object>/: grasps, the k = 24 grasp set (once clustered) and
 # the placements on each support (once placed). Cheap, so it always reruns.
 render: $(call STAMP,grasps)
 	$(CARGO) build --release -p regrasp-pipeline --bin render

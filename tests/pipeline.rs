@@ -70,6 +70,30 @@ fn grasps_placements_then_clusters_write_readable_artifacts_that_cover_every_res
 }
 
 #[test]
+fn the_clusters_summary_names_the_plane_placements_no_grasp_serves() {
+    let ws = workspace();
+    // The screw lying on its side: its shank is too low for the pads (issue 13), today.
+    run_ok("grasps", &args(&["--only", "screw"]), ws.path());
+    run_ok("placements", &args(&["--only", "screw", "--param", "pin_azimuth_step=45"]), ws.path());
+    let summary = run_ok("clusters", &args(&["--only", "screw", "--ks", "24"]), ws.path());
+    let dir = ws.path().join("data/screw");
+    let (grasps, _) = read_grasps(&dir.join("grasps.parquet")).unwrap();
+    let usable = plane_usable(&dir, grasps.len());
+    let none: Vec<String> = usable.iter().filter(|(_, u)| u.is_empty()).map(|(p, _)| p.to_string()).collect();
+    let expected = if none.is_empty() {
+        "every plane placement has a usable grasp".to_string()
+    } else {
+        format!(
+            "{} of {} plane placements have no usable grasp even with every grasp (placement {})",
+            none.len(),
+            usable.len(),
+            none.join(", ")
+        )
+    };
+    assert!(summary.contains(&expected), "expected `{expected}` in:\n{summary}");
+}
+
+#[test]
 fn clusters_refuse_placements_made_from_other_grasps() {
     let ws = workspace();
     run_ok("grasps", &args(&["--only", "el"]), ws.path());

@@ -1,7 +1,8 @@
 //! `render`: pictures of the pipeline's artifacts, headless, to `<out>/<object>/`.
 //!
 //! - `render grasps`: `grasps.png` (every grasp's contact line and approach axis, coloured by
-//!   family), `representatives_k<k>.png` (the k representatives together) and
+//!   family), `representatives_k<k>.png` (the grasp set of k: representatives and coverage
+//!   representatives, together) and
 //!   `representatives_k<k>_sheet.png` (one panel each), when `clusters.parquet` holds that k.
 //! - `render placements`: `placements_<support>.png`, a sheet of panels per support.
 //! - `render plan --plan FILE --object NAME`: `plan_keyframes.png` and `plan.glb` from a plan in

@@ -117,7 +117,8 @@ pub fn grasps_picture(
     )
 }
 
-/// The representatives picture (k grippers), labelled with the object's name and k.
+/// The picture of a grasp set (one gripper each: a k's representatives and coverage
+/// representatives), labelled with the object's name and the set's size.
 pub fn representatives_picture(
     name: &str,
     mesh: &Mesh,
@@ -127,7 +128,7 @@ pub fn representatives_picture(
     height: u32,
 ) -> Result<Image, RenderError> {
     let scene = representatives_scene(mesh, representatives, gripper);
-    let label = format!("{name}: k = {} representatives", representatives.len());
+    let label = format!("{name}: {} grasps of the k set", representatives.len());
     render_framed(
         &scene,
         &scene_points(&scene, name)?,
