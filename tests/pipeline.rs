@@ -262,4 +262,12 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     } else {
         assert!(json["reason"].is_string(), "{json}");
     }
+
+    // New placements: the coverage representatives were chosen from the old ones, so the graph
+    // refuses the clusters (and keeps the old database).
+    run_ok("placements", &args(&[&only[..], &["--param", "pin_azimuth_step=60"]].concat()), ws.path());
+    let out = run("graph", &args(&[&only[..], &["--out", "data/regrasp.sqlite"]].concat()), ws.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("clusters.parquet") && err.contains("stale") && err.contains("placement_grasps"), "{err}");
 }
