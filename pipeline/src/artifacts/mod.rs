@@ -26,4 +26,4 @@ pub fn object_dir(data: &Path, object: &str) -> PathBuf {
 
 /// Every artifact schema, in pipeline order.
 pub const ALL_SCHEMAS: &[&Schema] =
-    &[&grasps::GRASPS, &clusters::CLUSTERS, &placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &reach::REACH, &results::TRIALS];
+    &[&grasps::GRASPS, &placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &clusters::CLUSTERS, &reach::REACH, &results::TRIALS];
