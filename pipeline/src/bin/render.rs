@@ -49,7 +49,7 @@ struct Args {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Every grasp as a contact line, and the k representatives as grippers.
+    /// Every grasp as a contact line, and the grasp set of k (representatives and coverage) as grippers.
     Grasps(Options),
     /// The placements on each support, a sheet of panels per support.
     Placements(Options),

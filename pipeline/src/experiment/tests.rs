@@ -217,3 +217,31 @@ fn build_times_cover_each_support_and_add_up_per_set() {
     assert!(supports.windows(2).all(|w| w[0] <= w[1]), "{supports:?}");
     assert_eq!(supports.iter().filter(|s| **s == Support::Gripper).count(), gripper.placements);
 }
+
+#[test]
+fn the_fixture_database_keeps_every_plane_placement_covered_in_the_k_set() {
+    let (_, path) = fixture();
+    let db = rusqlite::Connection::open(path).unwrap();
+    let rows = |sql: &str, k: u32| -> Vec<(i64, i64)> {
+        let mut st = db.prepare(sql).unwrap();
+        st.query_map([k], |r| Ok((r.get(0)?, r.get(1)?))).unwrap().map(Result::unwrap).collect()
+    };
+    // Per plane placement: usable grasps with every grasp, and those in the k set.
+    let sql = "SELECT pg.placement_id, COUNT(kg.grasp_id) FROM placement_grasps pg \
+               LEFT JOIN k_grasps kg ON kg.object_id = pg.object_id AND kg.grasp_id = pg.grasp_id AND kg.k = ?1 \
+               GROUP BY pg.placement_id ORDER BY pg.placement_id";
+    let all = rows(sql, 0);
+    assert!(all.len() >= 4, "{all:?}");
+    let mut k_set = Vec::new();
+    for k in [4, 12] {
+        let kept = rows(sql, k);
+        for ((p, n), (q, m)) in all.iter().zip(&kept) {
+            assert_eq!(p, q);
+            assert!(*m >= (*n).min(3), "k = {k}: plane placement {p} keeps {m} of {n} usable grasps");
+        }
+        let n: i64 = db.query_row("SELECT COUNT(*) FROM k_grasps WHERE k = ?1", [k], |r| r.get(0)).unwrap();
+        k_set.push(n);
+    }
+    // k = 4 cannot cover the bar's resting poses with its 4 nearest representatives alone.
+    assert!(k_set[0] > 4, "k = 4 set of {} grasps: no coverage representative", k_set[0]);
+}

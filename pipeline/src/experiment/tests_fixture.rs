@@ -1,12 +1,14 @@
 //! A small regrasp database made by the pipeline's own code: a 3 x 3 x 12 cm bar, its grasps
 //! (thinned to a few dozen), two clusterings, placements on the three supports, reach at the
 //! station and the graph, written with the graph stage's SQLite writer (through
-//! `experiment::build`, the same code that times the build per support).
+//! `experiment::build`, the same code that times the build per support). The clusterings carry
+//! the coverage representatives the clusters stage would add.
 
 use super::build::{build_object, ObjectBuild};
 use crate::artifacts::clusters::StoredClustering;
-use crate::clusters::{cluster_grasps, ClusterParams};
-use crate::graph::write_database;
+use crate::clusters::{cluster_grasps, cover_placements, ClusterParams};
+use crate::graph::{write_database, ObjectGraph};
+use regrasp_query::support::Support;
 use crate::grasps::{plan_grasps, GraspParams};
 use crate::mesh::{tests_support::box_mesh, validate};
 use regrasp_query::cell::Cell;
@@ -29,18 +31,35 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
     let grasps: Vec<_> = all.into_iter().step_by(step).collect();
     let poses: Vec<_> = grasps.iter().map(|g| g.object_t_tcp).collect();
     let (lo, hi) = solid.mesh.aabb();
-    let clusterings: Vec<StoredClustering> = cluster_grasps(&poses, (hi - lo).norm(), &[4, 12], &ClusterParams::default())
-        .unwrap()
-        .into_iter()
-        .map(|c| StoredClustering {
-            k: c.k as u32,
-            cluster: c.assignment,
-            representatives: c.representative.iter().map(|&r| r as u32).collect(),
-            coverage: Vec::new(),
-            distance_to_centre: c.distance_to_centre,
-        })
+    let params = ClusterParams::default();
+    let clusters = cluster_grasps(&poses, (hi - lo).norm(), &[4, 12], &params).unwrap();
+    let stored = |coverage: &dyn Fn(usize) -> Vec<u32>| -> Vec<StoredClustering> {
+        clusters
+            .iter()
+            .enumerate()
+            .map(|(i, c)| StoredClustering {
+                k: c.k as u32,
+                cluster: c.assignment.clone(),
+                representatives: c.representative.iter().map(|&r| r as u32).collect(),
+                coverage: coverage(i),
+                distance_to_centre: c.distance_to_centre.clone(),
+            })
+            .collect()
+    };
+    let plain = build_object(&cell, "bar", "fixture", &solid, &grasps, &stored(&|_| Vec::new())).unwrap();
+    // The coverage representatives, as the clusters stage adds them from the plane placements'
+    // usable grasps (placements and reach do not depend on the clustering).
+    let g = plain.graph;
+    let plane: Vec<u32> = (0..g.placements.len() as u32).filter(|&p| g.placements[p as usize].support == Support::Plane).collect();
+    let usable: Vec<Vec<usize>> = plane
+        .iter()
+        .map(|&p| g.placement_grasps.iter().filter(|(q, _)| q.0 == p).map(|(_, h)| h.0 as usize).collect())
         .collect();
-    let build = build_object(&cell, "bar", "fixture", &solid, &grasps, &clusterings).unwrap();
+    let extras = |i: usize| cover_placements(&clusters[i], &usable, params.coverage_min).extras.iter().map(|&e| e as u32).collect();
+    let graph = ObjectGraph::assemble(
+        g.name, g.mesh_sha256, g.aabb, g.volume, g.com, g.grasps, stored(&extras), g.placements, g.placement_grasps, g.reach,
+    );
+    let build = ObjectBuild { times: plain.times, graph };
     let path = dir.join("regrasp.sqlite");
     write_database(&path, std::slice::from_ref(&build.graph), &BTreeMap::new()).unwrap();
     (path, build)
