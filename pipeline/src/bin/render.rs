@@ -1,7 +1,8 @@
 //! `render`: pictures of the pipeline's artifacts, headless, to `<out>/<object>/`.
 //!
 //! - `render grasps`: `grasps.png` (every grasp's contact line and approach axis, coloured by
-//!   family), `representatives_k<k>.png` (the k representatives together) and
+//!   family), `representatives_k<k>.png` (the grasp set of k: representatives and coverage
+//!   representatives, together) and
 //!   `representatives_k<k>_sheet.png` (one panel each), when `clusters.parquet` holds that k.
 //! - `render placements`: `placements_<support>.png`, a sheet of panels per support.
 //! - `render plan --plan FILE --object NAME`: `plan_keyframes.png` and `plan.glb` from a plan in
@@ -48,7 +49,7 @@ struct Args {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Every grasp as a contact line, and the k representatives as grippers.
+    /// Every grasp as a contact line, and the grasp set of k (representatives and coverage) as grippers.
     Grasps(Options),
     /// The placements on each support, a sheet of panels per support.
     Placements(Options),
@@ -214,7 +215,8 @@ fn read_checked_grasps(object: &LoadedObject, data: &Path) -> anyhow::Result<Vec
     Ok(grasps)
 }
 
-/// The representatives of clustering `k`, or `None` when there is no clusters artifact or no such k.
+/// The grasp set of clustering `k` (representatives and coverage representatives), or `None`
+/// when there is no clusters artifact or no such k.
 fn representatives(data: &Path, grasps: &[Grasp], k: u32) -> anyhow::Result<Option<Vec<Grasp>>> {
     let path = data.join(CLUSTERS.file_name());
     if !path.exists() {
@@ -222,7 +224,7 @@ fn representatives(data: &Path, grasps: &[Grasp], k: u32) -> anyhow::Result<Opti
     }
     let (clusterings, _) = read_clusters(&path, grasps.len())?;
     Ok(clusterings.iter().find(|c| c.k == k).map(|c| {
-        c.representatives
+        c.grasp_set()
             .iter()
             .map(|&g| grasps[g as usize].clone())
             .collect()
