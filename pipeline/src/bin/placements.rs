@@ -58,15 +58,12 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let grasps_path = dir.join(GRASPS.file_name());
         let (grasps, upstream) = read_grasps(&grasps_path).context("run `make grasps` first")?;
         check_mesh(&object, &grasps_path, &upstream)?;
-        let refs: Vec<GraspRef> = grasps
-            .iter()
-            .enumerate()
-            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
-            .collect();
+        let refs = GraspRef::all(&grasps);
+        let fixed = GraspRef::fixed_holds(&grasps);
         let part = Part::new(&object.solid.mesh, &object.solid.mass, &params)?;
         let (mut all, _) = plane_placements(&part, &params);
         let (pin, _) = pin_placements(&part, &cell.station, &params);
-        let (gripper, _) = gripper_placements(&part, &cell, &refs, &params)?;
+        let (gripper, _) = gripper_placements(&part, &cell, &fixed, &params)?;
         all.extend(pin);
         all.extend(gripper);
         let (usable, _) = usable_grasps(&cell, &all, &refs, &params)?;
@@ -108,6 +105,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             &placement_grasps_table(&entry.name, &pairs),
             &pg_provenance,
         )?;
+        let unpickable = unpickable_lines(&all, &pairs, &object.solid.mesh.vertices, &grasps);
         let count = |s: Support| rows.iter().filter(|r| r.support == s).count();
         let usable_at = |s: Support| pairs.iter().filter(|(p, _)| rows[p.0 as usize].support == s).count();
         Ok(format!(
@@ -118,7 +116,32 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             usable_at(Support::Plane),
             usable_at(Support::Pin),
             usable_at(Support::Gripper)
-        ))
+        ) + &unpickable)
     });
     Ok(report.exit_code() as u8)
+}
+
+/// One line per plane placement without a usable grasp, saying why from the geometry (empty when
+/// every resting pose can be picked).
+fn unpickable_lines(
+    all: &[regrasp_pipeline::placements::Placement],
+    pairs: &[(PlacementId, GraspId)],
+    vertices: &[regrasp_query::math::Point3],
+    grasps: &[regrasp_pipeline::grasps::Grasp],
+) -> String {
+    use regrasp_pipeline::placements::unpickable::why_unpickable;
+    let lines: Vec<_> = grasps
+        .iter()
+        .map(|g| {
+            let mid = regrasp_query::math::Point3::from((g.contacts[0].coords + g.contacts[1].coords) * 0.5);
+            (mid, (g.contacts[1] - g.contacts[0]).normalize())
+        })
+        .collect();
+    let mut out = String::new();
+    for (i, p) in all.iter().enumerate().filter(|(_, p)| p.support == Support::Plane) {
+        if !pairs.iter().any(|(q, _)| q.0 as usize == i) {
+            out += &format!("\n    unpickable: {}", why_unpickable(i as u32, p, vertices, &lines));
+        }
+    }
+    out
 }

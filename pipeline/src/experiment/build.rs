@@ -130,7 +130,8 @@ struct Kept {
 fn run(cell: &Cell, name: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering], kept: &mut Option<Kept>) -> Result<BuildTimes, BuildError> {
     let pp = PlacementParams::default();
     let rp = ReachParams::default();
-    let refs: Vec<GraspRef> = grasps.iter().enumerate().map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();
+    let refs = GraspRef::all(grasps);
+    let fixed = GraspRef::fixed_holds(grasps);
     let reach_grasps: Vec<ReachGrasp> = grasps.iter().map(|g| ReachGrasp { object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();
     let t = Instant::now();
     let part = Part::new(&solid.mesh, &solid.mass, &pp)?;
@@ -145,7 +146,7 @@ fn run(cell: &Cell, name: &str, solid: &Validated, grasps: &[Grasp], clusterings
         let placed: Vec<Placement> = match s {
             Support::Plane => plane_placements(&part, &pp).0,
             Support::Pin => pin_placements(&part, &cell.station, &pp).0,
-            Support::Gripper => gripper_placements(&part, cell, &refs, &pp)?.0,
+            Support::Gripper => gripper_placements(&part, cell, &fixed, &pp)?.0,
         };
         b.placements_s = part_s + secs(t);
         let t = Instant::now();

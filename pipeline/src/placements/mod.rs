@@ -6,7 +6,7 @@
 //! - **pin** ([`pin_placements`]): the part stands on one hull edge on the table and leans
 //!   against the vertical pin; kept when static equilibrium holds with every contact force inside
 //!   its linearised friction cone, also with both friction coefficients divided by a safety factor.
-//! - **gripper** ([`gripper_placements`]): every grasp of the fixed gripper whose held part clears
+//! - **gripper** ([`gripper_placements`]): every grasp of the fixed gripper (held at the pads' centre, [`GraspRef::fixed_holds`]) whose held part clears
 //!   the table and the gripper's base and mount.
 //! - **usable grasps** ([`usable_grasps`]): for each placement, the robot grasps whose gripper,
 //!   closed on the part and open along its approach, hits neither the table nor the support.
@@ -60,6 +60,26 @@ pub struct GraspRef {
     pub object_t_tcp: Pose,
     /// Pad-to-pad distance when the pads touch the part, m.
     pub jaw_width: Real,
+}
+
+impl GraspRef {
+    /// The references of a part's grasps, ids in order: the robot's grasps at every placement.
+    pub fn all(grasps: &[crate::grasps::Grasp]) -> Vec<GraspRef> {
+        grasps
+            .iter()
+            .enumerate()
+            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
+            .collect()
+    }
+
+    /// The grasps the fixed gripper holds the part with: those whose contacts sit at the pads'
+    /// centre. Held 0.25 m above the table, the part needs no fingertip hold, which would give the
+    /// same closing lines with less pad on the part and a longer lever for its weight; and since
+    /// every fixed grasp is a placement paired with every robot grasp, holding at every depth would
+    /// multiply the gripper support's pairs by the number of depths.
+    pub fn fixed_holds(grasps: &[crate::grasps::Grasp]) -> Vec<GraspRef> {
+        GraspRef::all(grasps).into_iter().filter(|r| grasps[r.id.0 as usize].contact_depth == 0.0).collect()
+    }
 }
 
 /// Where a placement comes from, with what is specific to its support.
