@@ -27,16 +27,20 @@ fn main() {
     params.validate().unwrap_or_else(|e| panic!("{e}"));
     println!("params: {:?}", params.describe());
     let mut objects: Vec<(String, Mesh)> = Vec::new();
-    match Manifest::from_file(&root.join("assets/objects.toml")) {
-        Ok(manifest) => {
-            for entry in manifest.objects() {
-                match load_mesh(&entry.mesh_path, entry.unit) {
-                    Ok(v) => objects.push((entry.name.clone(), v.mesh)),
-                    Err(e) => println!("{}: skipped: {e}", entry.name),
+    // The eight objects count towards the total; the catalogue's parts are listed after them
+    // (tagged "(catalogue)") and timed apart.
+    for (file, tag) in [("assets/objects.toml", ""), ("assets/catalogue.toml", " (catalogue)")] {
+        match Manifest::from_file(&root.join(file)) {
+            Ok(manifest) => {
+                for entry in manifest.objects() {
+                    match load_mesh(&entry.mesh_path, entry.unit) {
+                        Ok(v) => objects.push((format!("{}{tag}", entry.name), v.mesh)),
+                        Err(e) => println!("{}: skipped: {e}", entry.name),
+                    }
                 }
             }
+            Err(e) => println!("no manifest {file} ({e})"),
         }
-        Err(e) => println!("no manifest ({e}); hand-built solids only"),
     }
     let own = [
         ("box 40x50x60 (solids)", solids::cuboid(0.04, 0.05, 0.06)),
@@ -60,7 +64,7 @@ fn main() {
             best = best.min(start.elapsed().as_secs_f64());
             assert_eq!(again.grasps.len(), set.grasps.len(), "deterministic");
         }
-        if !name.contains("(solids)") {
+        if !name.contains("(solids)") && !name.contains("(catalogue)") {
             total_time += best;
         }
         let s = &set.stats;
