@@ -174,3 +174,5 @@ mod tests;
 mod tests_pin;
 #[cfg(test)]
 mod tests_usable;
+#[cfg(test)]
+mod tests_physics;

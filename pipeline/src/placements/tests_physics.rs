@@ -1,0 +1,251 @@
+//! A physics check of the placements, independent of the stage's own stability criteria: the part
+//! is released at rest at its placement pose in a rigid-body simulator (rapier3d, of the parry3d
+//! family; a dev-dependency only) on the table, and against the vertical cylinder of the pin for pin
+//! placements, with the cell's frictions, and is judged after [`SIM_SECONDS`]: it stayed put when
+//! it turned by less than [`MAX_ROTATION_DEG`] and its centre of mass moved less than
+//! [`MAX_DRIFT`].
+//!
+//! The part is a rigid body of uniform density (aluminium) with the mass properties computed from
+//! its mesh by `mesh::MassProperties`. For contact with the table it is its convex hull (on a plane
+//! only the hull can touch: exact), with the pin its real mesh (parry's triangle mesh: the exact
+//! geometry, no convex decomposition that would round its corners). The harness is
+//! validated on controls with known answers: a box on a face stays, a box tipped past its edge
+//! falls, a slab leaning on the pin stays above the ladder's friction angle and slides below it.
+
+use crate::mesh::{MassProperties, Mesh};
+use rapier3d::prelude as rp;
+use regrasp_query::cell::Station;
+use regrasp_query::math::{Pose, Real};
+
+/// Simulated time after release, s.
+pub const SIM_SECONDS: f32 = 2.0;
+/// Time step, s: small enough for centimetre parts (the contact solver's error per step scales
+/// with dt² g, 0.04 mm here).
+pub const DT: f32 = 1.0 / 240.0;
+/// A part that turned by at least this has moved, deg.
+pub const MAX_ROTATION_DEG: f64 = 5.0;
+/// A part whose centre of mass moved by at least this has moved, m.
+pub const MAX_DRIFT: f64 = 0.005;
+/// The parts' density, kg/m³ (aluminium); stability under gravity alone does not depend on it,
+/// only the contact solver's stiffness relative to the weight does.
+pub const DENSITY: f64 = 2700.0;
+
+/// What the simulator did with a released part.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settle {
+    /// Rotation from the release pose to the final one, deg.
+    pub rotation_deg: f64,
+    /// Distance the centre of mass moved, m.
+    pub drift: f64,
+}
+
+impl Settle {
+    /// Stayed put: turned and moved less than the limits.
+    pub fn stayed(&self) -> bool {
+        self.rotation_deg < MAX_ROTATION_DEG && self.drift < MAX_DRIFT
+    }
+}
+
+/// The supports present in the simulated cell.
+#[derive(Clone, Copy, Debug)]
+pub struct World<'a> {
+    /// The station: its table friction always; its pin when `pin` is set.
+    pub station: &'a Station,
+    /// Whether the pin stands at the station origin.
+    pub pin: bool,
+}
+
+/// Releases the part (its mesh, object frame, and mass properties for unit density) at rest at
+/// `station_t_object` and simulates [`SIM_SECONDS`].
+pub fn settle(mesh: &Mesh, mass: &MassProperties, station_t_object: &Pose, world: World) -> Settle {
+    let mut bodies = rp::RigidBodySet::new();
+    let mut colliders = rp::ColliderSet::new();
+    // The table: a thick box whose top is z = 0.
+    colliders.insert(
+        rp::ColliderBuilder::cuboid(1.0, 1.0, 0.05)
+            .translation(rp::vector![0.0, 0.0, -0.05])
+            .friction(world.station.table_friction as f32)
+            .collision_groups(TABLE)
+            .build(),
+    );
+    if world.pin {
+        let pin = &world.station.pin;
+        // rapier's cylinders stand on their y axis: turn it onto z.
+        let up = rp::Isometry::new(
+            rp::vector![0.0, 0.0, (pin.height / 2.0) as f32],
+            rp::vector![std::f32::consts::FRAC_PI_2, 0.0, 0.0],
+        );
+        colliders.insert(
+            rp::ColliderBuilder::cylinder((pin.height / 2.0) as f32, pin.radius as f32)
+                .position(up)
+                .friction(pin.friction as f32)
+                .collision_groups(PIN)
+                .build(),
+        );
+    }
+    let m = (mass.volume * DENSITY) as f32;
+    let com = mass.centre_of_mass.cast::<f32>();
+    let inertia = (mass.inertia * DENSITY).cast::<f32>();
+    let body = bodies.insert(
+        rp::RigidBodyBuilder::dynamic()
+            .pose(station_t_object.cast::<f32>())
+            .additional_mass_properties(rp::MassProperties::with_inertia_matrix(com, m, inertia))
+            .can_sleep(false)
+            .build(),
+    );
+    let vertices: Vec<rp::Point<f32>> = mesh.vertices.iter().map(|p| p.cast::<f32>()).collect();
+    // The part's own coefficient is huge and combined by `Min`, which takes precedence over the
+    // supports' `Average`: the contact's friction is the support's, as the cell gives it.
+    let part = |shape: rp::SharedShape, groups: rp::InteractionGroups| {
+        rp::ColliderBuilder::new(shape)
+            .density(0.0)
+            .friction(1e3)
+            .friction_combine_rule(rp::CoefficientCombineRule::Min)
+            .restitution(0.0)
+            .collision_groups(groups)
+            .build()
+    };
+    // Against the table plane only the convex hull can touch (exact, and cheap: a triangle mesh
+    // against the table tests every triangle every step); against the pin the real surface.
+    let hull = rp::SharedShape::convex_hull(&vertices).expect("the part spans a volume");
+    colliders.insert_with_parent(part(hull, PART_HULL), body, &mut bodies);
+    let surface = rp::SharedShape::trimesh(vertices, mesh.triangles.clone())
+        .expect("the part's mesh is a valid triangle mesh");
+    colliders.insert_with_parent(part(surface, PART_SURFACE), body, &mut bodies);
+    let mut params = rp::IntegrationParameters {
+        dt: DT,
+        // Centimetre parts: tolerances (allowed penetration, prediction distance) scale with it.
+        length_unit: 0.01,
+        ..Default::default()
+    };
+    params.num_solver_iterations = 8;
+    let mut pipeline = rp::PhysicsPipeline::new();
+    let mut islands = rp::IslandManager::new();
+    let mut broad = rp::BroadPhaseBvh::new();
+    let mut narrow = rp::NarrowPhase::new();
+    let mut joints = rp::ImpulseJointSet::new();
+    let mut multibody = rp::MultibodyJointSet::new();
+    let mut ccd = rp::CCDSolver::new();
+    let gravity = rp::vector![0.0, 0.0, -9.81];
+    let start_com = station_t_object * mass.centre_of_mass;
+    let steps = (SIM_SECONDS / DT).round() as usize;
+    let judge = |bodies: &rp::RigidBodySet| {
+        let end: Pose = bodies[body].position().cast::<Real>();
+        Settle {
+            rotation_deg: end.rotation.angle_to(&station_t_object.rotation).to_degrees(),
+            drift: (end * mass.centre_of_mass - start_com).norm(),
+        }
+    };
+    for step in 0..steps {
+        // Judged every 0.1 s: a part that has moved past the limits has not stayed put (it
+        // would not come back to its pose): stop there.
+        if step % 24 == 0 && !judge(&bodies).stayed() {
+            break;
+        }
+        pipeline.step(
+            &gravity,
+            &params,
+            &mut islands,
+            &mut broad,
+            &mut narrow,
+            &mut bodies,
+            &mut colliders,
+            &mut joints,
+            &mut multibody,
+            &mut ccd,
+            &(),
+            &(),
+        );
+    }
+    judge(&bodies)
+}
+
+/// Collision groups: the table meets the part's hull, the pin its surface.
+const TABLE: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_1, rp::Group::GROUP_3);
+const PIN: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_2, rp::Group::GROUP_4);
+const PART_HULL: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_3, rp::Group::GROUP_1);
+const PART_SURFACE: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_4, rp::Group::GROUP_2);
+
+#[cfg(test)]
+mod controls {
+    use super::*;
+    use crate::placements::tests_support::{box_solid, default_cell};
+    use regrasp_query::math::{Vector3, Quat};
+
+    /// The part turned by `rotation`, then lifted so its lowest vertex is on the table.
+    fn on_table(v: &crate::mesh::Validated, rotation: Quat) -> Pose {
+        let lowest = v
+            .mesh
+            .vertices
+            .iter()
+            .map(|p| (rotation * p.coords).z)
+            .fold(Real::INFINITY, Real::min);
+        Pose::from_parts(nalgebra::Translation3::new(0.1, 0.1, -lowest), rotation)
+    }
+
+    #[test]
+    fn a_box_on_a_face_stays_and_a_box_tipped_past_its_edge_falls() {
+        let cell = default_cell();
+        let world = World {
+            station: &cell.station,
+            pin: false,
+        };
+        // 2 x 2 x 6 cm, standing on its 2 x 2 face.
+        let tall = box_solid(0.02, 0.02, 0.06, Vector3::zeros());
+        let up = settle(&tall.mesh, &tall.mass, &on_table(&tall, Quat::identity()), world);
+        assert!(up.stayed(), "upright box: {up:?}");
+        // Lying on its side.
+        let side = Quat::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+        let lying = settle(&tall.mesh, &tall.mass, &on_table(&tall, side), world);
+        assert!(lying.stayed(), "lying box: {lying:?}");
+        // Tipped 25 deg onto its edge: past atan(1/3) = 18.4 deg, the centre of mass is beyond
+        // the edge and it falls over; tipped 12 deg it falls back onto its face (also a move).
+        for deg in [25.0f64, 12.0] {
+            let q = Quat::from_axis_angle(&Vector3::x_axis(), deg.to_radians());
+            let s = settle(&tall.mesh, &tall.mass, &on_table(&tall, q), world);
+            assert!(!s.stayed(), "tipped {deg} deg: {s:?}");
+        }
+    }
+
+    /// A slab (a ladder) standing on its lower edge and leaning with its upper edge on the pin.
+    /// Statics of the ladder with floor friction mu1 and wall friction mu2 (the pin's side, whose
+    /// normal at the contact is horizontal): it holds when tan(a) >= (1 - mu1 mu2) / (2 mu1), a
+    /// the slab's angle from the table; 38.7 deg for the cell's 0.5 and 0.4.
+    fn lean_on_pin(deg: f64) -> Settle {
+        let cell = default_cell();
+        let (l, t, w) = (0.07, 0.004, 0.04);
+        let slab = box_solid(w, t, l, Vector3::zeros());
+        // Lean towards -y: turn about x by (90 - deg), top towards -y.
+        let q = Quat::from_axis_angle(&Vector3::x_axis(), (90.0 - deg).to_radians());
+        let mut pose = on_table(&slab, q);
+        // Slide along y so the vertex farthest towards -y touches the pin placed at the origin.
+        let posed: Vec<_> = slab.mesh.vertices.iter().map(|p| pose * p).collect();
+        let front = posed.iter().map(|p| p.y).fold(Real::INFINITY, Real::min);
+        pose.translation.vector.x -= (pose * slab.mass.centre_of_mass).x;
+        pose.translation.vector.y += -front + cell.station.pin.radius;
+        let top = posed.iter().map(|p| p.z).fold(Real::NEG_INFINITY, Real::max);
+        assert!(top < cell.station.pin.height, "the slab's top edge is below the pin top");
+        settle(
+            &slab.mesh,
+            &slab.mass,
+            &pose,
+            World {
+                station: &cell.station,
+                pin: true,
+            },
+        )
+    }
+
+    #[test]
+    fn a_slab_on_the_pin_stays_above_the_friction_angle_and_slides_below_it() {
+        for deg in [44.0, 55.0, 65.0] {
+            let s = lean_on_pin(deg);
+            assert!(s.stayed(), "{deg} deg: {s:?}");
+        }
+        for deg in [25.0, 30.0, 34.0] {
+            let s = lean_on_pin(deg);
+            assert!(!s.stayed(), "{deg} deg: {s:?}");
+        }
+    }
+}
+
