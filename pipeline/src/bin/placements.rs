@@ -64,8 +64,8 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             .collect();
         let part = Part::new(&object.solid.mesh, &object.solid.mass, &params)?;
         let (mut all, _) = plane_placements(&part, &params);
-        let (pin, _) = pin_placements(&part, &cell.station, &params);
-        let (gripper, _) = gripper_placements(&part, &cell, &refs, &params)?;
+        let (pin, pin_stats) = pin_placements(&part, &cell.station, &params);
+        let (gripper, gripper_stats) = gripper_placements(&part, &cell, &refs, &params)?;
         all.extend(pin);
         all.extend(gripper);
         let (usable, _) = usable_grasps(&cell, &all, &refs, &params)?;
@@ -109,14 +109,28 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         )?;
         let count = |s: Support| rows.iter().filter(|r| r.support == s).count();
         let usable_at = |s: Support| pairs.iter().filter(|(p, _)| rows[p.0 as usize].support == s).count();
+        let (p, g) = (&pin_stats, &gripper_stats);
         Ok(format!(
-            "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}",
+            "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}; \
+             pin candidates {} dropped: no contact {}, rim contact {}, no equilibrium {}, tipping {}, held only by pin friction {}, penetrating {}, duplicates {}; \
+             gripper dropped: table {}, mount {}, slip {}",
             count(Support::Plane),
             count(Support::Pin),
             count(Support::Gripper),
             usable_at(Support::Plane),
             usable_at(Support::Pin),
-            usable_at(Support::Gripper)
+            usable_at(Support::Gripper),
+            p.candidates,
+            p.no_contact,
+            p.rim_contact,
+            p.unstable,
+            p.tipping,
+            p.needs_pin_friction,
+            p.penetrating,
+            p.duplicates,
+            g.rejected_table,
+            g.rejected_mount,
+            g.rejected_slip
         ))
     });
     Ok(report.exit_code() as u8)

@@ -3,8 +3,9 @@
 //! The fixed gripper points up at the station (`Station::world_t_fixed_tcp`), so the part's pose is
 //! `station_T_fixed_tcp * inverse(object_T_tcp)`. A grasp is dropped when the held part comes
 //! within `held_table_clearance` of the table or touches the gripper's base or its mount (the box
-//! from the table up to the flange). The part against the fingers and pads was checked by the
-//! grasp stage, which built the grasp.
+//! from the table up to the flange), or when its weight would make it slip in the pads
+//! ([`hold_ratio`] below `grip_safety_factor`). The part against the fingers and pads was checked
+//! by the grasp stage, which built the grasp.
 
 use super::collide::{aabb_overlap, obb_aabb, triangle_obb};
 use super::{
@@ -12,7 +13,7 @@ use super::{
 };
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
-use regrasp_query::math::{pose_xyz_yaw, Point3, Pose, Vector3};
+use regrasp_query::math::{pose_xyz_yaw, Point3, Pose, Real, Vector3};
 use regrasp_query::shapes::Obb;
 
 /// Counts of the gripper placement search.
@@ -24,8 +25,17 @@ pub struct GripperStats {
     pub rejected_table: u64,
     /// Held part touching the fixed gripper's base or its mount.
     pub rejected_mount: u64,
+    /// The part's weight would slide or twist it in the pads.
+    pub rejected_slip: u64,
     /// Placements kept.
     pub kept: u64,
+}
+
+/// Why a grasp gives no gripper placement.
+enum Drop {
+    Table,
+    Mount,
+    Slip,
 }
 
 /// The fixed gripper's TCP in the station frame.
@@ -43,6 +53,37 @@ pub(crate) fn mount_box(cell: &Cell) -> Obb {
         pose: pose_xyz_yaw(0.0, 0.0, top / 2.0, f.yaw),
         half: Vector3::new(f.mount_side / 2.0, f.mount_side / 2.0, top / 2.0),
     }
+}
+
+/// How many times its weight the fixed gripper's pads hold a part of `mass` kg whose centre of
+/// mass is at `com` (station frame), the contact line passing through `tcp` along `closing` (unit).
+///
+/// Each pad presses with `grip_force`; with Coulomb friction `mu` the two pads resist a load in
+/// their plane (gravity's component across the closing axis) up to 2 mu F, and a twist about the
+/// contact line up to 2 mu F `torsion_radius`. Gravity's component along the closing axis is
+/// taken by the pads' normal forces. The combined load is judged on the linear limit surface
+/// (inside the true, elliptic one: conservative): the ratio is 1 / (force / 2 mu F + torque /
+/// (2 mu F r)), infinite for a weightless part.
+pub fn hold_ratio(
+    mass: Real,
+    com: &Point3,
+    tcp: &Point3,
+    closing: &Vector3,
+    grip_force: Real,
+    mu: Real,
+    torsion_radius: Real,
+) -> Real {
+    let weight = Vector3::new(0.0, 0.0, -9.81 * mass);
+    let across = (weight - closing * weight.dot(closing)).norm();
+    let twist = (com - tcp).cross(&weight).dot(closing).abs();
+    let friction = 2.0 * mu * grip_force;
+    let load = across / friction
+        + if twist == 0.0 {
+            0.0
+        } else {
+            twist / (friction * torsion_radius)
+        };
+    1.0 / load
 }
 
 /// The gripper placements of `part`, one per kept grasp, in the order of `grasps`.
@@ -66,7 +107,8 @@ pub fn gripper_placements(
             (c[0].inf(&c[1]).inf(&c[2]), c[0].sup(&c[1]).sup(&c[2]))
         })
         .collect();
-    let verdicts: Vec<Result<Placement, bool>> = grasps
+    let mass = part.volume * params.density;
+    let verdicts: Vec<Result<Placement, Drop>> = grasps
         .par_iter()
         .map(|g| {
             let station_t_object = fixed * g.object_t_tcp.inverse();
@@ -77,7 +119,7 @@ pub fn gripper_placements(
                 .map(|p| (station_t_object * p).z)
                 .fold(f64::INFINITY, f64::min);
             if lowest < params.held_table_clearance {
-                return Err(true);
+                return Err(Drop::Table);
             }
             let object_t_station = station_t_object.inverse();
             let base = cell.gripper.boxes(g.jaw_width)[0].transformed(&g.object_t_tcp);
@@ -87,8 +129,20 @@ pub fn gripper_placements(
                     aabb_overlap(&tri_boxes[t], &bb) && triangle_obb(&part.mesh.corners(t), &b)
                 });
                 if hit {
-                    return Err(false);
+                    return Err(Drop::Mount);
                 }
+            }
+            let hold = hold_ratio(
+                mass,
+                &(station_t_object * part.centre_of_mass),
+                &Point3::from(fixed.translation.vector),
+                &(fixed.rotation * Vector3::y()),
+                params.grip_force,
+                params.pad_friction,
+                params.pad_torsion_radius,
+            );
+            if hold < params.grip_safety_factor {
+                return Err(Drop::Slip);
             }
             Ok(Placement {
                 support: Support::Gripper,
@@ -97,6 +151,7 @@ pub fn gripper_placements(
                 origin: Origin::Grasp {
                     grasp: g.id,
                     jaw_width: g.jaw_width,
+                    hold,
                 },
             })
         })
@@ -109,10 +164,39 @@ pub fn gripper_placements(
     for v in verdicts {
         match v {
             Ok(p) => out.push(p),
-            Err(true) => stats.rejected_table += 1,
-            Err(false) => stats.rejected_mount += 1,
+            Err(Drop::Table) => stats.rejected_table += 1,
+            Err(Drop::Mount) => stats.rejected_mount += 1,
+            Err(Drop::Slip) => stats.rejected_slip += 1,
         }
     }
     stats.kept = out.len() as u64;
     Ok((out, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_hold_ratio_matches_the_closed_form() {
+        let (tcp, y) = (Point3::new(0.0, 0.0, 0.25), Vector3::y());
+        // 0.1 kg on the contact line, closing axis horizontal: only the in-plane load, 0.981 N
+        // against 2 * 0.5 * 100 N of friction.
+        let on_line = hold_ratio(0.1, &tcp, &tcp, &y, 100.0, 0.5, 0.005);
+        assert!((on_line - 100.0 / 0.981).abs() < 1e-9, "{on_line}");
+        // 5 cm off the line: a twist of 0.05 * 0.981 N m against 100 N * 0.005 m.
+        let off = hold_ratio(0.1, &Point3::new(0.05, 0.0, 0.25), &tcp, &y, 100.0, 0.5, 0.005);
+        let want = 1.0 / (0.981 / 100.0 + 0.05 * 0.981 / 0.5);
+        assert!((off - want).abs() < 1e-9, "{off} vs {want}");
+        // An offset along the closing axis makes no twist about it.
+        let along = hold_ratio(0.1, &Point3::new(0.0, 0.05, 0.25), &tcp, &y, 100.0, 0.5, 0.005);
+        assert!((along - on_line).abs() < 1e-9);
+        // Closing axis vertical: the weight is taken by the pads' normal forces.
+        assert!(hold_ratio(0.1, &tcp, &tcp, &Vector3::z(), 100.0, 0.5, 0.005).is_infinite());
+        // Holding scales with the grip force, and at the datasheet's least force a heavy part
+        // held far from its centre of mass slips.
+        let weak = hold_ratio(0.5, &Point3::new(0.08, 0.0, 0.25), &tcp, &y, 20.0, 0.5, 0.005);
+        let strong = hold_ratio(0.5, &Point3::new(0.08, 0.0, 0.25), &tcp, &y, 200.0, 0.5, 0.005);
+        assert!(weak < 1.0 && (strong / weak - 10.0).abs() < 1e-9, "{weak} {strong}");
+    }
 }

@@ -37,11 +37,11 @@ mod tests_support;
 mod usable;
 
 pub use facets::Facet;
-pub use gripper::{gripper_placements, GripperStats};
+pub use gripper::{gripper_placements, hold_ratio, GripperStats};
 pub use hull::Hull;
 pub use params::{PlacementParams, DECLARATIONS};
 pub use part::Part;
-pub use pin::{pin_placements, Lean, PinStats, MAX_FRICTION_DIVISOR};
+pub use pin::{pin_placements, Lean, PinLimit, PinStats, MAX_FRICTION_DIVISOR};
 pub use plane::{plane_placements, PlaneStats};
 pub use stage::{place, PlacementSet, PlacementStats};
 pub use usable::{usable_grasps, Usable, UsableStats};
@@ -77,6 +77,9 @@ pub enum Origin {
         grasp: GraspId,
         /// Its jaw width, m (the fixed gripper's boxes are closed to it).
         jaw_width: Real,
+        /// How many times the part's weight the pads hold against slipping and twisting
+        /// ([`gripper::hold_ratio`]), at least `grip_safety_factor`.
+        hold: Real,
     },
 }
 
@@ -176,3 +179,5 @@ mod tests_pin;
 mod tests_usable;
 #[cfg(test)]
 mod tests_physics;
+#[cfg(test)]
+mod tests_physics_objects;

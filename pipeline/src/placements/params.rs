@@ -17,18 +17,32 @@ crate::declare_params! { PlacementParams, DECLARATIONS, PlacementError::UnknownP
         "Step of the sampled tilts (15 deg keeps the pin graph to a few hundred nodes per part; finer steps add near-copies).";
     pin_min_edge_angle = 20.0, "deg", [0.0, 90.0], false,
         "A hull edge the part stands on must join facets whose normals differ by at least this; blunter edges approximate a curved surface (a tessellated shank or rim), on which the real part would roll.";
+    pin_curved_rims = 1.0, "1", [0.0, 1.0], true,
+        "1: a hull edge that is a chord of a tessellated curved rim (sharp hull edges go on within pin_min_edge_angle at both its ends) is stood on at one point, its middle, as the real round part would; 0: on the chord's ends, as the faceted mesh would.";
     pin_azimuth_step = 20.0, "deg", [1.0, 90.0], false,
         "Step of the sampled directions from the object to the pin, within 90 deg either side of the side the object falls to.";
     pin_cone_sides = 8.0, "1", [3.0, 64.0], true,
         "Sides of the linearised friction cones (inscribed pyramids).";
     pin_safety_factor = 1.5, "1", [1.0, 100.0], false,
         "Both friction coefficients are divided by this and equilibrium must still hold.";
+    pin_min_tip_block = 0.2, "1", [0.0, 1.0], false,
+        "Least cosine between a pin contact's motion in the tipping that gravity drives (about the standing edge, or on a curved rim about the axis across the fall) and the pin's push; 0 is a pin pushing along the standing edge, which cannot stop the part tipping.";
     pin_top_margin = 0.001, "m", [0.0, 0.1], false,
         "A pin contact must be at least this far below the pin top (a contact on the rim does not count).";
     pin_duplicate_distance = 0.01, "m", [0.0, 0.1], false,
         "Pin placements whose positions differ by less than this and rotations by less than pin_duplicate_angle are one.";
     pin_duplicate_angle = 10.0, "deg", [0.0, 45.0], false,
         "Rotation part of the pin placement duplicate test.";
+    density = 2700.0, "kg/m^3", [1.0, 30000.0], false,
+        "The part's density (aluminium by default), for its weight in the fixed gripper; set it per object with --param when parts differ.";
+    grip_force = 100.0, "N", [20.0, 235.0], false,
+        "The fixed gripper's grip force (the Robotiq 2F-85's range is 20-235 N): each pad presses the part with it.";
+    pad_friction = 0.5, "1", [1e-6, 10.0], false,
+        "Coulomb friction coefficient at the fixed gripper's pads (as the grasps stage's `friction`).";
+    pad_torsion_radius = 0.005, "m", [0.0, 0.05], false,
+        "Torsional friction of a pad: it resists a twist about the contact line up to this times the tangential friction it could give (about the mean distance of the contact patch from its centre: 11 mm for the whole 22 x 37.5 mm pad on a flat face, less on edges and curved faces).";
+    grip_safety_factor = 1.5, "1", [1.0, 100.0], false,
+        "A gripper placement is kept when the pads hold at least this many times the held part's weight, in force and torque together.";
     held_table_clearance = 0.002, "m", [0.0, 0.5], false,
         "A part held by the fixed gripper must stay this far above the table.";
     grasp_table_clearance = 0.001, "m", [0.0, 0.1], false,

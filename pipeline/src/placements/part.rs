@@ -14,6 +14,8 @@ pub struct Part {
     pub mesh: Mesh,
     /// The solid's centre of mass, object frame, m.
     pub centre_of_mass: Point3,
+    /// The solid's volume, m³ (its mass is this times `PlacementParams::density`).
+    pub volume: Real,
     /// The convex hull of the mesh's vertices.
     pub hull: Hull,
     /// The hull's facets (coplanar hull triangles merged).
@@ -62,6 +64,7 @@ impl Part {
         Ok(Part {
             mesh: mesh.clone(),
             centre_of_mass: c,
+            volume: mass.volume,
             hull,
             facets,
             size,

@@ -62,10 +62,53 @@ fn recheck(
     let posed: Vec<Point3> = v.mesh.vertices.iter().map(|q| pose * q).collect();
     let on_table: Vec<&Point3> = posed.iter().filter(|q| q.z <= 1e-6).collect();
     assert!(on_table.len() >= 2, "{name}: stands on an edge");
-    for c in &lean.table_contacts {
+    // The chord of two posed table vertices whose middle is `c`, if any.
+    let chord = |c: &Point3| {
+        on_table.iter().find_map(|q| {
+            on_table
+                .iter()
+                .find(|s| (s.coords - q.coords).norm() > 1e-9 && (Point3::from((q.coords + s.coords) / 2.0) - c).norm() < 1e-9)
+                .map(|s| *s - *q)
+        })
+    };
+    if lean.curved_stand {
+        // On a curved rim: one contact, the middle of two posed vertices on the table.
+        assert_eq!(lean.table_contacts.len(), 1, "{name}: a point stand");
+        assert!(chord(&lean.table_contacts[0]).is_some(), "{name}: the rim stand is the middle of a chord");
+    } else {
+        for c in &lean.table_contacts {
+            assert!(
+                on_table.iter().any(|q| (*q - c).norm() < 1e-9),
+                "{name}: table contact is a posed vertex"
+            );
+        }
+    }
+    // The tipping block, by a small finite rotation about the standing edge (through the first
+    // and last table contacts) in the sense that lowers the centre of mass: some pin contact
+    // moves into the pin, at the recorded cosine with its push.
+    if !lean.curved_stand {
+        let (a0, a1) = (
+            lean.table_contacts[0],
+            lean.table_contacts[lean.table_contacts.len() - 1],
+        );
+        let axis = nalgebra::Unit::new_normalize(a1 - a0);
+        let turn = |delta: Real, q: &Point3| {
+            a0 + nalgebra::UnitQuaternion::from_axis_angle(&axis, delta) * (q - a0)
+        };
+        let delta = if turn(1e-6, &com).z < com.z { 1e-6 } else { -1e-6 };
+        let best = lean
+            .pin_contacts
+            .iter()
+            .map(|c| {
+                let d = turn(delta, c) - c;
+                let n = Vector3::new(c.x, c.y, 0.0).normalize();
+                -d.dot(&n) / d.norm()
+            })
+            .fold(-1.0, Real::max);
         assert!(
-            on_table.iter().any(|q| (*q - c).norm() < 1e-9),
-            "{name}: table contact is a posed vertex"
+            (best - lean.tip_block).abs() < 1e-4 && best >= params.pin_min_tip_block,
+            "{name}: tipping block {best} recomputed, {} recorded",
+            lean.tip_block
         );
     }
     // The table edge's direction, for the pyramids (the stage aligns one generator with it).
@@ -73,7 +116,12 @@ fn recheck(
         lean.table_contacts[0],
         lean.table_contacts[lean.table_contacts.len() - 1],
     );
-    let along = Vector3::new(last.x - first.x, last.y - first.y, 0.0).normalize();
+    let along = if lean.curved_stand {
+        let d = chord(&first).expect("the rim stand is the middle of a chord");
+        Vector3::new(d.x, d.y, 0.0).normalize()
+    } else {
+        Vector3::new(last.x - first.x, last.y - first.y, 0.0).normalize()
+    };
     let mut contacts: Vec<Contact> = lean
         .table_contacts
         .iter()

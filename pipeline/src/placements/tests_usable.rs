@@ -203,12 +203,13 @@ fn gripper_placements_hold_the_part_at_the_fixed_tcp_and_drop_deep_grasps() {
     assert_eq!(stats.rejected_mount, 1, "{stats:?}");
     assert_eq!(placed.len(), 1);
     let p = &placed[0];
-    assert_eq!(
-        p.origin,
-        Origin::Grasp {
-            grasp: GraspId(1),
-            jaw_width: 0.03
-        }
+    assert!(
+        matches!(
+            p.origin,
+            Origin::Grasp { grasp: GraspId(1), jaw_width, hold } if jaw_width == 0.03 && hold >= params.grip_safety_factor
+        ),
+        "{:?}",
+        p.origin
     );
     let tcp = p.station_t_object * grasps[1].object_t_tcp;
     let want = super::gripper::station_t_fixed_tcp(&cell);

@@ -4,22 +4,29 @@
 //! is turned so that the facet lies on the table, then tilted about the edge by the sampled tilts
 //! (only while the edge stays the lowest feature: below the angle to the neighbouring facet).
 //! Edges blunter than `pin_min_edge_angle` are skipped: they are the seams of a tessellated curved
-//! surface, where the faceted mesh would stand but the real part rolls. The part falls towards the side of the edge its centre of mass is on, so the pin must
-//! stand on that side: for each sampled direction within 90° of it, the pin slides in from far
+//! surface, where the faceted mesh would stand but the real part rolls. The part falls towards the
+//! side of the edge its centre of mass is on, so the pin must stand on that side: for each sampled direction within 90° of it, the pin slides in from far
 //! away along the ray from the projected centre of mass until it first touches the part (exact:
 //! [`contact::first_contact`]). A candidate is kept when the contact is below the pin top, static
 //! equilibrium holds with both friction coefficients divided by the safety factor (table contacts:
 //! the hull vertices on the table; pin contacts: the touching points, pushed away from the axis),
-//! and no triangle of the part comes inside the pin. Near-duplicates are dropped in candidate
-//! order.
+//! no triangle of the part comes inside the pin, and gravity cannot move it
+//! ([`tipping`]): the pin blocks the tipping about the standing edge with a margin
+//! (`pin_min_tip_block`), and equilibrium holds with the pin frictionless (pin friction needs a
+//! push that nothing gives a part released at rest). On a chord of a tessellated curved rim
+//! (both ends continued by sharp hull edges within `pin_min_edge_angle`: a 64-gon's rim) the part
+//! stands on one point, the chord's middle, and may roll about any axis through it.
+//! Near-duplicates are dropped in candidate order.
 
 pub mod contact;
 pub mod equilibrium;
+pub mod tipping;
 
 use super::plane::rotation_edge_down;
 use super::{Origin, Part, Placement, PlacementParams, Support};
 use equilibrium::{equilibrium_forces, largest_divisor, Contact};
 use rayon::prelude::*;
+use std::collections::HashMap;
 use regrasp_query::cell::Station;
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
 
@@ -48,6 +55,40 @@ pub struct Lean {
     /// The forces at the table contacts then the pin contacts, station frame, for a part of unit
     /// weight with both friction coefficients divided by the safety factor.
     pub forces: Vec<Vector3>,
+    /// How firmly the pin blocks the tipping gravity drives ([`tipping::tip_block`]): the cosine
+    /// between a pin contact's motion in that tipping and the pin's push, at least
+    /// `pin_min_tip_block`.
+    pub tip_block: Real,
+    /// The part stands on a chord of a tessellated curved rim: one table contact, at the chord's
+    /// middle.
+    pub curved_stand: bool,
+}
+
+/// Which of a pin placement's margins is the closest to its threshold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PinLimit {
+    /// The friction divisor over `pin_safety_factor`.
+    Friction,
+    /// The tipping block over `pin_min_tip_block`.
+    Tipping,
+}
+
+impl Lean {
+    /// The limiting margin and its ratio to its threshold (at least 1 for a kept placement):
+    /// the friction divisor over the safety factor, or the tipping block over its minimum.
+    pub fn limit(&self, divisor: Real, params: &PlacementParams) -> (PinLimit, Real) {
+        let friction = divisor / params.pin_safety_factor;
+        let tipping = if params.pin_min_tip_block > 0.0 {
+            self.tip_block / params.pin_min_tip_block
+        } else {
+            Real::INFINITY
+        };
+        if tipping < friction {
+            (PinLimit::Tipping, tipping)
+        } else {
+            (PinLimit::Friction, friction)
+        }
+    }
 }
 
 /// Counts of the pin placement search.
@@ -69,6 +110,12 @@ pub struct PinStats {
     pub rim_contact: u64,
     /// No equilibrium with the reduced friction.
     pub unstable: u64,
+    /// In equilibrium, but the pin does not block the tipping about the standing edge (or point)
+    /// by `pin_min_tip_block`: released, the part tips.
+    pub tipping: u64,
+    /// In equilibrium only with friction at the pin: no equilibrium with the pin frictionless
+    /// (table friction reduced by the safety factor); released, the part tips or rolls.
+    pub needs_pin_friction: u64,
     /// A triangle comes inside the pin or below the table (should not happen; a safety net).
     pub penetrating: u64,
     /// Near-duplicates of an earlier placement.
@@ -86,6 +133,8 @@ impl PinStats {
         self.no_contact += o.no_contact;
         self.rim_contact += o.rim_contact;
         self.unstable += o.unstable;
+        self.tipping += o.tipping;
+        self.needs_pin_friction += o.needs_pin_friction;
         self.penetrating += o.penetrating;
     }
 }
@@ -108,9 +157,10 @@ pub fn pin_placements(
                 .map(move |k| (f as u32, k))
         })
         .collect();
+    let sharp = sharp_edges(part, params.pin_min_edge_angle.to_radians());
     let results: Vec<(Vec<Placement>, PinStats)> = pairs
         .par_iter()
-        .map(|&(f, k)| lean_on_edge(part, station, params, f, k))
+        .map(|&(f, k)| lean_on_edge(part, station, params, &sharp, f, k))
         .collect();
     let mut stats = PinStats {
         edges: pairs.len() as u64,
@@ -147,6 +197,7 @@ fn lean_on_edge(
     part: &Part,
     station: &Station,
     params: &PlacementParams,
+    sharp: &HashMap<u32, Vec<u32>>,
     f: u32,
     k: u32,
 ) -> (Vec<Placement>, PinStats) {
@@ -169,6 +220,14 @@ fn lean_on_edge(
         corners[(k as usize + 1) % corners.len()],
     );
     let edge = (b - a).normalize();
+    let curved = params.pin_curved_rims >= 0.5
+        && rim_chord(
+        part,
+        sharp,
+        facet.polygon[k as usize],
+        facet.polygon[(k as usize + 1) % facet.polygon.len()],
+        params.pin_min_edge_angle.to_radians(),
+    );
     let towards = (ng - nf * ng.dot(&nf)).normalize();
     let (pin, h) = (&station.pin, station.pin.height);
     let sides = params.pin_cone_sides as usize;
@@ -199,13 +258,17 @@ fn lean_on_edge(
         // The part falls away from the edge, towards its centre of mass: w = sign(0 - side) y.
         let w = -side.signum();
         let verts: Vec<Point3> = part.mesh.vertices.iter().map(|p| lean * p).collect();
-        let table: Vec<Point3> = part
-            .hull
-            .points
-            .iter()
-            .map(|p| lean * p)
-            .filter(|p| p.z <= TABLE_CONTACT)
-            .collect();
+        // On a chord of a curved rim the real part stands on one point, the chord's middle.
+        let table: Vec<Point3> = if curved {
+            vec![lean * Point3::from((a.coords + b.coords) / 2.0)]
+        } else {
+            part.hull
+                .points
+                .iter()
+                .map(|p| lean * p)
+                .filter(|p| p.z <= TABLE_CONTACT)
+                .collect()
+        };
         let segs = contact::slab_segments(&verts, &part.edges, &part.mesh.triangles, h);
         for azimuth in params.azimuths() {
             stats.candidates += 1;
@@ -249,6 +312,42 @@ fn lean_on_edge(
                 stats.penetrating += 1;
                 continue;
             }
+            // Gravity's tipping must be blocked by the pin: about the standing edge (along +x
+            // here), or on a point about the horizontal axis across the fall.
+            let pushes: Vec<(Point3, Vector3)> = contacts[table.len()..]
+                .iter()
+                .map(|c| (c.point, c.normal))
+                .collect();
+            let tip_axis = if curved {
+                tipping::fall_axis(&table[0], &com)
+            } else {
+                Some(Vector3::x())
+            };
+            let block = tip_axis.map_or(-1.0, |ax| tipping::tip_block(&table[0], &ax, &com, &pushes));
+            if block < params.pin_min_tip_block {
+                stats.tipping += 1;
+                continue;
+            }
+            // The pin's push alone must hold the part: equilibrium with the pin frictionless (and
+            // the table's friction reduced). Pin friction holds only while something presses the
+            // part against the pin, and released at rest nothing does. With the table's friction
+            // unbounded, this fails exactly when a small motion exists that lowers the centre of
+            // mass, leaves the table contacts in place and moves no pin contact into the pin
+            // (Farkas): the test for every tipping and rolling at once, about the standing edge,
+            // about either end of it, and on a curved rim's point about any axis. With it
+            // reduced, slipping on the table is covered too.
+            let frictionless: Vec<Contact> = contacts
+                .iter()
+                .enumerate()
+                .map(|(i, c)| Contact {
+                    friction: if i < table.len() { c.friction } else { 0.0 },
+                    ..*c
+                })
+                .collect();
+            if equilibrium_forces(&frictionless, &com, part.size, sides, safety).is_none() {
+                stats.needs_pin_friction += 1;
+                continue;
+            }
             let divisor = largest_divisor(
                 &contacts,
                 &com,
@@ -273,9 +372,87 @@ fn lean_on_edge(
                     table_contacts: table.iter().map(|p| place * p).collect(),
                     pin_contacts: touch.iter().map(|p| place * p).collect(),
                     forces: forces.iter().map(|v| place * v).collect(),
+                    tip_block: block,
+                    curved_stand: curved,
                 }),
             });
         }
     }
     (out, stats)
+}
+
+/// The hull's sharp edges (dihedral at least `blunt`, rad) as a map from a hull point to the
+/// points it shares a sharp edge with.
+fn sharp_edges(part: &Part, blunt: Real) -> HashMap<u32, Vec<u32>> {
+    let mut adj: HashMap<u32, Vec<u32>> = HashMap::new();
+    for facet in &part.facets {
+        let m = facet.polygon.len();
+        for k in 0..m {
+            let Some(g) = facet.neighbours[k] else { continue };
+            let ng = part.facets[g as usize].normal;
+            if facet.normal.dot(&ng).clamp(-1.0, 1.0).acos() < blunt {
+                continue;
+            }
+            let (a, b) = (facet.polygon[k], facet.polygon[(k + 1) % m]);
+            for (x, y) in [(a, b), (b, a)] {
+                let list = adj.entry(x).or_default();
+                if !list.contains(&y) {
+                    list.push(y);
+                }
+            }
+        }
+    }
+    adj
+}
+
+/// Whether the sharp hull edge from point `a` to point `b` is a chord of a tessellated curved
+/// rim: at both of its ends another sharp edge goes on within `blunt` (rad) of its direction (a
+/// 64-gon's rim turns by 5.6 deg at each corner, a box's edges meet at 90).
+fn rim_chord(part: &Part, sharp: &HashMap<u32, Vec<u32>>, a: u32, b: u32, blunt: Real) -> bool {
+    let p = |i: u32| part.hull.points[i as usize];
+    let d = (p(b) - p(a)).normalize();
+    let goes_on = |end: u32, other: u32, dir: Vector3| {
+        sharp.get(&end).is_some_and(|next| {
+            next.iter().any(|&c| {
+                c != other && {
+                    let e = (p(c) - p(end)).normalize();
+                    e.dot(&dir).clamp(-1.0, 1.0).acos() < blunt
+                }
+            })
+        })
+    };
+    goes_on(b, a, d) && goes_on(a, b, -d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::placements::tests::part_of;
+    use crate::placements::tests_support::{box_solid, stepped_cylinder};
+
+    /// (sharp edges, of which chords of a curved rim), counting each hull edge once.
+    fn chords(part: &Part) -> (usize, usize) {
+        let blunt = PlacementParams::default().pin_min_edge_angle.to_radians();
+        let sharp = sharp_edges(part, blunt);
+        let mut n = (0, 0);
+        for (&a, next) in &sharp {
+            for &b in next.iter().filter(|&&b| b > a) {
+                n.0 += 1;
+                n.1 += rim_chord(part, &sharp, a, b, blunt) as usize;
+            }
+        }
+        n
+    }
+
+    #[test]
+    fn rims_of_a_tessellated_cylinder_are_curved_and_box_edges_are_not() {
+        let b = part_of(&box_solid(0.03, 0.04, 0.05, Vector3::zeros()));
+        assert_eq!(chords(&b), (12, 0));
+        // A screw-like part of 24-gons: its hull's sharp edges are the shank end's rim and the
+        // head top's, 24 chords each; the seams along the sides are blunt (15 deg), and so is the
+        // head's bottom rim, where the hull's cone from the shank end meets the head's side at
+        // atan(4 / 60) = 3.8 deg.
+        let s = part_of(&stepped_cylinder(&[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)], 24));
+        assert_eq!(chords(&s), (48, 48));
+    }
 }
