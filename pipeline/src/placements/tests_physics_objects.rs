@@ -9,9 +9,9 @@ mod objects {
     use crate::placements::{pin_placements, plane_placements, Origin, Part, Placement, PlacementParams};
     use rayon::prelude::*;
 
-    pub const OBJECTS: [&str; 8] = ["el", "tmodel", "cross", "3t", "3ts", "3t2s", "screw", "1t1p"];
+    pub(super) const OBJECTS: [&str; 8] = ["el", "tmodel", "cross", "3t", "3ts", "3t2s", "screw", "1t1p"];
 
-    pub fn object(name: &str) -> Validated {
+    pub(super) fn object(name: &str) -> Validated {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/objects.toml");
         let manifest = Manifest::from_file(&path).expect("the object manifest parses");
         let entry = manifest.get(name).unwrap_or_else(|| panic!("{name} is in the manifest"));
@@ -97,3 +97,67 @@ mod objects {
     }
 }
 
+
+/// The fixed gripper holding the eight objects: every kept placement holds its part's weight
+/// (in aluminium) with the safety factor, by the closed form recomputed here from the posed part;
+/// a weaker grip drops more, and at the datasheet's least force (20 N) some of a heavy part's
+/// grasps far from its centre of mass slip.
+#[test]
+fn fixed_gripper_placements_hold_the_weight() {
+    use crate::grasps::{plan_grasps, GraspParams};
+    use crate::placements::tests_support::default_cell;
+    use crate::placements::{gripper_placements, GraspRef, Origin, Part, PlacementParams};
+    use regrasp_query::ids::GraspId;
+    use regrasp_query::math::{Point3, Vector3};
+    let cell = default_cell();
+    let mut report = Vec::new();
+    let mut weak_drops = 0;
+    for name in objects::OBJECTS {
+        let v = objects::object(name);
+        let set = plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).unwrap();
+        let refs: Vec<GraspRef> = set
+            .grasps
+            .iter()
+            .enumerate()
+            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
+            .collect();
+        let mut line = format!("{name}: {} grasps, {:.3} kg;", refs.len(), v.mass.volume * 2700.0);
+        let mut kept_at = Vec::new();
+        for force in [235.0, 100.0, 20.0] {
+            let mut params = PlacementParams::default();
+            params.grip_force = force;
+            let part = Part::new(&v.mesh, &v.mass, &params).unwrap();
+            let (placed, stats) = gripper_placements(&part, &cell, &refs, &params).unwrap();
+            for p in &placed {
+                let Origin::Grasp { hold, .. } = p.origin else { panic!("a gripper placement") };
+                // Recomputed: gravity's load across the closing axis and its twist about it.
+                let tcp = p.station_t_object * refs.iter().find(|r| Some(r.id) == grasp_of(p)).unwrap().object_t_tcp;
+                let y = tcp.rotation * Vector3::y();
+                let w = Vector3::new(0.0, 0.0, -9.81 * part.volume * params.density);
+                let com = p.station_t_object * part.centre_of_mass;
+                let across = (w - y * w.dot(&y)).norm();
+                let twist = (com - Point3::from(tcp.translation.vector)).cross(&w).dot(&y).abs();
+                let f = 2.0 * params.pad_friction * force;
+                let want = 1.0 / (across / f + twist / (f * params.pad_torsion_radius));
+                assert!((hold - want).abs() <= 1e-9 * want, "{name}: hold {hold} vs {want}");
+                assert!(hold >= params.grip_safety_factor);
+            }
+            line += &format!(" {force} N: {} kept, {} slip;", stats.kept, stats.rejected_slip);
+            kept_at.push(stats.kept);
+            if force == 20.0 {
+                weak_drops += stats.rejected_slip;
+            }
+        }
+        assert!(kept_at[0] >= kept_at[1] && kept_at[1] >= kept_at[2], "{name}: {line}");
+        report.push(line);
+    }
+    eprintln!("{}", report.join("\n"));
+    assert!(weak_drops > 0, "at 20 N some grasp slips:\n{}", report.join("\n"));
+}
+
+fn grasp_of(p: &crate::placements::Placement) -> Option<regrasp_query::ids::GraspId> {
+    match p.origin {
+        crate::placements::Origin::Grasp { grasp, .. } => Some(grasp),
+        _ => None,
+    }
+}
