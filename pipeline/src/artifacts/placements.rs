@@ -10,7 +10,7 @@ use std::path::Path;
 /// The schema of `placements.parquet`.
 pub const PLACEMENTS: Schema = Schema {
     name: "placements",
-    version: 1,
+    version: 2,
     columns: &[
         ColumnSpec { name: "placement_id", kind: U32, unit: "", doc: "Placement id, dense from 0 in row order." },
         ColumnSpec { name: "object", kind: Utf8, unit: "", doc: "The object's name." },
@@ -38,6 +38,18 @@ pub const PLACEMENTS: Schema = Schema {
             kind: F64,
             unit: "",
             doc: "Plane: stability margin (distance from the projected centre of mass to the facet boundary over its height). Pin: the largest factor by which both friction coefficients can be divided with equilibrium still possible. Gripper: the fixed grasp's force-closure quality (rad).",
+        },
+        ColumnSpec {
+            name: "limited_by",
+            kind: Utf8,
+            unit: "",
+            doc: "The stage's margin closest to its threshold: `plane_margin` (plane), `friction` (the friction divisor against `pin_safety_factor`) or `tipping` (how firmly the pin blocks the tipping, against `pin_min_tip_block`) for a pin placement, `hold` (the pads' hold of the part's weight against `grip_safety_factor`) for a gripper placement.",
+        },
+        ColumnSpec {
+            name: "margin",
+            kind: F64,
+            unit: "",
+            doc: "That margin over its threshold: at least 1 for every placement kept.",
         },
     ],
 };
@@ -71,8 +83,18 @@ pub struct PlacementRow {
     pub stability: f64,
 }
 
-/// The placements table, ids in row order.
-pub fn placements_table(object: &str, rows: &[PlacementRow]) -> Table {
+/// The margin that limits a placement (see the schema's `limited_by` and `margin`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacementLimit {
+    /// The margin's name.
+    pub by: &'static str,
+    /// The margin over its threshold.
+    pub ratio: f64,
+}
+
+/// The placements table, ids in row order, with each placement's limiting margin.
+pub fn placements_table(object: &str, rows: &[PlacementRow], limits: &[PlacementLimit]) -> Table {
+    assert_eq!(rows.len(), limits.len(), "one limit per placement");
     let parts: Vec<_> = rows.iter().map(|r| pose_to_parts(&r.station_t_object)).collect();
     let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
     let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
@@ -85,6 +107,8 @@ pub fn placements_table(object: &str, rows: &[PlacementRow]) -> Table {
             Column::I32(rows.iter().map(|r| r.fixed_grasp.map_or(-1, |g| g.0 as i32)).collect()),
             p(0), p(1), p(2), q(0), q(1), q(2), q(3),
             Column::F64(rows.iter().map(|r| r.stability).collect()),
+            Column::Utf8(limits.iter().map(|l| l.by.to_string()).collect()),
+            Column::F64(limits.iter().map(|l| l.ratio).collect()),
         ],
     )
 }
@@ -152,4 +176,41 @@ pub fn read_placement_grasps(
         out.push((PlacementId(ps[r]), GraspId(gs[r])));
     }
     Ok((out, prov))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::write_artifact;
+    use super::*;
+    use std::collections::BTreeMap;
+
+    #[test]
+    fn placements_round_trip_with_their_limiting_margins() {
+        let rows = vec![
+            PlacementRow { support: Support::Plane, fixed_grasp: None, station_t_object: Pose::identity(), stability: 0.3 },
+            PlacementRow { support: Support::Pin, fixed_grasp: None, station_t_object: Pose::translation(0.01, 0.0, 0.0), stability: 2.0 },
+            PlacementRow { support: Support::Gripper, fixed_grasp: Some(GraspId(4)), station_t_object: Pose::identity(), stability: 0.1 },
+        ];
+        let limits = [
+            PlacementLimit { by: "plane_margin", ratio: 6.0 },
+            PlacementLimit { by: "tipping", ratio: 1.25 },
+            PlacementLimit { by: "hold", ratio: 9.5 },
+        ];
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("placements.parquet");
+        let provenance = Provenance {
+            schema: PLACEMENTS.name.into(),
+            schema_version: PLACEMENTS.version,
+            object: "box".into(),
+            mesh_sha256: "0".repeat(64),
+            params: BTreeMap::new(),
+            upstream: BTreeMap::new(),
+        };
+        write_artifact(&path, &PLACEMENTS, &placements_table("box", &rows, &limits), &provenance).unwrap();
+        let (back, _) = read_placements(&path, 5).unwrap();
+        assert_eq!(back, rows);
+        let (t, _) = read_artifact(&path, &PLACEMENTS).unwrap();
+        assert_eq!(t.utf8("limited_by").unwrap(), ["plane_margin", "tipping", "hold"]);
+        assert_eq!(t.f64("margin").unwrap(), [6.0, 1.25, 9.5]);
+    }
 }

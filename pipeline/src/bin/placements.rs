@@ -10,11 +10,11 @@ use anyhow::Context;
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{
-    placement_grasps_table, placements_table, PlacementRow, PLACEMENTS, PLACEMENT_GRASPS,
+    placement_grasps_table, placements_table, PlacementLimit, PlacementRow, PLACEMENTS, PLACEMENT_GRASPS,
 };
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::placements::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
+    gripper_placements, limiting_margin, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
     DECLARATIONS,
 };
 use regrasp_pipeline::stage::{exit_code, CellStageArgs, check_mesh, load_object, run_each};
@@ -84,6 +84,13 @@ fn run(args: &Args) -> anyhow::Result<u8> {
                 PlacementRow { support: p.support, fixed_grasp, station_t_object: p.station_t_object, stability }
             })
             .collect();
+        let limits: Vec<PlacementLimit> = all
+            .iter()
+            .map(|p| {
+                let (by, ratio) = limiting_margin(p, &params);
+                PlacementLimit { by, ratio }
+            })
+            .collect();
         let pairs: Vec<(PlacementId, GraspId)> =
             usable.iter().map(|u| (PlacementId(u.placement), GraspId(u.grasp))).collect();
         let provenance = Provenance {
@@ -94,7 +101,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             params: recorded.clone(),
             upstream: BTreeMap::from([(GRASPS.name.to_string(), upstream.digest())]),
         };
-        write_artifact(&dir.join(PLACEMENTS.file_name()), &PLACEMENTS, &placements_table(&entry.name, &rows), &provenance)?;
+        write_artifact(&dir.join(PLACEMENTS.file_name()), &PLACEMENTS, &placements_table(&entry.name, &rows, &limits), &provenance)?;
         let pg_provenance = Provenance {
             schema: PLACEMENT_GRASPS.name.into(),
             schema_version: PLACEMENT_GRASPS.version,

@@ -99,6 +99,23 @@ pub struct Placement {
     pub origin: Origin,
 }
 
+/// The stage's margin closest to its threshold for `p`, with the ratio of the margin to that
+/// threshold (at least 1 for every placement the stage keeps): `plane_margin`, `friction` or
+/// `tipping` (pin, [`Lean::limit`]), `hold` (gripper).
+pub fn limiting_margin(p: &Placement, params: &PlacementParams) -> (&'static str, Real) {
+    match &p.origin {
+        Origin::Facet { .. } => (
+            "plane_margin",
+            p.stability.unwrap_or(Real::NAN) / params.plane_min_margin,
+        ),
+        Origin::Lean(lean) => match lean.limit(p.stability.unwrap_or(Real::NAN), params) {
+            (PinLimit::Friction, r) => ("friction", r),
+            (PinLimit::Tipping, r) => ("tipping", r),
+        },
+        Origin::Grasp { hold, .. } => ("hold", hold / params.grip_safety_factor),
+    }
+}
+
 /// Errors of the stage: bad inputs and parameters, never a failed candidate (those are counted).
 #[derive(Debug, thiserror::Error)]
 pub enum PlacementError {

@@ -6,7 +6,7 @@ mod objects {
     use crate::assets::Manifest;
     use crate::mesh::{load_mesh, Validated};
     use crate::placements::tests_support::default_cell;
-    use crate::placements::{pin_placements, plane_placements, Origin, Part, Placement, PlacementParams};
+    use crate::placements::{limiting_margin, pin_placements, plane_placements, Origin, Part, Placement, PlacementParams};
     use rayon::prelude::*;
 
     pub(super) const OBJECTS: [&str; 8] = ["el", "tmodel", "cross", "3t", "3ts", "3t2s", "screw", "1t1p"];
@@ -68,6 +68,10 @@ mod objects {
             let (plane, _) = plane_placements(&part, &params);
             let (pin, pin_stats) = pin_placements(&part, &cell.station, &params);
             eprintln!("{name}: {pin_stats:?}");
+            for p in plane.iter().chain(&pin) {
+                let (by, ratio) = limiting_margin(p, &params);
+                assert!(ratio >= 1.0 - 1e-12, "{name}: kept with {by} at {ratio} x its threshold");
+            }
             let on_plane = simulate(&v, &plane, World { station: &cell.station, pin: false });
             let on_pin = simulate(&v, &pin, World { station: &cell.station, pin: true });
             let moved = |s: &[Settle]| s.iter().filter(|s| !s.stayed()).count();
