@@ -39,11 +39,11 @@ mod objects {
     }
 
     /// Open failures, (object, plane placements, pin placements) that move, listed so that the test
-    /// still fails on any other or any more: the screw's hex head. Lying on one hull facet of its
-    /// 64-sided shank and its head, it rolls over to the next (5.7 deg, one facet's turn); standing
-    /// on a hex edge with the pin at 80 deg from the fall, on the shank's tessellation, it turns by
-    /// 7 to 9 deg in 4 of the 12 equal poses (the hex edges differ only in the shank facets' phase
-    /// against the pin). The stage's figures do not tell those from the 8 that stay.
+    /// still fails on any other or any more: the screw. Standing upright on its shank's end (a
+    /// 64-gon, margin 0.11) it tips by 5.7 deg; standing on a hex edge of its head with the pin at
+    /// 80 deg from the fall, it turns by 7 to 9 deg in 4 of the 12 equal poses (the hex edges
+    /// differ only in the phase of the shank's 64 facets against the pin). The stage's figures do
+    /// not tell those from the 8 that stay.
     const KNOWN: [(&str, usize, usize); 1] = [("screw", 1, 4)];
 
     fn simulate(v: &Validated, placements: &[Placement], world: World) -> Vec<Settle> {
