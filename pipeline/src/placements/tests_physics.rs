@@ -249,3 +249,72 @@ mod controls {
     }
 }
 
+
+/// The geometry of every measured pin fall, built by hand: a slab standing on its long bottom
+/// edge, tipped past it, with the pin against its vertical side face (at right angles to the
+/// edge). Static equilibrium over the friction pyramids holds (table friction along the edge
+/// against the pin's push, pin friction holding the slab up), the tipping block is 0, there is
+/// no equilibrium with the pin frictionless, and in the simulator the slab falls.
+#[cfg(test)]
+mod falling_geometry {
+    use super::*;
+    use crate::placements::pin::equilibrium::{equilibrium_forces, Contact};
+    use crate::placements::pin::tipping::tip_block;
+    use crate::placements::tests_support::{box_solid, default_cell};
+    use regrasp_query::math::{Point3, Quat, Vector3};
+
+    #[test]
+    fn a_slab_with_the_pin_on_its_side_face_balances_but_falls() {
+        let cell = default_cell();
+        let (r, mu_t, mu_p) = (cell.station.pin.radius, cell.station.table_friction, cell.station.pin.friction);
+        // 4 cm along x (the standing edge), 1 cm thick, 6 cm tall; tipped 15 deg about x towards
+        // +y, past atan(1 / 6) = 9.5 deg, so the centre of mass is 2.9 mm beyond the edge.
+        let slab = box_solid(0.04, 0.01, 0.06, Vector3::zeros());
+        let q = Quat::from_axis_angle(&Vector3::x_axis(), -15f64.to_radians());
+        let lowest = slab.mesh.vertices.iter().map(|p| (q * p.coords).z).fold(Real::INFINITY, Real::min);
+        let mut pose = Pose::from_parts(nalgebra::Translation3::new(0.0, 0.0, -lowest), q);
+        let com0 = pose * slab.mass.centre_of_mass;
+        // The pin on the +x side: the face x = 0.02 at x = -r, the pin axis at the centre of
+        // mass's y.
+        pose.translation.vector.x -= 0.02 + r;
+        pose.translation.vector.y -= com0.y;
+        let com = pose * slab.mass.centre_of_mass;
+        let posed: Vec<Point3> = slab.mesh.vertices.iter().map(|p| pose * p).collect();
+        let feet: Vec<Point3> = posed.iter().filter(|p| p.z < 1e-9).copied().collect();
+        assert_eq!(feet.len(), 2, "stands on an edge");
+        assert!(com.y > feet[0].y + 0.002, "the centre of mass is beyond the edge");
+        // Where the vertical line x = -r, y = 0 meets the side face: its z range.
+        let face: Vec<&Point3> = posed.iter().filter(|p| (p.x + r).abs() < 1e-9).collect();
+        assert_eq!(face.len(), 4);
+        let mut zs = Vec::new();
+        for (i, a) in face.iter().enumerate() {
+            for b in &face[i + 1..] {
+                if (a.y - b.y).abs() > 1e-12 && a.y.min(b.y) <= 0.0 && a.y.max(b.y) >= 0.0 {
+                    let t = -a.y / (b.y - a.y);
+                    zs.push(a.z + t * (b.z - a.z));
+                }
+            }
+        }
+        let (z0, z1) = (zs.iter().cloned().fold(Real::INFINITY, Real::min), zs.iter().cloned().fold(Real::NEG_INFINITY, Real::max));
+        let along = (feet[1] - feet[0]).normalize();
+        let mut contacts: Vec<Contact> = feet
+            .iter()
+            .map(|&p| Contact { point: p, normal: Vector3::z(), tangent: along, friction: mu_t })
+            .collect();
+        for z in [z0.max(0.0), z1.min(cell.station.pin.height - 0.002)] {
+            contacts.push(Contact { point: Point3::new(-r, 0.0, z), normal: -Vector3::x(), tangent: Vector3::z(), friction: mu_p });
+        }
+        let size = 0.073;
+        assert!(equilibrium_forces(&contacts, &com, size, 8, 1.5).is_some(), "equilibrium holds");
+        let pushes: Vec<(Point3, Vector3)> = contacts[2..].iter().map(|c| (c.point, c.normal)).collect();
+        let block = tip_block(&feet[0], &along, &com, &pushes);
+        assert!(block.abs() < 1e-12, "the pin's push is along the edge: {block}");
+        let mut frictionless = contacts.clone();
+        for c in &mut frictionless[2..] {
+            c.friction = 0.0;
+        }
+        assert!(equilibrium_forces(&frictionless, &com, size, 8, 1.5).is_none());
+        let s = settle(&slab.mesh, &slab.mass, &pose, World { station: &cell.station, pin: true });
+        assert!(!s.stayed(), "released, it falls: {s:?}");
+    }
+}
