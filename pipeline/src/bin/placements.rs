@@ -119,7 +119,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let (p, g) = (&pin_stats, &gripper_stats);
         Ok(format!(
             "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}; \
-             pin candidates {} dropped: no contact {}, rim contact {}, no equilibrium {}, tipping {}, held only by pin friction {}, penetrating {}, duplicates {}; \
+             pin orientations {} leaning too little {}; pin candidates {} dropped: no contact {}, rim contact {}, no equilibrium {}, tipping {}, held only by pin friction {}, penetrating {}, duplicates {}; \
              gripper dropped: table {}, mount {}, slip {}",
             count(Support::Plane),
             count(Support::Pin),
@@ -127,6 +127,8 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             usable_at(Support::Plane),
             usable_at(Support::Pin),
             usable_at(Support::Gripper),
+            p.orientations,
+            p.barely_leaning,
             p.candidates,
             p.no_contact,
             p.rim_contact,

@@ -25,6 +25,8 @@ crate::declare_params! { PlacementParams, DECLARATIONS, PlacementError::UnknownP
         "Sides of the linearised friction cones (inscribed pyramids).";
     pin_safety_factor = 1.5, "1", [1.0, 100.0], false,
         "Both friction coefficients are divided by this and equilibrium must still hold.";
+    pin_min_lean = 0.025, "1", [0.0, 10.0], false,
+        "Least distance of the centre of mass beyond the standing edge (or point) of a pin placement, over its height: below it, a small rocking away from the pin tips the part over the edge the other way (half of plane_min_margin; the screw standing on a hex edge of its head leans 0.020, and 4 of those 12 poses fall in simulation).";
     pin_min_tip_block = 0.2, "1", [0.0, 1.0], false,
         "Least cosine between a pin contact's motion in the tipping that gravity drives (about the standing edge, or on a curved rim about the axis across the fall) and the pin's push; 0 is a pin pushing along the standing edge, which cannot stop the part tipping.";
     pin_top_margin = 0.001, "m", [0.0, 0.1], false,

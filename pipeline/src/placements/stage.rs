@@ -45,6 +45,7 @@ impl PlacementStats {
             ("pin.blunt_edges", p.blunt_edges),
             ("pin.orientations", p.orientations),
             ("pin.balanced", p.balanced),
+            ("pin.barely_leaning", p.barely_leaning),
             ("pin.candidates", p.candidates),
             ("pin.no_contact", p.no_contact),
             ("pin.rim_contact", p.rim_contact),

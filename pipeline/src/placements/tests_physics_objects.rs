@@ -39,12 +39,10 @@ mod objects {
     }
 
     /// Open failures, (object, plane placements, pin placements) that move, listed so that the test
-    /// still fails on any other or any more: the screw. Standing upright on its shank's end (a
-    /// 64-gon, margin 0.11) it tips by 5.7 deg; standing on a hex edge of its head with the pin at
-    /// 80 deg from the fall, it turns by 7 to 9 deg in 4 of the 12 equal poses (the hex edges
-    /// differ only in the phase of the shank's 64 facets against the pin). The stage's figures do
-    /// not tell those from the 8 that stay.
-    const KNOWN: [(&str, usize, usize); 1] = [("screw", 1, 4)];
+    /// still fails on any other or any more: the screw standing upright on its shank's end (a
+    /// 64-gon, margin 0.11) tips by 5.7 deg. (Its pin stands on a hex edge of its head, 4 of 12 of
+    /// which turned by 7 to 9 deg, lean 0.020 on the pin and are dropped by `pin_min_lean`.)
+    const KNOWN: [(&str, usize, usize); 1] = [("screw", 1, 0)];
 
     fn simulate(v: &Validated, placements: &[Placement], world: World) -> Vec<Settle> {
         placements

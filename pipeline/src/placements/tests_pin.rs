@@ -83,6 +83,21 @@ fn recheck(
             );
         }
     }
+    // It leans on the pin: the centre of mass beyond the standing edge (line through the first
+    // and last table contacts) or point by pin_min_lean of its height.
+    let (t0, t1) = (lean.table_contacts[0], lean.table_contacts[lean.table_contacts.len() - 1]);
+    let beyond = if lean.curved_stand {
+        (com - t0).xy().norm()
+    } else {
+        let e = (t1 - t0).xy().normalize();
+        let r = (com - t0).xy();
+        (r.x * e.y - r.y * e.x).abs()
+    };
+    assert!(
+        beyond >= params.pin_min_lean * com.z - 1e-12,
+        "{name}: leans {} of its height",
+        beyond / com.z
+    );
     // The tipping block, by a small finite rotation about the standing edge (through the first
     // and last table contacts) in the sense that lowers the centre of mass: some pin contact
     // moves into the pin, at the recorded cosine with its push.

@@ -102,6 +102,9 @@ pub struct PinStats {
     pub orientations: u64,
     /// Orientations with the centre of mass right above the edge (no falling side).
     pub balanced: u64,
+    /// Orientations whose centre of mass is beyond the standing edge (or point) by less than
+    /// `pin_min_lean` of its height: they lean on the pin too little.
+    pub barely_leaning: u64,
     /// Candidates: orientations times azimuths.
     pub candidates: u64,
     /// The pin passes beside the part.
@@ -129,6 +132,7 @@ impl PinStats {
         self.blunt_edges += o.blunt_edges;
         self.orientations += o.orientations;
         self.balanced += o.balanced;
+        self.barely_leaning += o.barely_leaning;
         self.candidates += o.candidates;
         self.no_contact += o.no_contact;
         self.rim_contact += o.rim_contact;
@@ -269,6 +273,18 @@ fn lean_on_edge(
                 .filter(|p| p.z <= TABLE_CONTACT)
                 .collect()
         };
+        // The part must lean on the pin with a margin: the centre of mass beyond the standing
+        // edge (or point) by pin_min_lean of its height, else a small rocking away from the pin
+        // tips it over the edge the other way (the plane margin's twin).
+        let beyond = if curved {
+            (table[0] - com).xy().norm()
+        } else {
+            side.abs()
+        };
+        if beyond < params.pin_min_lean * com.z {
+            stats.barely_leaning += 1;
+            continue;
+        }
         let segs = contact::slab_segments(&verts, &part.edges, &part.mesh.triangles, h);
         for azimuth in params.azimuths() {
             stats.candidates += 1;
