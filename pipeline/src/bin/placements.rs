@@ -11,11 +11,11 @@ use anyhow::Context;
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{
-    placement_grasps_table, placements_table, PlacementRow, PLACEMENTS, PLACEMENT_GRASPS,
+    placement_grasps_table, placements_table, PlacementLimit, PlacementRow, PLACEMENTS, PLACEMENT_GRASPS,
 };
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::placements::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
+    gripper_placements, limiting_margin, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
     DECLARATIONS,
 };
 use regrasp_pipeline::stage::{exit_code, CellStageArgs, check_mesh, load_object, run_each};
@@ -62,8 +62,8 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let fixed = GraspRef::fixed_holds(&grasps);
         let part = Part::new(&object.solid.mesh, &object.solid.mass, &params)?;
         let (mut all, _) = plane_placements(&part, &params);
-        let (pin, _) = pin_placements(&part, &cell.station, &params);
-        let (gripper, _) = gripper_placements(&part, &cell, &fixed, &params)?;
+        let (pin, pin_stats) = pin_placements(&part, &cell.station, &params);
+        let (gripper, gripper_stats) = gripper_placements(&part, &cell, &fixed, &params)?;
         all.extend(pin);
         all.extend(gripper);
         let (usable, _) = usable_grasps(&cell, &all, &refs, &params)?;
@@ -82,6 +82,13 @@ fn run(args: &Args) -> anyhow::Result<u8> {
                 PlacementRow { support: p.support, fixed_grasp, station_t_object: p.station_t_object, stability }
             })
             .collect();
+        let limits: Vec<PlacementLimit> = all
+            .iter()
+            .map(|p| {
+                let (by, ratio) = limiting_margin(p, &params);
+                PlacementLimit { by, ratio }
+            })
+            .collect();
         let pairs: Vec<(PlacementId, GraspId)> =
             usable.iter().map(|u| (PlacementId(u.placement), GraspId(u.grasp))).collect();
         let provenance = Provenance {
@@ -92,7 +99,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             params: recorded.clone(),
             upstream: BTreeMap::from([(GRASPS.name.to_string(), upstream.digest())]),
         };
-        write_artifact(&dir.join(PLACEMENTS.file_name()), &PLACEMENTS, &placements_table(&entry.name, &rows), &provenance)?;
+        write_artifact(&dir.join(PLACEMENTS.file_name()), &PLACEMENTS, &placements_table(&entry.name, &rows, &limits), &provenance)?;
         let pg_provenance = Provenance {
             schema: PLACEMENT_GRASPS.name.into(),
             schema_version: PLACEMENT_GRASPS.version,
@@ -108,14 +115,30 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let unpickable = unpickable_lines(&all, &pairs, &object.solid.mesh.vertices, &grasps);
         let count = |s: Support| rows.iter().filter(|r| r.support == s).count();
         let usable_at = |s: Support| pairs.iter().filter(|(p, _)| rows[p.0 as usize].support == s).count();
+        let (p, g) = (&pin_stats, &gripper_stats);
         Ok(format!(
-            "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}",
+            "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}; \
+             pin orientations {} leaning too little {}; pin candidates {} dropped: no contact {}, rim contact {}, no equilibrium {}, tipping {}, held only by pin friction {}, penetrating {}, duplicates {}; \
+             gripper dropped: table {}, mount {}, slip {}",
             count(Support::Plane),
             count(Support::Pin),
             count(Support::Gripper),
             usable_at(Support::Plane),
             usable_at(Support::Pin),
-            usable_at(Support::Gripper)
+            usable_at(Support::Gripper),
+            p.orientations,
+            p.barely_leaning,
+            p.candidates,
+            p.no_contact,
+            p.rim_contact,
+            p.unstable,
+            p.tipping,
+            p.needs_pin_friction,
+            p.penetrating,
+            p.duplicates,
+            g.rejected_table,
+            g.rejected_mount,
+            g.rejected_slip
         ) + &unpickable)
     });
     Ok(report.exit_code() as u8)

@@ -38,11 +38,11 @@ pub mod unpickable;
 mod usable;
 
 pub use facets::Facet;
-pub use gripper::{gripper_placements, GripperStats};
+pub use gripper::{gripper_placements, hold_ratio, GripperStats};
 pub use hull::Hull;
 pub use params::{PlacementParams, DECLARATIONS};
 pub use part::Part;
-pub use pin::{pin_placements, Lean, PinStats, MAX_FRICTION_DIVISOR};
+pub use pin::{pin_placements, Lean, PinLimit, PinStats, MAX_FRICTION_DIVISOR};
 pub use plane::{plane_placements, PlaneStats};
 pub use stage::{place, PlacementSet, PlacementStats};
 pub use usable::{usable_grasps, Usable, UsableStats};
@@ -98,6 +98,9 @@ pub enum Origin {
         grasp: GraspId,
         /// Its jaw width, m (the fixed gripper's boxes are closed to it).
         jaw_width: Real,
+        /// How many times the part's weight the pads hold against slipping and twisting
+        /// ([`gripper::hold_ratio`]), at least `grip_safety_factor`.
+        hold: Real,
     },
 }
 
@@ -115,6 +118,23 @@ pub struct Placement {
     pub stability: Option<Real>,
     /// Where it comes from.
     pub origin: Origin,
+}
+
+/// The stage's margin closest to its threshold for `p`, with the ratio of the margin to that
+/// threshold (at least 1 for every placement the stage keeps): `plane_margin`, `friction` or
+/// `tipping` (pin, [`Lean::limit`]), `hold` (gripper).
+pub fn limiting_margin(p: &Placement, params: &PlacementParams) -> (&'static str, Real) {
+    match &p.origin {
+        Origin::Facet { .. } => (
+            "plane_margin",
+            p.stability.unwrap_or(Real::NAN) / params.plane_min_margin,
+        ),
+        Origin::Lean(lean) => match lean.limit(p.stability.unwrap_or(Real::NAN), params) {
+            (PinLimit::Friction, r) => ("friction", r),
+            (PinLimit::Tipping, r) => ("tipping", r),
+        },
+        Origin::Grasp { hold, .. } => ("hold", hold / params.grip_safety_factor),
+    }
 }
 
 /// Errors of the stage: bad inputs and parameters, never a failed candidate (those are counted).
@@ -195,3 +215,7 @@ mod tests;
 mod tests_pin;
 #[cfg(test)]
 mod tests_usable;
+#[cfg(test)]
+mod tests_physics;
+#[cfg(test)]
+mod tests_physics_objects;
