@@ -11,7 +11,6 @@ use regrasp_pipeline::mesh::load_mesh;
 use regrasp_pipeline::placements::unpickable::why_unpickable;
 use regrasp_pipeline::placements::{plane_placements, usable_grasps, GraspRef, Part, PlacementParams};
 use regrasp_query::cell::Cell;
-use regrasp_query::ids::GraspId;
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
 
 fn cell() -> Cell {
@@ -84,12 +83,7 @@ fn plane_usable(manifest: &str, name: &str) -> Planned {
     let pp = PlacementParams::default();
     let part = Part::new(&solid.mesh, &solid.mass, &pp).expect("the part is placeable");
     let (placements, _) = plane_placements(&part, &pp);
-    let refs: Vec<GraspRef> = set
-        .grasps
-        .iter()
-        .enumerate()
-        .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
-        .collect();
+    let refs = GraspRef::all(&set.grasps);
     let (usable, _) = usable_grasps(&cell, &placements, &refs, &pp).expect("usable grasps");
     let mut per = vec![Vec::new(); placements.len()];
     for u in &usable {

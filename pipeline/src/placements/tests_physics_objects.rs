@@ -109,7 +109,6 @@ fn fixed_gripper_placements_hold_the_weight() {
     use crate::grasps::{plan_grasps, GraspParams};
     use crate::placements::tests_support::default_cell;
     use crate::placements::{gripper_placements, GraspRef, Origin, Part, PlacementParams};
-    use regrasp_query::ids::GraspId;
     use regrasp_query::math::{Point3, Vector3};
     let cell = default_cell();
     let mut report = Vec::new();
@@ -117,12 +116,7 @@ fn fixed_gripper_placements_hold_the_weight() {
     for name in objects::OBJECTS {
         let v = objects::object(name);
         let set = plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).unwrap();
-        let refs: Vec<GraspRef> = set
-            .grasps
-            .iter()
-            .enumerate()
-            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
-            .collect();
+        let refs = GraspRef::all(&set.grasps);
         let mut line = format!("{name}: {} grasps, {:.3} kg;", refs.len(), v.mass.volume * 2700.0);
         let mut kept_at = Vec::new();
         for force in [235.0, 100.0, 20.0] {
