@@ -286,7 +286,7 @@ pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &
     let arrays: Vec<ArrayRef> = table.columns.iter().map(|(_, c)| c.to_arrow()).collect();
     let batch = RecordBatch::try_new(arrow_schema.clone(), arrays).map_err(|e| pq(&e))?;
     let props = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
-    let tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    let tmp = temp_file_for(path).map_err(io)?;
     let mut writer = ArrowWriter::try_new(tmp.as_file().try_clone().map_err(io)?, arrow_schema, Some(props))
         .map_err(|e| pq(&e))?;
     writer.append_key_value_metadata(KeyValue::new(PROVENANCE_KEY.to_string(), provenance.to_json()));
@@ -295,6 +295,53 @@ pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
+}
+
+/// The prefix of the temporary file names the atomic writers use for `path`:
+/// `.<file name>.tmp` (followed by six random characters), in the destination folder.
+pub fn temp_prefix(path: &Path) -> String {
+    format!(".{}.tmp", path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
+}
+
+/// Creates the temporary file of an atomic write of `path`: in the same folder, named
+/// `.<file name>.tmpXXXXXX`, with mode 0644 subject to the umask (tempfile's default, 0600, would
+/// leave every artifact unreadable to the cell's other users).
+pub fn temp_file_for(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    tempfile::Builder::new()
+        .prefix(&temp_prefix(path))
+        .rand_bytes(6)
+        .permissions(std::fs::Permissions::from_mode(0o644))
+        .tempfile_in(dir)
+}
+
+/// Removes the temporary files that interrupted atomic writes of `paths` left behind (a killed
+/// stage cannot remove its own): in each file's folder, only the names that start with
+/// [`temp_prefix`] of that file. Returns the files removed. Stages call it before writing, so
+/// do not run two instances of one stage on the same data folder at once.
+pub fn remove_stale_temps(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ArtifactError> {
+    let mut removed = Vec::new();
+    for path in paths {
+        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let prefix = temp_prefix(path);
+        let entries = match std::fs::read_dir(dir) {
+            Ok(e) => e,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(source) => return Err(ArtifactError::Io { path: dir.to_path_buf(), source }),
+        };
+        for entry in entries {
+            let entry = entry.map_err(|source| ArtifactError::Io { path: dir.to_path_buf(), source })?;
+            let name = entry.file_name();
+            let is_temp = name.to_str().is_some_and(|n| n.starts_with(&prefix) && n.len() > prefix.len());
+            if is_temp && entry.file_type().is_ok_and(|t| t.is_file()) {
+                std::fs::remove_file(entry.path())
+                    .map_err(|source| ArtifactError::Io { path: entry.path(), source })?;
+                removed.push(entry.path());
+            }
+        }
+    }
+    Ok(removed)
 }
 
 /// Reads the artifact at `path`, checking its columns against `schema` by name and its recorded
@@ -473,6 +520,38 @@ mod tests {
         write_artifact(&path, &FEWER, &t, &provenance()).unwrap();
         let err = read_artifact(&path, &MORE).unwrap_err().to_string();
         assert!(err.contains("`yaw`") && err.contains("missing"), "{err}");
+    }
+
+    #[test]
+    fn artifacts_are_readable_by_others_subject_to_the_umask() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        write_artifact(&path, &SCHEMA, &table(), &provenance()).unwrap();
+        let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
+        // The test harness runs with umask 022 or 002: group and others can read.
+        assert_eq!(mode & 0o044, 0o044, "mode {mode:o}");
+        assert_eq!(mode & 0o111, 0, "mode {mode:o}");
+    }
+
+    #[test]
+    fn stale_temporary_files_of_the_artifact_are_removed_and_nothing_else() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        let stale = dir.path().join(".demo.parquet.tmpAb12Cd");
+        let other = dir.path().join(".other.parquet.tmpAb12Cd");
+        let user = dir.path().join("demo.parquet.tmp-notes");
+        for f in [&stale, &other, &user] {
+            std::fs::write(f, b"half written").unwrap();
+        }
+        write_artifact(&path, &SCHEMA, &table(), &provenance()).unwrap();
+        let removed = remove_stale_temps(std::slice::from_ref(&path)).unwrap();
+        assert_eq!(removed, vec![stale.clone()]);
+        assert!(!stale.exists() && other.exists() && user.exists() && path.exists());
+        // The writer's own temporary files match the pattern the cleanup removes.
+        let tmp = temp_file_for(&path).unwrap();
+        let name = tmp.path().file_name().unwrap().to_str().unwrap().to_string();
+        assert!(name.starts_with(".demo.parquet.tmp") && name.len() == ".demo.parquet.tmp".len() + 6, "{name}");
     }
 
     #[test]

@@ -17,7 +17,7 @@ use regrasp_pipeline::clusters::{
     cluster_grasps, cover_placements, Algorithm, ClusterParams, CLUSTER_PARAM_SPECS, DEFAULT_KS,
 };
 use regrasp_pipeline::grasps::GraspFamily;
-use regrasp_pipeline::stage::{check_mesh, check_upstream, exit_code, load_object, run_each, CommonArgs};
+use regrasp_pipeline::stage::{check_mesh, check_upstream, clean_stale_temps, exit_code, load_object, run_each, CommonArgs};
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -77,9 +77,10 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         params.describe().into_iter().map(|(k, v)| (k.to_string(), v)).collect();
     recorded.insert("ks".into(), args.ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(","));
     let report = run_each("clusters", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
-        let object = load_object(entry)?;
         let dir = object_dir(&args.common.data, &entry.name);
         let path = |name: &str| dir.join(format!("{name}.parquet"));
+        clean_stale_temps("clusters", &[path(CLUSTERS.name)])?;
+        let object = load_object(entry)?;
         let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
         check_mesh(&object, &path(GRASPS.name), &gp)?;
         let first = |name: &str| format!("{}: cannot read it; run `make placements` first", path(name).display());

@@ -116,6 +116,8 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     bar.finish_and_clear();
     let command = std::env::args().map(|a| if a.contains(' ') { format!("'{a}'") } else { a }).collect::<Vec<_>>().join(" ");
     let written = write_outputs(&study, &args.out, &args.font, &command)?;
+    // Temporary files an interrupted earlier run left beside these outputs.
+    regrasp_pipeline::stage::clean_stale_temps("experiment", &written.files)?;
     summary(&study);
     for f in &written.files {
         println!("experiment: wrote {}", f.display());

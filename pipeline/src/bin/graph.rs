@@ -13,7 +13,7 @@ use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
 use regrasp_pipeline::artifacts::{object_dir, sha256_hex};
 use regrasp_pipeline::assets::ObjectEntry;
 use regrasp_pipeline::graph::{write_database, ObjectGraph};
-use regrasp_pipeline::stage::{check_mesh, check_upstream, load_object, CommonArgs};
+use regrasp_pipeline::stage::{check_mesh, check_upstream, clean_stale_temps, load_object, CommonArgs};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -48,6 +48,7 @@ fn main() -> ExitCode {
 
 fn run(args: &Args) -> anyhow::Result<()> {
     let started = Instant::now();
+    clean_stale_temps("graph", std::slice::from_ref(&args.out))?;
     let cell = regrasp_query::cell::Cell::from_file(&args.cell)?;
     let objects = args.common.objects()?;
     let mut meta = BTreeMap::new();

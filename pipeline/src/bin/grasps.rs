@@ -9,7 +9,7 @@ use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{grasps_table, GRASPS};
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::grasps::{plan_grasps, GraspParams, DECLARATIONS};
-use regrasp_pipeline::stage::{exit_code, CellStageArgs, load_object, run_each};
+use regrasp_pipeline::stage::{clean_stale_temps, exit_code, CellStageArgs, load_object, run_each};
 use regrasp_query::cell::Cell;
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -43,9 +43,10 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     }
     let mut empty = Vec::new();
     let report = run_each("grasps", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
+        let path = object_dir(&args.stage.common.data, &entry.name).join(GRASPS.file_name());
+        clean_stale_temps("grasps", std::slice::from_ref(&path))?;
         let object = load_object(entry)?;
         let set = plan_grasps(&object.solid.mesh, &cell.gripper, &params)?;
-        let path = object_dir(&args.stage.common.data, &entry.name).join(GRASPS.file_name());
         let provenance = Provenance {
             schema: GRASPS.name.into(),
             schema_version: GRASPS.version,

@@ -18,7 +18,7 @@ use regrasp_pipeline::placements::{
     gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
     DECLARATIONS,
 };
-use regrasp_pipeline::stage::{exit_code, CellStageArgs, check_mesh, load_object, run_each};
+use regrasp_pipeline::stage::{check_mesh, clean_stale_temps, exit_code, load_object, run_each, CellStageArgs};
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::Support;
@@ -53,8 +53,9 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         recorded.insert(format!("file.{}", f.display()), regrasp_pipeline::artifacts::sha256_hex(&text));
     }
     let report = run_each("placements", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
-        let object = load_object(entry)?;
         let dir = object_dir(&args.stage.common.data, &entry.name);
+        clean_stale_temps("placements", &[dir.join(PLACEMENTS.file_name()), dir.join(PLACEMENT_GRASPS.file_name())])?;
+        let object = load_object(entry)?;
         let grasps_path = dir.join(GRASPS.file_name());
         let (grasps, upstream) = read_grasps(&grasps_path).context("run `make grasps` first")?;
         check_mesh(&object, &grasps_path, &upstream)?;

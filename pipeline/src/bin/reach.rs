@@ -12,7 +12,7 @@ use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placem
 use regrasp_pipeline::artifacts::reach::{reach_table, REACH};
 use regrasp_pipeline::artifacts::{object_dir, sha256_hex, write_artifact, Provenance};
 use regrasp_pipeline::reach::{part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary, REACH_PARAMS};
-use regrasp_pipeline::stage::{exit_code, CellStageArgs, check_mesh, check_upstream, load_object, run_each};
+use regrasp_pipeline::stage::{check_mesh, check_upstream, clean_stale_temps, exit_code, load_object, run_each, CellStageArgs};
 use regrasp_query::cell::Cell;
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -49,9 +49,10 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     recorded.insert("approach_distance".into(), cell.approach_distance.to_string());
     recorded.insert("lift_height".into(), cell.lift_height.to_string());
     let report = run_each("reach", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
-        let object = load_object(entry)?;
         let dir = object_dir(&args.stage.common.data, &entry.name);
         let path = |name: &str| dir.join(format!("{name}.parquet"));
+        clean_stale_temps("reach", &[path(REACH.name)])?;
+        let object = load_object(entry)?;
         let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
         check_mesh(&object, &path(GRASPS.name), &gp)?;
         let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len()).context("run `make placements` first")?;

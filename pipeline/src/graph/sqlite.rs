@@ -37,7 +37,8 @@ pub fn write_database(path: &Path, objects: &[ObjectGraph], meta: &BTreeMap<Stri
     let io = |source| GraphDbError::Io { path: path.to_path_buf(), source };
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(io)?;
-    let tmp = tempfile::Builder::new().prefix(".regrasp-").suffix(".sqlite.tmp").tempfile_in(dir).map_err(io)?;
+    // `.<name>.tmpXXXXXX`, mode 0644 subject to the umask (see `artifacts::temp_file_for`).
+    let tmp = crate::artifacts::temp_file_for(path).map_err(io)?;
     {
         let sql = |source| GraphDbError::Sql { path: tmp.path().to_path_buf(), source };
         let mut db = Connection::open(tmp.path()).map_err(sql)?;

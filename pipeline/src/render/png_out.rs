@@ -48,17 +48,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
         _ => Path::new("."),
     };
     std::fs::create_dir_all(dir).map_err(io)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    // `.<name>.tmpXXXXXX`, mode 0644 subject to the umask: a picture is for everyone who can
+    // read the folder.
+    let mut tmp = crate::artifacts::temp_file_for(path).map_err(io)?;
     tmp.write_all(bytes).map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
-    // Temporary files are private; a picture is for everyone who can read the folder.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(0o644))
-            .map_err(io)?;
-    }
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
 }

@@ -9,7 +9,18 @@ pub use cli::{exit_code, parse_param, CellStageArgs, CommonArgs};
 
 pub use objects::{check_mesh, check_upstream, load_object, mesh_sha256, LoadedObject};
 
+use std::path::PathBuf;
 use std::time::Instant;
+
+/// Removes the temporary files that interrupted writes of `outputs` left in their folders (see
+/// [`crate::artifacts::remove_stale_temps`]), saying so on stderr. Every stage calls it for its
+/// own outputs before writing them.
+pub fn clean_stale_temps(stage: &str, outputs: &[PathBuf]) -> Result<(), crate::artifacts::ArtifactError> {
+    for f in crate::artifacts::remove_stale_temps(outputs)? {
+        eprintln!("{stage}: removed {}, left by an interrupted write", f.display());
+    }
+    Ok(())
+}
 
 /// The outcome of a stage over several objects: how many succeeded and failed.
 #[derive(Debug, Default)]
