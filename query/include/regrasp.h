@@ -3,7 +3,15 @@
  *
  * Every returned string is freed with regrasp_string_free. No function unwinds or aborts on bad
  * input: errors come back as JSON {"error": "..."} or, for regrasp_open, through `error`.
- * A planner is not thread-safe: use one per thread. */
+ *
+ * Handles are validated. A RegraspPlanner pointer is an opaque id (never an address, never
+ * reused): regrasp_plan on a closed or made-up handle returns {"error": "planner is not an open
+ * planner ..."}, and regrasp_close ignores one. regrasp_string_free ignores NULL, a string freed
+ * before and a pointer the library did not return; the one case it cannot tell apart is a
+ * stale pointer whose address the allocator has since reused for a newer string of this
+ * library (that newer string is then freed): do not free twice on purpose.
+ * Calls on one planner from several threads are serialised by its lock (one per planner for
+ * throughput). */
 #ifndef REGRASP_H
 #define REGRASP_H
 
@@ -24,15 +32,16 @@ RegraspPlanner *regrasp_open(const char *db_path, const char *cell_path, char **
 /* Plans one task. `supports`: "plane", "plane,pin", "plane,gripper", ... ; `k`: 0 for every
  * grasp, else the cluster count; `start` and `goal`: {placement id, x (m), y (m), yaw (rad)}
  * of a plane placement on the table. Returns the plan as JSON ("found", "regrasps", "steps",
- * "reason", "timing", ...), or {"error": "..."} for bad input. Never NULL except when out of
- * memory. */
+ * "reason", "timing", ...), or {"error": "..."} for bad input or a planner that is not open.
+ * Never NULL except when out of memory. */
 char *regrasp_plan(RegraspPlanner *planner, const char *object, const char *supports, uint32_t k,
                    const double start[4], const double goal[4]);
 
-/* Frees a string returned by this library; NULL is ignored. */
+/* Frees a string returned by this library; NULL, an already freed string and a pointer not
+ * from this library are ignored. */
 void regrasp_string_free(char *s);
 
-/* Closes a planner; NULL is ignored. */
+/* Closes a planner; NULL, a closed planner and a handle not from regrasp_open are ignored. */
 void regrasp_close(RegraspPlanner *planner);
 
 /* The database schema version this library reads. */

@@ -11,7 +11,7 @@ fn query(args: &[&str]) -> (i32, String, String) {
 }
 
 #[test]
-fn plan_prints_a_checked_plan_and_errors_exit_1() {
+fn plan_prints_a_checked_plan_no_plan_exits_3_usage_2_errors_1() {
     let (_dir, f) = fixture::current();
     let db = f.path.to_str().unwrap();
     let cell = fixture::cell_path();
@@ -22,17 +22,25 @@ fn plan_prints_a_checked_plan_and_errors_exit_1() {
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
     let task = support::checker::Task { start: (2, 0.5, 0.1, 0.0), goal: (4, 0.5, 0.1, 0.0) };
     support::checker::Checker::new(&f.path, &fixture::cell()).check(&task, "plane+gripper", &plan).unwrap();
-    // Not found: exit 2, still a JSON plan with its reason.
+    // Not found: exit 3 (distinct from a usage error), still a JSON plan with its reason.
     let (code, out, _) = query(&[&base[..], &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"]].concat());
-    assert_eq!(code, 2);
+    assert_eq!(code, 3);
     assert!(out.contains("\"reason_code\":\"start_unreachable\""), "{out}");
     // Bad input: exit 1, a message naming the problem.
     let (code, out, err) = query(&[&base[..], &["--start", "6,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
     assert_eq!((code, out.as_str()), (1, ""));
     assert!(err.contains("start placement 6 of `bar` is a gripper placement"), "{err}");
+    // Usage errors: exit 2 (bad task pose or support set text, unknown option).
     let (code, _, err) = query(&[&base[..], &["--start", "2,0.5", "--goal", "4,0.5,0.1,0"]].concat());
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(err.contains("bad task pose `2,0.5`"), "{err}");
+    let mut bad_supports = base.to_vec();
+    bad_supports[8] = "plane,table";
+    let (code, _, err) = query(&[&bad_supports[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("plane,table"), "{err}");
+    let (code, _, _) = query(&[&base[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0", "--frobnicate"]].concat());
+    assert_eq!(code, 2);
     let (code, _, err) = query(&["plan", "--db", "/nonexistent.sqlite", "--cell", cell, "--object", "bar", "--start", "0,0.5,0,0", "--goal", "0,0.5,0,0"]);
     assert_eq!(code, 1);
     assert!(err.contains("/nonexistent.sqlite"), "{err}");
@@ -72,4 +80,46 @@ fn random_is_seeded_and_summarises() {
     let failed: u64 = a["failures"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
     assert_eq!((hist, hist + failed), (found, 60));
     assert!(found > 0);
+}
+
+/// Runs `query` with its stdout a pipe whose reader is closed at once: every write fails with EPIPE.
+fn query_closed_stdout(args: &[&str]) -> (i32, String) {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_query"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    (child.wait().unwrap().code().unwrap_or(-1), err)
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly_with_the_normal_code() {
+    let (_dir, f) = fixture::current();
+    let db = f.path.to_str().unwrap();
+    let cell = fixture::cell_path();
+    let cell = cell.to_str().unwrap();
+    let (code, err) = query_closed_stdout(&["inspect", "--db", db, "--object", "bar"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("panicked") && err.is_empty(), "{err}");
+    let base = ["plan", "--db", db, "--cell", cell, "--object", "bar", "--supports", "plane,gripper", "--k", "0"];
+    let (code, err) = query_closed_stdout(&[&base[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0", "--pretty"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    let (code, err) = query_closed_stdout(&[&base[..], &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"]].concat());
+    assert_eq!(code, 3, "{err}");
+    assert!(err.is_empty(), "{err}");
+}
+
+#[test]
+fn a_directory_as_db_is_named_as_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _, err) = query(&["inspect", "--db", dir.path().to_str().unwrap(), "--object", "bar"]);
+    assert_eq!(code, 1);
+    assert!(err.contains(dir.path().to_str().unwrap()) && err.contains("is a directory"), "{err}");
+    assert!(!err.contains("no such file"), "{err}");
 }

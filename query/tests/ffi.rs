@@ -62,6 +62,14 @@ fn a_c_program_plans_through_the_abi() {
     assert!(json("bad_pose")["error"].as_str().unwrap().contains("start x = NaN is not finite"));
     assert_eq!(json("null_planner")["error"], "planner is NULL");
     assert_eq!(json("null_pose")["error"], "start is NULL");
+    // Validated handles: use after close, a made-up handle and the old handle after a reopen are
+    // errors; double close and double free did not abort the program (it went on printing).
+    for label in ["after_close", "bogus_handle", "old_handle_after_reopen"] {
+        let e = json(label)["error"].as_str().unwrap_or_else(|| panic!("{label}: {stdout}")).to_string();
+        assert!(e.contains("not an open planner"), "{label}: {e}");
+    }
+    assert!(stdout.contains("double_close survived"), "{stdout}");
+    assert_eq!(json("reopened")["found"], true);
     let open = line("open_error");
     assert!(open.starts_with("null ") && open.contains("/nonexistent/regrasp.sqlite") && open.contains("cannot open"), "{open}");
     assert_eq!(line("schema"), regrasp_query::store::schema::SCHEMA_VERSION.to_string());

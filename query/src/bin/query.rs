@@ -1,14 +1,17 @@
 //! `query`: plan regrasp tasks on `regrasp.sqlite` from the command line.
 //!
 //! - `query plan --db D --cell C --object el --supports plane,gripper --k 24 --start P,X,Y,YAW
-//!   --goal P,X,Y,YAW`: one plan as JSON on stdout (exit 0 when found, 2 when not found).
+//!   --goal P,X,Y,YAW`: one plan as JSON on stdout (exit 0 when found, 3 when not found).
 //! - `query inspect --db D --object el`: placements per support, node degrees per support set
 //!   and k.
 //! - `query random --db D --cell C --object el --supports plane,pin --k 24 --n 1000 --seed 1`:
 //!   seeded random tasks of the paper's kind; a JSON summary (success rate, regrasps histogram,
 //!   failure reasons, latency median and p99).
 //!
-//! Errors (bad input, unreadable files) go to stderr with exit code 1.
+//! Exit codes: 0 done (a plan found); 1 an error (unreadable or mismatched database or cell, an
+//! unknown object, k or placement); 2 a usage error (bad option, support set or task pose text);
+//! 3 no plan (the JSON says why). A closed stdout (`query inspect ... | head -1`) ends the command
+//! quietly with the code it would have had.
 
 use clap::{Args, Parser, Subcommand};
 use regrasp_query::planner::tasks::random_tasks;
@@ -19,6 +22,26 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
+
+/// Exit code of a usage error (clap's, and bad support set or task pose text).
+const USAGE: u8 = 2;
+/// Exit code of `plan` when no plan was found.
+const NO_PLAN: u8 = 3;
+
+/// Writes a line to stdout. A reader that closed the pipe ends the command quietly with `$end`
+/// (no panic); another write error is reported with exit code 1.
+macro_rules! outln {
+    ($end:expr; $($t:tt)*) => {{
+        use std::io::Write;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                return Ok($end);
+            }
+            eprintln!("query: cannot write to stdout: {e}");
+            return Ok(ExitCode::from(1));
+        }
+    }};
+}
 
 #[derive(Parser)]
 #[command(name = "query", about = "Plan regrasp tasks on the regrasp graph database.")]
@@ -93,7 +116,8 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("query: {e}");
-            ExitCode::from(1)
+            let usage = matches!(e, QueryError::BadSupports(_) | QueryError::BadTablePose { .. } | QueryError::EmptySupports);
+            ExitCode::from(if usage { USAGE } else { 1 })
         }
     }
 }
@@ -110,8 +134,9 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
             };
             let mut planner = Planner::open(&common.db, &common.cell)?;
             let plan = planner.plan(&request)?;
-            println!("{}", if pretty { plan.to_json_pretty() } else { plan.to_json() });
-            Ok(if plan.found { ExitCode::SUCCESS } else { ExitCode::from(2) })
+            let code = if plan.found { ExitCode::SUCCESS } else { ExitCode::from(NO_PLAN) };
+            outln!(code; "{}", if pretty { plan.to_json_pretty() } else { plan.to_json() });
+            Ok(code)
         }
         Command::Inspect { db, object } => inspect(&db, &object),
         Command::Random { common, n, seed } => random(&common, n, seed),
@@ -121,12 +146,12 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
 fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
     let mut db = GraphDb::open(path)?;
     let object = db.object(name)?;
-    println!("object {name}: {} grasps, {} placements, k in {:?}", object.grasps.len(), object.placements.len(), object.ks);
+    outln!(ExitCode::SUCCESS; "object {name}: {} grasps, {} placements, k in {:?}", object.grasps.len(), object.placements.len(), object.ks);
     for s in Support::ALL {
         let ids: Vec<usize> = (0..object.placements.len()).filter(|&i| object.placements[i].support == s).collect();
-        println!("  {:<8} {:>4} placements {}", s.name(), ids.len(), ranges(&ids));
+        outln!(ExitCode::SUCCESS; "  {:<8} {:>4} placements {}", s.name(), ids.len(), ranges(&ids));
     }
-    println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
+    outln!(ExitCode::SUCCESS; "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
     for set in SupportSet::PAPER {
         for &k in &object.ks {
             let (nodes, edges): (i64, i64) = db
@@ -139,7 +164,7 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
                 .map_err(|source| StoreError::Sql { path: path.to_path_buf(), source })?;
             if k == 0 {
                 // Before clustering the graph is large: counts only.
-                println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, "-", "-", "-", "-");
+                outln!(ExitCode::SUCCESS; "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, "-", "-", "-", "-");
                 continue;
             }
             let graph = db.graph(name, set, k)?.graph;
@@ -147,7 +172,7 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
             d.sort_unstable();
             let at = |f: f64| d.get(((d.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0);
             let isolated = d.iter().filter(|&&x| x == 0).count();
-            println!("{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, isolated, at(0.0), at(0.5), at(1.0));
+            outln!(ExitCode::SUCCESS; "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, isolated, at(0.0), at(0.5), at(1.0));
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -213,6 +238,6 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
         "latency_us": { "median": q(0.5), "p99": q(0.99), "max": q(1.0) },
         "mean_lazy_checks": if tasks.is_empty() { 0.0 } else { lazy as f64 / tasks.len() as f64 },
     });
-    println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+    outln!(ExitCode::SUCCESS; "{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
     Ok(ExitCode::SUCCESS)
 }

@@ -4,17 +4,26 @@
 //! Rules: every function checks its pointers for NULL, never unwinds across the boundary (a
 //! panic becomes an error), and returns errors as JSON `{"error": "..."}` (or, for
 //! `regrasp_open`, through its `error` out-parameter). Every string the library returns is
-//! freed with `regrasp_string_free`. A planner is not thread-safe: use one per thread (it may
-//! move between threads).
+//! freed with `regrasp_string_free`.
+//!
+//! Handles are validated: a `RegraspPlanner *` is an opaque id into a registry of open planners
+//! (never reused in a process), not an address, so a closed, doubly closed or made-up handle is
+//! refused with an error (`regrasp_plan`) or ignored (`regrasp_close`), never dereferenced. The
+//! strings handed out are recorded too: freeing one twice, or a pointer the library did not
+//! return, is ignored. (Only a pointer that the allocator has since given to a newer string of
+//! this library is indistinguishable from it.) Each planner has its own lock, so calls on one
+//! handle from several threads are serialised rather than undefined.
 
 use crate::planner::{PlanRequest, Planner, QueryError, TablePose};
 use crate::store::schema::SCHEMA_VERSION;
 use crate::support::SupportSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
+use std::sync::{Arc, Mutex, MutexGuard};
 
-/// An open planner (opaque to C).
+/// An open planner (opaque to C: the pointer value is its id in the registry).
 pub struct RegraspPlanner {
     planner: Planner,
 }
@@ -25,9 +34,34 @@ const _: fn() = || {
     send::<RegraspPlanner>();
 };
 
+/// The open planners by id, and the next id (ids start at 1 and are never reused).
+struct Registry {
+    next: usize,
+    planners: BTreeMap<usize, Arc<Mutex<RegraspPlanner>>>,
+    /// The addresses of the strings handed out and not yet freed.
+    strings: BTreeSet<usize>,
+}
+
+static REGISTRY: Mutex<Registry> = Mutex::new(Registry { next: 1, planners: BTreeMap::new(), strings: BTreeSet::new() });
+
+/// The registry, also after a panic elsewhere poisoned its lock (its data stays consistent: every
+/// change is one insert or remove).
+fn registry() -> MutexGuard<'static, Registry> {
+    REGISTRY.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// The planner of a handle, when it is open.
+fn lookup(handle: *mut RegraspPlanner) -> Option<Arc<Mutex<RegraspPlanner>>> {
+    registry().planners.get(&(handle as usize)).cloned()
+}
+
 /// A newly allocated C string (JSON text has no interior NUL; one would be replaced).
 fn c_string(s: String) -> *mut c_char {
-    CString::new(s.replace('\0', " ")).map_or(std::ptr::null_mut(), CString::into_raw)
+    let p = CString::new(s.replace('\0', " ")).map_or(std::ptr::null_mut(), CString::into_raw);
+    if !p.is_null() {
+        registry().strings.insert(p as usize);
+    }
+    p
 }
 
 fn error_json(message: &str) -> String {
@@ -58,19 +92,23 @@ unsafe fn arg<'a>(p: *const c_char, name: &str) -> Result<&'a str, String> {
 /// The paths are NULL or NUL-terminated strings; `error` is NULL or points to writable storage.
 #[no_mangle]
 pub unsafe extern "C" fn regrasp_open(db_path: *const c_char, cell_path: *const c_char, error: *mut *mut c_char) -> *mut RegraspPlanner {
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<Box<RegraspPlanner>, String> {
+    let result = catch_unwind(AssertUnwindSafe(|| -> Result<usize, String> {
         let db = arg(db_path, "db_path")?;
         let cell = arg(cell_path, "cell_path")?;
         let planner = Planner::open(Path::new(db), Path::new(cell)).map_err(|e| e.to_string())?;
-        Ok(Box::new(RegraspPlanner { planner }))
+        let mut r = registry();
+        let id = r.next;
+        r.next += 1;
+        r.planners.insert(id, Arc::new(Mutex::new(RegraspPlanner { planner })));
+        Ok(id)
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
     match result {
-        Ok(p) => {
+        Ok(id) => {
             if !error.is_null() {
                 *error = std::ptr::null_mut();
             }
-            Box::into_raw(p)
+            id as *mut RegraspPlanner
         }
         Err(message) => {
             if !error.is_null() {
@@ -86,8 +124,8 @@ pub unsafe extern "C" fn regrasp_open(db_path: *const c_char, cell_path: *const 
 /// as JSON, or `{"error": "..."}` for bad input; free it with `regrasp_string_free`.
 ///
 /// # Safety
-/// `planner` is NULL or from `regrasp_open`; the strings are NULL or NUL-terminated; `start`
-/// and `goal` are NULL or point to four doubles.
+/// The strings are NULL or NUL-terminated; `start` and `goal` are NULL or point to four doubles.
+/// `planner` may be anything: NULL, a closed or an unknown handle is an error.
 #[no_mangle]
 pub unsafe extern "C" fn regrasp_plan(
     planner: *mut RegraspPlanner,
@@ -98,7 +136,13 @@ pub unsafe extern "C" fn regrasp_plan(
     goal: *const f64,
 ) -> *mut c_char {
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<String, String> {
-        let p = planner.as_mut().ok_or("planner is NULL")?;
+        if planner.is_null() {
+            return Err("planner is NULL".into());
+        }
+        let handle = lookup(planner).ok_or("planner is not an open planner (closed, or not from regrasp_open)")?;
+        // A panic in another call on this planner poisons its lock; its caches are only
+        // appended to, so it stays usable.
+        let mut p = handle.lock().unwrap_or_else(|e| e.into_inner());
         let object = arg(object, "object")?;
         let sup = arg(supports, "supports")?;
         let supports = SupportSet::from_name(sup).ok_or_else(|| QueryError::BadSupports(sup.to_string()).to_string())?;
@@ -116,26 +160,29 @@ pub unsafe extern "C" fn regrasp_plan(
     c_string(result.unwrap_or_else(|e| error_json(&e)))
 }
 
-/// Frees a string returned by this library (NULL is ignored).
+/// Frees a string returned by this library. NULL, a string freed before and a pointer the
+/// library did not return are ignored.
 ///
 /// # Safety
-/// `s` is NULL or a string from this library not freed before.
+/// None beyond the ABI: the pointer is looked up, never dereferenced unless this library
+/// returned it and it was not freed since.
 #[no_mangle]
 pub unsafe extern "C" fn regrasp_string_free(s: *mut c_char) {
-    if !s.is_null() {
-        drop(CString::from_raw(s));
+    if s.is_null() || !registry().strings.remove(&(s as usize)) {
+        return;
     }
+    drop(CString::from_raw(s));
 }
 
-/// Closes a planner (NULL is ignored).
+/// Closes a planner. NULL, a planner closed before and a handle not from `regrasp_open` are
+/// ignored. A call still planning on it in another thread finishes first.
 ///
 /// # Safety
-/// `planner` is NULL or from `regrasp_open` and not closed before.
+/// None beyond the ABI: the handle is looked up, never dereferenced.
 #[no_mangle]
 pub unsafe extern "C" fn regrasp_close(planner: *mut RegraspPlanner) {
-    if !planner.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(planner))));
-    }
+    let removed = registry().planners.remove(&(planner as usize));
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(removed)));
 }
 
 /// The database schema version this library reads.

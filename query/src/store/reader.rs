@@ -43,8 +43,12 @@ impl GraphDb {
     /// (`NotRegraspDb`), or another version than `schema::SCHEMA_VERSION` (`SchemaVersion`).
     pub fn open(path: &Path) -> Result<GraphDb, StoreError> {
         let open_err = |message: String| StoreError::Open { path: path.to_path_buf(), message };
-        if !path.is_file() {
-            return Err(open_err("no such file".into()));
+        match std::fs::metadata(path) {
+            Ok(m) if m.is_file() => {}
+            Ok(m) if m.is_dir() => return Err(open_err("it is a directory, not a database file".into())),
+            Ok(_) => return Err(open_err("not a regular file".into())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(open_err("no such file".into())),
+            Err(e) => return Err(open_err(e.to_string())),
         }
         let flags = OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX;
         let conn = Connection::open_with_flags(path, flags).map_err(|e| open_err(e.to_string()))?;

@@ -1,6 +1,8 @@
 /* Plans one task through the C ABI and prints the JSON, then exercises the error paths.
  * Usage: plan DB CELL. Output, one line each: "plan <json>", "bad_object <json>",
- * "bad_pose <json>", "null_planner <json>", "open_error <message>", "schema <version>". */
+ * "bad_pose <json>", "null_planner <json>", "after_close <json>", "bogus_handle <json>",
+ * "double_close survived", "old_handle_after_reopen <json>", "reopened <json>",
+ * "open_error <message>", "schema <version>". */
 #include <stdio.h>
 #include <stdlib.h>
 #include "regrasp.h"
@@ -31,9 +33,26 @@ int main(int argc, char **argv) {
     print_and_free("bad_pose", regrasp_plan(planner, "bar", "plane", 0, nan_pose, goal));
     print_and_free("null_planner", regrasp_plan(NULL, "bar", "plane", 0, start, goal));
     print_and_free("null_pose", regrasp_plan(planner, "bar", "plane", 0, NULL, goal));
+    /* Abuse that must neither abort nor return garbage: a string freed twice, a pointer the
+     * library never returned, use after close, a double close, a made-up handle. */
+    char *twice = regrasp_plan(planner, "nut", "plane", 0, start, goal);
+    regrasp_string_free(twice);
+    regrasp_string_free(twice);
+    char local[] = "not from the library";
+    regrasp_string_free(local);
     regrasp_close(planner);
+    print_and_free("after_close", regrasp_plan(planner, "bar", "plane,gripper", 0, start, goal));
+    regrasp_close(planner);
+    print_and_free("bogus_handle", regrasp_plan((RegraspPlanner *)local, "bar", "plane", 0, start, goal));
+    regrasp_close((RegraspPlanner *)local);
+    printf("double_close survived\n");
     regrasp_close(NULL);
     regrasp_string_free(NULL);
+    /* A new planner after the old one closed: the old handle still does not reach it. */
+    RegraspPlanner *again = regrasp_open(argv[1], argv[2], NULL);
+    print_and_free("old_handle_after_reopen", regrasp_plan(planner, "bar", "plane,gripper", 0, start, goal));
+    print_and_free("reopened", regrasp_plan(again, "bar", "plane,gripper", 0, start, goal));
+    regrasp_close(again);
 
     RegraspPlanner *none = regrasp_open("/nonexistent/regrasp.sqlite", argv[2], &error);
     printf("open_error %s %s\n", none ? "opened" : "null", error ? error : "(no message)");
