@@ -122,6 +122,43 @@ impl Cell {
     pub fn source_files(&self) -> [&Path; 3] {
         [&self.path, &self.robot_path, &self.gripper_path]
     }
+
+    /// The SHA-256 digests of the description files as they are now on disk: each file's, and
+    /// the cell digest over the three (cell, robot, gripper, concatenated in that order). The
+    /// stages record them in their artifacts and the graph in the database's `meta`; every later
+    /// reader compares them with its own cell and refuses a mismatch.
+    pub fn digests(&self) -> Result<CellDigests, ConfigError> {
+        use sha2::{Digest, Sha256};
+        let hex = |d: &[u8]| d.iter().map(|b| format!("{b:02x}")).collect::<String>();
+        let mut all = Sha256::new();
+        let mut each = Vec::new();
+        for f in self.source_files() {
+            let bytes = std::fs::read(f).map_err(|source| ConfigError::Io { path: f.to_path_buf(), source })?;
+            all.update(&bytes);
+            each.push(hex(&Sha256::digest(&bytes)));
+        }
+        Ok(CellDigests { cell: hex(&all.finalize()), robot: each.remove(1), gripper: each.remove(1) })
+    }
+}
+
+/// The SHA-256 (hex) of a cell's description files (see [`Cell::digests`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CellDigests {
+    /// Over the cell, robot and gripper files together: what the station stages depend on.
+    pub cell: String,
+    /// The robot file.
+    pub robot: String,
+    /// The gripper file: what the grasps depend on.
+    pub gripper: String,
+}
+
+impl CellDigests {
+    /// The provenance parameter names under which artifacts record them.
+    pub const CELL_KEY: &'static str = "cell_sha256";
+    /// See [`CellDigests::CELL_KEY`].
+    pub const GRIPPER_KEY: &'static str = "gripper_sha256";
+    /// See [`CellDigests::CELL_KEY`].
+    pub const ROBOT_KEY: &'static str = "robot_sha256";
 }
 
 #[derive(Deserialize)]
@@ -183,6 +220,19 @@ impl Cell {
             format!("{:?}", c.station.position),
             "must lie outside the task grid",
         );
+        let t = &c.table;
+        k.require(
+            sx >= t.x[0] && sx <= t.x[1] && sy >= t.y[0] && sy <= t.y[1],
+            "cell.station.position",
+            format!("{:?}", c.station.position),
+            &format!("must stand on the table (x in {:?}, y in {:?})", t.x, t.y),
+        );
+        k.require(
+            gx0 < t.x[1] && gx1 > t.x[0] && gy0 < t.y[1] && gy1 > t.y[0],
+            "cell.grid",
+            format!("x {gx0}..{gx1}, y {gy0}..{gy1}"),
+            &format!("lies entirely off the table (x in {:?}, y in {:?})", t.x, t.y),
+        );
         k.finish()?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let robot_path = dir.join(&c.robot);
@@ -198,7 +248,7 @@ impl Cell {
             "must exceed the gripper's tcp_offset (its mount must stand on the table)",
         );
         k.finish()?;
-        Ok(Cell {
+        let cell = Cell {
             path: path.to_path_buf(),
             robot_path,
             gripper_path,
@@ -209,6 +259,118 @@ impl Cell {
             station: c.station,
             approach_distance: c.approach_distance,
             lift_height: c.lift_height,
+        };
+        // A cell where the arm reaches no task square or no station pose gives every stage
+        // nothing to do and every plan "graph disconnected": refuse it here, naming the value.
+        if let Ok(r) = cell.reachability() {
+            let mut k = Checker::new(path);
+            k.require(
+                r.station_reached > 0,
+                "cell.station.position",
+                format!("{:?}", cell.station.position),
+                &format!(
+                    "is beyond the arm's reach: no IK solution for a top-down grasp at any of the {} station poses \
+                     (plane, pin and fixed-gripper heights x {} yaws; {:.2} m from the base axis)",
+                    r.station_total,
+                    REACH_YAWS,
+                    cell.station.position[0].hypot(cell.station.position[1])
+                ),
+            );
+            k.require(
+                r.grid_reached > 0,
+                "cell.grid",
+                format!("origin {:?}, {} x {} squares of {} m", cell.grid.origin, cell.grid.nx, cell.grid.ny, cell.grid.square),
+                &format!(
+                    "no square is reachable: no IK solution for a top-down grasp {REACH_HEIGHT} m above any square's \
+                     centre on the table, at any of {REACH_YAWS} yaws"
+                ),
+            );
+            k.finish()?;
+        }
+        Ok(cell)
+    }
+
+    /// How much of the task grid and the station the arm can reach: a grid square counts when a
+    /// top-down TCP pose (approach axis pointing down) [`REACH_HEIGHT`] above its centre has an
+    /// IK solution within the joint limits at one of [`REACH_YAWS`] yaws, and its centre is on the
+    /// table; the station poses are top-down TCP poses at each of those yaws at three heights
+    /// (a plane placement, the pin's top and the fixed gripper's TCP, each plus
+    /// [`REACH_HEIGHT`]). Kinematics only: collisions are the reach stage's business.
+    pub fn reachability(&self) -> Result<Reachability, crate::kinematics::KinematicsError> {
+        use crate::math::Vector3;
+        let arm = crate::kinematics::Arm::from_model(&self.robot)?;
+        let tcp_t_flange = self.gripper.flange_t_tcp().inverse();
+        let down = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let reaches = |x: f64, y: f64, z: f64| {
+            (0..REACH_YAWS).any(|i| {
+                let yaw = i as f64 * std::f64::consts::TAU / REACH_YAWS as f64;
+                let mut world_t_tcp = pose_xyz_yaw(x, y, z, yaw);
+                world_t_tcp.rotation *= down;
+                !arm.ik(&(world_t_tcp * tcp_t_flange)).is_empty()
+            })
+        };
+        let on_table = |x: f64, y: f64| x >= self.table.x[0] && x <= self.table.x[1] && y >= self.table.y[0] && y <= self.table.y[1];
+        let mut grid_reached = 0;
+        for i in 0..self.grid.nx {
+            for j in 0..self.grid.ny {
+                let [x, y] = self.grid.position(i, j);
+                if on_table(x, y) && reaches(x, y, REACH_HEIGHT) {
+                    grid_reached += 1;
+                }
+            }
+        }
+        let [sx, sy] = self.station.position;
+        let heights = [0.0, self.station.pin.height, self.station.fixed_gripper.tcp_height];
+        let mut station_reached = 0;
+        for h in heights {
+            for i in 0..REACH_YAWS {
+                let yaw = i as f64 * std::f64::consts::TAU / REACH_YAWS as f64;
+                let mut world_t_tcp = pose_xyz_yaw(sx, sy, h + REACH_HEIGHT, yaw);
+                world_t_tcp.rotation *= down;
+                if !arm.ik(&(world_t_tcp * tcp_t_flange)).is_empty() {
+                    station_reached += 1;
+                }
+            }
+        }
+        Ok(Reachability {
+            grid_reached,
+            grid_total: (self.grid.nx * self.grid.ny) as usize,
+            station_reached,
+            station_total: heights.len() * REACH_YAWS,
         })
+    }
+}
+
+/// Height of the TCP above the surface in the reachability check, m (a small part's grasp).
+pub const REACH_HEIGHT: f64 = 0.02;
+/// Yaw samples of the reachability check (the TCP turned about world z).
+pub const REACH_YAWS: usize = 8;
+
+/// What [`Cell::reachability`] found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reachability {
+    /// Grid squares the arm reaches.
+    pub grid_reached: usize,
+    /// Grid squares.
+    pub grid_total: usize,
+    /// Station poses the arm reaches.
+    pub station_reached: usize,
+    /// Station poses checked.
+    pub station_total: usize,
+}
+
+impl std::fmt::Display for Reachability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+        write!(
+            f,
+            "the arm reaches {} of {} grid squares ({:.1} %) and {} of {} station poses ({:.1} %) top-down (IK only)",
+            self.grid_reached,
+            self.grid_total,
+            pct(self.grid_reached, self.grid_total),
+            self.station_reached,
+            self.station_total,
+            pct(self.station_reached, self.station_total)
+        )
     }
 }

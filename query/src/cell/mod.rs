@@ -9,7 +9,7 @@ mod cell;
 mod gripper;
 mod robot;
 
-pub use cell::{Cell, FixedGripper, Pin, Station, Table, TaskGrid};
+pub use cell::{Cell, CellDigests, FixedGripper, Pin, Reachability, Station, Table, TaskGrid, REACH_HEIGHT, REACH_YAWS};
 pub use gripper::{GripperModel, Obb, GRIPPER_PARTS};
 pub use robot::{JointLimits, LinkCapsule, OpwParameters, RobotModel};
 

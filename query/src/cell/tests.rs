@@ -92,3 +92,50 @@ fn a_station_inside_the_grid_is_refused() {
     let e = Cell::from_file(&path).unwrap_err().to_string();
     assert!(e.contains("cell.station.position") && e.contains("outside the task grid"), "{e}");
 }
+
+/// A copy of the default cell with `from` replaced by `to`, beside copies of its robot and gripper.
+fn cell_with(from: &str, to: &str) -> Result<Cell, ConfigError> {
+    let dir = tempfile_dir();
+    for f in ["robots/irb140.toml", "grippers/robotiq_2f85.toml"] {
+        std::fs::create_dir_all(dir.join(f).parent().unwrap()).unwrap();
+        std::fs::copy(assets().join(f), dir.join(f)).unwrap();
+    }
+    std::fs::create_dir_all(dir.join("cells")).unwrap();
+    let src = std::fs::read_to_string(assets().join("cells/default.toml")).unwrap();
+    assert!(src.contains(from), "{from}");
+    let path = dir.join("cells/changed.toml");
+    std::fs::write(&path, src.replacen(from, to, 1)).unwrap();
+    Cell::from_file(&path)
+}
+
+#[test]
+fn a_station_off_the_table_or_out_of_reach_is_refused_with_its_value() {
+    let e = cell_with("position = [0.25, -0.50]", "position = [5.0, 5.0]").unwrap_err().to_string();
+    assert!(e.contains("cell.station.position") && e.contains("[5.0, 5.0]") && e.contains("on the table"), "{e}");
+    // On the table, 1.42 m from the base axis: the IRB140 reaches about 0.81 m.
+    let e = cell_with("position = [0.25, -0.50]", "position = [1.1, 0.9]").unwrap_err().to_string();
+    assert!(e.contains("cell.station.position") && e.contains("[1.1, 0.9]") && e.contains("beyond the arm's reach"), "{e}");
+}
+
+#[test]
+fn a_grid_off_the_table_or_out_of_reach_is_refused() {
+    let e = cell_with("origin = [0.20, -0.40]", "origin = [3.0, 3.0]").unwrap_err().to_string();
+    assert!(e.contains("cell.grid") && e.contains("entirely off the table"), "{e}");
+    // On the table but beyond the reach everywhere: x 0.95..1.15, y 0.2..0.8 (the station stays).
+    let e = cell_with("origin = [0.20, -0.40]", "origin = [0.95, 0.2]").map(|c| c.reachability());
+    let e = match e {
+        Err(e) => e.to_string(),
+        Ok(r) => panic!("accepted: {r:?}"),
+    };
+    assert!(e.contains("cell.grid") && e.contains("no square is reachable"), "{e}");
+}
+
+#[test]
+fn the_default_cell_is_reachable_everywhere_it_matters() {
+    let cell = Cell::from_file(&assets().join("cells/default.toml")).unwrap();
+    let r = cell.reachability().unwrap();
+    assert_eq!(r.grid_total, 300);
+    assert!(r.grid_reached > 250, "{r}");
+    assert!(r.station_reached >= 16, "{r}");
+    assert!(r.to_string().contains("grid squares"), "{r}");
+}

@@ -31,7 +31,7 @@ mod validate;
 pub use checker::{CellPickCheck, CheckedPick, PickCheck, PickQuery, PickScene};
 pub use request::{PlanRequest, QueryError, TablePose};
 
-use crate::cell::Cell;
+use crate::cell::{Cell, CellDigests};
 use crate::kinematics::Arm;
 use crate::plan::{FailureCode, Plan, Timing};
 use crate::store::{Graph, GraphDb, ObjectData, StoreError};
@@ -58,6 +58,20 @@ impl Planner<CellPickCheck> {
     pub fn open(db_path: &std::path::Path, cell_path: &std::path::Path) -> Result<Self, QueryError> {
         let db = GraphDb::open(db_path)?;
         let cell = Cell::from_file(cell_path)?;
+        // A plan is only valid for the cell the graph was built with. A database without the
+        // record (built by hand, e.g. test fixtures) is not checked.
+        if let Some(recorded) = db.meta(CellDigests::CELL_KEY)? {
+            let current = cell.digests()?.cell;
+            if recorded != current {
+                return Err(QueryError::CellMismatch {
+                    db: db_path.to_path_buf(),
+                    cell: cell_path.to_path_buf(),
+                    recorded_file: db.meta("cell_file")?.unwrap_or_else(|| "cell file not recorded".into()),
+                    recorded,
+                    current,
+                });
+            }
+        }
         let check = CellPickCheck::new(&cell)?;
         Planner::new(db, cell, check)
     }

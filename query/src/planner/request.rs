@@ -134,6 +134,24 @@ pub enum QueryError {
         /// What is wrong.
         reason: String,
     },
+    /// The database was built with another cell (or robot or gripper file) than the one given.
+    #[error(
+        "{db}: the database was built with cell digest {recorded} ({recorded_file}), but {cell} (with its robot and \
+         gripper files) has digest {current}; rebuild the database with this cell (make graph, after the stages \
+         the cell changed: grasps if the gripper did, else placements and reach), or pass the cell it was built with"
+    )]
+    CellMismatch {
+        /// The database.
+        db: std::path::PathBuf,
+        /// The cell file given.
+        cell: std::path::PathBuf,
+        /// The digest in the database's `meta.cell_sha256`.
+        recorded: String,
+        /// `meta.cell_file`, the cell file it was built with.
+        recorded_file: String,
+        /// The digest of the given cell's files now.
+        current: String,
+    },
     /// A support set could not be parsed.
     #[error("bad support set `{0}`: expected names among plane, pin, gripper joined by ',' or '+'")]
     BadSupports(String),

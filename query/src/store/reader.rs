@@ -70,6 +70,15 @@ impl GraphDb {
         Ok(GraphDb { path: path.to_path_buf(), conn, names, objects: HashMap::new(), graphs: HashMap::new() })
     }
 
+    /// The value of `key` in the `meta` table, if present.
+    pub fn meta(&self, key: &str) -> Result<Option<String>, StoreError> {
+        use rusqlite::OptionalExtension;
+        self.conn
+            .query_row("SELECT value FROM meta WHERE key = ?1", [key], |r| r.get(0))
+            .optional()
+            .map_err(|source| StoreError::Sql { path: self.path.clone(), source })
+    }
+
     /// The database file.
     pub fn path(&self) -> &Path {
         &self.path
