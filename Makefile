@@ -83,9 +83,10 @@ $(call STAMP,experiment): $(call STAMP,graph)
 demo: $(call STAMP,graph)
 	$(CARGO) build --release -q -p regrasp-query --bin query
 	$(BIN)/query inspect --db $(DATA)/regrasp.sqlite --object el
-	@# Exit code 2 means "no plan" (the JSON says why): still a successful demo.
+	@# Exit code 3 means "no plan" (the JSON says why): still a successful demo. Any other
+	@# failure (1 error, 2 usage) fails it.
 	$(BIN)/query plan --db $(DATA)/regrasp.sqlite --cell $(CELL) --object el --supports plane,gripper \
-	  --k 24 --start 2,0.5,0.0,0.0 --goal 3,0.5,0.0,1.57 --pretty || test $$? -eq 2
+	  --k 24 --start 2,0.5,0.0,0.0 --goal 3,0.5,0.0,1.57 --pretty || test $$? -eq 3
 
 # Pictures under $(DATA)/render/<object>/: grasps, the k = 24 grasp set (once clustered) and
 # the placements on each support (once placed). Cheap, so it always reruns.

@@ -8,6 +8,10 @@ use std::collections::BTreeMap;
 /// The Parquet key-value metadata key holding the provenance JSON.
 pub const PROVENANCE_KEY: &str = "regrasp.provenance";
 
+/// The Parquet key-value metadata key holding the per-column checksums (JSON: column name to
+/// SHA-256 hex of its values, see `Column::checksum`).
+pub const CHECKSUMS_KEY: &str = "regrasp.checksums";
+
 /// The recorded inputs of an artifact.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Provenance {

@@ -1,6 +1,6 @@
 //! Column tables written to and read from Parquet against a declared schema, atomically.
 
-use super::provenance::{Provenance, PROVENANCE_KEY};
+use super::provenance::{Provenance, CHECKSUMS_KEY, PROVENANCE_KEY};
 use arrow_array::{
     Array, ArrayRef, BooleanArray, Float64Array, Int32Array, RecordBatch, StringArray, UInt32Array,
 };
@@ -118,6 +118,46 @@ impl Column {
         }
     }
 
+    /// SHA-256 (hex) of the column's values in a canonical byte form (little-endian numbers, one
+    /// byte per boolean, each string's length as u64 then its bytes), as recorded per column in
+    /// every artifact and checked on read.
+    pub fn checksum(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        let mut buf = Vec::with_capacity(1 << 16);
+        let flush = |buf: &mut Vec<u8>, h: &mut Sha256, force: bool| {
+            if force || buf.len() >= 1 << 16 {
+                h.update(&buf[..]);
+                buf.clear();
+            }
+        };
+        match self {
+            Column::U32(v) => v.iter().for_each(|x| {
+                buf.extend(x.to_le_bytes());
+                flush(&mut buf, &mut h, false)
+            }),
+            Column::I32(v) => v.iter().for_each(|x| {
+                buf.extend(x.to_le_bytes());
+                flush(&mut buf, &mut h, false)
+            }),
+            Column::F64(v) => v.iter().for_each(|x| {
+                buf.extend(x.to_bits().to_le_bytes());
+                flush(&mut buf, &mut h, false)
+            }),
+            Column::Bool(v) => v.iter().for_each(|&x| {
+                buf.push(x as u8);
+                flush(&mut buf, &mut h, false)
+            }),
+            Column::Utf8(v) => v.iter().for_each(|x| {
+                buf.extend((x.len() as u64).to_le_bytes());
+                buf.extend(x.as_bytes());
+                flush(&mut buf, &mut h, false)
+            }),
+        }
+        flush(&mut buf, &mut h, true);
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
     fn to_arrow(&self) -> ArrayRef {
         match self {
             Column::U32(v) => Arc::new(UInt32Array::from(v.clone())),
@@ -178,6 +218,24 @@ pub enum ArtifactError {
         column: String,
         /// What is wrong.
         problem: String,
+    },
+    /// A column's data does not match the checksum recorded when the file was written: the file
+    /// was damaged after writing (a flipped bit on disk, a bad copy).
+    #[error(
+        "{path}: column `{column}` is corrupt: its data has checksum {found}, the file recorded {recorded} when it \
+         was written; rerun the stage that writes it (make {stage})"
+    )]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// The stage that writes it.
+        stage: String,
+        /// The column.
+        column: String,
+        /// The recorded checksum (shortened).
+        recorded: String,
+        /// The checksum of the data read (shortened).
+        found: String,
     },
     /// The file's recorded provenance does not match what the reader expects.
     #[error("{path}: stale or mismatched artifact: {problem}; rerun the stage that writes it (make {stage})")]
@@ -290,6 +348,13 @@ pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &
     let mut writer = ArrowWriter::try_new(tmp.as_file().try_clone().map_err(io)?, arrow_schema, Some(props))
         .map_err(|e| pq(&e))?;
     writer.append_key_value_metadata(KeyValue::new(PROVENANCE_KEY.to_string(), provenance.to_json()));
+    // Per-column checksums of the data, verified by every reader (Parquet's own page CRCs are
+    // verified by the parquet crate's `crc` feature but never written by its writer).
+    let sums: std::collections::BTreeMap<&str, String> = table.columns.iter().map(|(n, c)| (*n, c.checksum())).collect();
+    writer.append_key_value_metadata(KeyValue::new(
+        CHECKSUMS_KEY.to_string(),
+        serde_json::to_string(&sums).expect("plain data"),
+    ));
     writer.write(&batch).map_err(|e| pq(&e))?;
     writer.close().map_err(|e| pq(&e))?;
     tmp.as_file().sync_all().map_err(io)?;
@@ -357,6 +422,18 @@ pub fn read_artifact_columns(
     schema: &Schema,
     only: Option<&[&str]>,
 ) -> Result<(Table, Provenance), ArtifactError> {
+    // The parquet crate panics on some damaged pages (a corrupted page header: "Decoder for dict
+    // should have been set"); a damaged file is an error naming it, not a crash.
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_columns(path, schema, only))).unwrap_or_else(|p| {
+        let what = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned());
+        Err(ArtifactError::Parquet {
+            path: path.to_path_buf(),
+            message: format!("the file is damaged (the Parquet reader failed: {})", what.unwrap_or_default()),
+        })
+    })
+}
+
+fn read_columns(path: &Path, schema: &Schema, only: Option<&[&str]>) -> Result<(Table, Provenance), ArtifactError> {
     let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet { path: path.to_path_buf(), message: e.to_string() };
     let file = std::fs::File::open(path).map_err(|source| ArtifactError::Io { path: path.to_path_buf(), source })?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| pq(&e))?;
@@ -369,6 +446,13 @@ pub fn read_artifact_columns(
         .ok_or_else(|| stale("it records no provenance".into()))?;
     let provenance: Provenance =
         serde_json::from_str(&json).map_err(|e| stale(format!("its provenance is unreadable ({e})")))?;
+    let sums: std::collections::BTreeMap<String, String> = builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .and_then(|kv| kv.iter().find(|k| k.key == CHECKSUMS_KEY).and_then(|k| k.value.clone()))
+        .ok_or_else(|| stale("it records no column checksums (written before they were recorded)".into()))
+        .and_then(|j| serde_json::from_str(&j).map_err(|e| stale(format!("its column checksums are unreadable ({e})"))))?;
     if provenance.schema != schema.name || provenance.schema_version != schema.version {
         return Err(stale(format!(
             "it is a `{}` artifact of schema version {}, expected `{}` version {}",
@@ -406,6 +490,17 @@ pub fn read_artifact_columns(
                 return Err(col_err(format!("{} null value(s)", array.null_count())));
             }
             append(&mut data, array.as_ref());
+        }
+        let recorded = sums.get(spec.name).ok_or_else(|| stale(format!("it records no checksum for column `{}`", spec.name)))?;
+        let found = data.checksum();
+        if &found != recorded {
+            return Err(ArtifactError::Corrupt {
+                path: path.to_path_buf(),
+                stage: schema.name.into(),
+                column: spec.name.into(),
+                recorded: recorded[..recorded.len().min(12)].to_string(),
+                found: found[..12].to_string(),
+            });
         }
         columns.push((spec.name, data));
     }
@@ -552,6 +647,52 @@ mod tests {
         let tmp = temp_file_for(&path).unwrap();
         let name = tmp.path().file_name().unwrap().to_str().unwrap().to_string();
         assert!(name.starts_with(".demo.parquet.tmp") && name.len() == ".demo.parquet.tmp".len() + 6, "{name}");
+    }
+
+    #[test]
+    fn a_flipped_byte_in_a_data_page_is_refused_naming_the_file_never_read_as_other_values() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        let n = 1000u32;
+        let t = Table::new(
+            &SCHEMA,
+            vec![
+                Column::U32((0..n).collect()),
+                Column::F64((0..n).map(|i| (i as f64 * 0.7071).sin()).collect()),
+                Column::Bool((0..n).map(|i| i % 3 == 0).collect()),
+                Column::Utf8((0..n).map(|i| format!("reason {}", i % 7)).collect()),
+            ],
+        );
+        write_artifact(&path, &SCHEMA, &t, &provenance()).unwrap();
+        let good = std::fs::read(&path).unwrap();
+        // The column chunks lie between the leading "PAR1" and the footer.
+        let footer = u32::from_le_bytes(good[good.len() - 8..good.len() - 4].try_into().unwrap()) as usize;
+        let data_end = good.len() - 8 - footer;
+        let (mut corrupt, mut other_error, mut same) = (0, 0, 0);
+        for at in (4..data_end).step_by(5) {
+            let mut bytes = good.clone();
+            bytes[at] ^= 0x10;
+            std::fs::write(&path, &bytes).unwrap();
+            match read_artifact(&path, &SCHEMA) {
+                Ok((back, _)) => {
+                    // Only bytes that carry no value (page statistics) may change unnoticed.
+                    assert_eq!(back.columns, t.columns, "byte {at} flipped: read as other values");
+                    same += 1;
+                }
+                Err(e) => {
+                    assert!(e.to_string().starts_with(&path.display().to_string()), "{e}");
+                    if matches!(e, ArtifactError::Corrupt { .. }) {
+                        corrupt += 1;
+                    } else {
+                        other_error += 1;
+                    }
+                }
+            }
+        }
+        // Many flips decode to other values: the checksums catch them (without them, silent).
+        assert!(corrupt > 20, "corrupt {corrupt}, other errors {other_error}, unchanged {same}");
+        std::fs::write(&path, &good).unwrap();
+        assert!(read_artifact(&path, &SCHEMA).is_ok());
     }
 
     #[test]

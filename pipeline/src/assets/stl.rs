@@ -56,9 +56,16 @@ fn put(v: [f64; 3], out: &mut Vec<u8>) {
 }
 
 /// Writes `mesh` as binary STL to `path`, through a temporary file in the same folder renamed
-/// over the target, so that a reader never sees a half-written file.
-pub fn write_stl(path: &Path, mesh: &Mesh, unit: Unit, name: &str) -> io::Result<()> {
+/// over the target, so that a reader never sees a half-written file. A file that already holds
+/// exactly these bytes is left alone (not even restamped, so `make` sees no change and does not
+/// rerun every stage); returns whether it wrote.
+pub fn write_stl(path: &Path, mesh: &Mesh, unit: Unit, name: &str) -> io::Result<bool> {
     let bytes = encode_stl(mesh, unit, name)?;
+    let same = std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() == bytes.len() as u64)
+        && std::fs::read(path).is_ok_and(|old| old == bytes);
+    if same {
+        return Ok(false);
+    }
     let file_name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the mesh path has no file name"))?;
@@ -72,5 +79,5 @@ pub fn write_stl(path: &Path, mesh: &Mesh, unit: Unit, name: &str) -> io::Result
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result
+    result.map(|_| true)
 }

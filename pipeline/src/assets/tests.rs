@@ -193,3 +193,21 @@ fn generate_twice(committed: &Manifest, folder: &str, count: usize) {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "only {folder}/ was written");
     assert!(files.iter().all(|f| f.ends_with(".stl") && !f.starts_with('.')));
 }
+
+#[test]
+fn generating_identical_bytes_leaves_the_file_and_its_time_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(committed().path()).unwrap();
+    let m = Manifest::parse(&dir.path().join("objects.toml"), &text).unwrap();
+    let entry = select(&m, Some("el")).unwrap()[0];
+    let first = generate(entry).unwrap();
+    let old = std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000_000);
+    std::fs::File::options().write(true).open(&first.path).unwrap().set_modified(old).unwrap();
+    generate(entry).unwrap();
+    assert_eq!(std::fs::metadata(&first.path).unwrap().modified().unwrap(), old, "rewritten though unchanged");
+    // Different bytes are written.
+    std::fs::write(&first.path, b"solid stale").unwrap();
+    generate(entry).unwrap();
+    assert_ne!(std::fs::metadata(&first.path).unwrap().modified().unwrap(), old);
+    assert_ne!(std::fs::read(&first.path).unwrap(), b"solid stale");
+}

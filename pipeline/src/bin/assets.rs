@@ -31,7 +31,7 @@ fn run(args: &Args) -> anyhow::Result<bool> {
             Ok(g) => {
                 let (lo, hi) = g.aabb;
                 let size = (hi - lo) * 1e3;
-                println!(
+                regrasp_pipeline::outln!(
                     "{:<14} {:>6} triangles {:>6} vertices {:>9.3} cm³  bbox {:.2} x {:.2} x {:.2} mm  -> {}",
                     g.name,
                     g.triangles,

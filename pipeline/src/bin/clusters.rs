@@ -5,9 +5,8 @@
 //! Reads `grasps.parquet`, `placements.parquet` and `placement_grasps.parquet` (refused when made
 //! from another mesh or schema version, or from other grasps or placements than the current
 //! ones). Exit codes: 0 all objects done; 1 an object failed (reported; the others are still
-//! written); 2 bad arguments.
+//! written), also for a refused configuration; 2 bad arguments (usage).
 
-use anyhow::Context;
 use clap::Parser;
 use regrasp_pipeline::artifacts::clusters::{clusters_table, StoredClustering, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
@@ -17,7 +16,7 @@ use regrasp_pipeline::clusters::{
     cluster_grasps, cover_placements, Algorithm, ClusterParams, CLUSTER_PARAM_SPECS, DEFAULT_KS,
 };
 use regrasp_pipeline::grasps::GraspFamily;
-use regrasp_pipeline::stage::{check_mesh, check_upstream, clean_stale_temps, exit_code, load_object, run_each, CommonArgs};
+use regrasp_pipeline::stage::{upstream, usage, check_mesh, check_upstream, clean_stale_temps, exit_code, load_object, run_each, CommonArgs};
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -67,9 +66,9 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         coverage_min: args.coverage_min,
         ..ClusterParams::default()
     };
-    params.validate()?;
+    params.validate().map_err(usage)?;
     if let Some(i) = args.ks.iter().position(|&k| k == 0) {
-        anyhow::bail!("--ks: k = 0 at position {i}: every k must be at least 1");
+        return Err(usage(format!("--ks: k = 0 at position {i}: every k must be at least 1")));
     }
     let objects = args.common.objects()?;
     args.common.init_threads()?;
@@ -81,15 +80,13 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let path = |name: &str| dir.join(format!("{name}.parquet"));
         clean_stale_temps("clusters", &[path(CLUSTERS.name)])?;
         let object = load_object(entry)?;
-        let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
+        let (grasps, gp) = upstream(read_grasps(&path(GRASPS.name)), "grasps")?;
         check_mesh(&object, &path(GRASPS.name), &gp)?;
-        let first = |name: &str| format!("{}: cannot read it; run `make placements` first", path(name).display());
         let (placements, pp) =
-            read_placements(&path(PLACEMENTS.name), grasps.len()).with_context(|| first(PLACEMENTS.name))?;
+            upstream(read_placements(&path(PLACEMENTS.name), grasps.len()), "placements")?;
         check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
         check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
-        let (pairs, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())
-            .with_context(|| first(PLACEMENT_GRASPS.name))?;
+        let (pairs, up) = upstream(read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len()), "placements")?;
         check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
         check_upstream(&path(PLACEMENT_GRASPS.name), &up, PLACEMENTS.name, &pp.digest())?;
         // The usable grasps of each plane placement, in placement id order.

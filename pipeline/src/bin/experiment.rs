@@ -36,8 +36,8 @@ struct Args {
     /// Only these objects (comma-separated; default every object of the database).
     #[arg(long, value_delimiter = ',')]
     objects: Option<Vec<String>>,
-    /// Worker threads (0: one per core). The results do not depend on it, only the times.
-    #[arg(long, default_value_t = 0)]
+    /// Worker threads (0: one per core; at most 256). The results do not depend on it, only the times.
+    #[arg(long, default_value_t = 0, value_parser = regrasp_pipeline::stage::parse_threads)]
     threads: usize,
     /// k of the support-set comparison (the paper: 24).
     #[arg(long, default_value_t = 24)]
@@ -76,7 +76,7 @@ impl Progress for Bar {
     fn note(&self, line: &str) {
         // A hidden bar (output not a terminal) prints nothing, not even its lines.
         if self.0.is_hidden() {
-            println!("experiment: {line}");
+            regrasp_pipeline::outln!("experiment: {line}");
         } else {
             self.0.println(format!("experiment: {line}"));
         }
@@ -120,11 +120,11 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     regrasp_pipeline::stage::clean_stale_temps("experiment", &written.files)?;
     summary(&study);
     for f in &written.files {
-        println!("experiment: wrote {}", f.display());
+        regrasp_pipeline::outln!("experiment: wrote {}", f.display());
     }
     let failed = study.rows.iter().filter(|r| r.found && !r.checked_ok).count();
     let found = study.rows.iter().filter(|r| r.found).count();
-    println!(
+    regrasp_pipeline::outln!(
         "experiment: {} trials in {:.1} s ({:.1} s trials, {:.1} s build times) on {} threads; {found} plans checked, {failed} failed",
         study.rows.len(),
         started.elapsed().as_secs_f64(),
@@ -149,35 +149,35 @@ fn summary(study: &Study) {
     let t = tally(&study.rows);
     let k = study.options.k;
     let rate = |o: &str, s: SupportSet, k: u32| t.get(&(o.to_string(), s.name(), k)).map_or("–".to_string(), |x| pct(x.success()));
-    println!("\nsuccess rate at k = {k} ({} trials per square):", study.options.trials);
-    print!("{:<10}", "object");
+    regrasp_pipeline::outln!("\nsuccess rate at k = {k} ({} trials per square):", study.options.trials);
+    regrasp_pipeline::out!("{:<10}", "object");
     for s in SupportSet::PAPER {
-        print!(" {:>20}", s.name());
+        regrasp_pipeline::out!(" {:>20}", s.name());
     }
-    println!();
+    regrasp_pipeline::outln!();
     for o in &study.objects {
-        print!("{o:<10}");
+        regrasp_pipeline::out!("{o:<10}");
         for s in SupportSet::PAPER {
-            print!(" {:>20}", rate(o, s, k));
+            regrasp_pipeline::out!(" {:>20}", rate(o, s, k));
         }
-        println!();
+        regrasp_pipeline::outln!();
     }
     let grip = SupportSet::PAPER[2];
     if !study.ks.is_empty() {
-        println!("\nplane+gripper success against k (mean over objects):");
+        regrasp_pipeline::outln!("\nplane+gripper success against k (mean over objects):");
         // Ascending, with k = 0 (every grasp, the most) last.
         let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
         ks.extend(study.ks.iter().copied().filter(|&k| k == 0));
         for &kk in &ks {
             let v: Vec<f64> = study.objects.iter().filter_map(|o| t.get(&(o.clone(), grip.name(), kk))).map(|x| x.success()).collect();
-            println!("  k = {:>3}: {}", k_label(kk), pct(v.iter().sum::<f64>() / v.len().max(1) as f64));
+            regrasp_pipeline::outln!("  k = {:>3}: {}", k_label(kk), pct(v.iter().sum::<f64>() / v.len().max(1) as f64));
         }
     }
-    println!("\nsearch time per query at k = {k} (warm cache):");
+    regrasp_pipeline::outln!("\nsearch time per query at k = {k} (warm cache):");
     for s in SupportSet::PAPER {
         let lat: Vec<f64> = study.rows.iter().filter(|r| r.supports == s.name() && r.k == k).map(|r| r.latency_us).collect();
         let (m, a) = median_mean(&lat);
-        println!("  {:<20} median {:>8.3} ms, mean {:>8.3} ms", s.name(), m / 1e3, a / 1e3);
+        regrasp_pipeline::outln!("  {:<20} median {:>8.3} ms, mean {:>8.3} ms", s.name(), m / 1e3, a / 1e3);
     }
-    println!();
+    regrasp_pipeline::outln!();
 }

@@ -10,10 +10,11 @@ use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS};
 use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
-use regrasp_pipeline::artifacts::{object_dir, sha256_hex};
+use regrasp_pipeline::artifacts::object_dir;
+use regrasp_query::cell::CellDigests;
 use regrasp_pipeline::assets::ObjectEntry;
 use regrasp_pipeline::graph::{write_database, ObjectGraph};
-use regrasp_pipeline::stage::{check_mesh, check_upstream, clean_stale_temps, load_object, CommonArgs};
+use regrasp_pipeline::stage::{check_cell, check_mesh, check_upstream, clean_stale_temps, load_object, CommonArgs};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -53,7 +54,8 @@ fn run(args: &Args) -> anyhow::Result<()> {
     let objects = args.common.objects()?;
     let mut meta = BTreeMap::new();
     meta.insert("cell_file".to_string(), args.cell.display().to_string());
-    meta.insert("cell_sha256".to_string(), cell_digest(&cell)?);
+    let digests = cell.digests()?;
+    meta.insert(CellDigests::CELL_KEY.to_string(), digests.cell.clone());
     args.common.init_threads()?;
     // Objects in parallel; results in manifest order, so the database does not depend on the
     // thread count.
@@ -61,7 +63,7 @@ fn run(args: &Args) -> anyhow::Result<()> {
         .par_iter()
         .map(|entry| {
             let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
-            let g = load(&args.common.data, entry, &mut m, &mut read_s, &mut build_s)
+            let g = load(&args.common.data, entry, (&digests, &args.cell), &mut m, &mut read_s, &mut build_s)
                 .with_context(|| format!("object `{}`", entry.name))?;
             Ok((g, m, read_s, build_s))
         })
@@ -81,7 +83,7 @@ fn run(args: &Args) -> anyhow::Result<()> {
     let size = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
     for g in &graphs {
         let all = &g.graphs[0];
-        println!(
+        regrasp_pipeline::outln!(
             "graph: {:<8} {:>5} grasps {:>4} placements {:>5} station nodes, k=0: {:>7} edges",
             g.name,
             g.grasps.len(),
@@ -90,7 +92,7 @@ fn run(args: &Args) -> anyhow::Result<()> {
             all.edges.len()
         );
     }
-    println!(
+    regrasp_pipeline::outln!(
         "graph: wrote {} ({:.1} MB) in {:.2} s (CPU time reading artifacts {:.2} s, building graphs {:.2} s; writing SQLite {:.2} s)",
         args.out.display(),
         size as f64 / 1e6,
@@ -102,18 +104,10 @@ fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// SHA-256 over the cell file and the robot and gripper files it names, as read.
-fn cell_digest(cell: &regrasp_query::cell::Cell) -> anyhow::Result<String> {
-    let mut bytes = Vec::new();
-    for f in cell.source_files() {
-        bytes.extend(std::fs::read(f).with_context(|| f.display().to_string())?);
-    }
-    Ok(sha256_hex(&bytes))
-}
-
 fn load(
     data: &Path,
     entry: &ObjectEntry,
+    (digests, cell): (&CellDigests, &Path),
     meta: &mut BTreeMap<String, String>,
     read_s: &mut f64,
     build_s: &mut f64,
@@ -125,8 +119,10 @@ fn load(
 
     let (grasps, gp) = read_grasps(&path(GRASPS.name))?;
     check_mesh(&object, &path(GRASPS.name), &gp)?;
+    check_cell(&path(GRASPS.name), &gp, CellDigests::GRIPPER_KEY, &digests.gripper, cell)?;
     let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len())?;
     check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
+    check_cell(&path(PLACEMENTS.name), &pp, CellDigests::CELL_KEY, &digests.cell, cell)?;
     check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
     let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
     check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
@@ -138,6 +134,7 @@ fn load(
     check_upstream(&path(CLUSTERS.name), &cp, PLACEMENT_GRASPS.name, &up.digest())?;
     let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len(), false)?;
     check_mesh(&object, &path(REACH.name), &rp)?;
+    check_cell(&path(REACH.name), &rp, CellDigests::CELL_KEY, &digests.cell, cell)?;
     check_upstream(&path(REACH.name), &rp, PLACEMENTS.name, &pp.digest())?;
 
     for (name, p) in [(GRASPS.name, &gp), (CLUSTERS.name, &cp), (PLACEMENTS.name, &pp), (REACH.name, &rp)] {

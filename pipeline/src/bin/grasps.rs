@@ -3,14 +3,14 @@
 //! Exit codes: 0 every object got grasps; 1 an object failed (its error is printed, the others are
 //! still written); 3 no object failed but at least one got zero grasps (its artifact, with no rows,
 //! is written and a message says why: the part is too large for the stroke everywhere, or has no
-//! antipodal pair); 2 bad arguments or configuration.
+//! antipodal pair); 1 also for a refused configuration (cell, manifest); 2 bad arguments (usage).
 
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{grasps_table, GRASPS};
 use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::grasps::{plan_grasps, GraspParams, DECLARATIONS};
-use regrasp_pipeline::stage::{clean_stale_temps, exit_code, CellStageArgs, load_object, run_each};
-use regrasp_query::cell::Cell;
+use regrasp_pipeline::stage::{usage, clean_stale_temps, exit_code, CellStageArgs, load_object, run_each};
+use regrasp_query::cell::{Cell, CellDigests};
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 
@@ -31,9 +31,9 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     let cell = Cell::from_file(&args.stage.cell)?;
     let mut params = GraspParams::default();
     for (name, v) in args.stage.overrides()? {
-        params.set(name, v)?;
+        params.set(name, v).map_err(usage)?;
     }
-    params.validate()?;
+    params.validate().map_err(usage)?;
     let objects = args.stage.common.objects()?;
     args.stage.common.init_threads()?;
     let mut recorded: BTreeMap<String, String> =
@@ -41,6 +41,8 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     for (k, v) in cell.gripper.describe() {
         recorded.insert(format!("gripper.{k}"), v.to_string());
     }
+    // The gripper file's digest: placements, reach and graph refuse these grasps with another.
+    recorded.insert(CellDigests::GRIPPER_KEY.into(), cell.digests()?.gripper);
     let mut empty = Vec::new();
     let report = run_each("grasps", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
         let path = object_dir(&args.stage.common.data, &entry.name).join(GRASPS.file_name());

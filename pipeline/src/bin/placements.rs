@@ -5,9 +5,8 @@
 //! Gripper placements and usable grasps are computed for every grasp (the clusters stage, which
 //! runs next, covers the plane placements' usable grasps; the graph stage keeps, for each k, its
 //! grasp set). Exit codes: 0 all objects done; 1 an object failed (reported; the
-//! others are still written); 2 bad arguments or configuration.
+//! others are still written), also for a refused configuration; 2 bad arguments (usage).
 
-use anyhow::Context;
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{
@@ -18,8 +17,8 @@ use regrasp_pipeline::placements::{
     gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, PlacementParams,
     DECLARATIONS,
 };
-use regrasp_pipeline::stage::{check_mesh, clean_stale_temps, exit_code, load_object, run_each, CellStageArgs};
-use regrasp_query::cell::Cell;
+use regrasp_pipeline::stage::{upstream, usage, check_cell, check_mesh, clean_stale_temps, exit_code, load_object, run_each, CellStageArgs};
+use regrasp_query::cell::{Cell, CellDigests};
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;
@@ -41,24 +40,26 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     let cell = Cell::from_file(&args.stage.cell)?;
     let mut params = PlacementParams::default();
     for (name, v) in args.stage.overrides()? {
-        params.set(name, v)?;
+        params.set(name, v).map_err(usage)?;
     }
-    params.validate()?;
+    params.validate().map_err(usage)?;
     let objects = args.stage.common.objects()?;
     args.stage.common.init_threads()?;
     let mut recorded: BTreeMap<String, String> =
         params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
-    for f in cell.source_files() {
-        let text = std::fs::read(f).with_context(|| f.display().to_string())?;
-        recorded.insert(format!("file.{}", f.display()), regrasp_pipeline::artifacts::sha256_hex(&text));
-    }
+    // The description files' digests: reach and graph refuse these placements with another cell.
+    let digests = cell.digests()?;
+    recorded.insert(CellDigests::CELL_KEY.into(), digests.cell.clone());
+    recorded.insert(CellDigests::ROBOT_KEY.into(), digests.robot.clone());
+    recorded.insert(CellDigests::GRIPPER_KEY.into(), digests.gripper.clone());
     let report = run_each("placements", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
         let dir = object_dir(&args.stage.common.data, &entry.name);
         clean_stale_temps("placements", &[dir.join(PLACEMENTS.file_name()), dir.join(PLACEMENT_GRASPS.file_name())])?;
         let object = load_object(entry)?;
         let grasps_path = dir.join(GRASPS.file_name());
-        let (grasps, upstream) = read_grasps(&grasps_path).context("run `make grasps` first")?;
+        let (grasps, upstream) = upstream(read_grasps(&grasps_path), "grasps")?;
         check_mesh(&object, &grasps_path, &upstream)?;
+        check_cell(&grasps_path, &upstream, CellDigests::GRIPPER_KEY, &digests.gripper, &args.stage.cell)?;
         let refs: Vec<GraspRef> = grasps
             .iter()
             .enumerate()

@@ -2,18 +2,18 @@
 //!
 //! Reads `grasps.parquet`, `placements.parquet` and `placement_grasps.parquet` (refused when made
 //! from another mesh, or from another grasps artifact than the current one). Exit codes: 0 all
-//! objects done; 1 an object failed (reported; the others are still written); 2 bad arguments or
-//! configuration.
+//! objects done; 1 an object failed (reported; the others are still written), also for a refused
+//! configuration or inputs made with another cell (naming both digests); 2 bad arguments (usage).
+//! Prints the share of grid squares and station poses the arm reaches (IK) first.
 
-use anyhow::Context;
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS};
 use regrasp_pipeline::artifacts::reach::{reach_table, REACH};
-use regrasp_pipeline::artifacts::{object_dir, sha256_hex, write_artifact, Provenance};
+use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::reach::{part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary, REACH_PARAMS};
-use regrasp_pipeline::stage::{check_mesh, check_upstream, clean_stale_temps, exit_code, load_object, run_each, CellStageArgs};
-use regrasp_query::cell::Cell;
+use regrasp_pipeline::stage::{upstream, usage, check_cell, check_mesh, check_upstream, clean_stale_temps, exit_code, load_object, run_each, CellStageArgs};
+use regrasp_query::cell::{Cell, CellDigests};
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 
@@ -34,18 +34,16 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     let cell = Cell::from_file(&args.stage.cell)?;
     let mut params = ReachParams::default();
     for (name, v) in args.stage.overrides()? {
-        params.set(name, v)?;
+        params.set(name, v).map_err(usage)?;
     }
-    params.validate()?;
+    params.validate().map_err(usage)?;
     let objects = args.stage.common.objects()?;
     args.stage.common.init_threads()?;
     let mut recorded: BTreeMap<String, String> =
         params.describe().into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
-    let mut cell_bytes = Vec::new();
-    for f in cell.source_files() {
-        cell_bytes.extend(std::fs::read(f).with_context(|| f.display().to_string())?);
-    }
-    recorded.insert("cell_sha256".into(), sha256_hex(&cell_bytes));
+    let digests = cell.digests()?;
+    recorded.insert(CellDigests::CELL_KEY.into(), digests.cell.clone());
+    regrasp_pipeline::outln!("reach: {}: {}", args.stage.cell.display(), cell.reachability()?);
     recorded.insert("approach_distance".into(), cell.approach_distance.to_string());
     recorded.insert("lift_height".into(), cell.lift_height.to_string());
     let report = run_each("reach", &objects, |o| o.name.clone(), |entry| -> anyhow::Result<String> {
@@ -53,12 +51,14 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         let path = |name: &str| dir.join(format!("{name}.parquet"));
         clean_stale_temps("reach", &[path(REACH.name)])?;
         let object = load_object(entry)?;
-        let (grasps, gp) = read_grasps(&path(GRASPS.name)).context("run `make grasps` first")?;
+        let (grasps, gp) = upstream(read_grasps(&path(GRASPS.name)), "grasps")?;
         check_mesh(&object, &path(GRASPS.name), &gp)?;
-        let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len()).context("run `make placements` first")?;
+        check_cell(&path(GRASPS.name), &gp, CellDigests::GRIPPER_KEY, &digests.gripper, &args.stage.cell)?;
+        let (placements, pp) = upstream(read_placements(&path(PLACEMENTS.name), grasps.len()), "placements")?;
         check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
-        let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())
-            .context("run `make placements` first")?;
+        check_cell(&path(PLACEMENTS.name), &pp, CellDigests::CELL_KEY, &digests.cell, &args.stage.cell)?;
+        let (usable, up) =
+            upstream(read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len()), "placements")?;
         check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
         // Grasp ids must mean the grasps the placements were made with.
         for (p, prov) in [(PLACEMENTS.name, &pp), (PLACEMENT_GRASPS.name, &up)] {

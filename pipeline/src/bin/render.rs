@@ -12,7 +12,7 @@
 //! - `render all`: grasps, and placements where `placements.parquet` exists.
 //!
 //! Exit codes: 0 every picture was written; 1 an object failed (its error is printed, the others
-//! are still drawn); 2 bad arguments or configuration.
+//! are still drawn), also for a refused configuration; 2 bad arguments (usage).
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
@@ -144,13 +144,7 @@ fn main() -> ExitCode {
         Command::Plan(o) => run_plan(o),
         Command::Graph(o) => run_graph(o),
     };
-    match result {
-        Ok(code) => ExitCode::from(code),
-        Err(e) => {
-            eprintln!("render: error: {e:#}");
-            ExitCode::from(2)
-        }
-    }
+    regrasp_pipeline::stage::exit_code("render", result)
 }
 
 /// Draws the selected pictures for every selected object; `required` makes a missing placements
@@ -309,7 +303,7 @@ fn run_plan(o: &PlanOptions) -> anyhow::Result<u8> {
         &dir.join("plan.glb"),
         &plan_glb(&pc, &object.solid.mesh, &frames)?,
     )?;
-    println!(
+    regrasp_pipeline::outln!(
         "render: {} steps -> {}/plan_keyframes.png, plan.glb",
         frames.len(),
         dir.display()
@@ -356,6 +350,6 @@ fn run_graph(o: &GraphOptions) -> anyhow::Result<u8> {
         &dir.join(format!("{stem}.png")),
         &graph_png(&nodes, &edges, &title, o.size, o.size)?,
     )?;
-    println!("render: {title} -> {}/{stem}.svg, .png", dir.display());
+    regrasp_pipeline::outln!("render: {title} -> {}/{stem}.svg, .png", dir.display());
     Ok(0)
 }

@@ -61,6 +61,10 @@ impl MeshFormat {
 /// 85 mm stroke; outside, the unit in the asset entry is almost certainly wrong.
 pub const PLAUSIBLE_SIZE: (Real, Real) = (0.005, 2.0);
 
+/// The largest mesh file read (512 MiB, about 10 million binary STL triangles): a larger file is
+/// refused before reading, so a wrong path (a disk image, `/dev/zero`) cannot exhaust memory.
+pub const MAX_MESH_BYTES: u64 = 512 << 20;
+
 /// Why a mesh file could not be used; every message starts with the file.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
@@ -71,6 +75,14 @@ pub enum MeshError {
         path: PathBuf,
         /// The cause.
         source: std::io::Error,
+    },
+    /// The path is not a regular file (a directory, FIFO, socket or device), or is too large.
+    #[error("{path}: refused before reading: {reason}")]
+    Refused {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        reason: String,
     },
     /// The bytes are not a mesh of the format.
     #[error("{path}: not a valid {format} file: {message}")]
@@ -121,13 +133,39 @@ pub enum MeshError {
 ///
 /// An inside-out mesh is flipped; `Validated::flipped` says so (the caller warns).
 pub fn load_mesh(path: &Path, unit: Unit) -> Result<Validated, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+    let bytes = read_limited(path)?;
     let format = MeshFormat::from_path(path).ok_or_else(|| MeshError::UnknownFormat { path: path.to_path_buf() })?;
     let raw = read_mesh_bytes(path, &bytes, format)?;
     let mesh = raw.scaled(unit.to_metres());
     let validated = validate(mesh).map_err(|defect| MeshError::Defect { path: path.to_path_buf(), defect })?;
     check_size(path, &validated.mesh, unit)?;
     Ok(validated)
+}
+
+/// Reads a mesh file: only a regular file of at most [`MAX_MESH_BYTES`] (checked before opening,
+/// so a FIFO does not block and a device is not read), and no more than that many bytes even if
+/// it grows meanwhile.
+fn read_limited(path: &Path) -> Result<Vec<u8>, MeshError> {
+    use std::io::Read;
+    let io = |source| MeshError::Io { path: path.to_path_buf(), source };
+    let refused = |reason: String| MeshError::Refused { path: path.to_path_buf(), reason };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    let kind = meta.file_type();
+    if kind.is_dir() {
+        return Err(refused("it is a directory, not a mesh file".into()));
+    }
+    if !kind.is_file() {
+        return Err(refused("not a regular file (a FIFO, socket or device?)".into()));
+    }
+    if meta.len() > MAX_MESH_BYTES {
+        return Err(refused(format!("{} bytes, more than the limit of {} bytes (512 MiB)", meta.len(), MAX_MESH_BYTES)));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path).map_err(io)?.take(MAX_MESH_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > MAX_MESH_BYTES {
+        return Err(refused(format!("it grew past the limit of {MAX_MESH_BYTES} bytes while being read")));
+    }
+    Ok(bytes)
 }
 
 /// Parses mesh bytes (in the file's own unit) into a welded indexed mesh; `path` names errors.
@@ -157,6 +195,9 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
             )));
         }
     }
+    if looks_ascii {
+        check_ascii_numbers(bytes).map_err(err)?;
+    }
     let indexed = stl_io::read_stl(&mut Cursor::new(bytes)).map_err(|e| err(e.to_string()))?;
     let mut welder = Welder::default();
     let mut triangles = Vec::with_capacity(indexed.faces.len());
@@ -175,6 +216,28 @@ fn binary_size_matches(bytes: &[u8]) -> bool {
         let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
         bytes.len() == 84 + 50 * n
     }
+}
+
+/// Checks the numbers of an ASCII STL's `facet normal` and `vertex` lines, so that garbage is
+/// reported with its line (the STL reader's own message has none).
+fn check_ascii_numbers(bytes: &[u8]) -> Result<(), String> {
+    for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        let text = String::from_utf8_lossy(line);
+        let mut words = text.split_whitespace();
+        let numbers: Vec<&str> = match words.next() {
+            Some("vertex") => words.collect(),
+            Some("facet") if words.next() == Some("normal") => words.collect(),
+            _ => continue,
+        };
+        let shown: String = text.trim().chars().take(60).collect();
+        if numbers.len() != 3 {
+            return Err(format!("ASCII STL line {}: `{shown}`: expected 3 numbers, found {}", i + 1, numbers.len()));
+        }
+        if let Some(bad) = numbers.iter().find(|w| w.parse::<f32>().is_err()) {
+            return Err(format!("ASCII STL line {}: `{shown}`: `{bad}` is not a number", i + 1));
+        }
+    }
+    Ok(())
 }
 
 fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
@@ -312,5 +375,44 @@ mod tests {
         let v = load_mesh(&write(&dir, "inv.stl", &binary_stl(&m)), Unit::Millimetre).unwrap();
         assert!(v.flipped);
         assert!(v.mass.volume > 0.0);
+    }
+
+    #[test]
+    fn ascii_stl_garbage_names_its_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = ascii_stl(&part(1000.0));
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        lines[4] = "vertex 1.0 zebra 3.0".into();
+        let p = write(&dir, "bad.stl", (lines.join("\n") + "\n").as_bytes());
+        let e = load_mesh(&p, Unit::Millimetre).unwrap_err().to_string();
+        assert!(e.contains("bad.stl") && e.contains("line 5") && e.contains("`zebra`"), "{e}");
+        lines[4] = "vertex 1.0 2.0".into();
+        let p = write(&dir, "short.stl", (lines.join("\n") + "\n").as_bytes());
+        let e = load_mesh(&p, Unit::Millimetre).unwrap_err().to_string();
+        assert!(e.contains("line 5") && e.contains("expected 3 numbers"), "{e}");
+    }
+
+    #[test]
+    fn a_directory_a_fifo_a_device_and_an_oversized_file_are_refused_before_reading() {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = dir.path().join("folder.stl");
+        std::fs::create_dir(&folder).unwrap();
+        let e = load_mesh(&folder, Unit::Millimetre).unwrap_err().to_string();
+        assert!(e.contains("folder.stl") && e.contains("is a directory"), "{e}");
+        // A FIFO nobody writes to: reading it would block forever.
+        let fifo = dir.path().join("pipe.stl");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().map(|s| s.success()).unwrap_or(false);
+        if made {
+            let e = load_mesh(&fifo, Unit::Millimetre).unwrap_err().to_string();
+            assert!(e.contains("pipe.stl") && e.contains("not a regular file"), "{e}");
+        }
+        // /dev/zero would be read until memory runs out.
+        let e = load_mesh(Path::new("/dev/zero"), Unit::Millimetre).unwrap_err().to_string();
+        assert!(e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+        // A sparse file one byte over the cap: refused by its size, not read.
+        let big = dir.path().join("big.stl");
+        std::fs::File::create(&big).unwrap().set_len(MAX_MESH_BYTES + 1).unwrap();
+        let e = load_mesh(&big, Unit::Millimetre).unwrap_err().to_string();
+        assert!(e.contains("big.stl") && e.contains("limit") && e.contains("536870913 bytes"), "{e}");
     }
 }

@@ -6,7 +6,7 @@ mod validate;
 #[cfg(test)]
 pub(crate) mod tests_support;
 
-pub use load::{load_mesh, read_mesh_bytes, MeshError, MeshFormat, Unit, PLAUSIBLE_SIZE};
+pub use load::{load_mesh, read_mesh_bytes, MeshError, MeshFormat, Unit, MAX_MESH_BYTES, PLAUSIBLE_SIZE};
 pub use mass::MassProperties;
 pub use validate::{validate, MeshDefect, Validated};
 

@@ -49,6 +49,17 @@ pub enum MeshDefect {
         /// How many triangles use it.
         count: usize,
     },
+    /// An edge is shared by more than two triangles: solids touching along an edge (two cubes
+    /// sharing one), or a fin; the surface is not a 2-manifold.
+    #[error("the mesh is non-manifold: edge between vertices {a} and {b} belongs to {count} triangles (a closed solid has 2 per edge; solids touching along an edge?)")]
+    NonManifold {
+        /// One end of the edge.
+        a: u32,
+        /// The other end.
+        b: u32,
+        /// How many triangles use it.
+        count: usize,
+    },
     /// Two triangles sharing an edge run it the same way: their windings disagree.
     #[error("triangles are not consistently oriented: edge {a}->{b} is used twice in the same direction")]
     Inconsistent {
@@ -140,6 +151,9 @@ fn check_edges(mesh: &Mesh) -> Result<(), MeshDefect> {
     let mut bad: Vec<_> = edges.iter().filter(|(_, &(f, r))| f + r != 2 || f != 1).collect();
     bad.sort_unstable_by_key(|(k, _)| **k);
     if let Some((&(a, b), &(f, r))) = bad.first() {
+        if f + r > 2 {
+            return Err(MeshDefect::NonManifold { a, b, count: f + r });
+        }
         if f + r != 2 {
             return Err(MeshDefect::Open { a, b, count: f + r });
         }
@@ -163,6 +177,29 @@ mod tests {
         let v = validate(cube()).unwrap();
         assert!(!v.flipped);
         assert!((v.mass.volume - 0.03 * 0.04 * 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn two_cubes_sharing_an_edge_are_non_manifold_not_open() {
+        let a = cube();
+        let b = box_mesh(0.03, 0.04, 0.05, Vector3::new(0.03, 0.04, 0.0));
+        // Weld the second cube's corners onto the first's where they coincide.
+        let mut m = a.clone();
+        let mut map = Vec::new();
+        for v in &b.vertices {
+            match m.vertices.iter().position(|w| (w - v).norm() < 1e-12) {
+                Some(i) => map.push(i as u32),
+                None => {
+                    m.vertices.push(*v);
+                    map.push(m.vertices.len() as u32 - 1);
+                }
+            }
+        }
+        assert_eq!(m.vertices.len(), 14, "the cubes share exactly one edge (two corners)");
+        m.triangles.extend(b.triangles.iter().map(|t| t.map(|i| map[i as usize])));
+        let e = validate(m).unwrap_err();
+        assert!(matches!(e, MeshDefect::NonManifold { count: 4, .. }), "{e}");
+        assert!(e.to_string().contains("non-manifold") && !e.to_string().contains("not closed"), "{e}");
     }
 
     #[test]

@@ -15,8 +15,8 @@ pub struct CommonArgs {
     /// Run only this object.
     #[arg(long, value_name = "NAME")]
     pub only: Option<String>,
-    /// Worker threads (0: one per core). The output does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    /// Worker threads (0: one per core; at most 256). The output does not depend on it.
+    #[arg(long, default_value_t = 0, value_parser = parse_threads)]
     pub threads: usize,
 }
 
@@ -39,6 +39,30 @@ impl CommonArgs {
         rayon::ThreadPoolBuilder::new().num_threads(self.threads).build_global()?;
         Ok(())
     }
+}
+
+/// The most worker threads a stage accepts: far above any machine this runs on, and low enough
+/// that a typo (`--threads 10000`) is a usage error instead of minutes of thread start-up.
+pub const MAX_THREADS: usize = 256;
+
+/// Parses `--threads`: 0 (one per core) to [`MAX_THREADS`].
+pub fn parse_threads(s: &str) -> Result<usize, String> {
+    let n: usize = s.trim().parse().map_err(|_| format!("`{s}`: not a whole number"))?;
+    if n > MAX_THREADS {
+        return Err(format!("{n} threads: at most {MAX_THREADS} (0: one per core)"));
+    }
+    Ok(n)
+}
+
+/// A usage error found after argument parsing (a `--param` that is unknown, not a number or out
+/// of range; a bad `--ks`): exit code 2, like clap's own.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Wraps an error as a [`UsageError`].
+pub fn usage(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(UsageError(e.to_string()))
 }
 
 /// Parses `name=value` parameter overrides.
@@ -67,21 +91,33 @@ impl CellStageArgs {
         self.params
             .iter()
             .map(|(name, value)| {
-                let v: f64 = value.parse().map_err(|_| anyhow::anyhow!("--param {name}={value}: not a number"))?;
+                let v: f64 = value.parse().map_err(|_| usage(format!("--param {name}={value}: not a number")))?;
                 Ok((name.as_str(), v))
             })
             .collect()
     }
 }
 
-/// The process exit code of a stage binary: its own code on success, 2 (after printing the
-/// error with the stage's name) when arguments, configuration or inputs were refused.
+/// The process exit code of a stage binary: its own code on success; after printing the error
+/// (its whole chain) with the stage's name, 2 for a usage error ([`UsageError`], like clap's) and
+/// 1 when configuration or inputs were refused.
 pub fn exit_code(stage: &str, result: anyhow::Result<u8>) -> std::process::ExitCode {
     match result {
         Ok(code) => std::process::ExitCode::from(code),
         Err(e) => {
             eprintln!("{stage}: error: {e:#}");
-            std::process::ExitCode::from(2)
+            std::process::ExitCode::from(if e.downcast_ref::<UsageError>().is_some() { 2 } else { 1 })
         }
+    }
+}
+
+/// An upstream artifact as read: a missing file says which stage to run first (`make <stage>`);
+/// any other failure (unreadable, corrupt, stale) keeps its own message, which names the file.
+pub fn upstream<T>(result: Result<T, crate::artifacts::ArtifactError>, stage: &str) -> anyhow::Result<T> {
+    match result {
+        Err(crate::artifacts::ArtifactError::Io { path, source }) if source.kind() == std::io::ErrorKind::NotFound => {
+            anyhow::bail!("{}: missing; run `make {stage}` first", path.display())
+        }
+        r => Ok(r?),
     }
 }

@@ -5,9 +5,9 @@
 mod cli;
 mod objects;
 
-pub use cli::{exit_code, parse_param, CellStageArgs, CommonArgs};
+pub use cli::{exit_code, parse_param, parse_threads, upstream, usage, CellStageArgs, CommonArgs, UsageError, MAX_THREADS};
 
-pub use objects::{check_mesh, check_upstream, load_object, mesh_sha256, LoadedObject};
+pub use objects::{check_cell, check_mesh, check_upstream, load_object, mesh_sha256, stage_of, LoadedObject};
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -52,11 +52,11 @@ pub fn run_each<T, E: std::fmt::Display>(
         match work(item) {
             Ok(summary) => {
                 report.ok += 1;
-                println!("{stage}: {:<8} {summary} ({:.2} s)", name(item), started.elapsed().as_secs_f64());
+                crate::outln!("{stage}: {:<8} {summary} ({:.2} s)", name(item), started.elapsed().as_secs_f64());
             }
             Err(e) => {
                 report.failed += 1;
-                eprintln!("{stage}: {}: error: {e}", name(item));
+                eprintln!("{stage}: {}: error: {e:#}", name(item));
             }
         }
     }

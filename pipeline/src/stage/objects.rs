@@ -54,7 +54,7 @@ pub fn check_mesh(
     if upstream.object != object.entry.name || upstream.mesh_sha256 != object.mesh_sha256 {
         return Err(crate::artifacts::ArtifactError::Stale {
             path: path.to_path_buf(),
-            stage: upstream.schema.clone(),
+            stage: stage_of(&upstream.schema).to_string(),
             problem: format!(
                 "it was made from object `{}` with mesh {}, but `{}` now has mesh {}",
                 upstream.object,
@@ -65,6 +65,42 @@ pub fn check_mesh(
         });
     }
     Ok(())
+}
+
+/// The stage (make target) that writes the artifact of `schema`.
+pub fn stage_of(schema: &str) -> &str {
+    match schema {
+        "placement_grasps" => "placements",
+        "trials" => "experiment",
+        s => s,
+    }
+}
+
+/// Refuses an artifact made with other description files than the current cell's: `key` is the
+/// digest recorded in its parameters (`cell_sha256`, `gripper_sha256`, see
+/// [`regrasp_query::cell::CellDigests`]), `current` the digest of the files given now. The
+/// message names both digests, the files and the stage to rerun.
+pub fn check_cell(
+    path: &std::path::Path,
+    provenance: &crate::artifacts::Provenance,
+    key: &str,
+    current: &str,
+    cell: &std::path::Path,
+) -> Result<(), crate::artifacts::ArtifactError> {
+    let what = if key == regrasp_query::cell::CellDigests::GRIPPER_KEY { "gripper file" } else { "cell (cell, robot and gripper files)" };
+    match provenance.params.get(key) {
+        Some(d) if d == current => Ok(()),
+        found => Err(crate::artifacts::ArtifactError::Stale {
+            path: path.to_path_buf(),
+            stage: stage_of(&provenance.schema).to_string(),
+            problem: format!(
+                "it was made with a {what} of digest {} ({key}), but {} now gives digest {}",
+                found.map_or("(none recorded)", |d| &d[..d.len().min(12)]),
+                cell.display(),
+                &current[..current.len().min(12)]
+            ),
+        }),
+    }
 }
 
 /// Refuses an artifact that was not made from the upstream artifact `name` whose provenance digest
@@ -79,7 +115,7 @@ pub fn check_upstream(
         Some(d) if d == expected => Ok(()),
         found => Err(crate::artifacts::ArtifactError::Stale {
             path: path.to_path_buf(),
-            stage: provenance.schema.clone(),
+            stage: stage_of(&provenance.schema).to_string(),
             problem: format!(
                 "it was made from a {name} artifact with digest {}, but the current one has digest {}",
                 found.map_or("(none)", |d| &d[..d.len().min(12)]),
