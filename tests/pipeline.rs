@@ -263,6 +263,23 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
         assert!(json["reason"].is_string(), "{json}");
     }
 
+    // The database is readable by the cell's other users (0644 subject to the umask, 022 here).
+    use std::os::unix::fs::PermissionsExt;
+    let mode = std::fs::metadata(ws.path().join("data/regrasp.sqlite")).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode & 0o644, 0o644, "mode {mode:o}");
+    // The planner refuses another cell than the one the database was built with (a 20 mm pin).
+    let cell = std::fs::read_to_string(ws.path().join("assets/cells/default.toml")).unwrap();
+    std::fs::write(ws.path().join("assets/cells/pin20.toml"), cell.replacen("radius = 0.008", "radius = 0.020", 1)).unwrap();
+    let out = regrasp::run(
+        "query",
+        &["plan", "--db", "data/regrasp.sqlite", "--cell", "assets/cells/pin20.toml", "--object", "el", "--supports",
+          "plane,gripper", "--k", "0", "--start", start, "--goal", start],
+        ws.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("cell digest") && err.contains("pin20.toml") && err.contains("make graph"), "{err}");
+
     // New placements: the coverage representatives were chosen from the old ones, so the graph
     // refuses the clusters (and keeps the old database).
     run_ok("placements", &args(&[&only[..], &["--param", "pin_azimuth_step=60"]].concat()), ws.path());
