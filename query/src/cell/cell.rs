@@ -237,8 +237,20 @@ impl Cell {
         let dir = path.parent().unwrap_or(Path::new("."));
         let robot_path = dir.join(&c.robot);
         let gripper_path = dir.join(&c.gripper);
-        let robot = RobotModel::from_file(&robot_path)?;
-        let gripper = GripperModel::from_file(&gripper_path)?;
+        // A file the cell names that cannot be read is the cell's field's fault: name both.
+        fn named(cell: &Path, field: &str, file: &Path, e: ConfigError) -> ConfigError {
+            match e {
+                ConfigError::Io { source, .. } => ConfigError::OutOfRange {
+                    path: cell.to_path_buf(),
+                    field: field.to_string(),
+                    value: file.display().to_string(),
+                    reason: format!("cannot read that file: {source}"),
+                },
+                other => other,
+            }
+        }
+        let robot = RobotModel::from_file(&robot_path).map_err(|e| named(path, "cell.robot", &robot_path, e))?;
+        let gripper = GripperModel::from_file(&gripper_path).map_err(|e| named(path, "cell.gripper", &gripper_path, e))?;
         let mut k = Checker::new(path);
         let mount_top = c.station.fixed_gripper.tcp_height - gripper.tcp_offset;
         k.require(

@@ -139,3 +139,9 @@ fn the_default_cell_is_reachable_everywhere_it_matters() {
     assert!(r.station_reached >= 16, "{r}");
     assert!(r.to_string().contains("grid squares"), "{r}");
 }
+
+#[test]
+fn a_robot_file_the_cell_names_that_cannot_be_read_names_the_cell_and_the_field() {
+    let e = cell_with("robot = \"../robots/irb140.toml\"", "robot = \"../robots/nothere.toml\"").unwrap_err().to_string();
+    assert!(e.contains("changed.toml") && e.contains("cell.robot") && e.contains("nothere.toml") && e.contains("cannot read"), "{e}");
+}
