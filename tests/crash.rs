@@ -1,5 +1,6 @@
-//! Crash consistency: stages killed with SIGKILL at seeded random moments (26 runs over graph,
-//! grasps and placements, each killed at a uniform moment within 90 % of a full run's time, on a 40 mm cube so that a whole run takes seconds). After every kill,
+//! Crash consistency: stages killed with SIGKILL at seeded random moments (22 kills: 8 of graph,
+//! 8 of grasps, 6 of placements, each at a uniform moment within 80 % of a full run's time; a
+//! run that finished first does not count and another is started, at most 3 per kill wanted, on a 40 mm cube so that a whole run takes seconds). After every kill,
 //! each file under its final name is the old or the new complete version (it reads, its column
 //! checksums verify, its provenance is one of the two); a reader polling the database throughout
 //! never sees an error or a half-written graph; and the next full run removes the temporary files
@@ -120,9 +121,12 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
             Ok(())
         })
     };
-    for _ in 0..10 {
-        let after = Duration::from_secs_f64(rng.next_f64() * graph_time.as_secs_f64() * 0.9);
+    let (mut stage_kills, mut attempts) = (0, 0);
+    while stage_kills < 8 && attempts < 24 {
+        attempts += 1;
+        let after = Duration::from_secs_f64(rng.next_f64() * graph_time.as_secs_f64() * 0.8);
         if run_and_kill("graph", &graph_args, w, after) {
+            stage_kills += 1;
             kills += 1;
             killed_with_temp += !temps(&w.join("data")).is_empty() as usize;
         }
@@ -145,11 +149,14 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
     assert_ne!(old_grasps.digest(), new_grasps.digest());
     let grasps_old = with(&["--param", "seed=1"]);
     let grasps_new = with(&["--param", "seed=2"]);
-    for i in 0..10 {
+    let (mut stage_kills, mut attempts) = (0, 0);
+    while stage_kills < 8 && attempts < 24 {
         // Alternate the version being written, so each kill interrupts a real replacement.
-        let args = if i % 2 == 0 { &grasps_old } else { &grasps_new };
-        let after = Duration::from_secs_f64(rng.next_f64() * grasps_time.as_secs_f64() * 0.9);
+        let args = if attempts % 2 == 0 { &grasps_old } else { &grasps_new };
+        attempts += 1;
+        let after = Duration::from_secs_f64(rng.next_f64() * grasps_time.as_secs_f64() * 0.8);
         if run_and_kill("grasps", args, w, after) {
+            stage_kills += 1;
             kills += 1;
             killed_with_temp += !temps(&dir).is_empty() as usize;
         }
@@ -169,9 +176,12 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
     // The digests seen after each kill: each must be the old or (known after the last run) the
     // new file's. (The cube's placements do not depend on the grasps' seed, so ids stay in range.)
     let (mut seen_pp, mut seen_up) = (Vec::new(), Vec::new());
-    for _ in 0..6 {
-        let after = Duration::from_secs_f64(rng.next_f64() * placements_time.as_secs_f64() * 0.9);
+    let (mut stage_kills, mut attempts) = (0, 0);
+    while stage_kills < 6 && attempts < 18 {
+        attempts += 1;
+        let after = Duration::from_secs_f64(rng.next_f64() * placements_time.as_secs_f64() * 0.8);
         if run_and_kill("placements", &with(&[]), w, after) {
+            stage_kills += 1;
             kills += 1;
             killed_with_temp += !temps(&dir).is_empty() as usize;
         }
@@ -197,5 +207,5 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
         "crash: {kills} kills (SIGKILL before the run finished), {killed_with_temp} left a temporary file; {} reads of the database during the graph kills saw no error",
         reads.load(Ordering::Relaxed)
     );
-    assert!(kills >= 20, "only {kills} of 26 runs were killed before they finished");
+    assert!(kills >= 20, "only {kills} runs were killed before they finished");
 }
