@@ -1,6 +1,6 @@
 //! Crash consistency: stages killed with SIGKILL at seeded random moments (22 kills: 8 of graph,
 //! 8 of grasps, 6 of placements, each at a uniform moment within 80 % of a full run's time; a
-//! run that finished first does not count and another is started, at most 3 per kill wanted, on a 40 mm cube so that a whole run takes seconds). After every kill,
+//! run that finished first does not count and another is started, at most 3 per kill wanted, on a 40 mm cube with 1572 grasps, so that each run takes under a second). After every kill,
 //! each file under its final name is the old or the new complete version (it reads, its column
 //! checksums verify, its provenance is one of the two); a reader polling the database throughout
 //! never sees an error or a half-written graph; and the next full run removes the temporary files
@@ -83,7 +83,8 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
     let db_path = w.join("data/regrasp.sqlite");
 
     // The old versions: every stage once.
-    run_ok("grasps", &with(&[]), w);
+    // One contact depth instead of three: 1572 grasps, so a graph run takes about 0.4 s.
+    run_ok("grasps", &with(&["--param", "depth_samples=1"]), w);
     let placements_time = timed(|| {
         run_ok("placements", &with(&[]), w);
     });
@@ -143,12 +144,12 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
     // 2. grasps: the new version records another seed.
     let (_, old_grasps) = read_grasps(&dir.join("grasps.parquet")).unwrap();
     let grasps_time = timed(|| {
-        run_ok("grasps", &with(&["--param", "seed=2"]), w);
+        run_ok("grasps", &with(&["--param", "depth_samples=1", "--param", "seed=2"]), w);
     });
     let (_, new_grasps) = read_grasps(&dir.join("grasps.parquet")).unwrap();
     assert_ne!(old_grasps.digest(), new_grasps.digest());
-    let grasps_old = with(&["--param", "seed=1"]);
-    let grasps_new = with(&["--param", "seed=2"]);
+    let grasps_old = with(&["--param", "depth_samples=1", "--param", "seed=1"]);
+    let grasps_new = with(&["--param", "depth_samples=1", "--param", "seed=2"]);
     let (mut stage_kills, mut attempts) = (0, 0);
     while stage_kills < 8 && attempts < 24 {
         // Alternate the version being written, so each kill interrupts a real replacement.
