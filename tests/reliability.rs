@@ -104,6 +104,30 @@ fn a_flipped_byte_in_a_data_page_of_grasps_is_refused_naming_the_file_and_column
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "byte {at}: {err}");
     assert!(err.contains("data/el/grasps.parquet") && err.contains("column `py` is corrupt") && err.contains("make grasps"), "{err}");
+
+    // A flip in a page header can make the parquet reader itself panic: an error naming the
+    // file, without a panic message.
+    let mut damaged = None;
+    'search: for at in start..start + len {
+        for mask in [0x04, 0x80, 0xff] {
+        let mut bytes = good.clone();
+        bytes[at] ^= mask;
+        std::fs::write(&path, &bytes).unwrap();
+        if let Err(e) = read_grasps(&path) {
+            if e.to_string().contains("the Parquet reader failed") {
+                damaged = Some(at);
+                break 'search;
+            }
+        }
+        }
+    }
+    eprintln!("flip of byte {at} in py's page: column checksum mismatch; reader failure at {damaged:?}");
+    if let Some(at) = damaged {
+        let out = run("placements", &args(&["--only", "el", "--cell", "assets/cells/default.toml"]), ws.path());
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "byte {at}: {err}");
+        assert!(err.contains("grasps.parquet") && err.contains("damaged") && !err.contains("panicked"), "{err}");
+    }
 }
 
 #[test]

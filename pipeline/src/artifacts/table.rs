@@ -423,14 +423,33 @@ pub fn read_artifact_columns(
     only: Option<&[&str]>,
 ) -> Result<(Table, Provenance), ArtifactError> {
     // The parquet crate panics on some damaged pages (a corrupted page header: "Decoder for dict
-    // should have been set"); a damaged file is an error naming it, not a crash.
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_columns(path, schema, only))).unwrap_or_else(|p| {
+    // should have been set"); a damaged file is an error naming it, not a crash, and its panic
+    // message is not printed (the panic hook is told, per thread, that this read expects it).
+    static INSTALL: std::sync::Once = std::sync::Once::new();
+    INSTALL.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !IN_PARQUET_READ.with(|q| q.get()) {
+                previous(info)
+            }
+        }));
+    });
+    let was = IN_PARQUET_READ.with(|q| q.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_columns(path, schema, only)));
+    IN_PARQUET_READ.with(|q| q.set(was));
+    result.unwrap_or_else(|p| {
         let what = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned());
         Err(ArtifactError::Parquet {
             path: path.to_path_buf(),
             message: format!("the file is damaged (the Parquet reader failed: {})", what.unwrap_or_default()),
         })
     })
+}
+
+thread_local! {
+    /// Set while this thread decodes an artifact: a panic then is the parquet crate's on damaged
+    /// data, turned into an error by [`read_artifact_columns`], so the hook stays quiet.
+    static IN_PARQUET_READ: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 fn read_columns(path: &Path, schema: &Schema, only: Option<&[&str]>) -> Result<(Table, Provenance), ArtifactError> {
