@@ -5,11 +5,22 @@
 mod cli;
 mod objects;
 
-pub use cli::{exit_code, parse_param, CellStageArgs, CommonArgs};
+pub use cli::{exit_code, parse_param, parse_threads, upstream, usage, CellStageArgs, CommonArgs, UsageError, MAX_THREADS};
 
-pub use objects::{check_mesh, check_upstream, load_object, mesh_sha256, LoadedObject};
+pub use objects::{check_cell, check_mesh, check_upstream, load_object, mesh_sha256, stage_of, LoadedObject};
 
+use std::path::PathBuf;
 use std::time::Instant;
+
+/// Removes the temporary files that interrupted writes of `outputs` left in their folders (see
+/// [`crate::artifacts::remove_stale_temps`]), saying so on stderr. Every stage calls it for its
+/// own outputs before writing them.
+pub fn clean_stale_temps(stage: &str, outputs: &[PathBuf]) -> Result<(), crate::artifacts::ArtifactError> {
+    for f in crate::artifacts::remove_stale_temps(outputs)? {
+        eprintln!("{stage}: removed {}, left by an interrupted write", f.display());
+    }
+    Ok(())
+}
 
 /// The outcome of a stage over several objects: how many succeeded and failed.
 #[derive(Debug, Default)]
@@ -41,11 +52,11 @@ pub fn run_each<T, E: std::fmt::Display>(
         match work(item) {
             Ok(summary) => {
                 report.ok += 1;
-                println!("{stage}: {:<8} {summary} ({:.2} s)", name(item), started.elapsed().as_secs_f64());
+                crate::outln!("{stage}: {:<8} {summary} ({:.2} s)", name(item), started.elapsed().as_secs_f64());
             }
             Err(e) => {
                 report.failed += 1;
-                eprintln!("{stage}: {}: error: {e}", name(item));
+                eprintln!("{stage}: {}: error: {e:#}", name(item));
             }
         }
     }
