@@ -8,8 +8,9 @@
 //!   the IK buffers live in a [`Workspace`] that the caller keeps (one per thread).
 //!
 //! Poses (all TCP frames, see `GripperModel`): grasp = `world_T_object * object_T_tcp`;
-//! approach = the grasp retreated by `approach_distance` along its own -z, gripper open to
-//! `stroke_max`; lift = the grasp raised by `lift_height` in world +z, gripper closed at the
+//! approach = the grasp retreated by `approach_distance` along its own -z, gripper open to its
+//! pre-grasp width (`GripperModel::open_width`: the jaw width plus `pregrasp_opening`, at most
+//! `stroke_max`); lift = the grasp raised by `lift_height` in world +z, gripper closed at the
 //! grasp's jaw width, carrying the part. Flange = `tcp * flange_T_tcp⁻¹`.
 //!
 //! Collisions, at each of the three poses (discrete poses, not the motions between them):

@@ -33,7 +33,7 @@ fn verify(cell: &Cell, sol: &PickSolution, world_t_object: &Pose, part: &Obb, ob
     lifted.pose.translation.vector.z += cell.lift_height;
     let flange_t_tcp = Pose::translation(0.0, 0.0, cell.gripper.tcp_offset);
     let cases = [
-        (sol.approach, tcp[0], cell.gripper.stroke_max, (rest, false)),
+        (sol.approach, tcp[0], cell.gripper.open_width(jaw), (rest, false)),
         (sol.grasp, tcp[1], jaw, (rest, false)),
         (sol.lift, tcp[2], jaw, (lifted, true)),
     ];
@@ -108,7 +108,7 @@ fn an_approach_through_the_table_is_a_table_collision() {
     let sols = arm.ik(&approach);
     assert!(!sols.is_empty());
     for s in &sols {
-        assert!(ref_collides(&cell, &arm, &PickParams::default(), &[], &s.joints, cell.gripper.stroke_max, None));
+        assert!(ref_collides(&cell, &arm, &PickParams::default(), &[], &s.joints, cell.gripper.open_width(0.01), None));
     }
 }
 

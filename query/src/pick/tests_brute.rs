@@ -27,7 +27,7 @@ fn brute_force(
     let rest = Obb { pose: world_t_object * part.pose, half: part.half };
     let mut lifted = rest;
     lifted.pose.translation.vector.z += cell.lift_height;
-    let widths = [cell.gripper.stroke_max, jaw, jaw];
+    let widths = [cell.gripper.open_width(jaw), jaw, jaw];
     let parts = [(rest, false), (rest, false), (lifted, true)];
     let free: Vec<Vec<bool>> = (0..3)
         .map(|i| sols[i].iter().map(|s| !ref_collides(cell, arm, &p, obstacles, &s.joints, widths[i], Some(parts[i]))).collect())
