@@ -20,7 +20,6 @@ use regrasp_pipeline::placements::{
     PlacementParams, Support,
 };
 use regrasp_query::cell::Cell;
-use regrasp_query::ids::GraspId;
 use std::path::Path;
 use std::time::Instant;
 
@@ -81,22 +80,15 @@ fn main() {
         };
         let grasps =
             plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).expect("grasps plan");
-        let refs: Vec<GraspRef> = grasps
-            .grasps
-            .iter()
-            .enumerate()
-            .map(|(i, g)| GraspRef {
-                id: GraspId(i as u32),
-                object_t_tcp: g.object_t_tcp,
-                jaw_width: g.jaw_width,
-            })
-            .collect();
+        let refs = GraspRef::all(&grasps.grasps);
+        // The fixed gripper holds at the pads' centre, as the stage does.
+        let fixed = GraspRef::fixed_holds(&grasps.grasps);
         let (part, t_part) = best_of(2, || Part::new(&v.mesh, &v.mass, &params).expect("part"));
         let ((plane, plane_stats), t_plane) = best_of(2, || plane_placements(&part, &params));
         let ((pin, pin_stats), t_pin) =
             best_of(2, || pin_placements(&part, &cell.station, &params));
         let ((grip, grip_stats), t_grip) = best_of(2, || {
-            gripper_placements(&part, &cell, &refs, &params).expect("grasps valid")
+            gripper_placements(&part, &cell, &fixed, &params).expect("grasps valid")
         });
         let all: Vec<Placement> = plane.iter().chain(&pin).chain(&grip).cloned().collect();
         let ((usable, use_stats), t_use) = best_of(2, || {

@@ -161,12 +161,10 @@ fn stage(cell: &Cell, root: &Path) {
         let Some(c24) = clusterings.iter().find(|c| c.k == 24) else { continue };
         let object = load_object(entry).expect("mesh");
         let part = Part::new(&object.solid.mesh, &object.solid.mass, &PlacementParams::default()).expect("part");
-        let refs: Vec<GraspRef> = grasps
-            .iter()
-            .enumerate()
-            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
-            .collect();
-        let reps: Vec<GraspRef> = c24.grasp_set().iter().map(|&i| refs[i as usize]).collect();
+        let refs = GraspRef::all(&grasps);
+        // The fixed gripper holds the k = 24 set's grasps at the pads' centre, as the stage does.
+        let set = c24.grasp_set();
+        let reps: Vec<GraspRef> = GraspRef::fixed_holds(&grasps).into_iter().filter(|r| set.binary_search(&r.id.0).is_ok()).collect();
         let start = Instant::now();
         let (placements, all_pairs) = placements_of(cell, &part, &refs, &reps);
         let t_place = start.elapsed().as_secs_f64();
