@@ -8,7 +8,7 @@ use regrasp_pipeline::assets::Manifest;
 use regrasp_pipeline::grasps::check::recheck;
 use regrasp_pipeline::grasps::{plan_grasps, Grasp, GraspParams};
 use regrasp_pipeline::mesh::load_mesh;
-use regrasp_pipeline::placements::unpickable::why_unpickable;
+use regrasp_pipeline::placements::unpickable::{closing_lines, why_unpickable};
 use regrasp_pipeline::placements::{plane_placements, usable_grasps, GraspRef, Part, PlacementParams};
 use regrasp_query::cell::Cell;
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
@@ -93,11 +93,7 @@ fn plane_usable(manifest: &str, name: &str) -> Planned {
         assert!(low > 0.0, "{name}: placement {} grasp {}: a hand sample is {low} m above the table", u.placement, u.grasp);
         per[u.placement as usize].push(u.grasp as usize);
     }
-    let lines: Vec<(Point3, Vector3)> = set
-        .grasps
-        .iter()
-        .map(|g| (Point3::from((g.contacts[0].coords + g.contacts[1].coords) * 0.5), (g.contacts[1] - g.contacts[0]).normalize()))
-        .collect();
+    let lines = closing_lines(&set.grasps);
     let unpickable = (0..placements.len())
         .filter(|&i| per[i].is_empty())
         .map(|i| why_unpickable(i as u32, &placements[i], &solid.mesh.vertices, &lines).to_string())

@@ -154,14 +154,8 @@ fn unpickable_lines(
     vertices: &[regrasp_query::math::Point3],
     grasps: &[regrasp_pipeline::grasps::Grasp],
 ) -> String {
-    use regrasp_pipeline::placements::unpickable::why_unpickable;
-    let lines: Vec<_> = grasps
-        .iter()
-        .map(|g| {
-            let mid = regrasp_query::math::Point3::from((g.contacts[0].coords + g.contacts[1].coords) * 0.5);
-            (mid, (g.contacts[1] - g.contacts[0]).normalize())
-        })
-        .collect();
+    use regrasp_pipeline::placements::unpickable::{closing_lines, why_unpickable};
+    let lines = closing_lines(grasps);
     let mut out = String::new();
     for (i, p) in all.iter().enumerate().filter(|(_, p)| p.support == Support::Plane) {
         if !pairs.iter().any(|(q, _)| q.0 as usize == i) {

@@ -50,6 +50,15 @@ impl fmt::Display for Unpickable {
     }
 }
 
+/// Each grasp's closing line in the object frame: its contacts' midpoint and the unit direction
+/// from contact 0 to contact 1, as [`why_unpickable`] takes them.
+pub fn closing_lines(grasps: &[crate::grasps::Grasp]) -> Vec<(Point3, Vector3)> {
+    grasps
+        .iter()
+        .map(|g| (Point3::from((g.contacts[0].coords + g.contacts[1].coords) * 0.5), (g.contacts[1] - g.contacts[0]).normalize()))
+        .collect()
+}
+
 /// The reason of placement `index` (`p`, a plane placement of `vertices`), given each grasp's
 /// contact midpoint and closing axis in the object frame.
 pub fn why_unpickable(index: u32, p: &Placement, vertices: &[Point3], lines: &[(Point3, Vector3)]) -> Unpickable {

@@ -80,16 +80,7 @@ fn an_out_of_range_field_is_named_with_its_value() {
 
 #[test]
 fn a_station_inside_the_grid_is_refused() {
-    let dir = tempfile_dir();
-    for f in ["robots/irb140.toml", "grippers/robotiq_2f85.toml"] {
-        std::fs::create_dir_all(dir.join(f).parent().unwrap()).unwrap();
-        std::fs::copy(assets().join(f), dir.join(f)).unwrap();
-    }
-    std::fs::create_dir_all(dir.join("cells")).unwrap();
-    let src = std::fs::read_to_string(assets().join("cells/default.toml")).unwrap();
-    let path = dir.join("cells/inside.toml");
-    std::fs::write(&path, src.replace("position = [0.25, -0.50]", "position = [0.5, 0.0]")).unwrap();
-    let e = Cell::from_file(&path).unwrap_err().to_string();
+    let e = cell_with("position = [0.25, -0.50]", "position = [0.5, 0.0]").unwrap_err().to_string();
     assert!(e.contains("cell.station.position") && e.contains("outside the task grid"), "{e}");
 }
 
