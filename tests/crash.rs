@@ -19,8 +19,21 @@ use std::time::{Duration, Instant};
 
 /// A binary STL cube of `side` mm with a corner at the origin.
 fn cube_stl(side: f32) -> Vec<u8> {
-    let corner = |i: usize| [(i & 1) as f32 * side, ((i >> 1) & 1) as f32 * side, ((i >> 2) & 1) as f32 * side];
-    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let corner = |i: usize| {
+        [
+            (i & 1) as f32 * side,
+            ((i >> 1) & 1) as f32 * side,
+            ((i >> 2) & 1) as f32 * side,
+        ]
+    };
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
     let mut stl = vec![0u8; 80];
     stl.extend(12u32.to_le_bytes());
     for q in quads {
@@ -40,7 +53,13 @@ fn cube_stl(side: f32) -> Vec<u8> {
 /// Runs `name args` in `cwd` and kills it with SIGKILL after `after` (if still running).
 /// Returns whether it was killed before finishing.
 fn run_and_kill(name: &str, args: &[&str], cwd: &Path, after: Duration) -> bool {
-    let mut child = Command::new(bin(name)).args(args).current_dir(cwd).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    let mut child = Command::new(bin(name))
+        .args(args)
+        .current_dir(cwd)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
     let started = Instant::now();
     while started.elapsed() < after {
         if child.try_wait().unwrap().is_some() {
@@ -74,10 +93,32 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
     let ws = workspace();
     let w = ws.path();
     std::fs::write(w.join("assets/objects/cube.stl"), cube_stl(40.0)).unwrap();
-    std::fs::write(w.join("assets/cube.toml"), "[[object]]\nname = \"cube\"\nmesh = \"objects/cube.stl\"\nunit = \"mm\"\n").unwrap();
-    let m = ["--manifest", "assets/cube.toml", "--data", "data", "--cell", "assets/cells/default.toml"];
-    let with = |extra: &[&'static str]| -> Vec<&'static str> { m.iter().copied().chain(extra.iter().copied()).collect() };
-    let cluster_args = |ks: &'static str| vec!["--manifest", "assets/cube.toml", "--data", "data", "--ks", ks];
+    std::fs::write(
+        w.join("assets/cube.toml"),
+        "[[object]]\nname = \"cube\"\nmesh = \"objects/cube.stl\"\nunit = \"mm\"\n",
+    )
+    .unwrap();
+    let m = [
+        "--manifest",
+        "assets/cube.toml",
+        "--data",
+        "data",
+        "--cell",
+        "assets/cells/default.toml",
+    ];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        m.iter().copied().chain(extra.iter().copied()).collect()
+    };
+    let cluster_args = |ks: &'static str| {
+        vec![
+            "--manifest",
+            "assets/cube.toml",
+            "--data",
+            "data",
+            "--ks",
+            ks,
+        ]
+    };
     let graph_args = with(&["--out", "data/regrasp.sqlite"]);
     let dir = w.join("data/cube");
     let db_path = w.join("data/regrasp.sqlite");
@@ -89,11 +130,16 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
         run_ok("placements", &with(&[]), w);
     });
     run_ok("clusters", &cluster_args("2,4"), w);
-    run_ok("reach", &with(&["--param", "yaw_samples=4", "--param", "azimuth_samples=2"]), w);
+    run_ok(
+        "reach",
+        &with(&["--param", "yaw_samples=4", "--param", "azimuth_samples=2"]),
+        w,
+    );
     let graph_time = timed(|| {
         run_ok("graph", &graph_args, w);
     });
-    let ks = |p: &Path| -> Vec<u32> { GraphDb::open(p).unwrap().object("cube").unwrap().ks.clone() };
+    let ks =
+        |p: &Path| -> Vec<u32> { GraphDb::open(p).unwrap().object("cube").unwrap().ks.clone() };
     assert_eq!(ks(&db_path), vec![0, 2, 4]);
 
     let mut rng = SplitMix64::new(20261215);
@@ -116,7 +162,8 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
                     return Err(format!("a reader saw k in {ks:?}"));
                 }
                 let k = *ks.last().unwrap();
-                db.graph("cube", regrasp_query::support::SupportSet::PAPER[2], k).map_err(|e| format!("graph: {e}"))?;
+                db.graph("cube", regrasp_query::support::SupportSet::PAPER[2], k)
+                    .map_err(|e| format!("graph: {e}"))?;
                 reads.fetch_add(1, Ordering::Relaxed);
             }
             Ok(())
@@ -132,19 +179,29 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
             killed_with_temp += !temps(&w.join("data")).is_empty() as usize;
         }
         let k = ks(&db_path);
-        assert!(k == [0, 2, 4] || k == [0, 3], "after a kill at {after:?}: k in {k:?}");
+        assert!(
+            k == [0, 2, 4] || k == [0, 3],
+            "after a kill at {after:?}: k in {k:?}"
+        );
     }
     stop.store(true, Ordering::Relaxed);
     reader.join().unwrap().unwrap();
     assert!(reads.load(Ordering::Relaxed) > 0);
     run_ok("graph", &graph_args, w);
     assert_eq!(ks(&db_path), vec![0, 3]);
-    assert!(temps(&w.join("data")).is_empty(), "the full run removed the killed runs' temporary files");
+    assert!(
+        temps(&w.join("data")).is_empty(),
+        "the full run removed the killed runs' temporary files"
+    );
 
     // 2. grasps: the new version records another seed.
     let (_, old_grasps) = read_grasps(&dir.join("grasps.parquet")).unwrap();
     let grasps_time = timed(|| {
-        run_ok("grasps", &with(&["--param", "depth_samples=1", "--param", "seed=2"]), w);
+        run_ok(
+            "grasps",
+            &with(&["--param", "depth_samples=1", "--param", "seed=2"]),
+            w,
+        );
     });
     let (_, new_grasps) = read_grasps(&dir.join("grasps.parquet")).unwrap();
     assert_ne!(old_grasps.digest(), new_grasps.digest());
@@ -153,7 +210,11 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
     let (mut stage_kills, mut attempts) = (0, 0);
     while stage_kills < 8 && attempts < 24 {
         // Alternate the version being written, so each kill interrupts a real replacement.
-        let args = if attempts % 2 == 0 { &grasps_old } else { &grasps_new };
+        let args = if attempts % 2 == 0 {
+            &grasps_old
+        } else {
+            &grasps_new
+        };
         attempts += 1;
         let after = Duration::from_secs_f64(rng.next_f64() * grasps_time.as_secs_f64() * 0.8);
         if run_and_kill("grasps", args, w, after) {
@@ -162,17 +223,24 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
             killed_with_temp += !temps(&dir).is_empty() as usize;
         }
         let (_, p) = read_grasps(&dir.join("grasps.parquet")).unwrap();
-        assert!(p.digest() == old_grasps.digest() || p.digest() == new_grasps.digest(), "after a kill at {after:?}");
+        assert!(
+            p.digest() == old_grasps.digest() || p.digest() == new_grasps.digest(),
+            "after a kill at {after:?}"
+        );
     }
     run_ok("grasps", &grasps_new, w);
-    assert_eq!(read_grasps(&dir.join("grasps.parquet")).unwrap().1.digest(), new_grasps.digest());
+    assert_eq!(
+        read_grasps(&dir.join("grasps.parquet")).unwrap().1.digest(),
+        new_grasps.digest()
+    );
     assert!(temps(&dir).is_empty(), "{:?}", temps(&dir));
 
     // 3. placements, made from the old grasps before, from the new ones now.
     let n_grasps = read_grasps(&dir.join("grasps.parquet")).unwrap().0.len();
     let upstream = |p: &regrasp_pipeline::artifacts::Provenance| p.upstream.get("grasps").cloned();
     let (_, old_pp) = read_placements(&dir.join("placements.parquet"), n_grasps).unwrap();
-    let (_, old_up) = read_placement_grasps(&dir.join("placement_grasps.parquet"), usize::MAX, n_grasps).unwrap();
+    let (_, old_up) =
+        read_placement_grasps(&dir.join("placement_grasps.parquet"), usize::MAX, n_grasps).unwrap();
     assert_eq!(upstream(&old_pp), Some(old_grasps.digest()));
     // The digests seen after each kill: each must be the old or (known after the last run) the
     // new file's. (The cube's placements do not depend on the grasps' seed, so ids stay in range.)
@@ -187,20 +255,32 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
             killed_with_temp += !temps(&dir).is_empty() as usize;
         }
         let (placements, pp) = read_placements(&dir.join("placements.parquet"), n_grasps).unwrap();
-        let (_, up) = read_placement_grasps(&dir.join("placement_grasps.parquet"), placements.len(), n_grasps).unwrap();
+        let (_, up) = read_placement_grasps(
+            &dir.join("placement_grasps.parquet"),
+            placements.len(),
+            n_grasps,
+        )
+        .unwrap();
         seen_pp.push(pp.digest());
         seen_up.push(up.digest());
     }
     run_ok("placements", &with(&[]), w);
     let (_, new_pp) = read_placements(&dir.join("placements.parquet"), n_grasps).unwrap();
-    let (_, new_up) = read_placement_grasps(&dir.join("placement_grasps.parquet"), usize::MAX, n_grasps).unwrap();
+    let (_, new_up) =
+        read_placement_grasps(&dir.join("placement_grasps.parquet"), usize::MAX, n_grasps).unwrap();
     assert_eq!(upstream(&new_pp), Some(new_grasps.digest()));
     assert_ne!(old_pp.digest(), new_pp.digest());
     for d in &seen_pp {
-        assert!(*d == old_pp.digest() || *d == new_pp.digest(), "placements.parquet was neither old nor new");
+        assert!(
+            *d == old_pp.digest() || *d == new_pp.digest(),
+            "placements.parquet was neither old nor new"
+        );
     }
     for d in &seen_up {
-        assert!(*d == old_up.digest() || *d == new_up.digest(), "placement_grasps.parquet was neither old nor new");
+        assert!(
+            *d == old_up.digest() || *d == new_up.digest(),
+            "placement_grasps.parquet was neither old nor new"
+        );
     }
     assert!(temps(&dir).is_empty(), "{:?}", temps(&dir));
 
@@ -208,5 +288,8 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
         "crash: {kills} kills (SIGKILL before the run finished), {killed_with_temp} left a temporary file; {} reads of the database during the graph kills saw no error",
         reads.load(Ordering::Relaxed)
     );
-    assert!(kills >= 20, "only {kills} runs were killed before they finished");
+    assert!(
+        kills >= 20,
+        "only {kills} runs were killed before they finished"
+    );
 }

@@ -9,12 +9,15 @@ use regrasp_pipeline::grasps::check::recheck;
 use regrasp_pipeline::grasps::{plan_grasps, Grasp, GraspParams};
 use regrasp_pipeline::mesh::load_mesh;
 use regrasp_pipeline::placements::unpickable::{closing_lines, why_unpickable};
-use regrasp_pipeline::placements::{plane_placements, usable_grasps, GraspRef, Part, PlacementParams};
+use regrasp_pipeline::placements::{
+    plane_placements, usable_grasps, GraspRef, Part, PlacementParams,
+};
 use regrasp_query::cell::Cell;
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
 
 fn cell() -> Cell {
-    Cell::from_file(&regrasp::root().join("assets/cells/default.toml")).expect("the default cell loads")
+    Cell::from_file(&regrasp::root().join("assets/cells/default.toml"))
+        .expect("the default cell loads")
 }
 
 /// The hand of a grasp as axis-aligned boxes (min, max) in the TCP frame, built from the gripper's
@@ -34,9 +37,18 @@ fn hand_boxes(cell: &Cell, w: Real) -> Vec<(Vector3, Vector3)> {
         for s in [-1.0, 1.0] {
             let side = |a: Real, b: Real| if s > 0.0 { (a, b) } else { (-b, -a) };
             let (p0, p1) = side(width / 2.0, width / 2.0 + g.pad_thickness);
-            out.push((Vector3::new(-g.pad_width / 2.0, p0, -h - back), Vector3::new(g.pad_width / 2.0, p1, h)));
-            let (f0, f1) = side(width / 2.0 + g.pad_thickness, width / 2.0 + g.pad_thickness + g.finger_thickness);
-            out.push((Vector3::new(-g.finger_width / 2.0, f0, palm - back), Vector3::new(g.finger_width / 2.0, f1, h)));
+            out.push((
+                Vector3::new(-g.pad_width / 2.0, p0, -h - back),
+                Vector3::new(g.pad_width / 2.0, p1, h),
+            ));
+            let (f0, f1) = side(
+                width / 2.0 + g.pad_thickness,
+                width / 2.0 + g.pad_thickness + g.finger_thickness,
+            );
+            out.push((
+                Vector3::new(-g.finger_width / 2.0, f0, palm - back),
+                Vector3::new(g.finger_width / 2.0, f1, h),
+            ));
         }
     }
     out
@@ -74,8 +86,11 @@ struct Planned {
 /// Plans the grasps and plane placements of `name` from `manifest`; every usable pair is
 /// re-checked against the table by dense sampling.
 fn plane_usable(manifest: &str, name: &str) -> Planned {
-    let manifest = Manifest::from_file(&regrasp::root().join(manifest)).expect("the manifest parses");
-    let entry = manifest.get(name).unwrap_or_else(|| panic!("{name} is in the manifest"));
+    let manifest =
+        Manifest::from_file(&regrasp::root().join(manifest)).expect("the manifest parses");
+    let entry = manifest
+        .get(name)
+        .unwrap_or_else(|| panic!("{name} is in the manifest"));
     let solid = load_mesh(&entry.mesh_path, entry.unit).expect("the committed mesh loads");
     let cell = cell();
     let params = GraspParams::default();
@@ -90,7 +105,12 @@ fn plane_usable(manifest: &str, name: &str) -> Planned {
         let g = &set.grasps[u.grasp as usize];
         let world_t_tcp = placements[u.placement as usize].station_t_object * g.object_t_tcp;
         let low = lowest_sample(&cell, &world_t_tcp, g.jaw_width);
-        assert!(low > 0.0, "{name}: placement {} grasp {}: a hand sample is {low} m above the table", u.placement, u.grasp);
+        assert!(
+            low > 0.0,
+            "{name}: placement {} grasp {}: a hand sample is {low} m above the table",
+            u.placement,
+            u.grasp
+        );
         per[u.placement as usize].push(u.grasp as usize);
     }
     let lines = closing_lines(&set.grasps);
@@ -98,16 +118,30 @@ fn plane_usable(manifest: &str, name: &str) -> Planned {
         .filter(|&i| per[i].is_empty())
         .map(|i| why_unpickable(i as u32, &placements[i], &solid.mesh.vertices, &lines).to_string())
         .collect();
-    Planned { mesh: solid.mesh, grasps: set.grasps, per_placement: per, unpickable }
+    Planned {
+        mesh: solid.mesh,
+        grasps: set.grasps,
+        per_placement: per,
+        unpickable,
+    }
 }
 
 /// The contacts of `g` in its TCP frame sit on the pads at the recorded depth.
 fn assert_on_pads(cell: &Cell, name: &str, i: usize, g: &Grasp) {
     let inv = g.object_t_tcp.inverse();
-    for (c, y) in [(g.contacts[0], -g.jaw_width / 2.0), (g.contacts[1], g.jaw_width / 2.0)] {
+    for (c, y) in [
+        (g.contacts[0], -g.jaw_width / 2.0),
+        (g.contacts[1], g.jaw_width / 2.0),
+    ] {
         let l = inv * c;
-        assert!((l - Point3::new(0.0, y, g.contact_depth)).norm() < 1e-9, "{name}: grasp {i}: contact at {l:?}");
-        assert!(l.z.abs() <= cell.gripper.pad_length / 2.0 && l.x.abs() <= cell.gripper.pad_width / 2.0, "{name}: grasp {i}: contact off the pad at {l:?}");
+        assert!(
+            (l - Point3::new(0.0, y, g.contact_depth)).norm() < 1e-9,
+            "{name}: grasp {i}: contact at {l:?}"
+        );
+        assert!(
+            l.z.abs() <= cell.gripper.pad_length / 2.0 && l.x.abs() <= cell.gripper.pad_width / 2.0,
+            "{name}: grasp {i}: contact off the pad at {l:?}"
+        );
     }
 }
 
@@ -117,7 +151,12 @@ fn counts_of(manifest: &str, names: &[&str]) -> Vec<(String, Vec<usize>)> {
     let cell = cell();
     let mut out = Vec::new();
     for &name in names {
-        let Planned { mesh, grasps, per_placement, unpickable } = plane_usable(manifest, name);
+        let Planned {
+            mesh,
+            grasps,
+            per_placement,
+            unpickable,
+        } = plane_usable(manifest, name);
         for u in &unpickable {
             eprintln!("{name}: {u}");
         }
@@ -134,7 +173,10 @@ fn counts_of(manifest: &str, names: &[&str]) -> Vec<(String, Vec<usize>)> {
         if manifest.contains("catalogue") {
             assert!(grasps.len() >= 100, "{name}: {} grasps", grasps.len());
         }
-        out.push((name.to_string(), per_placement.iter().map(|u| u.len()).collect()));
+        out.push((
+            name.to_string(),
+            per_placement.iter().map(|u| u.len()).collect(),
+        ));
     }
     out
 }
@@ -157,9 +199,18 @@ fn assert_floors(counts: &[(String, Vec<usize>)]) {
     let mut wrong = Vec::new();
     for (name, per) in counts {
         for (p, &n) in per.iter().enumerate() {
-            let exempt = UNPICKABLE.iter().any(|(o, q, _)| o == name && *q as usize == p);
+            let exempt = UNPICKABLE
+                .iter()
+                .any(|(o, q, _)| o == name && *q as usize == p);
             if (exempt && n != 0) || (!exempt && n < 20) {
-                wrong.push(format!("{name} plane placement {p}: {n} usable grasps{}", if exempt { " (listed as unpickable)" } else { "" }));
+                wrong.push(format!(
+                    "{name} plane placement {p}: {n} usable grasps{}",
+                    if exempt {
+                        " (listed as unpickable)"
+                    } else {
+                        ""
+                    }
+                ));
             }
         }
     }
@@ -168,13 +219,22 @@ fn assert_floors(counts: &[(String, Vec<usize>)]) {
 
 #[test]
 fn every_plane_placement_of_the_paper_objects_keeps_twenty_usable_grasps_clear_of_the_table() {
-    let names = ["el", "tmodel", "cross", "3t", "3ts", "3t2s", "1t1p", "screw"];
+    let names = [
+        "el", "tmodel", "cross", "3t", "3ts", "3t2s", "1t1p", "screw",
+    ];
     assert_floors(&counts_of("assets/objects.toml", &names));
 }
 
 #[test]
 fn the_catalogue_parts_get_a_hundred_grasps_and_every_pickable_resting_pose_is_picked() {
-    let names = ["nut_m16", "washer_m16", "tube_40x2", "angle_bracket", "stepped_shaft", "door_wedge"];
+    let names = [
+        "nut_m16",
+        "washer_m16",
+        "tube_40x2",
+        "angle_bracket",
+        "stepped_shaft",
+        "door_wedge",
+    ];
     let counts = counts_of("assets/catalogue.toml", &names);
     assert_floors(&counts);
 }

@@ -16,7 +16,8 @@ use std::time::Instant;
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let gripper = GripperModel::from_file(&root.join("assets/grippers/robotiq_2f85.toml")).expect("gripper file");
+    let gripper = GripperModel::from_file(&root.join("assets/grippers/robotiq_2f85.toml"))
+        .expect("gripper file");
     // Overrides as `name=value` arguments: `cargo bench ... -- facet_spacing=0.006`.
     let mut params = GraspParams::default();
     for arg in std::env::args().skip(1).filter(|a| a.contains('=')) {
@@ -29,7 +30,10 @@ fn main() {
     let mut objects: Vec<(String, Mesh)> = Vec::new();
     // The eight objects count towards the total; the catalogue's parts are listed after them
     // (tagged "(catalogue)") and timed apart.
-    for (file, tag) in [("assets/objects.toml", ""), ("assets/catalogue.toml", " (catalogue)")] {
+    for (file, tag) in [
+        ("assets/objects.toml", ""),
+        ("assets/catalogue.toml", " (catalogue)"),
+    ] {
         match Manifest::from_file(&root.join(file)) {
             Ok(manifest) => {
                 for entry in manifest.objects() {
@@ -44,10 +48,16 @@ fn main() {
     }
     let own = [
         ("box 40x50x60 (solids)", solids::cuboid(0.04, 0.05, 0.06)),
-        ("screw 24 flats (solids)", solids::screw(0.024, 0.01, 0.008, 0.1, 64)),
+        (
+            "screw 24 flats (solids)",
+            solids::screw(0.024, 0.01, 0.008, 0.1, 64),
+        ),
     ];
     for (name, mesh) in own {
-        objects.push((name.to_string(), validate(mesh).expect("solids are valid").mesh));
+        objects.push((
+            name.to_string(),
+            validate(mesh).expect("solids are valid").mesh,
+        ));
     }
     println!("rayon threads: {}", rayon::current_num_threads());
     println!(
@@ -79,7 +89,12 @@ fn main() {
             best * 1e3,
             best * 1e6 / s.candidates.max(1) as f64
         );
-        let reasons: Vec<String> = s.describe().iter().filter(|(_, v)| *v > 0).map(|(k, v)| format!("{k}={v}")).collect();
+        let reasons: Vec<String> = s
+            .describe()
+            .iter()
+            .filter(|(_, v)| *v > 0)
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
         println!("    {}", reasons.join(" "));
     }
     println!("manifest objects total: {:.1} ms", total_time * 1e3);

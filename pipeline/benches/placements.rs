@@ -169,16 +169,26 @@ fn subdivide(mesh: &Mesh) -> Mesh {
     let mut mid = std::collections::HashMap::new();
     let mut at = |a: u32, b: u32, vertices: &mut Vec<regrasp_query::math::Point3>| {
         *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-            vertices.push(nalgebra::center(&vertices[a as usize], &vertices[b as usize]));
+            vertices.push(nalgebra::center(
+                &vertices[a as usize],
+                &vertices[b as usize],
+            ));
             vertices.len() as u32 - 1
         })
     };
     let mut triangles = Vec::with_capacity(4 * mesh.triangles.len());
     for &[a, b, c] in &mesh.triangles {
-        let (ab, bc, ca) = (at(a, b, &mut vertices), at(b, c, &mut vertices), at(c, a, &mut vertices));
+        let (ab, bc, ca) = (
+            at(a, b, &mut vertices),
+            at(b, c, &mut vertices),
+            at(c, a, &mut vertices),
+        );
         triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
     }
-    Mesh { vertices, triangles }
+    Mesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// The whole stage on a 200,000-triangle part: the paper's pot lid (120 mm disc, 10 mm thick, a
@@ -190,10 +200,26 @@ fn big_part(cell: &Cell, params: &PlacementParams) {
     use regrasp_pipeline::assets::shapes::revolve::{revolve, Ring};
     let n = BIG_SEGMENTS;
     let profile = [
-        Ring { sides: n, circumradius: 0.06, z: 0.0 },
-        Ring { sides: n, circumradius: 0.06, z: 0.01 },
-        Ring { sides: n, circumradius: 0.012, z: 0.01 },
-        Ring { sides: n, circumradius: 0.012, z: 0.035 },
+        Ring {
+            sides: n,
+            circumradius: 0.06,
+            z: 0.0,
+        },
+        Ring {
+            sides: n,
+            circumradius: 0.06,
+            z: 0.01,
+        },
+        Ring {
+            sides: n,
+            circumradius: 0.012,
+            z: 0.01,
+        },
+        Ring {
+            sides: n,
+            circumradius: 0.012,
+            z: 0.035,
+        },
     ];
     let v = regrasp_pipeline::mesh::validate(subdivide(&subdivide(&revolve(&profile))))
         .expect("the lid is a valid solid");
@@ -208,15 +234,18 @@ fn big_part(cell: &Cell, params: &PlacementParams) {
     // of its finer tessellation.
     let coarse: Vec<Ring> = profile.iter().map(|r| Ring { sides: 64, ..*r }).collect();
     let start = Instant::now();
-    let grasps = plan_grasps(&revolve(&coarse), &cell.gripper, &GraspParams::default()).expect("grasps plan");
+    let grasps = plan_grasps(&revolve(&coarse), &cell.gripper, &GraspParams::default())
+        .expect("grasps plan");
     let t_grasps = start.elapsed().as_secs_f64();
     let refs = GraspRef::all(&grasps.grasps);
     let fixed = GraspRef::fixed_holds(&grasps.grasps);
-    let ((grip, _), t_grip) =
-        best_of(1, || gripper_placements(&part, cell, &fixed, params).expect("grasps valid"));
+    let ((grip, _), t_grip) = best_of(1, || {
+        gripper_placements(&part, cell, &fixed, params).expect("grasps valid")
+    });
     let all: Vec<Placement> = plane.iter().chain(&pin).chain(&grip).cloned().collect();
-    let ((usable, _), t_use) =
-        best_of(1, || usable_grasps(cell, &all, &refs, params).expect("grasps valid"));
+    let ((usable, _), t_use) = best_of(1, || {
+        usable_grasps(cell, &all, &refs, params).expect("grasps valid")
+    });
     println!(
         "200k-triangle lid: {} triangles, {} hull points, {} facets, {} grasps ({:.1} s to plan, not timed); \
          plane {} (ring facets, rolled copies, rolling away: {:?}), pin {} ({:?}), gripper {}, usable {}",

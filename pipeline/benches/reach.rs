@@ -10,9 +10,12 @@ use regrasp_pipeline::artifacts::grasps::read_grasps;
 use regrasp_pipeline::artifacts::placements::PlacementRow;
 use regrasp_pipeline::assets::Manifest;
 use regrasp_pipeline::placements::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, Placement, PlacementParams,
+    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part,
+    Placement, PlacementParams,
 };
-use regrasp_pipeline::reach::{part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary};
+use regrasp_pipeline::reach::{
+    part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary,
+};
 use regrasp_pipeline::stage::load_object;
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -58,7 +61,9 @@ fn main() {
     let cell = Cell::from_file(&root.join("assets/cells/default.toml")).expect("default cell");
     println!("rayon threads: {}", rayon::current_num_threads());
     // `-- micro` or `-- stage` runs one part only.
-    let only: Option<String> = std::env::args().skip(1).find(|a| a == "micro" || a == "stage");
+    let only: Option<String> = std::env::args()
+        .skip(1)
+        .find(|a| a == "micro" || a == "stage");
     if only.as_deref() != Some("stage") {
         micro(&cell);
     }
@@ -72,26 +77,49 @@ fn micro(cell: &Cell) {
     let checker = PickChecker::new(cell).unwrap();
     let mut rng = Rng(11);
     let [sx, sy] = cell.station.position;
-    let part = Obb::from_min_max(Vector3::new(-0.03, -0.02, -0.015), Vector3::new(0.03, 0.02, 0.015));
+    let part = Obb::from_min_max(
+        Vector3::new(-0.03, -0.02, -0.015),
+        Vector3::new(0.03, 0.02, 0.015),
+    );
     // Picks of a 6 x 4 x 3 cm box at the station, grasps from above and the side at random turns.
     let picks: Vec<(Pose, Pose, f64)> = (0..4096)
         .map(|_| {
-            let object = pose_xyz_yaw(sx + rng.uniform(-0.05, 0.05), sy + rng.uniform(-0.05, 0.05), 0.015, rng.uniform(-3.2, 3.2));
+            let object = pose_xyz_yaw(
+                sx + rng.uniform(-0.05, 0.05),
+                sy + rng.uniform(-0.05, 0.05),
+                0.015,
+                rng.uniform(-3.2, 3.2),
+            );
             let tilt = rng.uniform(0.0, 1.2);
-            let grasp = Pose::new(Vector3::new(0.0, 0.0, 0.012), Vector3::new(0.0, 0.0, rng.uniform(-3.2, 3.2)))
-                * Pose::new(Vector3::zeros(), Vector3::new(std::f64::consts::PI - tilt, 0.0, 0.0));
+            let grasp = Pose::new(
+                Vector3::new(0.0, 0.0, 0.012),
+                Vector3::new(0.0, 0.0, rng.uniform(-3.2, 3.2)),
+            ) * Pose::new(
+                Vector3::zeros(),
+                Vector3::new(std::f64::consts::PI - tilt, 0.0, 0.0),
+            );
             (object, grasp, rng.uniform(0.02, 0.06))
         })
         .collect();
     let scenes = [
-        ("plane", Scene::for_station(cell, Support::Plane, None).unwrap()),
+        (
+            "plane",
+            Scene::for_station(cell, Support::Plane, None).unwrap(),
+        ),
         ("pin", Scene::for_station(cell, Support::Pin, None).unwrap()),
-        ("gripper", Scene::for_station(cell, Support::Gripper, Some(0.03)).unwrap()),
+        (
+            "gripper",
+            Scene::for_station(cell, Support::Gripper, Some(0.03)).unwrap(),
+        ),
     ];
     // The IK part alone: the three flange poses of each pick.
     let flanges: Vec<[Pose; 3]> = picks
         .iter()
-        .map(|(o, g, _)| checker.tcp_poses(o, g).map(|t| t * cell.gripper.flange_t_tcp().inverse()))
+        .map(|(o, g, _)| {
+            checker
+                .tcp_poses(o, g)
+                .map(|t| t * cell.gripper.flange_t_tcp().inverse())
+        })
         .collect();
     let mut sols = IkSolutions::default();
     let us = time_per_call(7, flanges.len(), |i| {
@@ -103,20 +131,39 @@ fn micro(cell: &Cell) {
     println!("IK of the three poses of a pick: {us:6.2} µs");
     let mut ws = Workspace::default();
     for (name, scene) in &scenes {
-        let feasible = picks.iter().filter(|(o, g, w)| checker.check(&mut ws, scene, o, &part, g, *w).is_ok()).count();
+        let feasible = picks
+            .iter()
+            .filter(|(o, g, w)| checker.check(&mut ws, scene, o, &part, g, *w).is_ok())
+            .count();
         let us = time_per_call(7, picks.len(), |i| {
             let (o, g, w) = &picks[i];
             black_box(checker.check(&mut ws, scene, o, &part, g, *w).is_ok());
         });
-        println!("pick check, {name:<7} scene: {us:6.2} µs per check ({:.0} % feasible)", 100.0 * feasible as f64 / picks.len() as f64);
+        println!(
+            "pick check, {name:<7} scene: {us:6.2} µs per check ({:.0} % feasible)",
+            100.0 * feasible as f64 / picks.len() as f64
+        );
     }
     let limits = &cell.robot.limits;
-    let qs: Vec<[f64; 6]> = (0..4096).map(|_| std::array::from_fn(|i| rng.uniform(limits.min[i], limits.max[i]))).collect();
+    let qs: Vec<[f64; 6]> = (0..4096)
+        .map(|_| std::array::from_fn(|i| rng.uniform(limits.min[i], limits.max[i])))
+        .collect();
     let near_station = part.transformed(&Pose::translation(sx, sy, 0.015));
     for (name, scene) in &scenes {
-        let hits = qs.iter().filter(|q| checker.collision_at(scene, q, 0.04, PartBox::Resting(&near_station)).is_some()).count();
+        let hits = qs
+            .iter()
+            .filter(|q| {
+                checker
+                    .collision_at(scene, q, 0.04, PartBox::Resting(&near_station))
+                    .is_some()
+            })
+            .count();
         let us = time_per_call(7, qs.len(), |i| {
-            black_box(checker.collision_at(scene, &qs[i], 0.04, PartBox::Resting(&near_station)).is_some());
+            black_box(
+                checker
+                    .collision_at(scene, &qs[i], 0.04, PartBox::Resting(&near_station))
+                    .is_some(),
+            );
         });
         println!("arm+gripper collision at one configuration, {name:<7} scene: {us:6.3} µs ({:.0} % in contact)", 100.0 * hits as f64 / qs.len() as f64);
     }
@@ -124,7 +171,12 @@ fn micro(cell: &Cell) {
 
 /// The placement rows and usable pairs of one object, as the placements stage computes them:
 /// gripper placements from the k = 24 representatives.
-fn placements_of(cell: &Cell, part: &Part, grasps: &[GraspRef], reps: &[GraspRef]) -> (Vec<PlacementRow>, Vec<(PlacementId, GraspId)>) {
+fn placements_of(
+    cell: &Cell,
+    part: &Part,
+    grasps: &[GraspRef],
+    reps: &[GraspRef],
+) -> (Vec<PlacementRow>, Vec<(PlacementId, GraspId)>) {
     let params = PlacementParams::default();
     let mut all: Vec<Placement> = plane_placements(part, &params).0;
     all.extend(pin_placements(part, &cell.station, &params).0);
@@ -142,7 +194,10 @@ fn placements_of(cell: &Cell, part: &Part, grasps: &[GraspRef], reps: &[GraspRef
             stability: p.stability.unwrap_or(0.0),
         })
         .collect();
-    let pairs = usable.iter().map(|u| (PlacementId(u.placement), grasps[u.grasp as usize].id)).collect();
+    let pairs = usable
+        .iter()
+        .map(|u| (PlacementId(u.placement), grasps[u.grasp as usize].id))
+        .collect();
     (rows, pairs)
 }
 
@@ -153,30 +208,65 @@ fn stage(cell: &Cell, root: &Path) {
     let (mut t24, mut tall, mut rows24, mut rowsall) = (0.0, 0.0, 0usize, 0usize);
     for entry in manifest.objects() {
         let dir = root.join("data").join(&entry.name);
-        let (Ok((grasps, _)), true) = (read_grasps(&dir.join("grasps.parquet")), dir.join("clusters.parquet").exists()) else {
-            println!("{:<8} no grasps/clusters in {} (run `make clusters`): skipped", entry.name, dir.display());
+        let (Ok((grasps, _)), true) = (
+            read_grasps(&dir.join("grasps.parquet")),
+            dir.join("clusters.parquet").exists(),
+        ) else {
+            println!(
+                "{:<8} no grasps/clusters in {} (run `make clusters`): skipped",
+                entry.name,
+                dir.display()
+            );
             continue;
         };
-        let (clusterings, _) = read_clusters(&dir.join("clusters.parquet"), grasps.len()).expect("clusters");
-        let Some(c24) = clusterings.iter().find(|c| c.k == 24) else { continue };
+        let (clusterings, _) =
+            read_clusters(&dir.join("clusters.parquet"), grasps.len()).expect("clusters");
+        let Some(c24) = clusterings.iter().find(|c| c.k == 24) else {
+            continue;
+        };
         let object = load_object(entry).expect("mesh");
-        let part = Part::new(&object.solid.mesh, &object.solid.mass, &PlacementParams::default()).expect("part");
+        let part = Part::new(
+            &object.solid.mesh,
+            &object.solid.mass,
+            &PlacementParams::default(),
+        )
+        .expect("part");
         let refs = GraspRef::all(&grasps);
         // The fixed gripper holds the k = 24 set's grasps at the pads' centre, as the stage does.
         let set = c24.grasp_set();
-        let reps: Vec<GraspRef> = GraspRef::fixed_holds(&grasps).into_iter().filter(|r| set.binary_search(&r.id.0).is_ok()).collect();
+        let reps: Vec<GraspRef> = GraspRef::fixed_holds(&grasps)
+            .into_iter()
+            .filter(|r| set.binary_search(&r.id.0).is_ok())
+            .collect();
         let start = Instant::now();
         let (placements, all_pairs) = placements_of(cell, &part, &refs, &reps);
         let t_place = start.elapsed().as_secs_f64();
         let is_rep: Vec<bool> = c24.member_mask();
-        let pairs24: Vec<_> = all_pairs.iter().copied().filter(|(_, g)| is_rep[g.0 as usize]).collect();
-        let reach_grasps: Vec<ReachGrasp> =
-            grasps.iter().map(|g| ReachGrasp { object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();
+        let pairs24: Vec<_> = all_pairs
+            .iter()
+            .copied()
+            .filter(|(_, g)| is_rep[g.0 as usize])
+            .collect();
+        let reach_grasps: Vec<ReachGrasp> = grasps
+            .iter()
+            .map(|g| ReachGrasp {
+                object_t_tcp: g.object_t_tcp,
+                jaw_width: g.jaw_width,
+            })
+            .collect();
         let run = |pairs: &[(PlacementId, GraspId)]| {
-            let input = ReachInput { placements: &placements, usable: pairs, grasps: &reach_grasps, part_box: part_box(&object.solid.mesh) };
+            let input = ReachInput {
+                placements: &placements,
+                usable: pairs,
+                grasps: &reach_grasps,
+                part_box: part_box(&object.solid.mesh),
+            };
             let start = Instant::now();
             let rows = reach_rows(cell, &input, &params).unwrap();
-            (start.elapsed().as_secs_f64(), ReachSummary::of(&placements, &rows))
+            (
+                start.elapsed().as_secs_f64(),
+                ReachSummary::of(&placements, &rows),
+            )
         };
         let (a, s24) = run(&pairs24);
         let (b, sall) = run(&all_pairs);

@@ -30,7 +30,7 @@ pub mod graph;
 pub mod grasps;
 pub mod mesh;
 pub mod params;
-pub mod render;
 pub mod placements;
 pub mod reach;
+pub mod render;
 pub mod stage;

@@ -26,7 +26,10 @@ impl ParamDecl {
     /// The rule `value` breaks ("must be within [0, 1] m", "must be a whole number"), or `None`.
     pub fn broken_rule(&self, value: f64) -> Option<String> {
         if !(value.is_finite() && value >= self.min && value <= self.max) {
-            Some(format!("must be within [{}, {}] {}", self.min, self.max, self.unit))
+            Some(format!(
+                "must be within [{}, {}] {}",
+                self.min, self.max, self.unit
+            ))
         } else if self.whole && value.fract() != 0.0 {
             Some("must be a whole number".to_string())
         } else {
@@ -36,20 +39,28 @@ impl ParamDecl {
 
     /// Why `value` is not allowed, naming the parameter and the value, or `None` when it is.
     pub fn problem(&self, value: f64) -> Option<String> {
-        self.broken_rule(value).map(|rule| format!("{} = {value}: {rule}", self.name))
+        self.broken_rule(value)
+            .map(|rule| format!("{} = {value}: {rule}", self.name))
     }
 }
 
 /// Every problem of a set of values against their declarations, in declaration order.
 pub fn problems(decls: &[ParamDecl], values: &[(&'static str, f64)]) -> Vec<String> {
-    decls.iter().zip(values).filter_map(|(d, (_, v))| d.problem(*v)).collect()
+    decls
+        .iter()
+        .zip(values)
+        .filter_map(|(d, (_, v))| d.problem(*v))
+        .collect()
 }
 
 /// The CLI help text listing the parameters.
 pub fn help(decls: &[ParamDecl]) -> String {
     let mut s = String::from("Parameters (--param name=value):\n");
     for d in decls {
-        s += &format!("  {:<24} default {} {}: {}\n", d.name, d.default, d.unit, d.doc);
+        s += &format!(
+            "  {:<24} default {} {}: {}\n",
+            d.name, d.default, d.unit, d.doc
+        );
     }
     s
 }
@@ -125,8 +136,16 @@ mod tests {
         d.set("width", 7.0).unwrap();
         let p = d.problems();
         assert_eq!(p.len(), 2, "{p:?}");
-        assert!(p[0].contains("width = 7") && p[1].contains("whole"), "{p:?}");
-        assert_eq!(d.set("depth", 1.0), Err(DemoError::Unknown { name: "depth".into() }));
+        assert!(
+            p[0].contains("width = 7") && p[1].contains("whole"),
+            "{p:?}"
+        );
+        assert_eq!(
+            d.set("depth", 1.0),
+            Err(DemoError::Unknown {
+                name: "depth".into()
+            })
+        );
         assert!(help(DEMO).contains("count") && help(DEMO).contains("A width."));
     }
 }

@@ -26,11 +26,68 @@ fn root() -> PathBuf {
 
 /// Words that parsers treat specially, spliced in by the mutator.
 const TOKENS: &[&str] = &[
-    "nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e-320", "-0", "0", "-1", "4294967295", "18446744073709551616",
-    "99999999999999999999", "0x10", "1_0", "", " ", "\n", "\r\n", "\t", "\0", ",", "+", "=", "\"", "'", "[", "]", "{",
-    "}", "[[object]]", "[object.shape]", "[cell]", "[robot]", "[gripper]", "#", "\\", "\u{feff}", "é", "facet normal",
-    "outer loop", "vertex", "endloop", "endfacet", "solid", "endsolid", "v", "vt", "vn", "f", "f 1 2 3", "f -1 -2 -3",
-    "f 0 0 0", "o", "g", "usemtl", "mtllib", "plane", "pin", "gripper", "plane,pin", "plane+gripper",
+    "nan",
+    "NaN",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "-0",
+    "0",
+    "-1",
+    "4294967295",
+    "18446744073709551616",
+    "99999999999999999999",
+    "0x10",
+    "1_0",
+    "",
+    " ",
+    "\n",
+    "\r\n",
+    "\t",
+    "\0",
+    ",",
+    "+",
+    "=",
+    "\"",
+    "'",
+    "[",
+    "]",
+    "{",
+    "}",
+    "[[object]]",
+    "[object.shape]",
+    "[cell]",
+    "[robot]",
+    "[gripper]",
+    "#",
+    "\\",
+    "\u{feff}",
+    "é",
+    "facet normal",
+    "outer loop",
+    "vertex",
+    "endloop",
+    "endfacet",
+    "solid",
+    "endsolid",
+    "v",
+    "vt",
+    "vn",
+    "f",
+    "f 1 2 3",
+    "f -1 -2 -3",
+    "f 0 0 0",
+    "o",
+    "g",
+    "usemtl",
+    "mtllib",
+    "plane",
+    "pin",
+    "gripper",
+    "plane,pin",
+    "plane+gripper",
 ];
 
 fn mutate(rng: &mut SplitMix64, seeds: &[Vec<u8>]) -> Vec<u8> {
@@ -70,7 +127,9 @@ fn mutate(rng: &mut SplitMix64, seeds: &[Vec<u8>]) -> Vec<u8> {
             6 if len > 0 => {
                 // Replace a number-looking run with a token.
                 let i = rng.below(len);
-                let end = (i..len).find(|&j| !(b[j].is_ascii_digit() || b[j] == b'.' || b[j] == b'-')).unwrap_or(len);
+                let end = (i..len)
+                    .find(|&j| !(b[j].is_ascii_digit() || b[j] == b'.' || b[j] == b'-'))
+                    .unwrap_or(len);
                 let t = TOKENS[rng.below(TOKENS.len())].as_bytes();
                 b.splice(i..end.max(i), t.iter().copied());
             }
@@ -86,8 +145,17 @@ fn mutate(rng: &mut SplitMix64, seeds: &[Vec<u8>]) -> Vec<u8> {
 
 /// Runs `check` on mutated inputs: for `REGRASP_FUZZ_SECS` seconds when set, else `default_count`
 /// inputs. Panics (with the seed and the input's index and bytes) when `check` panics or fails.
-fn campaign(name: &str, seed: u64, seeds: Vec<Vec<u8>>, default_count: u64, check: impl Fn(&[u8]) -> Result<(), String>) {
-    let budget = std::env::var("REGRASP_FUZZ_SECS").ok().and_then(|s| s.parse::<u64>().ok()).map(Duration::from_secs);
+fn campaign(
+    name: &str,
+    seed: u64,
+    seeds: Vec<Vec<u8>>,
+    default_count: u64,
+    check: impl Fn(&[u8]) -> Result<(), String>,
+) {
+    let budget = std::env::var("REGRASP_FUZZ_SECS")
+        .ok()
+        .and_then(|s| s.parse::<u64>().ok())
+        .map(Duration::from_secs);
     let mut rng = SplitMix64::new(seed);
     let started = Instant::now();
     let mut n = 0u64;
@@ -113,12 +181,24 @@ fn campaign(name: &str, seed: u64, seeds: Vec<Vec<u8>>, default_count: u64, chec
         if done {
             break;
         }
-        let input = if n < seeds.len() as u64 { seeds[n as usize].clone() } else { mutate(&mut rng, &seeds) };
+        let input = if n < seeds.len() as u64 {
+            seeds[n as usize].clone()
+        } else {
+            mutate(&mut rng, &seeds)
+        };
         match catch_unwind(AssertUnwindSafe(|| check(&input))) {
             Ok(Ok(())) => {}
-            Ok(Err(e)) => failure = Some(format!("{name}: input {n} (seed {seed}): {e}; input {:?}", String::from_utf8_lossy(&input))),
+            Ok(Err(e)) => {
+                failure = Some(format!(
+                    "{name}: input {n} (seed {seed}): {e}; input {:?}",
+                    String::from_utf8_lossy(&input)
+                ))
+            }
             Err(p) => {
-                let what = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned());
+                let what = p
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| p.downcast_ref::<String>().cloned());
                 failure = Some(format!(
                     "{name}: input {n} (seed {seed}) panicked: {}; input {:?}",
                     what.unwrap_or_default(),
@@ -132,7 +212,11 @@ fn campaign(name: &str, seed: u64, seeds: Vec<Vec<u8>>, default_count: u64, chec
         }
     }
     QUIET.with(|q| q.set(false));
-    eprintln!("fuzz {name}: {n} inputs in {:.1} s, {} crash(es)", started.elapsed().as_secs_f64(), failure.is_some() as u8);
+    eprintln!(
+        "fuzz {name}: {n} inputs in {:.1} s, {} crash(es)",
+        started.elapsed().as_secs_f64(),
+        failure.is_some() as u8
+    );
     if let Some(f) = failure {
         panic!("{f}");
     }
@@ -142,7 +226,10 @@ fn names_the_file(path: &Path, message: &str) -> Result<(), String> {
     if message.contains(&path.display().to_string()) {
         Ok(())
     } else {
-        Err(format!("the message does not name {}: {message}", path.display()))
+        Err(format!(
+            "the message does not name {}: {message}",
+            path.display()
+        ))
     }
 }
 
@@ -181,7 +268,13 @@ fn stl_loaders_never_panic_on_arbitrary_bytes() {
     }
     ascii += "endsolid t\n";
     let path = PathBuf::from("fuzz/part.stl");
-    campaign("stl", 1, vec![small, ascii.into_bytes(), el], 3000, mesh_check(MeshFormat::Stl, &path));
+    campaign(
+        "stl",
+        1,
+        vec![small, ascii.into_bytes(), el],
+        3000,
+        mesh_check(MeshFormat::Stl, &path),
+    );
 }
 
 #[test]
@@ -191,49 +284,89 @@ fn obj_loader_never_panics_on_arbitrary_bytes() {
     let quads = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nvn 0 0 1\nvt 0 0\n\
                  f 1/1/1 4/1/1 3/1/1 2/1/1\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
     let path = PathBuf::from("fuzz/part.obj");
-    campaign("obj", 2, vec![cube.into(), quads.into()], 3000, mesh_check(MeshFormat::Obj, &path));
+    campaign(
+        "obj",
+        2,
+        vec![cube.into(), quads.into()],
+        3000,
+        mesh_check(MeshFormat::Obj, &path),
+    );
 }
 
 #[test]
 fn the_manifest_parser_never_panics_on_arbitrary_bytes() {
     let objects = std::fs::read(root().join("assets/objects.toml")).unwrap();
     let catalogue = std::fs::read(root().join("assets/catalogue.toml")).unwrap();
-    let own = b"[[object]]\nname = \"bracket\"\nmesh = \"/path/to/bracket.stl\"\nunit = \"mm\"\n".to_vec();
+    let own = b"[[object]]\nname = \"bracket\"\nmesh = \"/path/to/bracket.stl\"\nunit = \"mm\"\n"
+        .to_vec();
     let path = root().join("assets/fuzz-manifest.toml");
-    campaign("manifest", 3, vec![objects, catalogue, own], 2000, |bytes| {
-        let text = String::from_utf8_lossy(bytes);
-        match Manifest::parse(&path, &text) {
-            Err(e) => names_the_file(&path, &e.to_string()),
-            Ok(_) => Ok(()),
-        }
-    });
+    campaign(
+        "manifest",
+        3,
+        vec![objects, catalogue, own],
+        2000,
+        |bytes| {
+            let text = String::from_utf8_lossy(bytes);
+            match Manifest::parse(&path, &text) {
+                Err(e) => names_the_file(&path, &e.to_string()),
+                Ok(_) => Ok(()),
+            }
+        },
+    );
 }
 
 #[test]
 fn the_cell_robot_and_gripper_parsers_never_panic_on_arbitrary_bytes() {
     let dir = tempfile::tempdir().unwrap();
-    for f in ["robots/irb140.toml", "grippers/robotiq_2f85.toml", "cells/default.toml"] {
+    for f in [
+        "robots/irb140.toml",
+        "grippers/robotiq_2f85.toml",
+        "cells/default.toml",
+    ] {
         std::fs::create_dir_all(dir.path().join(f).parent().unwrap()).unwrap();
         std::fs::copy(root().join("assets").join(f), dir.path().join(f)).unwrap();
     }
     // wall.toml for the obstacles' parser and checks.
-    let seeds: Vec<Vec<u8>> = ["cells/default.toml", "cells/wall.toml", "robots/irb140.toml", "grippers/robotiq_2f85.toml"]
-        .iter()
-        .map(|f| std::fs::read(root().join("assets").join(f)).unwrap())
-        .collect();
-    let (cell, robot, gripper) =
-        (dir.path().join("cells/fuzz.toml"), dir.path().join("robots/fuzz.toml"), dir.path().join("grippers/fuzz.toml"));
+    let seeds: Vec<Vec<u8>> = [
+        "cells/default.toml",
+        "cells/wall.toml",
+        "robots/irb140.toml",
+        "grippers/robotiq_2f85.toml",
+    ]
+    .iter()
+    .map(|f| std::fs::read(root().join("assets").join(f)).unwrap())
+    .collect();
+    let (cell, robot, gripper) = (
+        dir.path().join("cells/fuzz.toml"),
+        dir.path().join("robots/fuzz.toml"),
+        dir.path().join("grippers/fuzz.toml"),
+    );
     campaign("cell", 4, seeds, 1500, |bytes| {
         // The same bytes as each kind of file: most mutations keep the kind of their seed.
         for (path, parse) in [
-            (&cell, &(|p: &Path| Cell::from_file(p).map(|_| ()).map_err(|e| e.to_string())) as &dyn Fn(&Path) -> Result<(), String>),
-            (&robot, &|p: &Path| RobotModel::from_file(p).map(|_| ()).map_err(|e| e.to_string())),
-            (&gripper, &|p: &Path| GripperModel::from_file(p).map(|_| ()).map_err(|e| e.to_string())),
+            (
+                &cell,
+                &(|p: &Path| Cell::from_file(p).map(|_| ()).map_err(|e| e.to_string()))
+                    as &dyn Fn(&Path) -> Result<(), String>,
+            ),
+            (&robot, &|p: &Path| {
+                RobotModel::from_file(p)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            }),
+            (&gripper, &|p: &Path| {
+                GripperModel::from_file(p)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            }),
         ] {
             std::fs::write(path, bytes).unwrap();
             if let Err(e) = parse(path) {
                 // A cell names the robot or gripper file it failed on; that is fine too.
-                if !e.contains(&path.display().to_string()) && !e.contains("irb140.toml") && !e.contains("robotiq_2f85.toml") {
+                if !e.contains(&path.display().to_string())
+                    && !e.contains("irb140.toml")
+                    && !e.contains("robotiq_2f85.toml")
+                {
                     return Err(format!("the message does not name {}: {e}", path.display()));
                 }
             }
@@ -244,8 +377,17 @@ fn the_cell_robot_and_gripper_parsers_never_panic_on_arbitrary_bytes() {
 
 #[test]
 fn the_plan_request_parsers_never_panic_on_arbitrary_bytes() {
-    let seeds: Vec<Vec<u8>> =
-        ["2,0.5,0.1,0", " 3, 0.5,-0.1,1.57", "0,1e-3,-0.4,-3.14", "plane,gripper", "plane+pin", "pin"].iter().map(|s| s.as_bytes().to_vec()).collect();
+    let seeds: Vec<Vec<u8>> = [
+        "2,0.5,0.1,0",
+        " 3, 0.5,-0.1,1.57",
+        "0,1e-3,-0.4,-3.14",
+        "plane,gripper",
+        "plane+pin",
+        "pin",
+    ]
+    .iter()
+    .map(|s| s.as_bytes().to_vec())
+    .collect();
     campaign("plan_request", 5, seeds, 20000, |bytes| {
         let text = String::from_utf8_lossy(bytes);
         if let Err(e) = TablePose::parse(&text) {
@@ -255,7 +397,9 @@ fn the_plan_request_parsers_never_panic_on_arbitrary_bytes() {
         }
         let _ = SupportSet::from_name(&text);
         if bytes.len() >= 32 {
-            let a: [f64; 4] = std::array::from_fn(|i| f64::from_le_bytes(bytes[8 * i..8 * i + 8].try_into().unwrap()));
+            let a: [f64; 4] = std::array::from_fn(|i| {
+                f64::from_le_bytes(bytes[8 * i..8 * i + 8].try_into().unwrap())
+            });
             let _ = TablePose::from_array(a);
         }
         Ok(())

@@ -14,19 +14,30 @@ use std::path::Path;
 use std::time::Instant;
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 fn quantile(sorted: &[f64], f: f64) -> f64 {
-    sorted.get(((sorted.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(f64::NAN)
+    sorted
+        .get(((sorted.len() as f64 - 1.0) * f).round() as usize)
+        .copied()
+        .unwrap_or(f64::NAN)
 }
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let db = std::env::var("REGRASP_BENCH_DB").map(Into::into).unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
+    let db = std::env::var("REGRASP_BENCH_DB")
+        .map(Into::into)
+        .unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
     let cell = root.join("assets/cells/default.toml");
     if !db.is_file() {
-        println!("planner bench: skipped, {} is absent (run `make graph`)", db.display());
+        println!(
+            "planner bench: skipped, {} is absent (run `make graph`)",
+            db.display()
+        );
         return;
     }
     let mut planner = match Planner::open(&db, &cell) {
@@ -40,14 +51,33 @@ fn main() {
     let k: u32 = env_or("REGRASP_BENCH_K", 24);
     let objects: Vec<String> = match std::env::var("REGRASP_BENCH_OBJECTS") {
         Ok(v) => v.split(',').map(|s| s.trim().to_string()).collect(),
-        Err(_) => planner.db().object_names().iter().map(|s| s.to_string()).collect(),
+        Err(_) => planner
+            .db()
+            .object_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
     };
-    println!("planner bench: {n} seeded random tasks per object and support set, k = {k}, {}", db.display());
+    println!(
+        "planner bench: {n} seeded random tasks per object and support set, k = {k}, {}",
+        db.display()
+    );
     println!(
         "{:<10} {:<22} {:>9} {:>9} {:>10} {:>10} {:>10} {:>12} {:>9} {:>9} {:>9}",
-        "object", "supports", "load ms", "success", "median us", "p99 us", "max us", "found med us", "regrasps", "lazy/q", "searches"
+        "object",
+        "supports",
+        "load ms",
+        "success",
+        "median us",
+        "p99 us",
+        "max us",
+        "found med us",
+        "regrasps",
+        "lazy/q",
+        "searches"
     );
-    let mut all: Vec<(SupportSet, Vec<f64>)> = SupportSet::PAPER.iter().map(|s| (*s, Vec::new())).collect();
+    let mut all: Vec<(SupportSet, Vec<f64>)> =
+        SupportSet::PAPER.iter().map(|s| (*s, Vec::new())).collect();
     for name in &objects {
         for (set, pooled) in all.iter_mut() {
             let t = Instant::now();
@@ -64,7 +94,13 @@ fn main() {
             let mut lat = Vec::with_capacity(tasks.len());
             let mut found_lat = Vec::new();
             for task in &tasks {
-                let req = PlanRequest { object: name.clone(), supports: *set, k, start: task.start, goal: task.goal };
+                let req = PlanRequest {
+                    object: name.clone(),
+                    supports: *set,
+                    k,
+                    start: task.start,
+                    goal: task.goal,
+                };
                 let t = Instant::now();
                 let plan = planner.plan(&req).expect("random tasks are valid requests");
                 lat.push(t.elapsed().as_secs_f64() * 1e6);
@@ -97,6 +133,12 @@ fn main() {
     println!("pooled over objects:");
     for (set, mut lat) in all {
         lat.sort_by(f64::total_cmp);
-        println!("  {:<22} {:>8} queries  median {:>8.1} us  p99 {:>8.1} us", set.name(), lat.len(), quantile(&lat, 0.5), quantile(&lat, 0.99));
+        println!(
+            "  {:<22} {:>8} queries  median {:>8.1} us  p99 {:>8.1} us",
+            set.name(),
+            lat.len(),
+            quantile(&lat, 0.5),
+            quantile(&lat, 0.99)
+        );
     }
 }

@@ -19,11 +19,17 @@ use std::path::Path;
 use std::time::Instant;
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 fn quantile(sorted: &[f64], f: f64) -> f64 {
-    sorted.get(((sorted.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(f64::NAN)
+    sorted
+        .get(((sorted.len() as f64 - 1.0) * f).round() as usize)
+        .copied()
+        .unwrap_or(f64::NAN)
 }
 
 fn stats(v: &mut [f64]) -> [f64; 3] {
@@ -39,9 +45,14 @@ fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let db = std::env::var("REGRASP_BENCH_DB").map(Into::into).unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
+    let db = std::env::var("REGRASP_BENCH_DB")
+        .map(Into::into)
+        .unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
     if !db.is_file() {
-        println!("tasks bench: skipped, {} is absent (run `make graph`)", db.display());
+        println!(
+            "tasks bench: skipped, {} is absent (run `make graph`)",
+            db.display()
+        );
         return;
     }
     let mut planner = match Planner::open(&db, &root.join("assets/cells/default.toml")) {
@@ -53,28 +64,79 @@ fn main() {
     };
     let n: usize = env_or("REGRASP_BENCH_TASKS", 2000);
     let k: u32 = env_or("REGRASP_BENCH_K", 24);
-    let supports = SupportSet::from_name(&env_or("REGRASP_BENCH_SUPPORTS", "plane+gripper".to_string())).expect("a support set");
-    println!("tasks bench: {n} seeded random tasks per object, {} at k = {k}, {}", supports.name(), db.display());
-    println!("{:<10} {:>27} {:>27} {:>27} {:>7}", "object", "id-given med/p99/max us", "pose-given med/p99/max us", "8 goal yaws med/p99/max us", "agree");
+    let supports = SupportSet::from_name(&env_or(
+        "REGRASP_BENCH_SUPPORTS",
+        "plane+gripper".to_string(),
+    ))
+    .expect("a support set");
+    println!(
+        "tasks bench: {n} seeded random tasks per object, {} at k = {k}, {}",
+        supports.name(),
+        db.display()
+    );
+    println!(
+        "{:<10} {:>27} {:>27} {:>27} {:>7}",
+        "object",
+        "id-given med/p99/max us",
+        "pose-given med/p99/max us",
+        "8 goal yaws med/p99/max us",
+        "agree"
+    );
     let (mut all_id, mut all_pose, mut all_set) = (Vec::new(), Vec::new(), Vec::new());
-    let names: Vec<String> = planner.db().object_names().iter().map(|s| s.to_string()).collect();
+    let names: Vec<String> = planner
+        .db()
+        .object_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for name in &names {
-        let loaded = planner.db().graph(name, supports, k).expect("the graph loads");
+        let loaded = planner
+            .db()
+            .graph(name, supports, k)
+            .expect("the graph loads");
         let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
         let mut rng = SplitMix64(7);
         let (mut id, mut pose, mut set, mut agree) = (Vec::new(), Vec::new(), Vec::new(), 0usize);
         for t in &tasks {
-            let req = PlanRequest { object: name.clone(), supports, k, start: t.start, goal: t.goal };
-            let world = |p: &regrasp_query::planner::TablePose| p.world_t_object(&loaded.object.placements[p.placement.0 as usize].station_t_object);
+            let req = PlanRequest {
+                object: name.clone(),
+                supports,
+                k,
+                start: t.start,
+                goal: t.goal,
+            };
+            let world = |p: &regrasp_query::planner::TablePose| {
+                p.world_t_object(&loaded.object.placements[p.placement.0 as usize].station_t_object)
+            };
             let a = rng.next_f64() * std::f64::consts::TAU;
             // Tilted 1 degree about a horizontal axis through the part's box centre, shifted 1 mm.
             let start = world(&t.start);
             let c = start * nalgebra::Point3::from(loaded.object.part_box.pose.translation.vector);
-            let tilt = Pose::translation(c.x, c.y, c.z) * Pose::rotation(Vector3::new(a.cos(), a.sin(), 0.0) * 1f64.to_radians()) * Pose::translation(-c.x, -c.y, -c.z);
+            let tilt = Pose::translation(c.x, c.y, c.z)
+                * Pose::rotation(Vector3::new(a.cos(), a.sin(), 0.0) * 1f64.to_radians())
+                * Pose::translation(-c.x, -c.y, -c.z);
             let measured = Pose::translation(0.001, 0.0, 0.0) * tilt * start;
-            let task = Task { object: name.clone(), supports, k, start: StartPose::Measured(measured), goals: vec![GoalPose::Pose(world(&t.goal))], tolerance: Tolerance::default() };
-            let yaws = GoalPose::YawRange { placement: t.goal.placement, x: t.goal.x, y: t.goal.y, from: t.goal.yaw, to: t.goal.yaw + 7.0 * std::f64::consts::PI / 4.0, step: std::f64::consts::PI / 4.0 };
-            let yaw_task = Task { goals: vec![yaws], start: StartPose::Table(t.start), ..task.clone() };
+            let task = Task {
+                object: name.clone(),
+                supports,
+                k,
+                start: StartPose::Measured(measured),
+                goals: vec![GoalPose::Pose(world(&t.goal))],
+                tolerance: Tolerance::default(),
+            };
+            let yaws = GoalPose::YawRange {
+                placement: t.goal.placement,
+                x: t.goal.x,
+                y: t.goal.y,
+                from: t.goal.yaw,
+                to: t.goal.yaw + 7.0 * std::f64::consts::PI / 4.0,
+                step: std::f64::consts::PI / 4.0,
+            };
+            let yaw_task = Task {
+                goals: vec![yaws],
+                start: StartPose::Table(t.start),
+                ..task.clone()
+            };
             let (by_id, us) = timed(|| planner.plan(&req).expect("a valid task"));
             id.push(us);
             let (by_pose, us) = timed(|| planner.plan_task(&task).expect("a valid task"));
@@ -87,8 +149,18 @@ fn main() {
         all_pose.extend(&pose);
         all_set.extend(&set);
         let f = |s: [f64; 3]| format!("{:>8.1} {:>8.1} {:>9.1}", s[0], s[1], s[2]);
-        println!("{name:<10} {:>27} {:>27} {:>27} {:>6.1}%", f(stats(&mut id)), f(stats(&mut pose)), f(stats(&mut set)), 100.0 * agree as f64 / tasks.len().max(1) as f64);
+        println!(
+            "{name:<10} {:>27} {:>27} {:>27} {:>6.1}%",
+            f(stats(&mut id)),
+            f(stats(&mut pose)),
+            f(stats(&mut set)),
+            100.0 * agree as f64 / tasks.len().max(1) as f64
+        );
     }
-    let (i, p, s) = (stats(&mut all_id), stats(&mut all_pose), stats(&mut all_set));
+    let (i, p, s) = (
+        stats(&mut all_id),
+        stats(&mut all_pose),
+        stats(&mut all_set),
+    );
     println!("pooled: id-given median {:.1} us p99 {:.1} us; pose-given median {:.1} us p99 {:.1} us (x{:.2}, x{:.2}); 8 goal yaws median {:.1} us p99 {:.1} us", i[0], i[1], p[0], p[1], p[0] / i[0], p[1] / i[1], s[0], s[1]);
 }

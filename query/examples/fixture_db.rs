@@ -19,6 +19,11 @@ fn main() -> std::process::ExitCode {
         }
     }
     let f = fixture::build(&out, regrasp_query::store::schema::SCHEMA_VERSION);
-    println!("wrote {} ({} station nodes, {} reach rows)", f.path.display(), f.nodes, f.reach_rows);
+    println!(
+        "wrote {} ({} station nodes, {} reach rows)",
+        f.path.display(),
+        f.nodes,
+        f.reach_rows
+    );
     std::process::ExitCode::SUCCESS
 }

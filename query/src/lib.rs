@@ -5,16 +5,16 @@
 #![deny(missing_docs)]
 
 pub mod cell;
-pub mod export;
 pub mod collide;
+pub mod export;
 pub mod ffi;
 pub mod ids;
 pub mod kinematics;
 pub mod math;
-pub mod rng;
 pub mod pick;
 pub mod plan;
 pub mod planner;
+pub mod rng;
 pub mod shapes;
 pub mod store;
 pub mod support;

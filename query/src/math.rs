@@ -85,7 +85,10 @@ mod tests {
         assert_eq!(r[0][3], 1.0);
         assert_eq!(r[1][3], 2.0);
         assert_eq!(r[2][3], 3.0);
-        assert!((r[1][0] - 1.0).abs() < 1e-12, "x axis maps to world y after a quarter turn");
+        assert!(
+            (r[1][0] - 1.0).abs() < 1e-12,
+            "x axis maps to world y after a quarter turn"
+        );
         assert_eq!(r[3], [0.0, 0.0, 0.0, 1.0]);
     }
 }

@@ -220,12 +220,21 @@ mod tests {
         // serde_json may round the last bit of a float: compare poses within 1e-15.
         let mut back: Plan = serde_json::from_str(&plan.to_json_pretty()).unwrap();
         let (a, b) = (&mut back.steps[0], &plan.steps[0]);
-        for (x, y) in a.object_pose.iter().flatten().zip(b.object_pose.iter().flatten()) {
+        for (x, y) in a
+            .object_pose
+            .iter()
+            .flatten()
+            .zip(b.object_pose.iter().flatten())
+        {
             assert!((x - y).abs() < 1e-15);
         }
         (a.object_pose, a.tcp_pose) = (b.object_pose, b.tcp_pose);
         assert_eq!(back, plan);
-        let failed = Plan { found: false, reason_code: Some(FailureCode::StartUnreachable), ..plan };
+        let failed = Plan {
+            found: false,
+            reason_code: Some(FailureCode::StartUnreachable),
+            ..plan
+        };
         let v: serde_json::Value = serde_json::from_str(&failed.to_json()).unwrap();
         assert_eq!(v["reason_code"], "start_unreachable");
     }

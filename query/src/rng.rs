@@ -43,12 +43,19 @@ mod tests {
         assert_eq!(r.next_u64(), 6457827717110365317);
         assert_eq!(r.next_u64(), 3203168211198807973);
         let mut r = SplitMix64::new(7);
-        let mean = (0..10_000).map(|_| r.next_f64()).inspect(|v| assert!((0.0..1.0).contains(v))).sum::<f64>() / 1e4;
+        let mean = (0..10_000)
+            .map(|_| r.next_f64())
+            .inspect(|v| assert!((0.0..1.0).contains(v)))
+            .sum::<f64>()
+            / 1e4;
         assert!((mean - 0.5).abs() < 0.02, "mean {mean}");
         let mut counts = [0usize; 5];
         for _ in 0..10_000 {
             counts[r.below(5)] += 1;
         }
-        assert!(counts.iter().all(|&c| (1800..2200).contains(&c)), "{counts:?}");
+        assert!(
+            counts.iter().all(|&c| (1800..2200).contains(&c)),
+            "{counts:?}"
+        );
     }
 }

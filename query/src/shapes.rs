@@ -25,7 +25,10 @@ impl Obb {
 
     /// The same box expressed in another frame: `frame_t_parent * self`.
     pub fn transformed(&self, frame_t_parent: &Pose) -> Obb {
-        Obb { pose: frame_t_parent * self.pose, half: self.half }
+        Obb {
+            pose: frame_t_parent * self.pose,
+            half: self.half,
+        }
     }
 
     /// The eight corners, in the parent frame.
@@ -44,7 +47,9 @@ impl Obb {
         let r = self.pose.rotation.to_rotation_matrix();
         let m = r.matrix();
         self.pose.translation.vector.z
-            - (m[(2, 0)].abs() * self.half.x + m[(2, 1)].abs() * self.half.y + m[(2, 2)].abs() * self.half.z)
+            - (m[(2, 0)].abs() * self.half.x
+                + m[(2, 1)].abs() * self.half.y
+                + m[(2, 2)].abs() * self.half.z)
     }
 }
 
@@ -76,7 +81,11 @@ mod tests {
             pose: Pose::new(Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.3, -0.7, 0.2)),
             half: Vector3::new(0.1, 0.2, 0.3),
         };
-        let lowest = b.corners().iter().map(|c| c.z).fold(f64::INFINITY, f64::min);
+        let lowest = b
+            .corners()
+            .iter()
+            .map(|c| c.z)
+            .fold(f64::INFINITY, f64::min);
         assert!((b.min_z() - lowest).abs() < 1e-12);
     }
 }

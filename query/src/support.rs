@@ -60,7 +60,12 @@ impl SupportSet {
 
     /// The name: supports joined by '+', in the fixed order ("plane+gripper").
     pub fn name(self) -> String {
-        Support::ALL.iter().filter(|s| self.contains(**s)).map(|s| s.name()).collect::<Vec<_>>().join("+")
+        Support::ALL
+            .iter()
+            .filter(|s| self.contains(**s))
+            .map(|s| s.name())
+            .collect::<Vec<_>>()
+            .join("+")
     }
 
     /// Parses "plane+pin" or "plane,pin"; `None` when empty or a name is unknown.
@@ -69,7 +74,11 @@ impl SupportSet {
         for part in s.split(['+', ',']) {
             v.push(Support::from_name(part.trim())?);
         }
-        if v.is_empty() { None } else { Some(SupportSet::of(&v)) }
+        if v.is_empty() {
+            None
+        } else {
+            Some(SupportSet::of(&v))
+        }
     }
 }
 
@@ -84,7 +93,10 @@ mod tests {
             assert!(set.contains(Support::Plane));
         }
         assert_eq!(SupportSet::PAPER[2].name(), "plane+gripper");
-        assert_eq!(SupportSet::from_name("plane,pin"), Some(SupportSet::PAPER[1]));
+        assert_eq!(
+            SupportSet::from_name("plane,pin"),
+            Some(SupportSet::PAPER[1])
+        );
         assert_eq!(SupportSet::from_name("plane+box"), None);
         assert!(!SupportSet::PAPER[1].contains(Support::Gripper));
     }

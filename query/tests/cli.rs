@@ -6,8 +6,15 @@ use std::process::Command;
 use support::fixture;
 
 fn query(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_query")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+    let out = Command::new(env!("CARGO_BIN_EXE_query"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
 }
 
 #[test]
@@ -16,32 +23,104 @@ fn plan_prints_a_checked_plan_no_plan_exits_3_usage_2_errors_1() {
     let db = f.path.to_str().unwrap();
     let cell = fixture::cell_path();
     let cell = cell.to_str().unwrap();
-    let base = ["plan", "--db", db, "--cell", cell, "--object", "bar", "--supports", "plane,gripper", "--k", "0"];
-    let (code, out, err) = query(&[&base[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
+    let base = [
+        "plan",
+        "--db",
+        db,
+        "--cell",
+        cell,
+        "--object",
+        "bar",
+        "--supports",
+        "plane,gripper",
+        "--k",
+        "0",
+    ];
+    let (code, out, err) = query(
+        &[
+            &base[..],
+            &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"],
+        ]
+        .concat(),
+    );
     assert_eq!(code, 0, "{err}");
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let task = support::checker::Task { start: (2, 0.5, 0.1, 0.0), goal: (4, 0.5, 0.1, 0.0) };
-    support::checker::Checker::new(&f.path, &fixture::cell()).check(&task, "plane+gripper", &plan).unwrap();
+    let task = support::checker::Task {
+        start: (2, 0.5, 0.1, 0.0),
+        goal: (4, 0.5, 0.1, 0.0),
+    };
+    support::checker::Checker::new(&f.path, &fixture::cell())
+        .check(&task, "plane+gripper", &plan)
+        .unwrap();
     // Not found: exit 3 (distinct from a usage error), still a JSON plan with its reason.
-    let (code, out, _) = query(&[&base[..], &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"]].concat());
+    let (code, out, _) = query(
+        &[
+            &base[..],
+            &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"],
+        ]
+        .concat(),
+    );
     assert_eq!(code, 3);
-    assert!(out.contains("\"reason_code\":\"start_unreachable\""), "{out}");
+    assert!(
+        out.contains("\"reason_code\":\"start_unreachable\""),
+        "{out}"
+    );
     // Bad input: exit 1, a message naming the problem.
-    let (code, out, err) = query(&[&base[..], &["--start", "6,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
+    let (code, out, err) = query(
+        &[
+            &base[..],
+            &["--start", "6,0.5,0.1,0", "--goal", "4,0.5,0.1,0"],
+        ]
+        .concat(),
+    );
     assert_eq!((code, out.as_str()), (1, ""));
-    assert!(err.contains("start placement 6 of `bar` is a gripper placement"), "{err}");
+    assert!(
+        err.contains("start placement 6 of `bar` is a gripper placement"),
+        "{err}"
+    );
     // Usage errors: exit 2 (bad task pose or support set text, unknown option).
-    let (code, _, err) = query(&[&base[..], &["--start", "2,0.5", "--goal", "4,0.5,0.1,0"]].concat());
+    let (code, _, err) =
+        query(&[&base[..], &["--start", "2,0.5", "--goal", "4,0.5,0.1,0"]].concat());
     assert_eq!(code, 2);
     assert!(err.contains("bad task pose `2,0.5`"), "{err}");
     let mut bad_supports = base.to_vec();
     bad_supports[8] = "plane,table";
-    let (code, _, err) = query(&[&bad_supports[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"]].concat());
+    let (code, _, err) = query(
+        &[
+            &bad_supports[..],
+            &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"],
+        ]
+        .concat(),
+    );
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("plane,table"), "{err}");
-    let (code, _, _) = query(&[&base[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0", "--frobnicate"]].concat());
+    let (code, _, _) = query(
+        &[
+            &base[..],
+            &[
+                "--start",
+                "2,0.5,0.1,0",
+                "--goal",
+                "4,0.5,0.1,0",
+                "--frobnicate",
+            ],
+        ]
+        .concat(),
+    );
     assert_eq!(code, 2);
-    let (code, _, err) = query(&["plan", "--db", "/nonexistent.sqlite", "--cell", cell, "--object", "bar", "--start", "0,0.5,0,0", "--goal", "0,0.5,0,0"]);
+    let (code, _, err) = query(&[
+        "plan",
+        "--db",
+        "/nonexistent.sqlite",
+        "--cell",
+        cell,
+        "--object",
+        "bar",
+        "--start",
+        "0,0.5,0,0",
+        "--goal",
+        "0,0.5,0,0",
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("/nonexistent.sqlite"), "{err}");
 }
@@ -49,20 +128,58 @@ fn plan_prints_a_checked_plan_no_plan_exits_3_usage_2_errors_1() {
 #[test]
 fn inspect_lists_placements_and_degrees() {
     let (_dir, f) = fixture::current();
-    let (code, out, err) = query(&["inspect", "--db", f.path.to_str().unwrap(), "--object", "bar"]);
+    let (code, out, err) = query(&[
+        "inspect",
+        "--db",
+        f.path.to_str().unwrap(),
+        "--object",
+        "bar",
+    ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("16 grasps, 7 placements, k in [0, 3, 6]"), "{out}");
-    assert!(out.lines().any(|l| l.trim_start().starts_with("plane") && l.contains("6 placements [0-5]")), "{out}");
-    assert!(out.lines().any(|l| l.trim_start().starts_with("gripper") && l.contains("1 placements [6]")), "{out}");
+    assert!(
+        out.contains("16 grasps, 7 placements, k in [0, 3, 6]"),
+        "{out}"
+    );
+    assert!(
+        out.lines()
+            .any(|l| l.trim_start().starts_with("plane") && l.contains("6 placements [0-5]")),
+        "{out}"
+    );
+    assert!(
+        out.lines()
+            .any(|l| l.trim_start().starts_with("gripper") && l.contains("1 placements [6]")),
+        "{out}"
+    );
     // plane+gripper at k = 0: 24 plane nodes and the gripper node.
-    assert!(out.lines().any(|l| l.split_whitespace().take(3).collect::<Vec<_>>() == ["plane+gripper", "0", "25"]), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.split_whitespace().take(3).collect::<Vec<_>>()
+                == ["plane+gripper", "0", "25"]),
+        "{out}"
+    );
 }
 
 #[test]
 fn random_is_seeded_and_summarises() {
     let (_dir, f) = fixture::current();
     let cell = fixture::cell_path();
-    let args = ["random", "--db", f.path.to_str().unwrap(), "--cell", cell.to_str().unwrap(), "--object", "bar", "--supports", "plane,gripper", "--k", "6", "--n", "60", "--seed", "3"];
+    let args = [
+        "random",
+        "--db",
+        f.path.to_str().unwrap(),
+        "--cell",
+        cell.to_str().unwrap(),
+        "--object",
+        "bar",
+        "--supports",
+        "plane,gripper",
+        "--k",
+        "6",
+        "--n",
+        "60",
+        "--seed",
+        "3",
+    ];
     let run = || {
         let (code, out, err) = query(&args);
         assert_eq!(code, 0, "{err}");
@@ -76,8 +193,18 @@ fn random_is_seeded_and_summarises() {
     assert_eq!(a, run(), "same seed, same tasks and outcomes");
     assert_eq!(a["tasks"], 60);
     let found = a["found"].as_u64().unwrap();
-    let hist: u64 = a["regrasps"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
-    let failed: u64 = a["failures"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+    let hist: u64 = a["regrasps"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    let failed: u64 = a["failures"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
     assert_eq!((hist, hist + failed), (found, 60));
     assert!(found > 0);
 }
@@ -93,7 +220,12 @@ fn query_closed_stdout(args: &[&str]) -> (i32, String) {
         .unwrap();
     drop(child.stdout.take());
     let mut err = String::new();
-    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
     (child.wait().unwrap().code().unwrap_or(-1), err)
 }
 
@@ -106,11 +238,41 @@ fn a_closed_stdout_ends_quietly_with_the_normal_code() {
     let (code, err) = query_closed_stdout(&["inspect", "--db", db, "--object", "bar"]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("panicked") && err.is_empty(), "{err}");
-    let base = ["plan", "--db", db, "--cell", cell, "--object", "bar", "--supports", "plane,gripper", "--k", "0"];
-    let (code, err) = query_closed_stdout(&[&base[..], &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0", "--pretty"]].concat());
+    let base = [
+        "plan",
+        "--db",
+        db,
+        "--cell",
+        cell,
+        "--object",
+        "bar",
+        "--supports",
+        "plane,gripper",
+        "--k",
+        "0",
+    ];
+    let (code, err) = query_closed_stdout(
+        &[
+            &base[..],
+            &[
+                "--start",
+                "2,0.5,0.1,0",
+                "--goal",
+                "4,0.5,0.1,0",
+                "--pretty",
+            ],
+        ]
+        .concat(),
+    );
     assert_eq!(code, 0, "{err}");
     assert!(err.is_empty(), "{err}");
-    let (code, err) = query_closed_stdout(&[&base[..], &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"]].concat());
+    let (code, err) = query_closed_stdout(
+        &[
+            &base[..],
+            &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"],
+        ]
+        .concat(),
+    );
     assert_eq!(code, 3, "{err}");
     assert!(err.is_empty(), "{err}");
 }
@@ -118,9 +280,18 @@ fn a_closed_stdout_ends_quietly_with_the_normal_code() {
 #[test]
 fn a_directory_as_db_is_named_as_one() {
     let dir = tempfile::tempdir().unwrap();
-    let (code, _, err) = query(&["inspect", "--db", dir.path().to_str().unwrap(), "--object", "bar"]);
+    let (code, _, err) = query(&[
+        "inspect",
+        "--db",
+        dir.path().to_str().unwrap(),
+        "--object",
+        "bar",
+    ]);
     assert_eq!(code, 1);
-    assert!(err.contains(dir.path().to_str().unwrap()) && err.contains("is a directory"), "{err}");
+    assert!(
+        err.contains(dir.path().to_str().unwrap()) && err.contains("is a directory"),
+        "{err}"
+    );
     assert!(!err.contains("no such file"), "{err}");
 }
 
@@ -135,12 +306,32 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
         "goal": {"placement": 4, "x": 0.5, "yaw_range": [0, 0], "y": 0.1}}"#;
     let file = dir.path().join("task.json");
     std::fs::write(&file, task).unwrap();
-    let (code, out, err) = query(&["plan", "--db", db, "--cell", cell, "--task", file.to_str().unwrap()]);
+    let (code, out, err) = query(&[
+        "plan",
+        "--db",
+        db,
+        "--cell",
+        cell,
+        "--task",
+        file.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "{err}");
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let t = support::checker::Task { start: (2, 0.5, 0.1, 0.0), goal: (4, 0.5, 0.1, 0.0) };
-    support::checker::Checker::new(&f.path, &fixture::cell()).check(&t, "plane+gripper", &plan).unwrap();
-    assert_eq!((plan["goal"]["index"].as_u64(), plan["goal"]["candidates"].as_u64()), (Some(0), Some(1)), "{plan}");
+    let t = support::checker::Task {
+        start: (2, 0.5, 0.1, 0.0),
+        goal: (4, 0.5, 0.1, 0.0),
+    };
+    support::checker::Checker::new(&f.path, &fixture::cell())
+        .check(&t, "plane+gripper", &plan)
+        .unwrap();
+    assert_eq!(
+        (
+            plan["goal"]["index"].as_u64(),
+            plan["goal"]["candidates"].as_u64()
+        ),
+        (Some(0), Some(1)),
+        "{plan}"
+    );
     // The same task on standard input plans the same steps.
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_query"))
         .args(["plan", "--db", db, "--cell", cell, "--task", "-"])
@@ -149,18 +340,49 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
         .spawn()
         .unwrap();
     std::io::Write::write_all(child.stdin.as_mut().unwrap(), task.as_bytes()).unwrap();
-    let piped: serde_json::Value = serde_json::from_slice(&child.wait_with_output().unwrap().stdout).unwrap();
+    let piped: serde_json::Value =
+        serde_json::from_slice(&child.wait_with_output().unwrap().stdout).unwrap();
     assert_eq!(piped["steps"], plan["steps"]);
     // A bad field: a usage error naming the file and the field.
     std::fs::write(&file, task.replace("\"k\": 0", "\"k\": -3")).unwrap();
-    let (code, _, err) = query(&["plan", "--db", db, "--cell", cell, "--task", file.to_str().unwrap()]);
+    let (code, _, err) = query(&[
+        "plan",
+        "--db",
+        db,
+        "--cell",
+        cell,
+        "--task",
+        file.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("task.json: k: expected an integer >= 0, got -3"), "{err}");
+    assert!(
+        err.contains("task.json: k: expected an integer >= 0, got -3"),
+        "{err}"
+    );
     // A task file and task flags together: a usage error.
-    let (code, _, _) = query(&["plan", "--db", db, "--task", file.to_str().unwrap(), "--object", "bar"]);
+    let (code, _, _) = query(&[
+        "plan",
+        "--db",
+        db,
+        "--task",
+        file.to_str().unwrap(),
+        "--object",
+        "bar",
+    ]);
     assert_eq!(code, 2);
     // A missing file: an error naming it.
-    let (code, _, err) = query(&["plan", "--db", db, "--cell", cell, "--task", "/nonexistent/task.json"]);
+    let (code, _, err) = query(&[
+        "plan",
+        "--db",
+        db,
+        "--cell",
+        cell,
+        "--task",
+        "/nonexistent/task.json",
+    ]);
     assert_eq!(code, 1);
-    assert!(err.contains("/nonexistent/task.json: cannot read the task"), "{err}");
+    assert!(
+        err.contains("/nonexistent/task.json: cannot read the task"),
+        "{err}"
+    );
 }

@@ -3,11 +3,11 @@
 
 mod support;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
 use regrasp_query::ids::PlacementId;
 use regrasp_query::math::{pose_to_rows, Pose, Vector3};
 use regrasp_query::planner::TablePose;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use support::checker::{Checker, Goal, Task};
 use support::fixture;
 
@@ -19,7 +19,11 @@ fn manifest() -> PathBuf {
 fn cdylib_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     let deps = exe.parent().unwrap().to_path_buf();
-    let name = if cfg!(target_os = "macos") { "libregrasp_query.dylib" } else { "libregrasp_query.so" };
+    let name = if cfg!(target_os = "macos") {
+        "libregrasp_query.dylib"
+    } else {
+        "libregrasp_query.so"
+    };
     [deps.clone(), deps.parent().unwrap().to_path_buf()]
         .into_iter()
         .find(|d| d.join(name).is_file())
@@ -46,11 +50,23 @@ fn a_c_program_plans_through_the_abi() {
         .arg(&exe)
         .output()
         .expect("cc runs");
-    assert!(out.status.success(), "cc failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "cc failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // A measured start (the bar on its -x face, 1 degree and 1 mm off) and a free goal: the bar
     // upright 0.25 m above the table.
     let placements = fixture::plane_placements();
-    let start_pose = Pose::rotation(Vector3::x() * 1f64.to_radians()) * Pose::translation(0.001, 0.0, 0.0) * TablePose { placement: PlacementId(2), x: 0.5, y: 0.1, yaw: 0.0 }.world_t_object(&placements[2]);
+    let start_pose = Pose::rotation(Vector3::x() * 1f64.to_radians())
+        * Pose::translation(0.001, 0.0, 0.0)
+        * TablePose {
+            placement: PlacementId(2),
+            x: 0.5,
+            y: 0.1,
+            yaw: 0.0,
+        }
+        .world_t_object(&placements[2]);
     let free = Pose::translation(0.45, -0.3, 0.25) * placements[0];
     let task_json = serde_json::json!({
         "object": "bar", "supports": "plane+gripper", "k": 0,
@@ -70,18 +86,31 @@ fn a_c_program_plans_through_the_abi() {
         .arg(&out_dir)
         .output()
         .unwrap();
-    assert!(run.status.success(), "plan failed: {}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "plan failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let stdout = String::from_utf8(run.stdout).unwrap();
     let line = |label: &str| -> String {
-        stdout.lines().find_map(|l| l.strip_prefix(&format!("{label} "))).unwrap_or_else(|| panic!("no {label} line in\n{stdout}")).to_string()
+        stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("{label} ")))
+            .unwrap_or_else(|| panic!("no {label} line in\n{stdout}"))
+            .to_string()
     };
     let json = |label: &str| -> serde_json::Value { serde_json::from_str(&line(label)).unwrap() };
 
     let plan = json("plan");
     assert_eq!(plan["found"], true, "{plan}");
     assert_eq!(plan["regrasps"], 1);
-    let task = Task { start: (2, 0.5, 0.1, 0.0), goal: (4, 0.5, 0.1, 0.0) };
-    Checker::new(&f.path, &fixture::cell()).check(&task, "plane+gripper", &plan).unwrap();
+    let task = Task {
+        start: (2, 0.5, 0.1, 0.0),
+        goal: (4, 0.5, 0.1, 0.0),
+    };
+    Checker::new(&f.path, &fixture::cell())
+        .check(&task, "plane+gripper", &plan)
+        .unwrap();
 
     // regrasp_export gives exactly the library's export of the plan, in each format.
     assert_eq!(line("exported"), "3");
@@ -91,8 +120,14 @@ fn a_c_program_plans_through_the_abi() {
     let read = |f: &str| std::fs::read_to_string(out_dir.join(f)).unwrap();
     assert_eq!(read("c.csv"), t.to_csv());
     assert_eq!(read("c.json"), t.to_json());
-    assert_eq!(read("c.mod"), regrasp_query::export::rapid(&parsed, &cell, "CPlan").unwrap());
-    assert!(read("c.mod").starts_with("MODULE CPlan\n") && read("c.csv").lines().count() == t.waypoints.len() + 5);
+    assert_eq!(
+        read("c.mod"),
+        regrasp_query::export::rapid(&parsed, &cell, "CPlan").unwrap()
+    );
+    assert!(
+        read("c.mod").starts_with("MODULE CPlan\n")
+            && read("c.csv").lines().count() == t.waypoints.len() + 5
+    );
     for (label, message) in [
         ("export_bad_format", "unknown format `pdf`"),
         ("export_bad_name", "name `9lives`: must start with a letter"),
@@ -101,33 +136,69 @@ fn a_c_program_plans_through_the_abi() {
         ("export_not_found", "the plan was not found"),
         ("export_after_close", "not an open planner"),
     ] {
-        let e = json(label)["error"].as_str().unwrap_or_else(|| panic!("{label}: {stdout}")).to_string();
+        let e = json(label)["error"]
+            .as_str()
+            .unwrap_or_else(|| panic!("{label}: {stdout}"))
+            .to_string();
         assert!(e.contains(message), "{label}: {e}");
     }
 
     let task = json("task");
     assert_eq!(task["found"], true, "{task}");
-    assert_eq!((task["start"]["placement"].as_u64(), task["goal"]["index"].as_u64(), task["goal"]["placement"].is_null()), (Some(2), Some(1), true), "{task}");
+    assert_eq!(
+        (
+            task["start"]["placement"].as_u64(),
+            task["goal"]["index"].as_u64(),
+            task["goal"]["placement"].is_null()
+        ),
+        (Some(2), Some(1), true),
+        "{task}"
+    );
     let [x, y, yaw] = [0, 1, 2].map(|i| task["start"]["table_pose"][i].as_f64().unwrap());
-    Checker::new(&f.path, &fixture::cell()).check_to((2, x, y, yaw), Goal::Free(free), "plane+gripper", &task).unwrap();
-    assert!(json("bad_task")["error"].as_str().unwrap().contains("task: missing `goal`"));
+    Checker::new(&f.path, &fixture::cell())
+        .check_to((2, x, y, yaw), Goal::Free(free), "plane+gripper", &task)
+        .unwrap();
+    assert!(json("bad_task")["error"]
+        .as_str()
+        .unwrap()
+        .contains("task: missing `goal`"));
     assert_eq!(json("null_task")["error"], "task_json is NULL");
-    assert!(json("task_after_close")["error"].as_str().unwrap().contains("not an open planner"));
-    assert!(json("bad_object")["error"].as_str().unwrap().contains("unknown object `nut`"));
-    assert!(json("bad_pose")["error"].as_str().unwrap().contains("start x = NaN is not finite"));
+    assert!(json("task_after_close")["error"]
+        .as_str()
+        .unwrap()
+        .contains("not an open planner"));
+    assert!(json("bad_object")["error"]
+        .as_str()
+        .unwrap()
+        .contains("unknown object `nut`"));
+    assert!(json("bad_pose")["error"]
+        .as_str()
+        .unwrap()
+        .contains("start x = NaN is not finite"));
     assert_eq!(json("null_planner")["error"], "planner is NULL");
     assert_eq!(json("null_pose")["error"], "start is NULL");
     // Validated handles: use after close, a made-up handle and the old handle after a reopen are
     // errors; double close and double free did not abort the program (it went on printing).
     for label in ["after_close", "bogus_handle", "old_handle_after_reopen"] {
-        let e = json(label)["error"].as_str().unwrap_or_else(|| panic!("{label}: {stdout}")).to_string();
+        let e = json(label)["error"]
+            .as_str()
+            .unwrap_or_else(|| panic!("{label}: {stdout}"))
+            .to_string();
         assert!(e.contains("not an open planner"), "{label}: {e}");
     }
     assert!(stdout.contains("double_close survived"), "{stdout}");
     assert_eq!(json("reopened")["found"], true);
     let open = line("open_error");
-    assert!(open.starts_with("null ") && open.contains("/nonexistent/regrasp.sqlite") && open.contains("cannot open"), "{open}");
-    assert_eq!(line("schema"), regrasp_query::store::schema::SCHEMA_VERSION.to_string());
+    assert!(
+        open.starts_with("null ")
+            && open.contains("/nonexistent/regrasp.sqlite")
+            && open.contains("cannot open"),
+        "{open}"
+    );
+    assert_eq!(
+        line("schema"),
+        regrasp_query::store::schema::SCHEMA_VERSION.to_string()
+    );
 }
 
 /// Every `#[no_mangle]` function of `src/ffi` is declared in the header.
@@ -142,7 +213,15 @@ fn the_header_declares_every_exported_function() {
             if l.starts_with("#[no_mangle]") || l.starts_with("#[unsafe(no_mangle)]") {
                 exported = true;
             } else if exported && l.contains("extern \"C\" fn ") {
-                let name = l.split("fn ").nth(1).unwrap().split('(').next().unwrap().trim().to_string();
+                let name = l
+                    .split("fn ")
+                    .nth(1)
+                    .unwrap()
+                    .split('(')
+                    .next()
+                    .unwrap()
+                    .trim()
+                    .to_string();
                 names.push(name);
                 exported = false;
             }
@@ -150,7 +229,10 @@ fn the_header_declares_every_exported_function() {
     }
     assert!(names.len() >= 5, "{names:?}");
     for n in &names {
-        assert!(header.contains(&format!("{n}(")), "{n} is exported but not declared in include/regrasp.h");
+        assert!(
+            header.contains(&format!("{n}(")),
+            "{n} is exported but not declared in include/regrasp.h"
+        );
     }
     assert!(Path::new(&manifest().join("tests/c/plan.c")).is_file());
 }

@@ -6,7 +6,9 @@ mod support;
 use regrasp_query::ids::PlacementId;
 use regrasp_query::plan::{FailureCode, Plan};
 use regrasp_query::planner::tasks::random_tasks;
-use regrasp_query::planner::{CellPickCheck, CheckedPick, PickCheck, PickQuery, PlanRequest, Planner, QueryError, TablePose};
+use regrasp_query::planner::{
+    CellPickCheck, CheckedPick, PickCheck, PickQuery, PlanRequest, Planner, QueryError, TablePose,
+};
 use regrasp_query::store::{GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
 use support::checker::{Checker, Task};
@@ -17,16 +19,30 @@ fn set(s: &str) -> SupportSet {
 }
 
 fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
-    TablePose { placement: PlacementId(p), x, y, yaw }
+    TablePose {
+        placement: PlacementId(p),
+        x,
+        y,
+        yaw,
+    }
 }
 
 fn request(supports: &str, k: u32, start: TablePose, goal: TablePose) -> PlanRequest {
-    PlanRequest { object: "bar".into(), supports: set(supports), k, start, goal }
+    PlanRequest {
+        object: "bar".into(),
+        supports: set(supports),
+        k,
+        start,
+        goal,
+    }
 }
 
 fn task_of(r: &PlanRequest) -> Task {
     let t = |p: &TablePose| (p.placement.0, p.x, p.y, p.yaw);
-    Task { start: t(&r.start), goal: t(&r.goal) }
+    Task {
+        start: t(&r.start),
+        goal: t(&r.goal),
+    }
 }
 
 fn planner(path: &std::path::Path) -> Planner {
@@ -39,7 +55,10 @@ fn plan_checked(p: &mut Planner, checker: &Checker, r: &PlanRequest) -> Plan {
     if plan.found {
         let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
         if let Err(e) = checker.check(&task_of(r), &r.supports.name(), &json) {
-            panic!("plan for {r:?} fails the checker: {e}\n{}", plan.to_json_pretty());
+            panic!(
+                "plan for {r:?} fails the checker: {e}\n{}",
+                plan.to_json_pretty()
+            );
         }
     }
     plan
@@ -71,7 +90,10 @@ fn plans_pass_the_checker_and_have_the_fewest_regrasps() {
         }
     }
     // The fixture exercises direct moves, one regrasp and longer sequences.
-    assert!(found_by_regrasps[..3].iter().all(|&n| n > 0), "{found_by_regrasps:?}");
+    assert!(
+        found_by_regrasps[..3].iter().all(|&n| n > 0),
+        "{found_by_regrasps:?}"
+    );
 }
 
 #[test]
@@ -80,17 +102,38 @@ fn the_route_follows_the_supports_in_play() {
     let mut p = planner(&f.path);
     let checker = Checker::new(&f.path, &fixture::cell());
     // Flipping the lying bar over takes three plane regrasps from this spot.
-    let flip = request("plane", 0, pose(ON_MINUS_X, 0.7, 0.3, 0.0), pose(ON_PLUS_X, 0.7, 0.3, 0.0));
+    let flip = request(
+        "plane",
+        0,
+        pose(ON_MINUS_X, 0.7, 0.3, 0.0),
+        pose(ON_PLUS_X, 0.7, 0.3, 0.0),
+    );
     let plan = plan_checked(&mut p, &checker, &flip);
     assert_eq!(plan.regrasps, Some(3), "{}", plan.to_json_pretty());
-    assert!(plan.steps[1..7].iter().all(|s| s.support == "plane" && s.node.is_some()));
+    assert!(plan.steps[1..7]
+        .iter()
+        .all(|s| s.support == "plane" && s.node.is_some()));
     // With the fixed gripper alone, turning it from one side to the other goes through it.
-    let turn = request("gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let turn = request(
+        "gripper",
+        0,
+        pose(ON_MINUS_X, 0.5, 0.1, 0.0),
+        pose(ON_MINUS_Y, 0.5, 0.1, 0.0),
+    );
     let plan = plan_checked(&mut p, &checker, &turn);
     assert_eq!(plan.regrasps, Some(1), "{}", plan.to_json_pretty());
-    assert_eq!((plan.steps[1].support.as_str(), plan.steps[1].placement), ("gripper", Some(IN_GRIPPER)));
-    assert_eq!((plan.steps[2].support.as_str(), plan.steps[2].node), ("gripper", plan.steps[1].node));
-    assert_ne!(plan.steps[1].grasp, plan.steps[2].grasp, "a regrasp changes the grasp");
+    assert_eq!(
+        (plan.steps[1].support.as_str(), plan.steps[1].placement),
+        ("gripper", Some(IN_GRIPPER))
+    );
+    assert_eq!(
+        (plan.steps[2].support.as_str(), plan.steps[2].node),
+        ("gripper", plan.steps[1].node)
+    );
+    assert_ne!(
+        plan.steps[1].grasp, plan.steps[2].grasp,
+        "a regrasp changes the grasp"
+    );
     assert_eq!(plan.steps.len(), 4);
 }
 
@@ -118,17 +161,41 @@ fn unreachable_ends_and_missing_grasps_are_reported_with_their_reason() {
     let plan = p.plan(&request("plane", 0, far, near)).unwrap();
     assert!(!plan.found && plan.steps.is_empty());
     assert_eq!(plan.reason_code, Some(FailureCode::StartUnreachable));
-    assert!(plan.reason.as_deref().unwrap().contains("start unreachable"), "{:?}", plan.reason);
+    assert!(
+        plan.reason
+            .as_deref()
+            .unwrap()
+            .contains("start unreachable"),
+        "{:?}",
+        plan.reason
+    );
     assert!(plan.reason.as_deref().unwrap().contains("unreachable"));
     let plan = p.plan(&request("plane", 0, near, far)).unwrap();
     assert_eq!(plan.reason_code, Some(FailureCode::GoalUnreachable));
     // k = 3 keeps the +x, +y and +z representatives: lying on +x, only -x grasps clear the table.
-    let plan = p.plan(&request("plane", 3, pose(ON_PLUS_X, 0.5, 0.0, 0.0), near)).unwrap();
-    assert_eq!(plan.reason_code, Some(FailureCode::NoUsableGraspAtStart), "{:?}", plan.reason);
+    let plan = p
+        .plan(&request("plane", 3, pose(ON_PLUS_X, 0.5, 0.0, 0.0), near))
+        .unwrap();
+    assert_eq!(
+        plan.reason_code,
+        Some(FailureCode::NoUsableGraspAtStart),
+        "{:?}",
+        plan.reason
+    );
     // The pin has no placement in the fixture: flipping the bar needs a regrasp it cannot give.
-    let flip = request("pin", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_PLUS_X, 0.5, 0.1, 0.0));
+    let flip = request(
+        "pin",
+        0,
+        pose(ON_MINUS_X, 0.5, 0.1, 0.0),
+        pose(ON_PLUS_X, 0.5, 0.1, 0.0),
+    );
     let plan = p.plan(&flip).unwrap();
-    assert_eq!(plan.reason_code, Some(FailureCode::Disconnected), "{:?}", plan.reason);
+    assert_eq!(
+        plan.reason_code,
+        Some(FailureCode::Disconnected),
+        "{:?}",
+        plan.reason
+    );
     let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
     assert_eq!(json["found"], false);
     assert_eq!(json["reason_code"], "disconnected");
@@ -142,18 +209,72 @@ fn bad_input_is_an_error_not_a_plan() {
     let err = |p: &mut Planner, r: PlanRequest| p.plan(&r).expect_err("an error");
     let mut r = request("plane", 0, ok, ok);
     r.object = "nut".into();
-    assert!(matches!(err(&mut p, r), QueryError::Store(StoreError::UnknownObject { .. })));
-    assert!(matches!(err(&mut p, request("plane", 7, ok, ok)), QueryError::Store(StoreError::UnknownK { k: 7, .. })));
+    assert!(matches!(
+        err(&mut p, r),
+        QueryError::Store(StoreError::UnknownObject { .. })
+    ));
+    assert!(matches!(
+        err(&mut p, request("plane", 7, ok, ok)),
+        QueryError::Store(StoreError::UnknownK { k: 7, .. })
+    ));
     let e = err(&mut p, request("plane", 0, pose(99, 0.5, 0.0, 0.0), ok));
-    assert!(matches!(e, QueryError::Store(StoreError::BadPlacement { placement: 99, count: 7, .. })), "{e}");
-    let e = err(&mut p, request("plane", 0, ok, pose(IN_GRIPPER, 0.5, 0.0, 0.0)));
-    assert!(matches!(e, QueryError::NotPlanePlacement { end: "goal", support: Support::Gripper, .. }), "{e}");
-    let e = err(&mut p, request("plane", 0, pose(UPRIGHT, f64::NAN, 0.0, 0.0), ok));
+    assert!(
+        matches!(
+            e,
+            QueryError::Store(StoreError::BadPlacement {
+                placement: 99,
+                count: 7,
+                ..
+            })
+        ),
+        "{e}"
+    );
+    let e = err(
+        &mut p,
+        request("plane", 0, ok, pose(IN_GRIPPER, 0.5, 0.0, 0.0)),
+    );
+    assert!(
+        matches!(
+            e,
+            QueryError::NotPlanePlacement {
+                end: "goal",
+                support: Support::Gripper,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = err(
+        &mut p,
+        request("plane", 0, pose(UPRIGHT, f64::NAN, 0.0, 0.0), ok),
+    );
     assert_eq!(e.to_string(), "start x = NaN is not finite");
-    let e = err(&mut p, request("plane", 0, ok, pose(UPRIGHT, 0.5, 0.0, f64::INFINITY)));
-    assert!(matches!(e, QueryError::NonFinite { end: "goal", field: "yaw", .. }));
-    assert!(matches!(err(&mut p, request("plane", 0, pose(UPRIGHT, 5.0, 0.0, 0.0), ok)), QueryError::OffTable { .. }));
-    assert!(matches!(err(&mut p, request("plane", 0, ok, ok).with_supports(SupportSet::of(&[]))), QueryError::EmptySupports));
+    let e = err(
+        &mut p,
+        request("plane", 0, ok, pose(UPRIGHT, 0.5, 0.0, f64::INFINITY)),
+    );
+    assert!(matches!(
+        e,
+        QueryError::NonFinite {
+            end: "goal",
+            field: "yaw",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(
+            &mut p,
+            request("plane", 0, pose(UPRIGHT, 5.0, 0.0, 0.0), ok)
+        ),
+        QueryError::OffTable { .. }
+    ));
+    assert!(matches!(
+        err(
+            &mut p,
+            request("plane", 0, ok, ok).with_supports(SupportSet::of(&[]))
+        ),
+        QueryError::EmptySupports
+    ));
 }
 
 trait WithSupports {
@@ -183,19 +304,33 @@ impl PickCheck for Counting {
 fn start_and_goal_grasps_are_checked_lazily_and_once() {
     let (_dir, f) = fixture::current();
     let cell = fixture::cell();
-    let counting = Counting { inner: CellPickCheck::new(&cell).unwrap(), calls: Default::default() };
+    let counting = Counting {
+        inner: CellPickCheck::new(&cell).unwrap(),
+        calls: Default::default(),
+    };
     let mut p = Planner::new(GraphDb::open(&f.path).unwrap(), cell, counting).unwrap();
     // Upright to upright: ten candidates at each end, a direct move needs a couple of checks.
     let t = pose(UPRIGHT, 0.5, 0.0, 0.0);
-    let plan = p.plan(&request("plane", 0, t, pose(UPRIGHT, 0.5, 0.0, 1.0))).unwrap();
+    let plan = p
+        .plan(&request("plane", 0, t, pose(UPRIGHT, 0.5, 0.0, 1.0)))
+        .unwrap();
     assert_eq!(plan.regrasps, Some(0));
     let calls = plan.timing.lazy_checks;
     assert!((2..20).contains(&calls), "{calls} of 20 candidates checked");
     // Every check is counted once (the cache holds within the query).
-    let flip = request("plane+gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let flip = request(
+        "plane+gripper",
+        0,
+        pose(ON_MINUS_X, 0.5, 0.1, 0.0),
+        pose(ON_MINUS_Y, 0.5, 0.1, 0.0),
+    );
     let before = plan.timing.lazy_checks;
     let plan = p.plan(&flip).unwrap();
-    assert!(plan.found && plan.timing.lazy_checks <= 6, "three candidates at each end: {}", plan.timing.lazy_checks);
+    assert!(
+        plan.found && plan.timing.lazy_checks <= 6,
+        "three candidates at each end: {}",
+        plan.timing.lazy_checks
+    );
     assert!(before > 0);
     assert!(plan.timing.cached || plan.timing.load_us > 0.0);
 }
@@ -204,11 +339,19 @@ fn start_and_goal_grasps_are_checked_lazily_and_once() {
 fn repeated_queries_give_identical_plans_from_the_cache() {
     let (_dir, f) = fixture::current();
     let mut p = planner(&f.path);
-    let r = request("plane+gripper", 6, pose(ON_MINUS_X, 0.5, 0.1, 0.4), pose(ON_MINUS_Y, 0.45, -0.1, 2.0));
+    let r = request(
+        "plane+gripper",
+        6,
+        pose(ON_MINUS_X, 0.5, 0.1, 0.4),
+        pose(ON_MINUS_Y, 0.45, -0.1, 2.0),
+    );
     let a = p.plan(&r).unwrap();
     let b = p.plan(&r).unwrap();
     assert!(!a.timing.cached && b.timing.cached);
-    assert_eq!((a.found, &a.steps, a.regrasps, a.branch_changes), (b.found, &b.steps, b.regrasps, b.branch_changes));
+    assert_eq!(
+        (a.found, &a.steps, a.regrasps, a.branch_changes),
+        (b.found, &b.steps, b.regrasps, b.branch_changes)
+    );
 }
 
 #[test]
@@ -218,10 +361,17 @@ fn seeded_random_tasks_give_checked_plans() {
     let checker = Checker::new(&f.path, &fixture::cell());
     let object = p.db().object("bar").unwrap();
     let tasks = random_tasks(&p.cell().grid.clone(), &object, 150, 42);
-    assert_eq!(tasks, random_tasks(&p.cell().grid.clone(), &object, 150, 42));
+    assert_eq!(
+        tasks,
+        random_tasks(&p.cell().grid.clone(), &object, 150, 42)
+    );
     let mut found = 0;
     for t in &tasks {
-        let plan = plan_checked(&mut p, &checker, &request("plane+gripper", 0, t.start, t.goal));
+        let plan = plan_checked(
+            &mut p,
+            &checker,
+            &request("plane+gripper", 0, t.start, t.goal),
+        );
         found += plan.found as usize;
     }
     assert!(found > 75, "{found} of 150 found");
@@ -235,22 +385,38 @@ fn station_steps_are_rechecked_against_the_cell_in_use() {
     let root = fixture::cell_path().parent().unwrap().to_path_buf();
     let text = std::fs::read_to_string(fixture::cell_path()).unwrap();
     let text = text
-        .replace("\"../robots/irb140.toml\"", &format!("{:?}", root.join("../robots/irb140.toml")))
-        .replace("\"../grippers/robotiq_2f85.toml\"", &format!("{:?}", root.join("../grippers/robotiq_2f85.toml")))
+        .replace(
+            "\"../robots/irb140.toml\"",
+            &format!("{:?}", root.join("../robots/irb140.toml")),
+        )
+        .replace(
+            "\"../grippers/robotiq_2f85.toml\"",
+            &format!("{:?}", root.join("../grippers/robotiq_2f85.toml")),
+        )
         .replace("lift_height = 0.08", "lift_height = 0.07");
     let other = dir.path().join("other.toml");
     std::fs::write(&other, text).unwrap();
     let other_cell = regrasp_query::cell::Cell::from_file(&other).unwrap();
     let mut p = Planner::open(&f.path, &other).unwrap();
     let checker = Checker::new(&f.path, &other_cell);
-    let turn = request("plane+gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let turn = request(
+        "plane+gripper",
+        0,
+        pose(ON_MINUS_X, 0.5, 0.1, 0.0),
+        pose(ON_MINUS_Y, 0.5, 0.1, 0.0),
+    );
     let plan = plan_checked(&mut p, &checker, &turn);
     assert!(plan.found, "{}", plan.to_json_pretty());
     for step in plan.steps.iter().filter(|s| s.node.is_some()) {
-        let tcp = regrasp_query::kinematics::Arm::from_model(&other_cell.robot).unwrap().fk(&step.lift_joints)
+        let tcp = regrasp_query::kinematics::Arm::from_model(&other_cell.robot)
+            .unwrap()
+            .fk(&step.lift_joints)
             * other_cell.gripper.flange_t_tcp();
         let grasp_tcp = tcp.translation.vector.z - step.tcp_pose[2][3];
-        assert!((grasp_tcp - 0.07).abs() < 1e-9, "the lift is this cell's 7 cm, not the database's 8 cm");
+        assert!(
+            (grasp_tcp - 0.07).abs() < 1e-9,
+            "the lift is this cell's 7 cm, not the database's 8 cm"
+        );
     }
 }
 
@@ -259,7 +425,12 @@ fn the_checker_rejects_tampered_plans() {
     let (_dir, f) = fixture::current();
     let mut p = planner(&f.path);
     let checker = Checker::new(&f.path, &fixture::cell());
-    let r = request("gripper", 0, pose(ON_MINUS_X, 0.5, 0.1, 0.0), pose(ON_MINUS_Y, 0.5, 0.1, 0.0));
+    let r = request(
+        "gripper",
+        0,
+        pose(ON_MINUS_X, 0.5, 0.1, 0.0),
+        pose(ON_MINUS_Y, 0.5, 0.1, 0.0),
+    );
     let plan = p.plan(&r).unwrap();
     let good: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
     assert!(checker.check(&task_of(&r), "gripper", &good).is_ok());
@@ -270,15 +441,44 @@ fn the_checker_rejects_tampered_plans() {
     };
     type Edit = Box<dyn Fn(&mut serde_json::Value)>;
     let cases: Vec<(&str, Edit)> = vec![
-        ("a joint", Box::new(|v| v["steps"][0]["joints"][1] = (v["steps"][0]["joints"][1].as_f64().unwrap() + 0.01).into())),
-        ("the lift joints", Box::new(|v| v["steps"][1]["lift_joints"] = v["steps"][1]["joints"].clone())),
-        ("the grasp of a place", Box::new(|v| v["steps"][1]["grasp"] = (v["steps"][1]["grasp"].as_u64().unwrap() + 1).into())),
-        ("the part between place and pick", Box::new(|v| v["steps"][2]["object_pose"][0][3] = 0.3.into())),
-        ("the goal pose", Box::new(|v| v["steps"][3]["object_pose"][1][3] = 0.2.into())),
-        ("the jaw width", Box::new(|v| v["steps"][0]["jaw_width"] = 0.05.into())),
+        (
+            "a joint",
+            Box::new(|v| {
+                v["steps"][0]["joints"][1] =
+                    (v["steps"][0]["joints"][1].as_f64().unwrap() + 0.01).into()
+            }),
+        ),
+        (
+            "the lift joints",
+            Box::new(|v| v["steps"][1]["lift_joints"] = v["steps"][1]["joints"].clone()),
+        ),
+        (
+            "the grasp of a place",
+            Box::new(|v| {
+                v["steps"][1]["grasp"] = (v["steps"][1]["grasp"].as_u64().unwrap() + 1).into()
+            }),
+        ),
+        (
+            "the part between place and pick",
+            Box::new(|v| v["steps"][2]["object_pose"][0][3] = 0.3.into()),
+        ),
+        (
+            "the goal pose",
+            Box::new(|v| v["steps"][3]["object_pose"][1][3] = 0.2.into()),
+        ),
+        (
+            "the jaw width",
+            Box::new(|v| v["steps"][0]["jaw_width"] = 0.05.into()),
+        ),
         ("the regrasp count", Box::new(|v| v["regrasps"] = 0.into())),
-        ("the node's support", Box::new(|v| v["steps"][1]["support"] = "plane".into())),
-        ("the branch", Box::new(|v| v["steps"][0]["branch"] = 7.into())),
+        (
+            "the node's support",
+            Box::new(|v| v["steps"][1]["support"] = "plane".into()),
+        ),
+        (
+            "the branch",
+            Box::new(|v| v["steps"][0]["branch"] = 7.into()),
+        ),
     ];
     for (what, f) in cases {
         assert!(tamper(&*f).is_err(), "tampering with {what} goes unnoticed");
@@ -299,12 +499,21 @@ fn a_database_is_opened_only_for_the_cell_it_was_built_for_as_it_is_in_memory() 
     let digest = sideways.digests().unwrap().cell;
     assert_ne!(digest, cell.digests().unwrap().cell);
     let db = rusqlite::Connection::open(&f.path).unwrap();
-    db.execute("INSERT OR REPLACE INTO meta VALUES ('cell_sha256', ?1)", [&digest]).unwrap();
+    db.execute(
+        "INSERT OR REPLACE INTO meta VALUES ('cell_sha256', ?1)",
+        [&digest],
+    )
+    .unwrap();
     drop(db);
     Planner::open_cell(&f.path, sideways).unwrap();
-    for e in [Planner::open_cell(&f.path, cell).err(), Planner::open(&f.path, &fixture::cell_path()).err()] {
+    for e in [
+        Planner::open_cell(&f.path, cell).err(),
+        Planner::open(&f.path, &fixture::cell_path()).err(),
+    ] {
         match e {
-            Some(QueryError::CellMismatch { recorded, current, .. }) => assert!(recorded == digest && current != digest),
+            Some(QueryError::CellMismatch {
+                recorded, current, ..
+            }) => assert!(recorded == digest && current != digest),
             other => panic!("{other:?}"),
         }
     }

@@ -15,7 +15,9 @@ use support::fixture;
 fn random_plans_on_the_pipeline_database_pass_the_checker() {
     let db: PathBuf = std::env::var("REGRASP_CHECK_DB")
         .map(Into::into)
-        .unwrap_or_else(|_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/regrasp.sqlite"));
+        .unwrap_or_else(|_| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/regrasp.sqlite")
+        });
     if !db.is_file() {
         eprintln!("real_data: {} is absent, nothing to check", db.display());
         return;
@@ -23,31 +25,54 @@ fn random_plans_on_the_pipeline_database_pass_the_checker() {
     let mut p = Planner::open(&db, &fixture::cell_path()).unwrap();
     let objects: Vec<String> = match std::env::var("REGRASP_CHECK_OBJECTS") {
         Ok(v) => v.split(',').map(str::to_string).collect(),
-        Err(_) => p.db().object_names().iter().map(|s| s.to_string()).collect(),
+        Err(_) => p
+            .db()
+            .object_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
     };
     let cell = fixture::cell();
     let (mut checked, mut regrasping) = (0, 0);
     for name in &objects {
         let checker = Checker::for_object(&db, &cell, name);
         for set in SupportSet::PAPER {
-            let Ok(loaded) = p.db().graph(name, set, 24) else { continue };
+            let Ok(loaded) = p.db().graph(name, set, 24) else {
+                continue;
+            };
             for t in random_tasks(&cell.grid, &loaded.object, 60, 7) {
-                let r = PlanRequest { object: name.clone(), supports: set, k: 24, start: t.start, goal: t.goal };
+                let r = PlanRequest {
+                    object: name.clone(),
+                    supports: set,
+                    k: 24,
+                    start: t.start,
+                    goal: t.goal,
+                };
                 let plan = p.plan(&r).unwrap();
                 if !plan.found {
                     assert!(plan.reason.is_some() && plan.reason_code.is_some());
                     continue;
                 }
-                let task = Task { start: (t.start.placement.0, t.start.x, t.start.y, t.start.yaw), goal: (t.goal.placement.0, t.goal.x, t.goal.y, t.goal.yaw) };
+                let task = Task {
+                    start: (t.start.placement.0, t.start.x, t.start.y, t.start.yaw),
+                    goal: (t.goal.placement.0, t.goal.x, t.goal.y, t.goal.yaw),
+                };
                 let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
                 if let Err(e) = checker.check(&task, &set.name(), &json) {
-                    panic!("{name} {}: {r:?}: {e}\n{}", set.name(), plan.to_json_pretty());
+                    panic!(
+                        "{name} {}: {r:?}: {e}\n{}",
+                        set.name(),
+                        plan.to_json_pretty()
+                    );
                 }
                 checked += 1;
                 regrasping += (plan.regrasps.unwrap() > 0) as usize;
             }
         }
     }
-    eprintln!("real_data: {checked} plans checked ({regrasping} with regrasps) on {}", db.display());
+    eprintln!(
+        "real_data: {checked} plans checked ({regrasping} with regrasps) on {}",
+        db.display()
+    );
     assert!(checked > 0, "no plan found at all on {}", db.display());
 }

@@ -33,7 +33,10 @@ fn random_q(rng: &mut SplitMix64, arm: &Arm) -> [f64; 6] {
 fn the_urdf_import_agrees_with_the_urdf_chain_on_a_thousand_configurations() {
     let start = std::time::Instant::now();
     let urdf = read_urdf(&robots().join("irb140.urdf"), None, None).unwrap();
-    eprintln!("irb140.urdf read, derived and checked in {:.2} ms", start.elapsed().as_secs_f64() * 1e3);
+    eprintln!(
+        "irb140.urdf read, derived and checked in {:.2} ms",
+        start.elapsed().as_secs_f64() * 1e3
+    );
     // The check every import runs, and the same on another seed.
     let arm = Arm::new(urdf.opw.clone(), urdf.limits.clone()).unwrap();
     let again = fk_agreement(&urdf.chain, &arm, CHECK_CONFIGURATIONS, 20261215);

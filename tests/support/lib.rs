@@ -14,22 +14,40 @@ pub fn root() -> PathBuf {
 
 /// The path of a release binary of the workspace; panics with the command to build it.
 pub fn bin(name: &str) -> PathBuf {
-    let dir = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    let dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"));
     let p = dir.join("release").join(name);
-    assert!(p.exists(), "{} is missing: run `cargo build --release --workspace --bins` first (make test does)", p.display());
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo build --release --workspace --bins` first (make test does)",
+        p.display()
+    );
     p
 }
 
 /// Runs `bin` with `args` in `cwd`, returning its output.
 pub fn run(bin_name: &str, args: &[&str], cwd: &Path) -> Output {
-    Command::new(bin(bin_name)).args(args).current_dir(cwd).output().expect("binary runs")
+    Command::new(bin(bin_name))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("binary runs")
 }
 
 /// Runs and asserts success, printing its output on failure.
 pub fn run_ok(bin_name: &str, args: &[&str], cwd: &Path) -> String {
     let out = run(bin_name, args, cwd);
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "{bin_name} {args:?} failed ({}):\n{text}", out.status);
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.status.success(),
+        "{bin_name} {args:?} failed ({}):\n{text}",
+        out.status
+    );
     text
 }
 

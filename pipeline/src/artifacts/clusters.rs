@@ -2,7 +2,9 @@
 //! representative, and whether it is a coverage representative (an extra member of the grasp set
 //! of k so that no plane placement is stranded; see `clusters::cover_placements`).
 
-use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use super::{
+    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -55,7 +57,12 @@ pub struct StoredClustering {
 impl StoredClustering {
     /// The grasp set of k: the representatives and the coverage representatives, ascending.
     pub fn grasp_set(&self) -> Vec<u32> {
-        let mut set: Vec<u32> = self.representatives.iter().chain(&self.coverage).copied().collect();
+        let mut set: Vec<u32> = self
+            .representatives
+            .iter()
+            .chain(&self.coverage)
+            .copied()
+            .collect();
         set.sort_unstable();
         set.dedup();
         set
@@ -106,17 +113,28 @@ pub fn clusters_table(object: &str, clusterings: &[StoredClustering]) -> Table {
 /// Reads `clusters.parquet` for an object of `grasp_count` grasps: the clusterings by k, checked
 /// (every grasp exactly once per k, exactly one representative per cluster, no grasp both a
 /// representative and a coverage representative).
-pub fn read_clusters(path: &Path, grasp_count: usize) -> Result<(Vec<StoredClustering>, Provenance), ArtifactError> {
+pub fn read_clusters(
+    path: &Path,
+    grasp_count: usize,
+) -> Result<(Vec<StoredClustering>, Provenance), ArtifactError> {
     let (t, prov) = read_artifact(path, &CLUSTERS)?;
     let (ks, gs, cs) = (t.u32("k")?, t.u32("grasp_id")?, t.u32("cluster")?);
-    let (reps, covs, ds) = (t.bool("representative")?, t.bool("coverage")?, t.f64("distance_to_centre")?);
+    let (reps, covs, ds) = (
+        t.bool("representative")?,
+        t.bool("coverage")?,
+        t.f64("distance_to_centre")?,
+    );
     let mut by_k: BTreeMap<u32, StoredClustering> = BTreeMap::new();
     let mut seen: BTreeMap<u32, Vec<bool>> = BTreeMap::new();
     let mut rep_of: BTreeMap<u32, BTreeMap<u32, u32>> = BTreeMap::new();
     for r in 0..t.rows() {
         let g = gs[r] as usize;
         if g >= grasp_count {
-            return Err(t.row_error(r, "grasp_id", format!("{g} but the object has {grasp_count} grasps")));
+            return Err(t.row_error(
+                r,
+                "grasp_id",
+                format!("{g} but the object has {grasp_count} grasps"),
+            ));
         }
         let entry = by_k.entry(ks[r]).or_insert_with(|| StoredClustering {
             k: ks[r],
@@ -125,20 +143,43 @@ pub fn read_clusters(path: &Path, grasp_count: usize) -> Result<(Vec<StoredClust
             coverage: Vec::new(),
             distance_to_centre: vec![0.0; grasp_count],
         });
-        let flags = seen.entry(ks[r]).or_insert_with(|| vec![false; grasp_count]);
+        let flags = seen
+            .entry(ks[r])
+            .or_insert_with(|| vec![false; grasp_count]);
         if std::mem::replace(&mut flags[g], true) {
-            return Err(t.row_error(r, "grasp_id", format!("grasp {g} appears twice for k = {}", ks[r])));
+            return Err(t.row_error(
+                r,
+                "grasp_id",
+                format!("grasp {g} appears twice for k = {}", ks[r]),
+            ));
         }
         entry.cluster[g] = cs[r];
         entry.distance_to_centre[g] = ds[r];
         if reps[r] && covs[r] {
-            return Err(t.row_error(r, "coverage", format!("grasp {g} of k = {} is also its cluster's representative", ks[r])));
+            return Err(t.row_error(
+                r,
+                "coverage",
+                format!(
+                    "grasp {g} of k = {} is also its cluster's representative",
+                    ks[r]
+                ),
+            ));
         }
         if covs[r] {
             entry.coverage.push(g as u32);
         }
-        if reps[r] && rep_of.entry(ks[r]).or_default().insert(cs[r], g as u32).is_some() {
-            return Err(t.row_error(r, "representative", format!("cluster {} of k = {} has two", cs[r], ks[r])));
+        if reps[r]
+            && rep_of
+                .entry(ks[r])
+                .or_default()
+                .insert(cs[r], g as u32)
+                .is_some()
+        {
+            return Err(t.row_error(
+                r,
+                "representative",
+                format!("cluster {} of k = {} has two", cs[r], ks[r]),
+            ));
         }
     }
     let mut out = Vec::new();
@@ -218,7 +259,11 @@ mod tests {
     fn clusterings_with_coverage_round_trip() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("clusters.parquet");
-        let plain = StoredClustering { k: 4, coverage: Vec::new(), ..clustering() };
+        let plain = StoredClustering {
+            k: 4,
+            coverage: Vec::new(),
+            ..clustering()
+        };
         let stored = vec![clustering(), plain];
         write_artifact(&path, &CLUSTERS, &clusters_table("el", &stored), &prov()).unwrap();
         let (back, p) = read_clusters(&path, 5).unwrap();
@@ -236,19 +281,43 @@ mod tests {
         let (t, f) = (true, false);
         let cases = [
             // Grasp 2 both representative and coverage.
-            (vec![f, t, t, f, f], vec![t, f, t, f, t], "`coverage`", "also its cluster's representative"),
+            (
+                vec![f, t, t, f, f],
+                vec![t, f, t, f, t],
+                "`coverage`",
+                "also its cluster's representative",
+            ),
             // Cluster 1 with two representatives (1 and 3).
-            (vec![f, t, t, t, f], vec![t, f, f, f, t], "`representative`", "has two"),
+            (
+                vec![f, t, t, t, f],
+                vec![t, f, f, f, t],
+                "`representative`",
+                "has two",
+            ),
             // Cluster 0 with none (grasp 2 only flagged as coverage).
-            (vec![f, t, f, f, f], vec![t, f, t, f, t], "representative", "cluster 0 of k = 2 has no representative"),
+            (
+                vec![f, t, f, f, f],
+                vec![t, f, t, f, t],
+                "representative",
+                "cluster 0 of k = 2 has no representative",
+            ),
         ];
         for (rep, cov, column, problem) in cases {
             write_artifact(&path, &CLUSTERS, &table(rep, cov), &prov()).unwrap();
             let err = read_clusters(&path, 5).unwrap_err().to_string();
-            assert!(err.contains("clusters.parquet") && err.contains(column) && err.contains(problem), "{err}");
+            assert!(
+                err.contains("clusters.parquet") && err.contains(column) && err.contains(problem),
+                "{err}"
+            );
         }
         // The consistent version reads.
-        write_artifact(&path, &CLUSTERS, &table(vec![f, t, t, f, f], vec![t, f, f, f, t]), &prov()).unwrap();
+        write_artifact(
+            &path,
+            &CLUSTERS,
+            &table(vec![f, t, t, f, f], vec![t, f, f, f, t]),
+            &prov(),
+        )
+        .unwrap();
         assert_eq!(read_clusters(&path, 5).unwrap().0, vec![clustering()]);
     }
 }

@@ -11,14 +11,24 @@ pub fn schema_markdown(schema: &Schema) -> String {
         schema.version
     );
     for c in schema.columns {
-        s += &format!("| `{}` | {} | {} | {} |\n", c.name, c.kind.name(), c.unit, c.doc);
+        s += &format!(
+            "| `{}` | {} | {} | {} |\n",
+            c.name,
+            c.kind.name(),
+            c.unit,
+            c.doc
+        );
     }
     s
 }
 
 /// The generated part of `docs/artifacts.md`: every schema in pipeline order.
 pub fn reference_markdown(schemas: &[&Schema]) -> String {
-    schemas.iter().map(|s| schema_markdown(s)).collect::<Vec<_>>().join("\n")
+    schemas
+        .iter()
+        .map(|s| schema_markdown(s))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 #[cfg(test)]
@@ -42,6 +52,9 @@ mod tests {
             std::fs::write(&path, &expected).unwrap();
             return;
         }
-        assert!(doc == expected, "docs/artifacts.md is stale; rerun this test with REGRASP_BLESS=1");
+        assert!(
+            doc == expected,
+            "docs/artifacts.md is stale; rerun this test with REGRASP_BLESS=1"
+        );
     }
 }

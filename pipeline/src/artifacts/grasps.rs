@@ -1,12 +1,24 @@
 //! `grasps.parquet`: one row per force-closure grasp of an object.
 
-use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use super::{
+    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+};
 use crate::grasps::{Grasp, GraspFamily};
 use regrasp_query::math::{pose_from_parts, pose_to_parts, Point3, Vector3};
 use std::path::Path;
 
-const fn col(name: &'static str, kind: super::ColumnKind, unit: &'static str, doc: &'static str) -> ColumnSpec {
-    ColumnSpec { name, kind, unit, doc }
+const fn col(
+    name: &'static str,
+    kind: super::ColumnKind,
+    unit: &'static str,
+    doc: &'static str,
+) -> ColumnSpec {
+    ColumnSpec {
+        name,
+        kind,
+        unit,
+        doc,
+    }
 }
 
 /// The schema of `grasps.parquet`.
@@ -46,7 +58,10 @@ pub const GRASPS: Schema = Schema {
 /// The table of `grasps` for `object`, ids in order.
 pub fn grasps_table(object: &str, grasps: &[Grasp]) -> Table {
     let f = |g: fn(&Grasp) -> f64| Column::F64(grasps.iter().map(g).collect());
-    let parts: Vec<_> = grasps.iter().map(|g| pose_to_parts(&g.object_t_tcp)).collect();
+    let parts: Vec<_> = grasps
+        .iter()
+        .map(|g| pose_to_parts(&g.object_t_tcp))
+        .collect();
     let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
     let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
     Table::new(
@@ -54,13 +69,27 @@ pub fn grasps_table(object: &str, grasps: &[Grasp]) -> Table {
         vec![
             Column::U32((0..grasps.len() as u32).collect()),
             Column::Utf8(vec![object.to_string(); grasps.len()]),
-            p(0), p(1), p(2), q(0), q(1), q(2), q(3),
+            p(0),
+            p(1),
+            p(2),
+            q(0),
+            q(1),
+            q(2),
+            q(3),
             f(|g| g.jaw_width),
             f(|g| g.contact_depth),
-            f(|g| g.contacts[0].x), f(|g| g.contacts[0].y), f(|g| g.contacts[0].z),
-            f(|g| g.contacts[1].x), f(|g| g.contacts[1].y), f(|g| g.contacts[1].z),
-            f(|g| g.normals[0].x), f(|g| g.normals[0].y), f(|g| g.normals[0].z),
-            f(|g| g.normals[1].x), f(|g| g.normals[1].y), f(|g| g.normals[1].z),
+            f(|g| g.contacts[0].x),
+            f(|g| g.contacts[0].y),
+            f(|g| g.contacts[0].z),
+            f(|g| g.contacts[1].x),
+            f(|g| g.contacts[1].y),
+            f(|g| g.contacts[1].z),
+            f(|g| g.normals[0].x),
+            f(|g| g.normals[0].y),
+            f(|g| g.normals[0].z),
+            f(|g| g.normals[1].x),
+            f(|g| g.normals[1].y),
+            f(|g| g.normals[1].z),
             f(|g| g.quality),
             Column::Utf8(grasps.iter().map(|g| g.family.name().to_string()).collect()),
             Column::U32(grasps.iter().map(|g| g.source).collect()),
@@ -77,18 +106,34 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
     let (qw, qx, qy, qz) = (c("qw")?, c("qx")?, c("qy")?, c("qz")?);
     let jaw = c("jaw_width")?;
     let depth = c("contact_depth")?;
-    let cs = [[c("c0x")?, c("c0y")?, c("c0z")?], [c("c1x")?, c("c1y")?, c("c1z")?]];
-    let ns = [[c("n0x")?, c("n0y")?, c("n0z")?], [c("n1x")?, c("n1y")?, c("n1z")?]];
+    let cs = [
+        [c("c0x")?, c("c0y")?, c("c0z")?],
+        [c("c1x")?, c("c1y")?, c("c1z")?],
+    ];
+    let ns = [
+        [c("n0x")?, c("n0y")?, c("n0z")?],
+        [c("n1x")?, c("n1y")?, c("n1z")?],
+    ];
     let quality = c("quality")?;
     let family = t.utf8("family")?;
     let source = t.u32("source")?;
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         if ids[r] != r as u32 {
-            return Err(t.row_error(r, "grasp_id", format!("{} where {} was expected (ids are dense from 0)", ids[r], r)));
+            return Err(t.row_error(
+                r,
+                "grasp_id",
+                format!("{} where {} was expected (ids are dense from 0)", ids[r], r),
+            ));
         }
         let pose = pose_from_parts([px[r], py[r], pz[r]], [qw[r], qx[r], qy[r], qz[r]])
-            .ok_or_else(|| t.row_error(r, "qw", "the pose is not finite or its quaternion is not unit"))?;
+            .ok_or_else(|| {
+                t.row_error(
+                    r,
+                    "qw",
+                    "the pose is not finite or its quaternion is not unit",
+                )
+            })?;
         if !(jaw[r].is_finite() && jaw[r] >= 0.0) {
             return Err(t.row_error(r, "jaw_width", format!("{} is not a width", jaw[r])));
         }
@@ -98,7 +143,13 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
         let family = match family[r].as_str() {
             "facet" => GraspFamily::Facet,
             "curved" => GraspFamily::Curved,
-            other => return Err(t.row_error(r, "family", format!("`{other}` is neither `facet` nor `curved`"))),
+            other => {
+                return Err(t.row_error(
+                    r,
+                    "family",
+                    format!("`{other}` is neither `facet` nor `curved`"),
+                ))
+            }
         };
         let pt = |k: usize| Point3::new(cs[k][0][r], cs[k][1][r], cs[k][2][r]);
         let nv = |k: usize| Vector3::new(ns[k][0][r], ns[k][1][r], ns[k][2][r]);

@@ -8,15 +8,17 @@ pub mod clusters;
 mod docs;
 pub mod grasps;
 pub mod placements;
+mod provenance;
 pub mod reach;
 pub mod results;
-mod provenance;
 mod table;
 
 pub use docs::{reference_markdown, schema_markdown};
 pub use provenance::{sha256_hex, Provenance, CHECKSUMS_KEY, PROVENANCE_KEY};
 pub use table::{
-    read_artifact, read_artifact_columns, remove_stale_temps, temp_file_for, temp_prefix, write_artifact, ArtifactError, Column, ColumnKind, ColumnSpec, Schema, Table};
+    read_artifact, read_artifact_columns, remove_stale_temps, temp_file_for, temp_prefix,
+    write_artifact, ArtifactError, Column, ColumnKind, ColumnSpec, Schema, Table,
+};
 
 use std::path::{Path, PathBuf};
 
@@ -26,5 +28,11 @@ pub fn object_dir(data: &Path, object: &str) -> PathBuf {
 }
 
 /// Every artifact schema, in pipeline order.
-pub const ALL_SCHEMAS: &[&Schema] =
-    &[&grasps::GRASPS, &placements::PLACEMENTS, &placements::PLACEMENT_GRASPS, &clusters::CLUSTERS, &reach::REACH, &results::TRIALS];
+pub const ALL_SCHEMAS: &[&Schema] = &[
+    &grasps::GRASPS,
+    &placements::PLACEMENTS,
+    &placements::PLACEMENT_GRASPS,
+    &clusters::CLUSTERS,
+    &reach::REACH,
+    &results::TRIALS,
+];

@@ -1,7 +1,9 @@
 //! `placements.parquet` (one row per placement of the object on a support at the station) and
 //! `placement_grasps.parquet` (the robot grasps usable at each placement).
 
-use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use super::{
+    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+};
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::math::{pose_from_parts, pose_to_parts, Pose};
 use regrasp_query::support::Support;
@@ -95,7 +97,10 @@ pub struct PlacementLimit {
 /// The placements table, ids in row order, with each placement's limiting margin.
 pub fn placements_table(object: &str, rows: &[PlacementRow], limits: &[PlacementLimit]) -> Table {
     assert_eq!(rows.len(), limits.len(), "one limit per placement");
-    let parts: Vec<_> = rows.iter().map(|r| pose_to_parts(&r.station_t_object)).collect();
+    let parts: Vec<_> = rows
+        .iter()
+        .map(|r| pose_to_parts(&r.station_t_object))
+        .collect();
     let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
     let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
     Table::new(
@@ -104,8 +109,18 @@ pub fn placements_table(object: &str, rows: &[PlacementRow], limits: &[Placement
             Column::U32((0..rows.len() as u32).collect()),
             Column::Utf8(vec![object.to_string(); rows.len()]),
             Column::Utf8(rows.iter().map(|r| r.support.name().to_string()).collect()),
-            Column::I32(rows.iter().map(|r| r.fixed_grasp.map_or(-1, |g| g.0 as i32)).collect()),
-            p(0), p(1), p(2), q(0), q(1), q(2), q(3),
+            Column::I32(
+                rows.iter()
+                    .map(|r| r.fixed_grasp.map_or(-1, |g| g.0 as i32))
+                    .collect(),
+            ),
+            p(0),
+            p(1),
+            p(2),
+            q(0),
+            q(1),
+            q(2),
+            q(3),
             Column::F64(rows.iter().map(|r| r.stability).collect()),
             Column::Utf8(limits.iter().map(|l| l.by.to_string()).collect()),
             Column::F64(limits.iter().map(|l| l.ratio).collect()),
@@ -126,7 +141,10 @@ pub fn placement_grasps_table(object: &str, pairs: &[(PlacementId, GraspId)]) ->
 }
 
 /// Reads `placements.parquet` (ids checked dense; fixed grasps checked below `grasp_count`).
-pub fn read_placements(path: &Path, grasp_count: usize) -> Result<(Vec<PlacementRow>, Provenance), ArtifactError> {
+pub fn read_placements(
+    path: &Path,
+    grasp_count: usize,
+) -> Result<(Vec<PlacementRow>, Provenance), ArtifactError> {
     let (t, prov) = read_artifact(path, &PLACEMENTS)?;
     let ids = t.u32("placement_id")?;
     let support = t.utf8("support")?;
@@ -138,21 +156,53 @@ pub fn read_placements(path: &Path, grasp_count: usize) -> Result<(Vec<Placement
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         if ids[r] != r as u32 {
-            return Err(t.row_error(r, "placement_id", format!("{} where {r} was expected", ids[r])));
+            return Err(t.row_error(
+                r,
+                "placement_id",
+                format!("{} where {r} was expected", ids[r]),
+            ));
         }
-        let s = Support::from_name(&support[r])
-            .ok_or_else(|| t.row_error(r, "support", format!("`{}` is not plane, pin or gripper", support[r])))?;
+        let s = Support::from_name(&support[r]).ok_or_else(|| {
+            t.row_error(
+                r,
+                "support",
+                format!("`{}` is not plane, pin or gripper", support[r]),
+            )
+        })?;
         let fixed_grasp = match (s, fixed[r]) {
-            (Support::Gripper, g) if g >= 0 && (g as usize) < grasp_count => Some(GraspId(g as u32)),
+            (Support::Gripper, g) if g >= 0 && (g as usize) < grasp_count => {
+                Some(GraspId(g as u32))
+            }
             (Support::Gripper, g) => {
-                return Err(t.row_error(r, "fixed_grasp_id", format!("{g} is not a grasp id (the object has {grasp_count})")))
+                return Err(t.row_error(
+                    r,
+                    "fixed_grasp_id",
+                    format!("{g} is not a grasp id (the object has {grasp_count})"),
+                ))
             }
             (_, -1) => None,
-            (_, g) => return Err(t.row_error(r, "fixed_grasp_id", format!("{g} on a {s} placement (expected -1)"))),
+            (_, g) => {
+                return Err(t.row_error(
+                    r,
+                    "fixed_grasp_id",
+                    format!("{g} on a {s} placement (expected -1)"),
+                ))
+            }
         };
         let pose = pose_from_parts([px[r], py[r], pz[r]], [qw[r], qx[r], qy[r], qz[r]])
-            .ok_or_else(|| t.row_error(r, "qw", "the pose is not finite or its quaternion is not unit"))?;
-        out.push(PlacementRow { support: s, fixed_grasp, station_t_object: pose, stability: stability[r] });
+            .ok_or_else(|| {
+                t.row_error(
+                    r,
+                    "qw",
+                    "the pose is not finite or its quaternion is not unit",
+                )
+            })?;
+        out.push(PlacementRow {
+            support: s,
+            fixed_grasp,
+            station_t_object: pose,
+            stability: stability[r],
+        });
     }
     Ok((out, prov))
 }
@@ -168,10 +218,18 @@ pub fn read_placement_grasps(
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         if ps[r] as usize >= placement_count {
-            return Err(t.row_error(r, "placement_id", format!("{} but there are {placement_count} placements", ps[r])));
+            return Err(t.row_error(
+                r,
+                "placement_id",
+                format!("{} but there are {placement_count} placements", ps[r]),
+            ));
         }
         if gs[r] as usize >= grasp_count {
-            return Err(t.row_error(r, "grasp_id", format!("{} but there are {grasp_count} grasps", gs[r])));
+            return Err(t.row_error(
+                r,
+                "grasp_id",
+                format!("{} but there are {grasp_count} grasps", gs[r]),
+            ));
         }
         out.push((PlacementId(ps[r]), GraspId(gs[r])));
     }
@@ -187,14 +245,38 @@ mod tests {
     #[test]
     fn placements_round_trip_with_their_limiting_margins() {
         let rows = vec![
-            PlacementRow { support: Support::Plane, fixed_grasp: None, station_t_object: Pose::identity(), stability: 0.3 },
-            PlacementRow { support: Support::Pin, fixed_grasp: None, station_t_object: Pose::translation(0.01, 0.0, 0.0), stability: 2.0 },
-            PlacementRow { support: Support::Gripper, fixed_grasp: Some(GraspId(4)), station_t_object: Pose::identity(), stability: 0.1 },
+            PlacementRow {
+                support: Support::Plane,
+                fixed_grasp: None,
+                station_t_object: Pose::identity(),
+                stability: 0.3,
+            },
+            PlacementRow {
+                support: Support::Pin,
+                fixed_grasp: None,
+                station_t_object: Pose::translation(0.01, 0.0, 0.0),
+                stability: 2.0,
+            },
+            PlacementRow {
+                support: Support::Gripper,
+                fixed_grasp: Some(GraspId(4)),
+                station_t_object: Pose::identity(),
+                stability: 0.1,
+            },
         ];
         let limits = [
-            PlacementLimit { by: "plane_margin", ratio: 6.0 },
-            PlacementLimit { by: "tipping", ratio: 1.25 },
-            PlacementLimit { by: "hold", ratio: 9.5 },
+            PlacementLimit {
+                by: "plane_margin",
+                ratio: 6.0,
+            },
+            PlacementLimit {
+                by: "tipping",
+                ratio: 1.25,
+            },
+            PlacementLimit {
+                by: "hold",
+                ratio: 9.5,
+            },
         ];
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("placements.parquet");
@@ -206,11 +288,20 @@ mod tests {
             params: BTreeMap::new(),
             upstream: BTreeMap::new(),
         };
-        write_artifact(&path, &PLACEMENTS, &placements_table("box", &rows, &limits), &provenance).unwrap();
+        write_artifact(
+            &path,
+            &PLACEMENTS,
+            &placements_table("box", &rows, &limits),
+            &provenance,
+        )
+        .unwrap();
         let (back, _) = read_placements(&path, 5).unwrap();
         assert_eq!(back, rows);
         let (t, _) = read_artifact(&path, &PLACEMENTS).unwrap();
-        assert_eq!(t.utf8("limited_by").unwrap(), ["plane_margin", "tipping", "hold"]);
+        assert_eq!(
+            t.utf8("limited_by").unwrap(),
+            ["plane_margin", "tipping", "hold"]
+        );
         assert_eq!(t.f64("margin").unwrap(), [6.0, 1.25, 9.5]);
     }
 }

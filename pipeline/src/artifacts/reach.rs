@@ -1,19 +1,52 @@
 //! `reach.parquet`: for every placement at the station, every sampled rotation about the station's
 //! vertical axis, and every usable grasp there: can the arm do approach, grasp and lift?
 
-use super::{read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use super::{
+    read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema,
+    Table,
+};
 use regrasp_query::ids::{GraspId, PlacementId};
 use std::path::Path;
 
 macro_rules! joints {
     ($pose:literal) => {
         [
-            ColumnSpec { name: concat!($pose, "_q1"), kind: F64, unit: "rad", doc: concat!("Joint 1 at the ", $pose, " pose (NaN when infeasible).") },
-            ColumnSpec { name: concat!($pose, "_q2"), kind: F64, unit: "rad", doc: "Joint 2." },
-            ColumnSpec { name: concat!($pose, "_q3"), kind: F64, unit: "rad", doc: "Joint 3." },
-            ColumnSpec { name: concat!($pose, "_q4"), kind: F64, unit: "rad", doc: "Joint 4." },
-            ColumnSpec { name: concat!($pose, "_q5"), kind: F64, unit: "rad", doc: "Joint 5." },
-            ColumnSpec { name: concat!($pose, "_q6"), kind: F64, unit: "rad", doc: "Joint 6." },
+            ColumnSpec {
+                name: concat!($pose, "_q1"),
+                kind: F64,
+                unit: "rad",
+                doc: concat!("Joint 1 at the ", $pose, " pose (NaN when infeasible)."),
+            },
+            ColumnSpec {
+                name: concat!($pose, "_q2"),
+                kind: F64,
+                unit: "rad",
+                doc: "Joint 2.",
+            },
+            ColumnSpec {
+                name: concat!($pose, "_q3"),
+                kind: F64,
+                unit: "rad",
+                doc: "Joint 3.",
+            },
+            ColumnSpec {
+                name: concat!($pose, "_q4"),
+                kind: F64,
+                unit: "rad",
+                doc: "Joint 4.",
+            },
+            ColumnSpec {
+                name: concat!($pose, "_q5"),
+                kind: F64,
+                unit: "rad",
+                doc: "Joint 5.",
+            },
+            ColumnSpec {
+                name: concat!($pose, "_q6"),
+                kind: F64,
+                unit: "rad",
+                doc: "Joint 6.",
+            },
         ]
     };
 }
@@ -37,8 +70,12 @@ const HEAD: [ColumnSpec; 7] = [
     ColumnSpec { name: "feasible", kind: Bool, unit: "", doc: "True when approach, grasp and lift are all reachable on one IK branch without collision." },
     ColumnSpec { name: "reason", kind: Utf8, unit: "", doc: "Why not, when infeasible (e.g. `grasp: unreachable`, `lift: collision forearm-table`); empty when feasible." },
 ];
-const BRANCH: [ColumnSpec; 1] =
-    [ColumnSpec { name: "branch", kind: U32, unit: "", doc: "The IK branch used at all three poses (shoulder, elbow, wrist bits); 0 when infeasible." }];
+const BRANCH: [ColumnSpec; 1] = [ColumnSpec {
+    name: "branch",
+    kind: U32,
+    unit: "",
+    doc: "The IK branch used at all three poses (shoulder, elbow, wrist bits); 0 when infeasible.",
+}];
 const APPROACH: [ColumnSpec; 6] = joints!("approach");
 const GRASP: [ColumnSpec; 6] = joints!("grasp");
 const LIFT: [ColumnSpec; 6] = joints!("lift");
@@ -64,7 +101,11 @@ const fn concat_specs() -> [ColumnSpec; 26] {
 const COLUMNS: [ColumnSpec; 26] = concat_specs();
 
 /// The schema of `reach.parquet`.
-pub const REACH: Schema = Schema { name: "reach", version: 1, columns: &COLUMNS };
+pub const REACH: Schema = Schema {
+    name: "reach",
+    version: 1,
+    columns: &COLUMNS,
+};
 
 /// One row of reach results.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,12 +135,18 @@ pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
         Column::F64(rows.iter().map(|r| r.yaw).collect()),
         Column::U32(rows.iter().map(|r| r.grasp.0).collect()),
         Column::Bool(rows.iter().map(|r| r.reason.is_none()).collect()),
-        Column::Utf8(rows.iter().map(|r| r.reason.clone().unwrap_or_default()).collect()),
+        Column::Utf8(
+            rows.iter()
+                .map(|r| r.reason.clone().unwrap_or_default())
+                .collect(),
+        ),
         Column::U32(rows.iter().map(|r| r.branch).collect()),
     ];
     for pose in 0..3 {
         for j in 0..6 {
-            cols.push(Column::F64(rows.iter().map(|r| r.joints[pose][j]).collect()));
+            cols.push(Column::F64(
+                rows.iter().map(|r| r.joints[pose][j]).collect(),
+            ));
         }
     }
     Table::new(&REACH, cols)
@@ -116,7 +163,12 @@ pub fn read_reach(
 ) -> Result<(Vec<ReachRow>, Provenance), ArtifactError> {
     let outcome: Vec<&str> = COLUMNS[..8].iter().map(|c| c.name).collect();
     let (t, prov) = read_artifact_columns(path, &REACH, (!with_joints).then_some(&outcome[..]))?;
-    let (ps, ss, ys, gs) = (t.u32("placement_id")?, t.u32("sample")?, t.f64("yaw")?, t.u32("grasp_id")?);
+    let (ps, ss, ys, gs) = (
+        t.u32("placement_id")?,
+        t.u32("sample")?,
+        t.f64("yaw")?,
+        t.u32("grasp_id")?,
+    );
     let (fs, rs, bs) = (t.bool("feasible")?, t.utf8("reason")?, t.u32("branch")?);
     let mut q: Vec<&[f64]> = Vec::with_capacity(18);
     if with_joints {
@@ -127,10 +179,18 @@ pub fn read_reach(
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         if ps[r] as usize >= placement_count {
-            return Err(t.row_error(r, "placement_id", format!("{} but there are {placement_count} placements", ps[r])));
+            return Err(t.row_error(
+                r,
+                "placement_id",
+                format!("{} but there are {placement_count} placements", ps[r]),
+            ));
         }
         if gs[r] as usize >= grasp_count {
-            return Err(t.row_error(r, "grasp_id", format!("{} but there are {grasp_count} grasps", gs[r])));
+            return Err(t.row_error(
+                r,
+                "grasp_id",
+                format!("{} but there are {grasp_count} grasps", gs[r]),
+            ));
         }
         let mut joints = [[f64::NAN; 6]; 3];
         for (i, col) in q.iter().enumerate() {
@@ -140,7 +200,11 @@ pub fn read_reach(
             return Err(t.row_error(r, "grasp_q1", "a feasible row has non-finite joints"));
         }
         if fs[r] != rs[r].is_empty() {
-            return Err(t.row_error(r, "reason", "must be empty exactly when the row is feasible"));
+            return Err(t.row_error(
+                r,
+                "reason",
+                "must be empty exactly when the row is feasible",
+            ));
         }
         out.push(ReachRow {
             placement: PlacementId(ps[r]),

@@ -1,7 +1,9 @@
 //! `trials.parquet` (the experiment stage, in `data/results/`): one row per planning trial of the
 //! paper's study, for every object, support set and k that was run.
 
-use super::{read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table};
+use super::{
+    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+};
 use std::path::Path;
 
 /// The schema of `trials.parquet`.
@@ -103,7 +105,8 @@ pub struct TrialRow {
 
 /// The trials table, rows in the given order.
 pub fn trials_table(rows: &[TrialRow]) -> Table {
-    let text = |f: fn(&TrialRow) -> &str| Column::Utf8(rows.iter().map(|r| f(r).to_string()).collect());
+    let text =
+        |f: fn(&TrialRow) -> &str| Column::Utf8(rows.iter().map(|r| f(r).to_string()).collect());
     let u = |f: fn(&TrialRow) -> u32| Column::U32(rows.iter().map(f).collect());
     let x = |f: fn(&TrialRow) -> f64| Column::F64(rows.iter().map(f).collect());
     let b = |f: fn(&TrialRow) -> bool| Column::Bool(rows.iter().map(f).collect());
@@ -123,7 +126,11 @@ pub fn trials_table(rows: &[TrialRow]) -> Table {
             u(|r| r.goal.0),
             x(|r| r.goal.1),
             b(|r| r.found),
-            Column::I32(rows.iter().map(|r| r.regrasps.map_or(-1, |n| n as i32)).collect()),
+            Column::I32(
+                rows.iter()
+                    .map(|r| r.regrasps.map_or(-1, |n| n as i32))
+                    .collect(),
+            ),
             text(|r| &r.reason),
             text(|r| &r.detail),
             x(|r| r.latency_us),
@@ -141,13 +148,33 @@ pub fn trials_table(rows: &[TrialRow]) -> Table {
 /// Reads `trials.parquet`; a row whose `found` disagrees with its `regrasps` is refused.
 pub fn read_trials(path: &Path) -> Result<(Vec<TrialRow>, Provenance), ArtifactError> {
     let (t, prov) = read_artifact(path, &TRIALS)?;
-    let (object, supports, reason, detail, check_error) =
-        (t.utf8("object")?, t.utf8("supports")?, t.utf8("reason")?, t.utf8("detail")?, t.utf8("check_error")?);
-    let (k, gi, gj, trial, sp, gp) =
-        (t.u32("k")?, t.u32("grid_i")?, t.u32("grid_j")?, t.u32("trial")?, t.u32("start_placement")?, t.u32("goal_placement")?);
-    let (x, y, sy, gy) = (t.f64("x")?, t.f64("y")?, t.f64("start_yaw")?, t.f64("goal_yaw")?);
+    let (object, supports, reason, detail, check_error) = (
+        t.utf8("object")?,
+        t.utf8("supports")?,
+        t.utf8("reason")?,
+        t.utf8("detail")?,
+        t.utf8("check_error")?,
+    );
+    let (k, gi, gj, trial, sp, gp) = (
+        t.u32("k")?,
+        t.u32("grid_i")?,
+        t.u32("grid_j")?,
+        t.u32("trial")?,
+        t.u32("start_placement")?,
+        t.u32("goal_placement")?,
+    );
+    let (x, y, sy, gy) = (
+        t.f64("x")?,
+        t.f64("y")?,
+        t.f64("start_yaw")?,
+        t.f64("goal_yaw")?,
+    );
     let (lat, load, search) = (t.f64("latency_us")?, t.f64("load_us")?, t.f64("search_us")?);
-    let (lazy, re, steps) = (t.u32("lazy_checks")?, t.u32("re_searches")?, t.u32("steps")?);
+    let (lazy, re, steps) = (
+        t.u32("lazy_checks")?,
+        t.u32("re_searches")?,
+        t.u32("steps")?,
+    );
     let (found, regrasps, ok) = (t.bool("found")?, t.i32("regrasps")?, t.bool("checked_ok")?);
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
@@ -199,8 +226,16 @@ mod tests {
             goal: (0, 1.25),
             found,
             regrasps: found.then_some(1),
-            reason: if found { String::new() } else { "goal_unreachable".into() },
-            detail: if found { String::new() } else { "goal unreachable: none of ...".into() },
+            reason: if found {
+                String::new()
+            } else {
+                "goal_unreachable".into()
+            },
+            detail: if found {
+                String::new()
+            } else {
+                "goal unreachable: none of ...".into()
+            },
             latency_us: 812.5,
             load_us: 0.0,
             search_us: 33.0,

@@ -8,8 +8,8 @@ use arrow_schema::{DataType, Field};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
-use parquet::file::properties::WriterProperties;
 use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -254,7 +254,12 @@ impl Table {
     ///
     /// A mismatch is a programming error in a stage, so it panics with the details.
     pub fn new(schema: &Schema, columns: Vec<Column>) -> Table {
-        assert_eq!(columns.len(), schema.columns.len(), "{}: column count", schema.name);
+        assert_eq!(
+            columns.len(),
+            schema.columns.len(),
+            "{}: column count",
+            schema.name
+        );
         let n = columns.first().map_or(0, Column::len);
         let columns = schema
             .columns
@@ -266,7 +271,10 @@ impl Table {
                 (spec.name, c)
             })
             .collect();
-        Table { path: PathBuf::new(), columns }
+        Table {
+            path: PathBuf::new(),
+            columns,
+        }
     }
 
     /// Number of rows.
@@ -275,15 +283,23 @@ impl Table {
     }
 
     fn get(&self, name: &str) -> Result<&Column, ArtifactError> {
-        self.columns.iter().find(|(n, _)| *n == name).map(|(_, c)| c).ok_or_else(|| ArtifactError::Column {
-            path: self.path.clone(),
-            column: name.to_string(),
-            problem: "missing".into(),
-        })
+        self.columns
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, c)| c)
+            .ok_or_else(|| ArtifactError::Column {
+                path: self.path.clone(),
+                column: name.to_string(),
+                problem: "missing".into(),
+            })
     }
 
     fn wrong(&self, name: &str, want: &str) -> ArtifactError {
-        ArtifactError::Column { path: self.path.clone(), column: name.into(), problem: format!("expected {want}") }
+        ArtifactError::Column {
+            path: self.path.clone(),
+            column: name.into(),
+            problem: format!("expected {want}"),
+        }
     }
 
     /// The u32 column `name`.
@@ -328,29 +344,65 @@ impl Table {
 
     /// An error about `row` of column `column`, naming this table's file.
     pub fn row_error(&self, row: usize, column: &str, problem: impl Into<String>) -> ArtifactError {
-        ArtifactError::Row { path: self.path.clone(), row, column: column.into(), problem: problem.into() }
+        ArtifactError::Row {
+            path: self.path.clone(),
+            row,
+            column: column.into(),
+            problem: problem.into(),
+        }
     }
 }
 
 /// Writes `table` with `provenance` to `path` atomically: a temporary file in the same folder,
 /// then a rename, so a reader never sees a half-written file and a failure loses nothing.
-pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &Provenance) -> Result<(), ArtifactError> {
-    let io = |source| ArtifactError::Io { path: path.to_path_buf(), source };
-    let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet { path: path.to_path_buf(), message: e.to_string() };
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+pub fn write_artifact(
+    path: &Path,
+    schema: &Schema,
+    table: &Table,
+    provenance: &Provenance,
+) -> Result<(), ArtifactError> {
+    let io = |source| ArtifactError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(io)?;
-    let fields: Vec<Field> = schema.columns.iter().map(|c| Field::new(c.name, c.kind.data_type(), false)).collect();
+    let fields: Vec<Field> = schema
+        .columns
+        .iter()
+        .map(|c| Field::new(c.name, c.kind.data_type(), false))
+        .collect();
     let arrow_schema = Arc::new(arrow_schema::Schema::new(fields));
     let arrays: Vec<ArrayRef> = table.columns.iter().map(|(_, c)| c.to_arrow()).collect();
     let batch = RecordBatch::try_new(arrow_schema.clone(), arrays).map_err(|e| pq(&e))?;
-    let props = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
+    let props = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .build();
     let tmp = temp_file_for(path).map_err(io)?;
-    let mut writer = ArrowWriter::try_new(tmp.as_file().try_clone().map_err(io)?, arrow_schema, Some(props))
-        .map_err(|e| pq(&e))?;
-    writer.append_key_value_metadata(KeyValue::new(PROVENANCE_KEY.to_string(), provenance.to_json()));
+    let mut writer = ArrowWriter::try_new(
+        tmp.as_file().try_clone().map_err(io)?,
+        arrow_schema,
+        Some(props),
+    )
+    .map_err(|e| pq(&e))?;
+    writer.append_key_value_metadata(KeyValue::new(
+        PROVENANCE_KEY.to_string(),
+        provenance.to_json(),
+    ));
     // Per-column checksums of the data, verified by every reader (Parquet's own page CRCs are
     // verified by the parquet crate's `crc` feature but never written by its writer).
-    let sums: std::collections::BTreeMap<&str, String> = table.columns.iter().map(|(n, c)| (*n, c.checksum())).collect();
+    let sums: std::collections::BTreeMap<&str, String> = table
+        .columns
+        .iter()
+        .map(|(n, c)| (*n, c.checksum()))
+        .collect();
     writer.append_key_value_metadata(KeyValue::new(
         CHECKSUMS_KEY.to_string(),
         serde_json::to_string(&sums).expect("plain data"),
@@ -365,7 +417,12 @@ pub fn write_artifact(path: &Path, schema: &Schema, table: &Table, provenance: &
 /// The prefix of the temporary file names the atomic writers use for `path`:
 /// `.<file name>.tmp` (followed by six random characters), in the destination folder.
 pub fn temp_prefix(path: &Path) -> String {
-    format!(".{}.tmp", path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
+    format!(
+        ".{}.tmp",
+        path.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    )
 }
 
 /// Creates the temporary file of an atomic write of `path`: in the same folder, named
@@ -373,7 +430,10 @@ pub fn temp_prefix(path: &Path) -> String {
 /// leave every artifact unreadable to the cell's other users).
 pub fn temp_file_for(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
     use std::os::unix::fs::PermissionsExt;
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     tempfile::Builder::new()
         .prefix(&temp_prefix(path))
         .rand_bytes(6)
@@ -388,20 +448,35 @@ pub fn temp_file_for(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
 pub fn remove_stale_temps(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ArtifactError> {
     let mut removed = Vec::new();
     for path in paths {
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         let prefix = temp_prefix(path);
         let entries = match std::fs::read_dir(dir) {
             Ok(e) => e,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
-            Err(source) => return Err(ArtifactError::Io { path: dir.to_path_buf(), source }),
+            Err(source) => {
+                return Err(ArtifactError::Io {
+                    path: dir.to_path_buf(),
+                    source,
+                })
+            }
         };
         for entry in entries {
-            let entry = entry.map_err(|source| ArtifactError::Io { path: dir.to_path_buf(), source })?;
+            let entry = entry.map_err(|source| ArtifactError::Io {
+                path: dir.to_path_buf(),
+                source,
+            })?;
             let name = entry.file_name();
-            let is_temp = name.to_str().is_some_and(|n| n.starts_with(&prefix) && n.len() > prefix.len());
+            let is_temp = name
+                .to_str()
+                .is_some_and(|n| n.starts_with(&prefix) && n.len() > prefix.len());
             if is_temp && entry.file_type().is_ok_and(|t| t.is_file()) {
-                std::fs::remove_file(entry.path())
-                    .map_err(|source| ArtifactError::Io { path: entry.path(), source })?;
+                std::fs::remove_file(entry.path()).map_err(|source| ArtifactError::Io {
+                    path: entry.path(),
+                    source,
+                })?;
                 removed.push(entry.path());
             }
         }
@@ -435,13 +510,21 @@ pub fn read_artifact_columns(
         }));
     });
     let was = IN_PARQUET_READ.with(|q| q.replace(true));
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_columns(path, schema, only)));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        read_columns(path, schema, only)
+    }));
     IN_PARQUET_READ.with(|q| q.set(was));
     result.unwrap_or_else(|p| {
-        let what = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned());
+        let what = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned());
         Err(ArtifactError::Parquet {
             path: path.to_path_buf(),
-            message: format!("the file is damaged (the Parquet reader failed: {})", what.unwrap_or_default()),
+            message: format!(
+                "the file is damaged (the Parquet reader failed: {})",
+                what.unwrap_or_default()
+            ),
         })
     })
 }
@@ -452,26 +535,53 @@ thread_local! {
     static IN_PARQUET_READ: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
-fn read_columns(path: &Path, schema: &Schema, only: Option<&[&str]>) -> Result<(Table, Provenance), ArtifactError> {
-    let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet { path: path.to_path_buf(), message: e.to_string() };
-    let file = std::fs::File::open(path).map_err(|source| ArtifactError::Io { path: path.to_path_buf(), source })?;
+fn read_columns(
+    path: &Path,
+    schema: &Schema,
+    only: Option<&[&str]>,
+) -> Result<(Table, Provenance), ArtifactError> {
+    let pq = |e: &dyn std::fmt::Display| ArtifactError::Parquet {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let file = std::fs::File::open(path).map_err(|source| ArtifactError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| pq(&e))?;
-    let stale = |problem: String| ArtifactError::Stale { path: path.to_path_buf(), stage: schema.name.into(), problem };
+    let stale = |problem: String| ArtifactError::Stale {
+        path: path.to_path_buf(),
+        stage: schema.name.into(),
+        problem,
+    };
     let json = builder
         .metadata()
         .file_metadata()
         .key_value_metadata()
-        .and_then(|kv| kv.iter().find(|k| k.key == PROVENANCE_KEY).and_then(|k| k.value.clone()))
+        .and_then(|kv| {
+            kv.iter()
+                .find(|k| k.key == PROVENANCE_KEY)
+                .and_then(|k| k.value.clone())
+        })
         .ok_or_else(|| stale("it records no provenance".into()))?;
-    let provenance: Provenance =
-        serde_json::from_str(&json).map_err(|e| stale(format!("its provenance is unreadable ({e})")))?;
+    let provenance: Provenance = serde_json::from_str(&json)
+        .map_err(|e| stale(format!("its provenance is unreadable ({e})")))?;
     let sums: std::collections::BTreeMap<String, String> = builder
         .metadata()
         .file_metadata()
         .key_value_metadata()
-        .and_then(|kv| kv.iter().find(|k| k.key == CHECKSUMS_KEY).and_then(|k| k.value.clone()))
-        .ok_or_else(|| stale("it records no column checksums (written before they were recorded)".into()))
-        .and_then(|j| serde_json::from_str(&j).map_err(|e| stale(format!("its column checksums are unreadable ({e})"))))?;
+        .and_then(|kv| {
+            kv.iter()
+                .find(|k| k.key == CHECKSUMS_KEY)
+                .and_then(|k| k.value.clone())
+        })
+        .ok_or_else(|| {
+            stale("it records no column checksums (written before they were recorded)".into())
+        })
+        .and_then(|j| {
+            serde_json::from_str(&j)
+                .map_err(|e| stale(format!("its column checksums are unreadable ({e})")))
+        })?;
     if provenance.schema != schema.name || provenance.schema_version != schema.version {
         return Err(stale(format!(
             "it is a `{}` artifact of schema version {}, expected `{}` version {}",
@@ -498,19 +608,31 @@ fn read_columns(path: &Path, schema: &Schema, only: Option<&[&str]>) -> Result<(
     }
     let mut columns = Vec::with_capacity(schema.columns.len());
     for spec in schema.columns.iter().filter(|c| wanted(c.name)) {
-        let col_err = |problem: String| ArtifactError::Column { path: path.to_path_buf(), column: spec.name.into(), problem };
+        let col_err = |problem: String| ArtifactError::Column {
+            path: path.to_path_buf(),
+            column: spec.name.into(),
+            problem,
+        };
         let mut data = empty(spec.kind);
         for batch in &batches {
-            let array = batch.column_by_name(spec.name).ok_or_else(|| col_err("missing".into()))?;
+            let array = batch
+                .column_by_name(spec.name)
+                .ok_or_else(|| col_err("missing".into()))?;
             if array.data_type() != &spec.kind.data_type() {
-                return Err(col_err(format!("type {} instead of {}", array.data_type(), spec.kind.name())));
+                return Err(col_err(format!(
+                    "type {} instead of {}",
+                    array.data_type(),
+                    spec.kind.name()
+                )));
             }
             if array.null_count() > 0 {
                 return Err(col_err(format!("{} null value(s)", array.null_count())));
             }
             append(&mut data, array.as_ref());
         }
-        let recorded = sums.get(spec.name).ok_or_else(|| stale(format!("it records no checksum for column `{}`", spec.name)))?;
+        let recorded = sums
+            .get(spec.name)
+            .ok_or_else(|| stale(format!("it records no checksum for column `{}`", spec.name)))?;
         let found = data.checksum();
         if &found != recorded {
             return Err(ArtifactError::Corrupt {
@@ -523,7 +645,13 @@ fn read_columns(path: &Path, schema: &Schema, only: Option<&[&str]>) -> Result<(
         }
         columns.push((spec.name, data));
     }
-    Ok((Table { path: path.to_path_buf(), columns }, provenance))
+    Ok((
+        Table {
+            path: path.to_path_buf(),
+            columns,
+        },
+        provenance,
+    ))
 }
 
 fn empty(kind: ColumnKind) -> Column {
@@ -539,11 +667,36 @@ fn empty(kind: ColumnKind) -> Column {
 fn append(data: &mut Column, array: &dyn Array) {
     let any = array.as_any();
     match data {
-        Column::U32(v) => v.extend(any.downcast_ref::<UInt32Array>().expect("type checked").values().iter()),
-        Column::I32(v) => v.extend(any.downcast_ref::<Int32Array>().expect("type checked").values().iter()),
-        Column::F64(v) => v.extend(any.downcast_ref::<Float64Array>().expect("type checked").values().iter()),
-        Column::Bool(v) => v.extend(any.downcast_ref::<BooleanArray>().expect("type checked").iter().map(|b| b.unwrap_or(false))),
-        Column::Utf8(v) => v.extend(any.downcast_ref::<StringArray>().expect("type checked").iter().map(|s| s.unwrap_or("").to_string())),
+        Column::U32(v) => v.extend(
+            any.downcast_ref::<UInt32Array>()
+                .expect("type checked")
+                .values()
+                .iter(),
+        ),
+        Column::I32(v) => v.extend(
+            any.downcast_ref::<Int32Array>()
+                .expect("type checked")
+                .values()
+                .iter(),
+        ),
+        Column::F64(v) => v.extend(
+            any.downcast_ref::<Float64Array>()
+                .expect("type checked")
+                .values()
+                .iter(),
+        ),
+        Column::Bool(v) => v.extend(
+            any.downcast_ref::<BooleanArray>()
+                .expect("type checked")
+                .iter()
+                .map(|b| b.unwrap_or(false)),
+        ),
+        Column::Utf8(v) => v.extend(
+            any.downcast_ref::<StringArray>()
+                .expect("type checked")
+                .iter()
+                .map(|s| s.unwrap_or("").to_string()),
+        ),
     }
 }
 
@@ -556,10 +709,30 @@ mod tests {
         name: "demo",
         version: 3,
         columns: &[
-            ColumnSpec { name: "id", kind: ColumnKind::U32, unit: "", doc: "id" },
-            ColumnSpec { name: "x", kind: ColumnKind::F64, unit: "m", doc: "x" },
-            ColumnSpec { name: "ok", kind: ColumnKind::Bool, unit: "", doc: "ok" },
-            ColumnSpec { name: "why", kind: ColumnKind::Utf8, unit: "", doc: "why" },
+            ColumnSpec {
+                name: "id",
+                kind: ColumnKind::U32,
+                unit: "",
+                doc: "id",
+            },
+            ColumnSpec {
+                name: "x",
+                kind: ColumnKind::F64,
+                unit: "m",
+                doc: "x",
+            },
+            ColumnSpec {
+                name: "ok",
+                kind: ColumnKind::Bool,
+                unit: "",
+                doc: "ok",
+            },
+            ColumnSpec {
+                name: "why",
+                kind: ColumnKind::Utf8,
+                unit: "",
+                doc: "why",
+            },
         ],
     };
 
@@ -596,7 +769,11 @@ mod tests {
         assert_eq!(back.columns, table().columns);
         assert_eq!(prov, provenance());
         write_artifact(&path, &SCHEMA, &table(), &provenance()).unwrap();
-        assert_eq!(first, std::fs::read(&path).unwrap(), "same table, same bytes");
+        assert_eq!(
+            first,
+            std::fs::read(&path).unwrap(),
+            "same table, same bytes"
+        );
     }
 
     #[test]
@@ -607,7 +784,10 @@ mod tests {
         old.schema_version = 2;
         write_artifact(&path, &SCHEMA, &table(), &old).unwrap();
         let err = read_artifact(&path, &SCHEMA).unwrap_err().to_string();
-        assert!(err.contains("demo.parquet") && err.contains("version 2"), "{err}");
+        assert!(
+            err.contains("demo.parquet") && err.contains("version 2"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -616,16 +796,36 @@ mod tests {
             name: "demo",
             version: 3,
             columns: &[
-                ColumnSpec { name: "id", kind: ColumnKind::U32, unit: "", doc: "id" },
-                ColumnSpec { name: "x", kind: ColumnKind::F64, unit: "m", doc: "x" },
+                ColumnSpec {
+                    name: "id",
+                    kind: ColumnKind::U32,
+                    unit: "",
+                    doc: "id",
+                },
+                ColumnSpec {
+                    name: "x",
+                    kind: ColumnKind::F64,
+                    unit: "m",
+                    doc: "x",
+                },
             ],
         };
         const MORE: Schema = Schema {
             name: "demo",
             version: 3,
             columns: &[
-                ColumnSpec { name: "id", kind: ColumnKind::U32, unit: "", doc: "id" },
-                ColumnSpec { name: "yaw", kind: ColumnKind::F64, unit: "rad", doc: "yaw" },
+                ColumnSpec {
+                    name: "id",
+                    kind: ColumnKind::U32,
+                    unit: "",
+                    doc: "id",
+                },
+                ColumnSpec {
+                    name: "yaw",
+                    kind: ColumnKind::F64,
+                    unit: "rad",
+                    doc: "yaw",
+                },
             ],
         };
         let dir = tempfile::tempdir().unwrap();
@@ -664,8 +864,17 @@ mod tests {
         assert!(!stale.exists() && other.exists() && user.exists() && path.exists());
         // The writer's own temporary files match the pattern the cleanup removes.
         let tmp = temp_file_for(&path).unwrap();
-        let name = tmp.path().file_name().unwrap().to_str().unwrap().to_string();
-        assert!(name.starts_with(".demo.parquet.tmp") && name.len() == ".demo.parquet.tmp".len() + 6, "{name}");
+        let name = tmp
+            .path()
+            .file_name()
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_string();
+        assert!(
+            name.starts_with(".demo.parquet.tmp") && name.len() == ".demo.parquet.tmp".len() + 6,
+            "{name}"
+        );
     }
 
     #[test]
@@ -685,7 +894,8 @@ mod tests {
         write_artifact(&path, &SCHEMA, &t, &provenance()).unwrap();
         let good = std::fs::read(&path).unwrap();
         // The column chunks lie between the leading "PAR1" and the footer.
-        let footer = u32::from_le_bytes(good[good.len() - 8..good.len() - 4].try_into().unwrap()) as usize;
+        let footer =
+            u32::from_le_bytes(good[good.len() - 8..good.len() - 4].try_into().unwrap()) as usize;
         let data_end = good.len() - 8 - footer;
         let (mut corrupt, mut other_error, mut same) = (0, 0, 0);
         for at in (4..data_end).step_by(5) {
@@ -695,11 +905,17 @@ mod tests {
             match read_artifact(&path, &SCHEMA) {
                 Ok((back, _)) => {
                     // Only bytes that carry no value (page statistics) may change unnoticed.
-                    assert_eq!(back.columns, t.columns, "byte {at} flipped: read as other values");
+                    assert_eq!(
+                        back.columns, t.columns,
+                        "byte {at} flipped: read as other values"
+                    );
                     same += 1;
                 }
                 Err(e) => {
-                    assert!(e.to_string().starts_with(&path.display().to_string()), "{e}");
+                    assert!(
+                        e.to_string().starts_with(&path.display().to_string()),
+                        "{e}"
+                    );
                     if matches!(e, ArtifactError::Corrupt { .. }) {
                         corrupt += 1;
                     } else {
@@ -709,7 +925,10 @@ mod tests {
             }
         }
         // Many flips decode to other values: the checksums catch them (without them, silent).
-        assert!(corrupt > 20, "corrupt {corrupt}, other errors {other_error}, unchanged {same}");
+        assert!(
+            corrupt > 20,
+            "corrupt {corrupt}, other errors {other_error}, unchanged {same}"
+        );
         std::fs::write(&path, &good).unwrap();
         assert!(read_artifact(&path, &SCHEMA).is_ok());
     }

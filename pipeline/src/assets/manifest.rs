@@ -122,14 +122,19 @@ struct RawEntry {
 
 /// True for a name of `[a-z0-9_-]+`.
 fn valid_name(name: &str) -> bool {
-    !name.is_empty() && name.bytes().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'_' || c == b'-')
+    !name.is_empty()
+        && name
+            .bytes()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'_' || c == b'-')
 }
 
 impl Manifest {
     /// Reads and validates the manifest at `path`; mesh paths resolve against its folder.
     pub fn from_file(path: &Path) -> Result<Manifest, ManifestError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| ManifestError::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| ManifestError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Manifest::parse(path, &text)
     }
 
@@ -139,15 +144,24 @@ impl Manifest {
     /// non-empty mesh path, ending in `.stl` when the entry has a shape (the generator writes STL);
     /// every shape dimension positive, finite and consistent. The first failure is returned.
     pub fn parse(path: &Path, text: &str) -> Result<Manifest, ManifestError> {
-        let parse_err = |message: String| ManifestError::Parse { path: path.to_path_buf(), message };
-        let mut top: toml::Table =
-            toml::from_str(text).map_err(|e| parse_err(e.to_string().trim_end().replace('\n', " | ")))?;
+        let parse_err = |message: String| ManifestError::Parse {
+            path: path.to_path_buf(),
+            message,
+        };
+        let mut top: toml::Table = toml::from_str(text)
+            .map_err(|e| parse_err(e.to_string().trim_end().replace('\n', " | ")))?;
         if let Some(key) = top.keys().find(|k| *k != "object") {
-            return Err(parse_err(format!("unknown top-level key `{key}` (only [[object]] entries are allowed)")));
+            return Err(parse_err(format!(
+                "unknown top-level key `{key}` (only [[object]] entries are allowed)"
+            )));
         }
         let list = match top.remove("object") {
             Some(toml::Value::Array(list)) if !list.is_empty() => list,
-            Some(_) => return Err(parse_err("`object` must be a non-empty list of [[object]] tables".into())),
+            Some(_) => {
+                return Err(parse_err(
+                    "`object` must be a non-empty list of [[object]] tables".into(),
+                ))
+            }
             None => return Err(parse_err("no [[object]] entries".into())),
         };
         let dir = path.parent().unwrap_or(Path::new(""));
@@ -167,7 +181,10 @@ impl Manifest {
             }
             objects.push(entry);
         }
-        Ok(Manifest { path: path.to_path_buf(), objects })
+        Ok(Manifest {
+            path: path.to_path_buf(),
+            objects,
+        })
     }
 
     /// The entries, in manifest order.
@@ -187,8 +204,17 @@ impl Manifest {
 }
 
 /// Parses and checks entry `index`.
-fn parse_entry(path: &Path, dir: &Path, index: usize, value: toml::Value) -> Result<ObjectEntry, ManifestError> {
-    let guessed = value.get("name").and_then(|n| n.as_str()).unwrap_or("").to_string();
+fn parse_entry(
+    path: &Path,
+    dir: &Path,
+    index: usize,
+    value: toml::Value,
+) -> Result<ObjectEntry, ManifestError> {
+    let guessed = value
+        .get("name")
+        .and_then(|n| n.as_str())
+        .unwrap_or("")
+        .to_string();
     let entry_err = |name: &str, message: String| ManifestError::Entry {
         path: path.to_path_buf(),
         index,
@@ -198,7 +224,9 @@ fn parse_entry(path: &Path, dir: &Path, index: usize, value: toml::Value) -> Res
     let toml::Value::Table(table) = value else {
         return Err(entry_err("", "an [[object]] entry must be a table".into()));
     };
-    let raw: RawEntry = table.try_into().map_err(|e| entry_err(&guessed, e.to_string().trim_end().to_string()))?;
+    let raw: RawEntry = table
+        .try_into()
+        .map_err(|e| entry_err(&guessed, e.to_string().trim_end().to_string()))?;
     let field_err = |field: &str, value: String, reason: String| ManifestError::Field {
         path: path.to_path_buf(),
         index,
@@ -212,35 +240,63 @@ fn parse_entry(path: &Path, dir: &Path, index: usize, value: toml::Value) -> Res
         return Err(field_err("name", format!("{:?}", raw.name), reason));
     }
     let Some(unit) = Unit::from_name(&raw.unit) else {
-        return Err(field_err("unit", format!("{:?}", raw.unit), "must be \"mm\", \"cm\", \"in\" or \"m\"".into()));
+        return Err(field_err(
+            "unit",
+            format!("{:?}", raw.unit),
+            "must be \"mm\", \"cm\", \"in\" or \"m\"".into(),
+        ));
     };
     if let Some(d) = raw.density {
         if !(d >= DENSITY_RANGE.0 && d <= DENSITY_RANGE.1) {
-            let reason = format!("must be a density in kg/m^3 from {} to {}", DENSITY_RANGE.0, DENSITY_RANGE.1);
+            let reason = format!(
+                "must be a density in kg/m^3 from {} to {}",
+                DENSITY_RANGE.0, DENSITY_RANGE.1
+            );
             return Err(field_err("density", d.to_string(), reason));
         }
     }
     if raw.mesh.trim().is_empty() {
-        return Err(field_err("mesh", format!("{:?}", raw.mesh), "must be a file path".into()));
+        return Err(field_err(
+            "mesh",
+            format!("{:?}", raw.mesh),
+            "must be a file path".into(),
+        ));
     }
     let shape = match raw.shape {
         None => None,
         Some(table) => {
-            let shape: Shape = table
-                .try_into()
-                .map_err(|e| entry_err(&raw.name, format!("[object.shape]: {}", e.to_string().trim_end())))?;
+            let shape: Shape = table.try_into().map_err(|e| {
+                entry_err(
+                    &raw.name,
+                    format!("[object.shape]: {}", e.to_string().trim_end()),
+                )
+            })?;
             shape.check().map_err(|e| match e {
-                ShapeError::Invalid { field, value, reason } => field_err(&format!("shape.{field}"), value, reason),
+                ShapeError::Invalid {
+                    field,
+                    value,
+                    reason,
+                } => field_err(&format!("shape.{field}"), value, reason),
                 other => field_err("shape", "{..}".into(), other.to_string()),
             })?;
             Some(shape)
         }
     };
     let mesh = PathBuf::from(&raw.mesh);
-    let is_stl = mesh.extension().is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+    let is_stl = mesh
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
     if shape.is_some() && !is_stl {
         let reason = "must end in .stl: generated meshes are written as binary STL".into();
         return Err(field_err("mesh", format!("{:?}", raw.mesh), reason));
     }
-    Ok(ObjectEntry { index, name: raw.name.clone(), mesh_path: dir.join(&mesh), mesh, unit, shape, density: raw.density })
+    Ok(ObjectEntry {
+        index,
+        name: raw.name.clone(),
+        mesh_path: dir.join(&mesh),
+        mesh,
+        unit,
+        shape,
+        density: raw.density,
+    })
 }

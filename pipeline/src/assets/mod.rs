@@ -87,16 +87,27 @@ pub enum AssetError {
 
 /// The entries to generate: all that have a shape, or just the one named `only` (which must
 /// exist and have a shape).
-pub fn select<'a>(manifest: &'a Manifest, only: Option<&str>) -> Result<Vec<&'a ObjectEntry>, AssetError> {
+pub fn select<'a>(
+    manifest: &'a Manifest,
+    only: Option<&str>,
+) -> Result<Vec<&'a ObjectEntry>, AssetError> {
     match only {
-        None => Ok(manifest.objects().iter().filter(|o| o.shape.is_some()).collect()),
+        None => Ok(manifest
+            .objects()
+            .iter()
+            .filter(|o| o.shape.is_some())
+            .collect()),
         Some(name) => {
-            let entry = manifest.get(name).ok_or_else(|| AssetError::UnknownObject {
-                manifest: manifest.path().to_path_buf(),
-                name: name.to_string(),
-            })?;
+            let entry = manifest
+                .get(name)
+                .ok_or_else(|| AssetError::UnknownObject {
+                    manifest: manifest.path().to_path_buf(),
+                    name: name.to_string(),
+                })?;
             if entry.shape.is_none() {
-                return Err(AssetError::NoShape { name: name.to_string() });
+                return Err(AssetError::NoShape {
+                    name: name.to_string(),
+                });
             }
             Ok(vec![entry])
         }
@@ -111,14 +122,23 @@ pub fn generate(entry: &ObjectEntry) -> Result<Generated, AssetError> {
     let Some(shape) = &entry.shape else {
         return Err(AssetError::NoShape { name });
     };
-    let mesh = shape.build().map_err(|source| AssetError::Shape { name: name.clone(), source })?;
-    let checked = validate(mesh).map_err(|defect| AssetError::Invalid { name: name.clone(), defect })?;
+    let mesh = shape.build().map_err(|source| AssetError::Shape {
+        name: name.clone(),
+        source,
+    })?;
+    let checked = validate(mesh).map_err(|defect| AssetError::Invalid {
+        name: name.clone(),
+        defect,
+    })?;
     if checked.flipped {
         // The builders emit outward triangles; an inside-out result is a bug, not something to fix.
         return Err(AssetError::InsideOut { name });
     }
     let path = entry.mesh_path.clone();
-    let write_err = |source| AssetError::Write { path: path.clone(), source };
+    let write_err = |source| AssetError::Write {
+        path: path.clone(),
+        source,
+    };
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(write_err)?;
     }

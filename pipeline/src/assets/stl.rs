@@ -18,7 +18,11 @@ pub fn header(name: &str, unit: Unit) -> [u8; HEADER_LEN] {
     let text = format!("regrasp asset {name} (binary STL, {})", unit.name());
     let mut out = [b' '; HEADER_LEN];
     for (o, c) in out.iter_mut().zip(text.bytes()) {
-        *o = if c.is_ascii_graphic() || c == b' ' { c } else { b'?' };
+        *o = if c.is_ascii_graphic() || c == b' ' {
+            c
+        } else {
+            b'?'
+        };
     }
     out
 }
@@ -66,9 +70,12 @@ pub fn write_stl(path: &Path, mesh: &Mesh, unit: Unit, name: &str) -> io::Result
     if same {
         return Ok(false);
     }
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the mesh path has no file name"))?;
+    let file_name = path.file_name().ok_or_else(|| {
+        io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "the mesh path has no file name",
+        )
+    })?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
     tmp_name.push(".tmp");

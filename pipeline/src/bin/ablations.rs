@@ -14,10 +14,10 @@ use clap::Parser;
 use regrasp_pipeline::artifacts::results::{trials_table, TRIALS};
 use regrasp_pipeline::artifacts::{write_artifact, Provenance};
 use regrasp_pipeline::experiment::ablation::{report, run_ablations, variants, AblationOptions};
-use std::collections::BTreeMap;
 use regrasp_pipeline::experiment::plot;
 use regrasp_pipeline::experiment::trials::DEFAULT_SEED;
 use regrasp_query::cell::Cell;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -59,7 +59,10 @@ struct Args {
     #[arg(long, default_value = "ablations")]
     name: String,
     /// The report's title.
-    #[arg(long, default_value = "Ablations and harder cells: what makes a support matter")]
+    #[arg(
+        long,
+        default_value = "Ablations and harder cells: what makes a support matter"
+    )]
     title: String,
     /// Base seed of the tasks (the main study's by default).
     #[arg(long, default_value_t = DEFAULT_SEED)]
@@ -75,12 +78,17 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     let cell = Cell::from_file(&args.cell)?;
     let mut cells = Vec::new();
     for path in &args.cells {
-        let name = path.file_stem().map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned());
+        let name = path.file_stem().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
         cells.push((name, Cell::from_file(path)?));
     }
     let mut list = variants(&cell, args.k, &cells);
     if let Some(words) = &args.only {
-        list.retain(|v| v.factor == "baseline" || words.iter().any(|w| v.label().contains(w.as_str())));
+        list.retain(|v| {
+            v.factor == "baseline" || words.iter().any(|w| v.label().contains(w.as_str()))
+        });
     }
     let options = AblationOptions {
         manifest: args.manifest.clone(),
@@ -98,13 +106,19 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     for (i, r) in runs.iter().enumerate() {
         for (name, b) in &r.builds {
             if let Err(e) = b {
-                eprintln!("ablations: error: {}: {name} could not be built: {e}", r.variant.label());
+                eprintln!(
+                    "ablations: error: {}: {name} could not be built: {e}",
+                    r.variant.label()
+                );
                 code = 1;
             }
         }
         let failed = r.rows.iter().filter(|x| x.found && !x.checked_ok).count();
         if failed > 0 {
-            eprintln!("ablations: error: {}: {failed} found plans failed the independent checker", r.variant.label());
+            eprintln!(
+                "ablations: error: {}: {failed} found plans failed the independent checker",
+                r.variant.label()
+            );
             code = 1;
         }
         let params = BTreeMap::from([
@@ -113,32 +127,66 @@ fn run(args: &Args) -> anyhow::Result<u8> {
             ("seed".to_string(), args.seed.to_string()),
             ("k".to_string(), r.variant.k.to_string()),
             ("manifest".to_string(), args.manifest.display().to_string()),
-            ("cell".to_string(), r.variant.cell.path.display().to_string()),
+            (
+                "cell".to_string(),
+                r.variant.cell.path.display().to_string(),
+            ),
         ]);
         let objects: Vec<&str> = r.builds.iter().map(|(o, _)| o.as_str()).collect();
-        let provenance = Provenance { schema: TRIALS.name.into(), schema_version: TRIALS.version, object: objects.join(","), mesh_sha256: String::new(), params, upstream: BTreeMap::new() };
+        let provenance = Provenance {
+            schema: TRIALS.name.into(),
+            schema_version: TRIALS.version,
+            object: objects.join(","),
+            mesh_sha256: String::new(),
+            params,
+            upstream: BTreeMap::new(),
+        };
         let path = dir.join(format!("{i:02}_{}.{}", r.variant.slug(), "parquet"));
         write_artifact(&path, &TRIALS, &trials_table(&r.rows), &provenance)?;
         written.push(path);
     }
-    let objects: Vec<String> = runs.first().map(|r| r.builds.iter().map(|(o, _)| o.clone()).collect()).unwrap_or_default();
-    let command = std::env::args().map(|a| if a.contains(' ') { format!("'{a}'") } else { a }).collect::<Vec<_>>().join(" ");
-    let text = report::markdown(&args.title, &format!("{}_success", args.name), &runs, &objects, args.trials, args.seed, &command);
+    let objects: Vec<String> = runs
+        .first()
+        .map(|r| r.builds.iter().map(|(o, _)| o.clone()).collect())
+        .unwrap_or_default();
+    let command = std::env::args()
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let text = report::markdown(
+        &args.title,
+        &format!("{}_success", args.name),
+        &runs,
+        &objects,
+        args.trials,
+        args.seed,
+        &command,
+    );
     let png = plot::load_font(&args.font);
     if let Err(e) = &png {
         eprintln!("ablations: error: {e} (the SVG figure is written)");
         code = 1;
     }
     let stem = format!("{}_success", args.name);
-    written.extend(plot::write_figure(&args.out, &stem, &report::figure("Success per variant", &runs), png.is_ok())?);
+    written.extend(plot::write_figure(
+        &args.out,
+        &stem,
+        &report::figure("Success per variant", &runs),
+        png.is_ok(),
+    )?);
     let path = args.out.join(format!("{}.md", args.name));
-    regrasp_pipeline::render::write_atomic(&path, text.as_bytes()).with_context(|| path.display().to_string())?;
+    regrasp_pipeline::render::write_atomic(&path, text.as_bytes())
+        .with_context(|| path.display().to_string())?;
     written.push(path);
     regrasp_pipeline::stage::clean_stale_temps("ablations", &written)?;
     for f in &written {
         regrasp_pipeline::outln!("ablations: wrote {}", f.display());
     }
     let trials: usize = runs.iter().map(|r| r.rows.len()).sum();
-    regrasp_pipeline::outln!("ablations: {} variants, {trials} trials in {:.1} s", runs.len(), started.elapsed().as_secs_f64());
+    regrasp_pipeline::outln!(
+        "ablations: {} variants, {trials} trials in {:.1} s",
+        runs.len(),
+        started.elapsed().as_secs_f64()
+    );
     Ok(code)
 }

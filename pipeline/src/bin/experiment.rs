@@ -107,12 +107,17 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     };
     let bar = ProgressBar::new(0);
     bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} trials ({per_sec}, eta {eta})")
-            .context("progress bar template")?,
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} trials ({per_sec}, eta {eta})",
+        )
+        .context("progress bar template")?,
     );
     let study = run_study(options, &Bar(bar.clone())).context("the study")?;
     bar.finish_and_clear();
-    let command = std::env::args().map(|a| if a.contains(' ') { format!("'{a}'") } else { a }).collect::<Vec<_>>().join(" ");
+    let command = std::env::args()
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect::<Vec<_>>()
+        .join(" ");
     let written = write_outputs(&study, &args.out, &args.font, &command)?;
     // Temporary files an interrupted earlier run left beside these outputs.
     regrasp_pipeline::stage::clean_stale_temps("experiment", &written.files)?;
@@ -120,7 +125,11 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     for f in &written.files {
         regrasp_pipeline::outln!("experiment: wrote {}", f.display());
     }
-    let failed = study.rows.iter().filter(|r| r.found && !r.checked_ok).count();
+    let failed = study
+        .rows
+        .iter()
+        .filter(|r| r.found && !r.checked_ok)
+        .count();
     let found = study.rows.iter().filter(|r| r.found).count();
     regrasp_pipeline::outln!(
         "experiment: {} trials in {:.1} s ({:.1} s trials, {:.1} s build times) on {} threads; {found} plans checked, {failed} failed",
@@ -146,8 +155,14 @@ fn run(args: &Args) -> anyhow::Result<u8> {
 fn summary(study: &Study) {
     let t = tally(&study.rows);
     let k = study.options.k;
-    let rate = |o: &str, s: SupportSet, k: u32| t.get(&(o.to_string(), s.name(), k)).map_or("–".to_string(), |x| pct(x.success()));
-    regrasp_pipeline::outln!("\nsuccess rate at k = {k} ({} trials per square):", study.options.trials);
+    let rate = |o: &str, s: SupportSet, k: u32| {
+        t.get(&(o.to_string(), s.name(), k))
+            .map_or("–".to_string(), |x| pct(x.success()))
+    };
+    regrasp_pipeline::outln!(
+        "\nsuccess rate at k = {k} ({} trials per square):",
+        study.options.trials
+    );
     regrasp_pipeline::out!("{:<10}", "object");
     for s in SupportSet::PAPER {
         regrasp_pipeline::out!(" {:>20}", s.name());
@@ -167,15 +182,34 @@ fn summary(study: &Study) {
         let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
         ks.extend(study.ks.iter().copied().filter(|&k| k == 0));
         for &kk in &ks {
-            let v: Vec<f64> = study.objects.iter().filter_map(|o| t.get(&(o.clone(), grip.name(), kk))).map(|x| x.success()).collect();
-            regrasp_pipeline::outln!("  k = {:>3}: {}", k_label(kk), pct(v.iter().sum::<f64>() / v.len().max(1) as f64));
+            let v: Vec<f64> = study
+                .objects
+                .iter()
+                .filter_map(|o| t.get(&(o.clone(), grip.name(), kk)))
+                .map(|x| x.success())
+                .collect();
+            regrasp_pipeline::outln!(
+                "  k = {:>3}: {}",
+                k_label(kk),
+                pct(v.iter().sum::<f64>() / v.len().max(1) as f64)
+            );
         }
     }
     regrasp_pipeline::outln!("\nsearch time per query at k = {k} (warm cache):");
     for s in SupportSet::PAPER {
-        let lat: Vec<f64> = study.rows.iter().filter(|r| r.supports == s.name() && r.k == k).map(|r| r.latency_us).collect();
+        let lat: Vec<f64> = study
+            .rows
+            .iter()
+            .filter(|r| r.supports == s.name() && r.k == k)
+            .map(|r| r.latency_us)
+            .collect();
         let (m, a) = median_mean(&lat);
-        regrasp_pipeline::outln!("  {:<20} median {:>8.3} ms, mean {:>8.3} ms", s.name(), m / 1e3, a / 1e3);
+        regrasp_pipeline::outln!(
+            "  {:<20} median {:>8.3} ms, mean {:>8.3} ms",
+            s.name(),
+            m / 1e3,
+            a / 1e3
+        );
     }
     regrasp_pipeline::outln!();
 }

@@ -6,19 +6,23 @@
 
 use anyhow::Context;
 use clap::Parser;
+use rayon::prelude::*;
 use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
-use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS};
-use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
 use regrasp_pipeline::artifacts::object_dir;
-use regrasp_query::cell::CellDigests;
+use regrasp_pipeline::artifacts::placements::{
+    read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS,
+};
+use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
 use regrasp_pipeline::assets::ObjectEntry;
 use regrasp_pipeline::graph::{write_database, ObjectGraph};
-use regrasp_pipeline::stage::{check_cell, check_mesh, check_upstream, clean_stale_temps, load_object, CommonArgs};
+use regrasp_pipeline::stage::{
+    check_cell, check_mesh, check_upstream, clean_stale_temps, load_object, CommonArgs,
+};
+use regrasp_query::cell::CellDigests;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use rayon::prelude::*;
 use std::time::Instant;
 
 /// Build the regrasp graph database from the Parquet artifacts of every object.
@@ -41,7 +45,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("graph: error: {}", regrasp_pipeline::stage::error_text(&e));
-            eprintln!("graph: nothing written; {} is unchanged", args.out.display());
+            eprintln!(
+                "graph: nothing written; {} is unchanged",
+                args.out.display()
+            );
             ExitCode::FAILURE
         }
     }
@@ -63,8 +70,15 @@ fn run(args: &Args) -> anyhow::Result<()> {
         .par_iter()
         .map(|entry| {
             let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
-            let g = load(&args.common.data, entry, (&digests, &args.cell), &mut m, &mut read_s, &mut build_s)
-                .with_context(|| format!("object `{}`", entry.name))?;
+            let g = load(
+                &args.common.data,
+                entry,
+                (&digests, &args.cell),
+                &mut m,
+                &mut read_s,
+                &mut build_s,
+            )
+            .with_context(|| format!("object `{}`", entry.name))?;
             Ok((g, m, read_s, build_s))
         })
         .collect();
@@ -119,25 +133,59 @@ fn load(
 
     let (grasps, gp) = read_grasps(&path(GRASPS.name))?;
     check_mesh(&object, &path(GRASPS.name), &gp)?;
-    check_cell(&path(GRASPS.name), &gp, CellDigests::GRIPPER_KEY, &digests.gripper, cell)?;
+    check_cell(
+        &path(GRASPS.name),
+        &gp,
+        CellDigests::GRIPPER_KEY,
+        &digests.gripper,
+        cell,
+    )?;
     let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len())?;
     check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
-    check_cell(&path(PLACEMENTS.name), &pp, CellDigests::CELL_KEY, &digests.cell, cell)?;
+    check_cell(
+        &path(PLACEMENTS.name),
+        &pp,
+        CellDigests::CELL_KEY,
+        &digests.cell,
+        cell,
+    )?;
     check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
-    let (usable, up) = read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
+    let (usable, up) =
+        read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
     check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
-    check_upstream(&path(PLACEMENT_GRASPS.name), &up, PLACEMENTS.name, &pp.digest())?;
+    check_upstream(
+        &path(PLACEMENT_GRASPS.name),
+        &up,
+        PLACEMENTS.name,
+        &pp.digest(),
+    )?;
     // The coverage representatives were chosen from these placements' usable grasps.
     let (clusterings, cp) = read_clusters(&path(CLUSTERS.name), grasps.len())?;
     check_mesh(&object, &path(CLUSTERS.name), &cp)?;
     check_upstream(&path(CLUSTERS.name), &cp, GRASPS.name, &gp.digest())?;
-    check_upstream(&path(CLUSTERS.name), &cp, PLACEMENT_GRASPS.name, &up.digest())?;
+    check_upstream(
+        &path(CLUSTERS.name),
+        &cp,
+        PLACEMENT_GRASPS.name,
+        &up.digest(),
+    )?;
     let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len(), false)?;
     check_mesh(&object, &path(REACH.name), &rp)?;
-    check_cell(&path(REACH.name), &rp, CellDigests::CELL_KEY, &digests.cell, cell)?;
+    check_cell(
+        &path(REACH.name),
+        &rp,
+        CellDigests::CELL_KEY,
+        &digests.cell,
+        cell,
+    )?;
     check_upstream(&path(REACH.name), &rp, PLACEMENTS.name, &pp.digest())?;
 
-    for (name, p) in [(GRASPS.name, &gp), (CLUSTERS.name, &cp), (PLACEMENTS.name, &pp), (REACH.name, &rp)] {
+    for (name, p) in [
+        (GRASPS.name, &gp),
+        (CLUSTERS.name, &cp),
+        (PLACEMENTS.name, &pp),
+        (REACH.name, &rp),
+    ] {
         meta.insert(format!("{}.{name}", entry.name), p.digest());
     }
     let mass = object.solid.mass;

@@ -60,7 +60,11 @@ pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usi
             let mut u = u.clone();
             u.sort_unstable();
             u.dedup();
-            assert!(u.last().is_none_or(|&g| g < n), "grasp id {:?} not below the grasp count {n}", u.last());
+            assert!(
+                u.last().is_none_or(|&g| g < n),
+                "grasp id {:?} not below the grasp count {n}",
+                u.last()
+            );
             u
         })
         .collect();
@@ -78,7 +82,11 @@ pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usi
             at[g].push(p);
         }
     }
-    let mut short: Vec<usize> = need.iter().zip(&before).map(|(&w, &h)| w.saturating_sub(h)).collect();
+    let mut short: Vec<usize> = need
+        .iter()
+        .zip(&before)
+        .map(|(&w, &h)| w.saturating_sub(h))
+        .collect();
     let mut added = Vec::new();
     while short.iter().any(|&s| s > 0) {
         // Candidates: grasps outside the set usable at a short placement. One exists while a
@@ -96,7 +104,10 @@ pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usi
                 let better = match best {
                     None => true,
                     Some((bg, b)) => {
-                        let (dg, db) = (clustering.distance_to_centre[g], clustering.distance_to_centre[b]);
+                        let (dg, db) = (
+                            clustering.distance_to_centre[g],
+                            clustering.distance_to_centre[b],
+                        );
                         gain > bg || (gain == bg && (dg < db || (dg == db && g < b)))
                     }
                 };
@@ -124,7 +135,11 @@ pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usi
     }
     let mut extras: Vec<usize> = added.into_iter().filter(|&g| in_set[g]).collect();
     extras.sort_unstable();
-    Coverage { extras, before, after: have }
+    Coverage {
+        extras,
+        before,
+        after: have,
+    }
 }
 
 #[cfg(test)]
@@ -135,20 +150,34 @@ mod tests {
     struct Lcg(u64);
     impl Lcg {
         fn below(&mut self, n: usize) -> usize {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((self.0 >> 33) % n as u64) as usize
         }
     }
 
     /// A random clustering of `n` grasps into `k` clusters and random usable lists.
-    fn instance(rng: &mut Lcg, n: usize, k: usize, placements: usize) -> (Clustering, Vec<Vec<usize>>) {
-        let assignment: Vec<u32> = (0..n).map(|i| if i < k { i as u32 } else { rng.below(k) as u32 }).collect();
+    fn instance(
+        rng: &mut Lcg,
+        n: usize,
+        k: usize,
+        placements: usize,
+    ) -> (Clustering, Vec<Vec<usize>>) {
+        let assignment: Vec<u32> = (0..n)
+            .map(|i| if i < k { i as u32 } else { rng.below(k) as u32 })
+            .collect();
         let distance_to_centre: Vec<f64> = (0..n).map(|_| rng.below(5) as f64 * 0.1).collect();
         let representative = (0..k)
             .map(|c| {
                 (0..n)
                     .filter(|&i| assignment[i] == c as u32)
-                    .min_by(|&a, &b| distance_to_centre[a].total_cmp(&distance_to_centre[b]).then(a.cmp(&b)))
+                    .min_by(|&a, &b| {
+                        distance_to_centre[a]
+                            .total_cmp(&distance_to_centre[b])
+                            .then(a.cmp(&b))
+                    })
                     .unwrap()
             })
             .collect();
@@ -158,7 +187,13 @@ mod tests {
                 (0..size).map(|_| rng.below(n)).collect()
             })
             .collect();
-        let c = Clustering { k, assignment, representative, distance_to_centre, stats: KMeansStats::default() };
+        let c = Clustering {
+            k,
+            assignment,
+            representative,
+            distance_to_centre,
+            stats: KMeansStats::default(),
+        };
         (c, usable)
     }
 
@@ -167,17 +202,25 @@ mod tests {
             let mut u = u.clone();
             u.sort_unstable();
             u.dedup();
-            let have = u.iter().filter(|g| c.representative.contains(g) || extras.contains(g)).count();
+            let have = u
+                .iter()
+                .filter(|g| c.representative.contains(g) || extras.contains(g))
+                .count();
             have >= min.min(u.len())
         })
     }
 
     /// The fewest extras that cover, by trying every subset of the grasps outside the set.
     fn fewest(c: &Clustering, usable: &[Vec<usize>], min: usize) -> usize {
-        let outside: Vec<usize> = (0..c.assignment.len()).filter(|g| !c.representative.contains(g)).collect();
+        let outside: Vec<usize> = (0..c.assignment.len())
+            .filter(|g| !c.representative.contains(g))
+            .collect();
         (0..1u32 << outside.len())
             .filter(|mask| {
-                let extras: Vec<usize> = (0..outside.len()).filter(|b| mask >> b & 1 == 1).map(|b| outside[b]).collect();
+                let extras: Vec<usize> = (0..outside.len())
+                    .filter(|b| mask >> b & 1 == 1)
+                    .map(|b| outside[b])
+                    .collect();
                 covered(c, usable, &extras, min)
             })
             .map(|mask| mask.count_ones() as usize)
@@ -196,20 +239,43 @@ mod tests {
             let (c, usable) = instance(&mut rng, n, k, placements);
             let min = rng.below(5);
             let cov = cover_placements(&c, &usable, min);
-            assert!(covered(&c, &usable, &cov.extras, min), "case {case}: not covered: {cov:?} {usable:?}");
+            assert!(
+                covered(&c, &usable, &cov.extras, min),
+                "case {case}: not covered: {cov:?} {usable:?}"
+            );
             // Extras are new, ascending, and each one is needed.
             assert!(cov.extras.windows(2).all(|w| w[0] < w[1]), "case {case}");
-            assert!(cov.extras.iter().all(|g| !c.representative.contains(g)), "case {case}");
+            assert!(
+                cov.extras.iter().all(|g| !c.representative.contains(g)),
+                "case {case}"
+            );
             for drop in 0..cov.extras.len() {
-                let fewer: Vec<usize> = cov.extras.iter().enumerate().filter(|&(i, _)| i != drop).map(|(_, &g)| g).collect();
-                assert!(!covered(&c, &usable, &fewer, min), "case {case}: extra {} is redundant", cov.extras[drop]);
+                let fewer: Vec<usize> = cov
+                    .extras
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != drop)
+                    .map(|(_, &g)| g)
+                    .collect();
+                assert!(
+                    !covered(&c, &usable, &fewer, min),
+                    "case {case}: extra {} is redundant",
+                    cov.extras[drop]
+                );
             }
             // Near the optimum: greedy multi-cover is within the harmonic number of the largest
             // gain (at most 6 placements here: H(6) < 2.45) of the fewest.
             let best = fewest(&c, &usable, min);
-            assert!(cov.extras.len() as f64 <= 2.45 * best as f64, "case {case}: {} extras, {best} suffice", cov.extras.len());
+            assert!(
+                cov.extras.len() as f64 <= 2.45 * best as f64,
+                "case {case}: {} extras, {best} suffice",
+                cov.extras.len()
+            );
             if best == 0 {
-                assert!(cov.extras.is_empty(), "case {case}: extras added where none were needed");
+                assert!(
+                    cov.extras.is_empty(),
+                    "case {case}: extras added where none were needed"
+                );
             }
             with_extras += !cov.extras.is_empty() as usize;
             // The counts.
@@ -219,10 +285,17 @@ mod tests {
                 u.dedup();
                 let b = u.iter().filter(|g| c.representative.contains(g)).count();
                 assert_eq!(cov.before[p], b, "case {case}");
-                assert_eq!(cov.after[p], b + u.iter().filter(|g| cov.extras.contains(g)).count(), "case {case}");
+                assert_eq!(
+                    cov.after[p],
+                    b + u.iter().filter(|g| cov.extras.contains(g)).count(),
+                    "case {case}"
+                );
             }
         }
-        assert!(with_extras > 100, "only {with_extras} of 400 cases needed extras: the test is too easy");
+        assert!(
+            with_extras > 100,
+            "only {with_extras} of 400 cases needed extras: the test is too easy"
+        );
     }
 
     #[test]
@@ -264,6 +337,9 @@ mod tests {
         // Equal gain: the nearer one to its centre (grasp 1 at 0.1 before grasp 2 at 0.3).
         assert_eq!(cover_placements(&c, &[vec![2, 1]], 1).extras, vec![1]);
         // Input order and duplicates do not matter.
-        assert_eq!(cover_placements(&c, &[vec![4, 2, 4, 1, 1]], 1).extras, vec![1]);
+        assert_eq!(
+            cover_placements(&c, &[vec![4, 2, 4, 1, 1]], 1).extras,
+            vec![1]
+        );
     }
 }

@@ -50,7 +50,8 @@ pub const CLUSTER_PARAM_SPECS: [ParamSpec; 5] = [
         name: "coverage_min",
         default: "3",
         unit: "1",
-        doc: "Each plane placement keeps at least min(coverage_min, its usable count) usable grasps \
+        doc:
+            "Each plane placement keeps at least min(coverage_min, its usable count) usable grasps \
               in the grasp set of every k, by coverage representatives added after k-means; 0: off.",
     },
 ];

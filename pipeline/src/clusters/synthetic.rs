@@ -1,9 +1,9 @@
 //! Seeded synthetic grasp sets for tests and benchmarks of the clustering (not for planning):
 //! parallel-jaw grasps of a box, shaped like the output of the grasps stage.
 
-use regrasp_query::rng::SplitMix64;
 use nalgebra::Rotation3;
 use regrasp_query::math::{Matrix3, Pose, Quat, Real, Vector3};
+use regrasp_query::rng::SplitMix64;
 
 /// `n` grasps `object_T_tcp` of a box centred at the origin with half extents `half` (m).
 ///

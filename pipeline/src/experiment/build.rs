@@ -13,7 +13,10 @@ use crate::artifacts::reach::ReachRow;
 use crate::graph::{build_graphs, Node, ObjectGraph};
 use crate::grasps::Grasp;
 use crate::mesh::Validated;
-use crate::placements::{gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part, Placement, PlacementError, PlacementParams};
+use crate::placements::{
+    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part,
+    Placement, PlacementError, PlacementParams,
+};
 use crate::reach::{part_box, reach_rows, ReachError, ReachGrasp, ReachInput, ReachParams};
 use crate::stage::timings::StageTimes;
 use regrasp_query::cell::Cell;
@@ -67,8 +70,16 @@ impl BuildTimes {
     /// The build time of a support set: its supports' placements, usable grasps and reach, plus
     /// its graph, s.
     pub fn set_total_s(&self, set: SupportSet) -> f64 {
-        let own: f64 = Support::ALL.iter().filter(|s| set.contains(**s)).map(|s| self.supports[*s as usize].total_s()).sum();
-        own + self.graph_s.iter().find(|(s, _)| *s == set).map_or(0.0, |(_, t)| *t)
+        let own: f64 = Support::ALL
+            .iter()
+            .filter(|s| set.contains(**s))
+            .map(|s| self.supports[*s as usize].total_s())
+            .sum();
+        own + self
+            .graph_s
+            .iter()
+            .find(|(s, _)| *s == set)
+            .map_or(0.0, |(_, t)| *t)
     }
 }
 
@@ -119,8 +130,24 @@ struct Lean {
 
 /// Builds one object support by support (see the module doc) and assembles its whole graph,
 /// keeping every reach row (for small objects: the tests' databases).
-pub fn build_object(cell: &Cell, name: &str, mesh_sha256: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering]) -> Result<ObjectBuild, BuildError> {
-    build_object_with(cell, &Params::default(), name, mesh_sha256, solid, grasps, clusterings, None)
+pub fn build_object(
+    cell: &Cell,
+    name: &str,
+    mesh_sha256: &str,
+    solid: &Validated,
+    grasps: &[Grasp],
+    clusterings: &[StoredClustering],
+) -> Result<ObjectBuild, BuildError> {
+    build_object_with(
+        cell,
+        &Params::default(),
+        name,
+        mesh_sha256,
+        solid,
+        grasps,
+        clusterings,
+        None,
+    )
 }
 
 /// The stage parameters a build uses (the stages' defaults unless an ablation changes them).
@@ -138,12 +165,42 @@ pub struct Params {
 /// of one k with `only` = that set has the same graph at that k as the whole build (the graph of
 /// k keeps only its set's grasps and the gripper placements held by them).
 #[allow(clippy::too_many_arguments)]
-pub fn build_object_with(cell: &Cell, params: &Params, name: &str, mesh_sha256: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering], only: Option<&[bool]>) -> Result<ObjectBuild, BuildError> {
+pub fn build_object_with(
+    cell: &Cell,
+    params: &Params,
+    name: &str,
+    mesh_sha256: &str,
+    solid: &Validated,
+    grasps: &[Grasp],
+    clusterings: &[StoredClustering],
+    only: Option<&[bool]>,
+) -> Result<ObjectBuild, BuildError> {
     let mut kept = Some(Kept::default());
-    let times = run(cell, params, name, solid, grasps, clusterings, only, &mut kept, ReachTiming::Rerun)?;
+    let times = run(
+        cell,
+        params,
+        name,
+        solid,
+        grasps,
+        clusterings,
+        only,
+        &mut kept,
+        ReachTiming::Rerun,
+    )?;
     let k = kept.expect("kept above");
     let mass = solid.mass;
-    let graph = ObjectGraph::assemble(name.to_string(), mesh_sha256.to_string(), solid.mesh.aabb(), mass.volume, mass.centre_of_mass, grasps.to_vec(), clusterings.to_vec(), k.rows, k.usable, k.reach);
+    let graph = ObjectGraph::assemble(
+        name.to_string(),
+        mesh_sha256.to_string(),
+        solid.mesh.aabb(),
+        mass.volume,
+        mass.centre_of_mass,
+        grasps.to_vec(),
+        clusterings.to_vec(),
+        k.rows,
+        k.usable,
+        k.reach,
+    );
     Ok(ObjectBuild { times, graph })
 }
 
@@ -165,8 +222,25 @@ pub enum ReachTiming<'a> {
 
 /// Times the build of one object support by support (see the module doc), keeping only what the
 /// graph needs of the reach rows.
-pub fn time_object(cell: &Cell, name: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering], reach: ReachTiming<'_>) -> Result<BuildTimes, BuildError> {
-    run(cell, &Params::default(), name, solid, grasps, clusterings, None, &mut None, reach)
+pub fn time_object(
+    cell: &Cell,
+    name: &str,
+    solid: &Validated,
+    grasps: &[Grasp],
+    clusterings: &[StoredClustering],
+    reach: ReachTiming<'_>,
+) -> Result<BuildTimes, BuildError> {
+    run(
+        cell,
+        &Params::default(),
+        name,
+        solid,
+        grasps,
+        clusterings,
+        None,
+        &mut None,
+        reach,
+    )
 }
 
 /// The rows [`build_object`] keeps.
@@ -178,12 +252,31 @@ struct Kept {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run(cell: &Cell, params: &Params, name: &str, solid: &Validated, grasps: &[Grasp], clusterings: &[StoredClustering], only: Option<&[bool]>, kept: &mut Option<Kept>, reach: ReachTiming<'_>) -> Result<BuildTimes, BuildError> {
+fn run(
+    cell: &Cell,
+    params: &Params,
+    name: &str,
+    solid: &Validated,
+    grasps: &[Grasp],
+    clusterings: &[StoredClustering],
+    only: Option<&[bool]>,
+    kept: &mut Option<Kept>,
+    reach: ReachTiming<'_>,
+) -> Result<BuildTimes, BuildError> {
     let (pp, rp) = (&params.placements, &params.reach);
     let keep = |r: &GraspRef| only.is_none_or(|o| o[r.id.0 as usize]);
     let refs: Vec<GraspRef> = GraspRef::all(grasps).into_iter().filter(keep).collect();
-    let fixed: Vec<GraspRef> = GraspRef::fixed_holds(grasps).into_iter().filter(keep).collect();
-    let reach_grasps: Vec<ReachGrasp> = grasps.iter().map(|g| ReachGrasp { object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width }).collect();
+    let fixed: Vec<GraspRef> = GraspRef::fixed_holds(grasps)
+        .into_iter()
+        .filter(keep)
+        .collect();
+    let reach_grasps: Vec<ReachGrasp> = grasps
+        .iter()
+        .map(|g| ReachGrasp {
+            object_t_tcp: g.object_t_tcp,
+            jaw_width: g.jaw_width,
+        })
+        .collect();
     let t = Instant::now();
     let part = Part::new(&solid.mesh, &solid.mass, pp)?;
     let part_s = secs(t);
@@ -204,24 +297,38 @@ fn run(cell: &Cell, params: &Params, name: &str, solid: &Validated, grasps: &[Gr
         let (pairs, _) = usable_grasps(cell, &placed, &refs, pp)?;
         b.usable_s = secs(t);
         let own: Vec<PlacementRow> = placed.iter().map(|p| placement_row(p, grasps)).collect();
-        let own_pairs: Vec<(PlacementId, GraspId)> = pairs.iter().map(|u| (PlacementId(u.placement), GraspId(u.grasp))).collect();
+        let own_pairs: Vec<(PlacementId, GraspId)> = pairs
+            .iter()
+            .map(|u| (PlacementId(u.placement), GraspId(u.grasp)))
+            .collect();
         // Renumber into the object's placement ids (plane, pin, gripper: the stage's order).
         let offset = rows.len() as u32;
         let own_reach = match reach {
             ReachTiming::Rerun => {
                 let t = Instant::now();
-                let input = ReachInput { placements: &own, usable: &own_pairs, grasps: &reach_grasps, part_box: pbox };
+                let input = ReachInput {
+                    placements: &own,
+                    usable: &own_pairs,
+                    grasps: &reach_grasps,
+                    part_box: pbox,
+                };
                 let own_reach = reach_rows(cell, &input, rp)?;
                 b.reach_s = secs(t);
                 own_reach
             }
-            ReachTiming::Stage { rows: stage_rows, times } => {
+            ReachTiming::Stage {
+                rows: stage_rows,
+                times,
+            } => {
                 b.reach_s = times.of(s).main_s;
                 let range = offset..offset + own.len() as u32;
                 let mine: Vec<ReachRow> = stage_rows
                     .iter()
                     .filter(|r| range.contains(&r.placement.0))
-                    .map(|r| ReachRow { placement: PlacementId(r.placement.0 - offset), ..r.clone() })
+                    .map(|r| ReachRow {
+                        placement: PlacementId(r.placement.0 - offset),
+                        ..r.clone()
+                    })
                     .collect();
                 // The stage's rows of this support must be the ones its times were measured with.
                 let feasible = mine.iter().filter(|r| r.reason.is_none()).count() as u64;
@@ -246,7 +353,11 @@ fn run(cell: &Cell, params: &Params, name: &str, solid: &Validated, grasps: &[Gr
             }
         }
         if let Some(k) = kept.as_mut() {
-            k.usable.extend(own_pairs.iter().map(|(p, g)| (PlacementId(p.0 + offset), *g)));
+            k.usable.extend(
+                own_pairs
+                    .iter()
+                    .map(|(p, g)| (PlacementId(p.0 + offset), *g)),
+            );
             k.reach.extend(own_reach.into_iter().map(|mut r| {
                 r.placement = PlacementId(r.placement.0 + offset);
                 r
@@ -260,23 +371,51 @@ fn run(cell: &Cell, params: &Params, name: &str, solid: &Validated, grasps: &[Gr
         .map(|&set| {
             let t = Instant::now();
             let (nodes, feasible) = set_nodes(&rows, &lean, set);
-            std::hint::black_box(build_graphs(&rows, grasps.len(), clusterings, &nodes, &feasible));
+            std::hint::black_box(build_graphs(
+                &rows,
+                grasps.len(),
+                clusterings,
+                &nodes,
+                &feasible,
+            ));
             (set, secs(t))
         })
         .collect();
-    Ok(BuildTimes { name: name.to_string(), supports, graph_s, reach_by_stage: matches!(reach, ReachTiming::Stage { .. }) })
+    Ok(BuildTimes {
+        name: name.to_string(),
+        supports,
+        graph_s,
+        reach_by_stage: matches!(reach, ReachTiming::Stage { .. }),
+    })
 }
 
 /// The station nodes of a support set's placements, in (placement, sample) order as the graph
 /// stage numbers them (`graph::station_nodes`), and the feasible (node, grasp) pairs.
-fn set_nodes(rows: &[PlacementRow], lean: &Lean, set: SupportSet) -> (Vec<Node>, Vec<(u32, GraspId)>) {
+fn set_nodes(
+    rows: &[PlacementRow],
+    lean: &Lean,
+    set: SupportSet,
+) -> (Vec<Node>, Vec<(u32, GraspId)>) {
     let mut index = BTreeMap::new();
     let mut nodes = Vec::new();
-    for (&(p, sample), &yaw) in lean.keys.iter().filter(|((p, _), _)| set.contains(rows[*p as usize].support)) {
+    for (&(p, sample), &yaw) in lean
+        .keys
+        .iter()
+        .filter(|((p, _), _)| set.contains(rows[*p as usize].support))
+    {
         index.insert((p, sample), nodes.len() as u32);
-        nodes.push(Node { placement: PlacementId(p), sample, yaw, support: rows[p as usize].support });
+        nodes.push(Node {
+            placement: PlacementId(p),
+            sample,
+            yaw,
+            support: rows[p as usize].support,
+        });
     }
-    let feasible = lean.feasible.iter().filter_map(|&(p, s, g)| index.get(&(p, s)).map(|&n| (n, g))).collect();
+    let feasible = lean
+        .feasible
+        .iter()
+        .filter_map(|&(p, s, g)| index.get(&(p, s)).map(|&n| (n, g)))
+        .collect();
     (nodes, feasible)
 }
 
@@ -291,7 +430,12 @@ fn placement_row(p: &Placement, grasps: &[Grasp]) -> PlacementRow {
         (None, Some(g)) => grasps[g.0 as usize].quality,
         (None, None) => f64::NAN,
     };
-    PlacementRow { support: p.support, fixed_grasp, station_t_object: p.station_t_object, stability }
+    PlacementRow {
+        support: p.support,
+        fixed_grasp,
+        station_t_object: p.station_t_object,
+        stability,
+    }
 }
 
 #[cfg(test)]
@@ -316,13 +460,31 @@ mod tests {
         let (nodes, feasible) = set_nodes(&g.placements, &lean, all);
         let (want, of_row) = station_nodes(&g.placements, &g.reach);
         assert_eq!(nodes, want);
-        let want_feasible: Vec<(u32, GraspId)> = g.reach.iter().zip(&of_row).filter(|(r, _)| r.reason.is_none()).map(|(r, &n)| (n, r.grasp)).collect();
+        let want_feasible: Vec<(u32, GraspId)> = g
+            .reach
+            .iter()
+            .zip(&of_row)
+            .filter(|(r, _)| r.reason.is_none())
+            .map(|(r, &n)| (n, r.grasp))
+            .collect();
         assert_eq!(feasible, want_feasible);
-        assert_eq!(build_graphs(&g.placements, g.grasps.len(), &g.clusterings, &nodes, &feasible), g.graphs);
+        assert_eq!(
+            build_graphs(
+                &g.placements,
+                g.grasps.len(),
+                &g.clusterings,
+                &nodes,
+                &feasible
+            ),
+            g.graphs
+        );
         // A smaller set keeps only its supports' nodes.
         let plane = SupportSet::of(&[Support::Plane]);
         let (mine, _) = set_nodes(&g.placements, &lean, plane);
         assert!(!mine.is_empty() && mine.iter().all(|n| n.support == Support::Plane));
-        assert_eq!(mine.len(), want.iter().filter(|n| n.support == Support::Plane).count());
+        assert_eq!(
+            mine.len(),
+            want.iter().filter(|n| n.support == Support::Plane).count()
+        );
     }
 }

@@ -35,11 +35,21 @@ pub fn read_complexity(db: &Path) -> rusqlite::Result<Vec<Complexity>> {
     let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
     let mut st = conn.prepare("SELECT object, support_set, k, nodes, edges FROM graph_complexity ORDER BY object, support_set, k")?;
     let rows = st.query_map([], |r| {
-        Ok(Complexity { object: r.get(0)?, supports: r.get(1)?, k: r.get(2)?, nodes: r.get::<_, i64>(3)? as u64, edges: r.get::<_, i64>(4)? as u64, placements: 0, placement_edges: 0 })
+        Ok(Complexity {
+            object: r.get(0)?,
+            supports: r.get(1)?,
+            k: r.get(2)?,
+            nodes: r.get::<_, i64>(3)? as u64,
+            edges: r.get::<_, i64>(4)? as u64,
+            placements: 0,
+            placement_edges: 0,
+        })
     })?;
     let mut rows = rows.collect::<rusqlite::Result<Vec<_>>>()?;
     let mut st = conn.prepare("SELECT object_id, name FROM objects ORDER BY object_id")?;
-    let objects = st.query_map([], |r| Ok((r.get::<_, i64>(0)?, r.get::<_, String>(1)?)))?.collect::<rusqlite::Result<Vec<_>>>()?;
+    let objects = st
+        .query_map([], |r| Ok((r.get::<_, i64>(0)?, r.get::<_, String>(1)?)))?
+        .collect::<rusqlite::Result<Vec<_>>>()?;
     let counted = objects
         .par_iter()
         .map(|(id, name)| {
@@ -47,9 +57,13 @@ pub fn read_complexity(db: &Path) -> rusqlite::Result<Vec<Complexity>> {
             Ok((name.clone(), placement_counts(&conn, *id)?))
         })
         .collect::<rusqlite::Result<Vec<_>>>()?;
-    let counted: BTreeMap<String, BTreeMap<(String, u32), (u64, u64)>> = counted.into_iter().collect();
+    let counted: BTreeMap<String, BTreeMap<(String, u32), (u64, u64)>> =
+        counted.into_iter().collect();
     for r in &mut rows {
-        if let Some(&(p, e)) = counted.get(&r.object).and_then(|c| c.get(&(r.supports.clone(), r.k))) {
+        if let Some(&(p, e)) = counted
+            .get(&r.object)
+            .and_then(|c| c.get(&(r.supports.clone(), r.k)))
+        {
             (r.placements, r.placement_edges) = (p, e);
         }
     }
@@ -70,7 +84,10 @@ fn bit(s: Support) -> usize {
 /// counted with one grasp bitset per placement (the popcount of an AND, as the graph stage counts
 /// node edges), because the SQL self-join of `reach` on the grasp is hundreds of millions of rows
 /// for the k = all graphs. `tests.rs` checks both against SQL over the `edge_grasps` view.
-pub fn placement_counts(conn: &Connection, object_id: i64) -> rusqlite::Result<BTreeMap<(String, u32), (u64, u64)>> {
+pub fn placement_counts(
+    conn: &Connection,
+    object_id: i64,
+) -> rusqlite::Result<BTreeMap<(String, u32), (u64, u64)>> {
     let pairs = |sql: &str| -> rusqlite::Result<Vec<(i64, i64)>> {
         let mut st = conn.prepare(sql)?;
         let rows = st.query_map([object_id], |r| Ok((r.get(0)?, r.get(1)?)))?;
@@ -81,17 +98,39 @@ pub fn placement_counts(conn: &Connection, object_id: i64) -> rusqlite::Result<B
         "SELECT gn.k, n.support, COUNT(DISTINCT n.placement_id) FROM graph_nodes gn \
          JOIN nodes n ON n.object_id = gn.object_id AND n.node_id = gn.node_id WHERE gn.object_id = ?1 GROUP BY gn.k, n.support",
     )?;
-    let per_support = st.query_map([object_id], |r| Ok((r.get::<_, u32>(0)?, r.get::<_, String>(1)?, r.get::<_, i64>(2)? as u64)))?.collect::<rusqlite::Result<Vec<_>>>()?;
+    let per_support = st
+        .query_map([object_id], |r| {
+            Ok((
+                r.get::<_, u32>(0)?,
+                r.get::<_, String>(1)?,
+                r.get::<_, i64>(2)? as u64,
+            ))
+        })?
+        .collect::<rusqlite::Result<Vec<_>>>()?;
     // Each node's placement and support bit.
-    let mut st = conn.prepare("SELECT node_id, placement_id, support FROM nodes WHERE object_id = ?1 ORDER BY node_id")?;
-    let nodes = st.query_map([object_id], |r| Ok((r.get::<_, i64>(0)?, r.get::<_, i64>(1)?, r.get::<_, String>(2)?)))?.collect::<rusqlite::Result<Vec<_>>>()?;
+    let mut st = conn.prepare(
+        "SELECT node_id, placement_id, support FROM nodes WHERE object_id = ?1 ORDER BY node_id",
+    )?;
+    let nodes = st
+        .query_map([object_id], |r| {
+            Ok((
+                r.get::<_, i64>(0)?,
+                r.get::<_, i64>(1)?,
+                r.get::<_, String>(2)?,
+            ))
+        })?
+        .collect::<rusqlite::Result<Vec<_>>>()?;
     let n_nodes = nodes.iter().map(|n| n.0 as usize + 1).max().unwrap_or(0);
     let n_placements = nodes.iter().map(|n| n.1 as usize + 1).max().unwrap_or(0);
     let mut node_placement = vec![usize::MAX; n_nodes];
     let mut placement_bit = vec![0usize; n_placements];
     for (node, placement, support) in &nodes {
         node_placement[*node as usize] = *placement as usize;
-        placement_bit[*placement as usize] = Support::ALL.iter().copied().find(|s| s.name() == support).map_or(0, bit);
+        placement_bit[*placement as usize] = Support::ALL
+            .iter()
+            .copied()
+            .find(|s| s.name() == support)
+            .map_or(0, bit);
     }
     // Feasible grasps per node.
     let mut feasible: Vec<Vec<u32>> = vec![Vec::new(); n_nodes];
@@ -99,14 +138,21 @@ pub fn placement_counts(conn: &Connection, object_id: i64) -> rusqlite::Result<B
         feasible[node as usize].push(grasp as u32);
     }
     let mut graph: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
-    for (k, node) in pairs("SELECT k, node_id FROM graph_nodes WHERE object_id = ?1 ORDER BY k, node_id")? {
+    for (k, node) in
+        pairs("SELECT k, node_id FROM graph_nodes WHERE object_id = ?1 ORDER BY k, node_id")?
+    {
         graph.entry(k as u32).or_default().push(node as usize);
     }
     let mut members: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
     for (k, grasp) in pairs("SELECT k, grasp_id FROM k_grasps WHERE object_id = ?1")? {
         members.entry(k as u32).or_default().push(grasp as u32);
     }
-    let grasp_count = members.values().flatten().map(|&g| g as usize + 1).max().unwrap_or(0);
+    let grasp_count = members
+        .values()
+        .flatten()
+        .map(|&g| g as usize + 1)
+        .max()
+        .unwrap_or(0);
     let mut out = BTreeMap::new();
     for (&k, graph_nodes) in &graph {
         // Bit positions over the k set's grasps only.
@@ -129,7 +175,9 @@ pub fn placement_counts(conn: &Connection, object_id: i64) -> rusqlite::Result<B
         }
         // Edges by the union of the two placements' support bits.
         let row = |p: usize| &bits[p * words..(p + 1) * words];
-        let live: Vec<usize> = (0..n_placements).filter(|&p| in_graph[p] && row(p).iter().any(|&w| w != 0)).collect();
+        let live: Vec<usize> = (0..n_placements)
+            .filter(|&p| in_graph[p] && row(p).iter().any(|&w| w != 0))
+            .collect();
         let mut by_mask = [0u64; 8];
         for (i, &q) in live.iter().enumerate() {
             let rq = row(q);
@@ -140,8 +188,21 @@ pub fn placement_counts(conn: &Connection, object_id: i64) -> rusqlite::Result<B
             }
         }
         for set in SupportSet::PAPER {
-            let mask: usize = Support::ALL.iter().filter(|s| set.contains(**s)).map(|s| bit(*s)).sum();
-            let placements = per_support.iter().filter(|(kk, s, _)| *kk == k && Support::ALL.iter().any(|x| x.name() == s && set.contains(*x))).map(|r| r.2).sum();
+            let mask: usize = Support::ALL
+                .iter()
+                .filter(|s| set.contains(**s))
+                .map(|s| bit(*s))
+                .sum();
+            let placements = per_support
+                .iter()
+                .filter(|(kk, s, _)| {
+                    *kk == k
+                        && Support::ALL
+                            .iter()
+                            .any(|x| x.name() == s && set.contains(*x))
+                })
+                .map(|r| r.2)
+                .sum();
             let edges = (0..8).filter(|m| m & !mask == 0).map(|m| by_mask[m]).sum();
             out.insert((set.name(), k), (placements, edges));
         }
@@ -150,31 +211,58 @@ pub fn placement_counts(conn: &Connection, object_id: i64) -> rusqlite::Result<B
 }
 
 /// The mean (nodes, edges) over `objects` for a support set and k; `None` when no row matches.
-pub fn mean_complexity(rows: &[Complexity], objects: &[String], set: SupportSet, k: u32) -> Option<(f64, f64)> {
+pub fn mean_complexity(
+    rows: &[Complexity],
+    objects: &[String],
+    set: SupportSet,
+    k: u32,
+) -> Option<(f64, f64)> {
     mean_of(rows, objects, set, k, |r| (r.nodes, r.edges))
 }
 
 /// The mean (placements, placement edges) over `objects` for a support set and k, the paper's
 /// way of counting; `None` when no row matches.
-pub fn mean_placement_complexity(rows: &[Complexity], objects: &[String], set: SupportSet, k: u32) -> Option<(f64, f64)> {
+pub fn mean_placement_complexity(
+    rows: &[Complexity],
+    objects: &[String],
+    set: SupportSet,
+    k: u32,
+) -> Option<(f64, f64)> {
     mean_of(rows, objects, set, k, |r| (r.placements, r.placement_edges))
 }
 
-fn mean_of(rows: &[Complexity], objects: &[String], set: SupportSet, k: u32, f: fn(&Complexity) -> (u64, u64)) -> Option<(f64, f64)> {
+fn mean_of(
+    rows: &[Complexity],
+    objects: &[String],
+    set: SupportSet,
+    k: u32,
+    f: fn(&Complexity) -> (u64, u64),
+) -> Option<(f64, f64)> {
     let name = set.name();
-    let hits: Vec<(u64, u64)> = rows.iter().filter(|r| r.supports == name && r.k == k && objects.contains(&r.object)).map(f).collect();
+    let hits: Vec<(u64, u64)> = rows
+        .iter()
+        .filter(|r| r.supports == name && r.k == k && objects.contains(&r.object))
+        .map(f)
+        .collect();
     if hits.is_empty() {
         return None;
     }
     let n = hits.len() as f64;
-    Some((hits.iter().map(|h| h.0 as f64).sum::<f64>() / n, hits.iter().map(|h| h.1 as f64).sum::<f64>() / n))
+    Some((
+        hits.iter().map(|h| h.0 as f64).sum::<f64>() / n,
+        hits.iter().map(|h| h.1 as f64).sum::<f64>() / n,
+    ))
 }
 
 /// Placements per (object, support) from the `placement_counts` view.
 pub fn read_placement_counts(db: &Path) -> rusqlite::Result<Vec<(String, String, u64)>> {
     let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
-    let mut st = conn.prepare("SELECT object, support, placements FROM placement_counts ORDER BY object, support")?;
-    let rows = st.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64)))?;
+    let mut st = conn.prepare(
+        "SELECT object, support, placements FROM placement_counts ORDER BY object, support",
+    )?;
+    let rows = st.query_map([], |r| {
+        Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64))
+    })?;
     rows.collect()
 }
 
@@ -184,7 +272,9 @@ pub fn read_reach_counts(db: &Path) -> rusqlite::Result<Vec<(String, String, u64
     let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
     let query = |sql: &str| -> rusqlite::Result<Vec<(String, String, u64)>> {
         let mut st = conn.prepare(sql)?;
-        let rows = st.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64)))?;
+        let rows = st.query_map([], |r| {
+            Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64))
+        })?;
         rows.collect()
     };
     // Counted per node first, in the primary key's order (no sort over millions of rows), then
@@ -197,7 +287,10 @@ pub fn read_reach_counts(db: &Path) -> rusqlite::Result<Vec<(String, String, u64
         "SELECT o.name, n.support, SUM(c.n) FROM (SELECT object_id, node_id, SUM(count) AS n FROM reach_failures GROUP BY object_id, node_id) c \
          JOIN nodes n ON n.object_id = c.object_id AND n.node_id = c.node_id JOIN objects o ON o.object_id = c.object_id GROUP BY o.name, n.support",
     )?;
-    let mut out: Vec<(String, String, u64, u64)> = feasible.iter().map(|(o, s, n)| (o.clone(), s.clone(), *n, *n)).collect();
+    let mut out: Vec<(String, String, u64, u64)> = feasible
+        .iter()
+        .map(|(o, s, n)| (o.clone(), s.clone(), *n, *n))
+        .collect();
     for (o, s, n) in failed {
         match out.iter_mut().find(|r| r.0 == o && r.1 == s) {
             Some(r) => r.2 += n,
@@ -218,6 +311,13 @@ pub fn read_plane_usable(db: &Path, k: u32) -> rusqlite::Result<Vec<(String, u32
               WHERE pg.object_id = p.object_id AND pg.placement_id = p.placement_id) \
          FROM placements p JOIN objects o USING (object_id) WHERE p.support = 'plane' ORDER BY o.name, p.placement_id",
     )?;
-    let rows = st.query_map([k], |r| Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64, r.get::<_, i64>(3)? as u64)))?;
+    let rows = st.query_map([k], |r| {
+        Ok((
+            r.get(0)?,
+            r.get(1)?,
+            r.get::<_, i64>(2)? as u64,
+            r.get::<_, i64>(3)? as u64,
+        ))
+    })?;
     rows.collect()
 }

@@ -28,7 +28,9 @@ mod tests;
 #[cfg(test)]
 mod tests_fixture;
 
-pub use study::{gripper_set, measure_builds, run_study, write_outputs, Options, Progress, Study, Written};
+pub use study::{
+    gripper_set, measure_builds, run_study, write_outputs, Options, Progress, Study, Written,
+};
 
 use std::path::PathBuf;
 

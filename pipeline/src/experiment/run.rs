@@ -49,7 +49,9 @@ impl Runner {
     /// A runner over a database built for `cell`, a cell that may exist only in memory (an
     /// ablation's variant of a cell file); refused when the database records another cell.
     pub fn with_cell(db: &Path, cell: &Cell, threads: usize) -> Result<Runner, ExperimentError> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
         let mut workers = Vec::new();
         for _ in 0..pool.current_num_threads() {
             let planner = Planner::open_cell(db, cell.clone())?;
@@ -78,21 +80,41 @@ impl Runner {
     /// The object names in the database, sorted.
     pub fn object_names(&self) -> Vec<String> {
         let mut w = self.worker();
-        w.planner.db().object_names().iter().map(|s| s.to_string()).collect()
+        w.planner
+            .db()
+            .object_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     }
 
     /// An object's plane placements and its k values (0 first).
-    pub fn object_info(&self, object: &str) -> Result<(Vec<PlacementId>, Vec<u32>), ExperimentError> {
+    pub fn object_info(
+        &self,
+        object: &str,
+    ) -> Result<(Vec<PlacementId>, Vec<u32>), ExperimentError> {
         let mut w = self.worker();
-        let o = w.planner.db().object(object).map_err(regrasp_query::planner::QueryError::from)?;
-        let planes = (0..o.placements.len() as u32).filter(|&i| o.placements[i as usize].support == Support::Plane).map(PlacementId).collect();
+        let o = w
+            .planner
+            .db()
+            .object(object)
+            .map_err(regrasp_query::planner::QueryError::from)?;
+        let planes = (0..o.placements.len() as u32)
+            .filter(|&i| o.placements[i as usize].support == Support::Plane)
+            .map(PlacementId)
+            .collect();
         Ok((planes, o.ks.clone()))
     }
 
     /// Plans and checks every trial of one configuration; rows in trial order. `progress` is
     /// called once per finished trial (from any thread). The planners' caches are emptied
     /// afterwards, so memory holds one configuration's graphs at a time.
-    pub fn run(&self, config: &Config, trials: &[Trial], progress: &(dyn Fn() + Sync)) -> Vec<TrialRow> {
+    pub fn run(
+        &self,
+        config: &Config,
+        trials: &[Trial],
+        progress: &(dyn Fn() + Sync),
+    ) -> Vec<TrialRow> {
         let rows = self.pool.install(|| {
             trials
                 .par_iter()
@@ -105,13 +127,23 @@ impl Runner {
                 .collect()
         });
         for w in &self.workers {
-            w.lock().unwrap_or_else(|e| e.into_inner()).planner.db().clear_cache();
+            w.lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .planner
+                .db()
+                .clear_cache();
         }
         rows
     }
 
     fn run_one(&self, c: &Config, t: &Trial) -> TrialRow {
-        let req = PlanRequest { object: c.object.clone(), supports: c.supports, k: c.k, start: t.start, goal: t.goal };
+        let req = PlanRequest {
+            object: c.object.clone(),
+            supports: c.supports,
+            k: c.k,
+            start: t.start,
+            goal: t.goal,
+        };
         let mut row = TrialRow {
             object: c.object.clone(),
             supports: c.supports.name(),
@@ -139,7 +171,8 @@ impl Runner {
             Ok(plan) => {
                 let tm = &plan.timing;
                 row.latency_us = (tm.total_us - tm.load_us).max(0.0);
-                (row.load_us, row.search_us, row.lazy_checks, row.re_searches) = (tm.load_us, tm.search_us, tm.lazy_checks, tm.re_searches);
+                (row.load_us, row.search_us, row.lazy_checks, row.re_searches) =
+                    (tm.load_us, tm.search_us, tm.lazy_checks, tm.re_searches);
                 row.found = plan.found;
                 row.regrasps = plan.regrasps.filter(|_| plan.found);
                 row.steps = plan.steps.len() as u32;

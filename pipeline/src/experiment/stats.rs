@@ -27,7 +27,11 @@ pub struct Tally {
 impl Tally {
     /// Success rate in [0, 1] (0 without trials).
     pub fn success(&self) -> f64 {
-        if self.trials == 0 { 0.0 } else { self.found as f64 / self.trials as f64 }
+        if self.trials == 0 {
+            0.0
+        } else {
+            self.found as f64 / self.trials as f64
+        }
     }
 
     /// Mean regrasps of the found plans (`None` when none was found).
@@ -48,7 +52,9 @@ pub type Key = (String, String, u32);
 pub fn tally(rows: &[TrialRow]) -> BTreeMap<Key, Tally> {
     let mut out: BTreeMap<Key, Tally> = BTreeMap::new();
     for r in rows {
-        let t = out.entry((r.object.clone(), r.supports.clone(), r.k)).or_default();
+        let t = out
+            .entry((r.object.clone(), r.supports.clone(), r.k))
+            .or_default();
         t.trials += 1;
         if r.found {
             t.found += 1;
@@ -70,7 +76,11 @@ pub fn median_mean(values: &[f64]) -> (f64, f64) {
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    let median = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
     (median, v.iter().sum::<f64>() / n as f64)
 }
 
@@ -88,14 +98,24 @@ pub fn quantile(values: &[f64], q: f64) -> f64 {
 /// the trials at square (i, j), `None` where no trial ran.
 pub fn grid_success(rows: &[TrialRow], key: &Key, nx: u32, ny: u32) -> Vec<Vec<Option<f64>>> {
     let mut counts = vec![vec![(0u32, 0u32); nx as usize]; ny as usize];
-    for r in rows.iter().filter(|r| r.object == key.0 && r.supports == key.1 && r.k == key.2) {
+    for r in rows
+        .iter()
+        .filter(|r| r.object == key.0 && r.supports == key.1 && r.k == key.2)
+    {
         let (i, j) = (r.grid.0 as usize, r.grid.1 as usize);
         if i < nx as usize && j < ny as usize {
             counts[j][i].0 += 1;
             counts[j][i].1 += r.found as u32;
         }
     }
-    counts.iter().map(|row| row.iter().map(|&(n, f)| (n > 0).then(|| f as f64 / n as f64)).collect()).collect()
+    counts
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&(n, f)| (n > 0).then(|| f as f64 / n as f64))
+                .collect()
+        })
+        .collect()
 }
 
 /// The normal quantile of a two-sided 95 % interval, Φ⁻¹(0.975).
@@ -110,7 +130,10 @@ pub const ALPHA: f64 = 0.05;
 ///
 /// Panics when `successes > n`.
 pub fn wilson(successes: u64, n: u64) -> (f64, f64) {
-    assert!(successes <= n, "wilson: {successes} successes of {n} trials");
+    assert!(
+        successes <= n,
+        "wilson: {successes} successes of {n} trials"
+    );
     if n == 0 {
         return (0.0, 1.0);
     }
@@ -120,8 +143,16 @@ pub fn wilson(successes: u64, n: u64) -> (f64, f64) {
     let centre = (p + z2 / (2.0 * nf)) / denom;
     let half = Z95 * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
     // At 0 and n successes the bound is exactly 0 (1); rounding would leave a few ulps.
-    let lo = if successes == 0 { 0.0 } else { (centre - half).max(0.0) };
-    let hi = if successes == n { 1.0 } else { (centre + half).min(1.0) };
+    let lo = if successes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if successes == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
     (lo, hi)
 }
 
@@ -176,7 +207,13 @@ impl Paired {
 /// Pairs A and B task by task: `a[i]` and `b[i]` say whether task i succeeded under A and under
 /// B. Panics when the slices have different lengths (they would not be paired).
 pub fn paired(a: &[bool], b: &[bool]) -> Paired {
-    assert_eq!(a.len(), b.len(), "paired: {} tasks under A, {} under B", a.len(), b.len());
+    assert_eq!(
+        a.len(),
+        b.len(),
+        "paired: {} tasks under A, {} under B",
+        a.len(),
+        b.len()
+    );
     let mut c = [0u64; 4];
     for (&x, &y) in a.iter().zip(b) {
         c[(x as usize) << 1 | y as usize] += 1;
@@ -199,7 +236,14 @@ pub fn paired_counts(both: u64, a_only: u64, b_only: u64, neither: u64) -> Paire
     let n = both + a_only + b_only + neither;
     let p_value = mcnemar_ln_p(a_only, b_only).exp().min(1.0);
     if n == 0 {
-        return Paired { n, a_only, b_only, diff: 0.0, ci: (-1.0, 1.0), p_value };
+        return Paired {
+            n,
+            a_only,
+            b_only,
+            diff: 0.0,
+            ci: (-1.0, 1.0),
+            p_value,
+        };
     }
     let nf = n as f64;
     let (sb, sa) = (both + b_only, both + a_only);
@@ -212,13 +256,26 @@ pub fn paired_counts(both: u64, a_only: u64, b_only: u64, neither: u64) -> Paire
         0.0
     } else {
         let num = both as f64 * neither as f64 - a_only as f64 * b_only as f64;
-        let num = if num > nf / 2.0 { num - nf / 2.0 } else if num < 0.0 { num } else { 0.0 };
+        let num = if num > nf / 2.0 {
+            num - nf / 2.0
+        } else if num < 0.0 {
+            num
+        } else {
+            0.0
+        };
         num / margins.iter().map(|&m| (m as f64).sqrt()).product::<f64>()
     };
     let root = |x: f64, y: f64| (x * x - 2.0 * phi * x * y + y * y).max(0.0).sqrt();
     let lo = diff - root(p1 - l1, u2 - p2);
     let hi = diff + root(u1 - p1, p2 - l2);
-    Paired { n, a_only, b_only, diff, ci: (lo.max(-1.0), hi.min(1.0)), p_value }
+    Paired {
+        n,
+        a_only,
+        b_only,
+        diff,
+        ci: (lo.max(-1.0), hi.min(1.0)),
+        p_value,
+    }
 }
 
 /// The natural logarithm of the exact two-sided McNemar p-value: with N = a_only + b_only
@@ -269,19 +326,42 @@ pub fn independent(a: (u64, u64), b: (u64, u64)) -> (f64, (f64, f64)) {
 /// one object, or `None` for every object together. Tasks run under only one of the two are
 /// left out (`n` counts the pairs). Panics when a configuration has two rows for one task (rows
 /// of two studies mixed together).
-pub fn paired_rows(rows: &[TrialRow], object: Option<&str>, a: (&str, u32), b: (&str, u32)) -> Paired {
+pub fn paired_rows(
+    rows: &[TrialRow],
+    object: Option<&str>,
+    a: (&str, u32),
+    b: (&str, u32),
+) -> Paired {
     type TaskKey<'r> = (&'r str, (u32, u32), u32);
-    let mine = |r: &&TrialRow, c: (&str, u32)| r.supports == c.0 && r.k == c.1 && object.is_none_or(|o| r.object == o);
+    let mine = |r: &&TrialRow, c: (&str, u32)| {
+        r.supports == c.0 && r.k == c.1 && object.is_none_or(|o| r.object == o)
+    };
     let mut of_a: BTreeMap<TaskKey, bool> = BTreeMap::new();
     for r in rows.iter().filter(|r| mine(r, a)) {
         let dup = of_a.insert((r.object.as_str(), r.grid, r.trial), r.found);
-        assert!(dup.is_none(), "paired_rows: two rows of {} / {} / k = {} for square {:?} trial {}", r.object, a.0, a.1, r.grid, r.trial);
+        assert!(
+            dup.is_none(),
+            "paired_rows: two rows of {} / {} / k = {} for square {:?} trial {}",
+            r.object,
+            a.0,
+            a.1,
+            r.grid,
+            r.trial
+        );
     }
     let mut seen: BTreeMap<TaskKey, ()> = BTreeMap::new();
     let mut c = [0u64; 4];
     for r in rows.iter().filter(|r| mine(r, b)) {
         let key = (r.object.as_str(), r.grid, r.trial);
-        assert!(seen.insert(key, ()).is_none(), "paired_rows: two rows of {} / {} / k = {} for square {:?} trial {}", r.object, b.0, b.1, r.grid, r.trial);
+        assert!(
+            seen.insert(key, ()).is_none(),
+            "paired_rows: two rows of {} / {} / k = {} for square {:?} trial {}",
+            r.object,
+            b.0,
+            b.1,
+            r.grid,
+            r.trial
+        );
         if let Some(&x) = of_a.get(&key) {
             c[(x as usize) << 1 | r.found as usize] += 1;
         }
@@ -305,7 +385,11 @@ mod tests {
             goal: (0, 0.0),
             found,
             regrasps: found.then_some(regrasps),
-            reason: if found { String::new() } else { "disconnected".into() },
+            reason: if found {
+                String::new()
+            } else {
+                "disconnected".into()
+            },
             detail: String::new(),
             latency_us: latency,
             load_us: 0.0,
@@ -348,12 +432,19 @@ mod tests {
             return (1..=n).map(|i| (i as f64).ln()).sum();
         }
         let x = n as f64;
-        x * x.ln() - x + 0.5 * (2.0 * std::f64::consts::PI * x).ln() + 1.0 / (12.0 * x) - 1.0 / (360.0 * x.powi(3)) + 1.0 / (1260.0 * x.powi(5))
+        x * x.ln() - x + 0.5 * (2.0 * std::f64::consts::PI * x).ln() + 1.0 / (12.0 * x)
+            - 1.0 / (360.0 * x.powi(3))
+            + 1.0 / (1260.0 * x.powi(5))
     }
 
     /// ln P[X ≤ m], X ~ Bin(n, 1/2), summing every term from 0 up by log-sum-exp.
     fn ln_cdf_half(n: u64, m: u64) -> f64 {
-        let ln = |i: u64| ln_factorial(n) - ln_factorial(i) - ln_factorial(n - i) - n as f64 * std::f64::consts::LN_2;
+        let ln = |i: u64| {
+            ln_factorial(n)
+                - ln_factorial(i)
+                - ln_factorial(n - i)
+                - n as f64 * std::f64::consts::LN_2
+        };
         let terms: Vec<f64> = (0..=m).map(ln).collect();
         let top = terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         top + terms.iter().map(|t| (t - top).exp()).sum::<f64>().ln()
@@ -364,9 +455,17 @@ mod tests {
         // Newcombe (1998), "Two-sided confidence intervals for the single proportion: comparison
         // of seven methods", Stat Med 17:857, Table I, method 3 (score interval without
         // continuity correction), examples (a) to (d), to 4 decimals.
-        for (s, n, lo, hi) in [(81, 263, 0.2553, 0.3662), (15, 148, 0.0624, 0.1605), (0, 20, 0.0, 0.1611), (1, 29, 0.0061, 0.1718)] {
+        for (s, n, lo, hi) in [
+            (81, 263, 0.2553, 0.3662),
+            (15, 148, 0.0624, 0.1605),
+            (0, 20, 0.0, 0.1611),
+            (1, 29, 0.0061, 0.1718),
+        ] {
             let (l, h) = wilson(s, n);
-            assert!((l - lo).abs() < 5e-5 && (h - hi).abs() < 5e-5, "{s}/{n}: ({l:.5}, {h:.5}) against ({lo}, {hi})");
+            assert!(
+                (l - lo).abs() < 5e-5 && (h - hi).abs() < 5e-5,
+                "{s}/{n}: ({l:.5}, {h:.5}) against ({lo}, {hi})"
+            );
         }
         // Independently: the bounds are the roots of (p̂ − π)² = z² π (1 − π) / n, a quadratic
         // (1 + z²/n) π² − (2 p̂ + z²/n) π + p̂² = 0, solved here by the other form of its roots.
@@ -377,14 +476,24 @@ mod tests {
                 let (a, b, c) = (1.0 + z2 / nf, -(2.0 * p + z2 / nf), p * p);
                 let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
                 // Roots as 2c / (−b ± √disc) (no cancellation for the small root).
-                let (r_lo, r_hi) = if c > 0.0 { (2.0 * c / (-b + disc), (-b + disc) / (2.0 * a)) } else { (0.0, -b / a) };
+                let (r_lo, r_hi) = if c > 0.0 {
+                    (2.0 * c / (-b + disc), (-b + disc) / (2.0 * a))
+                } else {
+                    (0.0, -b / a)
+                };
                 let (l, h) = wilson(s, n);
-                assert!((l - r_lo).abs() < 1e-12 && (h - r_hi.min(1.0)).abs() < 1e-12, "{s}/{n}: ({l}, {h}) against ({r_lo}, {r_hi})");
+                assert!(
+                    (l - r_lo).abs() < 1e-12 && (h - r_hi.min(1.0)).abs() < 1e-12,
+                    "{s}/{n}: ({l}, {h}) against ({r_lo}, {r_hi})"
+                );
                 assert!((0.0..=p).contains(&l) && (p..=1.0).contains(&h), "{s}/{n}");
                 // The score statistic is z at an inner bound.
                 for bound in [l, h].into_iter().filter(|b| *b > 0.0 && *b < 1.0) {
                     let score = (p - bound).abs() / (bound * (1.0 - bound) / nf).sqrt();
-                    assert!((score - Z95).abs() < 1e-6, "{s}/{n}: score {score} at {bound}");
+                    assert!(
+                        (score - Z95).abs() < 1e-6,
+                        "{s}/{n}: score {score} at {bound}"
+                    );
                 }
             }
         }
@@ -406,32 +515,55 @@ mod tests {
                 let b = n - a;
                 let m = a.min(b) as usize;
                 let tail: u128 = choose[..=m].iter().sum();
-                let exact = if n == 0 { 1.0 } else { ((2 * tail) as f64 / 2f64.powi(n as i32)).min(1.0) };
+                let exact = if n == 0 {
+                    1.0
+                } else {
+                    ((2 * tail) as f64 / 2f64.powi(n as i32)).min(1.0)
+                };
                 let p = mcnemar_ln_p(a, b).exp();
-                assert!((p - exact).abs() <= 1e-12 * exact, "a {a}, b {b}: {p} against {exact}");
+                assert!(
+                    (p - exact).abs() <= 1e-12 * exact,
+                    "a {a}, b {b}: {p} against {exact}"
+                );
                 assert_eq!(mcnemar_ln_p(a, b), mcnemar_ln_p(b, a));
-                assert_eq!(paired_counts(3, a, b, 4).p_value, paired_counts(3, b, a, 4).p_value);
+                assert_eq!(
+                    paired_counts(3, a, b, 4).p_value,
+                    paired_counts(3, b, a, 4).p_value
+                );
             }
         }
         // 1 against 7 discordant pairs: 2 (1 + 8) / 256.
         assert!((paired_counts(10, 1, 7, 10).p_value - 18.0 / 256.0).abs() < 1e-15);
         // Tens of thousands of discordant pairs: finite, against a log-sum-exp of every term with
         // Stirling's factorials.
-        for (a, b) in [(10_000u64, 12_000u64), (25_000, 25_500), (1_000, 60_000), (30_000, 29_000)] {
+        for (a, b) in [
+            (10_000u64, 12_000u64),
+            (25_000, 25_500),
+            (1_000, 60_000),
+            (30_000, 29_000),
+        ] {
             let ln_p = mcnemar_ln_p(a, b);
             let reference = (std::f64::consts::LN_2 + ln_cdf_half(a + b, a.min(b))).min(0.0);
-            assert!(ln_p.is_finite() && (ln_p - reference).abs() < 1e-8 * reference.abs().max(1.0), "({a}, {b}): {ln_p} against {reference}");
+            assert!(
+                ln_p.is_finite() && (ln_p - reference).abs() < 1e-8 * reference.abs().max(1.0),
+                "({a}, {b}): {ln_p} against {reference}"
+            );
         }
         // No discordant pair in the other direction: p = 2 · 2^−N exactly, far below f64's range
         // for N = 40,000, where only the logarithm keeps the value.
         let ln_p = mcnemar_ln_p(0, 40_000);
-        assert!((ln_p - (1.0 - 40_000.0) * std::f64::consts::LN_2).abs() < 1e-9, "{ln_p}");
+        assert!(
+            (ln_p - (1.0 - 40_000.0) * std::f64::consts::LN_2).abs() < 1e-9,
+            "{ln_p}"
+        );
         let p = paired_counts(0, 0, 40_000, 0);
         assert_eq!((p.p_value, p.verdict()), (0.0, Verdict::Beats));
         assert_eq!(mcnemar_ln_p(20_000, 20_000), 0.0);
         assert_eq!(mcnemar_ln_p(0, 0), 0.0);
         // More imbalance: a smaller p.
-        let ps: Vec<f64> = (0..10).map(|d| mcnemar_ln_p(500 - d * 10, 500 + d * 10)).collect();
+        let ps: Vec<f64> = (0..10)
+            .map(|d| mcnemar_ln_p(500 - d * 10, 500 + d * 10))
+            .collect();
         assert!(ps.windows(2).all(|w| w[1] < w[0]), "{ps:?}");
     }
 
@@ -458,7 +590,11 @@ mod tests {
             let p = paired_counts(e, g, f, h);
             assert!((p.diff - (f as f64 - g as f64) / (e + f + g + h) as f64).abs() < 1e-15);
             let tol_lo = if i == 7 { 1e-4 } else { 5e-5 };
-            assert!((p.ci.0 - lo).abs() < tol_lo && (p.ci.1 - hi).abs() < 5e-5, "({e}, {f}, {g}, {h}): {:?} against ({lo}, {hi})", p.ci);
+            assert!(
+                (p.ci.0 - lo).abs() < tol_lo && (p.ci.1 - hi).abs() < 5e-5,
+                "({e}, {f}, {g}, {h}): {:?} against ({lo}, {hi})",
+                p.ci
+            );
         }
         // From the task vectors: the same as from the counts.
         let a = [true, true, false, false, true, false, true, true];
@@ -467,10 +603,27 @@ mod tests {
         assert_eq!(p, paired_counts(3, 2, 2, 1));
         assert_eq!((p.n, p.diff, p.verdict()), (8, 0.0, Verdict::Ties));
         // Symmetric in A and B, contains the difference, narrower with more pairs.
-        for (both, ao, bo, ne) in [(10u64, 3u64, 9u64, 5u64), (0, 0, 4, 0), (50, 1, 0, 2), (5, 5, 5, 5), (0, 7, 0, 0)] {
-            let (ab, ba) = (paired_counts(both, ao, bo, ne), paired_counts(both, bo, ao, ne));
-            assert!((ab.diff + ba.diff).abs() < 1e-15 && (ab.ci.0 + ba.ci.1).abs() < 1e-12 && (ab.ci.1 + ba.ci.0).abs() < 1e-12, "{ab:?} {ba:?}");
-            assert!(ab.ci.0 <= ab.diff && ab.diff <= ab.ci.1 && ab.ci.0 >= -1.0 && ab.ci.1 <= 1.0, "{ab:?}");
+        for (both, ao, bo, ne) in [
+            (10u64, 3u64, 9u64, 5u64),
+            (0, 0, 4, 0),
+            (50, 1, 0, 2),
+            (5, 5, 5, 5),
+            (0, 7, 0, 0),
+        ] {
+            let (ab, ba) = (
+                paired_counts(both, ao, bo, ne),
+                paired_counts(both, bo, ao, ne),
+            );
+            assert!(
+                (ab.diff + ba.diff).abs() < 1e-15
+                    && (ab.ci.0 + ba.ci.1).abs() < 1e-12
+                    && (ab.ci.1 + ba.ci.0).abs() < 1e-12,
+                "{ab:?} {ba:?}"
+            );
+            assert!(
+                ab.ci.0 <= ab.diff && ab.diff <= ab.ci.1 && ab.ci.0 >= -1.0 && ab.ci.1 <= 1.0,
+                "{ab:?}"
+            );
             let mut width = f64::INFINITY;
             for scale in [1, 4, 16, 64] {
                 let q = paired_counts(both * scale, ao * scale, bo * scale, ne * scale);
@@ -480,7 +633,10 @@ mod tests {
             }
         }
         let empty = paired(&[], &[]);
-        assert_eq!((empty.n, empty.diff, empty.ci, empty.p_value), (0, 0.0, (-1.0, 1.0), 1.0));
+        assert_eq!(
+            (empty.n, empty.diff, empty.ci, empty.p_value),
+            (0, 0.0, (-1.0, 1.0), 1.0)
+        );
     }
 
     #[test]
@@ -508,7 +664,13 @@ mod tests {
     fn paired_interval_covers_the_true_difference_and_mcnemar_keeps_its_level_in_simulation() {
         let mut rng = regrasp_query::rng::SplitMix64::new(20240515);
         // (both, A only, B only, neither): a study-like mix of concordant and discordant pairs.
-        let cases = [[0.50, 0.10, 0.20, 0.20], [0.80, 0.02, 0.10, 0.08], [0.30, 0.05, 0.05, 0.60], [0.60, 0.00, 0.15, 0.25], [0.05, 0.30, 0.40, 0.25]];
+        let cases = [
+            [0.50, 0.10, 0.20, 0.20],
+            [0.80, 0.02, 0.10, 0.08],
+            [0.30, 0.05, 0.05, 0.60],
+            [0.60, 0.00, 0.15, 0.25],
+            [0.05, 0.30, 0.40, 0.25],
+        ];
         const SIMS: u32 = 2000;
         for probs in cases {
             let theta = probs[2] - probs[1];
@@ -524,7 +686,10 @@ mod tests {
                 assert!(coverage >= 0.93, "{probs:?}, n {n}: coverage {coverage}");
                 // Without a difference the exact test rejects at most about α (it is conservative).
                 if theta == 0.0 {
-                    assert!((rejected as f64 / SIMS as f64) < ALPHA + 0.01, "{probs:?}, n {n}: {rejected} rejections");
+                    assert!(
+                        (rejected as f64 / SIMS as f64) < ALPHA + 0.01,
+                        "{probs:?}, n {n}: {rejected} rejections"
+                    );
                 }
             }
         }
@@ -537,7 +702,10 @@ mod tests {
         // 56/70 − 48/80.
         let (d, (lo, hi)) = independent((48, 80), (56, 70));
         assert!((d - (0.8 - 0.6)).abs() < 1e-15);
-        assert!((lo - 0.0524).abs() < 5e-5 && (hi - 0.3339).abs() < 5e-5, "({lo}, {hi})");
+        assert!(
+            (lo - 0.0524).abs() < 5e-5 && (hi - 0.3339).abs() < 5e-5,
+            "({lo}, {hi})"
+        );
         let (d2, (lo2, hi2)) = independent((56, 70), (48, 80));
         assert!((d + d2).abs() < 1e-15 && (lo + hi2).abs() < 1e-15 && (hi + lo2).abs() < 1e-15);
         assert_eq!(independent((0, 0), (3, 5)), (0.0, (-1.0, 1.0)));
@@ -565,7 +733,11 @@ mod tests {
                     let (fa, fb) = (rng.next_f64() < 0.4, rng.next_f64() < 0.7);
                     let mut ra = row(object, fa, 0, (i, 0), 1.0);
                     ra.trial = t;
-                    let mut rb = TrialRow { supports: "plane+pin".into(), found: fb, ..ra.clone() };
+                    let mut rb = TrialRow {
+                        supports: "plane+pin".into(),
+                        found: fb,
+                        ..ra.clone()
+                    };
                     rb.k = 24;
                     rows.push(ra);
                     rows.push(rb);
@@ -577,22 +749,38 @@ mod tests {
             }
         }
         // A task run only under B, and another k of A: neither is paired.
-        rows.push(TrialRow { supports: "plane+pin".into(), trial: 9, ..row("x", true, 0, (0, 0), 1.0) });
-        rows.push(TrialRow { k: 4, ..row("x", false, 0, (0, 0), 1.0) });
+        rows.push(TrialRow {
+            supports: "plane+pin".into(),
+            trial: 9,
+            ..row("x", true, 0, (0, 0), 1.0)
+        });
+        rows.push(TrialRow {
+            k: 4,
+            ..row("x", false, 0, (0, 0), 1.0)
+        });
         rows.reverse();
         let got = paired_rows(&rows, Some("x"), ("plane", 24), ("plane+pin", 24));
         assert_eq!(got, paired(&a, &b));
         let all = paired_rows(&rows, None, ("plane", 24), ("plane+pin", 24));
         assert_eq!(all.n, 24);
         // The paired difference is the difference of the two rates on the paired trials.
-        let rate = |s: &str, o: &str| rows.iter().filter(|r| r.supports == s && r.k == 24 && r.object == o && r.trial < 3).filter(|r| r.found).count() as f64 / 12.0;
+        let rate = |s: &str, o: &str| {
+            rows.iter()
+                .filter(|r| r.supports == s && r.k == 24 && r.object == o && r.trial < 3)
+                .filter(|r| r.found)
+                .count() as f64
+                / 12.0
+        };
         assert!((got.diff - (rate("plane+pin", "x") - rate("plane", "x"))).abs() < 1e-12);
     }
 
     #[test]
     #[should_panic(expected = "two rows of x / plane / k = 24")]
     fn paired_rows_refuse_two_rows_of_one_task() {
-        let rows = vec![row("x", true, 0, (0, 0), 1.0), row("x", false, 0, (0, 0), 1.0)];
+        let rows = vec![
+            row("x", true, 0, (0, 0), 1.0),
+            row("x", false, 0, (0, 0), 1.0),
+        ];
         paired_rows(&rows, None, ("plane", 24), ("plane", 0));
     }
 }

@@ -39,11 +39,20 @@ fn found_plans(n: usize) -> Vec<(PlanRequest, Plan)> {
     let mut planner = Planner::open(db, &cell_path()).unwrap();
     let cell = Cell::from_file(&cell_path()).unwrap();
     let object = planner.db().object("bar").unwrap();
-    let planes: Vec<_> = (0..object.placements.len() as u32).filter(|&i| object.placements[i as usize].support == Support::Plane).map(regrasp_query::ids::PlacementId).collect();
+    let planes: Vec<_> = (0..object.placements.len() as u32)
+        .filter(|&i| object.placements[i as usize].support == Support::Plane)
+        .map(regrasp_query::ids::PlacementId)
+        .collect();
     let set = SupportSet::of(&[Support::Plane, Support::Gripper]);
     let mut out: Vec<(PlanRequest, Plan)> = Vec::new();
     for t in paper_trials(&cell.grid, "bar", &planes, 1, 11) {
-        let req = PlanRequest { object: "bar".into(), supports: set, k: 0, start: t.start, goal: t.goal };
+        let req = PlanRequest {
+            object: "bar".into(),
+            supports: set,
+            k: 0,
+            start: t.start,
+            goal: t.goal,
+        };
         let plan = planner.plan(&req).unwrap();
         if plan.found && (plan.regrasps > Some(0) || out.len() + 1 < n) {
             out.push((req, plan));
@@ -62,25 +71,45 @@ fn the_checker_passes_planned_plans_and_catches_corrupted_ones() {
     let mut checker = PlanChecker::open(&fixture().1, &cell).unwrap();
     let plans = found_plans(4);
     for (req, plan) in &plans {
-        checker.check(req, plan).unwrap_or_else(|e| panic!("{e}: {}", plan.to_json_pretty()));
+        checker
+            .check(req, plan)
+            .unwrap_or_else(|e| panic!("{e}: {}", plan.to_json_pretty()));
     }
-    let (req, plan) = plans.iter().find(|(_, p)| p.regrasps > Some(0)).expect("a plan with a regrasp");
+    let (req, plan) = plans
+        .iter()
+        .find(|(_, p)| p.regrasps > Some(0))
+        .expect("a plan with a regrasp");
     let corrupt = |f: &dyn Fn(&mut Plan)| {
         let mut p = plan.clone();
         f(&mut p);
-        PlanChecker::open(&fixture().1, &cell).unwrap().check(req, &p).unwrap_err()
+        PlanChecker::open(&fixture().1, &cell)
+            .unwrap()
+            .check(req, &p)
+            .unwrap_err()
     };
     let e = corrupt(&|p| p.steps[1].joints[0] += 0.01);
-    assert!(e.contains("step 1") && e.contains("FK of the grasp joints"), "{e}");
+    assert!(
+        e.contains("step 1") && e.contains("FK of the grasp joints"),
+        "{e}"
+    );
     let e = corrupt(&|p| p.steps[2].lift_joints[3] -= 0.02);
-    assert!(e.contains("step 2") && e.contains("FK of the lift joints"), "{e}");
+    assert!(
+        e.contains("step 2") && e.contains("FK of the lift joints"),
+        "{e}"
+    );
     // Another grasp for a whole transfer: the TCP is no longer object pose x grasp.
     let other = (plan.steps[0].grasp + 1) % 40;
     let e = corrupt(&|p| {
         p.steps[0].grasp = other;
         p.steps[1].grasp = other;
     });
-    assert!(e.contains("step 0") && (e.contains("tcp_pose") || e.contains("not in the grasp set") || e.contains("jaw width")), "{e}");
+    assert!(
+        e.contains("step 0")
+            && (e.contains("tcp_pose")
+                || e.contains("not in the grasp set")
+                || e.contains("jaw width")),
+        "{e}"
+    );
     let e = corrupt(&|p| p.steps.last_mut().unwrap().object_pose[0][3] += 0.01);
     assert!(e.contains("object_pose"), "{e}");
     let e = corrupt(&|p| p.steps[1].action = Action::Pick);
@@ -94,7 +123,10 @@ fn the_checker_passes_planned_plans_and_catches_corrupted_ones() {
     // The request of another support set or k is not this plan's.
     let mut other_req = req.clone();
     other_req.k = 4;
-    assert!(checker.check(&other_req, plan).unwrap_err().contains("request for"));
+    assert!(checker
+        .check(&other_req, plan)
+        .unwrap_err()
+        .contains("request for"));
 }
 
 /// A step at a TCP pose with joints by IK (all three poses on the grasp's first branch).
@@ -105,7 +137,13 @@ fn step_at(cell: &Cell, tcp: Pose, jaw: f64) -> Option<Step> {
     let lift = Pose::translation(0.0, 0.0, cell.lift_height) * tcp;
     let at = arm.ik(&flange(&tcp));
     let g = at.iter().find(|s| cell.robot.limits.contains(&s.joints))?;
-    let same = |p: &Pose| arm.ik(&flange(p)).iter().filter(|s| s.branch == g.branch && cell.robot.limits.contains(&s.joints)).map(|s| s.joints).next();
+    let same = |p: &Pose| {
+        arm.ik(&flange(p))
+            .iter()
+            .filter(|s| s.branch == g.branch && cell.robot.limits.contains(&s.joints))
+            .map(|s| s.joints)
+            .next()
+    };
     Some(Step {
         action: Action::Pick,
         support: "start".into(),
@@ -127,7 +165,12 @@ fn the_geometry_check_finds_table_and_fixture_contacts() {
     let cell = Cell::from_file(&cell_path()).unwrap();
     let geo = Geometry::new(&cell).unwrap();
     // Gripper pointing down (approach = world -z) above a point of the grid.
-    let down = |x: f64, y: f64, z: f64| Pose::new(Vector3::new(x, y, z), Vector3::new(std::f64::consts::PI, 0.0, 0.0));
+    let down = |x: f64, y: f64, z: f64| {
+        Pose::new(
+            Vector3::new(x, y, z),
+            Vector3::new(std::f64::consts::PI, 0.0, 0.0),
+        )
+    };
     let high = down(0.5, 0.1, 0.10);
     let s = step_at(&cell, high, 0.03).expect("reachable");
     geo.kinematics(&s, &high).unwrap();
@@ -146,21 +189,33 @@ fn the_geometry_check_finds_table_and_fixture_contacts() {
     geo.collisions(&s, &over_pin, &[]).unwrap();
     let e = geo.collisions(&s, &over_pin, &[Fixture::Pin]).unwrap_err();
     assert!(e.contains("pin"), "{e}");
-    let e = geo.collisions(&s, &over_pin, &[Fixture::FixedGripper(0.02)]).unwrap_err();
+    let e = geo
+        .collisions(&s, &over_pin, &[Fixture::FixedGripper(0.02)])
+        .unwrap_err();
     assert!(e.contains("fixed gripper"), "{e}");
 }
 
 #[test]
 fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gripper() {
     let down = |x: f64, y: f64, z: f64, turn: f64| {
-        Pose::from_parts(nalgebra::Translation3::new(x, y, z), nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn))
-            * Pose::new(Vector3::zeros(), Vector3::new(std::f64::consts::PI, 0.0, 0.0))
+        Pose::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn),
+        ) * Pose::new(
+            Vector3::zeros(),
+            Vector3::new(std::f64::consts::PI, 0.0, 0.0),
+        )
     };
     // A post 15 cm tall, 2 cm square, its near face 5.2 cm from a grasp point along +y: top down
     // with the jaws 6 cm apart (8 cm open on the approach), closing along x the hand clears it,
     // closing along y the open finger (5.8 cm out) is in it on the approach.
     let mut cell = Cell::from_file(&cell_path()).unwrap();
-    cell.obstacles.push(regrasp_query::cell::BoxObstacle { name: "post".into(), centre: [0.44, 0.062, 0.075], half_extents: [0.01, 0.01, 0.075], yaw: 0.0 });
+    cell.obstacles.push(regrasp_query::cell::BoxObstacle {
+        name: "post".into(),
+        centre: [0.44, 0.062, 0.075],
+        half_extents: [0.01, 0.01, 0.075],
+        yaw: 0.0,
+    });
     cell.validate().unwrap();
     let geo = Geometry::new(&cell).unwrap();
     let along_x = down(0.44, 0.0, 0.02, std::f64::consts::FRAC_PI_2);
@@ -170,9 +225,15 @@ fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gr
     let along_y = down(0.44, 0.0, 0.02, 0.0);
     let s = step_at(&cell, along_y, 0.06).expect("reachable");
     let e = geo.collisions(&s, &along_y, &[]).unwrap_err();
-    assert!(e.starts_with("approach: the gripper touches the obstacle `post`"), "{e}");
+    assert!(
+        e.starts_with("approach: the gripper touches the obstacle `post`"),
+        "{e}"
+    );
     // The same step in the cell without the post is free: it is the obstacle, at every step.
-    Geometry::new(&Cell::from_file(&cell_path()).unwrap()).unwrap().collisions(&s, &along_y, &[]).unwrap();
+    Geometry::new(&Cell::from_file(&cell_path()).unwrap())
+        .unwrap()
+        .collisions(&s, &along_y, &[])
+        .unwrap();
     // Jaws sideways (yaw 0: approach along +x), the fixed gripper's body lies 4.8 to 14.1 cm
     // behind its TCP along -x, 3.75 cm above and below its height: a robot gripper pointing down
     // 9 cm behind the station, its pads 3 to 7 cm above the fixed TCP, is in it; jaws up it is not.
@@ -183,9 +244,15 @@ fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gr
     let h = side.station.fixed_gripper.tcp_height;
     let behind = down(sx - 0.09, sy, h + 0.05, 0.0);
     let s = step_at(&side, behind, 0.02).expect("reachable");
-    let e = Geometry::new(&side).unwrap().collisions(&s, &behind, &[Fixture::FixedGripper(0.02)]).unwrap_err();
+    let e = Geometry::new(&side)
+        .unwrap()
+        .collisions(&s, &behind, &[Fixture::FixedGripper(0.02)])
+        .unwrap_err();
     assert!(e.contains("touches the fixed gripper"), "{e}");
-    Geometry::new(&Cell::from_file(&cell_path()).unwrap()).unwrap().collisions(&s, &behind, &[Fixture::FixedGripper(0.02)]).unwrap();
+    Geometry::new(&Cell::from_file(&cell_path()).unwrap())
+        .unwrap()
+        .collisions(&s, &behind, &[Fixture::FixedGripper(0.02)])
+        .unwrap();
 }
 
 fn options(threads: usize) -> Options {
@@ -217,8 +284,17 @@ fn a_whole_study_on_the_fixture_checks_every_plan_writes_every_output_and_ignore
     assert_eq!(study.rows.len(), 300 * 6);
     let found = study.rows.iter().filter(|r| r.found).count();
     assert!(found > 100, "{found} found");
-    let failed: Vec<_> = study.rows.iter().filter(|r| r.found && !r.checked_ok).collect();
-    assert!(failed.is_empty(), "{} plans failed the checker, e.g. {:?}", failed.len(), failed.first().map(|r| &r.check_error));
+    let failed: Vec<_> = study
+        .rows
+        .iter()
+        .filter(|r| r.found && !r.checked_ok)
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "{} plans failed the checker, e.g. {:?}",
+        failed.len(),
+        failed.first().map(|r| &r.check_error)
+    );
     assert!(study.rows.iter().all(|r| r.found || !r.reason.is_empty()));
     let dir = tempfile::tempdir().unwrap();
     let font = std::path::Path::new(super::plot::DEFAULT_FONT);
@@ -229,19 +305,41 @@ fn a_whole_study_on_the_fixture_checks_every_plan_writes_every_output_and_ignore
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     let mut at = 0;
     for section in super::report::SECTIONS {
-        let i = report[at..].find(section).unwrap_or_else(|| panic!("no `{section}` after byte {at}:\n{report}"));
+        let i = report[at..]
+            .find(section)
+            .unwrap_or_else(|| panic!("no `{section}` after byte {at}:\n{report}"));
         at += i + section.len();
     }
-    assert!(report.contains(&format!("**{found} plans checked, 0 failed.**")), "{report}");
+    assert!(
+        report.contains(&format!("**{found} plans checked, 0 failed.**")),
+        "{report}"
+    );
     for stem in ["success_by_support", "success_vs_k", "success_grid_bar"] {
-        assert!(dir.path().join(format!("{stem}.svg")).is_file(), "{stem}.svg");
-        assert_eq!(dir.path().join(format!("{stem}.png")).is_file(), written.png_error.is_none(), "{stem}.png");
-        assert!(report.contains(&format!("({stem}.svg)")), "the report shows {stem}");
+        assert!(
+            dir.path().join(format!("{stem}.svg")).is_file(),
+            "{stem}.svg"
+        );
+        assert_eq!(
+            dir.path().join(format!("{stem}.png")).is_file(),
+            written.png_error.is_none(),
+            "{stem}.png"
+        );
+        assert!(
+            report.contains(&format!("({stem}.svg)")),
+            "the report shows {stem}"
+        );
     }
     // One thread: the same rows but for the measured times.
     let one = run_study(options(1), &Quiet).unwrap();
     let strip = |rows: &[crate::artifacts::results::TrialRow]| -> Vec<_> {
-        rows.iter().map(|r| crate::artifacts::results::TrialRow { latency_us: 0.0, load_us: 0.0, search_us: 0.0, ..r.clone() }).collect()
+        rows.iter()
+            .map(|r| crate::artifacts::results::TrialRow {
+                latency_us: 0.0,
+                load_us: 0.0,
+                search_us: 0.0,
+                ..r.clone()
+            })
+            .collect()
     };
     assert_eq!(strip(&one.rows), strip(&study.rows));
 }
@@ -252,15 +350,24 @@ fn build_times_cover_each_support_and_add_up_per_set() {
     let (_, build) = bar_db(dir.path());
     let t = &build.times;
     let [plane, _pin, gripper] = &t.supports;
-    assert!(plane.placements >= 4 && plane.reach_rows > 0 && plane.feasible > 0, "{plane:?}");
-    assert!(gripper.placements > 0 && gripper.reach_rows > 0, "{gripper:?}");
+    assert!(
+        plane.placements >= 4 && plane.reach_rows > 0 && plane.feasible > 0,
+        "{plane:?}"
+    );
+    assert!(
+        gripper.placements > 0 && gripper.reach_rows > 0,
+        "{gripper:?}"
+    );
     let set = SupportSet::of(&[Support::Plane, Support::Gripper]);
     let graph = t.graph_s.iter().find(|(s, _)| *s == set).unwrap().1;
     assert!((t.set_total_s(set) - plane.total_s() - gripper.total_s() - graph).abs() < 1e-12);
     // The assembled graph has every support's placements, plane first, as the stage orders them.
     let supports: Vec<Support> = build.graph.placements.iter().map(|p| p.support).collect();
     assert!(supports.windows(2).all(|w| w[0] <= w[1]), "{supports:?}");
-    assert_eq!(supports.iter().filter(|s| **s == Support::Gripper).count(), gripper.placements);
+    assert_eq!(
+        supports.iter().filter(|s| **s == Support::Gripper).count(),
+        gripper.placements
+    );
 }
 
 #[test]
@@ -269,7 +376,10 @@ fn the_fixture_database_keeps_every_plane_placement_covered_in_the_k_set() {
     let db = rusqlite::Connection::open(path).unwrap();
     let rows = |sql: &str, k: u32| -> Vec<(i64, i64)> {
         let mut st = db.prepare(sql).unwrap();
-        st.query_map([k], |r| Ok((r.get(0)?, r.get(1)?))).unwrap().map(Result::unwrap).collect()
+        st.query_map([k], |r| Ok((r.get(0)?, r.get(1)?)))
+            .unwrap()
+            .map(Result::unwrap)
+            .collect()
     };
     // Per plane placement: usable grasps with every grasp, and those in the k set.
     let sql = "SELECT pg.placement_id, COUNT(kg.grasp_id) FROM placement_grasps pg \
@@ -282,44 +392,87 @@ fn the_fixture_database_keeps_every_plane_placement_covered_in_the_k_set() {
         let kept = rows(sql, k);
         for ((p, n), (q, m)) in all.iter().zip(&kept) {
             assert_eq!(p, q);
-            assert!(*m >= (*n).min(3), "k = {k}: plane placement {p} keeps {m} of {n} usable grasps");
+            assert!(
+                *m >= (*n).min(3),
+                "k = {k}: plane placement {p} keeps {m} of {n} usable grasps"
+            );
         }
-        let n: i64 = db.query_row("SELECT COUNT(*) FROM k_grasps WHERE k = ?1", [k], |r| r.get(0)).unwrap();
+        let n: i64 = db
+            .query_row("SELECT COUNT(*) FROM k_grasps WHERE k = ?1", [k], |r| {
+                r.get(0)
+            })
+            .unwrap();
         k_set.push(n);
     }
     // k = 4 cannot cover the bar's resting poses with its 4 nearest representatives alone.
-    assert!(k_set[0] > 4, "k = 4 set of {} grasps: no coverage representative", k_set[0]);
+    assert!(
+        k_set[0] > 4,
+        "k = 4 set of {} grasps: no coverage representative",
+        k_set[0]
+    );
 }
 
 /// The rows of the first markdown table after `heading` (without the header and separator).
 fn table_after(report: &str, heading: &str) -> Vec<Vec<String>> {
-    let at = report.find(heading).unwrap_or_else(|| panic!("no {heading}"));
+    let at = report
+        .find(heading)
+        .unwrap_or_else(|| panic!("no {heading}"));
     report[at..]
         .lines()
         .skip_while(|l| !l.starts_with('|'))
         .take_while(|l| l.starts_with('|'))
         .skip(2)
-        .map(|l| l.trim_matches('|').split(" | ").map(|c| c.trim().to_string()).collect())
+        .map(|l| {
+            l.trim_matches('|')
+                .split(" | ")
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
         .collect()
 }
 
 /// "59.4 % [58.8, 60.0]" as (59.4, 58.8, 60.0).
 fn parse_rate(cell: &str) -> (f64, f64, f64) {
-    let (rate, rest) = cell.split_once(" % [").unwrap_or_else(|| panic!("not a rate with an interval: {cell}"));
-    let (lo, hi) = rest.trim_end_matches(|c: char| c != ']').trim_end_matches(']').split_once(", ").unwrap();
-    (rate.parse().unwrap(), lo.parse().unwrap(), hi.parse().unwrap())
+    let (rate, rest) = cell
+        .split_once(" % [")
+        .unwrap_or_else(|| panic!("not a rate with an interval: {cell}"));
+    let (lo, hi) = rest
+        .trim_end_matches(|c: char| c != ']')
+        .trim_end_matches(']')
+        .split_once(", ")
+        .unwrap();
+    (
+        rate.parse().unwrap(),
+        lo.parse().unwrap(),
+        hi.parse().unwrap(),
+    )
 }
 
 /// (found, trials) of a configuration, counted here from the rows.
-fn recount(rows: &[crate::artifacts::results::TrialRow], object: Option<&str>, set: &str, k: u32) -> (u64, u64) {
-    let mine: Vec<_> = rows.iter().filter(|r| r.supports == set && r.k == k && object.is_none_or(|o| r.object == o)).collect();
-    (mine.iter().filter(|r| r.found).count() as u64, mine.len() as u64)
+fn recount(
+    rows: &[crate::artifacts::results::TrialRow],
+    object: Option<&str>,
+    set: &str,
+    k: u32,
+) -> (u64, u64) {
+    let mine: Vec<_> = rows
+        .iter()
+        .filter(|r| r.supports == set && r.k == k && object.is_none_or(|o| r.object == o))
+        .collect();
+    (
+        mine.iter().filter(|r| r.found).count() as u64,
+        mine.len() as u64,
+    )
 }
 
 /// Checks a paired-comparison table against the rows: discordant counts recounted task by task,
 /// the difference is the difference of the two rates on the paired tasks and lies in its
 /// interval, and the verdict follows the p-value. Returns the number of significant verdicts.
-fn check_paired_table(rows: &[crate::artifacts::results::TrialRow], k: u32, paired: &[Vec<String>]) -> u32 {
+fn check_paired_table(
+    rows: &[crate::artifacts::results::TrialRow],
+    k: u32,
+    paired: &[Vec<String>],
+) -> u32 {
     let within = |v: f64, lo: f64, hi: f64| lo <= v + 1e-9 && v <= hi + 1e-9;
     assert!(!paired.is_empty());
     let mut verdicts = 0;
@@ -327,14 +480,30 @@ fn check_paired_table(rows: &[crate::artifacts::results::TrialRow], k: u32, pair
         let object = (row[0] != "**all objects**").then_some(row[0].as_str());
         let (b, a) = row[1].split_once(" vs ").unwrap();
         let found = |set: &str| -> std::collections::BTreeMap<(String, (u32, u32), u32), bool> {
-            rows.iter().filter(|r| r.supports == set && r.k == k && object.is_none_or(|o| r.object == o)).map(|r| ((r.object.clone(), r.grid, r.trial), r.found)).collect()
+            rows.iter()
+                .filter(|r| r.supports == set && r.k == k && object.is_none_or(|o| r.object == o))
+                .map(|r| ((r.object.clone(), r.grid, r.trial), r.found))
+                .collect()
         };
         let (fa, fb) = (found(a), found(b));
-        assert_eq!(fa.keys().collect::<Vec<_>>(), fb.keys().collect::<Vec<_>>(), "every task is run with every set");
+        assert_eq!(
+            fa.keys().collect::<Vec<_>>(),
+            fb.keys().collect::<Vec<_>>(),
+            "every task is run with every set"
+        );
         let a_only = fa.iter().filter(|(t, &x)| x && !fb[*t]).count();
         let b_only = fb.iter().filter(|(t, &x)| x && !fa[*t]).count();
-        assert_eq!((row[5].parse::<usize>().unwrap(), row[6].parse::<usize>().unwrap()), (a_only, b_only), "{row:?}");
-        let rate = |m: &std::collections::BTreeMap<_, bool>| m.values().filter(|&&x| x).count() as f64 / m.len() as f64;
+        assert_eq!(
+            (
+                row[5].parse::<usize>().unwrap(),
+                row[6].parse::<usize>().unwrap()
+            ),
+            (a_only, b_only),
+            "{row:?}"
+        );
+        let rate = |m: &std::collections::BTreeMap<_, bool>| {
+            m.values().filter(|&&x| x).count() as f64 / m.len() as f64
+        };
         let diff = rate(&fb) - rate(&fa);
         assert!((diff - (b_only as f64 - a_only as f64) / fa.len() as f64).abs() < 1e-12);
         let (d, ci) = row[4].split_once(" [").unwrap();
@@ -377,7 +546,16 @@ fn the_report_shows_rates_with_wilson_intervals_and_paired_comparisons_that_add_
             let (f, n) = recount(&study.rows, object, &set.name(), k);
             let (rate, lo, hi) = parse_rate(cell);
             let (wl, wh) = super::stats::wilson(f, n);
-            assert_eq!(format!("{rate:.1} {lo:.1} {hi:.1}"), format!("{:.1} {:.1} {:.1}", 100.0 * f as f64 / n as f64, 100.0 * wl, 100.0 * wh), "{cell}");
+            assert_eq!(
+                format!("{rate:.1} {lo:.1} {hi:.1}"),
+                format!(
+                    "{:.1} {:.1} {:.1}",
+                    100.0 * f as f64 / n as f64,
+                    100.0 * wl,
+                    100.0 * wh
+                ),
+                "{cell}"
+            );
             assert!(within(rate, lo, hi) && hi - lo > 0.5, "{cell}");
         }
     }
@@ -387,17 +565,39 @@ fn the_report_shows_rates_with_wilson_intervals_and_paired_comparisons_that_add_
     assert_eq!(check_paired_table(&study.rows, k, &paired), 0);
     // Rows where the plane alone fails every task on the first five grid rows: the comparisons
     // against the plane are then significant, and everything still adds up.
-    let worse: Vec<_> = study.rows.iter().filter(|r| r.k == k).map(|r| crate::artifacts::results::TrialRow { found: r.found && !(r.supports == "plane" && r.grid.0 < 5), ..r.clone() }).collect();
+    let worse: Vec<_> = study
+        .rows
+        .iter()
+        .filter(|r| r.k == k)
+        .map(|r| crate::artifacts::results::TrialRow {
+            found: r.found && !(r.supports == "plane" && r.grid.0 < 5),
+            ..r.clone()
+        })
+        .collect();
     let text = super::report::support_comparison(&worse, &study.objects, k);
     let paired = table_after(&text, "Paired comparisons");
     assert_eq!(check_paired_table(&worse, k, &paired), 4, "{text}");
-    assert!(paired.iter().filter(|r| r[1].ends_with("vs plane")).all(|r| r[8] == "**beats**"), "{text}");
+    assert!(
+        paired
+            .iter()
+            .filter(|r| r[1].ends_with("vs plane"))
+            .all(|r| r[8] == "**beats**"),
+        "{text}"
+    );
     // The ablation report's entry point renders the same tables from the rows of the four sets
     // at k alone.
     let at_k: Vec<_> = study.rows.iter().filter(|r| r.k == k).cloned().collect();
     let alone = super::report::support_comparison(&at_k, &study.objects, k);
-    assert!(alone.contains(&super::report::comparison::success_table(&study.rows, &study.objects, k)));
-    assert!(alone.contains(&super::report::comparison::paired_table(&study.rows, &study.objects, k)));
+    assert!(alone.contains(&super::report::comparison::success_table(
+        &study.rows,
+        &study.objects,
+        k
+    )));
+    assert!(alone.contains(&super::report::comparison::paired_table(
+        &study.rows,
+        &study.objects,
+        k
+    )));
     // The k sweep: every cell with its interval, and each step in k paired over every object.
     let sweep = table_after(&report, super::report::SECTIONS[8]);
     let ks = [4u32, 12, 0];
@@ -406,15 +606,25 @@ fn the_report_shows_rates_with_wilson_intervals_and_paired_comparisons_that_add_
         for (cell, &kk) in row[1..].iter().zip(&ks) {
             let (f, n) = recount(&study.rows, object, "plane+gripper", kk);
             let (rate, lo, hi) = parse_rate(cell);
-            assert!((rate - (1000.0 * f as f64 / n as f64).round() / 10.0).abs() < 1e-9 && within(rate, lo, hi), "{cell}");
+            assert!(
+                (rate - (1000.0 * f as f64 / n as f64).round() / 10.0).abs() < 1e-9
+                    && within(rate, lo, hi),
+                "{cell}"
+            );
         }
     }
     let at = report.find(super::report::SECTIONS[8]).unwrap();
     let steps = table_after(&report[at..], "Each step in k");
-    assert_eq!(steps.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(), ["k = 4 → 12", "k = 12 → all"]);
+    assert_eq!(
+        steps.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(),
+        ["k = 4 → 12", "k = 12 → all"]
+    );
     // The claims state their verdicts from the tests.
     let claims = &report[report.find(super::report::SECTIONS[10]).unwrap()..];
-    assert!(claims.contains("plane+gripper against plane: ") && claims.contains(", p = "), "{claims}");
+    assert!(
+        claims.contains("plane+gripper against plane: ") && claims.contains(", p = "),
+        "{claims}"
+    );
 }
 
 #[test]
@@ -422,7 +632,12 @@ fn table_two_counts_each_placement_once_and_agrees_with_sql_over_the_edge_view()
     let (_, path) = fixture();
     let rows = super::complexity::read_complexity(path).unwrap();
     let db = rusqlite::Connection::open(path).unwrap();
-    let masks = [("plane", 1i64), ("plane+pin", 3), ("plane+gripper", 5), ("plane+pin+gripper", 7)];
+    let masks = [
+        ("plane", 1i64),
+        ("plane+pin", 3),
+        ("plane+gripper", 5),
+        ("plane+pin+gripper", 7),
+    ];
     assert_eq!(rows.len(), 3 * 4, "{rows:?}");
     let get = |set: &str, k: u32| rows.iter().find(|r| r.supports == set && r.k == k).unwrap();
     for r in &rows {
@@ -446,19 +661,44 @@ fn table_two_counts_each_placement_once_and_agrees_with_sql_over_the_edge_view()
                 |x| x.get(0),
             )
             .unwrap();
-        assert_eq!((r.placements, r.placement_edges), (placements as u64, edges as u64), "{r:?}");
+        assert_eq!(
+            (r.placements, r.placement_edges),
+            (placements as u64, edges as u64),
+            "{r:?}"
+        );
         // The node count of the view is the edges view counted in SQL.
-        let node_edges: i64 = db.query_row("SELECT COUNT(*) FROM edges WHERE k = ?1 AND (mask & ~?2) = 0", [r.k as i64, mask], |x| x.get(0)).unwrap();
+        let node_edges: i64 = db
+            .query_row(
+                "SELECT COUNT(*) FROM edges WHERE k = ?1 AND (mask & ~?2) = 0",
+                [r.k as i64, mask],
+                |x| x.get(0),
+            )
+            .unwrap();
         assert_eq!(r.edges, node_edges as u64, "{r:?}");
-        assert!(r.placements <= r.nodes && r.placement_edges <= r.edges && r.placement_edges <= r.placements * r.placements.saturating_sub(1) / 2, "{r:?}");
+        assert!(
+            r.placements <= r.nodes
+                && r.placement_edges <= r.edges
+                && r.placement_edges <= r.placements * r.placements.saturating_sub(1) / 2,
+            "{r:?}"
+        );
     }
     for k in [0, 4, 12] {
         let (plane, grip) = (get("plane", k), get("plane+gripper", k));
         // Plane placements are sampled at several rotations, each a node; a gripper placement is
         // one node: the multiplicity is the plane's alone.
-        assert!(plane.nodes > plane.placements && plane.placements >= 4, "{plane:?}");
-        assert_eq!(grip.nodes - grip.placements, plane.nodes - plane.placements, "{grip:?} {plane:?}");
-        assert!(grip.placements > plane.placements && grip.placement_edges > plane.placement_edges, "{grip:?}");
+        assert!(
+            plane.nodes > plane.placements && plane.placements >= 4,
+            "{plane:?}"
+        );
+        assert_eq!(
+            grip.nodes - grip.placements,
+            plane.nodes - plane.placements,
+            "{grip:?} {plane:?}"
+        );
+        assert!(
+            grip.placements > plane.placements && grip.placement_edges > plane.placement_edges,
+            "{grip:?}"
+        );
     }
     // Clustering keeps fewer gripper placements than every grasp.
     assert!(get("plane+gripper", 4).placements < get("plane+gripper", 0).placements);

@@ -8,11 +8,11 @@ use super::build::{build_object, ObjectBuild};
 use crate::artifacts::clusters::StoredClustering;
 use crate::clusters::{cluster_grasps, cover_placements, ClusterParams};
 use crate::graph::{write_database, ObjectGraph};
-use regrasp_query::support::Support;
 use crate::grasps::{plan_grasps, GraspParams};
 use crate::mesh::{tests_support::box_mesh, validate};
 use regrasp_query::cell::Cell;
 use regrasp_query::math::Vector3;
+use regrasp_query::support::Support;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -25,7 +25,9 @@ pub fn cell_path() -> PathBuf {
 pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
     let cell = Cell::from_file(&cell_path()).unwrap();
     let solid = validate(box_mesh(0.03, 0.03, 0.12, Vector3::zeros())).unwrap();
-    let all = plan_grasps(&solid.mesh, &cell.gripper, &GraspParams::default()).unwrap().grasps;
+    let all = plan_grasps(&solid.mesh, &cell.gripper, &GraspParams::default())
+        .unwrap()
+        .grasps;
     assert!(all.len() >= 24, "{} grasps on the bar", all.len());
     let step = all.len().div_ceil(40);
     let grasps: Vec<_> = all.into_iter().step_by(step).collect();
@@ -46,20 +48,54 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
             })
             .collect()
     };
-    let plain = build_object(&cell, "bar", "fixture", &solid, &grasps, &stored(&|_| Vec::new())).unwrap();
+    let plain = build_object(
+        &cell,
+        "bar",
+        "fixture",
+        &solid,
+        &grasps,
+        &stored(&|_| Vec::new()),
+    )
+    .unwrap();
     // The coverage representatives, as the clusters stage adds them from the plane placements'
     // usable grasps (placements and reach do not depend on the clustering).
     let g = plain.graph;
-    let plane: Vec<u32> = (0..g.placements.len() as u32).filter(|&p| g.placements[p as usize].support == Support::Plane).collect();
+    let plane: Vec<u32> = (0..g.placements.len() as u32)
+        .filter(|&p| g.placements[p as usize].support == Support::Plane)
+        .collect();
     let usable: Vec<Vec<usize>> = plane
         .iter()
-        .map(|&p| g.placement_grasps.iter().filter(|(q, _)| q.0 == p).map(|(_, h)| h.0 as usize).collect())
+        .map(|&p| {
+            g.placement_grasps
+                .iter()
+                .filter(|(q, _)| q.0 == p)
+                .map(|(_, h)| h.0 as usize)
+                .collect()
+        })
         .collect();
-    let extras = |i: usize| cover_placements(&clusters[i], &usable, params.coverage_min).extras.iter().map(|&e| e as u32).collect();
+    let extras = |i: usize| {
+        cover_placements(&clusters[i], &usable, params.coverage_min)
+            .extras
+            .iter()
+            .map(|&e| e as u32)
+            .collect()
+    };
     let graph = ObjectGraph::assemble(
-        g.name, g.mesh_sha256, g.aabb, g.volume, g.com, g.grasps, stored(&extras), g.placements, g.placement_grasps, g.reach,
+        g.name,
+        g.mesh_sha256,
+        g.aabb,
+        g.volume,
+        g.com,
+        g.grasps,
+        stored(&extras),
+        g.placements,
+        g.placement_grasps,
+        g.reach,
     );
-    let build = ObjectBuild { times: plain.times, graph };
+    let build = ObjectBuild {
+        times: plain.times,
+        graph,
+    };
     let path = dir.join("regrasp.sqlite");
     write_database(&path, std::slice::from_ref(&build.graph), &BTreeMap::new()).unwrap();
     (path, build)

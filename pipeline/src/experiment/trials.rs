@@ -8,8 +8,8 @@
 
 use regrasp_query::cell::TaskGrid;
 use regrasp_query::ids::PlacementId;
-use regrasp_query::rng::SplitMix64;
 use regrasp_query::planner::TablePose;
+use regrasp_query::rng::SplitMix64;
 
 /// The default base seed of the trials.
 pub const DEFAULT_SEED: u64 = 0x5EED_2017_0C40;
@@ -34,7 +34,9 @@ fn mix(x: u64) -> u64 {
 
 /// FNV-1a of the object's name, so different objects get unrelated tasks.
 fn name_hash(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
 }
 
 /// The seed of one trial.
@@ -59,7 +61,10 @@ impl Positions {
     pub fn of(self, grid: &TaskGrid, i: u32, j: u32) -> [f64; 2] {
         match self {
             Positions::Centres => grid.position(i, j),
-            Positions::Corners => [grid.origin[0] + i as f64 * grid.square, grid.origin[1] + j as f64 * grid.square],
+            Positions::Corners => [
+                grid.origin[0] + i as f64 * grid.square,
+                grid.origin[1] + j as f64 * grid.square,
+            ],
         }
     }
 }
@@ -68,13 +73,26 @@ impl Positions {
 /// `planes` (the object's plane placements, which must not be empty: an object without one has no
 /// task). Yaws are uniform in [-π, π); placements uniform over `planes`, start and goal drawn
 /// independently. At the squares' centres.
-pub fn paper_trials(grid: &TaskGrid, object: &str, planes: &[PlacementId], trials: u32, seed: u64) -> Vec<Trial> {
+pub fn paper_trials(
+    grid: &TaskGrid,
+    object: &str,
+    planes: &[PlacementId],
+    trials: u32,
+    seed: u64,
+) -> Vec<Trial> {
     trials_at(grid, object, planes, trials, seed, Positions::Centres)
 }
 
 /// [`paper_trials`] at the given positions: the same placements and yaws whatever the positions
 /// (the seed of a trial does not depend on them).
-pub fn trials_at(grid: &TaskGrid, object: &str, planes: &[PlacementId], trials: u32, seed: u64, at: Positions) -> Vec<Trial> {
+pub fn trials_at(
+    grid: &TaskGrid,
+    object: &str,
+    planes: &[PlacementId],
+    trials: u32,
+    seed: u64,
+    at: Positions,
+) -> Vec<Trial> {
     if planes.is_empty() {
         return Vec::new();
     }
@@ -92,7 +110,12 @@ pub fn trials_at(grid: &TaskGrid, object: &str, planes: &[PlacementId], trials: 
                 };
                 let start = pose();
                 let goal = pose();
-                out.push(Trial { square: (i, j), trial: t, start, goal });
+                out.push(Trial {
+                    square: (i, j),
+                    trial: t,
+                    start,
+                    goal,
+                });
             }
         }
     }
@@ -104,7 +127,12 @@ mod tests {
     use super::*;
 
     fn grid() -> TaskGrid {
-        TaskGrid { origin: [0.2, -0.4], nx: 15, ny: 20, square: 0.04 }
+        TaskGrid {
+            origin: [0.2, -0.4],
+            nx: 15,
+            ny: 20,
+            square: 0.04,
+        }
     }
 
     #[test]
@@ -116,23 +144,41 @@ mod tests {
         for t in &tasks {
             let (i, j) = t.square;
             // The centre, recomputed from the grid's corner and square size.
-            let (cx, cy) = (0.2 + 0.04 * (i as f64 + 0.5), -0.4 + 0.04 * (j as f64 + 0.5));
-            assert!((t.start.x - cx).abs() < 1e-12 && (t.start.y - cy).abs() < 1e-12, "{t:?}");
+            let (cx, cy) = (
+                0.2 + 0.04 * (i as f64 + 0.5),
+                -0.4 + 0.04 * (j as f64 + 0.5),
+            );
+            assert!(
+                (t.start.x - cx).abs() < 1e-12 && (t.start.y - cy).abs() < 1e-12,
+                "{t:?}"
+            );
             assert_eq!((t.start.x, t.start.y), (t.goal.x, t.goal.y));
             assert!(planes.contains(&t.start.placement) && planes.contains(&t.goal.placement));
             for yaw in [t.start.yaw, t.goal.yaw] {
                 assert!((-std::f64::consts::PI..std::f64::consts::PI).contains(&yaw));
             }
-            per_square.entry(t.square).or_insert_with(Vec::new).push(t.trial);
+            per_square
+                .entry(t.square)
+                .or_insert_with(Vec::new)
+                .push(t.trial);
         }
         assert_eq!(per_square.len(), 300);
-        assert!(per_square.values().all(|v| *v == (0..10).collect::<Vec<_>>()));
+        assert!(per_square
+            .values()
+            .all(|v| *v == (0..10).collect::<Vec<_>>()));
         // Every placement is drawn, and yaws cover the circle (not one fixed value).
         for p in planes {
-            assert!(tasks.iter().filter(|t| t.start.placement == p).count() > 800, "{p:?}");
+            assert!(
+                tasks.iter().filter(|t| t.start.placement == p).count() > 800,
+                "{p:?}"
+            );
         }
-        let mean_abs: f64 = tasks.iter().map(|t| t.goal.yaw.abs()).sum::<f64>() / tasks.len() as f64;
-        assert!((mean_abs - std::f64::consts::FRAC_PI_2).abs() < 0.05, "{mean_abs}");
+        let mean_abs: f64 =
+            tasks.iter().map(|t| t.goal.yaw.abs()).sum::<f64>() / tasks.len() as f64;
+        assert!(
+            (mean_abs - std::f64::consts::FRAC_PI_2).abs() < 0.05,
+            "{mean_abs}"
+        );
     }
 
     #[test]
@@ -148,7 +194,11 @@ mod tests {
         let c = paper_trials(&grid(), "screw", &planes, 10, 8);
         let d = paper_trials(&grid(), "el", &planes, 10, 7);
         for other in [c, d] {
-            let same = a.iter().zip(&other).filter(|(x, y)| x.start.yaw == y.start.yaw).count();
+            let same = a
+                .iter()
+                .zip(&other)
+                .filter(|(x, y)| x.start.yaw == y.start.yaw)
+                .count();
             assert!(same < 10, "{same} equal yaws");
         }
         assert!(paper_trials(&grid(), "x", &[], 10, 7).is_empty());
@@ -161,10 +211,34 @@ mod tests {
         let corners = trials_at(&grid(), "el", &planes, 3, 11, Positions::Corners);
         assert_eq!(centres.len(), corners.len());
         for (a, b) in centres.iter().zip(&corners) {
-            assert_eq!((a.square, a.trial, a.start.placement, a.goal.placement, a.start.yaw, a.goal.yaw), (b.square, b.trial, b.start.placement, b.goal.placement, b.start.yaw, b.goal.yaw));
-            assert!((a.start.x - b.start.x - 0.02).abs() < 1e-12 && (a.start.y - b.start.y - 0.02).abs() < 1e-12, "{a:?} {b:?}");
+            assert_eq!(
+                (
+                    a.square,
+                    a.trial,
+                    a.start.placement,
+                    a.goal.placement,
+                    a.start.yaw,
+                    a.goal.yaw
+                ),
+                (
+                    b.square,
+                    b.trial,
+                    b.start.placement,
+                    b.goal.placement,
+                    b.start.yaw,
+                    b.goal.yaw
+                )
+            );
+            assert!(
+                (a.start.x - b.start.x - 0.02).abs() < 1e-12
+                    && (a.start.y - b.start.y - 0.02).abs() < 1e-12,
+                "{a:?} {b:?}"
+            );
             let (i, j) = b.square;
-            assert!((b.goal.x - (0.2 + 0.04 * i as f64)).abs() < 1e-12 && (b.goal.y - (-0.4 + 0.04 * j as f64)).abs() < 1e-12);
+            assert!(
+                (b.goal.x - (0.2 + 0.04 * i as f64)).abs() < 1e-12
+                    && (b.goal.y - (-0.4 + 0.04 * j as f64)).abs() < 1e-12
+            );
         }
     }
 }

@@ -61,10 +61,18 @@ pub fn station_nodes(placements: &[PlacementRow], reach: &[ReachRow]) -> (Vec<No
         .enumerate()
         .map(|(i, (&(p, s), &yaw))| {
             index.insert((p, s), i as u32);
-            Node { placement: PlacementId(p), sample: s, yaw, support: placements[p as usize].support }
+            Node {
+                placement: PlacementId(p),
+                sample: s,
+                yaw,
+                support: placements[p as usize].support,
+            }
         })
         .collect();
-    let of_row = reach.iter().map(|r| index[&(r.placement.0, r.sample)]).collect();
+    let of_row = reach
+        .iter()
+        .map(|r| index[&(r.placement.0, r.sample)])
+        .collect();
     (nodes, of_row)
 }
 
@@ -105,8 +113,14 @@ pub fn build_graphs(
                     _ => true,
                 })
                 .collect();
-            let ids: Vec<u32> = (0..nodes.len() as u32).filter(|&i| in_graph[i as usize]).collect();
-            KGraph { k: *k, edges: count_edges(nodes.len(), &in_graph, member, &by_grasp), nodes: ids }
+            let ids: Vec<u32> = (0..nodes.len() as u32)
+                .filter(|&i| in_graph[i as usize])
+                .collect();
+            KGraph {
+                k: *k,
+                edges: count_edges(nodes.len(), &in_graph, member, &by_grasp),
+                nodes: ids,
+            }
         })
         .collect()
 }
@@ -128,14 +142,24 @@ fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32
         }
     }
     let row = |v: usize| &bits[v * words..(v + 1) * words];
-    let nodes: Vec<usize> = (0..n).filter(|&v| in_graph[v] && row(v).iter().any(|&w| w != 0)).collect();
+    let nodes: Vec<usize> = (0..n)
+        .filter(|&v| in_graph[v] && row(v).iter().any(|&w| w != 0))
+        .collect();
     let mut edges = Vec::new();
     for (i, &b) in nodes.iter().enumerate() {
         let rb = row(b);
         for &a in &nodes[..i] {
-            let shared: u32 = row(a).iter().zip(rb).map(|(x, y)| (x & y).count_ones()).sum();
+            let shared: u32 = row(a)
+                .iter()
+                .zip(rb)
+                .map(|(x, y)| (x & y).count_ones())
+                .sum();
             if shared > 0 {
-                edges.push(Edge { a: a as u32, b: b as u32, grasps: shared });
+                edges.push(Edge {
+                    a: a as u32,
+                    b: b as u32,
+                    grasps: shared,
+                });
             }
         }
     }
@@ -149,11 +173,21 @@ mod tests {
     use regrasp_query::math::Pose;
 
     fn placement(support: Support, fixed: Option<u32>) -> PlacementRow {
-        PlacementRow { support, fixed_grasp: fixed.map(GraspId), station_t_object: Pose::identity(), stability: 1.0 }
+        PlacementRow {
+            support,
+            fixed_grasp: fixed.map(GraspId),
+            station_t_object: Pose::identity(),
+            stability: 1.0,
+        }
     }
 
     /// Brute force: for every pair of nodes, count the shared feasible grasps of the set.
-    fn brute(nodes: usize, in_graph: &[bool], member: &[bool], feasible: &[(u32, GraspId)]) -> Vec<Edge> {
+    fn brute(
+        nodes: usize,
+        in_graph: &[bool],
+        member: &[bool],
+        feasible: &[(u32, GraspId)],
+    ) -> Vec<Edge> {
         let at = |n: u32, g: usize| feasible.iter().any(|&(m, h)| m == n && h.0 as usize == g);
         let mut out = Vec::new();
         for b in 0..nodes as u32 {
@@ -161,7 +195,9 @@ mod tests {
                 if !(in_graph[a as usize] && in_graph[b as usize]) {
                     continue;
                 }
-                let c = (0..member.len()).filter(|&g| member[g] && at(a, g) && at(b, g)).count() as u32;
+                let c = (0..member.len())
+                    .filter(|&g| member[g] && at(a, g) && at(b, g))
+                    .count() as u32;
                 if c > 0 {
                     out.push(Edge { a, b, grasps: c });
                 }
@@ -181,13 +217,20 @@ mod tests {
         ];
         let nodes: Vec<Node> = [(0, 0), (0, 1), (1, 0), (2, 0), (3, 0)]
             .iter()
-            .map(|&(p, s)| Node { placement: PlacementId(p), sample: s, yaw: s as f64, support: placements[p as usize].support })
+            .map(|&(p, s)| Node {
+                placement: PlacementId(p),
+                sample: s,
+                yaw: s as f64,
+                support: placements[p as usize].support,
+            })
             .collect();
         let mut rng = 12345u64;
         let mut feasible = Vec::new();
         for n in 0..5u32 {
             for g in 0..6u32 {
-                rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                rng = rng
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 if (rng >> 33) % 3 != 0 {
                     feasible.push((n, GraspId(g)));
                 }
@@ -201,7 +244,11 @@ mod tests {
             distance_to_centre: vec![0.0; 6],
         };
         // The same clustering with grasps 1 and 3 as coverage representatives.
-        let covered = StoredClustering { k: 3, coverage: vec![1, 3], ..k2.clone() };
+        let covered = StoredClustering {
+            k: 3,
+            coverage: vec![1, 3],
+            ..k2.clone()
+        };
         let graphs = build_graphs(&placements, 6, &[k2, covered], &nodes, &feasible);
         assert_eq!(graphs.len(), 3);
         assert_eq!(graphs[0].nodes, vec![0, 1, 2, 3, 4]);
@@ -209,7 +256,10 @@ mod tests {
         // k = 2: representatives 0 and 4; the gripper placement holding grasp 3 drops out.
         assert_eq!(graphs[1].nodes, vec![0, 1, 2, 3]);
         let member = [true, false, false, false, true, false];
-        assert_eq!(graphs[1].edges, brute(5, &[true, true, true, true, false], &member, &feasible));
+        assert_eq!(
+            graphs[1].edges,
+            brute(5, &[true, true, true, true, false], &member, &feasible)
+        );
         // With coverage: grasps 1 and 3 are in the set for the robot, and grasp 3 brings its
         // gripper placement back.
         assert_eq!(graphs[2].nodes, vec![0, 1, 2, 3, 4]);

@@ -33,14 +33,27 @@ pub enum GraphDbError {
 }
 
 /// Writes every object's graph, with `meta` entries, to `path` atomically.
-pub fn write_database(path: &Path, objects: &[ObjectGraph], meta: &BTreeMap<String, String>) -> Result<(), GraphDbError> {
-    let io = |source| GraphDbError::Io { path: path.to_path_buf(), source };
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+pub fn write_database(
+    path: &Path,
+    objects: &[ObjectGraph],
+    meta: &BTreeMap<String, String>,
+) -> Result<(), GraphDbError> {
+    let io = |source| GraphDbError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(io)?;
     // `.<name>.tmpXXXXXX`, mode 0644 subject to the umask (see `artifacts::temp_file_for`).
     let tmp = crate::artifacts::temp_file_for(path).map_err(io)?;
     {
-        let sql = |source| GraphDbError::Sql { path: tmp.path().to_path_buf(), source };
+        let sql = |source| GraphDbError::Sql {
+            path: tmp.path().to_path_buf(),
+            source,
+        };
         let mut db = Connection::open(tmp.path()).map_err(sql)?;
         db.execute_batch(
             "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA page_size = 8192; \
@@ -54,14 +67,19 @@ pub fn write_database(path: &Path, objects: &[ObjectGraph], meta: &BTreeMap<Stri
         tx.execute_batch(INDEXES).map_err(sql)?;
         tx.commit().map_err(sql)?;
         // Built in one transaction into a fresh file: nothing to vacuum.
-        db.execute_batch("PRAGMA journal_mode = DELETE;").map_err(sql)?;
+        db.execute_batch("PRAGMA journal_mode = DELETE;")
+            .map_err(sql)?;
     }
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
 }
 
-fn fill(tx: &rusqlite::Transaction, objects: &[ObjectGraph], meta: &BTreeMap<String, String>) -> rusqlite::Result<()> {
+fn fill(
+    tx: &rusqlite::Transaction,
+    objects: &[ObjectGraph],
+    meta: &BTreeMap<String, String>,
+) -> rusqlite::Result<()> {
     let mut m = tx.prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)")?;
     m.execute(params!["schema_version", SCHEMA_VERSION.to_string()])?;
     for (k, v) in meta {
@@ -71,7 +89,10 @@ fn fill(tx: &rusqlite::Transaction, objects: &[ObjectGraph], meta: &BTreeMap<Str
     for set in SupportSet::PAPER {
         s.execute(params![set.name(), set_mask(set)])?;
     }
-    let mut ks: Vec<u32> = objects.iter().flat_map(|o| o.graphs.iter().map(|g| g.k)).collect();
+    let mut ks: Vec<u32> = objects
+        .iter()
+        .flat_map(|o| o.graphs.iter().map(|g| g.k))
+        .collect();
     ks.sort_unstable();
     ks.dedup();
     let mut k_stmt = tx.prepare("INSERT INTO ks (k) VALUES (?1)")?;
@@ -88,12 +109,41 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
     let (lo, hi) = o.aabb;
     tx.execute(
         "INSERT INTO objects VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
-        params![oid, o.name, o.mesh_sha256, o.grasps.len() as i64, o.volume, o.com.x, o.com.y, o.com.z, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z],
+        params![
+            oid,
+            o.name,
+            o.mesh_sha256,
+            o.grasps.len() as i64,
+            o.volume,
+            o.com.x,
+            o.com.y,
+            o.com.z,
+            lo.x,
+            lo.y,
+            lo.z,
+            hi.x,
+            hi.y,
+            hi.z
+        ],
     )?;
-    let mut g = tx.prepare("INSERT INTO grasps VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)")?;
+    let mut g = tx
+        .prepare("INSERT INTO grasps VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)")?;
     for (i, gr) in o.grasps.iter().enumerate() {
         let (p, q) = pose_to_parts(&gr.object_t_tcp);
-        g.execute(params![oid, i as i64, p[0], p[1], p[2], q[0], q[1], q[2], q[3], gr.jaw_width, gr.quality, gr.family.name()])?;
+        g.execute(params![
+            oid,
+            i as i64,
+            p[0],
+            p[1],
+            p[2],
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            gr.jaw_width,
+            gr.quality,
+            gr.family.name()
+        ])?;
     }
     let mut c = tx.prepare("INSERT INTO cluster_members VALUES (?1, ?2, ?3, ?4, ?5)")?;
     // `representative` = 1 marks the grasp set of k (the planner's `k_grasps`): the nearest
@@ -104,11 +154,26 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
             c.execute(params![oid, cl.k, gid as i64, cluster, member[gid] as i64])?;
         }
     }
-    let mut p = tx.prepare("INSERT INTO placements VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)")?;
+    let mut p = tx.prepare(
+        "INSERT INTO placements VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+    )?;
     for (i, pl) in o.placements.iter().enumerate() {
         let (t, q) = pose_to_parts(&pl.station_t_object);
         let fixed = pl.fixed_grasp.map(|g| g.0 as i64);
-        p.execute(params![oid, i as i64, pl.support.name(), fixed, t[0], t[1], t[2], q[0], q[1], q[2], q[3], pl.stability])?;
+        p.execute(params![
+            oid,
+            i as i64,
+            pl.support.name(),
+            fixed,
+            t[0],
+            t[1],
+            t[2],
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            pl.stability
+        ])?;
     }
     // Plane placements only: they are the start and goal candidates. For the station supports
     // the feasible pairs are in reach (the usable ones stay in placement_grasps.parquet).
@@ -120,8 +185,21 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
     }
     let mut n = tx.prepare("INSERT INTO nodes VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")?;
     for (i, node) in o.nodes.iter().enumerate() {
-        let Node { placement, sample, yaw, support } = node;
-        n.execute(params![oid, i as i64, placement.0, sample, yaw, support.name(), support_bit(*support)])?;
+        let Node {
+            placement,
+            sample,
+            yaw,
+            support,
+        } = node;
+        n.execute(params![
+            oid,
+            i as i64,
+            placement.0,
+            sample,
+            yaw,
+            support.name(),
+            support_bit(*support)
+        ])?;
     }
     let mut failures: BTreeMap<(u32, &str), i64> = BTreeMap::new();
     let mut feasible: Vec<[i64; 4]> = Vec::new();
@@ -143,10 +221,16 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
         for &id in nodes {
             gn.execute(params![oid, k, id, node_mask(id)])?;
         }
-        let masks: Vec<u32> = edges.iter().map(|edge| node_mask(edge.a) | node_mask(edge.b)).collect();
+        let masks: Vec<u32> = edges
+            .iter()
+            .map(|edge| node_mask(edge.a) | node_mask(edge.b))
+            .collect();
         for set in SupportSet::PAPER {
             let set_mask = set_mask(set);
-            let n = nodes.iter().filter(|&&id| node_mask(id) & set_mask == node_mask(id)).count();
+            let n = nodes
+                .iter()
+                .filter(|&&id| node_mask(id) & set_mask == node_mask(id))
+                .count();
             let m = masks.iter().filter(|&&m| m & set_mask == m).count();
             counts.execute(params![oid, set.name(), k, n as i64, m as i64])?;
         }
@@ -156,14 +240,27 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
 
 /// The support bits of a set.
 fn set_mask(set: SupportSet) -> u32 {
-    Support::ALL.iter().filter(|s| set.contains(**s)).map(|s| support_bit(*s)).sum()
+    Support::ALL
+        .iter()
+        .filter(|s| set.contains(**s))
+        .map(|s| support_bit(*s))
+        .sum()
 }
 
 /// Inserts rows of four integers, many rows per statement (millions of reach rows: one
 /// statement per row would dominate the stage).
-fn insert_batched(tx: &rusqlite::Transaction, table: &str, rows: &[[i64; 4]]) -> rusqlite::Result<()> {
+fn insert_batched(
+    tx: &rusqlite::Transaction,
+    table: &str,
+    rows: &[[i64; 4]],
+) -> rusqlite::Result<()> {
     const BATCH: usize = 200;
-    let sql = |n: usize| format!("INSERT INTO {table} VALUES {}", vec!["(?, ?, ?, ?)"; n].join(", "));
+    let sql = |n: usize| {
+        format!(
+            "INSERT INTO {table} VALUES {}",
+            vec!["(?, ?, ?, ?)"; n].join(", ")
+        )
+    };
     let mut full = tx.prepare(&sql(BATCH))?;
     let mut chunks = rows.chunks_exact(BATCH);
     for chunk in &mut chunks {
@@ -171,7 +268,8 @@ fn insert_batched(tx: &rusqlite::Transaction, table: &str, rows: &[[i64; 4]]) ->
     }
     let rest = chunks.remainder();
     if !rest.is_empty() {
-        tx.prepare(&sql(rest.len()))?.execute(rusqlite::params_from_iter(rest.iter().flatten()))?;
+        tx.prepare(&sql(rest.len()))?
+            .execute(rusqlite::params_from_iter(rest.iter().flatten()))?;
     }
     Ok(())
 }

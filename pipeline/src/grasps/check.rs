@@ -38,7 +38,9 @@ pub enum CheckFailure {
         quality: Real,
     },
     /// A contact is not at (0, ±w/2, depth) in the TCP frame.
-    #[error("contact {index} is at {local:?} in the TCP frame, expected (0, {expected_y}, {depth})")]
+    #[error(
+        "contact {index} is at {local:?} in the TCP frame, expected (0, {expected_y}, {depth})"
+    )]
     Frame {
         /// Which contact.
         index: usize,
@@ -84,15 +86,27 @@ pub enum CheckFailure {
 }
 
 /// Re-checks `grasp` on `mesh` for `gripper` with the tolerances of `params`.
-pub fn recheck(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams, grasp: &Grasp) -> Result<(), CheckFailure> {
+pub fn recheck(
+    mesh: &Mesh,
+    gripper: &GripperModel,
+    params: &GraspParams,
+    grasp: &Grasp,
+) -> Result<(), CheckFailure> {
     let w = grasp.jaw_width;
     let (min, max) = (gripper.stroke_min, gripper.stroke_max - params.clearance);
     if !(w >= min && w <= max + 1e-12) {
         return Err(CheckFailure::Stroke { width: w, min, max });
     }
-    let tris: Vec<[Point3; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.vertices[i as usize])).collect();
+    let tris: Vec<[Point3; 3]> = mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| mesh.vertices[i as usize]))
+        .collect();
     for (index, (c, n)) in grasp.contacts.iter().zip(&grasp.normals).enumerate() {
-        let distance = tris.iter().map(|t| (closest_on_triangle(c, t) - c).norm()).fold(Real::INFINITY, Real::min);
+        let distance = tris
+            .iter()
+            .map(|t| (closest_on_triangle(c, t) - c).norm())
+            .fold(Real::INFINITY, Real::min);
         if distance >= 1e-6 {
             return Err(CheckFailure::OffSurface { index, distance });
         }
@@ -109,18 +123,30 @@ pub fn recheck(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams, grasp:
     let cone = params.friction.atan();
     let angle = unit_angle(&d, &-grasp.normals[0]).max(unit_angle(&d, &grasp.normals[1]));
     if angle > cone + 1e-9 || (grasp.quality - (cone - angle)).abs() > 1e-9 {
-        return Err(CheckFailure::Cone { angle, cone, quality: grasp.quality });
+        return Err(CheckFailure::Cone {
+            angle,
+            cone,
+            quality: grasp.quality,
+        });
     }
     let depth = grasp.contact_depth;
     let deepest = gripper.pad_length / 2.0 - params.tip_margin;
     if !(depth >= -1e-12 && depth <= deepest.max(0.0) + 1e-12) {
-        return Err(CheckFailure::Depth { depth, max: deepest });
+        return Err(CheckFailure::Depth {
+            depth,
+            max: deepest,
+        });
     }
     let inv = grasp.object_t_tcp.inverse();
     for (index, y) in [(0, -w / 2.0), (1, w / 2.0)] {
         let l = inv * grasp.contacts[index];
         if (l - Point3::new(0.0, y, depth)).norm() > 1e-9 {
-            return Err(CheckFailure::Frame { index, local: [l.x, l.y, l.z], expected_y: y, depth });
+            return Err(CheckFailure::Frame {
+                index,
+                local: [l.x, l.y, l.z],
+                expected_y: y,
+                depth,
+            });
         }
     }
     // The part in the TCP frame, where every hand box is axis-aligned.
@@ -140,21 +166,51 @@ pub fn recheck(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams, grasp:
 /// their whole closing travel from the pre-grasp width to `w` (the pads pulled back by the contact
 /// tolerance), and open to the pre-grasp width, swept along the approach.
 fn hand_boxes(g: &GripperModel, p: &GraspParams, w: Real) -> Vec<(&'static str, Vector3, Vector3)> {
-    let (pw, pl, pt, ft, fw) = (g.pad_width, g.pad_length, g.pad_thickness, g.finger_thickness, g.finger_width);
+    let (pw, pl, pt, ft, fw) = (
+        g.pad_width,
+        g.pad_length,
+        g.pad_thickness,
+        g.finger_thickness,
+        g.finger_width,
+    );
     let palm = g.base_z - g.tcp_offset;
-    let (d, tol, s) = (p.approach_distance, p.contact_tolerance, (w + g.pregrasp_opening).min(g.stroke_max));
+    let (d, tol, s) = (
+        p.approach_distance,
+        p.contact_tolerance,
+        (w + g.pregrasp_opening).min(g.stroke_max),
+    );
     let v = Vector3::new;
-    let mut out = vec![("base (open, swept)", v(-g.base_x / 2.0, -g.base_y / 2.0, -g.tcp_offset - d), v(g.base_x / 2.0, g.base_y / 2.0, palm))];
+    let mut out = vec![(
+        "base (open, swept)",
+        v(-g.base_x / 2.0, -g.base_y / 2.0, -g.tcp_offset - d),
+        v(g.base_x / 2.0, g.base_y / 2.0, palm),
+    )];
     for sign in [1.0, -1.0] {
         let span = |a: Real, b: Real| if sign > 0.0 { (a, b) } else { (-b, -a) };
         let (p0, p1) = span(w / 2.0 + tol, s / 2.0 + pt);
-        out.push(("pad (closing)", v(-pw / 2.0, p0, -pl / 2.0), v(pw / 2.0, p1, pl / 2.0)));
+        out.push((
+            "pad (closing)",
+            v(-pw / 2.0, p0, -pl / 2.0),
+            v(pw / 2.0, p1, pl / 2.0),
+        ));
         let (f0, f1) = span(w / 2.0 + pt, s / 2.0 + pt + ft);
-        out.push(("finger (closing)", v(-fw / 2.0, f0, palm), v(fw / 2.0, f1, pl / 2.0)));
+        out.push((
+            "finger (closing)",
+            v(-fw / 2.0, f0, palm),
+            v(fw / 2.0, f1, pl / 2.0),
+        ));
         let (p0, p1) = span(s / 2.0, s / 2.0 + pt);
-        out.push(("pad (open, swept)", v(-pw / 2.0, p0, -pl / 2.0 - d), v(pw / 2.0, p1, pl / 2.0)));
+        out.push((
+            "pad (open, swept)",
+            v(-pw / 2.0, p0, -pl / 2.0 - d),
+            v(pw / 2.0, p1, pl / 2.0),
+        ));
         let (f0, f1) = span(s / 2.0 + pt, s / 2.0 + pt + ft);
-        out.push(("finger (open, swept)", v(-fw / 2.0, f0, palm - d), v(fw / 2.0, f1, pl / 2.0)));
+        out.push((
+            "finger (open, swept)",
+            v(-fw / 2.0, f0, palm - d),
+            v(fw / 2.0, f1, pl / 2.0),
+        ));
     }
     out
 }
@@ -215,7 +271,10 @@ pub fn box_meets_triangle(lo: &Vector3, hi: &Vector3, t: &[Point3; 3]) -> bool {
         let a = a.normalize();
         let proj = v.map(|p| p.dot(&a));
         let r = h.x * a.x.abs() + h.y * a.y.abs() + h.z * a.z.abs();
-        let (mn, mx) = (proj[0].min(proj[1]).min(proj[2]), proj[0].max(proj[1]).max(proj[2]));
+        let (mn, mx) = (
+            proj[0].min(proj[1]).min(proj[2]),
+            proj[0].max(proj[1]).max(proj[2]),
+        );
         mn < r - 1e-9 && mx > -r + 1e-9
     })
 }

@@ -10,7 +10,13 @@ use regrasp_query::math::{Point3, Real, Vector3};
 ///
 /// Returns the quality, the cone half-angle less the larger of the two angles between the line
 /// and an inward normal (rad, >= 0), or `None` when a cone is left or the contacts coincide.
-pub fn force_closure(c0: &Point3, n0: &Vector3, c1: &Point3, n1: &Vector3, friction: Real) -> Option<Real> {
+pub fn force_closure(
+    c0: &Point3,
+    n0: &Vector3,
+    c1: &Point3,
+    n1: &Vector3,
+    friction: Real,
+) -> Option<Real> {
     let d = c1 - c0;
     let len = d.norm();
     if len == 0.0 || !len.is_finite() {

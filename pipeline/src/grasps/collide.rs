@@ -51,7 +51,8 @@ impl HandCollider {
     /// Builds the TriMesh of `mesh` (`None` when it has no triangles or parry refuses it).
     pub fn new(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) -> Option<HandCollider> {
         let vertices: Vec<PPoint<f32>> = mesh.vertices.iter().map(|p| p.cast::<f32>()).collect();
-        let trimesh = TriMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED).ok()?;
+        let trimesh =
+            TriMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED).ok()?;
         let (lo, hi) = mesh.aabb();
         Some(HandCollider {
             mesh: trimesh,
@@ -66,7 +67,9 @@ impl HandCollider {
     /// The hand open to its pre-grasp width for jaw width `w`, swept back along the approach: base,
     /// fingers and pads (TCP frame).
     fn open(&self, w: Real) -> [Obb; 5] {
-        self.gripper.boxes(self.gripper.open_width(w)).map(|b| swept(&b, self.approach))
+        self.gripper
+            .boxes(self.gripper.open_width(w))
+            .map(|b| swept(&b, self.approach))
     }
 
     /// The fingers and pads as they close from the pre-grasp width to jaw width `w`, without the base
@@ -75,7 +78,10 @@ impl HandCollider {
     /// these boxes would stop a jaw before it reaches its contact, so the jaws close from outside:
     /// each pad touches the part where the closing line first meets it from that pad's side.
     fn closing(&self, w: Real) -> [Obb; 4] {
-        let (closed, open) = (self.gripper.boxes(w), self.gripper.boxes(self.gripper.open_width(w)));
+        let (closed, open) = (
+            self.gripper.boxes(w),
+            self.gripper.boxes(self.gripper.open_width(w)),
+        );
         let sweep = |i: usize, pull: Real| {
             let (a, b) = (min_max(&closed[i]), min_max(&open[i]));
             let (mut lo, mut hi) = (a.0.inf(&b.0), a.1.sup(&b.1));
@@ -95,7 +101,9 @@ impl HandCollider {
     /// the pre-grasp width, or closed at jaw width `w`.
     pub fn collides(&self, object_t_tcp: &Pose, w: Real) -> bool {
         let (open, closing) = (self.open(w), self.closing(w));
-        open.iter().chain(closing.iter()).any(|b| self.box_hits(&b.transformed(object_t_tcp)))
+        open.iter()
+            .chain(closing.iter())
+            .any(|b| self.box_hits(&b.transformed(object_t_tcp)))
     }
 
     /// True when the box (object frame) crosses the surface or lies inside the part.
@@ -117,12 +125,16 @@ impl HandCollider {
         let (cf, hf, reachf) = (c.cast::<f32>(), b.half.cast::<f32>(), reach.cast::<f32>());
         let overlaps = |node: &parry3d::partitioning::BvhNode| {
             let (mins, maxs) = (node.mins(), node.maxs());
-            let (nc, ne) = ((mins.coords + maxs.coords) * 0.5, (maxs.coords - mins.coords) * 0.5);
+            let (nc, ne) = (
+                (mins.coords + maxs.coords) * 0.5,
+                (maxs.coords - mins.coords) * 0.5,
+            );
             let d = nc - cf;
             (0..3).all(|k| d[k].abs() <= ne[k] + reachf[k])
                 && (0..3).all(|k| {
                     let a = axes.column(k);
-                    d.dot(&a).abs() <= hf[k] + ne.x * a.x.abs() + ne.y * a.y.abs() + ne.z * a.z.abs()
+                    d.dot(&a).abs()
+                        <= hf[k] + ne.x * a.x.abs() + ne.y * a.y.abs() + ne.z * a.z.abs()
                 })
         };
         let crosses = self.mesh.bvh().leaves(overlaps).any(|t| {
@@ -132,14 +144,24 @@ impl HandCollider {
             return true;
         }
         let fits_inside = (0..3).all(|k| blo[k] >= self.lo[k] && bhi[k] <= self.hi[k]);
-        fits_inside && self.mesh.contains_local_point(&PPoint::from(c.cast::<f32>()))
+        fits_inside
+            && self
+                .mesh
+                .contains_local_point(&PPoint::from(c.cast::<f32>()))
     }
 
     /// The first surface hit along the ray from `origin` in direction `dir` (unit), within
     /// `max_dist`: (distance, triangle index).
-    pub fn cast_ray(&self, origin: &Point3, dir: &Vector3, max_dist: Real) -> Option<(Real, usize)> {
+    pub fn cast_ray(
+        &self,
+        origin: &Point3,
+        dir: &Vector3,
+        max_dist: Real,
+    ) -> Option<(Real, usize)> {
         let ray = Ray::new(origin.cast::<f32>(), PVec::from(dir.cast::<f32>()));
-        let hit = self.mesh.cast_local_ray_and_get_normal(&ray, max_dist as f32, false)?;
+        let hit = self
+            .mesh
+            .cast_local_ray_and_get_normal(&ray, max_dist as f32, false)?;
         let n = self.mesh.indices().len() as u32;
         let tri = match hit.feature {
             parry3d::shape::FeatureId::Face(id) => (id % n) as usize,

@@ -11,10 +11,10 @@
 use super::closure::force_closure;
 use super::facets::Facet;
 use super::frame::{at_depth, rotation_angles, tcp_pose};
-use regrasp_query::rng::SplitMix64;
 use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
 use regrasp_query::math::{Point3, Real, Vector3};
+use regrasp_query::rng::SplitMix64;
 
 /// A surface sample: its index, the triangle it lies on and the point.
 #[derive(Clone, Copy, Debug)]
@@ -31,7 +31,12 @@ pub struct Sample {
 ///
 /// Stratified: the i-th sample picks the triangle at cumulative area (i + r) / N of the total,
 /// so the points spread evenly; its place inside the triangle is uniform.
-pub fn draw_samples(mesh: &Mesh, facets: &[Facet], facet_of: &[usize], params: &GraspParams) -> Vec<Sample> {
+pub fn draw_samples(
+    mesh: &Mesh,
+    facets: &[Facet],
+    facet_of: &[usize],
+    params: &GraspParams,
+) -> Vec<Sample> {
     let curved: Vec<usize> = (0..mesh.triangles.len())
         .filter(|&t| facets[facet_of[t]].curved && mesh.area(t) > 0.0)
         .collect();
@@ -49,12 +54,18 @@ pub fn draw_samples(mesh: &Mesh, facets: &[Facet], facet_of: &[usize], params: &
     (0..n)
         .map(|i| {
             let target = (i as Real + rng.next_f64()) / n as Real * total;
-            let k = cumulative.partition_point(|&c| c < target).min(curved.len() - 1);
+            let k = cumulative
+                .partition_point(|&c| c < target)
+                .min(curved.len() - 1);
             let t = curved[k];
             let [a, b, c] = mesh.corners(t);
             let (r1, r2) = (rng.next_f64().sqrt(), rng.next_f64());
             let p = a.coords * (1.0 - r1) + b.coords * (r1 * (1.0 - r2)) + c.coords * (r1 * r2);
-            Sample { index: i as u32, triangle: t, point: Point3::from(p) }
+            Sample {
+                index: i as u32,
+                triangle: t,
+                point: Point3::from(p),
+            }
         })
         .collect()
 }
@@ -86,8 +97,18 @@ pub fn facet_references(mesh: &Mesh, facets: &[Facet]) -> Vec<Option<Vector3>> {
 /// candidate opposite contact: the far side of a solid, or the inner wall of a tube. Which of them
 /// a real gripper can reach is decided by the collision test of the closing jaws, so a jaw never
 /// passes through the part to its contact.
-pub fn plan_sample(sample: &Sample, reference: Option<Vector3>, cx: &Context, stats: &mut GraspStats) -> Vec<Grasp> {
-    let Context { mesh, gripper, params, .. } = *cx;
+pub fn plan_sample(
+    sample: &Sample,
+    reference: Option<Vector3>,
+    cx: &Context,
+    stats: &mut GraspStats,
+) -> Vec<Grasp> {
+    let Context {
+        mesh,
+        gripper,
+        params,
+        ..
+    } = *cx;
     let n0 = mesh.normal(sample.triangle);
     let p = sample.point;
     let dir = -n0;
@@ -96,7 +117,8 @@ pub fn plan_sample(sample: &Sample, reference: Option<Vector3>, cx: &Context, st
         stats.samples_rejected_no_hit += 1;
         return Vec::new();
     }
-    let reference = reference.unwrap_or_else(|| mesh.corners(sample.triangle)[1] - mesh.corners(sample.triangle)[0]);
+    let reference = reference
+        .unwrap_or_else(|| mesh.corners(sample.triangle)[1] - mesh.corners(sample.triangle)[0]);
     let mut out = Vec::new();
     for (dist, hit_t) in exits {
         let n1 = mesh.normal(hit_t);
@@ -109,7 +131,15 @@ pub fn plan_sample(sample: &Sample, reference: Option<Vector3>, cx: &Context, st
             stats.samples_rejected_cone += 1;
             continue;
         };
-        out.extend(grasps_on_line(cx, sample, &reference, [p, q], [n0, n1], quality, stats));
+        out.extend(grasps_on_line(
+            cx,
+            sample,
+            &reference,
+            [p, q],
+            [n0, n1],
+            quality,
+            stats,
+        ));
     }
     out
 }
@@ -118,7 +148,14 @@ pub fn plan_sample(sample: &Sample, reference: Option<Vector3>, cx: &Context, st
 /// part), within the widest grasp: (distance, triangle), nearest first. Each distance is
 /// re-intersected in f64 with the hit triangle's plane, so the contact is on the surface exactly.
 fn exits_along(cx: &Context, p: &Point3, dir: &Vector3) -> Vec<(Real, usize)> {
-    let Context { mesh, collider, gripper, params, diagonal, .. } = *cx;
+    let Context {
+        mesh,
+        collider,
+        gripper,
+        params,
+        diagonal,
+        ..
+    } = *cx;
     let max = params.max_width(gripper);
     // Each cast starts a hair past the last hit, so that it does not find the same triangle.
     let lift = 1e-6;
@@ -126,7 +163,9 @@ fn exits_along(cx: &Context, p: &Point3, dir: &Vector3) -> Vec<(Real, usize)> {
     let mut out = Vec::new();
     while from <= max {
         let origin = p + dir * (from + lift);
-        let Some((_, t)) = collider.cast_ray(&origin, dir, diagonal * 2.0) else { break };
+        let Some((_, t)) = collider.cast_ray(&origin, dir, diagonal * 2.0) else {
+            break;
+        };
         let n = mesh.normal(t);
         let denom = n.dot(dir);
         if denom.abs() < 1e-12 {
@@ -161,14 +200,21 @@ fn grasps_on_line(
     quality: Real,
     stats: &mut GraspStats,
 ) -> Vec<Grasp> {
-    let Context { collider, params, depths, .. } = *cx;
+    let Context {
+        collider,
+        params,
+        depths,
+        ..
+    } = *cx;
     let d = c[1] - c[0];
     let width = d.norm();
     let axis = d / width;
     let centre = Point3::from((c[0].coords + c[1].coords) * 0.5);
     let mut out = Vec::new();
     for angle in rotation_angles(params.rotation_step) {
-        let Some(pose) = tcp_pose(&centre, &axis, reference, angle) else { continue };
+        let Some(pose) = tcp_pose(&centre, &axis, reference, angle) else {
+            continue;
+        };
         for &depth in depths {
             stats.candidates += 1;
             let pose = at_depth(&pose, depth);

@@ -35,7 +35,9 @@ pub fn pair_jobs(
     stats: &mut GraspStats,
 ) -> Vec<PairJob> {
     let cos_cone = params.cone_half_angle().cos();
-    let planar: Vec<usize> = (0..facets.len()).filter(|&f| !facets[f].curved && facets[f].area > 0.0).collect();
+    let planar: Vec<usize> = (0..facets.len())
+        .filter(|&f| !facets[f].curved && facets[f].area > 0.0)
+        .collect();
     let mut jobs = Vec::new();
     for (k, &a) in planar.iter().enumerate() {
         for &b in &planar[k + 1..] {
@@ -44,7 +46,9 @@ pub fn pair_jobs(
             let (fa, fb) = (&facets[a], &facets[b]);
             let axis = fb.normal - fa.normal;
             // Antiparallel within the cone, and facing each other (not the two walls of a slot).
-            if -fa.normal.dot(&fb.normal) < cos_cone || (fb.centroid - fa.centroid).dot(&axis) <= 0.0 {
+            if -fa.normal.dot(&fb.normal) < cos_cone
+                || (fb.centroid - fa.centroid).dot(&axis) <= 0.0
+            {
                 stats.pairs_rejected_cone += 1;
                 continue;
             }
@@ -107,8 +111,20 @@ fn best_cover(pieces: &[Piece], area: Real, gripper: &GripperModel) -> Real {
 }
 
 /// Samples the grasps of one facet pair; adds its counts to `stats`.
-pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut GraspStats) -> Vec<Grasp> {
-    let Context { mesh, collider, gripper, params, depths, .. } = *cx;
+pub fn plan_pair(
+    job: &PairJob,
+    facets: &[Facet],
+    cx: &Context,
+    stats: &mut GraspStats,
+) -> Vec<Grasp> {
+    let Context {
+        mesh,
+        collider,
+        gripper,
+        params,
+        depths,
+        ..
+    } = *cx;
     let (fa, fb) = (&facets[job.a], &facets[job.b]);
     let y = job.axis;
     let u = reference_direction(mesh, fa, &y);
@@ -144,15 +160,27 @@ pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut Gras
         return Vec::new();
     }
     let overlap: Real = pieces.iter().map(|p| p.area).sum();
-    let centre2 = pieces.iter().map(|p| p.pts.iter().sum::<P2>() / p.pts.len() as Real * p.area).sum::<P2>() / overlap;
-    let lo = pieces.iter().fold(P2::repeat(Real::INFINITY), |m, p| m.inf(&p.lo));
-    let hi = pieces.iter().fold(P2::repeat(Real::NEG_INFINITY), |m, p| m.sup(&p.hi));
+    let centre2 = pieces
+        .iter()
+        .map(|p| p.pts.iter().sum::<P2>() / p.pts.len() as Real * p.area)
+        .sum::<P2>()
+        / overlap;
+    let lo = pieces
+        .iter()
+        .fold(P2::repeat(Real::INFINITY), |m, p| m.inf(&p.lo));
+    let hi = pieces
+        .iter()
+        .fold(P2::repeat(Real::NEG_INFINITY), |m, p| m.sup(&p.hi));
     // A small overlap (a nut's face, a short stub) gets a finer grid, so that it still offers
     // about `facet_min_points` grasp centres.
-    let s = params.facet_spacing.min((overlap / params.facet_min_points).sqrt());
-    let range = |l: Real, h: Real, c: Real| ((l - c) / s).ceil() as i64..=((h - c) / s).floor() as i64;
+    let s = params
+        .facet_spacing
+        .min((overlap / params.facet_min_points).sqrt());
+    let range =
+        |l: Real, h: Real, c: Real| ((l - c) / s).ceil() as i64..=((h - c) / s).floor() as i64;
     let pad_area = gripper.pad_width * gripper.pad_length;
-    let need = params.min_coverage * pad_area.min(best_cover(&pieces, overlap, gripper)) * (1.0 - 1e-9);
+    let need =
+        params.min_coverage * pad_area.min(best_cover(&pieces, overlap, gripper)) * (1.0 - 1e-9);
     let angles = rotation_angles(params.rotation_step);
     let (hw, hl) = (gripper.pad_width / 2.0, gripper.pad_length / 2.0);
     let mut out = Vec::new();
@@ -163,27 +191,36 @@ pub fn plan_pair(job: &PairJob, facets: &[Facet], cx: &Context, stats: &mut Gras
                 continue;
             }
             let base = origin + u * g.x + v * g.y;
-            let hit = |f: &Facet| base + y * (f.normal.dot(&(f.centroid - base)) / f.normal.dot(&y));
+            let hit =
+                |f: &Facet| base + y * (f.normal.dot(&(f.centroid - base)) / f.normal.dot(&y));
             let (c0, c1) = (hit(fa), hit(fb));
             let w = (c1 - c0).dot(&y);
             if w < gripper.stroke_min || w > params.max_width(gripper) {
                 stats.rejected_stroke += 1;
                 continue;
             }
-            let Some(quality) = force_closure(&c0, &fa.normal, &c1, &fb.normal, params.friction) else {
+            let Some(quality) = force_closure(&c0, &fa.normal, &c1, &fb.normal, params.friction)
+            else {
                 stats.samples_rejected_cone += 1;
                 continue;
             };
             let centre = Point3::from((c0.coords + c1.coords) * 0.5);
             for &angle in &angles {
-                let Some(pose) = tcp_pose(&centre, &y, &u, angle) else { continue };
+                let Some(pose) = tcp_pose(&centre, &y, &u, angle) else {
+                    continue;
+                };
                 // The pad rectangle in plane coordinates: x2 across the pad, z2 along the approach.
                 let z2 = P2::new(angle.cos(), angle.sin());
                 let x2 = P2::new(-angle.sin(), angle.cos());
                 for &depth in depths {
                     stats.candidates += 1;
                     let c = g - z2 * depth;
-                    let rect = [c - x2 * hw - z2 * hl, c - x2 * hw + z2 * hl, c + x2 * hw + z2 * hl, c + x2 * hw - z2 * hl];
+                    let rect = [
+                        c - x2 * hw - z2 * hl,
+                        c - x2 * hw + z2 * hl,
+                        c + x2 * hw + z2 * hl,
+                        c + x2 * hw - z2 * hl,
+                    ];
                     if covered_area(&pieces, &rect) < need {
                         stats.rejected_coverage += 1;
                         continue;

@@ -132,7 +132,11 @@ fn summarise(mesh: &Mesh, triangles: Vec<usize>, params: &GraspParams) -> Facet 
             hi = hi.sup(&v.coords);
         }
     }
-    let normal = if cross.norm() > 0.0 { cross.normalize() } else { Vector3::zeros() };
+    let normal = if cross.norm() > 0.0 {
+        cross.normalize()
+    } else {
+        Vector3::zeros()
+    };
     let centroid = if area > 0.0 {
         Point3::from(weighted / area)
     } else {
@@ -142,5 +146,11 @@ fn summarise(mesh: &Mesh, triangles: Vec<usize>, params: &GraspParams) -> Facet 
     // tell a 1 mm wide strip of a cylinder from a face a pad can rest on.
     let extent = (hi - lo).norm();
     let curved = area > 0.0 && area / extent < params.curved_facet_width;
-    Facet { triangles, normal, centroid, area, curved }
+    Facet {
+        triangles,
+        normal,
+        centroid,
+        area,
+        curved,
+    }
 }

@@ -41,7 +41,11 @@ pub fn at_depth(pose: &Pose, depth: Real) -> Pose {
 
 /// A unit vector orthogonal to `axis`, for when no geometric reference is at hand.
 pub fn any_orthogonal(axis: &Vector3) -> Vector3 {
-    let pick = if axis.x.abs() < 0.6 { Vector3::x() } else { Vector3::y() };
+    let pick = if axis.x.abs() < 0.6 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     (pick - axis * axis.dot(&pick)).normalize()
 }
 

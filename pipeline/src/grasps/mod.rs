@@ -36,9 +36,9 @@ mod types;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
-mod tests_property;
-#[cfg(test)]
 mod tests_objects;
+#[cfg(test)]
+mod tests_property;
 
 pub use params::{GraspParams, DECLARATIONS};
 pub use regrasp_query::rng::SplitMix64;
@@ -61,26 +61,45 @@ use regrasp_query::cell::GripperModel;
 ///
 /// Performance: facet pairs are quadratic in the number of planar facets (cheap tests first);
 /// each candidate pose costs a few box-versus-TriMesh tests.
-pub fn plan_grasps(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) -> Result<GraspSet, GraspError> {
+pub fn plan_grasps(
+    mesh: &Mesh,
+    gripper: &GripperModel,
+    params: &GraspParams,
+) -> Result<GraspSet, GraspError> {
     params.validate()?;
     let (smin, smax) = (gripper.stroke_min, gripper.stroke_max);
     if !(smin.is_finite() && smax.is_finite() && smin >= 0.0 && smin < smax) {
-        return Err(GraspError::BadGripper { min: smin, max: smax });
+        return Err(GraspError::BadGripper {
+            min: smin,
+            max: smax,
+        });
     }
     check_mesh(mesh)?;
     let mut stats = GraspStats::default();
     if mesh.triangles.is_empty() {
-        return Ok(GraspSet { grasps: Vec::new(), stats });
+        return Ok(GraspSet {
+            grasps: Vec::new(),
+            stats,
+        });
     }
     let (facets, facet_of) = facets::segment_facets(mesh, params);
     stats.planar_facets = facets.iter().filter(|f| !f.curved).count() as u64;
     stats.curved_facets = facets.iter().filter(|f| f.curved).count() as u64;
-    let collider = collide::HandCollider::new(mesh, gripper, params)
-        .ok_or_else(|| GraspError::BadMesh { reason: "parry3d refused the triangle mesh".into() })?;
+    let collider =
+        collide::HandCollider::new(mesh, gripper, params).ok_or_else(|| GraspError::BadMesh {
+            reason: "parry3d refused the triangle mesh".into(),
+        })?;
 
     let (lo, hi) = mesh.aabb();
     let depths = params.contact_depths(gripper);
-    let cx = Context { mesh, collider: &collider, gripper, params, diagonal: (hi - lo).norm(), depths: &depths };
+    let cx = Context {
+        mesh,
+        collider: &collider,
+        gripper,
+        params,
+        diagonal: (hi - lo).norm(),
+        depths: &depths,
+    };
     let jobs = facet_pairs::pair_jobs(mesh, &facets, gripper, params, &mut stats);
     let per_pair: Vec<(Vec<Grasp>, GraspStats)> = jobs
         .par_iter()
@@ -111,8 +130,14 @@ pub fn plan_grasps(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) ->
     }
     let (grasps, dropped) = dedup::dedup(all, params.dedup_distance, params.dedup_angle);
     stats.rejected_duplicate = dropped;
-    stats.kept_facet = grasps.iter().filter(|g| g.family == GraspFamily::Facet).count() as u64;
-    stats.kept_curved = grasps.iter().filter(|g| g.family == GraspFamily::Curved).count() as u64;
+    stats.kept_facet = grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Facet)
+        .count() as u64;
+    stats.kept_curved = grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Curved)
+        .count() as u64;
     Ok(GraspSet { grasps, stats })
 }
 
@@ -131,11 +156,21 @@ struct Context<'a> {
 
 /// Refuses non-finite vertices and triangle indices out of range.
 fn check_mesh(mesh: &Mesh) -> Result<(), GraspError> {
-    if let Some(i) = mesh.vertices.iter().position(|v| !v.coords.iter().all(|c| c.is_finite())) {
-        return Err(GraspError::BadMesh { reason: format!("vertex {i} is not finite") });
+    if let Some(i) = mesh
+        .vertices
+        .iter()
+        .position(|v| !v.coords.iter().all(|c| c.is_finite()))
+    {
+        return Err(GraspError::BadMesh {
+            reason: format!("vertex {i} is not finite"),
+        });
     }
     let n = mesh.vertices.len() as u32;
-    if let Some(t) = mesh.triangles.iter().position(|t| t.iter().any(|&i| i >= n)) {
+    if let Some(t) = mesh
+        .triangles
+        .iter()
+        .position(|t| t.iter().any(|&i| i >= n))
+    {
         return Err(GraspError::BadMesh {
             reason: format!("triangle {t} indexes a vertex beyond the {n} vertices"),
         });

@@ -73,7 +73,9 @@ impl GraspParams {
         if n <= 1 || deepest <= 0.0 {
             return vec![0.0];
         }
-        (0..n).map(|i| deepest * i as f64 / (n - 1) as f64).collect()
+        (0..n)
+            .map(|i| deepest * i as f64 / (n - 1) as f64)
+            .collect()
     }
 
     /// The seed as an integer (the declared value is truncated).

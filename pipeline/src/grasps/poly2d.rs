@@ -15,7 +15,10 @@ fn cross(a: &P2, b: &P2, c: &P2) -> f64 {
 /// The signed area of a polygon (positive when counter-clockwise).
 pub fn area(poly: &[P2]) -> f64 {
     let n = poly.len();
-    (0..n).map(|i| poly[i].perp(&poly[(i + 1) % n])).sum::<f64>() * 0.5
+    (0..n)
+        .map(|i| poly[i].perp(&poly[(i + 1) % n]))
+        .sum::<f64>()
+        * 0.5
 }
 
 /// Keeps the part of the convex polygon `poly` left of the directed line a → b.

@@ -7,7 +7,12 @@ use regrasp_query::math::{Point3, Real};
 
 /// A box of sides (a, b, c) along x, y, z, centred at the origin.
 pub fn cuboid(a: Real, b: Real, c: Real) -> Mesh {
-    let poly = [(-a / 2.0, -b / 2.0), (a / 2.0, -b / 2.0), (a / 2.0, b / 2.0), (-a / 2.0, b / 2.0)];
+    let poly = [
+        (-a / 2.0, -b / 2.0),
+        (a / 2.0, -b / 2.0),
+        (a / 2.0, b / 2.0),
+        (-a / 2.0, b / 2.0),
+    ];
     prism(&poly, -c / 2.0, c / 2.0).expect("a rectangle is a simple polygon")
 }
 
@@ -19,7 +24,10 @@ pub fn prism(outline: &[(Real, Real)], z0: Real, z1: Real) -> Option<Mesh> {
     let n = outline.len();
     let pts: Vec<Vector2<Real>> = outline.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
     let cap = ear_clip(&pts)?;
-    let mut vertices: Vec<Point3> = outline.iter().map(|&(x, y)| Point3::new(x, y, z0)).collect();
+    let mut vertices: Vec<Point3> = outline
+        .iter()
+        .map(|&(x, y)| Point3::new(x, y, z0))
+        .collect();
     vertices.extend(outline.iter().map(|&(x, y)| Point3::new(x, y, z1)));
     let mut triangles = Vec::new();
     for [a, b, c] in &cap {
@@ -31,7 +39,10 @@ pub fn prism(outline: &[(Real, Real)], z0: Real, z1: Real) -> Option<Mesh> {
         triangles.push([i, j, j + n as u32]);
         triangles.push([i, j + n as u32, i + n as u32]);
     }
-    Some(Mesh { vertices, triangles })
+    Some(Mesh {
+        vertices,
+        triangles,
+    })
 }
 
 /// An L of outer sides `a` (x) by `b` (y), arm width `t`, thickness `h` (z), corner at the origin.
@@ -43,7 +54,16 @@ pub fn el(a: Real, b: Real, t: Real, h: Real) -> Mesh {
 /// A T: a bar `a` (x) by `t` on top of a stem of width `t` and total height `b` (y), thickness `h`.
 pub fn tee(a: Real, b: Real, t: Real, h: Real) -> Mesh {
     let (s, e) = (-t / 2.0, t / 2.0);
-    let poly = [(s, 0.0), (e, 0.0), (e, b - t), (a / 2.0, b - t), (a / 2.0, b), (-a / 2.0, b), (-a / 2.0, b - t), (s, b - t)];
+    let poly = [
+        (s, 0.0),
+        (e, 0.0),
+        (e, b - t),
+        (a / 2.0, b - t),
+        (a / 2.0, b),
+        (-a / 2.0, b),
+        (-a / 2.0, b - t),
+        (s, b - t),
+    ];
     prism(&poly, 0.0, h).expect("a T is a simple polygon")
 }
 
@@ -108,7 +128,10 @@ pub fn screw(flats: Real, head: Real, r: Real, length: Real, segments: usize) ->
             j += 1;
         }
     }
-    Mesh { vertices, triangles: tri }
+    Mesh {
+        vertices,
+        triangles: tri,
+    }
 }
 
 /// A tube along z from 0 to `length`: outer radius `r`, bore radius `bore`, `segments` sides.
@@ -116,7 +139,12 @@ pub fn tube(r: Real, bore: Real, length: Real, segments: usize) -> Mesh {
     let outer = regular_polygon(r, segments, 0.0);
     let inner = regular_polygon(bore, segments, 0.0);
     let mut vertices = Vec::new();
-    for (ring, z) in [(&outer, 0.0), (&outer, length), (&inner, 0.0), (&inner, length)] {
+    for (ring, z) in [
+        (&outer, 0.0),
+        (&outer, length),
+        (&inner, 0.0),
+        (&inner, length),
+    ] {
         vertices.extend(ring.iter().map(|&(x, y)| Point3::new(x, y, z)));
     }
     let n = segments as u32;
@@ -133,7 +161,10 @@ pub fn tube(r: Real, bore: Real, length: Real, segments: usize) -> Mesh {
         tri.push([o0 + a, i0 + b, o0 + b]); // bottom annulus, facing -z
         tri.push([o0 + a, i0 + a, i0 + b]);
     }
-    Mesh { vertices, triangles: tri }
+    Mesh {
+        vertices,
+        triangles: tri,
+    }
 }
 
 /// Triangulates a simple counter-clockwise polygon by ear clipping; `None` if it is not one.
@@ -152,7 +183,12 @@ fn ear_clip(pts: &[Vector2<Real>]) -> Option<Vec<[u32; 3]>> {
             let (a, b, c) = (idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]);
             cross(a, b, c) > 0.0
                 && idx.iter().all(|&p| {
-                    p == a || p == b || p == c || !(cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0)
+                    p == a
+                        || p == b
+                        || p == c
+                        || !(cross(a, b, p) >= 0.0
+                            && cross(b, c, p) >= 0.0
+                            && cross(c, a, p) >= 0.0)
                 })
         })?;
         let (a, b, c) = (idx[(ear + m - 1) % m], idx[ear], idx[(ear + 1) % m]);

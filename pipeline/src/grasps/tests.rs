@@ -8,7 +8,8 @@ use crate::mesh::{validate, Mesh};
 use regrasp_query::math::{Point3, Vector3};
 
 pub(super) fn gripper() -> GripperModel {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/grippers/robotiq_2f85.toml");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../assets/grippers/robotiq_2f85.toml");
     GripperModel::from_file(&path).expect("the reference gripper file parses")
 }
 
@@ -18,14 +19,21 @@ pub(super) fn plan_checked(mesh: &Mesh, params: &GraspParams) -> GraspSet {
     let set = plan_grasps(mesh, &g, params).expect("valid inputs");
     for (i, grasp) in set.grasps.iter().enumerate() {
         if let Err(e) = recheck(mesh, &g, params, grasp) {
-            panic!("grasp {i} ({:?}, source {}) fails the re-check: {e}", grasp.family, grasp.source);
+            panic!(
+                "grasp {i} ({:?}, source {}) fails the re-check: {e}",
+                grasp.family, grasp.source
+            );
         }
     }
     let s = &set.stats;
     assert_eq!(s.kept_facet + s.kept_curved, set.grasps.len() as u64);
     assert_eq!(
         s.candidates,
-        s.rejected_coverage + s.rejected_collision + s.rejected_duplicate + s.kept_facet + s.kept_curved,
+        s.rejected_coverage
+            + s.rejected_collision
+            + s.rejected_duplicate
+            + s.kept_facet
+            + s.kept_curved,
         "every candidate pose is kept or rejected once: {s:?}"
     );
     set
@@ -43,13 +51,21 @@ fn axis_z(g: &Grasp) -> Vector3 {
 fn solids_are_closed_and_outward() {
     for (name, mesh, volume) in [
         ("box", cuboid(0.04, 0.05, 0.06), 0.04 * 0.05 * 0.06),
-        ("el", el(0.08, 0.06, 0.02, 0.03), (0.08 * 0.02 + 0.04 * 0.02) * 0.03),
+        (
+            "el",
+            el(0.08, 0.06, 0.02, 0.03),
+            (0.08 * 0.02 + 0.04 * 0.02) * 0.03,
+        ),
         ("screw", screw(0.024, 0.01, 0.008, 0.1, 64), 0.0),
     ] {
         let v = validate(mesh).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(!v.flipped, "{name} is outward-oriented");
         if volume > 0.0 {
-            assert!((v.mass.volume - volume).abs() < 1e-12, "{name} volume {}", v.mass.volume);
+            assert!(
+                (v.mass.volume - volume).abs() < 1e-12,
+                "{name} volume {}",
+                v.mass.volume
+            );
         }
     }
 }
@@ -67,21 +83,34 @@ fn facets_merge_coplanar_triangles_and_strips_of_a_cylinder_are_curved() {
     assert!((cap.area - 0.0024).abs() < 1e-12);
     let (f, _) = segment_facets(&cylinder(0.008, 0.1, 64), &p);
     assert_eq!(f.len(), 66);
-    assert_eq!(f.iter().filter(|f| f.curved).count(), 64, "side strips are 0.8 mm wide");
+    assert_eq!(
+        f.iter().filter(|f| f.curved).count(),
+        64,
+        "side strips are 0.8 mm wide"
+    );
 }
 
 #[test]
 fn a_box_of_40_50_60_mm_is_grasped_across_all_three_axis_pairs() {
     let set = plan_checked(&cuboid(0.04, 0.05, 0.06), &GraspParams::default());
     for (k, width) in [(0, 0.04), (1, 0.05), (2, 0.06)] {
-        let along: Vec<&Grasp> = set.grasps.iter().filter(|g| axis_y(g)[k].abs() > 1.0 - 1e-9).collect();
+        let along: Vec<&Grasp> = set
+            .grasps
+            .iter()
+            .filter(|g| axis_y(g)[k].abs() > 1.0 - 1e-9)
+            .collect();
         assert!(along.len() >= 12, "axis {k}: {} grasps", along.len());
         assert!(along.iter().all(|g| (g.jaw_width - width).abs() < 1e-12));
         // Approaching perpendicular to a face is among the rotations sampled.
-        assert!(along.iter().any(|g| axis_z(g).iter().any(|c| (c.abs() - 1.0).abs() < 1e-9)));
+        assert!(along
+            .iter()
+            .any(|g| axis_z(g).iter().any(|c| (c.abs() - 1.0).abs() < 1e-9)));
     }
     assert!(set.grasps.iter().all(|g| g.family == GraspFamily::Facet));
-    assert!(set.grasps.iter().all(|g| (g.quality - 0.5f64.atan()).abs() < 1e-12));
+    assert!(set
+        .grasps
+        .iter()
+        .all(|g| (g.quality - 0.5f64.atan()).abs() < 1e-12));
     assert_eq!(set.stats.facet_pairs, 15);
     assert_eq!(set.stats.pairs_rejected_cone, 12);
 }
@@ -92,15 +121,27 @@ fn a_box_too_big_for_the_stroke_gets_no_grasp() {
     assert!(set.grasps.is_empty());
     assert_eq!(set.stats.pairs_rejected_stroke, 3);
     // The clearance counts: 84 mm fits an 85 mm stroke only without it.
-    let p = GraspParams { clearance: 0.0, ..GraspParams::default() };
+    let p = GraspParams {
+        clearance: 0.0,
+        ..GraspParams::default()
+    };
     let set = plan_checked(&cuboid(0.084, 0.09, 0.1), &p);
-    assert!(!set.grasps.is_empty() && set.grasps.iter().all(|g| (g.jaw_width - 0.084).abs() < 1e-12));
+    assert!(
+        !set.grasps.is_empty()
+            && set
+                .grasps
+                .iter()
+                .all(|g| (g.jaw_width - 0.084).abs() < 1e-12)
+    );
 }
 
 #[test]
 fn full_coverage_puts_every_pad_wholly_on_the_faces() {
     let g = gripper();
-    let p = GraspParams { min_coverage: 1.0, ..GraspParams::default() };
+    let p = GraspParams {
+        min_coverage: 1.0,
+        ..GraspParams::default()
+    };
     let (a, b, c) = (0.04, 0.05, 0.06);
     let set = plan_checked(&cuboid(a, b, c), &p);
     assert!(!set.grasps.is_empty());
@@ -109,28 +150,44 @@ fn full_coverage_puts_every_pad_wholly_on_the_faces() {
         for sx in [-1.0, 1.0] {
             for sy in [-1.0, 1.0] {
                 for sz in [-1.0, 1.0] {
-                    let corner = Point3::new(sx * g.pad_width / 2.0, sy * w / 2.0, sz * g.pad_length / 2.0);
+                    let corner = Point3::new(
+                        sx * g.pad_width / 2.0,
+                        sy * w / 2.0,
+                        sz * g.pad_length / 2.0,
+                    );
                     let q = grasp.object_t_tcp * corner;
-                    let inside = q.x.abs() <= a / 2.0 + 1e-9 && q.y.abs() <= b / 2.0 + 1e-9 && q.z.abs() <= c / 2.0 + 1e-9;
+                    let inside = q.x.abs() <= a / 2.0 + 1e-9
+                        && q.y.abs() <= b / 2.0 + 1e-9
+                        && q.z.abs() <= c / 2.0 + 1e-9;
                     assert!(inside, "pad corner {q:?} leaves the box");
                 }
             }
         }
     }
     let half = plan_checked(&cuboid(a, b, c), &GraspParams::default());
-    assert!(half.grasps.len() > set.grasps.len(), "a lower coverage admits more poses");
+    assert!(
+        half.grasps.len() > set.grasps.len(),
+        "a lower coverage admits more poses"
+    );
 }
 
 #[test]
 fn an_l_is_grasped_across_its_caps_only_over_material() {
     let mesh = el(0.08, 0.06, 0.02, 0.03);
     let set = plan_checked(&mesh, &GraspParams::default());
-    let caps: Vec<&Grasp> = set.grasps.iter().filter(|g| axis_y(g).z.abs() > 1.0 - 1e-9).collect();
+    let caps: Vec<&Grasp> = set
+        .grasps
+        .iter()
+        .filter(|g| axis_y(g).z.abs() > 1.0 - 1e-9)
+        .collect();
     assert!(!caps.is_empty());
     let mid = |g: &Grasp| (g.contacts[0].coords + g.contacts[1].coords) * 0.5;
     for g in &caps {
         let c = mid(g);
-        assert!(c.x <= 0.02 + 1e-9 || c.y <= 0.02 + 1e-9, "contacts' midpoint {c:?} lies in the notch");
+        assert!(
+            c.x <= 0.02 + 1e-9 || c.y <= 0.02 + 1e-9,
+            "contacts' midpoint {c:?} lies in the notch"
+        );
     }
     // Both arms are used.
     assert!(caps.iter().any(|g| mid(g).x > 0.04));
@@ -141,23 +198,51 @@ fn an_l_is_grasped_across_its_caps_only_over_material() {
 fn a_long_shank_gets_curved_grasps_across_its_axis_and_none_on_its_ends() {
     let mesh = cylinder(0.008, 0.1, 64);
     let set = plan_checked(&mesh, &GraspParams::default());
-    let curved: Vec<&Grasp> = set.grasps.iter().filter(|g| g.family == GraspFamily::Curved).collect();
+    let curved: Vec<&Grasp> = set
+        .grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Curved)
+        .collect();
     assert!(curved.len() > 50, "{} curved grasps", curved.len());
-    assert!(curved.iter().all(|g| axis_y(g).z.abs() < 1e-9 && (g.jaw_width - 0.016).abs() < 2e-4));
-    assert!(curved.iter().any(|g| axis_z(g).z.abs() < 1e-9), "approach orthogonal to the axis");
-    assert!(curved.iter().any(|g| axis_z(g).z < -1.0 + 1e-9), "approach along the axis from the top end");
-    assert!(curved.iter().any(|g| axis_z(g).z > 1.0 - 1e-9), "approach along the axis from the bottom end");
+    assert!(curved
+        .iter()
+        .all(|g| axis_y(g).z.abs() < 1e-9 && (g.jaw_width - 0.016).abs() < 2e-4));
+    assert!(
+        curved.iter().any(|g| axis_z(g).z.abs() < 1e-9),
+        "approach orthogonal to the axis"
+    );
+    assert!(
+        curved.iter().any(|g| axis_z(g).z < -1.0 + 1e-9),
+        "approach along the axis from the top end"
+    );
+    assert!(
+        curved.iter().any(|g| axis_z(g).z > 1.0 - 1e-9),
+        "approach along the axis from the bottom end"
+    );
     // Orthogonal approaches are spread around the axis.
     let mut sectors = [false; 8];
     for g in curved.iter().filter(|g| axis_z(g).z.abs() < 1e-9) {
         let z = axis_z(g);
-        sectors[((z.y.atan2(z.x) + std::f64::consts::PI) / std::f64::consts::TAU * 8.0) as usize % 8] = true;
+        sectors[((z.y.atan2(z.x) + std::f64::consts::PI) / std::f64::consts::TAU * 8.0) as usize
+            % 8] = true;
     }
-    assert!(sectors.iter().all(|&s| s), "approach directions around the axis: {sectors:?}");
-    assert!(set.grasps.iter().all(|g| axis_y(g).z.abs() < 0.5), "no pads on the two end faces (100 mm)");
+    assert!(
+        sectors.iter().all(|&s| s),
+        "approach directions around the axis: {sectors:?}"
+    );
+    assert!(
+        set.grasps.iter().all(|g| axis_y(g).z.abs() < 0.5),
+        "no pads on the two end faces (100 mm)"
+    );
     let short = plan_checked(&cylinder(0.008, 0.05, 64), &GraspParams::default());
-    let ends = short.grasps.iter().filter(|g| g.family == GraspFamily::Facet && axis_y(g).z.abs() > 1.0 - 1e-9);
-    assert!(ends.count() > 0, "a 50 mm shank is grasped by its end faces");
+    let ends = short
+        .grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Facet && axis_y(g).z.abs() > 1.0 - 1e-9);
+    assert!(
+        ends.count() > 0,
+        "a 50 mm shank is grasped by its end faces"
+    );
 }
 
 #[test]
@@ -165,13 +250,24 @@ fn a_screw_gets_head_and_shank_grasps_and_the_shank_is_not_approached_through_th
     // Head corners at 17 mm from the axis: wider than the gap between the closed fingers.
     let mesh = screw(0.03, 0.01, 0.008, 0.1, 64);
     let set = plan_checked(&mesh, &GraspParams::default());
-    assert!(set.stats.kept_facet > 0 && set.stats.kept_curved > 0, "{:?}", set.stats);
-    for g in set.grasps.iter().filter(|g| g.family == GraspFamily::Curved) {
+    assert!(
+        set.stats.kept_facet > 0 && set.stats.kept_curved > 0,
+        "{:?}",
+        set.stats
+    );
+    for g in set
+        .grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Curved)
+    {
         let z = axis_z(g);
         // An approach along the axis from below would put the head between the fingers.
         assert!(z.z < 0.9, "shank grasp approached from the head end");
     }
-    assert!(set.grasps.iter().any(|g| g.family == GraspFamily::Curved && axis_z(g).z < -1.0 + 1e-9));
+    assert!(set
+        .grasps
+        .iter()
+        .any(|g| g.family == GraspFamily::Curved && axis_z(g).z < -1.0 + 1e-9));
 }
 
 #[test]
@@ -180,14 +276,20 @@ fn results_do_not_depend_on_the_thread_count() {
     let g = gripper();
     let p = GraspParams::default();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| plan_grasps(&mesh, &g, &p).unwrap())
     };
     let (one, two) = (run(1), run(2));
     assert!(!one.grasps.is_empty());
     assert_eq!(one, two);
     let other_seed = plan_grasps(&mesh, &g, &GraspParams { seed: 2.0, ..p }).unwrap();
-    assert_ne!(one.grasps, other_seed.grasps, "the seed drives the curved sampler");
+    assert_ne!(
+        one.grasps, other_seed.grasps,
+        "the seed drives the curved sampler"
+    );
 }
 
 #[test]
@@ -211,19 +313,41 @@ fn duplicates_and_pad_swapped_twins_are_dropped() {
 fn parameters_are_declared_once_and_checked() {
     let p = GraspParams::default();
     let names: Vec<&str> = p.describe().iter().map(|(n, _)| *n).collect();
-    assert_eq!(names, DECLARATIONS.iter().map(|d| d.name).collect::<Vec<_>>());
-    assert!(DECLARATIONS.iter().all(|d| d.default >= d.min && d.default <= d.max && !d.doc.is_empty()));
+    assert_eq!(
+        names,
+        DECLARATIONS.iter().map(|d| d.name).collect::<Vec<_>>()
+    );
+    assert!(DECLARATIONS
+        .iter()
+        .all(|d| d.default >= d.min && d.default <= d.max && !d.doc.is_empty()));
     let mut q = p;
     q.set("facet_spacing", 0.004).unwrap();
     assert_eq!(q.facet_spacing, 0.004);
-    assert!(matches!(q.set("spacing", 1.0), Err(GraspError::UnknownParam { .. })));
+    assert!(matches!(
+        q.set("spacing", 1.0),
+        Err(GraspError::UnknownParam { .. })
+    ));
     q.set("facet_spacing", -1.0).unwrap();
     q.set("seed", 1.5).unwrap();
-    let err = plan_grasps(&cuboid(0.04, 0.05, 0.06), &gripper(), &q).unwrap_err().to_string();
-    assert!(err.contains("facet_spacing = -1") && err.contains("seed = 1.5"), "{err}");
-    let bad = Mesh { vertices: vec![Point3::new(f64::NAN, 0.0, 0.0)], triangles: vec![[0, 0, 0]] };
-    assert!(matches!(plan_grasps(&bad, &gripper(), &p), Err(GraspError::BadMesh { .. })));
-    assert!(plan_grasps(&Mesh::default(), &gripper(), &p).unwrap().grasps.is_empty());
+    let err = plan_grasps(&cuboid(0.04, 0.05, 0.06), &gripper(), &q)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("facet_spacing = -1") && err.contains("seed = 1.5"),
+        "{err}"
+    );
+    let bad = Mesh {
+        vertices: vec![Point3::new(f64::NAN, 0.0, 0.0)],
+        triangles: vec![[0, 0, 0]],
+    };
+    assert!(matches!(
+        plan_grasps(&bad, &gripper(), &p),
+        Err(GraspError::BadMesh { .. })
+    ));
+    assert!(plan_grasps(&Mesh::default(), &gripper(), &p)
+        .unwrap()
+        .grasps
+        .is_empty());
 }
 
 #[test]
@@ -231,7 +355,16 @@ fn the_open_fingers_must_pass_the_neighbouring_prong_of_a_u() {
     // A U in the xy plane, 30 mm thick: prongs 10 mm wide, `gap` apart, on a 15 mm base.
     let u = |gap: f64| {
         let w = 0.02 + gap;
-        let poly = [(0.0, 0.0), (w, 0.0), (w, 0.06), (w - 0.01, 0.06), (w - 0.01, 0.015), (0.01, 0.015), (0.01, 0.06), (0.0, 0.06)];
+        let poly = [
+            (0.0, 0.0),
+            (w, 0.0),
+            (w, 0.06),
+            (w - 0.01, 0.06),
+            (w - 0.01, 0.015),
+            (0.01, 0.015),
+            (0.01, 0.06),
+            (0.0, 0.06),
+        ];
         super::solids::prism(&poly, 0.0, 0.03).unwrap()
     };
     let across_left_prong = |set: &GraspSet| {
@@ -247,9 +380,18 @@ fn the_open_fingers_must_pass_the_neighbouring_prong_of_a_u() {
     assert_eq!(gripper().pregrasp_opening, 0.02);
     let narrow = plan_checked(&u(0.02), &GraspParams::default());
     assert_eq!(across_left_prong(&narrow), 0);
-    assert!(narrow.grasps.iter().any(|g| g.object_t_tcp.translation.vector.x < 0.01), "the prong is still grasped");
+    assert!(
+        narrow
+            .grasps
+            .iter()
+            .any(|g| g.object_t_tcp.translation.vector.x < 0.01),
+        "the prong is still grasped"
+    );
     let wide = plan_checked(&u(0.035), &GraspParams::default());
-    assert!(across_left_prong(&wide) > 0, "with a 35 mm gap the open fingers pass");
+    assert!(
+        across_left_prong(&wide) > 0,
+        "with a 35 mm gap the open fingers pass"
+    );
 }
 
 #[test]
@@ -261,7 +403,11 @@ fn contacts_are_sampled_from_the_pads_centre_to_near_the_fingertips() {
     assert!((depths[2] - (g.pad_length / 2.0 - p.tip_margin)).abs() < 1e-15);
     let set = plan_checked(&cuboid(0.04, 0.05, 0.06), &p);
     for &d in &depths {
-        let at: Vec<&Grasp> = set.grasps.iter().filter(|x| (x.contact_depth - d).abs() < 1e-12).collect();
+        let at: Vec<&Grasp> = set
+            .grasps
+            .iter()
+            .filter(|x| (x.contact_depth - d).abs() < 1e-12)
+            .collect();
         assert!(!at.is_empty(), "no grasp at depth {d}");
         // The TCP lies `d` behind the contacts' midpoint along the approach.
         for x in at {
@@ -271,7 +417,13 @@ fn contacts_are_sampled_from_the_pads_centre_to_near_the_fingertips() {
         }
     }
     // One depth gives the pads' centre only, and a third of the candidates.
-    let one = plan_checked(&cuboid(0.04, 0.05, 0.06), &GraspParams { depth_samples: 1.0, ..p });
+    let one = plan_checked(
+        &cuboid(0.04, 0.05, 0.06),
+        &GraspParams {
+            depth_samples: 1.0,
+            ..p
+        },
+    );
     assert!(one.grasps.iter().all(|x| x.contact_depth == 0.0));
     assert_eq!(one.stats.candidates * 3, set.stats.candidates);
 }
@@ -283,14 +435,29 @@ fn a_thin_plate_lying_low_is_grasped_near_the_fingertips_but_not_at_the_pads_cen
     // fingertips reach 18.75 mm below them, far under the plate's bottom face. The pads grip the
     // 10 mm side over its whole height: the coverage asked of them is of what a pad can cover.
     let set = plan_checked(&cuboid(0.06, 0.06, 0.01), &GraspParams::default());
-    let from_top: Vec<&Grasp> = set.grasps.iter().filter(|x| axis_z(x).z < -1.0 + 1e-9 && axis_y(x).z.abs() < 1e-9).collect();
+    let from_top: Vec<&Grasp> = set
+        .grasps
+        .iter()
+        .filter(|x| axis_z(x).z < -1.0 + 1e-9 && axis_y(x).z.abs() < 1e-9)
+        .collect();
     assert!(!from_top.is_empty());
     let tip = |x: &Grasp| (x.object_t_tcp * Point3::new(0.0, 0.0, gripper().pad_length / 2.0)).z;
     let deepest = from_top.iter().map(|x| x.contact_depth).fold(0.0, f64::max);
     assert!(deepest > 0.015, "fingertip contacts are sampled: {deepest}");
     // The fingertips of the fingertip grasps reach less far below the plate than the centred ones.
-    let reach = |d: f64| from_top.iter().filter(|x| (x.contact_depth - d).abs() < 1e-12).map(|x| tip(x)).fold(f64::INFINITY, f64::min);
-    assert!(reach(deepest) > reach(0.0) + 0.015, "{} vs {}", reach(deepest), reach(0.0));
+    let reach = |d: f64| {
+        from_top
+            .iter()
+            .filter(|x| (x.contact_depth - d).abs() < 1e-12)
+            .map(|x| tip(x))
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(
+        reach(deepest) > reach(0.0) + 0.015,
+        "{} vs {}",
+        reach(deepest),
+        reach(0.0)
+    );
 }
 
 #[test]
@@ -302,7 +469,11 @@ fn a_thin_walled_tube_is_grasped_from_outside_and_never_through_its_wall() {
     let v = validate(mesh.clone()).expect("the tube is a closed solid");
     assert!(!v.flipped);
     let set = plan_checked(&mesh, &GraspParams::default());
-    let curved: Vec<&Grasp> = set.grasps.iter().filter(|g| g.family == GraspFamily::Curved).collect();
+    let curved: Vec<&Grasp> = set
+        .grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Curved)
+        .collect();
     assert!(curved.len() >= 100, "{} curved grasps", curved.len());
     let radial = |p: &Point3| p.coords.xy().norm();
     for g in &set.grasps {
@@ -313,14 +484,26 @@ fn a_thin_walled_tube_is_grasped_from_outside_and_never_through_its_wall() {
             assert!(!on_bore, "a contact on the bore wall at {c:?}");
         }
     }
-    assert!(curved.iter().all(|g| g.jaw_width > 2.0 * bore), "across the whole tube");
+    assert!(
+        curved.iter().all(|g| g.jaw_width > 2.0 * bore),
+        "across the whole tube"
+    );
 }
 
 #[test]
 fn a_jaw_cannot_pass_through_material_to_reach_its_contact() {
     // Two 10 mm plates 20 mm apart along y (a "sandwich" joined by a bridge at one end): a grasp
     // of the near plate alone would need the far jaw to close through the far plate.
-    let poly = [(0.0, 0.0), (0.06, 0.0), (0.06, 0.04), (0.0, 0.04), (0.0, 0.03), (0.05, 0.03), (0.05, 0.01), (0.0, 0.01)];
+    let poly = [
+        (0.0, 0.0),
+        (0.06, 0.0),
+        (0.06, 0.04),
+        (0.0, 0.04),
+        (0.0, 0.03),
+        (0.05, 0.03),
+        (0.05, 0.01),
+        (0.0, 0.01),
+    ];
     let mesh = super::solids::prism(&poly, 0.0, 0.03).unwrap();
     let set = plan_checked(&mesh, &GraspParams::default());
     let across_one_plate = set
@@ -329,5 +512,10 @@ fn a_jaw_cannot_pass_through_material_to_reach_its_contact() {
         .filter(|g| axis_y(g).y.abs() > 1.0 - 1e-9 && (g.jaw_width - 0.01).abs() < 1e-9)
         .count();
     assert_eq!(across_one_plate, 0, "a pad would sit between the plates");
-    assert!(set.grasps.iter().any(|g| axis_y(g).y.abs() > 1.0 - 1e-9 && (g.jaw_width - 0.04).abs() < 1e-9), "across both plates");
+    assert!(
+        set.grasps
+            .iter()
+            .any(|g| axis_y(g).y.abs() > 1.0 - 1e-9 && (g.jaw_width - 0.04).abs() < 1e-9),
+        "across both plates"
+    );
 }

@@ -1,20 +1,26 @@
 //! Property tests on seeded random boxes and prisms in random poses: every grasp passes the
 //! independent re-check, and box axes are grasped exactly when their width fits the stroke.
 
-use regrasp_query::rng::SplitMix64;
 use super::solids::{cuboid, prism, regular_polygon};
 use super::tests::plan_checked;
 use super::GraspParams;
 use crate::mesh::Mesh;
 use regrasp_query::math::{Pose, Vector3};
+use regrasp_query::rng::SplitMix64;
 
 fn moved(mesh: Mesh, pose: &Pose) -> Mesh {
-    Mesh { vertices: mesh.vertices.iter().map(|v| pose * v).collect(), triangles: mesh.triangles }
+    Mesh {
+        vertices: mesh.vertices.iter().map(|v| pose * v).collect(),
+        triangles: mesh.triangles,
+    }
 }
 
 fn random_pose(r: &mut SplitMix64) -> Pose {
     let mut u = || r.next_f64() * 2.0 - 1.0;
-    Pose::new(Vector3::new(u(), u(), u()) * 0.05, Vector3::new(u(), u(), u()) * 3.0)
+    Pose::new(
+        Vector3::new(u(), u(), u()) * 0.05,
+        Vector3::new(u(), u(), u()) * 3.0,
+    )
 }
 
 #[test]
@@ -34,12 +40,22 @@ fn random_boxes_are_grasped_along_exactly_the_axes_that_fit() {
                 .filter(|g| (g.object_t_tcp.rotation * Vector3::y()).dot(&axis).abs() > 1.0 - 1e-9)
                 .count();
             if side <= max_width - 1e-9 {
-                assert!(n > 0, "case {case}: sides {sides:?}: no grasp across axis {k}");
+                assert!(
+                    n > 0,
+                    "case {case}: sides {sides:?}: no grasp across axis {k}"
+                );
             } else {
-                assert_eq!(n, 0, "case {case}: sides {sides:?}: axis {k} is wider than the stroke");
+                assert_eq!(
+                    n, 0,
+                    "case {case}: sides {sides:?}: axis {k} is wider than the stroke"
+                );
             }
         }
-        assert_eq!(set.grasps.len() as u64, set.stats.kept_facet, "a box has no curved region");
+        assert_eq!(
+            set.grasps.len() as u64,
+            set.stats.kept_facet,
+            "a box has no curved region"
+        );
     }
 }
 
@@ -56,7 +72,12 @@ fn random_prisms_give_only_grasps_that_pass_the_recheck() {
         let mesh = prism(&outline, 0.0, height).expect("a regular polygon is simple");
         let set = plan_checked(&moved(mesh, &random_pose(&mut r)), &p);
         if height <= 0.085 - p.clearance {
-            assert!(set.grasps.iter().any(|g| (g.jaw_width - height).abs() < 1e-9), "caps of height {height}");
+            assert!(
+                set.grasps
+                    .iter()
+                    .any(|g| (g.jaw_width - height).abs() < 1e-9),
+                "caps of height {height}"
+            );
         }
         total += set.grasps.len();
     }

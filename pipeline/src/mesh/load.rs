@@ -152,10 +152,15 @@ pub enum MeshError {
 /// An inside-out mesh is flipped; `Validated::flipped` says so (the caller warns).
 pub fn load_mesh(path: &Path, unit: Unit) -> Result<Validated, MeshError> {
     let bytes = read_limited(path)?;
-    let format = MeshFormat::from_path(path).ok_or_else(|| MeshError::UnknownFormat { path: path.to_path_buf() })?;
+    let format = MeshFormat::from_path(path).ok_or_else(|| MeshError::UnknownFormat {
+        path: path.to_path_buf(),
+    })?;
     let raw = read_mesh_bytes(path, &bytes, format)?;
     let mesh = raw.scaled(unit.to_metres());
-    let validated = validate(mesh).map_err(|defect| MeshError::Defect { path: path.to_path_buf(), defect })?;
+    let validated = validate(mesh).map_err(|defect| MeshError::Defect {
+        path: path.to_path_buf(),
+        defect,
+    })?;
     check_size(path, &validated.mesh, unit)?;
     Ok(validated)
 }
@@ -165,23 +170,41 @@ pub fn load_mesh(path: &Path, unit: Unit) -> Result<Validated, MeshError> {
 /// it grows meanwhile.
 fn read_limited(path: &Path) -> Result<Vec<u8>, MeshError> {
     use std::io::Read;
-    let io = |source| MeshError::Io { path: path.to_path_buf(), source };
-    let refused = |reason: String| MeshError::Refused { path: path.to_path_buf(), reason };
+    let io = |source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let refused = |reason: String| MeshError::Refused {
+        path: path.to_path_buf(),
+        reason,
+    };
     let meta = std::fs::metadata(path).map_err(io)?;
     let kind = meta.file_type();
     if kind.is_dir() {
         return Err(refused("it is a directory, not a mesh file".into()));
     }
     if !kind.is_file() {
-        return Err(refused("not a regular file (a FIFO, socket or device?)".into()));
+        return Err(refused(
+            "not a regular file (a FIFO, socket or device?)".into(),
+        ));
     }
     if meta.len() > MAX_MESH_BYTES {
-        return Err(refused(format!("{} bytes, more than the limit of {} bytes (512 MiB)", meta.len(), MAX_MESH_BYTES)));
+        return Err(refused(format!(
+            "{} bytes, more than the limit of {} bytes (512 MiB)",
+            meta.len(),
+            MAX_MESH_BYTES
+        )));
     }
     let mut bytes = Vec::with_capacity(meta.len() as usize);
-    std::fs::File::open(path).map_err(io)?.take(MAX_MESH_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_MESH_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
     if bytes.len() as u64 > MAX_MESH_BYTES {
-        return Err(refused(format!("it grew past the limit of {MAX_MESH_BYTES} bytes while being read")));
+        return Err(refused(format!(
+            "it grew past the limit of {MAX_MESH_BYTES} bytes while being read"
+        )));
     }
     Ok(bytes)
 }
@@ -195,14 +218,21 @@ pub fn read_mesh_bytes(path: &Path, bytes: &[u8], format: MeshFormat) -> Result<
 }
 
 fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
-    let err = |message: String| MeshError::Format { path: path.to_path_buf(), format: "STL", message };
+    let err = |message: String| MeshError::Format {
+        path: path.to_path_buf(),
+        format: "STL",
+        message,
+    };
     if bytes.is_empty() {
         return Err(err("the file is empty".into()));
     }
     let looks_ascii = bytes.starts_with(b"solid") && !binary_size_matches(bytes);
     if !looks_ascii {
         if bytes.len() < 84 {
-            return Err(err(format!("binary STL truncated: {} bytes, shorter than the 84-byte header", bytes.len())));
+            return Err(err(format!(
+                "binary STL truncated: {} bytes, shorter than the 84-byte header",
+                bytes.len()
+            )));
         }
         let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
         let expect = 84 + 50 * n;
@@ -226,7 +256,10 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
         });
         triangles.push(tri);
     }
-    Ok(Mesh { vertices: welder.vertices, triangles })
+    Ok(Mesh {
+        vertices: welder.vertices,
+        triangles,
+    })
 }
 
 fn binary_size_matches(bytes: &[u8]) -> bool {
@@ -249,21 +282,36 @@ fn check_ascii_numbers(bytes: &[u8]) -> Result<(), String> {
         };
         let shown: String = text.trim().chars().take(60).collect();
         if numbers.len() != 3 {
-            return Err(format!("ASCII STL line {}: `{shown}`: expected 3 numbers, found {}", i + 1, numbers.len()));
+            return Err(format!(
+                "ASCII STL line {}: `{shown}`: expected 3 numbers, found {}",
+                i + 1,
+                numbers.len()
+            ));
         }
         if let Some(bad) = numbers.iter().find(|w| w.parse::<f32>().is_err()) {
-            return Err(format!("ASCII STL line {}: `{shown}`: `{bad}` is not a number", i + 1));
+            return Err(format!(
+                "ASCII STL line {}: `{shown}`: `{bad}` is not a number",
+                i + 1
+            ));
         }
     }
     Ok(())
 }
 
 fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
-    let opts = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: false,
+        ..Default::default()
+    };
     let (models, _) = tobj::load_obj_buf(&mut Cursor::new(bytes), &opts, |_| {
         Err(tobj::LoadError::OpenFileFailed)
     })
-    .map_err(|e| MeshError::Format { path: path.to_path_buf(), format: "OBJ", message: e.to_string() })?;
+    .map_err(|e| MeshError::Format {
+        path: path.to_path_buf(),
+        format: "OBJ",
+        message: e.to_string(),
+    })?;
     // Weld across objects by position, so that a part split into groups is still one solid.
     let mut welder = Welder::default();
     let mut triangles = Vec::new();
@@ -274,10 +322,17 @@ fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
             [p[i] as Real, p[i + 1] as Real, p[i + 2] as Real]
         };
         for t in m.mesh.indices.chunks_exact(3) {
-            triangles.push([welder.index(at(t[0])), welder.index(at(t[1])), welder.index(at(t[2]))]);
+            triangles.push([
+                welder.index(at(t[0])),
+                welder.index(at(t[1])),
+                welder.index(at(t[2])),
+            ]);
         }
     }
-    Ok(Mesh { vertices: welder.vertices, triangles })
+    Ok(Mesh {
+        vertices: welder.vertices,
+        triangles,
+    })
 }
 
 /// Merges vertices with bit-identical coordinates (STL stores each triangle's corners separately).
@@ -310,7 +365,11 @@ fn plausible_unit(size: Real, unit: Unit) -> Option<Unit> {
         .filter(|&u| u != unit)
         .map(|u| (u, size / unit.to_metres() * u.to_metres()))
         .filter(|&(_, s)| (min..=max).contains(&s))
-        .min_by(|a, b| (a.1.ln() - middle).abs().total_cmp(&(b.1.ln() - middle).abs()))
+        .min_by(|a, b| {
+            (a.1.ln() - middle)
+                .abs()
+                .total_cmp(&(b.1.ln() - middle).abs())
+        })
         .map(|(u, _)| u)
 }
 
@@ -333,10 +392,21 @@ fn check_size(path: &Path, mesh: &Mesh, unit: Unit) -> Result<(), MeshError> {
         return Ok(());
     }
     let hint = match plausible_unit(size, unit) {
-        Some(u) => format!("is the file in {}? set unit = \"{}\" in the asset entry", u.plural(), u.name()),
+        Some(u) => format!(
+            "is the file in {}? set unit = \"{}\" in the asset entry",
+            u.plural(),
+            u.name()
+        ),
         None => "check the unit in the asset entry and the model's scale".to_string(),
     };
-    Err(MeshError::Implausible { path: path.to_path_buf(), size_m: size, unit: unit.name(), min, max, hint })
+    Err(MeshError::Implausible {
+        path: path.to_path_buf(),
+        size_m: size,
+        unit: unit.name(),
+        min,
+        max,
+        hint,
+    })
 }
 
 #[cfg(test)]
@@ -359,8 +429,16 @@ mod tests {
     #[test]
     fn binary_ascii_and_obj_give_the_same_solid() {
         let dir = tempfile::tempdir().unwrap();
-        let bin = load_mesh(&write(&dir, "a.stl", &binary_stl(&part(1000.0))), Unit::Millimetre).unwrap();
-        let asc = load_mesh(&write(&dir, "b.stl", ascii_stl(&part(1000.0)).as_bytes()), Unit::Millimetre).unwrap();
+        let bin = load_mesh(
+            &write(&dir, "a.stl", &binary_stl(&part(1000.0))),
+            Unit::Millimetre,
+        )
+        .unwrap();
+        let asc = load_mesh(
+            &write(&dir, "b.stl", ascii_stl(&part(1000.0)).as_bytes()),
+            Unit::Millimetre,
+        )
+        .unwrap();
         let m = part(1.0);
         let mut obj = String::new();
         for v in &m.vertices {
@@ -383,7 +461,10 @@ mod tests {
         let msg = |name: &str, bytes: &[u8], unit: Unit| {
             let p = write(&dir, name, bytes);
             let e = load_mesh(&p, unit).unwrap_err().to_string();
-            assert!(e.starts_with(&p.display().to_string()), "names the file: {e}");
+            assert!(
+                e.starts_with(&p.display().to_string()),
+                "names the file: {e}"
+            );
             e
         };
         let mut open = part(1000.0);
@@ -400,20 +481,50 @@ mod tests {
         assert!(msg("empty.stl", b"", Unit::Millimetre).contains("empty"));
 
         let wrong_unit = msg("mm_as_m.stl", &full, Unit::Metre);
-        assert!(wrong_unit.contains("millimetres"), "suggests the unit: {wrong_unit}");
+        assert!(
+            wrong_unit.contains("millimetres"),
+            "suggests the unit: {wrong_unit}"
+        );
         let m_as_mm = msg("m_as_mm.stl", &binary_stl(&part(1.0)), Unit::Millimetre);
         assert!(m_as_mm.contains("metres"), "suggests the unit: {m_as_mm}");
         // Inches and centimetres: a file in inches read as metres is 39 times too large.
-        let bin = load_mesh(&write(&dir, "mm.stl", &binary_stl(&part(1000.0))), Unit::Millimetre).unwrap();
-        let bin_in = load_mesh(&write(&dir, "in.stl", &binary_stl(&part(1000.0 / 25.4))), Unit::Inch).unwrap();
-        let bin_cm = load_mesh(&write(&dir, "cm.stl", &binary_stl(&part(100.0))), Unit::Centimetre).unwrap();
+        let bin = load_mesh(
+            &write(&dir, "mm.stl", &binary_stl(&part(1000.0))),
+            Unit::Millimetre,
+        )
+        .unwrap();
+        let bin_in = load_mesh(
+            &write(&dir, "in.stl", &binary_stl(&part(1000.0 / 25.4))),
+            Unit::Inch,
+        )
+        .unwrap();
+        let bin_cm = load_mesh(
+            &write(&dir, "cm.stl", &binary_stl(&part(100.0))),
+            Unit::Centimetre,
+        )
+        .unwrap();
         for v in [&bin_in, &bin_cm] {
-            assert!((v.mass.volume - bin.mass.volume).abs() < 1e-6 * bin.mass.volume, "{} vs {} (binary STL holds f32)", v.mass.volume, bin.mass.volume);
+            assert!(
+                (v.mass.volume - bin.mass.volume).abs() < 1e-6 * bin.mass.volume,
+                "{} vs {} (binary STL holds f32)",
+                v.mass.volume,
+                bin.mass.volume
+            );
         }
-        let in_as_m = msg("in_as_m.stl", &binary_stl(&part(1000.0 / 25.4)), Unit::Metre);
-        assert!(in_as_m.contains("set unit = \"in\""), "suggests inches: {in_as_m}");
+        let in_as_m = msg(
+            "in_as_m.stl",
+            &binary_stl(&part(1000.0 / 25.4)),
+            Unit::Metre,
+        );
+        assert!(
+            in_as_m.contains("set unit = \"in\""),
+            "suggests inches: {in_as_m}"
+        );
         let cm_as_m = msg("cm_as_m.stl", &binary_stl(&part(100.0)), Unit::Metre);
-        assert!(cm_as_m.contains("is the file in centimetres? set unit = \"cm\""), "suggests centimetres: {cm_as_m}");
+        assert!(
+            cm_as_m.contains("is the file in centimetres? set unit = \"cm\""),
+            "suggests centimetres: {cm_as_m}"
+        );
         for u in Unit::ALL {
             assert_eq!(Unit::from_name(u.name()), Some(u));
         }
@@ -442,11 +553,17 @@ mod tests {
         lines[4] = "vertex 1.0 zebra 3.0".into();
         let p = write(&dir, "bad.stl", (lines.join("\n") + "\n").as_bytes());
         let e = load_mesh(&p, Unit::Millimetre).unwrap_err().to_string();
-        assert!(e.contains("bad.stl") && e.contains("line 5") && e.contains("`zebra`"), "{e}");
+        assert!(
+            e.contains("bad.stl") && e.contains("line 5") && e.contains("`zebra`"),
+            "{e}"
+        );
         lines[4] = "vertex 1.0 2.0".into();
         let p = write(&dir, "short.stl", (lines.join("\n") + "\n").as_bytes());
         let e = load_mesh(&p, Unit::Millimetre).unwrap_err().to_string();
-        assert!(e.contains("line 5") && e.contains("expected 3 numbers"), "{e}");
+        assert!(
+            e.contains("line 5") && e.contains("expected 3 numbers"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -454,22 +571,45 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let folder = dir.path().join("folder.stl");
         std::fs::create_dir(&folder).unwrap();
-        let e = load_mesh(&folder, Unit::Millimetre).unwrap_err().to_string();
-        assert!(e.contains("folder.stl") && e.contains("is a directory"), "{e}");
+        let e = load_mesh(&folder, Unit::Millimetre)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("folder.stl") && e.contains("is a directory"),
+            "{e}"
+        );
         // A FIFO nobody writes to: reading it would block forever.
         let fifo = dir.path().join("pipe.stl");
-        let made = std::process::Command::new("mkfifo").arg(&fifo).status().map(|s| s.success()).unwrap_or(false);
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false);
         if made {
             let e = load_mesh(&fifo, Unit::Millimetre).unwrap_err().to_string();
-            assert!(e.contains("pipe.stl") && e.contains("not a regular file"), "{e}");
+            assert!(
+                e.contains("pipe.stl") && e.contains("not a regular file"),
+                "{e}"
+            );
         }
         // /dev/zero would be read until memory runs out.
-        let e = load_mesh(Path::new("/dev/zero"), Unit::Millimetre).unwrap_err().to_string();
-        assert!(e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+        let e = load_mesh(Path::new("/dev/zero"), Unit::Millimetre)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("/dev/zero") && e.contains("not a regular file"),
+            "{e}"
+        );
         // A sparse file one byte over the cap: refused by its size, not read.
         let big = dir.path().join("big.stl");
-        std::fs::File::create(&big).unwrap().set_len(MAX_MESH_BYTES + 1).unwrap();
+        std::fs::File::create(&big)
+            .unwrap()
+            .set_len(MAX_MESH_BYTES + 1)
+            .unwrap();
         let e = load_mesh(&big, Unit::Millimetre).unwrap_err().to_string();
-        assert!(e.contains("big.stl") && e.contains("limit") && e.contains("536870913 bytes"), "{e}");
+        assert!(
+            e.contains("big.stl") && e.contains("limit") && e.contains("536870913 bytes"),
+            "{e}"
+        );
     }
 }

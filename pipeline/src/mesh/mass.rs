@@ -25,9 +25,15 @@ impl MassProperties {
     pub fn of(mesh: &Mesh) -> MassProperties {
         // Covariance of the canonical tetrahedron (0, e1, e2, e3), scaled to unit determinant.
         let canonical = Matrix3::new(
-            1.0 / 60.0, 1.0 / 120.0, 1.0 / 120.0,
-            1.0 / 120.0, 1.0 / 60.0, 1.0 / 120.0,
-            1.0 / 120.0, 1.0 / 120.0, 1.0 / 60.0,
+            1.0 / 60.0,
+            1.0 / 120.0,
+            1.0 / 120.0,
+            1.0 / 120.0,
+            1.0 / 60.0,
+            1.0 / 120.0,
+            1.0 / 120.0,
+            1.0 / 120.0,
+            1.0 / 60.0,
         );
         let mut volume = 0.0;
         let mut first = Vector3::zeros();
@@ -51,7 +57,11 @@ impl MassProperties {
         // Covariance about the centre of mass, then inertia = trace(C) I - C.
         let c = covariance - volume * com * com.transpose();
         let inertia = Matrix3::identity() * c.trace() - c;
-        MassProperties { volume, centre_of_mass: Point3::from(com), inertia }
+        MassProperties {
+            volume,
+            centre_of_mass: Point3::from(com),
+            inertia,
+        }
     }
 }
 
@@ -68,9 +78,17 @@ mod tests {
         assert!((mp.volume - a * b * c).abs() < 1e-15);
         assert!((mp.centre_of_mass - Point3::new(0.3, -0.2, 0.1)).norm() < 1e-12);
         let v = a * b * c;
-        let expect = [v * (b * b + c * c) / 12.0, v * (a * a + c * c) / 12.0, v * (a * a + b * b) / 12.0];
+        let expect = [
+            v * (b * b + c * c) / 12.0,
+            v * (a * a + c * c) / 12.0,
+            v * (a * a + b * b) / 12.0,
+        ];
         for (i, e) in expect.iter().enumerate() {
-            assert!((mp.inertia[(i, i)] - e).abs() < 1e-15, "axis {i}: {} vs {e}", mp.inertia[(i, i)]);
+            assert!(
+                (mp.inertia[(i, i)] - e).abs() < 1e-15,
+                "axis {i}: {} vs {e}",
+                mp.inertia[(i, i)]
+            );
         }
         assert!(mp.inertia[(0, 1)].abs() < 1e-15);
     }

@@ -2,11 +2,13 @@
 
 mod load;
 mod mass;
-mod validate;
 #[cfg(test)]
 pub(crate) mod tests_support;
+mod validate;
 
-pub use load::{load_mesh, read_mesh_bytes, MeshError, MeshFormat, Unit, MAX_MESH_BYTES, PLAUSIBLE_SIZE};
+pub use load::{
+    load_mesh, read_mesh_bytes, MeshError, MeshFormat, Unit, MAX_MESH_BYTES, PLAUSIBLE_SIZE,
+};
 pub use mass::MassProperties;
 pub use validate::{validate, MeshDefect, Validated};
 
@@ -29,7 +31,11 @@ impl Mesh {
     /// The three corners of triangle `t`.
     pub fn corners(&self, t: usize) -> [Point3; 3] {
         let [a, b, c] = self.triangles[t];
-        [self.vertices[a as usize], self.vertices[b as usize], self.vertices[c as usize]]
+        [
+            self.vertices[a as usize],
+            self.vertices[b as usize],
+            self.vertices[c as usize],
+        ]
     }
 
     /// The unnormalised normal of triangle `t` (its length is twice the area).

@@ -8,7 +8,9 @@ pub fn box_mesh(a: Real, b: Real, c: Real, centre: Vector3) -> Mesh {
     let mut vertices = Vec::new();
     for i in 0..8 {
         let s = |bit: usize| if i & bit == 0 { -0.5 } else { 0.5 };
-        vertices.push(Point3::from(Vector3::new(s(1) * a, s(2) * b, s(4) * c) + centre));
+        vertices.push(Point3::from(
+            Vector3::new(s(1) * a, s(2) * b, s(4) * c) + centre,
+        ));
     }
     // Faces as quads (outward, counter-clockwise seen from outside), split into two triangles.
     let quads = [
@@ -24,7 +26,10 @@ pub fn box_mesh(a: Real, b: Real, c: Real, centre: Vector3) -> Mesh {
         triangles.push([q[0], q[1], q[2]]);
         triangles.push([q[0], q[2], q[3]]);
     }
-    Mesh { vertices, triangles }
+    Mesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// The mesh as binary STL bytes (in the mesh's own unit), for loader tests.

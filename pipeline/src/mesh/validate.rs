@@ -32,7 +32,9 @@ pub enum MeshDefect {
         count: usize,
     },
     /// A triangle has (almost) no area.
-    #[error("triangle {triangle} is degenerate (area {area:.3e} m², repeated or collinear corners)")]
+    #[error(
+        "triangle {triangle} is degenerate (area {area:.3e} m², repeated or collinear corners)"
+    )]
     Degenerate {
         /// The triangle index.
         triangle: usize,
@@ -98,13 +100,22 @@ pub fn validate(mut mesh: Mesh) -> Result<Validated, MeshDefect> {
     }
     for (i, v) in mesh.vertices.iter().enumerate() {
         if !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite()) {
-            return Err(MeshDefect::NonFinite { vertex: i, x: v.x, y: v.y, z: v.z });
+            return Err(MeshDefect::NonFinite {
+                vertex: i,
+                x: v.x,
+                y: v.y,
+                z: v.z,
+            });
         }
     }
     let count = mesh.vertices.len();
     for (t, tri) in mesh.triangles.iter().enumerate() {
         if let Some(&v) = tri.iter().find(|&&v| v as usize >= count) {
-            return Err(MeshDefect::BadIndex { triangle: t, vertex: v, count });
+            return Err(MeshDefect::BadIndex {
+                triangle: t,
+                vertex: v,
+                count,
+            });
         }
     }
     let (lo, hi) = mesh.aabb();
@@ -120,7 +131,9 @@ pub fn validate(mut mesh: Mesh) -> Result<Validated, MeshDefect> {
     let mut mass = MassProperties::of(&mesh);
     let scale = (hi - lo).norm().powi(3);
     if mass.volume.abs() < 1e-9 * scale {
-        return Err(MeshDefect::NoVolume { volume: mass.volume });
+        return Err(MeshDefect::NoVolume {
+            volume: mass.volume,
+        });
     }
     let flipped = mass.volume < 0.0;
     if flipped {
@@ -129,13 +142,18 @@ pub fn validate(mut mesh: Mesh) -> Result<Validated, MeshDefect> {
         }
         mass = MassProperties::of(&mesh);
     }
-    Ok(Validated { mesh, mass, flipped })
+    Ok(Validated {
+        mesh,
+        mass,
+        flipped,
+    })
 }
 
 /// Every undirected edge in exactly two triangles, run once in each direction.
 fn check_edges(mesh: &Mesh) -> Result<(), MeshDefect> {
     // (low, high) -> (uses low->high, uses high->low)
-    let mut edges: HashMap<(u32, u32), (usize, usize)> = HashMap::with_capacity(mesh.triangles.len() * 2);
+    let mut edges: HashMap<(u32, u32), (usize, usize)> =
+        HashMap::with_capacity(mesh.triangles.len() * 2);
     for tri in &mesh.triangles {
         for i in 0..3 {
             let (a, b) = (tri[i], tri[(i + 1) % 3]);
@@ -148,7 +166,10 @@ fn check_edges(mesh: &Mesh) -> Result<(), MeshDefect> {
         }
     }
     // Report the lowest offending edge so the message is the same on every run.
-    let mut bad: Vec<_> = edges.iter().filter(|(_, &(f, r))| f + r != 2 || f != 1).collect();
+    let mut bad: Vec<_> = edges
+        .iter()
+        .filter(|(_, &(f, r))| f + r != 2 || f != 1)
+        .collect();
     bad.sort_unstable_by_key(|(k, _)| **k);
     if let Some((&(a, b), &(f, r))) = bad.first() {
         if f + r > 2 {
@@ -195,11 +216,19 @@ mod tests {
                 }
             }
         }
-        assert_eq!(m.vertices.len(), 14, "the cubes share exactly one edge (two corners)");
-        m.triangles.extend(b.triangles.iter().map(|t| t.map(|i| map[i as usize])));
+        assert_eq!(
+            m.vertices.len(),
+            14,
+            "the cubes share exactly one edge (two corners)"
+        );
+        m.triangles
+            .extend(b.triangles.iter().map(|t| t.map(|i| map[i as usize])));
         let e = validate(m).unwrap_err();
         assert!(matches!(e, MeshDefect::NonManifold { count: 4, .. }), "{e}");
-        assert!(e.to_string().contains("non-manifold") && !e.to_string().contains("not closed"), "{e}");
+        assert!(
+            e.to_string().contains("non-manifold") && !e.to_string().contains("not closed"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -217,23 +246,38 @@ mod tests {
     fn each_defect_is_reported() {
         let mut open = cube();
         open.triangles.pop();
-        assert!(matches!(validate(open), Err(MeshDefect::Open { count: 1, .. })));
+        assert!(matches!(
+            validate(open),
+            Err(MeshDefect::Open { count: 1, .. })
+        ));
 
         let mut nan = cube();
         nan.vertices[3].y = f64::NAN;
-        assert!(matches!(validate(nan), Err(MeshDefect::NonFinite { vertex: 3, .. })));
+        assert!(matches!(
+            validate(nan),
+            Err(MeshDefect::NonFinite { vertex: 3, .. })
+        ));
 
         let mut flipped_one = cube();
         flipped_one.triangles[0].swap(1, 2);
-        assert!(matches!(validate(flipped_one), Err(MeshDefect::Inconsistent { .. })));
+        assert!(matches!(
+            validate(flipped_one),
+            Err(MeshDefect::Inconsistent { .. })
+        ));
 
         let mut degenerate = cube();
         degenerate.triangles[0] = [0, 0, 1];
-        assert!(matches!(validate(degenerate), Err(MeshDefect::Degenerate { triangle: 0, .. })));
+        assert!(matches!(
+            validate(degenerate),
+            Err(MeshDefect::Degenerate { triangle: 0, .. })
+        ));
 
         let mut bad_index = cube();
         bad_index.triangles[5][2] = 99;
-        assert!(matches!(validate(bad_index), Err(MeshDefect::BadIndex { vertex: 99, .. })));
+        assert!(matches!(
+            validate(bad_index),
+            Err(MeshDefect::BadIndex { vertex: 99, .. })
+        ));
 
         assert_eq!(validate(Mesh::default()).unwrap_err(), MeshDefect::Empty);
     }

@@ -203,18 +203,53 @@ mod tests {
         let on_line = hold_ratio(0.1, &tcp, &tcp, &y, 100.0, 0.5, 0.005);
         assert!((on_line - 100.0 / 0.981).abs() < 1e-9, "{on_line}");
         // 5 cm off the line: a twist of 0.05 * 0.981 N m against 100 N * 0.005 m.
-        let off = hold_ratio(0.1, &Point3::new(0.05, 0.0, 0.25), &tcp, &y, 100.0, 0.5, 0.005);
+        let off = hold_ratio(
+            0.1,
+            &Point3::new(0.05, 0.0, 0.25),
+            &tcp,
+            &y,
+            100.0,
+            0.5,
+            0.005,
+        );
         let want = 1.0 / (0.981 / 100.0 + 0.05 * 0.981 / 0.5);
         assert!((off - want).abs() < 1e-9, "{off} vs {want}");
         // An offset along the closing axis makes no twist about it.
-        let along = hold_ratio(0.1, &Point3::new(0.0, 0.05, 0.25), &tcp, &y, 100.0, 0.5, 0.005);
+        let along = hold_ratio(
+            0.1,
+            &Point3::new(0.0, 0.05, 0.25),
+            &tcp,
+            &y,
+            100.0,
+            0.5,
+            0.005,
+        );
         assert!((along - on_line).abs() < 1e-9);
         // Closing axis vertical: the weight is taken by the pads' normal forces.
         assert!(hold_ratio(0.1, &tcp, &tcp, &Vector3::z(), 100.0, 0.5, 0.005).is_infinite());
         // Holding scales with the grip force, and at the datasheet's least force a heavy part
         // held far from its centre of mass slips.
-        let weak = hold_ratio(0.5, &Point3::new(0.08, 0.0, 0.25), &tcp, &y, 20.0, 0.5, 0.005);
-        let strong = hold_ratio(0.5, &Point3::new(0.08, 0.0, 0.25), &tcp, &y, 200.0, 0.5, 0.005);
-        assert!(weak < 1.0 && (strong / weak - 10.0).abs() < 1e-9, "{weak} {strong}");
+        let weak = hold_ratio(
+            0.5,
+            &Point3::new(0.08, 0.0, 0.25),
+            &tcp,
+            &y,
+            20.0,
+            0.5,
+            0.005,
+        );
+        let strong = hold_ratio(
+            0.5,
+            &Point3::new(0.08, 0.0, 0.25),
+            &tcp,
+            &y,
+            200.0,
+            0.5,
+            0.005,
+        );
+        assert!(
+            weak < 1.0 && (strong / weak - 10.0).abs() < 1e-9,
+            "{weak} {strong}"
+        );
     }
 }

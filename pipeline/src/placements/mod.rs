@@ -35,9 +35,9 @@ mod plane;
 mod plane2d;
 pub mod smooth;
 mod stage;
-mod tree;
 #[cfg(test)]
 mod tests_support;
+mod tree;
 pub mod unpickable;
 mod usable;
 
@@ -72,7 +72,11 @@ impl GraspRef {
         grasps
             .iter()
             .enumerate()
-            .map(|(i, g)| GraspRef { id: GraspId(i as u32), object_t_tcp: g.object_t_tcp, jaw_width: g.jaw_width })
+            .map(|(i, g)| GraspRef {
+                id: GraspId(i as u32),
+                object_t_tcp: g.object_t_tcp,
+                jaw_width: g.jaw_width,
+            })
             .collect()
     }
 
@@ -82,7 +86,10 @@ impl GraspRef {
     /// every fixed grasp is a placement paired with every robot grasp, holding at every depth would
     /// multiply the gripper support's pairs by the number of depths.
     pub fn fixed_holds(grasps: &[crate::grasps::Grasp]) -> Vec<GraspRef> {
-        GraspRef::all(grasps).into_iter().filter(|r| grasps[r.id.0 as usize].contact_depth == 0.0).collect()
+        GraspRef::all(grasps)
+            .into_iter()
+            .filter(|r| grasps[r.id.0 as usize].contact_depth == 0.0)
+            .collect()
     }
 }
 
@@ -216,12 +223,12 @@ pub(crate) fn check_grasp(g: &GraspRef, stroke: (Real, Real)) -> Result<(), Plac
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
-mod tests_pin;
-#[cfg(test)]
-mod tests_usable;
-#[cfg(test)]
 mod tests_physics;
 #[cfg(test)]
 mod tests_physics_objects;
 #[cfg(test)]
 mod tests_physics_recall;
+#[cfg(test)]
+mod tests_pin;
+#[cfg(test)]
+mod tests_usable;

@@ -65,7 +65,11 @@ impl PlacementParams {
     pub fn validate(&self) -> Result<(), PlacementError> {
         for ((name, value), decl) in self.describe().into_iter().zip(DECLARATIONS) {
             if let Some(reason) = decl.broken_rule(value) {
-                return Err(PlacementError::BadParam { name, value, reason });
+                return Err(PlacementError::BadParam {
+                    name,
+                    value,
+                    reason,
+                });
             }
         }
         if self.pin_tilt_max < self.pin_tilt_min {
@@ -81,7 +85,10 @@ impl PlacementParams {
     /// These parameters for a part whose manifest entry gives `density` (kg/m³; checked by the
     /// manifest against the same range), or unchanged when it gives none.
     pub fn for_object(self, density: Option<f64>) -> PlacementParams {
-        PlacementParams { density: density.unwrap_or(self.density), ..self }
+        PlacementParams {
+            density: density.unwrap_or(self.density),
+            ..self
+        }
     }
 
     /// The sampled tilts, rad, from `pin_tilt_min` to `pin_tilt_max` (inclusive, up to rounding).

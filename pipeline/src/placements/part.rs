@@ -82,14 +82,22 @@ fn feature_edges(mesh: &Mesh) -> Vec<[u32; 2]> {
         .triangles
         .iter()
         .enumerate()
-        .flat_map(|(k, t)| (0..3).map(move |i| ([t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3])], k as u32)))
+        .flat_map(|(k, t)| {
+            (0..3).map(move |i| {
+                (
+                    [t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3])],
+                    k as u32,
+                )
+            })
+        })
         .collect();
     sides.sort_unstable();
     let mut out = Vec::new();
     for run in sides.chunk_by(|a, b| a.0 == b.0) {
         let flat = match run {
             [(_, s), (_, t)] => {
-                normal(&mesh.triangles[*s as usize]).dot(&normal(&mesh.triangles[*t as usize])) > 1.0 - 1e-12
+                normal(&mesh.triangles[*s as usize]).dot(&normal(&mesh.triangles[*t as usize]))
+                    > 1.0 - 1e-12
             }
             _ => false,
         };

@@ -117,7 +117,11 @@ pub fn plane_outcomes(
     let mut margin: Vec<Real> = part.facets.iter().map(|f| facet_margin(part, f)).collect();
     let mut outcome: Vec<Option<FacetOutcome>> = vec![None; part.facets.len()];
     let curved = params.plane_curved_angle.to_radians();
-    let rings = if curved > 0.0 { smooth::rings(part, curved) } else { Vec::new() };
+    let rings = if curved > 0.0 {
+        smooth::rings(part, curved)
+    } else {
+        Vec::new()
+    };
     let mut sampled_of: Vec<Option<u32>> = vec![None; part.facets.len()];
     for ring in &rings {
         if ring.distance(&part.centre_of_mass) > 1e-4 * part.size {
@@ -140,7 +144,12 @@ pub fn plane_outcomes(
         let picked: Vec<usize> = (0..samples).map(|i| i * n / samples).collect();
         for (j, &f) in resting.iter().enumerate() {
             // The nearest sample below it (the first wraps from the last).
-            let s = picked.iter().rev().find(|&&p| p <= j).copied().unwrap_or(picked[0]);
+            let s = picked
+                .iter()
+                .rev()
+                .find(|&&p| p <= j)
+                .copied()
+                .unwrap_or(picked[0]);
             if s != j {
                 sampled_of[f as usize] = Some(resting[s]);
             }
@@ -175,5 +184,12 @@ pub fn plane_outcomes(
         outcome[i] = Some(o);
     }
     stats.kept = out.len() as u64;
-    (out, outcome.into_iter().map(|o| o.expect("every facet judged")).collect(), stats)
+    (
+        out,
+        outcome
+            .into_iter()
+            .map(|o| o.expect("every facet judged"))
+            .collect(),
+        stats,
+    )
 }

@@ -55,7 +55,9 @@ pub fn rings(part: &Part, curved: Real) -> Vec<Ring> {
         if region.len() < 3 {
             continue;
         }
-        let Some(axis) = cone_axis(facets, &region) else { continue };
+        let Some(axis) = cone_axis(facets, &region) else {
+            continue;
+        };
         let k: Vec<Real> = facets.iter().map(|f| f.normal.dot(&axis)).collect();
         let inside: Vec<bool> = (0..facets.len()).map(|i| region.contains(&i)).collect();
         let same_cone = |f: usize, g: usize| inside[f] && inside[g] && (k[f] - k[g]).abs() < 1e-3;
@@ -158,7 +160,8 @@ fn fit_ring(part: &Part, group: &[usize]) -> Option<Ring> {
         b += m * nalgebra::Vector2::new(p[0], p[1]);
     }
     let q = a.try_inverse()? * b;
-    let off_line = |(p, d): &([Real; 2], [Real; 2])| ((q.x - p[0]) * d[1] - (q.y - p[1]) * d[0]).abs();
+    let off_line =
+        |(p, d): &([Real; 2], [Real; 2])| ((q.x - p[0]) * d[1] - (q.y - p[1]) * d[0]).abs();
     if lines.iter().map(off_line).fold(0.0, Real::max) > LINE_TOL * part.size {
         return None;
     }
@@ -169,12 +172,20 @@ fn fit_ring(part: &Part, group: &[usize]) -> Option<Ring> {
     };
     let mut members: Vec<u32> = group.iter().map(|&i| i as u32).collect();
     members.sort_by(|i, j| angle(i).total_cmp(&angle(j)).then(i.cmp(j)));
-    Some(Ring { members, point, axis })
+    Some(Ring {
+        members,
+        point,
+        axis,
+    })
 }
 
 /// An orthonormal pair across `a`.
 fn basis_across(a: &Vector3) -> (Vector3, Vector3) {
-    let helper = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let helper = if a.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     let u = helper.cross(a).normalize();
     (u, a.cross(&u))
 }
@@ -239,7 +250,10 @@ mod tests {
     /// 27.5 deg, on which the lid rests and rolls in place about its knob.
     #[test]
     fn a_lid_rests_tilted_on_its_knob_and_rim_at_sampled_rolls_and_rolls_away_on_its_rim() {
-        let lid = part_of(&stepped_cylinder(&[(0.06, 0.0, 0.01), (0.012, 0.01, 0.035)], 64));
+        let lid = part_of(&stepped_cylinder(
+            &[(0.06, 0.0, 0.01), (0.012, 0.01, 0.035)],
+            64,
+        ));
         let found = rings(&lid, 20f64.to_radians());
         assert_eq!(found.len(), 2);
         for r in &found {
@@ -248,9 +262,16 @@ mod tests {
             assert!(r.distance(&lid.centre_of_mass) < 1e-12);
         }
         for samples in [3usize, 5] {
-            let params = PlacementParams { plane_roll_samples: samples as f64, ..Default::default() };
+            let params = PlacementParams {
+                plane_roll_samples: samples as f64,
+                ..Default::default()
+            };
             let (placed, outcomes, stats) = plane_outcomes(&lid, &params);
-            assert_eq!(placed.len(), 2 + samples, "the base, the knob's top and the tilted rolls");
+            assert_eq!(
+                placed.len(),
+                2 + samples,
+                "the base, the knob's top and the tilted rolls"
+            );
             assert_eq!(stats.rejected_rolls_away, 64);
             assert_eq!(stats.roll_copies as usize, 64 - samples);
             let tilted: Vec<&Facet> = placed
@@ -264,14 +285,23 @@ mod tests {
             assert_eq!(tilted.len(), samples);
             for f in &tilted {
                 let tilt = f.normal.z.acos().to_degrees();
-                assert!((tilt - (25.0f64 / 48.0).atan().to_degrees()).abs() < 0.1, "{tilt}");
+                assert!(
+                    (tilt - (25.0f64 / 48.0).atan().to_degrees()).abs() < 0.1,
+                    "{tilt}"
+                );
             }
             // Evenly spaced about the axis: each next sample 360 / samples deg on, up to a facet.
-            let mut angles: Vec<Real> = tilted.iter().map(|f| f.normal.y.atan2(f.normal.x).to_degrees()).collect();
+            let mut angles: Vec<Real> = tilted
+                .iter()
+                .map(|f| f.normal.y.atan2(f.normal.x).to_degrees())
+                .collect();
             angles.sort_by(Real::total_cmp);
             for i in 0..samples {
                 let turn = (angles[(i + 1) % samples] - angles[i]).rem_euclid(360.0);
-                assert!((turn - 360.0 / samples as f64).abs() < 360.0 / 64.0 + 1e-6, "{angles:?}");
+                assert!(
+                    (turn - 360.0 / samples as f64).abs() < 360.0 / 64.0 + 1e-6,
+                    "{angles:?}"
+                );
             }
             // Every rolled copy names a kept facet of the same ring.
             for o in &outcomes {
@@ -282,7 +312,10 @@ mod tests {
         }
         // Judged as flat facets the tilted slivers fail the margin (0.023 on the lid of the
         // paper's objects): only the base and the knob's top.
-        let flat = PlacementParams { plane_curved_angle: 0.0, ..Default::default() };
+        let flat = PlacementParams {
+            plane_curved_angle: 0.0,
+            ..Default::default()
+        };
         assert_eq!(plane_outcomes(&lid, &flat).0.len(), 2);
     }
 

@@ -90,7 +90,10 @@ fn exit_facet(part: &Part, dir: &Vector3) -> usize {
 fn plane_placements_match_half_planes_and_gravity_ray_exit() {
     // Every facet judged flat (the screw-like part's shank is a ring, judged on its smooth side:
     // `smooth::tests`).
-    let params = PlacementParams { plane_curved_angle: 0.0, ..Default::default() };
+    let params = PlacementParams {
+        plane_curved_angle: 0.0,
+        ..Default::default()
+    };
     for (name, v) in solids() {
         let part = part_of(&v);
         let (placed, stats) = plane_placements(&part, &params);

@@ -64,7 +64,8 @@ impl Settle {
     /// the limit.
     pub fn stayed_rolling_about(&self, axis: &regrasp_query::math::Vector3) -> bool {
         let polar = |d: &regrasp_query::math::Vector3| d.angle(axis).to_degrees();
-        (polar(&self.down[1]) - polar(&self.down[0])).abs() < MAX_ROTATION_DEG && self.drift < MAX_DRIFT
+        (polar(&self.down[1]) - polar(&self.down[0])).abs() < MAX_ROTATION_DEG
+            && self.drift < MAX_DRIFT
     }
 }
 
@@ -127,7 +128,9 @@ impl Sim {
         let body = bodies.insert(
             rp::RigidBodyBuilder::dynamic()
                 .pose(station_t_object.cast::<f32>())
-                .additional_mass_properties(rp::MassProperties::with_inertia_matrix(com, m, inertia))
+                .additional_mass_properties(rp::MassProperties::with_inertia_matrix(
+                    com, m, inertia,
+                ))
                 .can_sleep(false)
                 .build(),
         );
@@ -209,7 +212,10 @@ pub fn settle(mesh: &Mesh, mass: &MassProperties, station_t_object: &Pose, world
         let end = sim.pose();
         let down = |p: &Pose| p.rotation.inverse() * -regrasp_query::math::Vector3::z();
         Settle {
-            rotation_deg: end.rotation.angle_to(&station_t_object.rotation).to_degrees(),
+            rotation_deg: end
+                .rotation
+                .angle_to(&station_t_object.rotation)
+                .to_degrees(),
             drift: (end * mass.centre_of_mass - start_com).norm(),
             tilt_deg: down(&end).angle(&down(station_t_object)).to_degrees(),
             down: [down(station_t_object), down(&end)],
@@ -233,10 +239,31 @@ pub fn settle(mesh: &Mesh, mass: &MassProperties, station_t_object: &Pose, world
 /// creeps by less than 0.05 deg and 0.05 mm in 0.25 s (at most `max_seconds`); then stopped and
 /// released undamped for 1.5 s, where a creeping part falls into its pose. Returns the final pose
 /// (whether the simulator keeps it is [`settle`]'s to say).
-pub fn drop_to_rest(mesh: &Mesh, mass: &MassProperties, rotation: &regrasp_query::math::Quat, station: &Station, max_seconds: f32) -> Pose {
-    let lowest = mesh.vertices.iter().map(|p| (rotation * p.coords).z).fold(Real::INFINITY, Real::min);
-    let pose = Pose::from_parts(nalgebra::Translation3::new(0.0, 0.0, 0.0005 - lowest), *rotation);
-    let mut sim = Sim::new(mesh, mass, &pose, World { station, pin: false });
+pub fn drop_to_rest(
+    mesh: &Mesh,
+    mass: &MassProperties,
+    rotation: &regrasp_query::math::Quat,
+    station: &Station,
+    max_seconds: f32,
+) -> Pose {
+    let lowest = mesh
+        .vertices
+        .iter()
+        .map(|p| (rotation * p.coords).z)
+        .fold(Real::INFINITY, Real::min);
+    let pose = Pose::from_parts(
+        nalgebra::Translation3::new(0.0, 0.0, 0.0005 - lowest),
+        *rotation,
+    );
+    let mut sim = Sim::new(
+        mesh,
+        mass,
+        &pose,
+        World {
+            station,
+            pin: false,
+        },
+    );
     let b = &mut sim.bodies[sim.body];
     b.set_linear_damping(5.0);
     b.set_angular_damping(10.0);
@@ -267,16 +294,20 @@ pub fn drop_to_rest(mesh: &Mesh, mass: &MassProperties, rotation: &regrasp_query
 }
 
 /// Collision groups: the table meets the part's hull, the pin its surface.
-const TABLE: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_1, rp::Group::GROUP_3);
-const PIN: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_2, rp::Group::GROUP_4);
-const PART_HULL: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_3, rp::Group::GROUP_1);
-const PART_SURFACE: rp::InteractionGroups = rp::InteractionGroups::new(rp::Group::GROUP_4, rp::Group::GROUP_2);
+const TABLE: rp::InteractionGroups =
+    rp::InteractionGroups::new(rp::Group::GROUP_1, rp::Group::GROUP_3);
+const PIN: rp::InteractionGroups =
+    rp::InteractionGroups::new(rp::Group::GROUP_2, rp::Group::GROUP_4);
+const PART_HULL: rp::InteractionGroups =
+    rp::InteractionGroups::new(rp::Group::GROUP_3, rp::Group::GROUP_1);
+const PART_SURFACE: rp::InteractionGroups =
+    rp::InteractionGroups::new(rp::Group::GROUP_4, rp::Group::GROUP_2);
 
 #[cfg(test)]
 mod controls {
     use super::*;
     use crate::placements::tests_support::{box_solid, default_cell};
-    use regrasp_query::math::{Vector3, Quat};
+    use regrasp_query::math::{Quat, Vector3};
 
     /// The part turned by `rotation`, then lifted so its lowest vertex is on the table.
     fn on_table(v: &crate::mesh::Validated, rotation: Quat) -> Pose {
@@ -298,7 +329,12 @@ mod controls {
         };
         // 2 x 2 x 6 cm, standing on its 2 x 2 face.
         let tall = box_solid(0.02, 0.02, 0.06, Vector3::zeros());
-        let up = settle(&tall.mesh, &tall.mass, &on_table(&tall, Quat::identity()), world);
+        let up = settle(
+            &tall.mesh,
+            &tall.mass,
+            &on_table(&tall, Quat::identity()),
+            world,
+        );
         assert!(up.stayed(), "upright box: {up:?}");
         // Lying on its side.
         let side = Quat::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
@@ -329,8 +365,14 @@ mod controls {
         let front = posed.iter().map(|p| p.y).fold(Real::INFINITY, Real::min);
         pose.translation.vector.x -= (pose * slab.mass.centre_of_mass).x;
         pose.translation.vector.y += -front + cell.station.pin.radius;
-        let top = posed.iter().map(|p| p.z).fold(Real::NEG_INFINITY, Real::max);
-        assert!(top < cell.station.pin.height, "the slab's top edge is below the pin top");
+        let top = posed
+            .iter()
+            .map(|p| p.z)
+            .fold(Real::NEG_INFINITY, Real::max);
+        assert!(
+            top < cell.station.pin.height,
+            "the slab's top edge is below the pin top"
+        );
         settle(
             &slab.mesh,
             &slab.mass,
@@ -355,7 +397,6 @@ mod controls {
     }
 }
 
-
 /// The geometry of every measured pin fall, built by hand: a slab standing on its long bottom
 /// edge, tipped past it, with the pin against its vertical side face (at right angles to the
 /// edge). Static equilibrium over the friction pyramids holds (table friction along the edge
@@ -372,12 +413,21 @@ mod falling_geometry {
     #[test]
     fn a_slab_with_the_pin_on_its_side_face_balances_but_falls() {
         let cell = default_cell();
-        let (r, mu_t, mu_p) = (cell.station.pin.radius, cell.station.table_friction, cell.station.pin.friction);
+        let (r, mu_t, mu_p) = (
+            cell.station.pin.radius,
+            cell.station.table_friction,
+            cell.station.pin.friction,
+        );
         // 4 cm along x (the standing edge), 1 cm thick, 6 cm tall; tipped 15 deg about x towards
         // +y, past atan(1 / 6) = 9.5 deg, so the centre of mass is 2.9 mm beyond the edge.
         let slab = box_solid(0.04, 0.01, 0.06, Vector3::zeros());
         let q = Quat::from_axis_angle(&Vector3::x_axis(), -15f64.to_radians());
-        let lowest = slab.mesh.vertices.iter().map(|p| (q * p.coords).z).fold(Real::INFINITY, Real::min);
+        let lowest = slab
+            .mesh
+            .vertices
+            .iter()
+            .map(|p| (q * p.coords).z)
+            .fold(Real::INFINITY, Real::min);
         let mut pose = Pose::from_parts(nalgebra::Translation3::new(0.0, 0.0, -lowest), q);
         let com0 = pose * slab.mass.centre_of_mass;
         // The pin on the +x side: the face x = 0.02 at x = -r, the pin axis at the centre of
@@ -388,7 +438,10 @@ mod falling_geometry {
         let posed: Vec<Point3> = slab.mesh.vertices.iter().map(|p| pose * p).collect();
         let feet: Vec<Point3> = posed.iter().filter(|p| p.z < 1e-9).copied().collect();
         assert_eq!(feet.len(), 2, "stands on an edge");
-        assert!(com.y > feet[0].y + 0.002, "the centre of mass is beyond the edge");
+        assert!(
+            com.y > feet[0].y + 0.002,
+            "the centre of mass is beyond the edge"
+        );
         // Where the vertical line x = -r, y = 0 meets the side face: its z range.
         let face: Vec<&Point3> = posed.iter().filter(|p| (p.x + r).abs() < 1e-9).collect();
         assert_eq!(face.len(), 4);
@@ -401,26 +454,54 @@ mod falling_geometry {
                 }
             }
         }
-        let (z0, z1) = (zs.iter().cloned().fold(Real::INFINITY, Real::min), zs.iter().cloned().fold(Real::NEG_INFINITY, Real::max));
+        let (z0, z1) = (
+            zs.iter().cloned().fold(Real::INFINITY, Real::min),
+            zs.iter().cloned().fold(Real::NEG_INFINITY, Real::max),
+        );
         let along = (feet[1] - feet[0]).normalize();
         let mut contacts: Vec<Contact> = feet
             .iter()
-            .map(|&p| Contact { point: p, normal: Vector3::z(), tangent: along, friction: mu_t })
+            .map(|&p| Contact {
+                point: p,
+                normal: Vector3::z(),
+                tangent: along,
+                friction: mu_t,
+            })
             .collect();
         for z in [z0.max(0.0), z1.min(cell.station.pin.height - 0.002)] {
-            contacts.push(Contact { point: Point3::new(-r, 0.0, z), normal: -Vector3::x(), tangent: Vector3::z(), friction: mu_p });
+            contacts.push(Contact {
+                point: Point3::new(-r, 0.0, z),
+                normal: -Vector3::x(),
+                tangent: Vector3::z(),
+                friction: mu_p,
+            });
         }
         let size = 0.073;
-        assert!(equilibrium_forces(&contacts, &com, size, 8, 1.5).is_some(), "equilibrium holds");
-        let pushes: Vec<(Point3, Vector3)> = contacts[2..].iter().map(|c| (c.point, c.normal)).collect();
+        assert!(
+            equilibrium_forces(&contacts, &com, size, 8, 1.5).is_some(),
+            "equilibrium holds"
+        );
+        let pushes: Vec<(Point3, Vector3)> =
+            contacts[2..].iter().map(|c| (c.point, c.normal)).collect();
         let block = tip_block(&feet[0], &along, &com, &pushes);
-        assert!(block.abs() < 1e-12, "the pin's push is along the edge: {block}");
+        assert!(
+            block.abs() < 1e-12,
+            "the pin's push is along the edge: {block}"
+        );
         let mut frictionless = contacts.clone();
         for c in &mut frictionless[2..] {
             c.friction = 0.0;
         }
         assert!(equilibrium_forces(&frictionless, &com, size, 8, 1.5).is_none());
-        let s = settle(&slab.mesh, &slab.mass, &pose, World { station: &cell.station, pin: true });
+        let s = settle(
+            &slab.mesh,
+            &slab.mass,
+            &pose,
+            World {
+                station: &cell.station,
+                pin: true,
+            },
+        );
         assert!(!s.stayed(), "released, it falls: {s:?}");
     }
 }

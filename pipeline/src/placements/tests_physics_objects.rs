@@ -6,10 +6,15 @@ pub(super) mod objects {
     use crate::assets::Manifest;
     use crate::mesh::{load_mesh, Validated};
     use crate::placements::tests_support::default_cell;
-    use crate::placements::{smooth, limiting_margin, pin_placements, plane_placements, Origin, Part, Placement, PlacementParams};
+    use crate::placements::{
+        limiting_margin, pin_placements, plane_placements, smooth, Origin, Part, Placement,
+        PlacementParams,
+    };
     use rayon::prelude::*;
 
-    pub(super) const OBJECTS: [&str; 8] = ["el", "tmodel", "cross", "3t", "3ts", "3t2s", "screw", "1t1p"];
+    pub(super) const OBJECTS: [&str; 8] = [
+        "el", "tmodel", "cross", "3t", "3ts", "3t2s", "screw", "1t1p",
+    ];
 
     pub(crate) fn object(name: &str) -> Validated {
         object_in("objects", name)
@@ -17,20 +22,29 @@ pub(super) mod objects {
 
     /// The part `name` of `assets/<manifest>.toml`, loaded as the stage loads it.
     pub(crate) fn object_in(manifest: &str, name: &str) -> Validated {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../assets/{manifest}.toml"));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../assets/{manifest}.toml"));
         let manifest = Manifest::from_file(&path).expect("the manifest parses");
-        let entry = manifest.get(name).unwrap_or_else(|| panic!("{name} is in the manifest"));
+        let entry = manifest
+            .get(name)
+            .unwrap_or_else(|| panic!("{name} is in the manifest"));
         load_mesh(&entry.mesh_path, entry.unit).expect("the committed mesh loads")
     }
 
     /// (manifest, name) of the eight objects and of the catalogue's parts.
     pub(crate) fn all_parts() -> Vec<(&'static str, String)> {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/catalogue.toml");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/catalogue.toml");
         let catalogue = Manifest::from_file(&path).expect("the catalogue parses");
         OBJECTS
             .iter()
             .map(|n| ("objects", n.to_string()))
-            .chain(catalogue.objects().iter().map(|o| ("catalogue", o.name.clone())))
+            .chain(
+                catalogue
+                    .objects()
+                    .iter()
+                    .map(|o| ("catalogue", o.name.clone())),
+            )
             .collect()
     }
 
@@ -84,21 +98,44 @@ pub(super) mod objects {
             eprintln!("{name}: {pin_stats:?}");
             for p in plane.iter().chain(&pin) {
                 let (by, ratio) = limiting_margin(p, &params);
-                assert!(ratio >= 1.0 - 1e-12, "{name}: kept with {by} at {ratio} x its threshold");
+                assert!(
+                    ratio >= 1.0 - 1e-12,
+                    "{name}: kept with {by} at {ratio} x its threshold"
+                );
             }
-            let on_plane = simulate(&v, &plane, World { station: &cell.station, pin: false });
-            let on_pin = simulate(&v, &pin, World { station: &cell.station, pin: true });
+            let on_plane = simulate(
+                &v,
+                &plane,
+                World {
+                    station: &cell.station,
+                    pin: false,
+                },
+            );
+            let on_pin = simulate(
+                &v,
+                &pin,
+                World {
+                    station: &cell.station,
+                    pin: true,
+                },
+            );
             // A placement on a ring (a cone of the part's hull) may roll about the part's axis.
             let rings = smooth::rings(&part, params.plane_curved_angle.to_radians());
             let stayed = |p: &Placement, s: &Settle| {
-                let Origin::Facet { facet } = p.origin else { unreachable!("a plane placement") };
+                let Origin::Facet { facet } = p.origin else {
+                    unreachable!("a plane placement")
+                };
                 match rings.iter().find(|r| r.members.contains(&facet)) {
                     Some(r) => s.stayed_rolling_about(&r.axis),
                     None => s.stayed_on_table(),
                 }
             };
             let (mp, mn) = (
-                plane.iter().zip(&on_plane).filter(|(p, s)| !stayed(p, s)).count(),
+                plane
+                    .iter()
+                    .zip(&on_plane)
+                    .filter(|(p, s)| !stayed(p, s))
+                    .count(),
                 on_pin.iter().filter(|s| !s.stayed()).count(),
             );
             report.push(format!(
@@ -110,13 +147,25 @@ pub(super) mod objects {
             ));
             for (p, s) in plane.iter().zip(&on_plane) {
                 if stayed(p, s) && !s.stayed_on_table() {
-                    eprintln!("  {name}: rolled in place {:.1} deg (tilted {:.1} deg) {:.1} mm: {}", s.rotation_deg, s.tilt_deg, s.drift * 1e3, margins(p, &params));
+                    eprintln!(
+                        "  {name}: rolled in place {:.1} deg (tilted {:.1} deg) {:.1} mm: {}",
+                        s.rotation_deg,
+                        s.tilt_deg,
+                        s.drift * 1e3,
+                        margins(p, &params)
+                    );
                 }
             }
             let moved = plane.iter().zip(&on_plane).filter(|(p, s)| !stayed(p, s));
             for (p, s) in moved.chain(pin.iter().zip(&on_pin).filter(|(_, s)| !s.stayed())) {
                 {
-                    eprintln!("  {name}: moved {:.1} deg (tilted {:.1} deg) {:.1} mm: {}", s.rotation_deg, s.tilt_deg, s.drift * 1e3, margins(p, &params));
+                    eprintln!(
+                        "  {name}: moved {:.1} deg (tilted {:.1} deg) {:.1} mm: {}",
+                        s.rotation_deg,
+                        s.tilt_deg,
+                        s.drift * 1e3,
+                        margins(p, &params)
+                    );
                 }
             }
             let (known_plane, known_pin) = KNOWN
@@ -128,10 +177,13 @@ pub(super) mod objects {
             }
         }
         eprintln!("{}", report.join("\n"));
-        assert!(failed.is_empty(), "placements that do not stay put: {failed:?}\n{}", report.join("\n"));
+        assert!(
+            failed.is_empty(),
+            "placements that do not stay put: {failed:?}\n{}",
+            report.join("\n")
+        );
     }
 }
-
 
 /// The fixed gripper holding the eight objects: every kept placement holds its part's weight
 /// (in aluminium) with the safety factor, by the closed form recomputed here from the posed part;
@@ -150,7 +202,11 @@ fn fixed_gripper_placements_hold_the_weight() {
         let v = objects::object(name);
         let set = plan_grasps(&v.mesh, &cell.gripper, &GraspParams::default()).unwrap();
         let refs = GraspRef::all(&set.grasps);
-        let mut line = format!("{name}: {} grasps, {:.3} kg;", refs.len(), v.mass.volume * 2700.0);
+        let mut line = format!(
+            "{name}: {} grasps, {:.3} kg;",
+            refs.len(),
+            v.mass.volume * 2700.0
+        );
         let mut kept_at = Vec::new();
         for force in [235.0, 100.0, 20.0] {
             let mut params = PlacementParams::default();
@@ -158,30 +214,53 @@ fn fixed_gripper_placements_hold_the_weight() {
             let part = Part::new(&v.mesh, &v.mass, &params).unwrap();
             let (placed, stats) = gripper_placements(&part, &cell, &refs, &params).unwrap();
             for p in &placed {
-                let Origin::Grasp { hold, .. } = p.origin else { panic!("a gripper placement") };
+                let Origin::Grasp { hold, .. } = p.origin else {
+                    panic!("a gripper placement")
+                };
                 // Recomputed: gravity's load across the closing axis and its twist about it.
-                let tcp = p.station_t_object * refs.iter().find(|r| Some(r.id) == grasp_of(p)).unwrap().object_t_tcp;
+                let tcp = p.station_t_object
+                    * refs
+                        .iter()
+                        .find(|r| Some(r.id) == grasp_of(p))
+                        .unwrap()
+                        .object_t_tcp;
                 let y = tcp.rotation * Vector3::y();
                 let w = Vector3::new(0.0, 0.0, -9.81 * part.volume * params.density);
                 let com = p.station_t_object * part.centre_of_mass;
                 let across = (w - y * w.dot(&y)).norm();
-                let twist = (com - Point3::from(tcp.translation.vector)).cross(&w).dot(&y).abs();
+                let twist = (com - Point3::from(tcp.translation.vector))
+                    .cross(&w)
+                    .dot(&y)
+                    .abs();
                 let f = 2.0 * params.pad_friction * force;
                 let want = 1.0 / (across / f + twist / (f * params.pad_torsion_radius));
-                assert!((hold - want).abs() <= 1e-9 * want, "{name}: hold {hold} vs {want}");
+                assert!(
+                    (hold - want).abs() <= 1e-9 * want,
+                    "{name}: hold {hold} vs {want}"
+                );
                 assert!(hold >= params.grip_safety_factor);
             }
-            line += &format!(" {force} N: {} kept, {} slip;", stats.kept, stats.rejected_slip);
+            line += &format!(
+                " {force} N: {} kept, {} slip;",
+                stats.kept, stats.rejected_slip
+            );
             kept_at.push(stats.kept);
             if force == 20.0 {
                 weak_drops += stats.rejected_slip;
             }
         }
-        assert!(kept_at[0] >= kept_at[1] && kept_at[1] >= kept_at[2], "{name}: {line}");
+        assert!(
+            kept_at[0] >= kept_at[1] && kept_at[1] >= kept_at[2],
+            "{name}: {line}"
+        );
         report.push(line);
     }
     eprintln!("{}", report.join("\n"));
-    assert!(weak_drops > 0, "at 20 N some grasp slips:\n{}", report.join("\n"));
+    assert!(
+        weak_drops > 0,
+        "at 20 N some grasp slips:\n{}",
+        report.join("\n")
+    );
 }
 
 fn grasp_of(p: &crate::placements::Placement) -> Option<regrasp_query::ids::GraspId> {

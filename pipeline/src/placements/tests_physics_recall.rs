@@ -21,7 +21,11 @@ const SAME_POSE_DEG: Real = 3.0;
 
 /// A uniformly distributed rotation (Shoemake's method).
 fn random_rotation(rng: &mut Rng) -> Quat {
-    let (u1, u2, u3) = (rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0));
+    let (u1, u2, u3) = (
+        rng.uniform(0.0, 1.0),
+        rng.uniform(0.0, 1.0),
+        rng.uniform(0.0, 1.0),
+    );
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
     Quat::from_quaternion(nalgebra::Quaternion::new(
@@ -61,7 +65,15 @@ fn every_resting_pose_the_simulator_keeps_is_placed_or_rejected_with_a_reason() 
             .par_iter()
             .map(|q| {
                 let pose = drop_to_rest(&v.mesh, &v.mass, q, &cell.station, 4.0);
-                let s = settle(&v.mesh, &v.mass, &pose, World { station: &cell.station, pin: false });
+                let s = settle(
+                    &v.mesh,
+                    &v.mass,
+                    &pose,
+                    World {
+                        station: &cell.station,
+                        pin: false,
+                    },
+                );
                 let f = nearest(&s.down[0]) as u32;
                 let stays = match rings.iter().find(|r| r.members.contains(&f)) {
                     Some(r) => s.stayed_rolling_about(&r.axis),
@@ -72,7 +84,10 @@ fn every_resting_pose_the_simulator_keeps_is_placed_or_rejected_with_a_reason() 
             .collect();
         let mut poses: Vec<(Vector3, usize)> = Vec::new();
         for d in rests.iter().flatten() {
-            match poses.iter_mut().find(|(e, _)| e.dot(d) > SAME_POSE_DEG.to_radians().cos()) {
+            match poses
+                .iter_mut()
+                .find(|(e, _)| e.dot(d) > SAME_POSE_DEG.to_radians().cos())
+            {
                 Some(p) => p.1 += 1,
                 None => poses.push((*d, 1)),
             }
@@ -97,20 +112,30 @@ fn every_resting_pose_the_simulator_keeps_is_placed_or_rejected_with_a_reason() 
             let ok = off < SAME_POSE_DEG
                 && matches!(
                     o,
-                    FacetOutcome::Kept(_) | FacetOutcome::RollCopy { .. } | FacetOutcome::Margin | FacetOutcome::RollsAway
+                    FacetOutcome::Kept(_)
+                        | FacetOutcome::RollCopy { .. }
+                        | FacetOutcome::Margin
+                        | FacetOutcome::RollsAway
                 );
             if !ok {
                 failures.push(format!("{name}: facet {f}, {off:.1} deg off, {o:?}"));
             }
             // The lid tilted onto its knob's edge and its rim (the cone between them).
             if name == "1t1p" && (20.0..35.0).contains(&(180.0 - tilt)) {
-                lid_tilted_kept += matches!(o, FacetOutcome::Kept(_) | FacetOutcome::RollCopy { .. }) as usize;
+                lid_tilted_kept +=
+                    matches!(o, FacetOutcome::Kept(_) | FacetOutcome::RollCopy { .. }) as usize;
             }
         }
         report.push(line);
     }
     let report = report.join("\n");
     eprintln!("{report}");
-    assert!(failures.is_empty(), "resting poses the stage misses: {failures:?}\n{report}");
-    assert!(lid_tilted_kept > 0, "the lid tilted onto its knob and rim is found and placed:\n{report}");
+    assert!(
+        failures.is_empty(),
+        "resting poses the stage misses: {failures:?}\n{report}"
+    );
+    assert!(
+        lid_tilted_kept > 0,
+        "the lid tilted onto its knob and rim is found and placed:\n{report}"
+    );
 }

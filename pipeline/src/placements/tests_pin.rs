@@ -67,14 +67,20 @@ fn recheck(
         on_table.iter().find_map(|q| {
             on_table
                 .iter()
-                .find(|s| (s.coords - q.coords).norm() > 1e-9 && (Point3::from((q.coords + s.coords) / 2.0) - c).norm() < 1e-9)
+                .find(|s| {
+                    (s.coords - q.coords).norm() > 1e-9
+                        && (Point3::from((q.coords + s.coords) / 2.0) - c).norm() < 1e-9
+                })
                 .map(|s| *s - *q)
         })
     };
     if lean.curved_stand {
         // On a curved rim: one contact, the middle of two posed vertices on the table.
         assert_eq!(lean.table_contacts.len(), 1, "{name}: a point stand");
-        assert!(chord(&lean.table_contacts[0]).is_some(), "{name}: the rim stand is the middle of a chord");
+        assert!(
+            chord(&lean.table_contacts[0]).is_some(),
+            "{name}: the rim stand is the middle of a chord"
+        );
     } else {
         for c in &lean.table_contacts {
             assert!(
@@ -85,7 +91,10 @@ fn recheck(
     }
     // It leans on the pin: the centre of mass beyond the standing edge (line through the first
     // and last table contacts) or point by pin_min_lean of its height.
-    let (t0, t1) = (lean.table_contacts[0], lean.table_contacts[lean.table_contacts.len() - 1]);
+    let (t0, t1) = (
+        lean.table_contacts[0],
+        lean.table_contacts[lean.table_contacts.len() - 1],
+    );
     let beyond = if lean.curved_stand {
         (com - t0).xy().norm()
     } else {
@@ -110,7 +119,11 @@ fn recheck(
         let turn = |delta: Real, q: &Point3| {
             a0 + nalgebra::UnitQuaternion::from_axis_angle(&axis, delta) * (q - a0)
         };
-        let delta = if turn(1e-6, &com).z < com.z { 1e-6 } else { -1e-6 };
+        let delta = if turn(1e-6, &com).z < com.z {
+            1e-6
+        } else {
+            -1e-6
+        };
         let best = lean
             .pin_contacts
             .iter()
@@ -121,7 +134,8 @@ fn recheck(
             })
             .fold(-1.0, Real::max);
         assert!(
-            (best - lean.tip_block).abs() < 1e-4 && (params.pin_strict < 0.5 || best >= params.pin_min_tip_block),
+            (best - lean.tip_block).abs() < 1e-4
+                && (params.pin_strict < 0.5 || best >= params.pin_min_tip_block),
             "{name}: tipping block {best} recomputed, {} recorded",
             lean.tip_block
         );
@@ -301,14 +315,25 @@ fn results_do_not_depend_on_the_thread_count() {
 fn the_equilibrium_only_criterion_keeps_a_superset() {
     let cell = default_cell();
     // Without merging near-duplicates (merging in candidate order keeps other members).
-    let strict = PlacementParams { pin_duplicate_distance: 0.0, pin_duplicate_angle: 0.0, ..PlacementParams::default() };
-    let weak = PlacementParams { pin_strict: 0.0, ..strict.clone() };
+    let strict = PlacementParams {
+        pin_duplicate_distance: 0.0,
+        pin_duplicate_angle: 0.0,
+        ..PlacementParams::default()
+    };
+    let weak = PlacementParams {
+        pin_strict: 0.0,
+        ..strict.clone()
+    };
     let mut more = 0;
     for (name, v) in lean_solids() {
         let part = part_of(&v);
         let (a, _) = pin_placements(&part, &cell.station, &strict);
         let (b, stats) = pin_placements(&part, &cell.station, &weak);
-        assert_eq!(stats.tipping + stats.barely_leaning + stats.needs_pin_friction, 0, "{name}: {stats:?}");
+        assert_eq!(
+            stats.tipping + stats.barely_leaning + stats.needs_pin_friction,
+            0,
+            "{name}: {stats:?}"
+        );
         for p in &a {
             assert!(
                 b.iter().any(|q| q.station_t_object == p.station_t_object),

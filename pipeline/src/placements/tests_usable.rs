@@ -73,7 +73,10 @@ fn fixed_gripper(cell: &Cell) -> (Pose, Obb) {
     let f = &cell.station.fixed_gripper;
     let (sy, cy) = f.yaw.sin_cos();
     let (st, ct) = f.tilt.sin_cos();
-    let (y, z) = (Vector3::new(-sy, cy, 0.0), Vector3::new(cy * st, sy * st, ct));
+    let (y, z) = (
+        Vector3::new(-sy, cy, 0.0),
+        Vector3::new(cy * st, sy * st, ct),
+    );
     let r = nalgebra::Rotation3::from_basis_unchecked(&[y.cross(&z), y, z]);
     let tcp = Pose::from_parts(
         nalgebra::Translation3::new(0.0, 0.0, f.tcp_height),
@@ -169,7 +172,8 @@ fn usable_grasps_are_collision_free_by_point_sampling() {
 }
 
 #[test]
-fn with_obstacles_and_a_sideways_fixed_gripper_usable_grasps_are_collision_free_by_point_sampling() {
+fn with_obstacles_and_a_sideways_fixed_gripper_usable_grasps_are_collision_free_by_point_sampling()
+{
     let stats = usable_by_point_sampling(&sideways_wall_cell());
     assert!(stats.rejected_obstacle > 0, "{stats:?}");
 }
@@ -418,31 +422,63 @@ fn a_sideways_fixed_gripper_holds_the_part_at_its_tilted_tcp_and_the_weight_twis
     // Jaws up the centre of mass is straight above the TCP: no twist, the pads hold the weight
     // across them. Sideways it is 7 cm out along the horizontal approach axis: a twist of
     // 0.07 m x the weight about the closing axis (world y, yaw 0).
-    let want = [friction / w, 1.0 / (w / friction + 0.07 * w / (friction * params.pad_torsion_radius))];
+    let want = [
+        friction / w,
+        1.0 / (w / friction + 0.07 * w / (friction * params.pad_torsion_radius)),
+    ];
     for (cell, want) in [(&up, want[0]), (&side, want[1])] {
         let (placed, stats) = gripper_placements(&part, cell, &grasps, &params).unwrap();
         assert_eq!((stats.rejected_mount, placed.len()), (1, 1), "{stats:?}");
         let p = &placed[0];
-        let Origin::Grasp { grasp: GraspId(1), hold, .. } = p.origin else { panic!("{:?}", p.origin) };
+        let Origin::Grasp {
+            grasp: GraspId(1),
+            hold,
+            ..
+        } = p.origin
+        else {
+            panic!("{:?}", p.origin)
+        };
         assert!((hold - want).abs() < 1e-9 * want, "{hold} vs {want}");
         // The part is held at the fixed TCP built from the cell's numbers.
         let tcp = p.station_t_object * grasps[1].object_t_tcp;
         let (fixed, _) = fixed_gripper(cell);
         assert!((tcp.to_homogeneous() - fixed.to_homogeneous()).norm() < 1e-12);
     }
-    assert!(want[1] < 2.0 && want[1] > params.grip_safety_factor, "{want:?}");
+    assert!(
+        want[1] < 2.0 && want[1] > params.grip_safety_factor,
+        "{want:?}"
+    );
     // Sideways the bar lies level at the TCP's height, reaching 15 cm along +x.
     let (placed, _) = gripper_placements(&part, &side, &grasps, &params).unwrap();
-    let zs: Vec<Real> = v.mesh.vertices.iter().map(|q| (placed[0].station_t_object * q).z).collect();
-    let xs: Vec<Real> = v.mesh.vertices.iter().map(|q| (placed[0].station_t_object * q).x).collect();
+    let zs: Vec<Real> = v
+        .mesh
+        .vertices
+        .iter()
+        .map(|q| (placed[0].station_t_object * q).z)
+        .collect();
+    let xs: Vec<Real> = v
+        .mesh
+        .vertices
+        .iter()
+        .map(|q| (placed[0].station_t_object * q).x)
+        .collect();
     let h = side.station.fixed_gripper.tcp_height;
     assert!(zs.iter().all(|z| (z - h).abs() <= 0.015 + 1e-12));
     assert!((xs.iter().cloned().fold(Real::NEG_INFINITY, Real::max) - 0.15).abs() < 1e-12);
     // At 80 N the sideways hold falls under the safety factor and the part slips; jaws up holds.
-    let weak = PlacementParams { grip_force: 80.0, ..params };
+    let weak = PlacementParams {
+        grip_force: 80.0,
+        ..params
+    };
     let (placed, stats) = gripper_placements(&part, &side, &grasps, &weak).unwrap();
     assert!(placed.is_empty() && stats.rejected_slip == 1, "{stats:?}");
-    assert_eq!(gripper_placements(&part, &up, &grasps, &weak).unwrap().0.len(), 1);
+    assert_eq!(
+        gripper_placements(&part, &up, &grasps, &weak)
+            .unwrap()
+            .0
+            .len(),
+        1
+    );
 }
 
 #[test]
@@ -465,7 +501,13 @@ fn a_held_part_reaching_into_a_cell_obstacle_is_dropped() {
         cell
     };
     let (placed, stats) = gripper_placements(&part, &hood(0.38), &grasps, &params).unwrap();
-    assert!(placed.is_empty() && stats.rejected_obstacle == 1 && stats.rejected_mount == 1, "{stats:?}");
+    assert!(
+        placed.is_empty() && stats.rejected_obstacle == 1 && stats.rejected_mount == 1,
+        "{stats:?}"
+    );
     let (placed, stats) = gripper_placements(&part, &hood(0.41), &grasps, &params).unwrap();
-    assert!(placed.len() == 1 && stats.rejected_obstacle == 0, "{stats:?}");
+    assert!(
+        placed.len() == 1 && stats.rejected_obstacle == 0,
+        "{stats:?}"
+    );
 }

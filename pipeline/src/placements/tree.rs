@@ -35,8 +35,11 @@ fn union(a: &Aabb, b: &Aabb) -> Aabb {
 impl TriangleTree {
     /// The tree over `boxes` (one per triangle, by index). Deterministic.
     pub fn new(boxes: &[Aabb]) -> TriangleTree {
-        let mut tree =
-            TriangleTree { nodes: Vec::new(), order: (0..boxes.len() as u32).collect(), boxes: boxes.to_vec() };
+        let mut tree = TriangleTree {
+            nodes: Vec::new(),
+            order: (0..boxes.len() as u32).collect(),
+            boxes: boxes.to_vec(),
+        };
         if !boxes.is_empty() {
             let n = boxes.len();
             tree.build(boxes, 0, n);
@@ -57,10 +60,18 @@ impl TriangleTree {
         }
         self.nodes.push((bounds, Kind::Leaf(0, 0)));
         let ext = bounds.1 - bounds.0;
-        let axis = if ext.x >= ext.y && ext.x >= ext.z { 0 } else if ext.y >= ext.z { 1 } else { 2 };
+        let axis = if ext.x >= ext.y && ext.x >= ext.z {
+            0
+        } else if ext.y >= ext.z {
+            1
+        } else {
+            2
+        };
         let centre = |t: &u32| boxes[*t as usize].0[axis] + boxes[*t as usize].1[axis];
         let mid = (lo + hi) / 2;
-        self.order[lo..hi].select_nth_unstable_by(mid - lo, |a, b| centre(a).total_cmp(&centre(b)).then(a.cmp(b)));
+        self.order[lo..hi].select_nth_unstable_by(mid - lo, |a, b| {
+            centre(a).total_cmp(&centre(b)).then(a.cmp(b))
+        });
         let left = self.build(boxes, lo, mid);
         let right = self.build(boxes, mid, hi);
         self.nodes[id as usize].1 = Kind::Inner(left, right);
@@ -83,7 +94,10 @@ impl TriangleTree {
                 Kind::Inner(a, b) => stack.extend([b, a]),
                 Kind::Leaf(lo, hi) => {
                     let leaf = &self.order[lo as usize..hi as usize];
-                    if leaf.iter().any(|&t| aabb_overlap(&self.boxes[t as usize], query) && hit(t as usize)) {
+                    if leaf
+                        .iter()
+                        .any(|&t| aabb_overlap(&self.boxes[t as usize], query) && hit(t as usize))
+                    {
                         return true;
                     }
                 }
@@ -104,14 +118,22 @@ mod tests {
         let mut rng = Rng::new(11);
         let boxes: Vec<Aabb> = (0..2000)
             .map(|_| {
-                let c = Point3::new(rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0));
+                let c = Point3::new(
+                    rng.uniform(0.0, 1.0),
+                    rng.uniform(0.0, 1.0),
+                    rng.uniform(0.0, 1.0),
+                );
                 let h = rng.uniform(0.0, 0.02);
                 (c.map(|v| v - h), c.map(|v| v + h))
             })
             .collect();
         let tree = TriangleTree::new(&boxes);
         for _ in 0..300 {
-            let c = Point3::new(rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0));
+            let c = Point3::new(
+                rng.uniform(0.0, 1.0),
+                rng.uniform(0.0, 1.0),
+                rng.uniform(0.0, 1.0),
+            );
             let h = rng.uniform(0.0, 0.1);
             let q = (c.map(|v| v - h), c.map(|v| v + h));
             // Hits only on triangles whose index is a multiple of 7, to test the predicate too.

@@ -33,7 +33,13 @@ pub struct Unpickable {
 impl fmt::Display for Unpickable {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mm = |v: Real| v * 1e3;
-        write!(f, "plane placement {} (part {:.1} mm tall) has no usable grasp of {}: ", self.placement, mm(self.height), self.grasps)?;
+        write!(
+            f,
+            "plane placement {} (part {:.1} mm tall) has no usable grasp of {}: ",
+            self.placement,
+            mm(self.height),
+            self.grasps
+        )?;
         match self.highest_level {
             None => write!(
                 f,
@@ -55,15 +61,28 @@ impl fmt::Display for Unpickable {
 pub fn closing_lines(grasps: &[crate::grasps::Grasp]) -> Vec<(Point3, Vector3)> {
     grasps
         .iter()
-        .map(|g| (Point3::from((g.contacts[0].coords + g.contacts[1].coords) * 0.5), (g.contacts[1] - g.contacts[0]).normalize()))
+        .map(|g| {
+            (
+                Point3::from((g.contacts[0].coords + g.contacts[1].coords) * 0.5),
+                (g.contacts[1] - g.contacts[0]).normalize(),
+            )
+        })
         .collect()
 }
 
 /// The reason of placement `index` (`p`, a plane placement of `vertices`), given each grasp's
 /// contact midpoint and closing axis in the object frame.
-pub fn why_unpickable(index: u32, p: &Placement, vertices: &[Point3], lines: &[(Point3, Vector3)]) -> Unpickable {
+pub fn why_unpickable(
+    index: u32,
+    p: &Placement,
+    vertices: &[Point3],
+    lines: &[(Point3, Vector3)],
+) -> Unpickable {
     let pose = &p.station_t_object;
-    let height = vertices.iter().map(|v| (pose * v).z).fold(Real::NEG_INFINITY, Real::max);
+    let height = vertices
+        .iter()
+        .map(|v| (pose * v).z)
+        .fold(Real::NEG_INFINITY, Real::max);
     let mut level = 0;
     let mut highest: Option<Real> = None;
     for (mid, axis) in lines {
@@ -74,7 +93,13 @@ pub fn why_unpickable(index: u32, p: &Placement, vertices: &[Point3], lines: &[(
             highest = Some(highest.map_or(z, |h: Real| h.max(z)));
         }
     }
-    Unpickable { placement: index, height, grasps: lines.len(), level, highest_level: highest }
+    Unpickable {
+        placement: index,
+        height,
+        grasps: lines.len(),
+        level,
+        highest_level: highest,
+    }
 }
 
 #[cfg(test)]
@@ -84,7 +109,12 @@ mod tests {
     use regrasp_query::math::Pose;
 
     fn resting(z: Real) -> Placement {
-        Placement { support: Support::Plane, station_t_object: Pose::translation(0.0, 0.0, z), stability: Some(1.0), origin: Origin::Facet { facet: 0 } }
+        Placement {
+            support: Support::Plane,
+            station_t_object: Pose::translation(0.0, 0.0, z),
+            stability: Some(1.0),
+            origin: Origin::Facet { facet: 0 },
+        }
     }
 
     #[test]
@@ -96,10 +126,17 @@ mod tests {
         let u = why_unpickable(3, &p, &v, &[vertical]);
         assert_eq!((u.level, u.highest_level), (0, None));
         assert!((u.height - 0.03).abs() < 1e-12);
-        assert!(u.to_string().contains("none closes within 30 deg of level"), "{u}");
+        assert!(
+            u.to_string().contains("none closes within 30 deg of level"),
+            "{u}"
+        );
         // Level lines at 2 mm and 8 mm above the table; one at 40 deg does not count.
         let tilted = Vector3::new(40f64.to_radians().cos(), 0.0, 40f64.to_radians().sin());
-        let lines = [(Point3::new(0.0, 0.0, -0.013), Vector3::x()), (Point3::new(0.0, 0.0, -0.007), Vector3::y()), (Point3::new(0.0, 0.0, 0.01), tilted)];
+        let lines = [
+            (Point3::new(0.0, 0.0, -0.013), Vector3::x()),
+            (Point3::new(0.0, 0.0, -0.007), Vector3::y()),
+            (Point3::new(0.0, 0.0, 0.01), tilted),
+        ];
         let u = why_unpickable(3, &p, &v, &lines);
         assert_eq!(u.level, 2);
         assert!((u.highest_level.unwrap() - 0.008).abs() < 1e-12);

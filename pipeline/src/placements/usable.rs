@@ -204,9 +204,9 @@ fn check(hand: &Hand, place: &Place, obstacle: &Obstacle, p: &PlacementParams) -
             }
             let blocked = (0..10).any(|i| {
                 let bb = bounds(i);
-                g.obstacles.iter().any(|(o, ob)| {
-                    aabb_overlap(&bb, ob) && obb_obb::intersects(&posed(i), o, 0.0)
-                })
+                g.obstacles
+                    .iter()
+                    .any(|(o, ob)| aabb_overlap(&bb, ob) && obb_obb::intersects(&posed(i), o, 0.0))
             });
             blocked.then_some(Reject::Obstacle)
         }

@@ -112,7 +112,9 @@ pub fn sample_yaws(support: Support, params: &ReachParams) -> Vec<f64> {
         Support::Pin => params.azimuth_samples as usize,
         Support::Gripper => 1,
     };
-    (0..n).map(|i| std::f64::consts::TAU * i as f64 / n as f64).collect()
+    (0..n)
+        .map(|i| std::f64::consts::TAU * i as f64 / n as f64)
+        .collect()
 }
 
 /// The world pose of a placement rotated by `yaw` about the station's vertical axis.
@@ -125,20 +127,32 @@ pub fn world_t_object(cell: &Cell, placement: &PlacementRow, yaw: f64) -> Pose {
 /// Errors (before any computing) on bad parameters, a usable pair naming a missing placement or
 /// grasp or repeated, or a gripper placement whose fixed grasp is missing or has a jaw width
 /// outside the stroke. Infeasible picks are rows with a reason, not errors.
-pub fn reach_rows(cell: &Cell, input: &ReachInput<'_>, params: &ReachParams) -> Result<Vec<ReachRow>, ReachError> {
+pub fn reach_rows(
+    cell: &Cell,
+    input: &ReachInput<'_>,
+    params: &ReachParams,
+) -> Result<Vec<ReachRow>, ReachError> {
     Ok(reach_rows_timed(cell, input, params)?.0)
 }
 
 /// [`reach_rows`], with the wall time of the checks per support (`Support::ALL` order), s: the
 /// rows of each run of placements of one support are checked in parallel and timed together
 /// (the stage's placements come plane, pin, gripper; the rows are the same either way).
-pub fn reach_rows_timed(cell: &Cell, input: &ReachInput<'_>, params: &ReachParams) -> Result<(Vec<ReachRow>, [f64; 3]), ReachError> {
+pub fn reach_rows_timed(
+    cell: &Cell,
+    input: &ReachInput<'_>,
+    params: &ReachParams,
+) -> Result<(Vec<ReachRow>, [f64; 3]), ReachError> {
     params.validate()?;
     let checker = PickChecker::with_params(cell, params.pick_params())?;
     let np = input.placements.len();
     let mut per_placement: Vec<Vec<u32>> = vec![Vec::new(); np];
     for &(p, g) in input.usable {
-        let bad = |problem| ReachError::BadPair { placement: p.0, grasp: g.0, problem };
+        let bad = |problem| ReachError::BadPair {
+            placement: p.0,
+            grasp: g.0,
+            problem,
+        };
         if p.0 as usize >= np {
             return Err(bad("no such placement"));
         }
@@ -150,7 +164,11 @@ pub fn reach_rows_timed(cell: &Cell, input: &ReachInput<'_>, params: &ReachParam
     for (p, list) in per_placement.iter_mut().enumerate() {
         list.sort_unstable();
         if let Some(w) = list.windows(2).find(|w| w[0] == w[1]) {
-            return Err(ReachError::BadPair { placement: p as u32, grasp: w[0], problem: "listed twice" });
+            return Err(ReachError::BadPair {
+                placement: p as u32,
+                grasp: w[0],
+                problem: "listed twice",
+            });
         }
     }
     let scenes = input
@@ -165,20 +183,42 @@ pub fn reach_rows_timed(cell: &Cell, input: &ReachInput<'_>, params: &ReachParam
         if per_placement[p].is_empty() {
             continue;
         }
-        for (s, yaw) in sample_yaws(placement.support, params).into_iter().enumerate() {
-            tasks.extend(per_placement[p].iter().map(|&g| (p as u32, s as u32, yaw, g)));
+        for (s, yaw) in sample_yaws(placement.support, params)
+            .into_iter()
+            .enumerate()
+        {
+            tasks.extend(
+                per_placement[p]
+                    .iter()
+                    .map(|&g| (p as u32, s as u32, yaw, g)),
+            );
         }
     }
     let check = |ws: &mut Workspace, &(p, s, yaw, g): &(u32, u32, f64, u32)| {
         let placement = &input.placements[p as usize];
         let grasp = &input.grasps[g as usize];
         let pose = world_t_object(cell, placement, yaw);
-        let result = checker.check(ws, &scenes[p as usize], &pose, &input.part_box, &grasp.object_t_tcp, grasp.jaw_width);
+        let result = checker.check(
+            ws,
+            &scenes[p as usize],
+            &pose,
+            &input.part_box,
+            &grasp.object_t_tcp,
+            grasp.jaw_width,
+        );
         let (reason, branch, joints) = match result {
             Ok(sol) => (None, sol.branch, [sol.approach, sol.grasp, sol.lift]),
             Err(e) => (Some(e.to_string()), 0, [[f64::NAN; 6]; 3]),
         };
-        ReachRow { placement: PlacementId(p), sample: s, yaw, grasp: GraspId(g), reason, branch, joints }
+        ReachRow {
+            placement: PlacementId(p),
+            sample: s,
+            yaw,
+            grasp: GraspId(g),
+            reason,
+            branch,
+            joints,
+        }
     };
     let support_of = |t: &(u32, u32, f64, u32)| input.placements[t.0 as usize].support;
     let mut rows = Vec::with_capacity(tasks.len());
@@ -186,9 +226,17 @@ pub fn reach_rows_timed(cell: &Cell, input: &ReachInput<'_>, params: &ReachParam
     let mut start = 0;
     while start < tasks.len() {
         let support = support_of(&tasks[start]);
-        let end = start + tasks[start..].iter().take_while(|t| support_of(t) == support).count();
+        let end = start
+            + tasks[start..]
+                .iter()
+                .take_while(|t| support_of(t) == support)
+                .count();
         let t = std::time::Instant::now();
-        rows.par_extend(tasks[start..end].par_iter().map_init(Workspace::default, check));
+        rows.par_extend(
+            tasks[start..end]
+                .par_iter()
+                .map_init(Workspace::default, check),
+        );
         seconds[support as usize] += t.elapsed().as_secs_f64();
         start = end;
     }
@@ -196,14 +244,30 @@ pub fn reach_rows_timed(cell: &Cell, input: &ReachInput<'_>, params: &ReachParam
 }
 
 /// The scene of a placement's support (the fixed gripper at its grasp's jaw width).
-fn placement_scene(cell: &Cell, index: usize, p: &PlacementRow, grasps: &[ReachGrasp]) -> Result<Scene, ReachError> {
-    let bad = |problem: String| ReachError::BadPlacement { placement: index as u32, problem };
+fn placement_scene(
+    cell: &Cell,
+    index: usize,
+    p: &PlacementRow,
+    grasps: &[ReachGrasp],
+) -> Result<Scene, ReachError> {
+    let bad = |problem: String| ReachError::BadPlacement {
+        placement: index as u32,
+        problem,
+    };
     let jaw = match (p.support, p.fixed_grasp) {
         (Support::Gripper, Some(g)) => match grasps.get(g.0 as usize) {
             Some(fixed) => Some(fixed.jaw_width),
-            None => return Err(bad(format!("fixed grasp {} does not exist ({} grasps)", g.0, grasps.len()))),
+            None => {
+                return Err(bad(format!(
+                    "fixed grasp {} does not exist ({} grasps)",
+                    g.0,
+                    grasps.len()
+                )))
+            }
         },
-        (Support::Gripper, None) => return Err(bad("a gripper placement without a fixed grasp".into())),
+        (Support::Gripper, None) => {
+            return Err(bad("a gripper placement without a fixed grasp".into()))
+        }
         _ => None,
     };
     Scene::for_station(cell, p.support, jaw).map_err(|e: SceneError| bad(e.to_string()))

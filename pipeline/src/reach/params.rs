@@ -23,7 +23,11 @@ impl ReachParams {
     pub fn validate(&self) -> Result<(), ReachError> {
         for ((name, value), d) in self.describe().into_iter().zip(REACH_PARAMS) {
             if let Some(reason) = d.broken_rule(value) {
-                return Err(ReachError::BadParam { name, value, reason });
+                return Err(ReachError::BadParam {
+                    name,
+                    value,
+                    reason,
+                });
             }
         }
         Ok(())
@@ -58,7 +62,16 @@ mod tests {
         assert!(e.contains("yaw_samples") && e.contains("2.5"), "{e}");
         let mut r = p;
         r.set("link_clearance", -0.1).unwrap();
-        assert!(r.validate().unwrap_err().to_string().contains("link_clearance"));
-        assert!(p.clone().set("no_such", 1.0).unwrap_err().to_string().contains("no_such"));
+        assert!(r
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("link_clearance"));
+        assert!(p
+            .clone()
+            .set("no_such", 1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("no_such"));
     }
 }

@@ -29,7 +29,9 @@ impl ReachSummary {
     pub fn of(placements: &[PlacementRow], rows: &[ReachRow]) -> ReachSummary {
         let mut s = ReachSummary::default();
         for r in rows {
-            let Some(p) = placements.get(r.placement.0 as usize) else { continue };
+            let Some(p) = placements.get(r.placement.0 as usize) else {
+                continue;
+            };
             let t = &mut s.supports[p.support as usize];
             t.rows += 1;
             match &r.reason {
@@ -47,7 +49,8 @@ impl ReachSummary {
 
     /// The `n` most frequent reasons (ties by name), with their counts.
     pub fn top_reasons(&self, n: usize) -> Vec<(&str, usize)> {
-        let mut v: Vec<(&str, usize)> = self.reasons.iter().map(|(k, c)| (k.as_str(), *c)).collect();
+        let mut v: Vec<(&str, usize)> =
+            self.reasons.iter().map(|(k, c)| (k.as_str(), *c)).collect();
         v.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
         v.truncate(n);
         v
@@ -57,10 +60,22 @@ impl ReachSummary {
 impl fmt::Display for ReachSummary {
     /// `N rows; feasible plane a/b (x %), pin ..., gripper ...; top: reason (share), ...`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+        let pct = |a: usize, b: usize| {
+            if b == 0 {
+                0.0
+            } else {
+                100.0 * a as f64 / b as f64
+            }
+        };
         write!(f, "{:>7} rows; feasible", self.rows())?;
         for (s, t) in Support::ALL.iter().zip(&self.supports) {
-            write!(f, " {s} {}/{} ({:.0} %)", t.feasible, t.rows, pct(t.feasible, t.rows))?;
+            write!(
+                f,
+                " {s} {}/{} ({:.0} %)",
+                t.feasible,
+                t.rows,
+                pct(t.feasible, t.rows)
+            )?;
         }
         let top = self.top_reasons(3);
         if !top.is_empty() {

@@ -12,8 +12,19 @@ const FIXED: u32 = 2; // a grasp on the +x face, closing along z
 fn run(cell: &Cell, params: &ReachParams) -> (Vec<PlacementRow>, Vec<ReachGrasp>, Vec<ReachRow>) {
     let placements = placements(cell, FIXED);
     let grasps = box_grasps();
-    let usable: Vec<_> = (0..3u32).flat_map(|p| (0..grasps.len() as u32).rev().map(move |g| (PlacementId(p), GraspId(g)))).collect();
-    let input = ReachInput { placements: &placements, usable: &usable, grasps: &grasps, part_box: part() };
+    let usable: Vec<_> = (0..3u32)
+        .flat_map(|p| {
+            (0..grasps.len() as u32)
+                .rev()
+                .map(move |g| (PlacementId(p), GraspId(g)))
+        })
+        .collect();
+    let input = ReachInput {
+        placements: &placements,
+        usable: &usable,
+        grasps: &grasps,
+        part_box: part(),
+    };
     let rows = reach_rows(cell, &input, params).unwrap();
     (placements, grasps, rows)
 }
@@ -21,7 +32,11 @@ fn run(cell: &Cell, params: &ReachParams) -> (Vec<PlacementRow>, Vec<ReachGrasp>
 #[test]
 fn rows_come_in_placement_sample_grasp_order_with_the_sampled_yaws() {
     let cell = cell();
-    let params = ReachParams { yaw_samples: 6.0, azimuth_samples: 4.0, ..ReachParams::default() };
+    let params = ReachParams {
+        yaw_samples: 6.0,
+        azimuth_samples: 4.0,
+        ..ReachParams::default()
+    };
     let (_, grasps, rows) = run(&cell, &params);
     let n = grasps.len();
     assert_eq!(rows.len(), (6 + 4 + 1) * n);
@@ -48,13 +63,22 @@ fn feasible_rows_hold_up_to_fk_and_an_independent_collision_check() {
 fn with_obstacles_and_a_sideways_fixed_gripper_rows_hold_up_to_the_independent_check() {
     // The wall cell, the fixed gripper turned jaws sideways in memory (as an ablation does), its
     // body along the wall.
-    let mut cell = Cell::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml")).unwrap();
+    let mut cell = Cell::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml"),
+    )
+    .unwrap();
     cell.station.fixed_gripper.tilt = std::f64::consts::FRAC_PI_2;
     cell.station.fixed_gripper.yaw = -1.1071487 - std::f64::consts::FRAC_PI_2;
     cell.validate().unwrap();
     let reasons = check_rows(&cell, 30);
     // The wall and the feeder decide some rows: the arm or the gripper against them, or the part.
-    let by = |what: &str| reasons.iter().filter(|(k, _)| k.ends_with(what)).map(|(_, v)| v).sum::<usize>();
+    let by = |what: &str| {
+        reasons
+            .iter()
+            .filter(|(k, _)| k.ends_with(what))
+            .map(|(_, v)| v)
+            .sum::<usize>()
+    };
     assert!(by("-wall") > 0 || by("-feeder") > 0, "{reasons:?}");
 }
 
@@ -72,7 +96,10 @@ fn check_rows(cell: &Cell, min: usize) -> std::collections::BTreeMap<String, usi
         let p = &placements[r.placement.0 as usize];
         let g = &grasps[r.grasp.0 as usize];
         // world_T_object = translation to the station, then the turn about its vertical axis.
-        let turn = Pose::from_parts(nalgebra::Translation3::new(sx, sy, 0.0), Quat::from_axis_angle(&Vector3::z_axis(), r.yaw));
+        let turn = Pose::from_parts(
+            nalgebra::Translation3::new(sx, sy, 0.0),
+            Quat::from_axis_angle(&Vector3::z_axis(), r.yaw),
+        );
         let object = turn * p.station_t_object;
         let grasp_tcp = object * g.object_t_tcp;
         let approach_tcp = grasp_tcp * Pose::translation(0.0, 0.0, -cell.approach_distance);
@@ -81,26 +108,39 @@ fn check_rows(cell: &Cell, min: usize) -> std::collections::BTreeMap<String, usi
         match &r.reason {
             None => {
                 feasible += 1;
-                let fixed_jaw = p.fixed_grasp.map_or(0.0, |f| grasps[f.0 as usize].jaw_width);
+                let fixed_jaw = p
+                    .fixed_grasp
+                    .map_or(0.0, |f| grasps[f.0 as usize].jaw_width);
                 let (boxes, pin) = obstacles(&cell, p.support, fixed_jaw);
                 let rest = part().transformed(&object);
-                let lifted = part().transformed(&(Pose::translation(0.0, 0.0, cell.lift_height) * object));
+                let lifted =
+                    part().transformed(&(Pose::translation(0.0, 0.0, cell.lift_height) * object));
                 let poses = [
                     (approach_tcp, cell.gripper.stroke_max, rest, false),
                     (grasp_tcp, g.jaw_width, rest, false),
                     (lift_tcp, g.jaw_width, lifted, true),
                 ];
                 for b in &blockers {
-                    assert!(!regrasp_query::collide::obb_obb::intersects(&rest, b, 0.0), "{r:?}: the part in an obstacle");
-                    assert!(!regrasp_query::collide::obb_obb::intersects(&lifted, b, 0.0), "{r:?}: the lifted part in an obstacle");
+                    assert!(
+                        !regrasp_query::collide::obb_obb::intersects(&rest, b, 0.0),
+                        "{r:?}: the part in an obstacle"
+                    );
+                    assert!(
+                        !regrasp_query::collide::obb_obb::intersects(&lifted, b, 0.0),
+                        "{r:?}: the lifted part in an obstacle"
+                    );
                 }
                 for (q, (tcp, jaw, part_box, carried)) in r.joints.iter().zip(poses) {
                     let fk = arm.fk(q) * flange_t_tcp;
-                    let err = (fk.translation.vector - tcp.translation.vector).norm() + fk.rotation.angle_to(&tcp.rotation);
+                    let err = (fk.translation.vector - tcp.translation.vector).norm()
+                        + fk.rotation.angle_to(&tcp.rotation);
                     assert!(err < 1e-9, "{r:?}: FK off by {err:e}");
                     assert!(cell.robot.limits.contains(q));
                     assert_eq!(arm.branch_of(q).index() as u32, r.branch);
-                    assert!(!touches(&cell, &arm, q, jaw, &boxes, pin, &part_box, carried), "{r:?} touches");
+                    assert!(
+                        !touches(&cell, &arm, q, jaw, &boxes, pin, &part_box, carried),
+                        "{r:?} touches"
+                    );
                 }
             }
             Some(why) => {
@@ -114,18 +154,30 @@ fn check_rows(cell: &Cell, min: usize) -> std::collections::BTreeMap<String, usi
                         "grasp" => grasp_tcp,
                         _ => lift_tcp,
                     };
-                    assert!(arm.ik(&(tcp * flange_t_tcp.inverse())).is_empty(), "{why} but IK solves");
+                    assert!(
+                        arm.ik(&(tcp * flange_t_tcp.inverse())).is_empty(),
+                        "{why} but IK solves"
+                    );
                 } else {
-                    assert!(what == "no common branch" || what.starts_with("collision "), "{why}");
+                    assert!(
+                        what == "no common branch" || what.starts_with("collision "),
+                        "{why}"
+                    );
                 }
             }
         }
     }
-    assert!(feasible >= min && infeasible >= min, "{feasible} feasible, {infeasible} infeasible");
+    assert!(
+        feasible >= min && infeasible >= min,
+        "{feasible} feasible, {infeasible} infeasible"
+    );
     let s = ReachSummary::of(&placements, &rows);
     println!("{s}");
     assert_eq!(s.rows(), rows.len());
-    assert_eq!(s.supports.iter().map(|t| t.feasible).sum::<usize>(), feasible);
+    assert_eq!(
+        s.supports.iter().map(|t| t.feasible).sum::<usize>(),
+        feasible
+    );
     assert_eq!(s.reasons.values().sum::<usize>(), infeasible);
     assert!(s.supports.iter().all(|t| t.rows > 0));
     s.reasons.iter().map(|(k, v)| (k.to_string(), *v)).collect()
@@ -135,11 +187,24 @@ fn check_rows(cell: &Cell, min: usize) -> std::collections::BTreeMap<String, usi
 fn the_rows_do_not_depend_on_the_thread_count() {
     let cell = cell();
     let at = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         let rows = pool.install(|| run(&cell, &ReachParams::default()).2);
         // Bit patterns, so that NaN joints compare equal.
         rows.iter()
-            .map(|r| (r.placement, r.sample, r.yaw.to_bits(), r.grasp, r.reason.clone(), r.branch, r.joints.map(|q| q.map(f64::to_bits))))
+            .map(|r| {
+                (
+                    r.placement,
+                    r.sample,
+                    r.yaw.to_bits(),
+                    r.grasp,
+                    r.reason.clone(),
+                    r.branch,
+                    r.joints.map(|q| q.map(f64::to_bits)),
+                )
+            })
             .collect::<Vec<_>>()
     };
     assert_eq!(at(1), at(2));
@@ -152,26 +217,49 @@ fn bad_inputs_are_named() {
     let grasps = box_grasps();
     let params = ReachParams::default();
     let call = |placements: &[PlacementRow], usable: &[(PlacementId, GraspId)]| {
-        let input = ReachInput { placements, usable, grasps: &grasps, part_box: part() };
-        reach_rows(&cell, &input, &params).map(|_| ()).unwrap_err().to_string()
+        let input = ReachInput {
+            placements,
+            usable,
+            grasps: &grasps,
+            part_box: part(),
+        };
+        reach_rows(&cell, &input, &params)
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
     };
     let e = call(&placements, &[(PlacementId(0), GraspId(99))]);
     assert!(e.contains("grasp 99") && e.contains("no such grasp"), "{e}");
     let e = call(&placements, &[(PlacementId(7), GraspId(0))]);
     assert!(e.contains("placement 7"), "{e}");
-    let e = call(&placements, &[(PlacementId(1), GraspId(3)), (PlacementId(1), GraspId(3))]);
+    let e = call(
+        &placements,
+        &[(PlacementId(1), GraspId(3)), (PlacementId(1), GraspId(3))],
+    );
     assert!(e.contains("listed twice"), "{e}");
     placements[2].fixed_grasp = Some(GraspId(500));
     let e = call(&placements, &[]);
     assert!(e.contains("placement 2") && e.contains("500"), "{e}");
-    let bad = ReachParams { azimuth_samples: 0.0, ..params };
-    let input = ReachInput { placements: &placements[..2], usable: &[], grasps: &grasps, part_box: part() };
-    assert!(reach_rows(&cell, &input, &bad).unwrap_err().to_string().contains("azimuth_samples"));
+    let bad = ReachParams {
+        azimuth_samples: 0.0,
+        ..params
+    };
+    let input = ReachInput {
+        placements: &placements[..2],
+        usable: &[],
+        grasps: &grasps,
+        part_box: part(),
+    };
+    assert!(reach_rows(&cell, &input, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("azimuth_samples"));
 }
 
 #[test]
 fn the_part_box_is_the_mesh_bounds() {
-    let mesh = crate::mesh::tests_support::box_mesh(0.04, 0.06, 0.02, Vector3::new(0.01, -0.02, 0.03));
+    let mesh =
+        crate::mesh::tests_support::box_mesh(0.04, 0.06, 0.02, Vector3::new(0.01, -0.02, 0.03));
     let b = part_box(&mesh);
     let c = b.pose.translation.vector;
     assert!((c - Vector3::new(0.01, -0.02, 0.03)).norm() < 1e-15);
@@ -186,8 +274,19 @@ fn timing_per_support_changes_no_row() {
     let cell = cell();
     let params = ReachParams::default();
     let (placements, grasps, rows) = run(&cell, &params);
-    let usable: Vec<_> = (0..3u32).flat_map(|p| (0..grasps.len() as u32).rev().map(move |g| (PlacementId(p), GraspId(g)))).collect();
-    let input = ReachInput { placements: &placements, usable: &usable, grasps: &grasps, part_box: part() };
+    let usable: Vec<_> = (0..3u32)
+        .flat_map(|p| {
+            (0..grasps.len() as u32)
+                .rev()
+                .map(move |g| (PlacementId(p), GraspId(g)))
+        })
+        .collect();
+    let input = ReachInput {
+        placements: &placements,
+        usable: &usable,
+        grasps: &grasps,
+        part_box: part(),
+    };
     let (timed, seconds) = reach_rows_timed(&cell, &input, &params).unwrap();
     // Compared as text: infeasible rows hold NaN joints, which are not equal to themselves.
     let text = |r: &[ReachRow]| format!("{r:?}");
@@ -195,8 +294,17 @@ fn timing_per_support_changes_no_row() {
     assert!(seconds.iter().all(|&s| s > 0.0), "{seconds:?}");
     // Only the plane placement's pairs: the pin and the gripper took no time.
     let plane: Vec<_> = usable.iter().copied().filter(|(p, _)| p.0 == 0).collect();
-    let input = ReachInput { usable: &plane, ..input };
+    let input = ReachInput {
+        usable: &plane,
+        ..input
+    };
     let (only, seconds) = reach_rows_timed(&cell, &input, &params).unwrap();
-    assert!(text(&only) == text(&rows[..only.len()]), "the plane's rows differ");
-    assert!(seconds[0] > 0.0 && seconds[1] == 0.0 && seconds[2] == 0.0, "{seconds:?}");
+    assert!(
+        text(&only) == text(&rows[..only.len()]),
+        "the plane's rows differ"
+    );
+    assert!(
+        seconds[0] > 0.0 && seconds[1] == 0.0 && seconds[2] == 0.0,
+        "{seconds:?}"
+    );
 }

@@ -14,7 +14,10 @@ use regrasp_query::support::Support;
 pub const HALF: [f64; 3] = [0.02, 0.025, 0.03];
 
 pub fn cell() -> Cell {
-    Cell::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml")).unwrap()
+    Cell::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml"),
+    )
+    .unwrap()
 }
 
 /// The TCP frame with approach `z` and closing axis `y` (x = y × z) at `p`.
@@ -34,7 +37,10 @@ pub fn box_grasps() -> Vec<ReachGrasp> {
             for c in (0..3).filter(|&c| c != n) {
                 for t in [1.0, -1.0] {
                     let p = normal * (HALF[n] - 0.015);
-                    out.push(ReachGrasp { object_t_tcp: frame(p, axes[c] * t, -normal), jaw_width: 2.0 * HALF[c] });
+                    out.push(ReachGrasp {
+                        object_t_tcp: frame(p, axes[c] * t, -normal),
+                        jaw_width: 2.0 * HALF[c],
+                    });
                 }
             }
         }
@@ -53,10 +59,19 @@ pub fn part() -> Obb {
 pub fn placements(cell: &Cell, fixed: u32) -> Vec<PlacementRow> {
     let g = box_grasps()[fixed as usize];
     let mut station_t_fixed = fixed_tcp(cell).0;
-    station_t_fixed.translation.vector -= Vector3::new(cell.station.position[0], cell.station.position[1], 0.0);
-    let lying = Pose::new(Vector3::new(0.0, 0.0, HALF[1]), Vector3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+    station_t_fixed.translation.vector -=
+        Vector3::new(cell.station.position[0], cell.station.position[1], 0.0);
+    let lying = Pose::new(
+        Vector3::new(0.0, 0.0, HALF[1]),
+        Vector3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
+    );
     vec![
-        PlacementRow { support: Support::Plane, fixed_grasp: None, station_t_object: lying, stability: 1.0 },
+        PlacementRow {
+            support: Support::Plane,
+            fixed_grasp: None,
+            station_t_object: lying,
+            stability: 1.0,
+        },
         PlacementRow {
             support: Support::Pin,
             fixed_grasp: None,
@@ -84,12 +99,19 @@ pub fn fixed_tcp(cell: &Cell) -> (Pose, Obb) {
     let (sy, cy) = f.yaw.sin_cos();
     let (stl, ctl) = f.tilt.sin_cos();
     let approach = Vector3::new(cy * stl, sy * stl, ctl);
-    let tcp = frame(Vector3::new(x, y, f.tcp_height), Vector3::new(-sy, cy, 0.0), approach);
+    let tcp = frame(
+        Vector3::new(x, y, f.tcp_height),
+        Vector3::new(-sy, cy, 0.0),
+        approach,
+    );
     let (o, half) = (cell.gripper.tcp_offset, f.mount_side / 2.0);
     let back = (o + half) * stl;
     let top = f.tcp_height - o * ctl + half * stl;
     let mount = Obb {
-        pose: Pose::from_parts(nalgebra::Translation3::new(x - back * cy, y - back * sy, top / 2.0), Quat::from_axis_angle(&Vector3::z_axis(), f.yaw)),
+        pose: Pose::from_parts(
+            nalgebra::Translation3::new(x - back * cy, y - back * sy, top / 2.0),
+            Quat::from_axis_angle(&Vector3::z_axis(), f.yaw),
+        ),
         half: Vector3::new(half, half, top / 2.0),
     };
     (tcp, mount)
@@ -100,7 +122,10 @@ pub fn cell_boxes(cell: &Cell) -> Vec<Obb> {
     cell.obstacles
         .iter()
         .map(|o| Obb {
-            pose: Pose::from_parts(o.centre.into(), Quat::from_axis_angle(&Vector3::z_axis(), o.yaw)),
+            pose: Pose::from_parts(
+                o.centre.into(),
+                Quat::from_axis_angle(&Vector3::z_axis(), o.yaw),
+            ),
             half: o.half_extents.into(),
         })
         .collect()
@@ -108,19 +133,30 @@ pub fn cell_boxes(cell: &Cell) -> Vec<Obb> {
 
 /// The station obstacles, built from the cell figures: boxes (the cell's obstacles first), and the
 /// pin as (axis capsule, top).
-pub fn obstacles(cell: &Cell, support: Support, fixed_jaw: f64) -> (Vec<Obb>, Option<(Capsule, f64)>) {
+pub fn obstacles(
+    cell: &Cell,
+    support: Support,
+    fixed_jaw: f64,
+) -> (Vec<Obb>, Option<(Capsule, f64)>) {
     let st = &cell.station;
     let [x, y] = st.position;
     let mut v = cell_boxes(cell);
     match support {
         Support::Plane => (v, None),
         Support::Pin => {
-            let axis = Capsule { a: Point3::new(x, y, 0.0), b: Point3::new(x, y, st.pin.height), radius: st.pin.radius };
+            let axis = Capsule {
+                a: Point3::new(x, y, 0.0),
+                b: Point3::new(x, y, st.pin.height),
+                radius: st.pin.radius,
+            };
             (v, Some((axis, st.pin.height)))
         }
         Support::Gripper => {
             let (tcp, mount) = fixed_tcp(cell);
-            v.extend(cell.gripper.boxes(fixed_jaw).iter().map(|b| Obb { pose: tcp * b.pose, half: b.half }));
+            v.extend(cell.gripper.boxes(fixed_jaw).iter().map(|b| Obb {
+                pose: tcp * b.pose,
+                half: b.half,
+            }));
             v.push(mount);
             (v, None)
         }
@@ -129,7 +165,10 @@ pub fn obstacles(cell: &Cell, support: Support, fixed_jaw: f64) -> (Vec<Obb>, Op
 
 fn z_range(b: &Obb) -> (f64, f64) {
     let zs = b.corners().map(|c| c.z);
-    (zs.iter().cloned().fold(f64::INFINITY, f64::min), zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max))
+    (
+        zs.iter().cloned().fold(f64::INFINITY, f64::min),
+        zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+    )
 }
 
 /// Whether configuration `q` touches anything, by the collide primitives and the cell figures:
@@ -139,7 +178,16 @@ fn z_range(b: &Obb) -> (f64, f64) {
 /// at its top, which is conservative for the gripper's boxes (the stage tests them exactly): a
 /// grazing row could fail here; this input has none.
 #[allow(clippy::too_many_arguments)]
-pub fn touches(cell: &Cell, arm: &Arm, q: &[f64; 6], jaw: f64, boxes: &[Obb], pin: Option<(Capsule, f64)>, part: &Obb, carried: bool) -> bool {
+pub fn touches(
+    cell: &Cell,
+    arm: &Arm,
+    q: &[f64; 6],
+    jaw: f64,
+    boxes: &[Obb],
+    pin: Option<(Capsule, f64)>,
+    part: &Obb,
+    carried: bool,
+) -> bool {
     let (link_m, table_m) = (0.005, 0.001);
     let chain = arm.chain_points(q);
     for link in &cell.robot.links {
@@ -161,7 +209,10 @@ pub fn touches(cell: &Cell, arm: &Arm, q: &[f64; 6], jaw: f64, boxes: &[Obb], pi
     }
     let tcp = arm.fk(q) * Pose::translation(0.0, 0.0, cell.gripper.tcp_offset);
     for b in cell.gripper.boxes(jaw) {
-        let w = Obb { pose: tcp * b.pose, half: b.half };
+        let w = Obb {
+            pose: tcp * b.pose,
+            half: b.half,
+        };
         let (lo, _) = z_range(&w);
         if lo <= table_m || boxes.iter().any(|o| obb_obb::intersects(&w, o, 0.0)) {
             return true;

@@ -132,15 +132,24 @@ mod tests {
         // Edges are a view over reach: node 0 holds grasps 0-4 and 10-18, node 1 grasps 0-4 and
         // 20-21, node 2 grasps 20-21, node 3 grasps 10-18; all of them represent their cluster
         // for k = 24. So edges 0-1 (5 grasps), 1-2 (2) and 0-3 (9, through the pin).
-        let held: [(i64, Vec<i64>); 4] =
-            [(0, (0..5).chain(10..19).collect()), (1, (0..5).chain(20..22).collect()), (2, vec![20, 21]), (3, (10..19).collect())];
+        let held: [(i64, Vec<i64>); 4] = [
+            (0, (0..5).chain(10..19).collect()),
+            (1, (0..5).chain(20..22).collect()),
+            (2, vec![20, 21]),
+            (3, (10..19).collect()),
+        ];
         for (node, grasps) in &held {
             for g in grasps {
-                conn.execute("INSERT INTO reach VALUES (0, ?1, ?2, 0)", params![node, g]).unwrap();
+                conn.execute("INSERT INTO reach VALUES (0, ?1, ?2, 0)", params![node, g])
+                    .unwrap();
             }
         }
         for g in (0..5).chain(10..19).chain(20..22) {
-            conn.execute("INSERT INTO cluster_members VALUES (0, 24, ?1, ?1, 1)", params![g]).unwrap();
+            conn.execute(
+                "INSERT INTO cluster_members VALUES (0, 24, ?1, ?1, 1)",
+                params![g],
+            )
+            .unwrap();
         }
         drop(conn);
         let set = SupportSet::from_name("plane,gripper").unwrap();

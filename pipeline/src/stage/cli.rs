@@ -36,7 +36,9 @@ impl CommonArgs {
 
     /// Sets up the rayon pool with the requested thread count.
     pub fn init_threads(&self) -> anyhow::Result<()> {
-        rayon::ThreadPoolBuilder::new().num_threads(self.threads).build_global()?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(self.threads)
+            .build_global()?;
         Ok(())
     }
 }
@@ -47,9 +49,14 @@ pub const MAX_THREADS: usize = 256;
 
 /// Parses `--threads`: 0 (one per core) to [`MAX_THREADS`].
 pub fn parse_threads(s: &str) -> Result<usize, String> {
-    let n: usize = s.trim().parse().map_err(|_| format!("`{s}`: not a whole number"))?;
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: not a whole number"))?;
     if n > MAX_THREADS {
-        return Err(format!("{n} threads: at most {MAX_THREADS} (0: one per core)"));
+        return Err(format!(
+            "{n} threads: at most {MAX_THREADS} (0: one per core)"
+        ));
     }
     Ok(n)
 }
@@ -67,7 +74,9 @@ pub fn usage(e: impl std::fmt::Display) -> anyhow::Error {
 
 /// Parses `name=value` parameter overrides.
 pub fn parse_param(s: &str) -> Result<(String, String), String> {
-    let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected name=value"))?;
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}`: expected name=value"))?;
     Ok((k.trim().to_string(), v.trim().to_string()))
 }
 
@@ -91,7 +100,9 @@ impl CellStageArgs {
         self.params
             .iter()
             .map(|(name, value)| {
-                let v: f64 = value.parse().map_err(|_| usage(format!("--param {name}={value}: not a number")))?;
+                let v: f64 = value
+                    .parse()
+                    .map_err(|_| usage(format!("--param {name}={value}: not a number")))?;
                 Ok((name.as_str(), v))
             })
             .collect()
@@ -106,7 +117,11 @@ pub fn exit_code(stage: &str, result: anyhow::Result<u8>) -> std::process::ExitC
         Ok(code) => std::process::ExitCode::from(code),
         Err(e) => {
             eprintln!("{stage}: error: {}", error_text(&e));
-            std::process::ExitCode::from(if e.downcast_ref::<UsageError>().is_some() { 2 } else { 1 })
+            std::process::ExitCode::from(if e.downcast_ref::<UsageError>().is_some() {
+                2
+            } else {
+                1
+            })
         }
     }
 }
@@ -143,9 +158,14 @@ pub fn error_text(e: &anyhow::Error) -> String {
 
 /// An upstream artifact as read: a missing file says which stage to run first (`make <stage>`);
 /// any other failure (unreadable, corrupt, stale) keeps its own message, which names the file.
-pub fn upstream<T>(result: Result<T, crate::artifacts::ArtifactError>, stage: &str) -> anyhow::Result<T> {
+pub fn upstream<T>(
+    result: Result<T, crate::artifacts::ArtifactError>,
+    stage: &str,
+) -> anyhow::Result<T> {
     match result {
-        Err(crate::artifacts::ArtifactError::Io { path, source }) if source.kind() == std::io::ErrorKind::NotFound => {
+        Err(crate::artifacts::ArtifactError::Io { path, source })
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
             anyhow::bail!("{}: missing; run `make {stage}` first", path.display())
         }
         r => Ok(r?),
@@ -160,7 +180,10 @@ mod error_text_tests {
     #[test]
     fn a_cause_already_in_the_message_is_printed_once_and_others_are_kept() {
         let io = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
-        let e = crate::assets::ManifestError::Io { path: "m.toml".into(), source: io };
+        let e = crate::assets::ManifestError::Io {
+            path: "m.toml".into(),
+            source: io,
+        };
         let text = error_text(&anyhow::Error::new(e).context("the ablations"));
         assert_eq!(text, "the ablations: m.toml: cannot read: no such file");
         let plain: anyhow::Result<()> = Err(anyhow::anyhow!("inner")).context("outer");

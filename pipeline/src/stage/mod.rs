@@ -6,9 +6,14 @@ mod cli;
 mod objects;
 pub mod timings;
 
-pub use cli::{error_text, exit_code, parse_param, study_exit_code, parse_threads, upstream, usage, CellStageArgs, CommonArgs, UsageError, MAX_THREADS};
+pub use cli::{
+    error_text, exit_code, parse_param, parse_threads, study_exit_code, upstream, usage,
+    CellStageArgs, CommonArgs, UsageError, MAX_THREADS,
+};
 
-pub use objects::{check_cell, check_mesh, check_upstream, load_object, mesh_sha256, stage_of, LoadedObject};
+pub use objects::{
+    check_cell, check_mesh, check_upstream, load_object, mesh_sha256, stage_of, LoadedObject,
+};
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -16,9 +21,15 @@ use std::time::Instant;
 /// Removes the temporary files that interrupted writes of `outputs` left in their folders (see
 /// [`crate::artifacts::remove_stale_temps`]), saying so on stderr. Every stage calls it for its
 /// own outputs before writing them.
-pub fn clean_stale_temps(stage: &str, outputs: &[PathBuf]) -> Result<(), crate::artifacts::ArtifactError> {
+pub fn clean_stale_temps(
+    stage: &str,
+    outputs: &[PathBuf],
+) -> Result<(), crate::artifacts::ArtifactError> {
     for f in crate::artifacts::remove_stale_temps(outputs)? {
-        eprintln!("{stage}: removed {}, left by an interrupted write", f.display());
+        eprintln!(
+            "{stage}: removed {}, left by an interrupted write",
+            f.display()
+        );
     }
     Ok(())
 }
@@ -35,7 +46,11 @@ pub struct RunReport {
 impl RunReport {
     /// The process exit code: 0 when every object succeeded, 1 when any failed.
     pub fn exit_code(&self) -> i32 {
-        if self.failed == 0 { 0 } else { 1 }
+        if self.failed == 0 {
+            0
+        } else {
+            1
+        }
     }
 }
 
@@ -53,7 +68,11 @@ pub fn run_each<T, E: std::fmt::Display>(
         match work(item) {
             Ok(summary) => {
                 report.ok += 1;
-                crate::outln!("{stage}: {:<8} {summary} ({:.2} s)", name(item), started.elapsed().as_secs_f64());
+                crate::outln!(
+                    "{stage}: {:<8} {summary} ({:.2} s)",
+                    name(item),
+                    started.elapsed().as_secs_f64()
+                );
             }
             Err(e) => {
                 report.failed += 1;

@@ -1,8 +1,8 @@
 //! Loading a manifest entry's mesh for a stage, with the hash that artifacts record.
 
+use crate::artifacts::sha256_hex;
 use crate::assets::ObjectEntry;
 use crate::mesh::{load_mesh, Mesh, MeshError, Validated};
-use crate::artifacts::sha256_hex;
 
 /// A manifest object with its validated mesh.
 #[derive(Clone, Debug)]
@@ -25,7 +25,11 @@ pub fn load_object(entry: &ObjectEntry) -> Result<LoadedObject, MeshError> {
         );
     }
     let mesh_sha256 = mesh_sha256(&solid.mesh);
-    Ok(LoadedObject { entry: entry.clone(), solid, mesh_sha256 })
+    Ok(LoadedObject {
+        entry: entry.clone(),
+        solid,
+        mesh_sha256,
+    })
 }
 
 /// SHA-256 of a mesh's vertices (f64, little endian, metres) and triangles (u32), so the same solid
@@ -87,7 +91,11 @@ pub fn check_cell(
     current: &str,
     cell: &std::path::Path,
 ) -> Result<(), crate::artifacts::ArtifactError> {
-    let what = if key == regrasp_query::cell::CellDigests::GRIPPER_KEY { "gripper file" } else { "cell (cell, robot and gripper files)" };
+    let what = if key == regrasp_query::cell::CellDigests::GRIPPER_KEY {
+        "gripper file"
+    } else {
+        "cell (cell, robot and gripper files)"
+    };
     match provenance.params.get(key) {
         Some(d) if d == current => Ok(()),
         found => Err(crate::artifacts::ArtifactError::Stale {

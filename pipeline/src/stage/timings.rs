@@ -87,16 +87,30 @@ impl StageTimes {
     /// Writes the file atomically (a temporary file renamed into place).
     pub fn write(&self, path: &Path) -> Result<(), ArtifactError> {
         let text = serde_json::to_string_pretty(self).expect("plain numbers and strings serialise");
-        crate::render::write_atomic(path, text.as_bytes()).map_err(|e| ArtifactError::Io { path: path.to_path_buf(), source: std::io::Error::other(e.to_string()) })
+        crate::render::write_atomic(path, text.as_bytes()).map_err(|e| ArtifactError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(e.to_string()),
+        })
     }
 
     /// Reads the file and checks that it was measured with the artifact whose provenance digest
     /// is `current`.
     pub fn read(path: &Path, current: &str) -> Result<StageTimes, TimesError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TimesError::Io { path: path.to_path_buf(), source })?;
-        let t: StageTimes = serde_json::from_str(&text).map_err(|e| TimesError::Parse { path: path.to_path_buf(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|source| TimesError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let t: StageTimes = serde_json::from_str(&text).map_err(|e| TimesError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
         if t.artifact_digest != current {
-            return Err(TimesError::Stale { path: path.to_path_buf(), stage: t.stage.clone(), recorded: t.artifact_digest.clone(), current: current.to_string() });
+            return Err(TimesError::Stale {
+                path: path.to_path_buf(),
+                stage: t.stage.clone(),
+                recorded: t.artifact_digest.clone(),
+                current: current.to_string(),
+            });
         }
         Ok(t)
     }
@@ -110,15 +124,41 @@ mod tests {
     fn times_round_trip_and_refuse_another_artifact() {
         let dir = tempfile::tempdir().unwrap();
         let path = times_path(dir.path(), "reach");
-        let mut t = StageTimes { stage: "reach".into(), artifact_digest: "abc".into(), threads: 2, shared_s: 0.5, ..Default::default() };
-        t.supports[Support::Gripper as usize] = SupportTime { main_s: 8.5, second_s: 0.0, rows: 100, kept: 60 };
+        let mut t = StageTimes {
+            stage: "reach".into(),
+            artifact_digest: "abc".into(),
+            threads: 2,
+            shared_s: 0.5,
+            ..Default::default()
+        };
+        t.supports[Support::Gripper as usize] = SupportTime {
+            main_s: 8.5,
+            second_s: 0.0,
+            rows: 100,
+            kept: 60,
+        };
         t.write(&path).unwrap();
         assert_eq!(StageTimes::read(&path, "abc").unwrap(), t);
-        assert_eq!(StageTimes::read(&path, "abc").unwrap().of(Support::Gripper).kept, 60);
+        assert_eq!(
+            StageTimes::read(&path, "abc")
+                .unwrap()
+                .of(Support::Gripper)
+                .kept,
+            60
+        );
         let e = StageTimes::read(&path, "def").unwrap_err().to_string();
-        assert!(e.contains("abc") && e.contains("def") && e.contains("make reach"), "{e}");
+        assert!(
+            e.contains("abc") && e.contains("def") && e.contains("make reach"),
+            "{e}"
+        );
         std::fs::write(&path, "{not json").unwrap();
-        assert!(StageTimes::read(&path, "abc").unwrap_err().to_string().contains("not a stage's times"));
-        assert!(matches!(StageTimes::read(&dir.path().join("none.json"), "abc"), Err(TimesError::Io { .. })));
+        assert!(StageTimes::read(&path, "abc")
+            .unwrap_err()
+            .to_string()
+            .contains("not a stage's times"));
+        assert!(matches!(
+            StageTimes::read(&dir.path().join("none.json"), "abc"),
+            Err(TimesError::Io { .. })
+        ));
     }
 }

@@ -30,7 +30,12 @@ use regrasp_query::task::Task;
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
-create_exception!(regrasp, RegraspError, PyException, "Bad input, an unreadable or mismatched database or cell: the planner's error message.");
+create_exception!(
+    regrasp,
+    RegraspError,
+    PyException,
+    "Bad input, an unreadable or mismatched database or cell: the planner's error message."
+);
 
 fn error(e: impl std::fmt::Display) -> PyErr {
     RegraspError::new_err(e.to_string())
@@ -41,7 +46,12 @@ fn supports(text: &str) -> PyResult<SupportSet> {
 }
 
 fn table_pose(p: (u32, f64, f64, f64)) -> TablePose {
-    TablePose { placement: PlacementId(p.0), x: p.1, y: p.2, yaw: p.3 }
+    TablePose {
+        placement: PlacementId(p.0),
+        x: p.1,
+        y: p.2,
+        yaw: p.3,
+    }
 }
 
 fn matrix<'py>(py: Python<'py>, rows: &[[f64; 4]; 4]) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -69,16 +79,34 @@ impl Planner {
     /// for this cell.
     #[new]
     fn new(py: Python<'_>, db: PathBuf, cell: PathBuf) -> PyResult<Self> {
-        let inner = py.detach(|| regrasp_query::planner::Planner::open(&db, &cell)).map_err(error)?;
-        Ok(Planner { inner: Mutex::new(inner) })
+        let inner = py
+            .detach(|| regrasp_query::planner::Planner::open(&db, &cell))
+            .map_err(error)?;
+        Ok(Planner {
+            inner: Mutex::new(inner),
+        })
     }
 
     /// Plans one task between two table poses `(placement, x, y, yaw)` (m, rad) with the support
     /// set `supports` ("plane", "plane+pin", "plane+gripper", ...) and the grasp set of `k` (0:
     /// every grasp).
     #[pyo3(signature = (object, supports, k, start, goal))]
-    fn plan(&self, py: Python<'_>, object: String, supports: &str, k: u32, start: (u32, f64, f64, f64), goal: (u32, f64, f64, f64)) -> PyResult<Plan> {
-        let req = PlanRequest { object, supports: self::supports(supports)?, k, start: table_pose(start), goal: table_pose(goal) };
+    fn plan(
+        &self,
+        py: Python<'_>,
+        object: String,
+        supports: &str,
+        k: u32,
+        start: (u32, f64, f64, f64),
+        goal: (u32, f64, f64, f64),
+    ) -> PyResult<Plan> {
+        let req = PlanRequest {
+            object,
+            supports: self::supports(supports)?,
+            k,
+            start: table_pose(start),
+            goal: table_pose(goal),
+        };
         let plan = py.detach(|| self.lock().plan(&req)).map_err(error)?;
         Ok(Plan(plan))
     }
@@ -95,7 +123,9 @@ impl Planner {
             Err(_) => {
                 let kwargs = PyDict::new(py);
                 kwargs.set_item("default", wrap_pyfunction!(to_list, py)?)?;
-                py.import("json")?.call_method("dumps", (task,), Some(&kwargs))?.extract()?
+                py.import("json")?
+                    .call_method("dumps", (task,), Some(&kwargs))?
+                    .extract()?
             }
         };
         let task = Task::from_json(&text).map_err(error)?;
@@ -108,7 +138,15 @@ impl Planner {
     /// `(placement, x, y, yaw)`.
     #[pyo3(signature = (object, supports, k, n, seed = 1))]
     #[allow(clippy::type_complexity)]
-    fn random(&self, py: Python<'_>, object: String, supports: &str, k: u32, n: usize, seed: u64) -> PyResult<Vec<((u32, f64, f64, f64), (u32, f64, f64, f64), Plan)>> {
+    fn random(
+        &self,
+        py: Python<'_>,
+        object: String,
+        supports: &str,
+        k: u32,
+        n: usize,
+        seed: u64,
+    ) -> PyResult<Vec<((u32, f64, f64, f64), (u32, f64, f64, f64), Plan)>> {
         let set = self::supports(supports)?;
         py.detach(|| {
             let mut p = self.lock();
@@ -118,7 +156,13 @@ impl Planner {
             tasks
                 .iter()
                 .map(|t| {
-                    let req = PlanRequest { object: object.clone(), supports: set, k, start: t.start, goal: t.goal };
+                    let req = PlanRequest {
+                        object: object.clone(),
+                        supports: set,
+                        k,
+                        start: t.start,
+                        goal: t.goal,
+                    };
                     Ok((tuple(&t.start), tuple(&t.goal), Plan(p.plan(&req)?)))
                 })
                 .collect::<Result<Vec<_>, QueryError>>()
@@ -138,18 +182,33 @@ impl Planner {
 
     /// The objects in the database.
     fn objects(&self) -> Vec<String> {
-        self.lock().db().object_names().iter().map(|s| s.to_string()).collect()
+        self.lock()
+            .db()
+            .object_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     }
 
     /// An object's placements as `(id, support, station_T_object)`: the support "plane", "pin" or
     /// "gripper", the pose a 4x4 array (for a plane placement, the resting pose at the origin with
     /// yaw 0: a table pose (x, y, yaw) puts the part at Trans(x, y, 0) Rz(yaw) station_T_object).
-    fn placements<'py>(&self, py: Python<'py>, object: &str) -> PyResult<Vec<(u32, String, Bound<'py, PyArray2<f64>>)>> {
+    fn placements<'py>(
+        &self,
+        py: Python<'py>,
+        object: &str,
+    ) -> PyResult<Vec<(u32, String, Bound<'py, PyArray2<f64>>)>> {
         let data = self.lock().db().object(object).map_err(error)?;
         data.placements
             .iter()
             .enumerate()
-            .map(|(i, p)| Ok((i as u32, p.support.name().to_string(), matrix(py, &plan::Step::rows(&p.station_t_object))?)))
+            .map(|(i, p)| {
+                Ok((
+                    i as u32,
+                    p.support.name().to_string(),
+                    matrix(py, &plan::Step::rows(&p.station_t_object))?,
+                ))
+            })
             .collect()
     }
 }
@@ -179,7 +238,10 @@ impl Plan {
     /// The reason as a code, e.g. "start_unreachable" (None when found).
     #[getter]
     fn reason_code(&self) -> Option<String> {
-        self.0.reason_code.and_then(|c| serde_json::to_value(c).ok()).and_then(|v| v.as_str().map(str::to_string))
+        self.0
+            .reason_code
+            .and_then(|c| serde_json::to_value(c).ok())
+            .and_then(|v| v.as_str().map(str::to_string))
     }
     /// Intermediate placements used (0: one pick and place); None when not found.
     #[getter]
@@ -224,12 +286,20 @@ impl Plan {
     /// How the task's start was understood (a dict; None for `Planner.plan`).
     #[getter]
     fn start<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        self.0.start_end.as_ref().map(|e| loads(py, &serde_json::to_string(e).map_err(error)?)).transpose()
+        self.0
+            .start_end
+            .as_ref()
+            .map(|e| loads(py, &serde_json::to_string(e).map_err(error)?))
+            .transpose()
     }
     /// Which goal the plan reaches (a dict with `index`; None when not found or for `Planner.plan`).
     #[getter]
     fn goal<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        self.0.goal_choice.as_ref().map(|g| loads(py, &serde_json::to_string(g).map_err(error)?)).transpose()
+        self.0
+            .goal_choice
+            .as_ref()
+            .map(|g| loads(py, &serde_json::to_string(g).map_err(error)?))
+            .transpose()
     }
     /// The plan as JSON text (the CLI's and the C ABI's form).
     fn to_json(&self) -> String {
@@ -241,8 +311,21 @@ impl Plan {
     }
     fn __repr__(&self) -> String {
         match self.0.regrasps {
-            Some(r) if self.0.found => format!("<Plan {} {} k={}: {} regrasps, {} steps>", self.0.object, self.0.supports, self.0.k, r, self.0.steps.len()),
-            _ => format!("<Plan {} {} k={}: not found: {}>", self.0.object, self.0.supports, self.0.k, self.0.reason.as_deref().unwrap_or("")),
+            Some(r) if self.0.found => format!(
+                "<Plan {} {} k={}: {} regrasps, {} steps>",
+                self.0.object,
+                self.0.supports,
+                self.0.k,
+                r,
+                self.0.steps.len()
+            ),
+            _ => format!(
+                "<Plan {} {} k={}: not found: {}>",
+                self.0.object,
+                self.0.supports,
+                self.0.k,
+                self.0.reason.as_deref().unwrap_or("")
+            ),
         }
     }
 }
@@ -321,7 +404,13 @@ impl Step {
         self.0.branch
     }
     fn __repr__(&self) -> String {
-        format!("<Step {} at {} placement {:?} grasp {}>", self.action(), self.0.support, self.0.placement, self.0.grasp)
+        format!(
+            "<Step {} at {} placement {:?} grasp {}>",
+            self.action(),
+            self.0.support,
+            self.0.placement,
+            self.0.grasp
+        )
     }
 }
 
@@ -332,7 +421,10 @@ fn regrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Plan>()?;
     m.add_class::<Step>()?;
     m.add("RegraspError", m.py().get_type::<RegraspError>())?;
-    m.add("SCHEMA_VERSION", regrasp_query::store::schema::SCHEMA_VERSION)?;
+    m.add(
+        "SCHEMA_VERSION",
+        regrasp_query::store::schema::SCHEMA_VERSION,
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

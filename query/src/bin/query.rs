@@ -51,7 +51,10 @@ macro_rules! outln {
 }
 
 #[derive(Parser)]
-#[command(name = "query", about = "Plan regrasp tasks on the regrasp graph database.")]
+#[command(
+    name = "query",
+    about = "Plan regrasp tasks on the regrasp graph database."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -153,7 +156,13 @@ fn supports(text: &str) -> Result<SupportSet, QueryError> {
 
 fn main() -> ExitCode {
     let command = Cli::parse().command;
-    if let Command::Export { plan, cell, out, name } = &command {
+    if let Command::Export {
+        plan,
+        cell,
+        out,
+        name,
+    } = &command
+    {
         return export(plan, cell, out, name.as_deref());
     }
     match run(command) {
@@ -162,7 +171,10 @@ fn main() -> ExitCode {
             eprintln!("query: {e}");
             let usage = matches!(
                 e,
-                QueryError::BadSupports(_) | QueryError::BadTablePose { .. } | QueryError::EmptySupports | QueryError::BadTask(TaskError::Bad { .. })
+                QueryError::BadSupports(_)
+                    | QueryError::BadTablePose { .. }
+                    | QueryError::EmptySupports
+                    | QueryError::BadTask(TaskError::Bad { .. })
             );
             ExitCode::from(if usage { USAGE } else { 1 })
         }
@@ -171,7 +183,17 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> Result<ExitCode, QueryError> {
     match command {
-        Command::Plan { db, cell, task, object, supports: set, k, start, goal, pretty } => {
+        Command::Plan {
+            db,
+            cell,
+            task,
+            object,
+            supports: set,
+            k,
+            start,
+            goal,
+            pretty,
+        } => {
             let mut planner;
             let plan = match task {
                 Some(path) => {
@@ -191,7 +213,11 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
                     planner.plan(&request)?
                 }
             };
-            let code = if plan.found { ExitCode::SUCCESS } else { ExitCode::from(NO_PLAN) };
+            let code = if plan.found {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(NO_PLAN)
+            };
             outln!(code; "{}", if pretty { plan.to_json_pretty() } else { plan.to_json() });
             Ok(code)
         }
@@ -203,19 +229,30 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
 
 /// `query export`: exit 0 written, 1 an error (unreadable plan or cell, a step outside the joint
 /// limits, a plan of another cell, a write failure), 2 a bad name, 3 a plan that was not found.
-fn export(plan: &std::path::Path, cell: &std::path::Path, out: &std::path::Path, name: Option<&str>) -> ExitCode {
+fn export(
+    plan: &std::path::Path,
+    cell: &std::path::Path,
+    out: &std::path::Path,
+    name: Option<&str>,
+) -> ExitCode {
     use regrasp_query::export::{self, ExportError};
     let result = (|| -> Result<(Vec<PathBuf>, f64), Box<dyn std::error::Error>> {
         let text = if plan.as_os_str() == "-" {
             let mut t = String::new();
-            std::io::Read::read_to_string(&mut std::io::stdin(), &mut t).map_err(|e| format!("-: cannot read standard input: {e}"))?;
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut t)
+                .map_err(|e| format!("-: cannot read standard input: {e}"))?;
             t
         } else {
-            std::fs::read_to_string(plan).map_err(|e| format!("{}: cannot read: {e}", plan.display()))?
+            std::fs::read_to_string(plan)
+                .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?
         };
-        let parsed = export::plan_from_json(&text).map_err(|e| format!("{}: {e}", plan.display()))?;
+        let parsed =
+            export::plan_from_json(&text).map_err(|e| format!("{}: {e}", plan.display()))?;
         let cell = regrasp_query::cell::Cell::from_file(cell)?;
-        let name = name.map_or_else(|| export::rapid::default_name(&parsed.object), str::to_string);
+        let name = name.map_or_else(
+            || export::rapid::default_name(&parsed.object),
+            str::to_string,
+        );
         let paths = export::write_files(&parsed, &cell, out, &name)?;
         Ok((paths, export::trajectory(&parsed, &cell)?.duration()))
     })();
@@ -223,7 +260,10 @@ fn export(plan: &std::path::Path, cell: &std::path::Path, out: &std::path::Path,
         Ok((paths, duration)) => {
             for p in &paths {
                 // A closed stdout is not an error: the files are written.
-                let _ = std::io::Write::write_fmt(&mut std::io::stdout().lock(), format_args!("{}\n", p.display()));
+                let _ = std::io::Write::write_fmt(
+                    &mut std::io::stdout().lock(),
+                    format_args!("{}\n", p.display()),
+                );
             }
             eprintln!("query: exported {} files, {duration:.3} s of motion; transits are NOT collision-checked (issue 19)", paths.len());
             ExitCode::SUCCESS
@@ -246,8 +286,12 @@ fn read_task(path: &std::path::Path) -> Result<Task, QueryError> {
         return Ok(Task::from_file(path)?);
     }
     let mut text = String::new();
-    std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
-        .map_err(|e| TaskError::Read { path: path.to_path_buf(), reason: e.to_string() })?;
+    std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).map_err(|e| {
+        TaskError::Read {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        }
+    })?;
     Ok(Task::from_json(&text)?)
 }
 
@@ -256,7 +300,9 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
     let object = db.object(name)?;
     outln!(ExitCode::SUCCESS; "object {name}: {} grasps, {} placements, k in {:?}", object.grasps.len(), object.placements.len(), object.ks);
     for s in Support::ALL {
-        let ids: Vec<usize> = (0..object.placements.len()).filter(|&i| object.placements[i].support == s).collect();
+        let ids: Vec<usize> = (0..object.placements.len())
+            .filter(|&i| object.placements[i].support == s)
+            .collect();
         outln!(ExitCode::SUCCESS; "  {:<8} {:>4} placements {}", s.name(), ids.len(), ranges(&ids));
     }
     outln!(ExitCode::SUCCESS; "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", "support set", "k", "nodes", "edges", "isolated", "min", "median", "max deg");
@@ -276,9 +322,15 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
                 continue;
             }
             let graph = db.graph(name, set, k)?.graph;
-            let mut d: Vec<usize> = (0..graph.nodes.len() as u32).map(|n| graph.neighbours(n).len()).collect();
+            let mut d: Vec<usize> = (0..graph.nodes.len() as u32)
+                .map(|n| graph.neighbours(n).len())
+                .collect();
             d.sort_unstable();
-            let at = |f: f64| d.get(((d.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0);
+            let at = |f: f64| {
+                d.get(((d.len() as f64 - 1.0) * f).round() as usize)
+                    .copied()
+                    .unwrap_or(0)
+            };
             let isolated = d.iter().filter(|&&x| x == 0).count();
             outln!(ExitCode::SUCCESS; "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, isolated, at(0.0), at(0.5), at(1.0));
         }
@@ -295,7 +347,11 @@ fn ranges(ids: &[usize]) -> String {
         while j + 1 < ids.len() && ids[j + 1] == ids[j] + 1 {
             j += 1;
         }
-        runs.push(if j > i { format!("{}-{}", ids[i], ids[j]) } else { ids[i].to_string() });
+        runs.push(if j > i {
+            format!("{}-{}", ids[i], ids[j])
+        } else {
+            ids[i].to_string()
+        });
         i = j + 1;
     }
     format!("[{}]", runs.join(", "))
@@ -314,7 +370,13 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
     let mut latency = Vec::with_capacity(tasks.len());
     let mut lazy = 0u64;
     for task in &tasks {
-        let request = PlanRequest { object: c.object.clone(), supports: set, k: c.k, start: task.start, goal: task.goal };
+        let request = PlanRequest {
+            object: c.object.clone(),
+            supports: set,
+            k: c.k,
+            start: task.start,
+            goal: task.goal,
+        };
         let t = Instant::now();
         let plan = planner.plan(&request)?;
         latency.push(t.elapsed().as_secs_f64() * 1e6);
@@ -326,12 +388,19 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
             }
             _ => {
                 let code = serde_json::to_value(plan.reason_code).unwrap_or_default();
-                *reasons.entry(code.as_str().unwrap_or("unknown").to_string()).or_insert(0) += 1;
+                *reasons
+                    .entry(code.as_str().unwrap_or("unknown").to_string())
+                    .or_insert(0) += 1;
             }
         }
     }
     latency.sort_by(f64::total_cmp);
-    let q = |f: f64| latency.get(((latency.len() as f64 - 1.0) * f).round() as usize).copied().unwrap_or(0.0);
+    let q = |f: f64| {
+        latency
+            .get(((latency.len() as f64 - 1.0) * f).round() as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
     let summary = serde_json::json!({
         "object": c.object,
         "supports": set.name(),

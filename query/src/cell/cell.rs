@@ -1,7 +1,7 @@
 //! The cell: table, task grid, and the support station with its pin and fixed gripper.
 
-use super::{read_toml, Checker, ConfigError, GripperModel, RobotModel};
 use super::obstacles::{self, BoxObstacle};
+use super::{read_toml, Checker, ConfigError, GripperModel, RobotModel};
 use crate::math::{pose_xyz_yaw, Pose};
 use crate::shapes::Obb;
 use serde::Deserialize;
@@ -100,7 +100,8 @@ impl Station {
     /// pose goes through this function.
     pub fn station_t_fixed_tcp(&self) -> Pose {
         let f = &self.fixed_gripper;
-        let tilt = nalgebra::UnitQuaternion::from_axis_angle(&crate::math::Vector3::y_axis(), f.tilt);
+        let tilt =
+            nalgebra::UnitQuaternion::from_axis_angle(&crate::math::Vector3::y_axis(), f.tilt);
         let mut pose = pose_xyz_yaw(0.0, 0.0, f.tcp_height, f.yaw);
         pose.rotation *= tilt;
         pose
@@ -181,12 +182,19 @@ impl Cell {
         let mut all = Sha256::new();
         let mut each = Vec::new();
         for f in self.source_files() {
-            let bytes = std::fs::read(f).map_err(|source| ConfigError::Io { path: f.to_path_buf(), source })?;
+            let bytes = std::fs::read(f).map_err(|source| ConfigError::Io {
+                path: f.to_path_buf(),
+                source,
+            })?;
             all.update(&bytes);
             each.push(hex(&Sha256::digest(&bytes)));
         }
         all.update(self.canonical().as_bytes());
-        Ok(CellDigests { cell: hex(&all.finalize()), robot: each.remove(1), gripper: each.remove(1) })
+        Ok(CellDigests {
+            cell: hex(&all.finalize()),
+            robot: each.remove(1),
+            gripper: each.remove(1),
+        })
     }
 
     /// Every value of the cell in memory (not the paths) as one deterministic text: the `Debug`
@@ -264,21 +272,71 @@ fn check_values(path: &Path, v: &Values<'_>) -> Result<(), ConfigError> {
             "must be an increasing finite range",
         );
     }
-    k.require(v.grid.nx > 0 && v.grid.nx <= 1000, "cell.grid.nx", v.grid.nx, "must be in 1..=1000");
-    k.require(v.grid.ny > 0 && v.grid.ny <= 1000, "cell.grid.ny", v.grid.ny, "must be in 1..=1000");
+    k.require(
+        v.grid.nx > 0 && v.grid.nx <= 1000,
+        "cell.grid.nx",
+        v.grid.nx,
+        "must be in 1..=1000",
+    );
+    k.require(
+        v.grid.ny > 0 && v.grid.ny <= 1000,
+        "cell.grid.ny",
+        v.grid.ny,
+        "must be in 1..=1000",
+    );
     k.range("cell.grid.square", v.grid.square, 0.001, 1.0);
     k.range("cell.grid.origin[0]", v.grid.origin[0], -10.0, 10.0);
     k.range("cell.grid.origin[1]", v.grid.origin[1], -10.0, 10.0);
-    k.range("cell.station.position[0]", v.station.position[0], -10.0, 10.0);
-    k.range("cell.station.position[1]", v.station.position[1], -10.0, 10.0);
-    k.range("cell.station.table_friction", v.station.table_friction, 0.0, 2.0);
+    k.range(
+        "cell.station.position[0]",
+        v.station.position[0],
+        -10.0,
+        10.0,
+    );
+    k.range(
+        "cell.station.position[1]",
+        v.station.position[1],
+        -10.0,
+        10.0,
+    );
+    k.range(
+        "cell.station.table_friction",
+        v.station.table_friction,
+        0.0,
+        2.0,
+    );
     k.range("cell.station.pin.radius", v.station.pin.radius, 0.001, 0.1);
     k.range("cell.station.pin.height", v.station.pin.height, 0.005, 1.0);
-    k.range("cell.station.pin.friction", v.station.pin.friction, 0.0, 2.0);
-    k.range("cell.station.fixed_gripper.tcp_height", v.station.fixed_gripper.tcp_height, 0.05, 2.0);
-    k.range("cell.station.fixed_gripper.yaw", v.station.fixed_gripper.yaw, -7.0, 7.0);
-    k.range("cell.station.fixed_gripper.tilt", v.station.fixed_gripper.tilt, 0.0, std::f64::consts::FRAC_PI_2);
-    k.range("cell.station.fixed_gripper.mount_side", v.station.fixed_gripper.mount_side, 0.005, 1.0);
+    k.range(
+        "cell.station.pin.friction",
+        v.station.pin.friction,
+        0.0,
+        2.0,
+    );
+    k.range(
+        "cell.station.fixed_gripper.tcp_height",
+        v.station.fixed_gripper.tcp_height,
+        0.05,
+        2.0,
+    );
+    k.range(
+        "cell.station.fixed_gripper.yaw",
+        v.station.fixed_gripper.yaw,
+        -7.0,
+        7.0,
+    );
+    k.range(
+        "cell.station.fixed_gripper.tilt",
+        v.station.fixed_gripper.tilt,
+        0.0,
+        std::f64::consts::FRAC_PI_2,
+    );
+    k.range(
+        "cell.station.fixed_gripper.mount_side",
+        v.station.fixed_gripper.mount_side,
+        0.005,
+        1.0,
+    );
     obstacles::check_values(&mut k, v.obstacles);
     let g = &v.grid;
     let (gx0, gx1) = (g.origin[0], g.origin[0] + g.nx as f64 * g.square);
@@ -301,7 +359,10 @@ fn check_values(path: &Path, v: &Values<'_>) -> Result<(), ConfigError> {
         gx0 < t.x[1] && gx1 > t.x[0] && gy0 < t.y[1] && gy1 > t.y[0],
         "cell.grid",
         format!("x {gx0}..{gx1}, y {gy0}..{gy1}"),
-        &format!("lies entirely off the table (x in {:?}, y in {:?})", t.x, t.y),
+        &format!(
+            "lies entirely off the table (x in {:?}, y in {:?})",
+            t.x, t.y
+        ),
     );
     k.finish()
 }
@@ -338,8 +399,10 @@ impl Cell {
                 other => other,
             }
         }
-        let robot = RobotModel::from_file(&robot_path).map_err(|e| named(path, "cell.robot", &robot_path, e))?;
-        let gripper = GripperModel::from_file(&gripper_path).map_err(|e| named(path, "cell.gripper", &gripper_path, e))?;
+        let robot = RobotModel::from_file(&robot_path)
+            .map_err(|e| named(path, "cell.robot", &robot_path, e))?;
+        let gripper = GripperModel::from_file(&gripper_path)
+            .map_err(|e| named(path, "cell.gripper", &gripper_path, e))?;
         let cell = Cell {
             path: path.to_path_buf(),
             robot_path,
@@ -393,13 +456,20 @@ impl Cell {
         );
         let lowest = {
             let tcp = self.station.world_t_fixed_tcp();
-            self.gripper.boxes(self.gripper.stroke_max).iter().map(|b| b.transformed(&tcp).min_z()).fold(f64::INFINITY, f64::min)
+            self.gripper
+                .boxes(self.gripper.stroke_max)
+                .iter()
+                .map(|b| b.transformed(&tcp).min_z())
+                .fold(f64::INFINITY, f64::min)
         };
         k.require(
             flange_z <= 0.0 || lowest > 0.0,
             "cell.station.fixed_gripper.tcp_height",
             f.tcp_height,
-            &format!("puts the fixed gripper (tilt {} rad) {:.4} m into the table: raise it", f.tilt, -lowest),
+            &format!(
+                "puts the fixed gripper (tilt {} rad) {:.4} m into the table: raise it",
+                f.tilt, -lowest
+            ),
         );
         k.finish()?;
         obstacles::check_place(self, path)?;
@@ -443,7 +513,8 @@ impl Cell {
         use crate::math::Vector3;
         let arm = crate::kinematics::Arm::from_model(&self.robot)?;
         let tcp_t_flange = self.gripper.flange_t_tcp().inverse();
-        let down = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let down =
+            nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
         let reaches = |x: f64, y: f64, z: f64| {
             (0..REACH_YAWS).any(|i| {
                 let yaw = i as f64 * std::f64::consts::TAU / REACH_YAWS as f64;
@@ -452,7 +523,12 @@ impl Cell {
                 !arm.ik(&(world_t_tcp * tcp_t_flange)).is_empty()
             })
         };
-        let on_table = |x: f64, y: f64| x >= self.table.x[0] && x <= self.table.x[1] && y >= self.table.y[0] && y <= self.table.y[1];
+        let on_table = |x: f64, y: f64| {
+            x >= self.table.x[0]
+                && x <= self.table.x[1]
+                && y >= self.table.y[0]
+                && y <= self.table.y[1]
+        };
         let mut grid_reached = 0;
         for i in 0..self.grid.nx {
             for j in 0..self.grid.ny {
@@ -463,7 +539,11 @@ impl Cell {
             }
         }
         let [sx, sy] = self.station.position;
-        let heights = [0.0, self.station.pin.height, self.station.fixed_gripper.tcp_height];
+        let heights = [
+            0.0,
+            self.station.pin.height,
+            self.station.fixed_gripper.tcp_height,
+        ];
         let mut station_reached = 0;
         for h in heights {
             for i in 0..REACH_YAWS {
@@ -504,7 +584,13 @@ pub struct Reachability {
 
 impl std::fmt::Display for Reachability {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+        let pct = |a: usize, b: usize| {
+            if b == 0 {
+                0.0
+            } else {
+                100.0 * a as f64 / b as f64
+            }
+        };
         write!(
             f,
             "the arm reaches {} of {} grid squares ({:.1} %) and {} of {} station poses ({:.1} %) top-down (IK only)",

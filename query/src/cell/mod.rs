@@ -12,7 +12,10 @@ mod obstacles;
 mod robot;
 pub mod robot_files;
 
-pub use cell::{Cell, CellDigests, FixedGripper, Pin, Reachability, Station, Table, TaskGrid, REACH_HEIGHT, REACH_YAWS};
+pub use cell::{
+    Cell, CellDigests, FixedGripper, Pin, Reachability, Station, Table, TaskGrid, REACH_HEIGHT,
+    REACH_YAWS,
+};
 pub use gripper::{GripperModel, Obb, GRIPPER_PARTS};
 pub use obstacles::{BoxObstacle, RESERVED_NAMES};
 pub use robot::{JointLimits, LinkCapsule, OpwParameters, RobotModel};
@@ -83,7 +86,10 @@ pub(crate) struct Checker<'a> {
 
 impl<'a> Checker<'a> {
     pub fn new(path: &'a Path) -> Self {
-        Checker { path, errors: Vec::new() }
+        Checker {
+            path,
+            errors: Vec::new(),
+        }
     }
 
     /// Checks `min <= value <= max` and that the value is finite.

@@ -40,7 +40,10 @@ impl BoxObstacle {
     pub fn obb(&self) -> Obb {
         let [x, y, z] = self.centre;
         let [hx, hy, hz] = self.half_extents;
-        Obb { pose: pose_xyz_yaw(x, y, z, self.yaw), half: Vector3::new(hx, hy, hz) }
+        Obb {
+            pose: pose_xyz_yaw(x, y, z, self.yaw),
+            half: Vector3::new(hx, hy, hz),
+        }
     }
 
     /// Whether the world point (x, y) lies inside the box's footprint on the table.
@@ -59,8 +62,15 @@ pub(super) fn check_values(k: &mut Checker, obstacles: &[BoxObstacle]) {
         let field = |f: &str| format!("cell.obstacles[{i}].{f}");
         let name_ok = !o.name.is_empty()
             && o.name.len() <= 32
-            && o.name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        k.require(name_ok, &field("name"), format!("{:?}", o.name), "must be 1 to 32 lower-case letters, digits or `_`");
+            && o.name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        k.require(
+            name_ok,
+            &field("name"),
+            format!("{:?}", o.name),
+            "must be 1 to 32 lower-case letters, digits or `_`",
+        );
         k.require(
             !RESERVED_NAMES.contains(&o.name.as_str()),
             &field("name"),
@@ -68,7 +78,12 @@ pub(super) fn check_values(k: &mut Checker, obstacles: &[BoxObstacle]) {
             &format!("is one of the scene's own names {RESERVED_NAMES:?}"),
         );
         if let Some(j) = obstacles[..i].iter().position(|p| p.name == o.name) {
-            k.require(false, &field("name"), format!("{:?}", o.name), &format!("is already the name of cell.obstacles[{j}]"));
+            k.require(
+                false,
+                &field("name"),
+                format!("{:?}", o.name),
+                &format!("is already the name of cell.obstacles[{j}]"),
+            );
         }
         for a in 0..3 {
             k.range(&field(&format!("centre[{a}]")), o.centre[a], -10.0, 10.0);
@@ -83,7 +98,15 @@ pub(super) fn check_values(k: &mut Checker, obstacles: &[BoxObstacle]) {
         k.range(&field("yaw"), o.yaw, -7.0, 7.0);
         let top = o.centre[2] + o.half_extents[2];
         if top.is_finite() {
-            k.require(top > 0.0, &field("centre[2]"), o.centre[2], &format!("obstacle `{}` lies entirely below the table top (z = 0)", o.name));
+            k.require(
+                top > 0.0,
+                &field("centre[2]"),
+                o.centre[2],
+                &format!(
+                    "obstacle `{}` lies entirely below the table top (z = 0)",
+                    o.name
+                ),
+            );
         }
     }
 }
@@ -97,7 +120,13 @@ pub(super) fn check_place(cell: &Cell, path: &Path) -> Result<(), ConfigError> {
     // The links that never move: both ends on the base axis below the shoulder.
     let base_points = |n: &str| n == "base" || n == "shoulder_base";
     let shoulder = Point3::new(0.0, 0.0, cell.robot.opw.c1);
-    let at = |n: &str| if n == "base" { Point3::origin() } else { shoulder };
+    let at = |n: &str| {
+        if n == "base" {
+            Point3::origin()
+        } else {
+            shoulder
+        }
+    };
     let base_links: Vec<_> = cell
         .robot
         .links
@@ -109,15 +138,30 @@ pub(super) fn check_place(cell: &Cell, path: &Path) -> Result<(), ConfigError> {
             // `ChainPoints::capsule` does; a point link is not lengthened.
             let e = if a == b { 0.0 } else { l.extend };
             let (lo, hi) = (a.z.min(b.z) - e, a.z.max(b.z) + e);
-            (l.name.as_str(), Capsule { a: Point3::new(0.0, 0.0, lo), b: Point3::new(0.0, 0.0, hi), radius: l.radius })
+            (
+                l.name.as_str(),
+                Capsule {
+                    a: Point3::new(0.0, 0.0, lo),
+                    b: Point3::new(0.0, 0.0, hi),
+                    radius: l.radius,
+                },
+            )
         })
         .collect();
-    let pin = Shape::Cylinder(VerticalCylinder { centre: st.position, bottom: 0.0, top: st.pin.height, radius: st.pin.radius });
+    let pin = Shape::Cylinder(VerticalCylinder {
+        centre: st.position,
+        bottom: 0.0,
+        top: st.pin.height,
+        radius: st.pin.radius,
+    });
     // The fixed gripper over its whole stroke: its base, and one box around both jaws fully open
     // (which holds every narrower jaw position and the space between the pads).
     let tcp = st.world_t_fixed_tcp();
     let open = g.boxes(g.stroke_max);
-    let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+    let (mut lo, mut hi) = (
+        Vector3::repeat(f64::INFINITY),
+        Vector3::repeat(f64::NEG_INFINITY),
+    );
     for b in &open[1..] {
         for c in b.corners() {
             lo = lo.inf(&c.coords);
@@ -126,28 +170,57 @@ pub(super) fn check_place(cell: &Cell, path: &Path) -> Result<(), ConfigError> {
     }
     let fixed = [
         ("the fixed gripper's base", open[0].transformed(&tcp)),
-        ("the fixed gripper's jaws", Obb::from_min_max(lo, hi).transformed(&tcp)),
-        ("the fixed gripper's mount", st.mount_box(g.tcp_offset).transformed(&st.world_t_station())),
+        (
+            "the fixed gripper's jaws",
+            Obb::from_min_max(lo, hi).transformed(&tcp),
+        ),
+        (
+            "the fixed gripper's mount",
+            st.mount_box(g.tcp_offset)
+                .transformed(&st.world_t_station()),
+        ),
     ];
     for (i, o) in cell.obstacles.iter().enumerate() {
         let b = o.obb();
         let field = format!("cell.obstacles[{i}]");
         let value = format!("{:?}", o.name);
         for (link, cap) in &base_links {
-            k.require(!capsule_obb::intersects(cap, &b, 0.0), &field, &value, &format!("overlaps the robot's base (link `{link}`)"));
+            k.require(
+                !capsule_obb::intersects(cap, &b, 0.0),
+                &field,
+                &value,
+                &format!("overlaps the robot's base (link `{link}`)"),
+            );
         }
         let [sx, sy] = st.position;
-        k.require(!pin.hits_obb(&b, 0.0), &field, &value, &format!("overlaps the pin at the station ({sx}, {sy})"));
+        k.require(
+            !pin.hits_obb(&b, 0.0),
+            &field,
+            &value,
+            &format!("overlaps the pin at the station ({sx}, {sy})"),
+        );
         for (what, f) in &fixed {
-            k.require(!obb_obb::intersects(&b, f, 0.0), &field, &value, &format!("overlaps {what} at the station ({sx}, {sy})"));
+            k.require(
+                !obb_obb::intersects(&b, f, 0.0),
+                &field,
+                &value,
+                &format!("overlaps {what} at the station ({sx}, {sy})"),
+            );
         }
-        let on_task = (0..cell.grid.nx).flat_map(|i| (0..cell.grid.ny).map(move |j| (i, j))).find(|&(i, j)| {
-            let [x, y] = cell.grid.position(i, j);
-            o.footprint_contains(x, y)
-        });
+        let on_task = (0..cell.grid.nx)
+            .flat_map(|i| (0..cell.grid.ny).map(move |j| (i, j)))
+            .find(|&(i, j)| {
+                let [x, y] = cell.grid.position(i, j);
+                o.footprint_contains(x, y)
+            });
         if let Some((i, j)) = on_task {
             let [x, y] = cell.grid.position(i, j);
-            k.require(false, &field, &value, &format!("stands over the task position of square ({i}, {j}) at ({x:.3}, {y:.3})"));
+            k.require(
+                false,
+                &field,
+                &value,
+                &format!("stands over the task position of square ({i}, {j}) at ({x:.3}, {y:.3})"),
+            );
         }
     }
     k.finish()

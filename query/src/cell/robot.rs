@@ -68,7 +68,14 @@ pub struct LinkCapsule {
 }
 
 /// The names a capsule end may use.
-pub const CHAIN_POINTS: [&str; 6] = ["base", "shoulder_base", "shoulder", "elbow", "wrist", "flange"];
+pub const CHAIN_POINTS: [&str; 6] = [
+    "base",
+    "shoulder_base",
+    "shoulder",
+    "elbow",
+    "wrist",
+    "flange",
+];
 
 /// The robot description (`assets/robots/*.toml`), its kinematics given in the file, by a URDF
 /// or by an OPW YAML file (see [`super::robot_files`]).

@@ -6,7 +6,8 @@ use super::Trajectory;
 use std::fmt::Write;
 
 /// The header row.
-pub const CSV_HEADER: &str = "time_s,j1_rad,j2_rad,j3_rad,j4_rad,j5_rad,j6_rad,gripper_width_m,action,motion,pose,step";
+pub const CSV_HEADER: &str =
+    "time_s,j1_rad,j2_rad,j3_rad,j4_rad,j5_rad,j6_rad,gripper_width_m,action,motion,pose,step";
 
 impl Trajectory {
     /// The trajectory as CSV text (see the module documentation of `export`). `step` counts from
@@ -23,7 +24,15 @@ impl Trajectory {
                 let _ = write!(s, ",{q}");
             }
             let step = w.step.map(|i| (i + 1).to_string()).unwrap_or_default();
-            let _ = writeln!(s, ",{},{},{},{},{}", w.gripper_width, w.segment.name(), w.segment.motion().name(), w.pose.name(), step);
+            let _ = writeln!(
+                s,
+                ",{},{},{},{},{}",
+                w.gripper_width,
+                w.segment.name(),
+                w.segment.motion().name(),
+                w.pose.name(),
+                step
+            );
         }
         s
     }
@@ -32,7 +41,11 @@ impl Trajectory {
     /// transit warning.
     pub fn header_lines(&self) -> Vec<String> {
         let st = &self.settings;
-        let speeds: Vec<String> = st.axis_speed.iter().map(|v| format!("{:.0}", v.to_degrees())).collect();
+        let speeds: Vec<String> = st
+            .axis_speed
+            .iter()
+            .map(|v| format!("{:.0}", v.to_degrees()))
+            .collect();
         vec![
             format!(
                 "regrasp trajectory: object {}, supports {}, k {}, regrasps {}; robot {}, gripper {}",

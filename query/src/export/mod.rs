@@ -41,7 +41,7 @@ mod write;
 
 pub use rapid::rapid;
 pub use settings::MotionSettings;
-pub use write::{export_text, write_files, write_atomic, Format};
+pub use write::{export_text, write_atomic, write_files, Format};
 
 use crate::cell::Cell;
 use crate::kinematics::{Arm, KinematicsError};
@@ -323,39 +323,62 @@ fn action_name(a: Action) -> &'static str {
 /// joint limits, every jaw width within the stroke, and the grasp joints at the step's TCP pose.
 pub fn check_plan(plan: &Plan, cell: &Cell, arm: &Arm) -> Result<(), ExportError> {
     if !plan.found {
-        return Err(ExportError::NotFound { reason: plan.reason.clone().unwrap_or_else(|| "no reason given".into()) });
+        return Err(ExportError::NotFound {
+            reason: plan
+                .reason
+                .clone()
+                .unwrap_or_else(|| "no reason given".into()),
+        });
     }
     if plan.steps.is_empty() {
         return Err(ExportError::NoSteps);
     }
     let limits = &cell.robot.limits;
-    let out_of_limits = |step: usize, s: Option<&Step>, pose: ArmPose, q: &[f64; 6]| -> Result<(), ExportError> {
-        match (0..6).find(|&i| !(q[i] >= limits.min[i] - 1e-9 && q[i] <= limits.max[i] + 1e-9)) {
-            None => Ok(()),
-            Some(i) => Err(ExportError::OutOfLimits {
-                step,
-                action: s.map_or("start", |s| action_name(s.action)),
-                support: s.map_or_else(|| "home".to_string(), |s| s.support.clone()),
-                pose: pose.name(),
-                joint: i + 1,
-                value_deg: q[i].to_degrees(),
-                min_deg: limits.min[i].to_degrees(),
-                max_deg: limits.max[i].to_degrees(),
-            }),
-        }
-    };
+    let out_of_limits =
+        |step: usize, s: Option<&Step>, pose: ArmPose, q: &[f64; 6]| -> Result<(), ExportError> {
+            match (0..6).find(|&i| !(q[i] >= limits.min[i] - 1e-9 && q[i] <= limits.max[i] + 1e-9))
+            {
+                None => Ok(()),
+                Some(i) => Err(ExportError::OutOfLimits {
+                    step,
+                    action: s.map_or("start", |s| action_name(s.action)),
+                    support: s.map_or_else(|| "home".to_string(), |s| s.support.clone()),
+                    pose: pose.name(),
+                    joint: i + 1,
+                    value_deg: q[i].to_degrees(),
+                    min_deg: limits.min[i].to_degrees(),
+                    max_deg: limits.max[i].to_degrees(),
+                }),
+            }
+        };
     out_of_limits(0, None, ArmPose::Home, &cell.robot.home)?;
     let flange_t_tcp = cell.gripper.flange_t_tcp();
     let n = plan.steps.len();
     if n % 2 == 1 {
-        return Err(ExportError::BadSequence { step: n + 1, found: "the end of the plan", expected: "place" });
+        return Err(ExportError::BadSequence {
+            step: n + 1,
+            found: "the end of the plan",
+            expected: "place",
+        });
     }
     for (i, s) in plan.steps.iter().enumerate() {
-        let expected = if i % 2 == 0 { Action::Pick } else { Action::Place };
+        let expected = if i % 2 == 0 {
+            Action::Pick
+        } else {
+            Action::Place
+        };
         if s.action != expected {
-            return Err(ExportError::BadSequence { step: i + 1, found: action_name(s.action), expected: action_name(expected) });
+            return Err(ExportError::BadSequence {
+                step: i + 1,
+                found: action_name(s.action),
+                expected: action_name(expected),
+            });
         }
-        for (pose, q) in [(ArmPose::Approach, &s.approach_joints), (ArmPose::Grasp, &s.joints), (ArmPose::Lift, &s.lift_joints)] {
+        for (pose, q) in [
+            (ArmPose::Approach, &s.approach_joints),
+            (ArmPose::Grasp, &s.joints),
+            (ArmPose::Lift, &s.lift_joints),
+        ] {
             out_of_limits(i + 1, Some(s), pose, q)?;
         }
         let g = &cell.gripper;
@@ -404,14 +427,24 @@ pub fn trajectory(plan: &Plan, cell: &Cell) -> Result<Trajectory, ExportError> {
 }
 
 /// [`trajectory`] with the given settings instead of the cell's motion files.
-pub fn trajectory_with(plan: &Plan, cell: &Cell, settings: MotionSettings) -> Result<Trajectory, ExportError> {
+pub fn trajectory_with(
+    plan: &Plan,
+    cell: &Cell,
+    settings: MotionSettings,
+) -> Result<Trajectory, ExportError> {
     let arm = Arm::from_model(&cell.robot)?;
     check_plan(plan, cell, &arm)?;
     let flange_t_tcp = cell.gripper.flange_t_tcp();
     let tcp_at = |q: &[f64; 6]| (arm.fk(q) * flange_t_tcp).translation.vector;
     let mut ms: u64 = 0;
     let mut out: Vec<Waypoint> = Vec::new();
-    let push = |out: &mut Vec<Waypoint>, ms: &mut u64, segment: Segment, pose: ArmPose, q: [f64; 6], width: f64, step: Option<usize>| {
+    let push = |out: &mut Vec<Waypoint>,
+                ms: &mut u64,
+                segment: Segment,
+                pose: ArmPose,
+                q: [f64; 6],
+                width: f64,
+                step: Option<usize>| {
         let duration = match (segment, out.last()) {
             (Segment::Home, _) | (_, None) => 0,
             (_, Some(prev)) => match segment.motion() {
@@ -424,35 +457,138 @@ pub fn trajectory_with(plan: &Plan, cell: &Cell, settings: MotionSettings) -> Re
             },
         };
         *ms += duration;
-        out.push(Waypoint { time: *ms as f64 / 1000.0, joints: q, gripper_width: width, segment, pose, step });
+        out.push(Waypoint {
+            time: *ms as f64 / 1000.0,
+            joints: q,
+            gripper_width: width,
+            segment,
+            pose,
+            step,
+        });
     };
     let g = &cell.gripper;
     let home = cell.robot.home;
-    push(&mut out, &mut ms, Segment::Home, ArmPose::Home, home, g.stroke_max, None);
-    push(&mut out, &mut ms, Segment::Open, ArmPose::Home, home, g.stroke_max, None);
+    push(
+        &mut out,
+        &mut ms,
+        Segment::Home,
+        ArmPose::Home,
+        home,
+        g.stroke_max,
+        None,
+    );
+    push(
+        &mut out,
+        &mut ms,
+        Segment::Open,
+        ArmPose::Home,
+        home,
+        g.stroke_max,
+        None,
+    );
     let mut width = g.stroke_max;
     for (i, s) in plan.steps.iter().enumerate() {
         let open = g.open_width(s.jaw_width);
         let step = Some(i);
         match s.action {
             Action::Pick => {
-                push(&mut out, &mut ms, Segment::Transit, ArmPose::Approach, s.approach_joints, width, step);
-                push(&mut out, &mut ms, Segment::Open, ArmPose::Approach, s.approach_joints, open, step);
-                push(&mut out, &mut ms, Segment::Approach, ArmPose::Grasp, s.joints, open, step);
-                push(&mut out, &mut ms, Segment::Close, ArmPose::Grasp, s.joints, s.jaw_width, step);
-                push(&mut out, &mut ms, Segment::Lift, ArmPose::Lift, s.lift_joints, s.jaw_width, step);
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Transit,
+                    ArmPose::Approach,
+                    s.approach_joints,
+                    width,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Open,
+                    ArmPose::Approach,
+                    s.approach_joints,
+                    open,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Approach,
+                    ArmPose::Grasp,
+                    s.joints,
+                    open,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Close,
+                    ArmPose::Grasp,
+                    s.joints,
+                    s.jaw_width,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Lift,
+                    ArmPose::Lift,
+                    s.lift_joints,
+                    s.jaw_width,
+                    step,
+                );
                 width = s.jaw_width;
             }
             Action::Place => {
-                push(&mut out, &mut ms, Segment::Transit, ArmPose::Lift, s.lift_joints, width, step);
-                push(&mut out, &mut ms, Segment::Lower, ArmPose::Grasp, s.joints, width, step);
-                push(&mut out, &mut ms, Segment::Open, ArmPose::Grasp, s.joints, open, step);
-                push(&mut out, &mut ms, Segment::Retreat, ArmPose::Approach, s.approach_joints, open, step);
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Transit,
+                    ArmPose::Lift,
+                    s.lift_joints,
+                    width,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Lower,
+                    ArmPose::Grasp,
+                    s.joints,
+                    width,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Open,
+                    ArmPose::Grasp,
+                    s.joints,
+                    open,
+                    step,
+                );
+                push(
+                    &mut out,
+                    &mut ms,
+                    Segment::Retreat,
+                    ArmPose::Approach,
+                    s.approach_joints,
+                    open,
+                    step,
+                );
                 width = open;
             }
         }
     }
-    push(&mut out, &mut ms, Segment::Transit, ArmPose::Home, home, width, None);
+    push(
+        &mut out,
+        &mut ms,
+        Segment::Transit,
+        ArmPose::Home,
+        home,
+        width,
+        None,
+    );
     Ok(Trajectory {
         object: plan.object.clone(),
         supports: plan.supports.clone(),

@@ -60,44 +60,137 @@ pub const GRIPPER_PROCS: [&str; 2] = ["GripperOpen", "GripperClose"];
 /// assert_eq!(regrasp_query::export::rapid::default_name("m16-nut"), "Regrasp_m16_nut");
 /// ```
 pub fn default_name(object: &str) -> String {
-    let clean: String = object.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
-    format!("Regrasp_{clean}").chars().take(MAX_IDENTIFIER).collect()
+    let clean: String = object
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("Regrasp_{clean}")
+        .chars()
+        .take(MAX_IDENTIFIER)
+        .collect()
 }
 
 /// RAPID's reserved words (RAPID kernel reference), which no identifier may be.
 pub const RESERVED: &[&str] = &[
-    "ALIAS", "AND", "BACKWARD", "CASE", "CONNECT", "CONST", "DEFAULT", "DIV", "DO", "ELSE", "ELSEIF", "ENDFOR",
-    "ENDFUNC", "ENDIF", "ENDMODULE", "ENDPROC", "ENDRECORD", "ENDTEST", "ENDTRAP", "ENDWHILE", "ERROR", "EXIT",
-    "FALSE", "FOR", "FROM", "FUNC", "GOTO", "IF", "INOUT", "LOCAL", "MOD", "MODULE", "NOSTEPIN", "NOT", "NOVIEW",
-    "OR", "PERS", "PROC", "RAISE", "READONLY", "RECORD", "RETRY", "RETURN", "STEP", "SYSMODULE", "TEST", "THEN",
-    "TO", "TRAP", "TRUE", "TRYNEXT", "UNDO", "VAR", "VIEWONLY", "WHILE", "WITH", "XOR",
+    "ALIAS",
+    "AND",
+    "BACKWARD",
+    "CASE",
+    "CONNECT",
+    "CONST",
+    "DEFAULT",
+    "DIV",
+    "DO",
+    "ELSE",
+    "ELSEIF",
+    "ENDFOR",
+    "ENDFUNC",
+    "ENDIF",
+    "ENDMODULE",
+    "ENDPROC",
+    "ENDRECORD",
+    "ENDTEST",
+    "ENDTRAP",
+    "ENDWHILE",
+    "ERROR",
+    "EXIT",
+    "FALSE",
+    "FOR",
+    "FROM",
+    "FUNC",
+    "GOTO",
+    "IF",
+    "INOUT",
+    "LOCAL",
+    "MOD",
+    "MODULE",
+    "NOSTEPIN",
+    "NOT",
+    "NOVIEW",
+    "OR",
+    "PERS",
+    "PROC",
+    "RAISE",
+    "READONLY",
+    "RECORD",
+    "RETRY",
+    "RETURN",
+    "STEP",
+    "SYSMODULE",
+    "TEST",
+    "THEN",
+    "TO",
+    "TRAP",
+    "TRUE",
+    "TRYNEXT",
+    "UNDO",
+    "VAR",
+    "VIEWONLY",
+    "WHILE",
+    "WITH",
+    "XOR",
 ];
 
 /// Names RAPID predefines or the module uses, which the module's name must not take.
-const TAKEN: [&str; 10] = ["main", TOOL, SPEED_TRANSIT, SPEED_LINEAR, ZONE, "GripperOpen", "GripperClose", "tool0", "wobj0", "fine"];
+const TAKEN: [&str; 10] = [
+    "main",
+    TOOL,
+    SPEED_TRANSIT,
+    SPEED_LINEAR,
+    ZONE,
+    "GripperOpen",
+    "GripperClose",
+    "tool0",
+    "wobj0",
+    "fine",
+];
 
 /// Checks that `name` is a RAPID identifier the module may be called.
 pub fn check_name(name: &str) -> Result<(), ExportError> {
-    let bad = |reason: String| Err(ExportError::BadName { name: name.to_string(), reason });
+    let bad = |reason: String| {
+        Err(ExportError::BadName {
+            name: name.to_string(),
+            reason,
+        })
+    };
     if name.is_empty() {
         return bad("is empty".into());
     }
     if name.len() > MAX_IDENTIFIER {
-        return bad(format!("has {} characters; a RAPID identifier has at most {MAX_IDENTIFIER}", name.chars().count()));
+        return bad(format!(
+            "has {} characters; a RAPID identifier has at most {MAX_IDENTIFIER}",
+            name.chars().count()
+        ));
     }
     if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
         return bad("must start with a letter (A-Z, a-z)".into());
     }
-    if let Some(c) = name.chars().find(|c| !(c.is_ascii_alphanumeric() || *c == '_')) {
-        return bad(format!("contains {c:?}; only letters, digits and _ are allowed"));
+    if let Some(c) = name
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || *c == '_'))
+    {
+        return bad(format!(
+            "contains {c:?}; only letters, digits and _ are allowed"
+        ));
     }
     if RESERVED.iter().any(|r| r.eq_ignore_ascii_case(name)) {
         return bad("is a RAPID reserved word".into());
     }
     if let Some(t) = TAKEN.iter().find(|t| t.eq_ignore_ascii_case(name)) {
-        return bad(format!("is `{t}`, a name the module uses or RAPID predefines"));
+        return bad(format!(
+            "is `{t}`, a name the module uses or RAPID predefines"
+        ));
     }
-    if name.len() >= 4 && (name.starts_with(['j', 'J', 'p', 'P'])) && name[1..4].chars().all(|c| c.is_ascii_digit()) {
+    if name.len() >= 4
+        && (name.starts_with(['j', 'J', 'p', 'P']))
+        && name[1..4].chars().all(|c| c.is_ascii_digit())
+    {
         return bad("looks like a target name of the module (j000_..., p000_...)".into());
     }
     Ok(())
@@ -110,19 +203,31 @@ pub fn quadrant(q: f64) -> i32 {
 
 /// The configuration data `[cf1, cf4, cf6, cfx]` of a configuration.
 pub fn confdata(arm: &Arm, q: &[f64; 6]) -> [i32; 4] {
-    [quadrant(q[0]), quadrant(q[3]), quadrant(q[5]), arm.branch_of(q).index() as i32]
+    [
+        quadrant(q[0]),
+        quadrant(q[3]),
+        quadrant(q[5]),
+        arm.branch_of(q).index() as i32,
+    ]
 }
 
 /// The name of the target of waypoint `i`.
 pub fn target_name(i: usize, w: &Waypoint) -> String {
-    let kind = if w.segment.motion() == Motion::Linear { 'p' } else { 'j' };
+    let kind = if w.segment.motion() == Motion::Linear {
+        'p'
+    } else {
+        'j'
+    };
     format!("{kind}{i:03}_{}", w.pose.name())
 }
 
 fn num(x: f64, decimals: usize) -> String {
     let s = format!("{x:.decimals$}");
     // "-0.000" reads as 0 anyway; write it as 0 so equal values print equally.
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         s.trim_start_matches('-').to_string()
     } else {
         s
@@ -130,7 +235,10 @@ fn num(x: f64, decimals: usize) -> String {
 }
 
 fn list(xs: &[f64], decimals: usize) -> String {
-    xs.iter().map(|&x| num(x, decimals)).collect::<Vec<_>>().join(",")
+    xs.iter()
+        .map(|&x| num(x, decimals))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// Decimals of the printed numbers: joints (deg), positions (mm), quaternions, times (s),
@@ -146,7 +254,12 @@ pub fn rapid(plan: &Plan, cell: &Cell, name: &str) -> Result<String, ExportError
 }
 
 /// The RAPID module of a trajectory made from `plan` in `cell`.
-pub fn rapid_of(t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<String, ExportError> {
+pub fn rapid_of(
+    t: &Trajectory,
+    plan: &Plan,
+    cell: &Cell,
+    name: &str,
+) -> Result<String, ExportError> {
     check_name(name)?;
     let arm = Arm::from_model(&cell.robot)?;
     let (dj, dp, dq, dt, dw) = DECIMALS;
@@ -175,10 +288,18 @@ pub fn rapid_of(t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<
         l(format!("    !{}{line}", if line.is_empty() { "" } else { " " }));
     }
     let v_ori = 30.0;
-    l(format!("    LOCAL CONST speeddata {SPEED_TRANSIT} := [500,{v_ori},5000,1000];"));
+    l(format!(
+        "    LOCAL CONST speeddata {SPEED_TRANSIT} := [500,{v_ori},5000,1000];"
+    ));
     let v_lin = st.linear_speed * 1000.0;
-    l(format!("    LOCAL CONST speeddata {SPEED_LINEAR} := [{},{v_ori},{},1000];", num(v_lin, 1), num(v_lin, 1)));
-    l(format!("    LOCAL CONST zonedata {ZONE} := [TRUE,0,0,0,0,0,0];"));
+    l(format!(
+        "    LOCAL CONST speeddata {SPEED_LINEAR} := [{},{v_ori},{},1000];",
+        num(v_lin, 1),
+        num(v_lin, 1)
+    ));
+    l(format!(
+        "    LOCAL CONST zonedata {ZONE} := [TRUE,0,0,0,0,0,0];"
+    ));
     // tooldata: robhold, tframe (the TCP in the flange frame: along z, same axes), tload (mass,
     // centre of gravity in mm, axes of moment, inertias 0: a point mass).
     let cog = st.gripper_cog.map(|c| c * 1000.0);
@@ -201,7 +322,11 @@ pub fn rapid_of(t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<
             // q and -q are one rotation: print the one whose first clearly non-zero component
             // (in the order w, x, y, z) is positive, so equal orientations print equally.
             let mut q = *tcp.rotation.quaternion();
-            if [q.w, q.i, q.j, q.k].into_iter().find(|c| c.abs() > 1e-9).is_some_and(|c| c < 0.0) {
+            if [q.w, q.i, q.j, q.k]
+                .into_iter()
+                .find(|c| c.abs() > 1e-9)
+                .is_some_and(|c| c < 0.0)
+            {
                 q = -q;
             }
             let cf = confdata(&arm, &w.joints);
@@ -215,7 +340,10 @@ pub fn rapid_of(t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<
                 cf[3]
             ));
         } else {
-            l(format!("    LOCAL CONST jointtarget {n} := [[{}],{ext}];", list(&w.joints.map(f64::to_degrees), dj)));
+            l(format!(
+                "    LOCAL CONST jointtarget {n} := [[{}],{ext}];",
+                list(&w.joints.map(f64::to_degrees), dj)
+            ));
         }
     }
     l(String::new());
@@ -233,7 +361,9 @@ pub fn rapid_of(t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<
                         Action::Pick => "pick",
                         Action::Place => "place",
                     };
-                    let at = st.placement.map_or(String::new(), |p| format!(" (placement {p})"));
+                    let at = st
+                        .placement
+                        .map_or(String::new(), |p| format!(" (placement {p})"));
                     l(format!(
                         "        ! step {} of {}: {what} at {}{at}, grasp {}, jaw width {} mm",
                         k + 1,
@@ -246,16 +376,26 @@ pub fn rapid_of(t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<
                 None => l("        ! back home; transit NOT collision-checked".to_string()),
             }
         }
-        let dur = if i == 0 { 0.0 } else { w.time - t.waypoints[i - 1].time };
+        let dur = if i == 0 {
+            0.0
+        } else {
+            w.time - t.waypoints[i - 1].time
+        };
         let n = target_name(i, w);
         let width = num(w.gripper_width * 1000.0, dw);
         let line = match w.segment {
             Segment::Home => format!("MoveAbsJ {n}\\NoEOffs, {SPEED_TRANSIT}, {ZONE}, {TOOL};"),
-            Segment::Transit => format!("MoveAbsJ {n}\\NoEOffs, {SPEED_TRANSIT}\\T:={}, {ZONE}, {TOOL};", num(dur, dt)),
+            Segment::Transit => format!(
+                "MoveAbsJ {n}\\NoEOffs, {SPEED_TRANSIT}\\T:={}, {ZONE}, {TOOL};",
+                num(dur, dt)
+            ),
             Segment::Open => format!("GripperOpen {width};"),
             Segment::Close => format!("GripperClose {width};"),
             Segment::Approach | Segment::Lift | Segment::Lower | Segment::Retreat => {
-                format!("MoveL {n}, {SPEED_LINEAR}\\T:={}, {ZONE}, {TOOL}\\WObj:=wobj0;", num(dur, dt))
+                format!(
+                    "MoveL {n}, {SPEED_LINEAR}\\T:={}, {ZONE}, {TOOL}\\WObj:=wobj0;",
+                    num(dur, dt)
+                )
             }
         };
         l(format!("        {line}"));

@@ -85,7 +85,10 @@ struct GripperMotion {
 
 /// The optional motion file beside a description file: `dir/name.toml` -> `dir/name.motion.toml`.
 pub fn motion_path(description: &Path) -> PathBuf {
-    let stem = description.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = description
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     description.with_file_name(format!("{stem}.motion.toml"))
 }
 
@@ -93,11 +96,19 @@ fn read<T: serde::de::DeserializeOwned + Default>(path: &Path) -> Result<Option<
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(ExportError::Settings { path: path.to_path_buf(), message: format!("cannot read: {e}") }),
+        Err(e) => {
+            return Err(ExportError::Settings {
+                path: path.to_path_buf(),
+                message: format!("cannot read: {e}"),
+            })
+        }
     };
     toml::from_str(&text)
         .map(Some)
-        .map_err(|e| ExportError::Settings { path: path.to_path_buf(), message: e.to_string().trim_end().replace('\n', " | ") })
+        .map_err(|e| ExportError::Settings {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })
 }
 
 impl MotionSettings {
@@ -127,26 +138,44 @@ impl MotionSettings {
                 message: format!("field `motion.{field}` = {value}: {reason}"),
             };
             if let Some(v) = m.axis_speed_deg_s {
-                if let Some(i) = (0..6).find(|&i| !(v[i].is_finite() && v[i] > 0.0 && v[i] <= 3600.0)) {
-                    return Err(bad(&format!("axis_speed_deg_s[{i}]"), v[i].to_string(), "must be within (0, 3600] deg/s"));
+                if let Some(i) =
+                    (0..6).find(|&i| !(v[i].is_finite() && v[i] > 0.0 && v[i] <= 3600.0))
+                {
+                    return Err(bad(
+                        &format!("axis_speed_deg_s[{i}]"),
+                        v[i].to_string(),
+                        "must be within (0, 3600] deg/s",
+                    ));
                 }
                 s.axis_speed = v.map(f64::to_radians);
             }
             if let Some(v) = m.speed_fraction {
                 if !(v > 0.0 && v <= 1.0) {
-                    return Err(bad("speed_fraction", v.to_string(), "must be within (0, 1]"));
+                    return Err(bad(
+                        "speed_fraction",
+                        v.to_string(),
+                        "must be within (0, 1]",
+                    ));
                 }
                 s.speed_fraction = v;
             }
             if let Some(v) = m.linear_speed {
                 if !(v > 0.0 && v <= 5.0) {
-                    return Err(bad("linear_speed", v.to_string(), "must be within (0, 5] m/s"));
+                    return Err(bad(
+                        "linear_speed",
+                        v.to_string(),
+                        "must be within (0, 5] m/s",
+                    ));
                 }
                 s.linear_speed = v;
             }
             if let Some(v) = m.min_move_s {
                 if !(v >= 0.001 && v <= 60.0) {
-                    return Err(bad("min_move_s", v.to_string(), "must be within [0.001, 60] s"));
+                    return Err(bad(
+                        "min_move_s",
+                        v.to_string(),
+                        "must be within [0.001, 60] s",
+                    ));
                 }
                 s.min_move_s = v;
             }
@@ -160,7 +189,11 @@ impl MotionSettings {
             };
             if let Some(v) = m.actuation_s {
                 if !(v >= 0.001 && v <= 60.0) {
-                    return Err(bad("actuation_s", v.to_string(), "must be within [0.001, 60] s"));
+                    return Err(bad(
+                        "actuation_s",
+                        v.to_string(),
+                        "must be within [0.001, 60] s",
+                    ));
                 }
                 s.gripper_s = v;
             }
@@ -173,7 +206,11 @@ impl MotionSettings {
             }
             if let Some(v) = m.cog {
                 if let Some(i) = (0..3).find(|&i| !(v[i].is_finite() && v[i].abs() <= 1.0)) {
-                    return Err(bad(&format!("cog[{i}]"), v[i].to_string(), "must be within [-1, 1] m"));
+                    return Err(bad(
+                        &format!("cog[{i}]"),
+                        v[i].to_string(),
+                        "must be within [-1, 1] m",
+                    ));
                 }
                 s.gripper_cog = v;
             }
@@ -185,7 +222,9 @@ impl MotionSettings {
     /// The duration of a joint move from `a` to `b`, s: the time the slowest joint needs at
     /// `speed_fraction` of its axis speed, at least `min_move_s`.
     pub fn joint_move_s(&self, a: &[f64; 6], b: &[f64; 6]) -> f64 {
-        let t = (0..6).map(|i| (b[i] - a[i]).abs() / (self.speed_fraction * self.axis_speed[i])).fold(0.0, f64::max);
+        let t = (0..6)
+            .map(|i| (b[i] - a[i]).abs() / (self.speed_fraction * self.axis_speed[i]))
+            .fold(0.0, f64::max);
         t.max(self.min_move_s)
     }
 }

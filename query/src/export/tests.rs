@@ -4,7 +4,10 @@ use super::*;
 use crate::plan::Timing;
 
 fn cell() -> Cell {
-    Cell::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml")).unwrap()
+    Cell::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml"),
+    )
+    .unwrap()
 }
 
 /// A pick at one spot and a place at another, from forward kinematics of hand-picked joints.
@@ -37,7 +40,10 @@ fn plan(cell: &Cell) -> Plan {
         regrasps: Some(0),
         branch_changes: Some(0),
         joint_travel: Some(1.0),
-        steps: vec![step(Action::Pick, [0.2, 0.5, 0.1, 0.3, 0.9, -0.4]), step(Action::Place, [-0.6, 0.4, 0.2, -0.2, 1.0, 2.0])],
+        steps: vec![
+            step(Action::Pick, [0.2, 0.5, 0.1, 0.3, 0.9, -0.4]),
+            step(Action::Place, [-0.6, 0.4, 0.2, -0.2, 1.0, 2.0]),
+        ],
         reason: None,
         reason_code: None,
         timing: Timing::default(),
@@ -55,14 +61,22 @@ fn the_trajectory_follows_the_documented_segments_and_timing() {
     let names: Vec<&str> = t.waypoints.iter().map(|w| w.segment.name()).collect();
     assert_eq!(
         names,
-        ["home", "open", "transit", "open", "approach", "close", "lift", "transit", "lower", "open", "retreat", "transit"]
+        [
+            "home", "open", "transit", "open", "approach", "close", "lift", "transit", "lower",
+            "open", "retreat", "transit"
+        ]
     );
     assert_eq!(t.waypoints[0].time, 0.0);
     // The first transit: home to the pick's approach joints, the slowest joint at a quarter of
     // its speed, rounded up to a millisecond.
     let (a, b) = (&t.waypoints[1], &t.waypoints[2]);
     let expected = millis(s.joint_move_s(&a.joints, &b.joints)) as f64 / 1000.0;
-    assert!((b.time - a.time - expected).abs() < 1e-9, "{} {} {expected}", a.time, b.time);
+    assert!(
+        (b.time - a.time - expected).abs() < 1e-9,
+        "{} {} {expected}",
+        a.time,
+        b.time
+    );
     // Gripper segments take the fixed time; the close narrows to the jaw width.
     assert!((t.waypoints[1].time - s.gripper_s).abs() < 1e-9);
     assert_eq!(t.waypoints[5].gripper_width, 0.03);
@@ -82,15 +96,32 @@ fn bad_plans_are_refused_naming_the_step_and_value() {
     let mut p = plan(&cell);
     p.steps[0].joints[0] += 0.01;
     let e = trajectory(&p, &cell).unwrap_err();
-    assert!(matches!(e, ExportError::CellMismatch { step: 1, .. }), "{e}");
+    assert!(
+        matches!(e, ExportError::CellMismatch { step: 1, .. }),
+        "{e}"
+    );
     let mut p = plan(&cell);
     p.steps.pop();
-    assert!(matches!(trajectory(&p, &cell).unwrap_err(), ExportError::BadSequence { step: 2, .. }));
+    assert!(matches!(
+        trajectory(&p, &cell).unwrap_err(),
+        ExportError::BadSequence { step: 2, .. }
+    ));
     let mut p = plan(&cell);
     p.steps[1].jaw_width = 0.2;
-    assert!(trajectory(&p, &cell).unwrap_err().to_string().contains("jaw width 0.2 m is outside the gripper's stroke"));
-    let p = Plan { found: false, reason: Some("graph disconnected".into()), steps: vec![], ..plan(&cell) };
-    assert_eq!(trajectory(&p, &cell).unwrap_err().to_string(), "the plan was not found (graph disconnected): there is nothing to export");
+    assert!(trajectory(&p, &cell)
+        .unwrap_err()
+        .to_string()
+        .contains("jaw width 0.2 m is outside the gripper's stroke"));
+    let p = Plan {
+        found: false,
+        reason: Some("graph disconnected".into()),
+        steps: vec![],
+        ..plan(&cell)
+    };
+    assert_eq!(
+        trajectory(&p, &cell).unwrap_err().to_string(),
+        "the plan was not found (graph disconnected): there is nothing to export"
+    );
 }
 
 #[test]
@@ -118,7 +149,17 @@ fn names_are_rapid_identifiers() {
 fn quadrants_follow_abb_numbering() {
     use rapid::quadrant;
     let d = f64::to_radians;
-    assert_eq!([quadrant(d(0.0)), quadrant(d(89.9)), quadrant(d(90.0)), quadrant(d(-0.1)), quadrant(d(-90.1)), quadrant(d(400.0))], [0, 0, 1, -1, -2, 4]);
+    assert_eq!(
+        [
+            quadrant(d(0.0)),
+            quadrant(d(89.9)),
+            quadrant(d(90.0)),
+            quadrant(d(-0.1)),
+            quadrant(d(-90.1)),
+            quadrant(d(400.0))
+        ],
+        [0, 0, 1, -1, -2, 4]
+    );
 }
 
 #[test]
@@ -128,16 +169,41 @@ fn motion_files_override_defaults_and_bad_values_are_named() {
     let mut c = cell();
     c.robot_path = dir.join("arm.toml");
     c.gripper_path = dir.join("hand.toml");
-    assert_eq!(MotionSettings::for_cell(&c).unwrap(), MotionSettings::defaults(c.gripper.base_z));
-    std::fs::write(dir.join("arm.motion.toml"), "[motion]\nspeed_fraction = 0.5\n").unwrap();
+    assert_eq!(
+        MotionSettings::for_cell(&c).unwrap(),
+        MotionSettings::defaults(c.gripper.base_z)
+    );
+    std::fs::write(
+        dir.join("arm.motion.toml"),
+        "[motion]\nspeed_fraction = 0.5\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("hand.motion.toml"), "[motion]\nmass = 1.2\n").unwrap();
     let s = MotionSettings::for_cell(&c).unwrap();
-    assert_eq!((s.speed_fraction, s.gripper_mass, s.linear_speed, s.sources.len()), (0.5, 1.2, DEFAULT_LINEAR, 2));
-    std::fs::write(dir.join("arm.motion.toml"), "[motion]\nspeed_fraction = 1.5\n").unwrap();
+    assert_eq!(
+        (
+            s.speed_fraction,
+            s.gripper_mass,
+            s.linear_speed,
+            s.sources.len()
+        ),
+        (0.5, 1.2, DEFAULT_LINEAR, 2)
+    );
+    std::fs::write(
+        dir.join("arm.motion.toml"),
+        "[motion]\nspeed_fraction = 1.5\n",
+    )
+    .unwrap();
     let e = MotionSettings::for_cell(&c).unwrap_err().to_string();
-    assert!(e.contains("arm.motion.toml: field `motion.speed_fraction` = 1.5: must be within (0, 1]"), "{e}");
+    assert!(
+        e.contains("arm.motion.toml: field `motion.speed_fraction` = 1.5: must be within (0, 1]"),
+        "{e}"
+    );
     std::fs::write(dir.join("arm.motion.toml"), "[motion]\nspeed = 1\n").unwrap();
-    assert!(MotionSettings::for_cell(&c).unwrap_err().to_string().contains("unknown field `speed`"));
+    assert!(MotionSettings::for_cell(&c)
+        .unwrap_err()
+        .to_string()
+        .contains("unknown field `speed`"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

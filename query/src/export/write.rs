@@ -42,7 +42,13 @@ impl Format {
     }
 
     /// The text of a trajectory of `plan` in `cell` in this format (`name`: the RAPID module's).
-    pub fn render(self, t: &Trajectory, plan: &Plan, cell: &Cell, name: &str) -> Result<String, ExportError> {
+    pub fn render(
+        self,
+        t: &Trajectory,
+        plan: &Plan,
+        cell: &Cell,
+        name: &str,
+    ) -> Result<String, ExportError> {
         match self {
             Format::Csv => Ok(t.to_csv()),
             Format::Json => Ok(t.to_json()),
@@ -54,7 +60,12 @@ impl Format {
 /// The text of `plan` in `format` for `cell`: its trajectory as CSV or JSON, or the RAPID module
 /// `name` (default: `rapid::default_name` of the object). A bad module name is refused before the
 /// plan is checked. The C ABI and the Python package export through this.
-pub fn export_text(plan: &Plan, cell: &Cell, format: Format, name: Option<&str>) -> Result<String, ExportError> {
+pub fn export_text(
+    plan: &Plan,
+    cell: &Cell,
+    format: Format,
+    name: Option<&str>,
+) -> Result<String, ExportError> {
     let name = name.map_or_else(|| rapid::default_name(&plan.object), str::to_string);
     if format == Format::Rapid {
         rapid::check_name(&name)?;
@@ -67,10 +78,16 @@ pub fn export_text(plan: &Plan, cell: &Cell, format: Format, name: Option<&str>)
 /// disk, then renamed over `path`. On failure the temporary file is removed and `path` is
 /// untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
-    let err = |source| ExportError::Write { path: path.to_path_buf(), source };
-    let name = path
-        .file_name()
-        .ok_or_else(|| err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "no file name")))?;
+    let err = |source| ExportError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let name = path.file_name().ok_or_else(|| {
+        err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "no file name",
+        ))
+    })?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(name);
     tmp_name.push(format!(".{}.tmp", std::process::id()));
@@ -87,13 +104,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
 /// Exports a found plan into folder `dir` (created if missing) as `NAME.csv`, `NAME.json` and
 /// `NAME.mod`, each written atomically; returns the paths. Every text is made before the first
 /// file is written, so a plan that cannot be exported writes nothing.
-pub fn write_files(plan: &Plan, cell: &Cell, dir: &Path, name: &str) -> Result<Vec<PathBuf>, ExportError> {
+pub fn write_files(
+    plan: &Plan,
+    cell: &Cell,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ExportError> {
     rapid::check_name(name)?;
     let t = super::trajectory(plan, cell)?;
     let texts = Format::ALL.map(|f| f.render(&t, plan, cell, name).map(|text| (f, text)));
     let mut done = Vec::new();
     let texts: Vec<(Format, String)> = texts.into_iter().collect::<Result<_, _>>()?;
-    std::fs::create_dir_all(dir).map_err(|source| ExportError::Write { path: dir.to_path_buf(), source })?;
+    std::fs::create_dir_all(dir).map_err(|source| ExportError::Write {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     for (f, text) in texts {
         let path = dir.join(format!("{name}.{}", f.extension()));
         write_atomic(&path, text.as_bytes())?;

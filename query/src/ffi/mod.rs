@@ -45,7 +45,11 @@ struct Registry {
     strings: BTreeSet<usize>,
 }
 
-static REGISTRY: Mutex<Registry> = Mutex::new(Registry { next: 1, planners: BTreeMap::new(), strings: BTreeSet::new() });
+static REGISTRY: Mutex<Registry> = Mutex::new(Registry {
+    next: 1,
+    planners: BTreeMap::new(),
+    strings: BTreeSet::new(),
+});
 
 /// The registry, also after a panic elsewhere poisoned its lock (its data stays consistent: every
 /// change is one insert or remove).
@@ -72,7 +76,10 @@ fn error_json(message: &str) -> String {
 }
 
 fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
-    let what = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned());
+    let what = p
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned());
     format!("internal error (panic): {}", what.unwrap_or_default())
 }
 
@@ -84,7 +91,9 @@ unsafe fn arg<'a>(p: *const c_char, name: &str) -> Result<&'a str, String> {
     if p.is_null() {
         return Err(format!("{name} is NULL"));
     }
-    CStr::from_ptr(p).to_str().map_err(|_| format!("{name} is not UTF-8"))
+    CStr::from_ptr(p)
+        .to_str()
+        .map_err(|_| format!("{name} is not UTF-8"))
 }
 
 /// Opens the database at `db_path` and the cell description at `cell_path`. Returns NULL on
@@ -94,7 +103,11 @@ unsafe fn arg<'a>(p: *const c_char, name: &str) -> Result<&'a str, String> {
 /// # Safety
 /// The paths are NULL or NUL-terminated strings; `error` is NULL or points to writable storage.
 #[no_mangle]
-pub unsafe extern "C" fn regrasp_open(db_path: *const c_char, cell_path: *const c_char, error: *mut *mut c_char) -> *mut RegraspPlanner {
+pub unsafe extern "C" fn regrasp_open(
+    db_path: *const c_char,
+    cell_path: *const c_char,
+    error: *mut *mut c_char,
+) -> *mut RegraspPlanner {
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<usize, String> {
         let db = arg(db_path, "db_path")?;
         let cell = arg(cell_path, "cell_path")?;
@@ -102,7 +115,8 @@ pub unsafe extern "C" fn regrasp_open(db_path: *const c_char, cell_path: *const 
         let mut r = registry();
         let id = r.next;
         r.next += 1;
-        r.planners.insert(id, Arc::new(Mutex::new(RegraspPlanner { planner })));
+        r.planners
+            .insert(id, Arc::new(Mutex::new(RegraspPlanner { planner })));
         Ok(id)
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
@@ -145,7 +159,8 @@ pub unsafe extern "C" fn regrasp_plan(
         let mut p = handle.lock().unwrap_or_else(|e| e.into_inner());
         let object = arg(object, "object")?;
         let sup = arg(supports, "supports")?;
-        let supports = SupportSet::from_name(sup).ok_or_else(|| QueryError::BadSupports(sup.to_string()).to_string())?;
+        let supports = SupportSet::from_name(sup)
+            .ok_or_else(|| QueryError::BadSupports(sup.to_string()).to_string())?;
         let pose = |ptr: *const f64, name: &str| -> Result<TablePose, String> {
             if ptr.is_null() {
                 return Err(format!("{name} is NULL"));
@@ -153,8 +168,17 @@ pub unsafe extern "C" fn regrasp_plan(
             let a: [f64; 4] = std::ptr::read_unaligned(ptr as *const [f64; 4]);
             TablePose::from_array(a).map_err(|e| format!("{name}: {e}"))
         };
-        let request = PlanRequest { object: object.to_string(), supports, k, start: pose(start, "start")?, goal: pose(goal, "goal")? };
-        p.planner.plan(&request).map(|plan| plan.to_json()).map_err(|e| e.to_string())
+        let request = PlanRequest {
+            object: object.to_string(),
+            supports,
+            k,
+            start: pose(start, "start")?,
+            goal: pose(goal, "goal")?,
+        };
+        p.planner
+            .plan(&request)
+            .map(|plan| plan.to_json())
+            .map_err(|e| e.to_string())
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
     c_string(result.unwrap_or_else(|e| error_json(&e)))
@@ -169,12 +193,18 @@ pub unsafe extern "C" fn regrasp_plan(
 /// # Safety
 /// `task_json` is NULL or NUL-terminated. `planner` may be anything, as for `regrasp_plan`.
 #[no_mangle]
-pub unsafe extern "C" fn regrasp_plan_task(planner: *mut RegraspPlanner, task_json: *const c_char) -> *mut c_char {
+pub unsafe extern "C" fn regrasp_plan_task(
+    planner: *mut RegraspPlanner,
+    task_json: *const c_char,
+) -> *mut c_char {
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<String, String> {
         let handle = open_planner(planner)?;
         let mut p = handle.lock().unwrap_or_else(|e| e.into_inner());
         let task = Task::from_json(arg(task_json, "task_json")?).map_err(|e| e.to_string())?;
-        p.planner.plan_task(&task).map(|plan| plan.to_json()).map_err(|e| e.to_string())
+        p.planner
+            .plan_task(&task)
+            .map(|plan| plan.to_json())
+            .map_err(|e| e.to_string())
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
     c_string(result.unwrap_or_else(|e| error_json(&e)))
@@ -199,9 +229,15 @@ pub unsafe extern "C" fn regrasp_export(
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<String, String> {
         let handle = open_planner(planner)?;
         let p = handle.lock().unwrap_or_else(|e| e.into_inner());
-        let plan = export::plan_from_json(arg(plan_json, "plan_json")?).map_err(|e| e.to_string())?;
-        let format = export::Format::from_name(arg(format, "format")?).map_err(|e| e.to_string())?;
-        let name = if name.is_null() { None } else { Some(arg(name, "name")?) };
+        let plan =
+            export::plan_from_json(arg(plan_json, "plan_json")?).map_err(|e| e.to_string())?;
+        let format =
+            export::Format::from_name(arg(format, "format")?).map_err(|e| e.to_string())?;
+        let name = if name.is_null() {
+            None
+        } else {
+            Some(arg(name, "name")?)
+        };
         export::export_text(&plan, p.planner.cell(), format, name).map_err(|e| e.to_string())
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
@@ -213,7 +249,8 @@ fn open_planner(planner: *mut RegraspPlanner) -> Result<Arc<Mutex<RegraspPlanner
     if planner.is_null() {
         return Err("planner is NULL".into());
     }
-    lookup(planner).ok_or_else(|| "planner is not an open planner (closed, or not from regrasp_open)".into())
+    lookup(planner)
+        .ok_or_else(|| "planner is not an open planner (closed, or not from regrasp_open)".into())
 }
 
 /// Frees a string returned by this library. NULL, a string freed before and a pointer the

@@ -1,7 +1,10 @@
 //! The pick checker: IK at the three poses, one branch, collisions, the configuration nearest home.
 
 use super::collision::PartBox;
-use super::{gripper_part_name, home_distance, Collision, Failure, Infeasible, PickError, PickParams, PickPose, PickSolution, Scene};
+use super::{
+    gripper_part_name, home_distance, Collision, Failure, Infeasible, PickError, PickParams,
+    PickPose, PickSolution, Scene,
+};
 use crate::cell::{Cell, GripperModel, GRIPPER_PARTS};
 use crate::kinematics::{closest_to, Arm, ChainPoint, IkFailure, IkSolutions, MAX_SOLUTIONS};
 use crate::math::Pose;
@@ -51,7 +54,10 @@ pub struct Workspace {
 
 impl Default for Workspace {
     fn default() -> Self {
-        Workspace { ik: Default::default(), order: [(0.0, 0); MAX_SOLUTIONS] }
+        Workspace {
+            ik: Default::default(),
+            order: [(0.0, 0); MAX_SOLUTIONS],
+        }
     }
 }
 
@@ -69,7 +75,10 @@ impl PickChecker {
     pub fn with_params(cell: &Cell, params: PickParams) -> Result<PickChecker, PickError> {
         for (name, value) in [
             ("gripper_table_clearance", params.gripper_table_clearance),
-            ("gripper_obstacle_clearance", params.gripper_obstacle_clearance),
+            (
+                "gripper_obstacle_clearance",
+                params.gripper_obstacle_clearance,
+            ),
             ("link_clearance", params.link_clearance),
         ] {
             if !(value.is_finite() && value >= 0.0) {
@@ -78,7 +87,10 @@ impl PickChecker {
         }
         let arm = Arm::from_model(&cell.robot)?;
         let point = |link: &str, name: &str| {
-            ChainPoint::from_name(name).ok_or_else(|| PickError::UnknownPoint { link: link.into(), point: name.into() })
+            ChainPoint::from_name(name).ok_or_else(|| PickError::UnknownPoint {
+                link: link.into(),
+                point: name.into(),
+            })
         };
         let mut links = Vec::with_capacity(cell.robot.links.len());
         for l in &cell.robot.links {
@@ -161,7 +173,11 @@ impl PickChecker {
         if !(jaw_width.is_finite() && jaw_width >= g.stroke_min && jaw_width <= g.stroke_max) {
             return Err(fail(PickPose::Grasp, Failure::JawWidth));
         }
-        let box_finite = part_box.half.iter().chain(part_box.pose.translation.vector.iter()).all(|v| v.is_finite())
+        let box_finite = part_box
+            .half
+            .iter()
+            .chain(part_box.pose.translation.vector.iter())
+            .all(|v| v.is_finite())
             && part_box.pose.rotation.coords.iter().all(|v| v.is_finite());
         if !box_finite {
             return Err(fail(PickPose::Grasp, Failure::NonFinitePose));
@@ -169,15 +185,31 @@ impl PickChecker {
         // The part against the cell's obstacles, at rest (approach, grasp) and carried (lift):
         // independent of the arm, so tested once, before IK.
         let part_rest = part_box.transformed(world_t_object);
-        let part_lift = part_box.transformed(&(Pose::translation(0.0, 0.0, self.lift_height) * world_t_object));
+        let part_lift =
+            part_box.transformed(&(Pose::translation(0.0, 0.0, self.lift_height) * world_t_object));
         for (pose, b) in [(PickPose::Grasp, &part_rest), (PickPose::Lift, &part_lift)] {
-            if let Some(o) = scene.obstacles.iter().find(|o| o.blocks_part && o.shape.hits_obb(b, 0.0)) {
-                return Err(fail(pose, Failure::Collision(Collision { part: self.part_name.clone(), obstacle: o.name.clone() })));
+            if let Some(o) = scene
+                .obstacles
+                .iter()
+                .find(|o| o.blocks_part && o.shape.hits_obb(b, 0.0))
+            {
+                return Err(fail(
+                    pose,
+                    Failure::Collision(Collision {
+                        part: self.part_name.clone(),
+                        obstacle: o.name.clone(),
+                    }),
+                ));
             }
         }
         let tcp = self.tcp_poses(world_t_object, object_t_tcp);
-        for (i, pose) in [(GRASP, PickPose::Grasp), (APPROACH, PickPose::Approach), (LIFT, PickPose::Lift)] {
-            self.arm.ik_into(&(tcp[i] * self.tcp_t_flange), &mut ws.ik[i]);
+        for (i, pose) in [
+            (GRASP, PickPose::Grasp),
+            (APPROACH, PickPose::Approach),
+            (LIFT, PickPose::Lift),
+        ] {
+            self.arm
+                .ik_into(&(tcp[i] * self.tcp_t_flange), &mut ws.ik[i]);
             if ws.ik[i].is_empty() {
                 let failure = match ws.ik[i].failure() {
                     Some(IkFailure::NonFinitePose) => Failure::NonFinitePose,
@@ -209,12 +241,31 @@ impl PickChecker {
                 (_, None) => Err(fail(PickPose::Lift, Failure::NoCommonBranch)),
                 (Some(a), Some(l)) => {
                     let poses = [
-                        (PickPose::Approach, &a.joints, &tcp[APPROACH], &open, PartBox::Resting(&part_rest)),
-                        (PickPose::Grasp, &s.joints, &tcp[GRASP], &closed, PartBox::Resting(&part_rest)),
-                        (PickPose::Lift, &l.joints, &tcp[LIFT], &closed, PartBox::Carried(&part_lift)),
+                        (
+                            PickPose::Approach,
+                            &a.joints,
+                            &tcp[APPROACH],
+                            &open,
+                            PartBox::Resting(&part_rest),
+                        ),
+                        (
+                            PickPose::Grasp,
+                            &s.joints,
+                            &tcp[GRASP],
+                            &closed,
+                            PartBox::Resting(&part_rest),
+                        ),
+                        (
+                            PickPose::Lift,
+                            &l.joints,
+                            &tcp[LIFT],
+                            &closed,
+                            PartBox::Carried(&part_lift),
+                        ),
                     ];
                     let hit = poses.into_iter().find_map(|(pose, q, t, boxes, part)| {
-                        self.collision_at_tcp(scene, q, t, boxes, part).map(|c| fail(pose, Failure::Collision(c)))
+                        self.collision_at_tcp(scene, q, t, boxes, part)
+                            .map(|c| fail(pose, Failure::Collision(c)))
                     });
                     match hit {
                         Some(e) => Err(e),

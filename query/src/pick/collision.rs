@@ -29,10 +29,18 @@ impl Link {
         let d = b - a;
         let len = d.norm();
         if len <= 0.0 || self.extend == 0.0 {
-            return Capsule { a, b, radius: self.radius };
+            return Capsule {
+                a,
+                b,
+                radius: self.radius,
+            };
         }
         let step = d * (self.extend / len);
-        Capsule { a: a - step, b: b + step, radius: self.radius }
+        Capsule {
+            a: a - step,
+            b: b + step,
+            radius: self.radius,
+        }
     }
 }
 
@@ -64,7 +72,13 @@ impl PickChecker {
     ///
     /// Order: link by link (table, obstacles, part), then the gripper's boxes (palm, fingers,
     /// pads; table, obstacles). Gripper against part is not tested (the grasp stage did that).
-    pub fn collision_at(&self, scene: &Scene, q: &[f64; 6], jaw_width: f64, part: PartBox<'_>) -> Option<Collision> {
+    pub fn collision_at(
+        &self,
+        scene: &Scene,
+        q: &[f64; 6],
+        jaw_width: f64,
+        part: PartBox<'_>,
+    ) -> Option<Collision> {
         let tcp = self.arm.fk(q) * self.flange_t_tcp;
         self.collision_at_tcp(scene, q, &tcp, &self.gripper.boxes(jaw_width), part)
     }
@@ -80,7 +94,12 @@ impl PickChecker {
         part: PartBox<'_>,
     ) -> Option<Collision> {
         let p = &self.params;
-        let hit = |part: &Arc<str>, obstacle: &Arc<str>| Some(Collision { part: part.clone(), obstacle: obstacle.clone() });
+        let hit = |part: &Arc<str>, obstacle: &Arc<str>| {
+            Some(Collision {
+                part: part.clone(),
+                obstacle: obstacle.clone(),
+            })
+        };
         let chain = self.chain_at(q, &(world_t_tcp * self.tcp_t_flange));
         for link in &self.links {
             let cap = link.capsule(&chain);
@@ -89,7 +108,9 @@ impl PickChecker {
             }
             let bounds = Aabb::of_capsule(&cap);
             for o in &scene.obstacles {
-                if bounds.overlaps(&o.bounds, p.link_clearance) && o.shape.hits_capsule(&cap, p.link_clearance) {
+                if bounds.overlaps(&o.bounds, p.link_clearance)
+                    && o.shape.hits_capsule(&cap, p.link_clearance)
+                {
                     return hit(&link.name, &o.name);
                 }
             }

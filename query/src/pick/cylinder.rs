@@ -55,7 +55,11 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 fn point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let d = [b[0] - a[0], b[1] - a[1]];
     let len2 = d[0] * d[0] + d[1] * d[1];
-    let t = if len2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (p[0] - a[0] - t * d[0]).hypot(p[1] - a[1] - t * d[1])
 }
 
@@ -66,7 +70,11 @@ fn shadow_distance(pts: &mut [[f64; 2]], p: [f64; 2]) -> f64 {
     let mut k = 0;
     for pass in 0..2 {
         let start = k;
-        let iter: &mut dyn Iterator<Item = &[f64; 2]> = if pass == 0 { &mut pts.iter() } else { &mut pts.iter().rev() };
+        let iter: &mut dyn Iterator<Item = &[f64; 2]> = if pass == 0 {
+            &mut pts.iter()
+        } else {
+            &mut pts.iter().rev()
+        };
         for &q in iter {
             while k >= start + 2 && cross(hull[k - 2], hull[k - 1], q) <= 0.0 {
                 k -= 1;
@@ -80,11 +88,14 @@ fn shadow_distance(pts: &mut [[f64; 2]], p: [f64; 2]) -> f64 {
     if hull.len() == 1 {
         return (p[0] - hull[0][0]).hypot(p[1] - hull[0][1]);
     }
-    let inside = hull.len() >= 3 && (0..hull.len()).all(|i| cross(hull[i], hull[(i + 1) % hull.len()], p) >= 0.0);
+    let inside = hull.len() >= 3
+        && (0..hull.len()).all(|i| cross(hull[i], hull[(i + 1) % hull.len()], p) >= 0.0);
     if inside {
         return 0.0;
     }
-    (0..hull.len()).map(|i| point_segment(p, hull[i], hull[(i + 1) % hull.len()])).fold(f64::INFINITY, f64::min)
+    (0..hull.len())
+        .map(|i| point_segment(p, hull[i], hull[(i + 1) % hull.len()]))
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]
@@ -95,13 +106,29 @@ mod tests {
 
     #[test]
     fn exact_against_dense_sampling() {
-        let cyl = VerticalCylinder { centre: [0.1, -0.2], bottom: 0.0, top: 0.08, radius: 0.01 };
+        let cyl = VerticalCylinder {
+            centre: [0.1, -0.2],
+            bottom: 0.0,
+            top: 0.08,
+            radius: 0.01,
+        };
         let mut rng = Rng(31);
         let (mut hits, mut misses) = (0, 0);
         for _ in 0..1500 {
-            let half = Vector3::new(rng.uniform(0.002, 0.04), rng.uniform(0.002, 0.04), rng.uniform(0.002, 0.04));
-            let centre = Vector3::new(rng.uniform(0.03, 0.17), rng.uniform(-0.27, -0.13), rng.uniform(-0.04, 0.12));
-            let b = Obb { pose: Pose::from_parts(centre.into(), rng.rotation()), half };
+            let half = Vector3::new(
+                rng.uniform(0.002, 0.04),
+                rng.uniform(0.002, 0.04),
+                rng.uniform(0.002, 0.04),
+            );
+            let centre = Vector3::new(
+                rng.uniform(0.03, 0.17),
+                rng.uniform(-0.27, -0.13),
+                rng.uniform(-0.04, 0.12),
+            );
+            let b = Obb {
+                pose: Pose::from_parts(centre.into(), rng.rotation()),
+                half,
+            };
             let said = obb_cylinder(&b, &cyl, 0.0);
             // Grid points of the box: inside the cylinder means contact; the closest one bounds
             // how far the box can be when the test says contact.
@@ -125,7 +152,10 @@ mod tests {
                 assert!(said, "{b:?}: a grid point is inside, the test says free");
             }
             if said {
-                assert!(closest <= 2.0 * step, "{b:?}: contact reported {closest} m away");
+                assert!(
+                    closest <= 2.0 * step,
+                    "{b:?}: contact reported {closest} m away"
+                );
                 hits += 1;
             } else {
                 misses += 1;

@@ -97,13 +97,34 @@ mod tests {
 
     #[test]
     fn reasons_read_as_documented() {
-        let c = |part: &str, obstacle: &str| Failure::Collision(Collision { part: part.into(), obstacle: obstacle.into() });
+        let c = |part: &str, obstacle: &str| {
+            Failure::Collision(Collision {
+                part: part.into(),
+                obstacle: obstacle.into(),
+            })
+        };
         let cases = [
             (PickPose::Grasp, Failure::Unreachable, "grasp: unreachable"),
-            (PickPose::Approach, Failure::JointLimits, "approach: joint limits"),
-            (PickPose::Lift, Failure::NoCommonBranch, "lift: no common branch"),
-            (PickPose::Lift, c("forearm", "table"), "lift: collision forearm-table"),
-            (PickPose::Approach, c("finger+", "pin"), "approach: collision finger+-pin"),
+            (
+                PickPose::Approach,
+                Failure::JointLimits,
+                "approach: joint limits",
+            ),
+            (
+                PickPose::Lift,
+                Failure::NoCommonBranch,
+                "lift: no common branch",
+            ),
+            (
+                PickPose::Lift,
+                c("forearm", "table"),
+                "lift: collision forearm-table",
+            ),
+            (
+                PickPose::Approach,
+                c("finger+", "pin"),
+                "approach: collision finger+-pin",
+            ),
         ];
         for (pose, failure, text) in cases {
             assert_eq!(Infeasible { pose, failure }.to_string(), text);

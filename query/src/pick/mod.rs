@@ -82,7 +82,9 @@ pub const HOME_WEIGHTS: [f64; 6] = [1.0, 1.0, 1.0, 0.5, 0.5, 0.5];
 
 /// The weighted squared joint distance `Σ HOME_WEIGHTS[i] (a[i] - b[i])²`, rad².
 pub fn home_distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    (0..6).map(|i| HOME_WEIGHTS[i] * (a[i] - b[i]).powi(2)).sum()
+    (0..6)
+        .map(|i| HOME_WEIGHTS[i] * (a[i] - b[i]).powi(2))
+        .sum()
 }
 
 /// Clearances of the pick check, m.
@@ -100,7 +102,11 @@ impl Default for PickParams {
     /// 1 mm above the table for the gripper (as the placements stage), contact-free against the
     /// support, 5 mm for the arm links (their capsules are already rounded up).
     fn default() -> Self {
-        PickParams { gripper_table_clearance: 0.001, gripper_obstacle_clearance: 0.0, link_clearance: 0.005 }
+        PickParams {
+            gripper_table_clearance: 0.001,
+            gripper_obstacle_clearance: 0.0,
+            link_clearance: 0.005,
+        }
     }
 }
 

@@ -28,7 +28,11 @@ impl VerticalCylinder {
     /// The capsule around the axis from `bottom` to `top`: it holds the cylinder.
     pub fn hull(&self) -> Capsule {
         let [x, y] = self.centre;
-        Capsule { a: Point3::new(x, y, self.bottom), b: Point3::new(x, y, self.top), radius: self.radius }
+        Capsule {
+            a: Point3::new(x, y, self.bottom),
+            b: Point3::new(x, y, self.top),
+            radius: self.radius,
+        }
     }
 
     /// Whether the z range `[lo, hi]` meets the cylinder's slab grown by `margin`.
@@ -85,7 +89,10 @@ impl Shape {
             Shape::Cylinder(y) => {
                 let r = Vector3::new(y.radius, y.radius, 0.0);
                 let [x, yy] = y.centre;
-                Aabb { min: Vector3::new(x, yy, y.bottom) - r, max: Vector3::new(x, yy, y.top) + r }
+                Aabb {
+                    min: Vector3::new(x, yy, y.bottom) - r,
+                    max: Vector3::new(x, yy, y.top) + r,
+                }
             }
         }
     }
@@ -99,9 +106,17 @@ impl Shape {
                     && finite(&b.half)
                     && b.half.iter().all(|h| *h >= 0.0)
             }
-            Shape::Capsule(c) => finite(&c.a.coords) && finite(&c.b.coords) && c.radius.is_finite() && c.radius >= 0.0,
+            Shape::Capsule(c) => {
+                finite(&c.a.coords)
+                    && finite(&c.b.coords)
+                    && c.radius.is_finite()
+                    && c.radius >= 0.0
+            }
             Shape::Cylinder(y) => {
-                y.centre.iter().chain([&y.bottom, &y.top, &y.radius]).all(|v| v.is_finite())
+                y.centre
+                    .iter()
+                    .chain([&y.bottom, &y.top, &y.radius])
+                    .all(|v| v.is_finite())
                     && y.radius >= 0.0
                     && y.bottom <= y.top
             }
@@ -161,7 +176,10 @@ impl Scene {
     /// arm and the gripper may not go below the table top anywhere (also past its rectangle).
     /// Without the cell's obstacles: see [`Scene::of_cell`].
     pub fn table_only(_cell: &Cell) -> Scene {
-        Scene { table: HalfSpace::table(0.0), obstacles: Vec::new() }
+        Scene {
+            table: HalfSpace::table(0.0),
+            obstacles: Vec::new(),
+        }
     }
 
     /// What stands in the cell whatever the support: the table and the cell's obstacles
@@ -176,7 +194,11 @@ impl Scene {
 
     /// The cell ([`Scene::of_cell`]) and the station geometry of `support`
     /// ([`Scene::add_support`]).
-    pub fn for_station(cell: &Cell, support: Support, fixed_jaw_width: Option<Real>) -> Result<Scene, SceneError> {
+    pub fn for_station(
+        cell: &Cell,
+        support: Support,
+        fixed_jaw_width: Option<Real>,
+    ) -> Result<Scene, SceneError> {
         let mut scene = Scene::of_cell(cell)?;
         scene.add_support(cell, support, fixed_jaw_width)?;
         Ok(scene)
@@ -191,26 +213,44 @@ impl Scene {
     ///
     /// `fixed_jaw_width` is used only by the gripper support, which fails without it or when it
     /// lies outside the stroke.
-    pub fn add_support(&mut self, cell: &Cell, support: Support, fixed_jaw_width: Option<Real>) -> Result<(), SceneError> {
+    pub fn add_support(
+        &mut self,
+        cell: &Cell,
+        support: Support,
+        fixed_jaw_width: Option<Real>,
+    ) -> Result<(), SceneError> {
         let st = &cell.station;
         match support {
             Support::Plane => {}
             Support::Pin => self.add_cylinder(
                 "pin",
-                VerticalCylinder { centre: st.position, bottom: 0.0, top: st.pin.height, radius: st.pin.radius },
+                VerticalCylinder {
+                    centre: st.position,
+                    bottom: 0.0,
+                    top: st.pin.height,
+                    radius: st.pin.radius,
+                },
             )?,
             Support::Gripper => {
                 let w = fixed_jaw_width.ok_or(SceneError::MissingJawWidth)?;
                 let g = &cell.gripper;
                 if !(w.is_finite() && w >= g.stroke_min && w <= g.stroke_max) {
-                    return Err(SceneError::JawWidth { value: w, min: g.stroke_min, max: g.stroke_max });
+                    return Err(SceneError::JawWidth {
+                        value: w,
+                        min: g.stroke_min,
+                        max: g.stroke_max,
+                    });
                 }
                 let tcp = st.world_t_fixed_tcp();
                 for (b, part) in g.boxes(w).iter().zip(GRIPPER_PARTS) {
                     let name = format!("fixed-{}", super::gripper_part_name(part));
                     self.add_obb(&name, b.transformed(&tcp))?;
                 }
-                self.add_obb("mount", st.mount_box(g.tcp_offset).transformed(&st.world_t_station()))?;
+                self.add_obb(
+                    "mount",
+                    st.mount_box(g.tcp_offset)
+                        .transformed(&st.world_t_station()),
+                )?;
             }
         }
         Ok(())
@@ -230,9 +270,16 @@ impl Scene {
 
     fn push(&mut self, name: &str, shape: Shape, blocks_part: bool) -> Result<(), SceneError> {
         if !shape.is_valid() {
-            return Err(SceneError::BadShape { name: name.to_string() });
+            return Err(SceneError::BadShape {
+                name: name.to_string(),
+            });
         }
-        self.obstacles.push(Obstacle { name: Arc::from(name), shape, blocks_part, bounds: shape.bounds() });
+        self.obstacles.push(Obstacle {
+            name: Arc::from(name),
+            shape,
+            blocks_part,
+            bounds: shape.bounds(),
+        });
         Ok(())
     }
 
@@ -247,7 +294,11 @@ impl Scene {
     }
 
     /// Adds a vertical cylinder (see [`Scene::add`]).
-    pub fn add_cylinder(&mut self, name: &str, cylinder: VerticalCylinder) -> Result<(), SceneError> {
+    pub fn add_cylinder(
+        &mut self,
+        name: &str,
+        cylinder: VerticalCylinder,
+    ) -> Result<(), SceneError> {
         self.add(name, Shape::Cylinder(cylinder))
     }
 

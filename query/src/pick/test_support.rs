@@ -10,7 +10,8 @@ use crate::math::{Point3, Pose, Quat, Vector3};
 use crate::shapes::{Capsule, Obb};
 
 pub fn cell() -> Cell {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
     Cell::from_file(&path).unwrap()
 }
 
@@ -44,17 +45,37 @@ impl Rng {
 pub enum RefObstacle {
     Box(Obb),
     /// A pin: axis at (x, y) from z = 0 to `height`, tested as its capsule and its z slab.
-    Pin { x: f64, y: f64, radius: f64, height: f64 },
+    Pin {
+        x: f64,
+        y: f64,
+        radius: f64,
+        height: f64,
+    },
 }
 
 /// The reference scene of a station support, from the cell figures (not from `Scene`).
 pub fn station_obstacles(cell: &Cell, support: &str, jaw: f64) -> Vec<RefObstacle> {
     let st = &cell.station;
     match support {
-        "pin" => vec![RefObstacle::Pin { x: st.position[0], y: st.position[1], radius: st.pin.radius, height: st.pin.height }],
+        "pin" => vec![RefObstacle::Pin {
+            x: st.position[0],
+            y: st.position[1],
+            radius: st.pin.radius,
+            height: st.pin.height,
+        }],
         "gripper" => {
             let (tcp, mount) = ref_fixed_gripper(cell);
-            let mut v: Vec<_> = cell.gripper.boxes(jaw).iter().map(|b| RefObstacle::Box(Obb { pose: tcp * b.pose, half: b.half })).collect();
+            let mut v: Vec<_> = cell
+                .gripper
+                .boxes(jaw)
+                .iter()
+                .map(|b| {
+                    RefObstacle::Box(Obb {
+                        pose: tcp * b.pose,
+                        half: b.half,
+                    })
+                })
+                .collect();
             v.push(RefObstacle::Box(mount));
             v
         }
@@ -76,14 +97,21 @@ pub fn ref_fixed_gripper(cell: &Cell) -> (Pose, Obb) {
     let a = Vector3::new(cy * stl, sy * stl, ctl);
     let m = nalgebra::Matrix3::from_columns(&[c.cross(&a), c, a]);
     let rot = Quat::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m));
-    let tcp = Pose::from_parts(nalgebra::Translation3::new(st.position[0], st.position[1], f.tcp_height), rot);
+    let tcp = Pose::from_parts(
+        nalgebra::Translation3::new(st.position[0], st.position[1], f.tcp_height),
+        rot,
+    );
     let o = cell.gripper.tcp_offset;
     let half = f.mount_side / 2.0;
     let back = (o + half) * stl;
     let top = f.tcp_height - o * ctl + half * stl;
     let mount = Obb {
         pose: Pose::from_parts(
-            nalgebra::Translation3::new(st.position[0] - back * cy, st.position[1] - back * sy, top / 2.0),
+            nalgebra::Translation3::new(
+                st.position[0] - back * cy,
+                st.position[1] - back * sy,
+                top / 2.0,
+            ),
             Quat::from_axis_angle(&Vector3::z_axis(), f.yaw),
         ),
         half: Vector3::new(half, half, top / 2.0),
@@ -112,16 +140,29 @@ pub fn cell_obstacles(cell: &Cell) -> Vec<Obb> {
 
 /// A cell file of `assets/cells`.
 pub fn cell_named(name: &str) -> Cell {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells").join(name);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../assets/cells")
+        .join(name);
     Cell::from_file(&path).unwrap()
 }
 
 fn capsule_hits(c: &Capsule, o: &RefObstacle, m: f64) -> bool {
     match *o {
         RefObstacle::Box(b) => capsule_obb::intersects(c, &b, m),
-        RefObstacle::Pin { x, y, radius, height } => {
-            let axis = Capsule { a: Point3::new(x, y, 0.0), b: Point3::new(x, y, height), radius };
-            c.min_z() <= height + m && c.a.z.max(c.b.z) + c.radius >= -m && capsule_capsule::intersects(c, &axis, m)
+        RefObstacle::Pin {
+            x,
+            y,
+            radius,
+            height,
+        } => {
+            let axis = Capsule {
+                a: Point3::new(x, y, 0.0),
+                b: Point3::new(x, y, height),
+                radius,
+            };
+            c.min_z() <= height + m
+                && c.a.z.max(c.b.z) + c.radius >= -m
+                && capsule_capsule::intersects(c, &axis, m)
         }
     }
 }
@@ -129,7 +170,12 @@ fn capsule_hits(c: &Capsule, o: &RefObstacle, m: f64) -> bool {
 fn box_hits(b: &Obb, o: &RefObstacle, m: f64) -> bool {
     match *o {
         RefObstacle::Box(f) => obb_obb::intersects(b, &f, m),
-        RefObstacle::Pin { x, y, radius, height } => box_pin_distance(b, x, y, -m, height + m) <= radius + m + 1e-9,
+        RefObstacle::Pin {
+            x,
+            y,
+            radius,
+            height,
+        } => box_pin_distance(b, x, y, -m, height + m) <= radius + m + 1e-9,
     }
 }
 
@@ -138,7 +184,11 @@ fn box_hits(b: &Obb, o: &RefObstacle, m: f64) -> bool {
 /// vertices are the corners in the slab and the edges' crossings of its planes.
 pub fn box_pin_distance(b: &Obb, x: f64, y: f64, lo: f64, hi: f64) -> f64 {
     let c = b.corners();
-    let mut pts: Vec<[f64; 2]> = c.iter().filter(|p| p.z >= lo && p.z <= hi).map(|p| [p.x, p.y]).collect();
+    let mut pts: Vec<[f64; 2]> = c
+        .iter()
+        .filter(|p| p.z >= lo && p.z <= hi)
+        .map(|p| [p.x, p.y])
+        .collect();
     for i in 0..8usize {
         for j in i + 1..8 {
             if (i ^ j).count_ones() != 1 {
@@ -161,7 +211,9 @@ pub fn box_pin_distance(b: &Obb, x: f64, y: f64, lo: f64, hi: f64) -> f64 {
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / 3600.0;
             let u = [a.cos(), a.sin()];
-            pts.iter().map(|q| u[0] * (x - q[0]) + u[1] * (y - q[1])).fold(f64::INFINITY, f64::min)
+            pts.iter()
+                .map(|q| u[0] * (x - q[0]) + u[1] * (y - q[1]))
+                .fold(f64::INFINITY, f64::min)
         })
         .fold(f64::NEG_INFINITY, f64::max);
     gap.max(0.0)
@@ -181,7 +233,15 @@ pub fn ref_tcp_poses(cell: &Cell, world_t_object: &Pose, object_t_tcp: &Pose) ->
 
 /// Whether the reference finds a contact at `q`: `part` is the part's world box and whether it is
 /// carried (then the wrist link is not tested against it).
-pub fn ref_collides(cell: &Cell, arm: &Arm, p: &PickParams, obstacles: &[RefObstacle], q: &[f64; 6], jaw: f64, part: Option<(Obb, bool)>) -> bool {
+pub fn ref_collides(
+    cell: &Cell,
+    arm: &Arm,
+    p: &PickParams,
+    obstacles: &[RefObstacle],
+    q: &[f64; 6],
+    jaw: f64,
+    part: Option<(Obb, bool)>,
+) -> bool {
     let chain = arm.chain_points(q);
     for link in &cell.robot.links {
         let cap = chain.capsule(link).unwrap();
@@ -190,12 +250,16 @@ pub fn ref_collides(cell: &Cell, arm: &Arm, p: &PickParams, obstacles: &[RefObst
         if !on_base && cap.min_z() <= p.link_clearance {
             return true;
         }
-        if obstacles.iter().any(|o| capsule_hits(&cap, o, p.link_clearance)) {
+        if obstacles
+            .iter()
+            .any(|o| capsule_hits(&cap, o, p.link_clearance))
+        {
             return true;
         }
         if let Some((b, carried)) = part {
             let rigid = ["wrist", "flange"];
-            let on_flange = rigid.contains(&link.from.as_str()) && rigid.contains(&link.to.as_str());
+            let on_flange =
+                rigid.contains(&link.from.as_str()) && rigid.contains(&link.to.as_str());
             if !(carried && on_flange) && capsule_obb::intersects(&cap, &b, p.link_clearance) {
                 return true;
             }
@@ -203,12 +267,22 @@ pub fn ref_collides(cell: &Cell, arm: &Arm, p: &PickParams, obstacles: &[RefObst
     }
     let tcp = arm.fk(q) * Pose::translation(0.0, 0.0, cell.gripper.tcp_offset);
     for b in cell.gripper.boxes(jaw) {
-        let w = Obb { pose: tcp * b.pose, half: b.half };
-        let lowest = w.corners().iter().map(|c| c.z).fold(f64::INFINITY, f64::min);
+        let w = Obb {
+            pose: tcp * b.pose,
+            half: b.half,
+        };
+        let lowest = w
+            .corners()
+            .iter()
+            .map(|c| c.z)
+            .fold(f64::INFINITY, f64::min);
         if lowest <= p.gripper_table_clearance {
             return true;
         }
-        if obstacles.iter().any(|o| box_hits(&w, o, p.gripper_obstacle_clearance)) {
+        if obstacles
+            .iter()
+            .any(|o| box_hits(&w, o, p.gripper_obstacle_clearance))
+        {
             return true;
         }
     }
@@ -217,11 +291,19 @@ pub fn ref_collides(cell: &Cell, arm: &Arm, p: &PickParams, obstacles: &[RefObst
 
 /// The reference weighted distance to home.
 pub fn ref_home_distance(q: &[f64; 6], home: &[f64; 6]) -> f64 {
-    (0..6).map(|i| HOME_WEIGHTS[i] * (q[i] - home[i]) * (q[i] - home[i])).sum()
+    (0..6)
+        .map(|i| HOME_WEIGHTS[i] * (q[i] - home[i]) * (q[i] - home[i]))
+        .sum()
 }
 
 /// The same-branch solution nearest `q` in plain squared joint distance.
 pub fn nearest_same_branch<'a>(sols: &'a [IkSolution], of: &IkSolution) -> Option<&'a IkSolution> {
-    let d = |s: &IkSolution| (0..6).map(|i| (s.joints[i] - of.joints[i]).powi(2)).sum::<f64>();
-    sols.iter().filter(|s| s.branch == of.branch).min_by(|a, b| d(a).total_cmp(&d(b)))
+    let d = |s: &IkSolution| {
+        (0..6)
+            .map(|i| (s.joints[i] - of.joints[i]).powi(2))
+            .sum::<f64>()
+    };
+    sols.iter()
+        .filter(|s| s.branch == of.branch)
+        .min_by(|a, b| d(a).total_cmp(&d(b)))
 }

@@ -2,11 +2,11 @@
 //! and goal poses and at the station steps of a found path, and its implementation for a cell
 //! (`CellPickCheck`, over `crate::pick`).
 
+use super::QueryError;
 use crate::cell::Cell;
 use crate::ids::GraspId;
 use crate::kinematics::Branch;
 use crate::math::Pose;
-use super::QueryError;
 use crate::pick::{PickChecker, Scene, SceneError, Workspace};
 use crate::shapes::Obb;
 use crate::store::Motion;
@@ -81,8 +81,15 @@ impl CellPickCheck {
     /// The check of a cell with the default clearances.
     pub fn new(cell: &Cell) -> Result<CellPickCheck, QueryError> {
         let checker = PickChecker::new(cell)?;
-        let scenes = (0u8..8).map(|mask| task_scene_of_mask(cell, mask)).collect::<Result<_, _>>()?;
-        Ok(CellPickCheck { cell: cell.clone(), checker, scenes, ws: RefCell::new(Box::default()) })
+        let scenes = (0u8..8)
+            .map(|mask| task_scene_of_mask(cell, mask))
+            .collect::<Result<_, _>>()?;
+        Ok(CellPickCheck {
+            cell: cell.clone(),
+            checker,
+            scenes,
+            ws: RefCell::new(Box::default()),
+        })
     }
 
     /// The underlying checker.
@@ -100,8 +107,12 @@ impl CellPickCheck {
     fn with_scene<T>(&self, scene: PickScene, f: impl FnOnce(&Scene) -> T) -> Result<T, String> {
         match scene {
             PickScene::Task(supports) => Ok(f(self.scene(supports))),
-            PickScene::Station { support, fixed_jaw_width } => {
-                let s = Scene::for_station(&self.cell, support, fixed_jaw_width).map_err(|e| e.to_string())?;
+            PickScene::Station {
+                support,
+                fixed_jaw_width,
+            } => {
+                let s = Scene::for_station(&self.cell, support, fixed_jaw_width)
+                    .map_err(|e| e.to_string())?;
                 Ok(f(&s))
             }
         }
@@ -131,14 +142,27 @@ impl PickCheck for CellPickCheck {
     fn check(&self, q: &PickQuery) -> Result<CheckedPick, String> {
         let mut ws = self.ws.borrow_mut();
         let result = self.with_scene(q.scene, |scene| {
-            self.checker.check(&mut ws, scene, q.world_t_object, q.part_box, q.object_t_tcp, q.jaw_width)
+            self.checker.check(
+                &mut ws,
+                scene,
+                q.world_t_object,
+                q.part_box,
+                q.object_t_tcp,
+                q.jaw_width,
+            )
         })?;
         match result {
             Ok(s) => {
-                let branch = Branch::from_index(s.branch as u8).ok_or_else(|| format!("bad branch {}", s.branch))?;
+                let branch = Branch::from_index(s.branch as u8)
+                    .ok_or_else(|| format!("bad branch {}", s.branch))?;
                 Ok(CheckedPick {
                     world_t_tcp: q.world_t_object * q.object_t_tcp,
-                    motion: Motion { branch, approach: s.approach, grasp: s.grasp, lift: s.lift },
+                    motion: Motion {
+                        branch,
+                        approach: s.approach,
+                        grasp: s.grasp,
+                        lift: s.lift,
+                    },
                 })
             }
             Err(e) => Err(e.to_string()),
@@ -152,18 +176,35 @@ mod tests {
 
     #[test]
     fn every_task_and_station_scene_holds_the_cell_obstacles() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml");
         let cell = Cell::from_file(&path).unwrap();
         let check = CellPickCheck::new(&cell).unwrap();
-        let names = |s: &Scene| s.obstacles().iter().map(|o| o.name.to_string()).collect::<Vec<_>>();
+        let names = |s: &Scene| {
+            s.obstacles()
+                .iter()
+                .map(|o| o.name.to_string())
+                .collect::<Vec<_>>()
+        };
         for set in ["plane", "plane+pin", "plane+gripper", "plane+pin+gripper"] {
             let set = SupportSet::from_name(set).unwrap();
             let n = names(check.scene(set));
             assert_eq!(&n[..2], ["wall", "feeder"], "{n:?}");
             assert_eq!(n.iter().any(|n| n == "pin"), set.contains(Support::Pin));
-            assert_eq!(n.iter().any(|n| n == "mount"), set.contains(Support::Gripper));
+            assert_eq!(
+                n.iter().any(|n| n == "mount"),
+                set.contains(Support::Gripper)
+            );
         }
-        let station = check.with_scene(PickScene::Station { support: Support::Gripper, fixed_jaw_width: Some(0.03) }, names).unwrap();
+        let station = check
+            .with_scene(
+                PickScene::Station {
+                    support: Support::Gripper,
+                    fixed_jaw_width: Some(0.03),
+                },
+                names,
+            )
+            .unwrap();
         assert_eq!(&station[..2], ["wall", "feeder"]);
         assert!(station.iter().any(|n| n == "mount"));
     }

@@ -25,7 +25,11 @@ pub fn branch_change(a: Option<Branch>, b: Option<Branch>) -> u32 {
 
 /// Euclidean distance between two joint vectors, rad.
 pub fn joint_distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[cfg(test)]
@@ -39,6 +43,9 @@ mod tests {
         assert_eq!(branch_change(b(0), b(4)), 1);
         assert_eq!(branch_change(None, b(4)), 0);
         assert_eq!(branch_change(b(1), None), 0);
-        assert_eq!(joint_distance(&[0.0; 6], &[3.0, 0.0, 4.0, 0.0, 0.0, 0.0]), 5.0);
+        assert_eq!(
+            joint_distance(&[0.0; 6], &[3.0, 0.0, 4.0, 0.0, 0.0, 0.0]),
+            5.0
+        );
     }
 }

@@ -35,9 +35,18 @@ pub struct End {
 
 impl End {
     /// An end with every candidate unchecked.
-    pub fn new(placement: Option<PlacementId>, world_t_object: Pose, candidates: Vec<GraspId>) -> End {
+    pub fn new(
+        placement: Option<PlacementId>,
+        world_t_object: Pose,
+        candidates: Vec<GraspId>,
+    ) -> End {
         let status = vec![Status::Unchecked; candidates.len()];
-        End { placement, world_t_object, candidates, status }
+        End {
+            placement,
+            world_t_object,
+            candidates,
+            status,
+        }
     }
 
     /// The end in words: "plane placement 3" or "the free goal pose".

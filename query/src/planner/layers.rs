@@ -25,11 +25,22 @@ pub struct Layers {
 
 /// Layers from `end`, up to `limit` layers, stopping after the first layer with a node that has
 /// a live option whose grasp is marked in `target` (by grasp id).
-pub fn layers(graph: &Graph, end: &End, removed: &Removed, limit: u32, target: Option<&[bool]>) -> Layers {
+pub fn layers(
+    graph: &Graph,
+    end: &End,
+    removed: &Removed,
+    limit: u32,
+    target: Option<&[bool]>,
+) -> Layers {
     let mut dist = vec![FAR; graph.nodes.len()];
     let mut expanded = vec![false; graph.nodes_of_grasp.len()];
     let touches = |v: u32| {
-        target.is_some_and(|t| graph.nodes[v as usize].options.iter().any(|o| t[o.grasp.0 as usize] && !is_removed(removed, v, o.grasp)))
+        target.is_some_and(|t| {
+            graph.nodes[v as usize]
+                .options
+                .iter()
+                .any(|o| t[o.grasp.0 as usize] && !is_removed(removed, v, o.grasp))
+        })
     };
     let mut touched = None;
     let mut frontier = Vec::new();

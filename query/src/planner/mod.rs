@@ -63,7 +63,10 @@ fn micros(since: Instant) -> f64 {
 
 impl Planner<CellPickCheck> {
     /// Opens the database and the cell file, with the cell's real pick check.
-    pub fn open(db_path: &std::path::Path, cell_path: &std::path::Path) -> Result<Self, QueryError> {
+    pub fn open(
+        db_path: &std::path::Path,
+        cell_path: &std::path::Path,
+    ) -> Result<Self, QueryError> {
         Planner::open_cell(db_path, Cell::from_file(cell_path)?)
     }
 
@@ -80,7 +83,9 @@ impl Planner<CellPickCheck> {
                 return Err(QueryError::CellMismatch {
                     db: db_path.to_path_buf(),
                     cell: cell.path.clone(),
-                    recorded_file: db.meta("cell_file")?.unwrap_or_else(|| "cell file not recorded".into()),
+                    recorded_file: db
+                        .meta("cell_file")?
+                        .unwrap_or_else(|| "cell file not recorded".into()),
                     recorded,
                     current,
                 });
@@ -95,7 +100,12 @@ impl<C: PickCheck> Planner<C> {
     /// A planner over an open database for a cell, with a pick checker.
     pub fn new(db: GraphDb, cell: Cell, checker: C) -> Result<Self, QueryError> {
         let arm = Arm::from_model(&cell.robot)?;
-        Ok(Planner { db, cell, arm, checker })
+        Ok(Planner {
+            db,
+            cell,
+            arm,
+            checker,
+        })
     }
 
     /// The database.
@@ -138,8 +148,12 @@ impl<C: PickCheck> Planner<C> {
             return Err(QueryError::BadTolerance(reason));
         }
         // Table poses are checked before the database is read, as the request's numbers are.
-        let goals: Vec<(u32, GoalPose)> =
-            task.goals.iter().enumerate().flat_map(|(i, g)| g.expand().into_iter().map(move |e| (i as u32, e))).collect();
+        let goals: Vec<(u32, GoalPose)> = task
+            .goals
+            .iter()
+            .enumerate()
+            .flat_map(|(i, g)| g.expand().into_iter().map(move |e| (i as u32, e)))
+            .collect();
         if let StartPose::Table(p) = &task.start {
             request::check_pose("start", p, &self.cell.table)?;
         }
@@ -149,12 +163,20 @@ impl<C: PickCheck> Planner<C> {
             }
         }
         let loaded = self.db.graph(&task.object, task.supports, task.k)?;
-        let mut timing = Timing { cached: loaded.cached, load_us: if loaded.cached { 0.0 } else { micros(t0) }, ..Timing::default() };
+        let mut timing = Timing {
+            cached: loaded.cached,
+            load_us: if loaded.cached { 0.0 } else { micros(t0) },
+            ..Timing::default()
+        };
         let (object, graph) = (&*loaded.object, &*loaded.graph);
-        let (mut start, start_end) = resolve::start(&self.cell, object, graph, &task.start, &task.tolerance)?;
+        let (mut start, start_end) =
+            resolve::start(&self.cell, object, graph, &task.start, &task.tolerance)?;
         let ends = goals
             .iter()
-            .map(|(i, g)| resolve::goal(&self.cell, object, graph, task.supports, g, &task.tolerance).map(|(e, r)| (*i, e, r)))
+            .map(|(i, g)| {
+                resolve::goal(&self.cell, object, graph, task.supports, g, &task.tolerance)
+                    .map(|(e, r)| (*i, e, r))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let ctx = Ctx {
             cell: &self.cell,
@@ -201,7 +223,11 @@ impl<C: PickCheck> Planner<C> {
                 plan.branch_changes = Some(found.branch_changes);
                 plan.joint_travel = Some(found.joint_travel);
                 plan.steps = found.steps;
-                plan.goal_choice = Some(GoalChoice { index, candidates, end });
+                plan.goal_choice = Some(GoalChoice {
+                    index,
+                    candidates,
+                    end,
+                });
             }
             None => {
                 let (code, reason) = summarise(failures);
@@ -226,13 +252,22 @@ impl Found {
     /// Whether this plan beats `other` among goals: fewer regrasps, then fewer branch changes,
     /// then less joint travel (`total_cmp`: the travel is a finite sum of joint distances).
     fn beats(&self, other: &Found) -> bool {
-        let order = (self.regrasps, self.branch_changes).cmp(&(other.regrasps, other.branch_changes));
-        order.then(self.joint_travel.total_cmp(&other.joint_travel)).is_lt()
+        let order =
+            (self.regrasps, self.branch_changes).cmp(&(other.regrasps, other.branch_changes));
+        order
+            .then(self.joint_travel.total_cmp(&other.joint_travel))
+            .is_lt()
     }
 }
 
 /// The search and validation loop for one goal (module documentation, steps 3-5).
-fn solve<C: PickCheck>(ctx: &Ctx<C>, start: &mut End, goal: &mut End, removed: &mut Removed, timing: &mut Timing) -> Result<Found, (FailureCode, String)> {
+fn solve<C: PickCheck>(
+    ctx: &Ctx<C>,
+    start: &mut End,
+    goal: &mut End,
+    removed: &mut Removed,
+    timing: &mut Timing,
+) -> Result<Found, (FailureCode, String)> {
     let mut searches = 0u32;
     let result = loop {
         if let Some(failure) = no_candidates(start, goal) {
@@ -264,7 +299,10 @@ fn solve<C: PickCheck>(ctx: &Ctx<C>, start: &mut End, goal: &mut End, removed: &
         if let Some(steps) = steps {
             break Ok(Found {
                 regrasps: path.hops.len() as u32 - 1,
-                branch_changes: steps.windows(2).filter(|w| w[0].branch != w[1].branch).count() as u32,
+                branch_changes: steps
+                    .windows(2)
+                    .filter(|w| w[0].branch != w[1].branch)
+                    .count() as u32,
                 joint_travel: joint_travel(&steps),
                 steps,
             });
@@ -281,10 +319,35 @@ fn summarise(failures: Vec<(FailureCode, String)>) -> (FailureCode, String) {
         return failures.into_iter().next().expect("one failure");
     }
     let count = |c: FailureCode| failures.iter().filter(|(f, _)| *f == c).count();
-    let code = failures.iter().map(|(c, _)| *c).max_by_key(|&c| (count(c), std::cmp::Reverse(failures.iter().position(|(f, _)| *f == c)))).expect("a goal");
-    let listed: Vec<String> = failures.iter().take(5).enumerate().map(|(i, (_, r))| format!("goal pose {i}: {r}")).collect();
-    let more = if failures.len() > 5 { format!("; and {} more", failures.len() - 5) } else { String::new() };
-    (code, format!("no plan to any of the {} goal poses ({}{more})", failures.len(), listed.join("; ")))
+    let code = failures
+        .iter()
+        .map(|(c, _)| *c)
+        .max_by_key(|&c| {
+            (
+                count(c),
+                std::cmp::Reverse(failures.iter().position(|(f, _)| *f == c)),
+            )
+        })
+        .expect("a goal");
+    let listed: Vec<String> = failures
+        .iter()
+        .take(5)
+        .enumerate()
+        .map(|(i, (_, r))| format!("goal pose {i}: {r}"))
+        .collect();
+    let more = if failures.len() > 5 {
+        format!("; and {} more", failures.len() - 5)
+    } else {
+        String::new()
+    };
+    (
+        code,
+        format!(
+            "no plan to any of the {} goal poses ({}{more})",
+            failures.len(),
+            listed.join("; ")
+        ),
+    )
 }
 
 /// After this many searches whose path failed validation, every start and goal candidate is
@@ -300,14 +363,18 @@ fn joint_travel(steps: &[crate::plan::Step]) -> f64 {
             crate::plan::Action::Place => [&s.lift_joints, &s.joints, &s.approach_joints],
         })
         .collect();
-    seq.windows(2).map(|w| cost::joint_distance(w[0], w[1])).sum()
+    seq.windows(2)
+        .map(|w| cost::joint_distance(w[0], w[1]))
+        .sum()
 }
 
 /// The failure when an end has no candidate grasp at all.
 fn no_candidates(start: &End, goal: &End) -> Option<(FailureCode, String)> {
-    let msg = |end: &str, e: &End| match e.placement {
+    let msg = |end: &str, e: &End| {
+        match e.placement {
         Some(p) => format!("no usable grasp at the {end}: plane placement {p} has no grasp in the k set whose gripper clears the table"),
         None => format!("no grasp at the {end}: the k set is empty"),
+    }
     };
     if start.candidates.is_empty() {
         return Some((FailureCode::NoUsableGraspAtStart, msg("start", start)));
@@ -319,11 +386,20 @@ fn no_candidates(start: &End, goal: &End) -> Option<(FailureCode, String)> {
 }
 
 /// Why no path exists: checks candidates until one is feasible at each end.
-fn classify<C: PickCheck>(ctx: &Ctx<C>, start: &mut End, goal: &mut End, timing: &mut Timing) -> (FailureCode, String) {
-    let mut reachable = |end: &mut End| (0..end.candidates.len()).any(|s| ctx.ensure_checked(end, s, timing));
+fn classify<C: PickCheck>(
+    ctx: &Ctx<C>,
+    start: &mut End,
+    goal: &mut End,
+    timing: &mut Timing,
+) -> (FailureCode, String) {
+    let mut reachable =
+        |end: &mut End| (0..end.candidates.len()).any(|s| ctx.ensure_checked(end, s, timing));
     let (s_ok, g_ok) = (reachable(start), reachable(goal));
     let unreachable = |name: &str, e: &End| {
-        let why = e.commonest_reason().map(|(r, n)| format!(" (commonest reason: {r}, {n} of {})", e.candidates.len())).unwrap_or_default();
+        let why = e
+            .commonest_reason()
+            .map(|(r, n)| format!(" (commonest reason: {r}, {n} of {})", e.candidates.len()))
+            .unwrap_or_default();
         format!("{name} unreachable: none of the {} candidate grasps of {} is feasible at the {name} pose{why}", e.candidates.len(), e.describe())
     };
     if !s_ok {

@@ -25,17 +25,29 @@ pub struct TablePose {
 impl TablePose {
     /// Parses "PLACEMENT,X,Y,YAW" (metres, radians), e.g. "3,0.5,0.1,1.57".
     pub fn parse(text: &str) -> Result<TablePose, QueryError> {
-        let bad = |reason: &str| QueryError::BadTablePose { text: text.to_string(), reason: reason.to_string() };
+        let bad = |reason: &str| QueryError::BadTablePose {
+            text: text.to_string(),
+            reason: reason.to_string(),
+        };
         let parts: Vec<&str> = text.split(',').map(str::trim).collect();
         if parts.len() != 4 {
             return Err(bad("expected PLACEMENT,X,Y,YAW"));
         }
-        let placement = parts[0].parse::<u32>().map_err(|_| bad("the placement must be a non-negative integer"))?;
+        let placement = parts[0]
+            .parse::<u32>()
+            .map_err(|_| bad("the placement must be a non-negative integer"))?;
         let mut v = [0.0; 3];
         for (slot, p) in v.iter_mut().zip(&parts[1..]) {
-            *slot = p.parse::<f64>().map_err(|_| bad(&format!("`{p}` is not a number")))?;
+            *slot = p
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("`{p}` is not a number")))?;
         }
-        Ok(TablePose { placement: PlacementId(placement), x: v[0], y: v[1], yaw: v[2] })
+        Ok(TablePose {
+            placement: PlacementId(placement),
+            x: v[0],
+            y: v[1],
+            yaw: v[2],
+        })
     }
 
     /// From `[placement, x, y, yaw]` (the C ABI's form): the placement must be a whole number
@@ -43,9 +55,17 @@ impl TablePose {
     pub fn from_array(a: [f64; 4]) -> Result<TablePose, QueryError> {
         let p = a[0];
         if !(p.is_finite() && p >= 0.0 && p.fract() == 0.0 && p <= u32::MAX as f64) {
-            return Err(QueryError::BadTablePose { text: format!("{a:?}"), reason: format!("placement {p} is not a non-negative whole number") });
+            return Err(QueryError::BadTablePose {
+                text: format!("{a:?}"),
+                reason: format!("placement {p} is not a non-negative whole number"),
+            });
         }
-        Ok(TablePose { placement: PlacementId(p as u32), x: a[1], y: a[2], yaw: a[3] })
+        Ok(TablePose {
+            placement: PlacementId(p as u32),
+            x: a[1],
+            y: a[2],
+            yaw: a[3],
+        })
     }
 
     /// The part in the world, given the placement's `station_T_object`.
@@ -154,7 +174,9 @@ pub enum QueryError {
         current: String,
     },
     /// A support set could not be parsed.
-    #[error("bad support set `{0}`: expected names among plane, pin, gripper joined by ',' or '+'")]
+    #[error(
+        "bad support set `{0}`: expected names among plane, pin, gripper joined by ',' or '+'"
+    )]
     BadSupports(String),
     /// A task could not be read (`crate::task`).
     #[error(transparent)]
@@ -202,11 +224,18 @@ pub enum QueryError {
 }
 
 fn nearest_text(n: &Option<Nearest>) -> String {
-    n.map_or_else(|| "none: the object has no plane placement".to_string(), |n| n.to_string())
+    n.map_or_else(
+        || "none: the object has no plane placement".to_string(),
+        |n| n.to_string(),
+    )
 }
 
 /// Checks a task pose's numbers and that it lies on the table.
-pub(super) fn check_pose(end: &'static str, p: &TablePose, table: &Table) -> Result<(), QueryError> {
+pub(super) fn check_pose(
+    end: &'static str,
+    p: &TablePose,
+    table: &Table,
+) -> Result<(), QueryError> {
     for (field, value) in [("x", p.x), ("y", p.y), ("yaw", p.yaw)] {
         if !value.is_finite() {
             return Err(QueryError::NonFinite { end, field, value });
@@ -214,7 +243,13 @@ pub(super) fn check_pose(end: &'static str, p: &TablePose, table: &Table) -> Res
     }
     let on = p.x >= table.x[0] && p.x <= table.x[1] && p.y >= table.y[0] && p.y <= table.y[1];
     if !on {
-        return Err(QueryError::OffTable { end, x: p.x, y: p.y, table_x: table.x, table_y: table.y });
+        return Err(QueryError::OffTable {
+            end,
+            x: p.x,
+            y: p.y,
+            table_x: table.x,
+            table_y: table.y,
+        });
     }
     Ok(())
 }
@@ -226,19 +261,41 @@ mod tests {
     #[test]
     fn table_poses_parse_and_reject_bad_text() {
         let p = TablePose::parse("3, 0.5,-0.1,1.57").unwrap();
-        assert_eq!(p, TablePose { placement: PlacementId(3), x: 0.5, y: -0.1, yaw: 1.57 });
+        assert_eq!(
+            p,
+            TablePose {
+                placement: PlacementId(3),
+                x: 0.5,
+                y: -0.1,
+                yaw: 1.57
+            }
+        );
         for bad in ["3,0.5,0.1", "-1,0,0,0", "a,0,0,0", "1,0,x,0", "1,0,0,0,0"] {
-            assert!(matches!(TablePose::parse(bad), Err(QueryError::BadTablePose { .. })), "{bad}");
+            assert!(
+                matches!(TablePose::parse(bad), Err(QueryError::BadTablePose { .. })),
+                "{bad}"
+            );
         }
         assert!(TablePose::from_array([1.5, 0.0, 0.0, 0.0]).is_err());
         assert!(TablePose::from_array([f64::NAN, 0.0, 0.0, 0.0]).is_err());
-        assert_eq!(TablePose::from_array([2.0, 0.1, 0.2, 0.3]).unwrap().placement, PlacementId(2));
-        let table = Table { x: [-0.5, 1.2], y: [-1.0, 1.0] };
+        assert_eq!(
+            TablePose::from_array([2.0, 0.1, 0.2, 0.3])
+                .unwrap()
+                .placement,
+            PlacementId(2)
+        );
+        let table = Table {
+            x: [-0.5, 1.2],
+            y: [-1.0, 1.0],
+        };
         assert!(check_pose("start", &p, &table).is_ok());
         let nan = TablePose { yaw: f64::NAN, ..p };
         let e = check_pose("goal", &nan, &table).unwrap_err().to_string();
         assert!(e.contains("goal yaw = NaN"), "{e}");
         let off = TablePose { x: 2.0, ..p };
-        assert!(matches!(check_pose("start", &off, &table), Err(QueryError::OffTable { .. })));
+        assert!(matches!(
+            check_pose("start", &off, &table),
+            Err(QueryError::OffTable { .. })
+        ));
     }
 }

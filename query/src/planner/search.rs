@@ -80,7 +80,10 @@ struct State {
 }
 
 impl State {
-    const EMPTY: State = State { cost: [INF; 8], back: [None; 8] };
+    const EMPTY: State = State {
+        cost: [INF; 8],
+        back: [None; 8],
+    };
 
     fn offer(&mut self, branch: Branch, cost: u32, back: Back) {
         let b = branch.index() as usize;
@@ -123,7 +126,14 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         }
     }
     if let Some((changes, grasp)) = direct {
-        return Some(Path { hops: vec![Hop { from: Vertex::Start, to: Vertex::Goal, grasp }], changes });
+        return Some(Path {
+            hops: vec![Hop {
+                from: Vertex::Start,
+                to: Vertex::Goal,
+                grasp,
+            }],
+            changes,
+        });
     }
     // The fewest regrasps r: the first start layer touching a live goal grasp. The goal's
     // layers are then needed r deep only.
@@ -146,7 +156,12 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
             states.push(State::EMPTY);
         }
     }
-    let options = |v: u32| graph.nodes[v as usize].options.iter().filter(move |o| !is_removed(removed, v, o.grasp));
+    let options = |v: u32| {
+        graph.nodes[v as usize]
+            .options
+            .iter()
+            .filter(move |o| !is_removed(removed, v, o.grasp))
+    };
     // Layer 1: placed from the start.
     for (s, &g) in start.candidates.iter().enumerate() {
         if !start.alive(s) {
@@ -155,7 +170,15 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         for &(v, b) in &graph.nodes_of_grasp[g.0 as usize] {
             if slot[v as usize] != u32::MAX && ds[v as usize] == 1 && !is_removed(removed, v, g) {
                 let c = branch_change(branch_of(start, s), Some(b));
-                states[slot[v as usize] as usize].offer(b, c, Back { from: START, from_branch: 0, grasp: g });
+                states[slot[v as usize] as usize].offer(
+                    b,
+                    c,
+                    Back {
+                        from: START,
+                        from_branch: 0,
+                        grasp: g,
+                    },
+                );
             }
         }
     }
@@ -174,7 +197,9 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         for &u in &layer[h] {
             let ready = states[slot[u as usize] as usize].ready_all();
             for o in options(u) {
-                let Some((c, from_branch)) = ready[o.branch.index() as usize] else { continue };
+                let Some((c, from_branch)) = ready[o.branch.index() as usize] else {
+                    continue;
+                };
                 let picks = &mut best[o.grasp.0 as usize];
                 if picks.iter().all(|e| e.0 == INF) {
                     touched.push(o.grasp.0);
@@ -206,7 +231,10 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
                 let any = cheapest[o.grasp.0 as usize] as usize;
                 let beta = if picks[any].0 == INF {
                     continue;
-                } else if any == same || picks[same].0 <= picks[any].0 || (picks[same].0 == picks[any].0 + 1 && same < any) {
+                } else if any == same
+                    || picks[same].0 <= picks[any].0
+                    || (picks[same].0 == picks[any].0 + 1 && same < any)
+                {
                     same
                 } else {
                     any
@@ -214,7 +242,15 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
                 let (c, u, from_branch) = picks[beta];
                 if c != INF {
                     let change = (beta != same) as u32;
-                    states[slot[v as usize] as usize].offer(o.branch, c + change, Back { from: u, from_branch, grasp: o.grasp });
+                    states[slot[v as usize] as usize].offer(
+                        o.branch,
+                        c + change,
+                        Back {
+                            from: u,
+                            from_branch,
+                            grasp: o.grasp,
+                        },
+                    );
                 }
             }
         }
@@ -236,7 +272,9 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
                 continue;
             }
             let t = t as usize;
-            let Some((c, from_branch)) = ready[o.branch.index() as usize] else { continue };
+            let Some((c, from_branch)) = ready[o.branch.index() as usize] else {
+                continue;
+            };
             let c = c + branch_change(Some(o.branch), branch_of(goal, t));
             if end.is_none_or(|(best, ..)| c < best) {
                 end = Some((c, v, from_branch, o.grasp));
@@ -244,11 +282,23 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
         }
     }
     let (changes, mut v, mut b, g) = end?;
-    let mut hops = vec![Hop { from: Vertex::Station(v), to: Vertex::Goal, grasp: g }];
+    let mut hops = vec![Hop {
+        from: Vertex::Station(v),
+        to: Vertex::Goal,
+        grasp: g,
+    }];
     loop {
         let back = states[slot[v as usize] as usize].back[b as usize]?;
-        let from = if back.from == START { Vertex::Start } else { Vertex::Station(back.from) };
-        hops.push(Hop { from, to: Vertex::Station(v), grasp: back.grasp });
+        let from = if back.from == START {
+            Vertex::Start
+        } else {
+            Vertex::Station(back.from)
+        };
+        hops.push(Hop {
+            from,
+            to: Vertex::Station(v),
+            grasp: back.grasp,
+        });
         if back.from == START {
             break;
         }

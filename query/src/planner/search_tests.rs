@@ -3,17 +3,22 @@
 use super::checker::CheckedPick;
 use super::ends::{End, Status};
 use super::search::{search, Removed, Vertex};
-use crate::rng::SplitMix64;
 use crate::ids::{GraspId, PlacementId};
 use crate::kinematics::Branch;
 use crate::math::Pose;
+use crate::rng::SplitMix64;
 use crate::store::{Graph, Motion, StationNode, StationOption};
 use crate::support::{Support, SupportSet};
 
 fn motion(rng: &mut SplitMix64) -> Motion {
     let q = |rng: &mut SplitMix64| std::array::from_fn(|_| rng.next_f64() * 2.0 - 1.0);
     let branch = Branch::from_index(rng.below(3) as u8).unwrap();
-    Motion { branch, approach: q(rng), grasp: q(rng), lift: q(rng) }
+    Motion {
+        branch,
+        approach: q(rng),
+        grasp: q(rng),
+        lift: q(rng),
+    }
 }
 
 /// A random graph of `n` nodes over `grasps` grasps.
@@ -23,7 +28,10 @@ fn graph(rng: &mut SplitMix64, n: usize, grasps: usize) -> Graph {
         let mut o = Vec::new();
         for g in 0..grasps as u32 {
             if rng.below(3) == 0 {
-                o.push(StationOption { grasp: GraspId(g), branch: motion(rng).branch });
+                o.push(StationOption {
+                    grasp: GraspId(g),
+                    branch: motion(rng).branch,
+                });
             }
         }
         options.push(o);
@@ -51,16 +59,29 @@ fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize) -> Graph {
             nodes_of_grasp[o.grasp.0 as usize].push((v as u32, o.branch));
         }
     }
-    Graph { supports: SupportSet::PAPER[0], k: 0, in_k: vec![true; grasps], nodes, nodes_of_grasp, candidates: Vec::new() }
+    Graph {
+        supports: SupportSet::PAPER[0],
+        k: 0,
+        in_k: vec![true; grasps],
+        nodes,
+        nodes_of_grasp,
+        candidates: Vec::new(),
+    }
 }
 
 fn end(rng: &mut SplitMix64, grasps: usize) -> End {
-    let candidates: Vec<GraspId> = (0..grasps as u32).filter(|_| rng.below(3) == 0).map(GraspId).collect();
+    let candidates: Vec<GraspId> = (0..grasps as u32)
+        .filter(|_| rng.below(3) == 0)
+        .map(GraspId)
+        .collect();
     let mut e = End::new(Some(PlacementId(0)), Pose::identity(), candidates);
     for s in e.status.iter_mut() {
         *s = match rng.below(3) {
             0 => Status::Unchecked,
-            1 => Status::Feasible(CheckedPick { world_t_tcp: Pose::identity(), motion: motion(rng) }),
+            1 => Status::Feasible(CheckedPick {
+                world_t_tcp: Pose::identity(),
+                motion: motion(rng),
+            }),
             _ => Status::Infeasible("no".into()),
         };
     }
@@ -71,8 +92,14 @@ fn end(rng: &mut SplitMix64, grasps: usize) -> End {
 /// along it, with the cost model of `cost` written out directly.
 fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
     // A live end candidate: Some(known branch or None).
-    let at_end = |e: &End, gr: GraspId| e.slot(gr).filter(|&i| e.alive(i)).map(|i| e.motion(i).map(|m| m.branch));
-    let differ = |a: Option<Branch>, b: Option<Branch>| matches!((a, b), (Some(a), Some(b)) if a != b) as u32;
+    let at_end = |e: &End, gr: GraspId| {
+        e.slot(gr)
+            .filter(|&i| e.alive(i))
+            .map(|i| e.motion(i).map(|m| m.branch))
+    };
+    let differ = |a: Option<Branch>, b: Option<Branch>| {
+        matches!((a, b), (Some(a), Some(b)) if a != b) as u32
+    };
     let mut best: Option<(usize, u32)> = None;
     let mut consider = |c: (usize, u32)| {
         if best.is_none_or(|b| c < b) {
@@ -85,7 +112,15 @@ fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
         }
     }
     // State: the path so far, the branch the part was placed with at its last node, the cost.
-    fn dfs(g: &Graph, t: &End, path: &mut Vec<usize>, placed: Branch, cost: u32, out: &mut dyn FnMut(usize, u32), at_end: &dyn Fn(&End, GraspId) -> Option<Option<Branch>>) {
+    fn dfs(
+        g: &Graph,
+        t: &End,
+        path: &mut Vec<usize>,
+        placed: Branch,
+        cost: u32,
+        out: &mut dyn FnMut(usize, u32),
+        at_end: &dyn Fn(&End, GraspId) -> Option<Option<Branch>>,
+    ) {
         let u = *path.last().unwrap();
         let differ = |a: Branch, b: Branch| (a != b) as u32;
         for o in &g.nodes[u].options {
@@ -111,7 +146,15 @@ fn brute(g: &Graph, s: &End, t: &End) -> Option<(usize, u32)> {
         for o in &g.nodes[v].options {
             if let Some(sb) = at_end(s, o.grasp) {
                 let c0 = sb.map_or(0, |b| (b != o.branch) as u32);
-                dfs(g, t, &mut vec![v], o.branch, c0, &mut |h, c| consider((h, c)), &at_end);
+                dfs(
+                    g,
+                    t,
+                    &mut vec![v],
+                    o.branch,
+                    c0,
+                    &mut |h, c| consider((h, c)),
+                    &at_end,
+                );
             }
         }
     }
@@ -124,7 +167,11 @@ fn recount(g: &Graph, s: &End, t: &End, p: &super::search::Path) -> u32 {
         match v {
             Vertex::Start => s.slot(gr).and_then(|i| s.motion(i)).map(|m| m.branch),
             Vertex::Goal => t.slot(gr).and_then(|i| t.motion(i)).map(|m| m.branch),
-            Vertex::Station(n) => g.nodes[n as usize].options.iter().find(|o| o.grasp == gr).map(|o| o.branch),
+            Vertex::Station(n) => g.nodes[n as usize]
+                .options
+                .iter()
+                .find(|o| o.grasp == gr)
+                .map(|o| o.branch),
         }
     };
     let mut seq = Vec::new();
@@ -132,7 +179,9 @@ fn recount(g: &Graph, s: &End, t: &End, p: &super::search::Path) -> u32 {
         seq.push(branch(h.from, h.grasp));
         seq.push(branch(h.to, h.grasp));
     }
-    seq.windows(2).map(|w| super::cost::branch_change(w[0], w[1])).sum()
+    seq.windows(2)
+        .map(|w| super::cost::branch_change(w[0], w[1]))
+        .sum()
 }
 
 #[test]
@@ -150,8 +199,15 @@ fn search_matches_exhaustive_enumeration() {
             (Some(p), Some((hops, changes))) => {
                 found += 1;
                 assert_eq!((p.hops.len(), p.changes), (hops, changes), "case {case}");
-                assert_eq!(recount(&g, &s, &t, p), p.changes, "case {case}: the path's own count");
-                assert_eq!((p.hops[0].from, p.hops.last().unwrap().to), (Vertex::Start, Vertex::Goal));
+                assert_eq!(
+                    recount(&g, &s, &t, p),
+                    p.changes,
+                    "case {case}: the path's own count"
+                );
+                assert_eq!(
+                    (p.hops[0].from, p.hops.last().unwrap().to),
+                    (Vertex::Start, Vertex::Goal)
+                );
                 for w in p.hops.windows(2) {
                     assert_eq!(w[0].to, w[1].from);
                 }
@@ -166,20 +222,39 @@ fn search_matches_exhaustive_enumeration() {
 fn removed_options_reroute_or_cut_the_path() {
     // Start -g0- n0 -g1- n1 -g2- goal, and a detour n0 -g3- n2 -g4- n1.
     let o = |gs: &[u32]| -> Vec<StationOption> {
-        gs.iter().map(|&g| StationOption { grasp: GraspId(g), branch: motion(&mut SplitMix64(g as u64)).branch }).collect()
+        gs.iter()
+            .map(|&g| StationOption {
+                grasp: GraspId(g),
+                branch: motion(&mut SplitMix64(g as u64)).branch,
+            })
+            .collect()
     };
     let g = graph_of(vec![o(&[0, 1, 3]), o(&[1, 2, 4]), o(&[3, 4])], 5);
     let s = End::new(Some(PlacementId(0)), Pose::identity(), vec![GraspId(0)]);
     let t = End::new(Some(PlacementId(0)), Pose::identity(), vec![GraspId(2)]);
     let p = search(&g, &s, &t, &Removed::new()).unwrap();
     let stations: Vec<Vertex> = p.hops.iter().map(|h| h.to).collect();
-    assert_eq!(stations, vec![Vertex::Station(0), Vertex::Station(1), Vertex::Goal]);
+    assert_eq!(
+        stations,
+        vec![Vertex::Station(0), Vertex::Station(1), Vertex::Goal]
+    );
     // Without (n1, g1) the part goes round through n2.
     let removed: Removed = [(1, GraspId(1))].into_iter().collect();
     let p = search(&g, &s, &t, &removed).unwrap();
     let stations: Vec<Vertex> = p.hops.iter().map(|h| h.to).collect();
-    assert_eq!(stations, vec![Vertex::Station(0), Vertex::Station(2), Vertex::Station(1), Vertex::Goal]);
-    assert_eq!(p.hops.iter().map(|h| h.grasp.0).collect::<Vec<_>>(), vec![0, 3, 4, 2]);
+    assert_eq!(
+        stations,
+        vec![
+            Vertex::Station(0),
+            Vertex::Station(2),
+            Vertex::Station(1),
+            Vertex::Goal
+        ]
+    );
+    assert_eq!(
+        p.hops.iter().map(|h| h.grasp.0).collect::<Vec<_>>(),
+        vec![0, 3, 4, 2]
+    );
     // Without (n1, g2) the goal is cut off.
     let removed: Removed = [(1, GraspId(2))].into_iter().collect();
     assert!(search(&g, &s, &t, &removed).is_none());

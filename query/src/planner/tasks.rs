@@ -4,8 +4,8 @@
 use super::request::TablePose;
 use crate::cell::TaskGrid;
 use crate::ids::PlacementId;
-use crate::store::ObjectData;
 use crate::rng::SplitMix64;
+use crate::store::ObjectData;
 use crate::support::Support;
 
 /// One random task: start and goal on the same grid square centre.
@@ -31,7 +31,10 @@ pub fn random_tasks(grid: &TaskGrid, object: &ObjectData, n: usize, seed: u64) -
     let mut rng = SplitMix64(seed);
     (0..n)
         .map(|_| {
-            let (i, j) = (rng.below(grid.nx as usize) as u32, rng.below(grid.ny as usize) as u32);
+            let (i, j) = (
+                rng.below(grid.nx as usize) as u32,
+                rng.below(grid.ny as usize) as u32,
+            );
             let [x, y] = grid.position(i, j);
             let pose = |rng: &mut SplitMix64| TablePose {
                 placement: planes[rng.below(planes.len())],
@@ -41,7 +44,11 @@ pub fn random_tasks(grid: &TaskGrid, object: &ObjectData, n: usize, seed: u64) -
             };
             let start = pose(&mut rng);
             let goal = pose(&mut rng);
-            Task { square: (i, j), start, goal }
+            Task {
+                square: (i, j),
+                start,
+                goal,
+            }
         })
         .collect()
 }

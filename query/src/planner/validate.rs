@@ -69,7 +69,9 @@ impl<C: PickCheck> Ctx<'_, C> {
         let stored_branch = n.options[opt].branch;
         let grasp = &self.object.grasps[g.0 as usize];
         let placement = &self.object.placements[n.placement.0 as usize];
-        let fixed_jaw_width = placement.fixed_grasp.map(|f| self.object.grasps[f.0 as usize].jaw_width);
+        let fixed_jaw_width = placement
+            .fixed_grasp
+            .map(|f| self.object.grasps[f.0 as usize].jaw_width);
         let w_obj = self.station_object(node);
         let query = PickQuery {
             world_t_object: &w_obj,
@@ -77,7 +79,10 @@ impl<C: PickCheck> Ctx<'_, C> {
             object_t_tcp: &grasp.object_t_tcp,
             jaw_width: grasp.jaw_width,
             part_box: &self.object.part_box,
-            scene: PickScene::Station { support: n.support, fixed_jaw_width },
+            scene: PickScene::Station {
+                support: n.support,
+                fixed_jaw_width,
+            },
         };
         let m = self.checker.check(&query).ok()?.motion;
         if m.branch != stored_branch {
@@ -86,19 +91,31 @@ impl<C: PickCheck> Ctx<'_, C> {
         let flange_t_tcp = self.cell.gripper.flange_t_tcp();
         let fk = |q: &[f64; 6]| self.arm.fk(q) * flange_t_tcp;
         let limits = self.arm.limits();
-        if ![m.approach, m.grasp, m.lift].iter().all(|q| limits.contains(q)) {
+        if ![m.approach, m.grasp, m.lift]
+            .iter()
+            .all(|q| limits.contains(q))
+        {
             return None;
         }
         let tcp = w_obj * grasp.object_t_tcp;
         let approach = tcp * Pose::translation(0.0, 0.0, -self.cell.approach_distance);
         let lift = Pose::translation(0.0, 0.0, self.cell.lift_height) * tcp;
-        (close(&tcp, &fk(&m.grasp)) && close(&approach, &fk(&m.approach)) && close(&lift, &fk(&m.lift)))
-            .then_some((tcp, m))
+        (close(&tcp, &fk(&m.grasp))
+            && close(&approach, &fk(&m.approach))
+            && close(&lift, &fk(&m.lift)))
+        .then_some((tcp, m))
     }
 
     /// Validates every hop of a path. On success returns the plan steps; on failure rules out
     /// every failing option (a start or goal candidate, or a station option) and returns `None`.
-    pub fn validate(&self, path: &Path, start: &mut End, goal: &mut End, removed: &mut Removed, timing: &mut Timing) -> Option<Vec<Step>> {
+    pub fn validate(
+        &self,
+        path: &Path,
+        start: &mut End,
+        goal: &mut End,
+        removed: &mut Removed,
+        timing: &mut Timing,
+    ) -> Option<Vec<Step>> {
         let mut steps = Vec::with_capacity(path.hops.len() * 2);
         let mut ok = true;
         for hop in &path.hops {
@@ -120,21 +137,49 @@ impl<C: PickCheck> Ctx<'_, C> {
     }
 
     /// One step at a vertex with a grasp, or `None` when the grasp is infeasible there.
-    fn step(&self, vertex: Vertex, action: Action, g: GraspId, start: &mut End, goal: &mut End, timing: &mut Timing) -> Option<Step> {
+    fn step(
+        &self,
+        vertex: Vertex,
+        action: Action,
+        g: GraspId,
+        start: &mut End,
+        goal: &mut End,
+        timing: &mut Timing,
+    ) -> Option<Step> {
         let (support, placement, node, object_pose, tcp, motion) = match vertex {
             Vertex::Start | Vertex::Goal => {
-                let (end, name) = if vertex == Vertex::Start { (start, "start") } else { (goal, "goal") };
+                let (end, name) = if vertex == Vertex::Start {
+                    (start, "start")
+                } else {
+                    (goal, "goal")
+                };
                 let slot = end.slot(g)?;
                 if !self.ensure_checked(end, slot, timing) {
                     return None;
                 }
-                let Status::Feasible(s) = &end.status[slot] else { return None };
-                (name.to_string(), end.placement.map(|p| p.0), None, end.world_t_object, s.world_t_tcp, s.motion)
+                let Status::Feasible(s) = &end.status[slot] else {
+                    return None;
+                };
+                (
+                    name.to_string(),
+                    end.placement.map(|p| p.0),
+                    None,
+                    end.world_t_object,
+                    s.world_t_tcp,
+                    s.motion,
+                )
             }
             Vertex::Station(n) => {
                 let (tcp, motion) = self.station_option(n, g)?;
                 let node = &self.graph.nodes[n as usize];
-                (node.support.name().to_string(), Some(node.placement.0), Some(node.id), self.station_object(n), tcp, motion)
+                (
+                    node.support.name().to_string(),
+                    Some(node.placement.0),
+                    Some(node.id),
+                    self.station_object(n),
+                    tcp,
+                    motion,
+                )
             }
         };
         Some(Step {

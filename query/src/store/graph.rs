@@ -126,7 +126,11 @@ impl Graph {
         let mut out: Vec<u32> = self.nodes[node as usize]
             .options
             .iter()
-            .flat_map(|o| self.nodes_of_grasp[o.grasp.0 as usize].iter().map(|&(v, _)| v))
+            .flat_map(|o| {
+                self.nodes_of_grasp[o.grasp.0 as usize]
+                    .iter()
+                    .map(|&(v, _)| v)
+            })
             .filter(|&v| v != node)
             .collect();
         out.sort_unstable();

@@ -1,7 +1,7 @@
 //! Loading one object's data and one graph from the database, with cached prepared statements
 //! and indexed lookups only (primary keys and `reach_by_grasp`).
 
-use super::graph::{GraspData, Graph, ObjectData, PlacementData, StationNode};
+use super::graph::{Graph, GraspData, ObjectData, PlacementData, StationNode};
 use super::StoreError;
 use crate::ids::{GraspId, PlacementId};
 use crate::math::{pose_from_parts, pose_xyz_yaw, Pose};
@@ -11,7 +11,11 @@ use std::path::Path;
 
 /// The mask of a support set in the schema's convention (plane 1, pin 2, gripper 4).
 pub fn support_mask(set: SupportSet) -> i64 {
-    Support::ALL.iter().filter(|s| set.contains(**s)).map(|s| 1i64 << (*s as u8)).sum()
+    Support::ALL
+        .iter()
+        .filter(|s| set.contains(**s))
+        .map(|s| 1i64 << (*s as u8))
+        .sum()
 }
 
 /// Context for errors: the file, and a helper to wrap SQLite errors.
@@ -22,16 +26,25 @@ pub(super) struct Ctx<'a> {
 
 impl Ctx<'_> {
     pub fn sql(&self, source: rusqlite::Error) -> StoreError {
-        StoreError::Sql { path: self.path.to_path_buf(), source }
+        StoreError::Sql {
+            path: self.path.to_path_buf(),
+            source,
+        }
     }
     pub fn corrupt(&self, what: String) -> StoreError {
-        StoreError::Corrupt { path: self.path.to_path_buf(), what }
+        StoreError::Corrupt {
+            path: self.path.to_path_buf(),
+            what,
+        }
     }
 }
 
 fn pose_at(row: &Row, first: usize) -> rusqlite::Result<Option<Pose>> {
     let f = |i: usize| row.get::<_, f64>(first + i);
-    Ok(pose_from_parts([f(0)?, f(1)?, f(2)?], [f(3)?, f(4)?, f(5)?, f(6)?]))
+    Ok(pose_from_parts(
+        [f(0)?, f(1)?, f(2)?],
+        [f(3)?, f(4)?, f(5)?, f(6)?],
+    ))
 }
 
 /// Loads an object's grasps, placements, usable plane grasps and k values.
@@ -45,7 +58,12 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
         )
         .map_err(sql)?;
     let (lo, hi) = st
-        .query_row([id], |r| Ok(([r.get(0)?, r.get(1)?, r.get(2)?], [r.get(3)?, r.get(4)?, r.get(5)?])))
+        .query_row([id], |r| {
+            Ok((
+                [r.get(0)?, r.get(1)?, r.get(2)?],
+                [r.get(3)?, r.get(4)?, r.get(5)?],
+            ))
+        })
         .map_err(sql)?;
     let part_box = ObjectData::part_box_of(lo, hi);
 
@@ -63,10 +81,16 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
         let pose = pose_at(r, 1).map_err(sql)?;
         let jaw_width: f64 = r.get(8).map_err(sql)?;
         match pose {
-            Some(object_t_tcp) if gid == grasps.len() as i64 && jaw_width.is_finite() => {
-                grasps.push(GraspData { object_t_tcp, jaw_width })
+            Some(object_t_tcp) if gid == grasps.len() as i64 && jaw_width.is_finite() => grasps
+                .push(GraspData {
+                    object_t_tcp,
+                    jaw_width,
+                }),
+            _ => {
+                return Err(c.corrupt(format!(
+                    "grasps: object {name} grasp {gid}: bad pose, width or id"
+                )))
             }
-            _ => return Err(c.corrupt(format!("grasps: object {name} grasp {gid}: bad pose, width or id"))),
         }
     }
 
@@ -84,18 +108,24 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
         let support: String = r.get(1).map_err(sql)?;
         let fixed: Option<i64> = r.get(2).map_err(sql)?;
         let pose = pose_at(r, 3).map_err(sql)?;
-        let bad = |what: &str| c.corrupt(format!("placements: object {name} placement {pid}: {what}"));
+        let bad =
+            |what: &str| c.corrupt(format!("placements: object {name} placement {pid}: {what}"));
         if pid != placements.len() as i64 {
             return Err(bad("ids are not dense from 0"));
         }
-        let support = Support::from_name(&support).ok_or_else(|| bad(&format!("unknown support `{support}`")))?;
+        let support = Support::from_name(&support)
+            .ok_or_else(|| bad(&format!("unknown support `{support}`")))?;
         let station_t_object = pose.ok_or_else(|| bad("bad pose"))?;
         let fixed_grasp = match fixed {
             Some(g) if g >= 0 && (g as usize) < grasps.len() => Some(GraspId(g as u32)),
             Some(g) if g >= 0 => return Err(bad(&format!("fixed grasp {g} out of range"))),
             _ => None,
         };
-        placements.push(PlacementData { support, station_t_object, fixed_grasp });
+        placements.push(PlacementData {
+            support,
+            station_t_object,
+            fixed_grasp,
+        });
     }
 
     // Per plane placement, a primary-key range (a join over placements scans every row).
@@ -112,7 +142,9 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
         while let Some(r) = rows.next().map_err(sql)? {
             let g: i64 = r.get(0).map_err(sql)?;
             if g < 0 || g as usize >= grasps.len() {
-                return Err(c.corrupt(format!("placement_grasps: object {name} placement {p}: grasp {g} out of range")));
+                return Err(c.corrupt(format!(
+                    "placement_grasps: object {name} placement {p}: grasp {g} out of range"
+                )));
             }
             usable[p].push(GraspId(g as u32));
         }
@@ -130,7 +162,15 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             ks.push(k as u32);
         }
     }
-    Ok(ObjectData { id, name: name.to_string(), part_box, grasps, placements, usable, ks })
+    Ok(ObjectData {
+        id,
+        name: name.to_string(),
+        part_box,
+        grasps,
+        placements,
+        usable,
+        ks,
+    })
 }
 
 /// The grasp ids of the k set, as a membership vector.
@@ -151,14 +191,24 @@ fn k_set(c: &Ctx, object: &ObjectData, k: u32) -> Result<Vec<bool>, StoreError> 
         let g: i64 = r.get(0).map_err(|e| c.sql(e))?;
         match in_k.get_mut(g as usize) {
             Some(slot) if g >= 0 => *slot = true,
-            _ => return Err(c.corrupt(format!("cluster_members: object {} k {k}: grasp {g} out of range", object.name))),
+            _ => {
+                return Err(c.corrupt(format!(
+                    "cluster_members: object {} k {k}: grasp {g} out of range",
+                    object.name
+                )))
+            }
         }
     }
     Ok(in_k)
 }
 
 /// Loads the graph of `object` for a support set and k (k must be one of `object.ks`).
-pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: u32) -> Result<Graph, StoreError> {
+pub(super) fn load_graph(
+    c: &Ctx,
+    object: &ObjectData,
+    supports: SupportSet,
+    k: u32,
+) -> Result<Graph, StoreError> {
     let sql = |e| c.sql(e);
     let mask = support_mask(supports);
     let in_k = k_set(c, object, k)?;
@@ -176,12 +226,21 @@ pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: 
         .map_err(sql)?;
     let mut rows = st.query(params![object.id, k, mask]).map_err(sql)?;
     while let Some(r) = rows.next().map_err(sql)? {
-        let (id, pid, yaw): (i64, i64, f64) = (r.get(0).map_err(sql)?, r.get(1).map_err(sql)?, r.get(2).map_err(sql)?);
+        let (id, pid, yaw): (i64, i64, f64) = (
+            r.get(0).map_err(sql)?,
+            r.get(1).map_err(sql)?,
+            r.get(2).map_err(sql)?,
+        );
         let p = object
             .placements
             .get(pid as usize)
             .filter(|_| pid >= 0 && id >= 0 && yaw.is_finite())
-            .ok_or_else(|| c.corrupt(format!("nodes: object {} node {id}: placement {pid} or yaw {yaw} invalid", object.name)))?;
+            .ok_or_else(|| {
+                c.corrupt(format!(
+                    "nodes: object {} node {id}: placement {pid} or yaw {yaw} invalid",
+                    object.name
+                ))
+            })?;
         let idx = id as usize;
         if local.len() <= idx {
             local.resize(idx + 1, u32::MAX);
@@ -198,7 +257,8 @@ pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: 
     }
     super::reach::load_options(c, object, &in_k, &local, &mut nodes)?;
 
-    let mut nodes_of_grasp: Vec<Vec<(u32, crate::kinematics::Branch)>> = vec![Vec::new(); object.grasps.len()];
+    let mut nodes_of_grasp: Vec<Vec<(u32, crate::kinematics::Branch)>> =
+        vec![Vec::new(); object.grasps.len()];
     for (n, node) in nodes.iter().enumerate() {
         for o in &node.options {
             nodes_of_grasp[o.grasp.0 as usize].push((n as u32, o.branch));
@@ -210,5 +270,12 @@ pub(super) fn load_graph(c: &Ctx, object: &ObjectData, supports: SupportSet, k: 
         .iter()
         .map(|u| u.iter().copied().filter(|g| in_k[g.0 as usize]).collect())
         .collect();
-    Ok(Graph { supports, k, in_k, nodes, nodes_of_grasp, candidates })
+    Ok(Graph {
+        supports,
+        k,
+        in_k,
+        nodes,
+        nodes_of_grasp,
+        candidates,
+    })
 }

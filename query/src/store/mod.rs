@@ -9,6 +9,6 @@ mod reader;
 pub mod schema;
 
 pub use error::StoreError;
-pub use graph::{GraspData, Graph, Motion, ObjectData, PlacementData, StationNode, StationOption};
+pub use graph::{Graph, GraspData, Motion, ObjectData, PlacementData, StationNode, StationOption};
 pub use load::support_mask;
 pub use reader::{GraphDb, Loaded};

@@ -42,32 +42,64 @@ impl GraphDb {
     /// Errors: the file is missing or not SQLite (`Open`), has no `meta.schema_version`
     /// (`NotRegraspDb`), or another version than `schema::SCHEMA_VERSION` (`SchemaVersion`).
     pub fn open(path: &Path) -> Result<GraphDb, StoreError> {
-        let open_err = |message: String| StoreError::Open { path: path.to_path_buf(), message };
+        let open_err = |message: String| StoreError::Open {
+            path: path.to_path_buf(),
+            message,
+        };
         match std::fs::metadata(path) {
             Ok(m) if m.is_file() => {}
-            Ok(m) if m.is_dir() => return Err(open_err("it is a directory, not a database file".into())),
+            Ok(m) if m.is_dir() => {
+                return Err(open_err("it is a directory, not a database file".into()))
+            }
             Ok(_) => return Err(open_err("not a regular file".into())),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(open_err("no such file".into())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(open_err("no such file".into()))
+            }
             Err(e) => return Err(open_err(e.to_string())),
         }
         let flags = OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX;
         let conn = Connection::open_with_flags(path, flags).map_err(|e| open_err(e.to_string()))?;
         let version: String = conn
-            .query_row("SELECT value FROM meta WHERE key = 'schema_version'", [], |r| r.get(0))
-            .map_err(|e| StoreError::NotRegraspDb { path: path.to_path_buf(), message: e.to_string() })?;
+            .query_row(
+                "SELECT value FROM meta WHERE key = 'schema_version'",
+                [],
+                |r| r.get(0),
+            )
+            .map_err(|e| StoreError::NotRegraspDb {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?;
         if version.trim().parse::<u32>().ok() != Some(SCHEMA_VERSION) {
-            return Err(StoreError::SchemaVersion { path: path.to_path_buf(), found: version, expected: SCHEMA_VERSION });
+            return Err(StoreError::SchemaVersion {
+                path: path.to_path_buf(),
+                found: version,
+                expected: SCHEMA_VERSION,
+            });
         }
-        let sql = |source| StoreError::Sql { path: path.to_path_buf(), source };
+        let sql = |source| StoreError::Sql {
+            path: path.to_path_buf(),
+            source,
+        };
         let mut names = Vec::new();
         {
-            let mut st = conn.prepare("SELECT name, object_id FROM objects ORDER BY name").map_err(sql)?;
+            let mut st = conn
+                .prepare("SELECT name, object_id FROM objects ORDER BY name")
+                .map_err(sql)?;
             let mut rows = st.query([]).map_err(sql)?;
             while let Some(r) = rows.next().map_err(sql)? {
-                names.push((r.get::<_, String>(0).map_err(sql)?, r.get::<_, u32>(1).map_err(sql)?));
+                names.push((
+                    r.get::<_, String>(0).map_err(sql)?,
+                    r.get::<_, u32>(1).map_err(sql)?,
+                ));
             }
         }
-        Ok(GraphDb { path: path.to_path_buf(), conn, names, objects: HashMap::new(), graphs: HashMap::new() })
+        Ok(GraphDb {
+            path: path.to_path_buf(),
+            conn,
+            names,
+            objects: HashMap::new(),
+            graphs: HashMap::new(),
+        })
     }
 
     /// The value of `key` in the `meta` table, if present.
@@ -76,7 +108,10 @@ impl GraphDb {
         self.conn
             .query_row("SELECT value FROM meta WHERE key = ?1", [key], |r| r.get(0))
             .optional()
-            .map_err(|source| StoreError::Sql { path: self.path.clone(), source })
+            .map_err(|source| StoreError::Sql {
+                path: self.path.clone(),
+                source,
+            })
     }
 
     /// The database file.
@@ -101,14 +136,25 @@ impl GraphDb {
         let id = match self.names.binary_search_by(|(n, _)| n.as_str().cmp(name)) {
             Ok(i) => self.names[i].1,
             Err(_) => {
-                let known = self.names.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ");
-                return Err(StoreError::UnknownObject { name: name.to_string(), known });
+                let known = self
+                    .names
+                    .iter()
+                    .map(|(n, _)| n.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                return Err(StoreError::UnknownObject {
+                    name: name.to_string(),
+                    known,
+                });
             }
         };
         if let Some(o) = self.objects.get(&id) {
             return Ok(o.clone());
         }
-        let ctx = Ctx { path: &self.path, conn: &self.conn };
+        let ctx = Ctx {
+            path: &self.path,
+            conn: &self.conn,
+        };
         let o = Arc::new(load_object(&ctx, id, name)?);
         self.objects.insert(id, o.clone());
         Ok(o)
@@ -118,19 +164,44 @@ impl GraphDb {
     ///
     /// Errors: `UnknownObject`; `UnknownK` naming the k values the object has.
     /// Performance: a cached graph is a hash lookup; loading reads only the rows of the graph.
-    pub fn graph(&mut self, name: &str, supports: SupportSet, k: u32) -> Result<Loaded, StoreError> {
+    pub fn graph(
+        &mut self,
+        name: &str,
+        supports: SupportSet,
+        k: u32,
+    ) -> Result<Loaded, StoreError> {
         let object = self.object(name)?;
         if let Some(g) = self.graphs.get(&(object.id, supports, k)) {
-            return Ok(Loaded { object, graph: g.clone(), cached: true });
+            return Ok(Loaded {
+                object,
+                graph: g.clone(),
+                cached: true,
+            });
         }
         if object.ks.binary_search(&k).is_err() {
-            let available = object.ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", ");
-            return Err(StoreError::UnknownK { object: name.to_string(), k, available });
+            let available = object
+                .ks
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(StoreError::UnknownK {
+                object: name.to_string(),
+                k,
+                available,
+            });
         }
-        let ctx = Ctx { path: &self.path, conn: &self.conn };
+        let ctx = Ctx {
+            path: &self.path,
+            conn: &self.conn,
+        };
         let g = Arc::new(load_graph(&ctx, &object, supports, k)?);
         self.graphs.insert((object.id, supports, k), g.clone());
-        Ok(Loaded { object, graph: g, cached: false })
+        Ok(Loaded {
+            object,
+            graph: g,
+            cached: false,
+        })
     }
 
     /// Drops every cached object and graph (the next calls reload them).

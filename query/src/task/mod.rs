@@ -90,12 +90,28 @@ impl GoalPose {
     /// spaced, no step longer than `step`); any other goal is itself.
     pub fn expand(&self) -> Vec<GoalPose> {
         match *self {
-            GoalPose::YawRange { placement, x, y, from, to, step } => {
+            GoalPose::YawRange {
+                placement,
+                x,
+                y,
+                from,
+                to,
+                step,
+            } => {
                 let n = ((to - from) / step - 1e-9).ceil().max(0.0) as usize;
                 (0..=n)
                     .map(|i| {
-                        let yaw = if n == 0 { from } else { from + (to - from) * i as Real / n as Real };
-                        GoalPose::Table(TablePose { placement, x, y, yaw })
+                        let yaw = if n == 0 {
+                            from
+                        } else {
+                            from + (to - from) * i as Real / n as Real
+                        };
+                        GoalPose::Table(TablePose {
+                            placement,
+                            x,
+                            y,
+                            yaw,
+                        })
                     })
                     .collect()
             }
@@ -143,7 +159,10 @@ impl Task {
 
     /// Reads a task file; errors name the file.
     pub fn from_file(path: &std::path::Path) -> Result<Task, TaskError> {
-        let text = std::fs::read_to_string(path).map_err(|e| TaskError::Read { path: path.to_path_buf(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| TaskError::Read {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
         format::parse(&text).map_err(|e| e.in_file(path))
     }
 }

@@ -45,7 +45,10 @@ impl Default for Tolerance {
     /// a measurement error gives the box centre's height; below the smallest angle between two
     /// resting poses of the parts we plan (about 20 degrees).
     fn default() -> Self {
-        Tolerance { angle: default_angle(), height: default_height() }
+        Tolerance {
+            angle: default_angle(),
+            height: default_height(),
+        }
     }
 }
 
@@ -54,7 +57,9 @@ impl Tolerance {
     pub fn invalid(&self) -> Option<String> {
         for (name, v) in [("angle", self.angle), ("height", self.height)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Some(format!("tolerance {name} = {v} must be a finite number >= 0"));
+                return Some(format!(
+                    "tolerance {name} = {v} must be a finite number >= 0"
+                ));
             }
         }
         None
@@ -85,7 +90,13 @@ pub struct Nearest {
 
 impl std::fmt::Display for Nearest {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "plane placement {}, {:.1} deg and {:.1} mm away", self.placement.0, self.angle.to_degrees(), self.height * 1e3)
+        write!(
+            f,
+            "plane placement {}, {:.1} deg and {:.1} mm away",
+            self.placement.0,
+            self.angle.to_degrees(),
+            self.height * 1e3
+        )
     }
 }
 
@@ -97,7 +108,11 @@ impl std::fmt::Display for Nearest {
 /// where it was measured, and its yaw is exact when the measured pose has no tilt error.
 ///
 /// Performance: O(plane placements), a few hundred nanoseconds for the paper's parts.
-pub fn snap(object: &ObjectData, world_t_object: &Pose, tolerance: &Tolerance) -> Result<Snapped, Option<Nearest>> {
+pub fn snap(
+    object: &ObjectData,
+    world_t_object: &Pose,
+    tolerance: &Tolerance,
+) -> Result<Snapped, Option<Nearest>> {
     let centre = object.part_box.pose.translation.vector;
     let down = world_t_object.rotation.inverse() * -Vector3::z();
     let measured_centre = world_t_object * Point3::from(centre);
@@ -113,11 +128,18 @@ pub fn snap(object: &ObjectData, world_t_object: &Pose, tolerance: &Tolerance) -
         let angle = down.cross(&own_down).norm().atan2(down.dot(&own_down));
         let resting_centre = s * Point3::from(centre);
         let height = measured_centre.z - resting_centre.z;
-        let candidate = Nearest { placement: PlacementId(i as u32), angle, height };
+        let candidate = Nearest {
+            placement: PlacementId(i as u32),
+            angle,
+            height,
+        };
         if nearest.is_none_or(|n| (angle, height.abs()) < (n.angle, n.height.abs())) {
             nearest = Some(candidate);
         }
-        if angle > tolerance.angle || height.abs() > tolerance.height || best.is_some_and(|b| b.angle <= angle) {
+        if angle > tolerance.angle
+            || height.abs() > tolerance.height
+            || best.is_some_and(|b| b.angle <= angle)
+        {
             continue;
         }
         // The rotation about z nearest `measured * s⁻¹` (least squares over the x-y block).
@@ -125,8 +147,17 @@ pub fn snap(object: &ObjectData, world_t_object: &Pose, tolerance: &Tolerance) -
         let m = a.matrix();
         let yaw = (m[(1, 0)] - m[(0, 1)]).atan2(m[(0, 0)] + m[(1, 1)]);
         let turned = pose_xyz_yaw(0.0, 0.0, 0.0, yaw) * resting_centre;
-        let pose = TablePose { placement: candidate.placement, x: measured_centre.x - turned.x, y: measured_centre.y - turned.y, yaw };
-        best = Some(Snapped { pose, angle, height });
+        let pose = TablePose {
+            placement: candidate.placement,
+            x: measured_centre.x - turned.x,
+            y: measured_centre.y - turned.y,
+            yaw,
+        };
+        best = Some(Snapped {
+            pose,
+            angle,
+            height,
+        });
     }
     best.ok_or(nearest)
 }
@@ -137,22 +168,31 @@ pub fn snap(object: &ObjectData, world_t_object: &Pose, tolerance: &Tolerance) -
 /// within 1e-3 (orthonormal columns, determinant +1): a measured rotation printed with six
 /// digits passes. The block is then replaced by the rotation nearest it.
 pub fn pose_from_rows(rows: &[[Real; 4]; 4]) -> Result<Pose, String> {
-    if let Some((r, c)) = (0..4).flat_map(|r| (0..4).map(move |c| (r, c))).find(|&(r, c)| !rows[r][c].is_finite()) {
+    if let Some((r, c)) = (0..4)
+        .flat_map(|r| (0..4).map(move |c| (r, c)))
+        .find(|&(r, c)| !rows[r][c].is_finite())
+    {
         return Err(format!("element [{r}][{c}] = {} is not finite", rows[r][c]));
     }
     if rows[3] != [0.0, 0.0, 0.0, 1.0] {
         return Err(format!("the bottom row is {:?}, not [0, 0, 0, 1]", rows[3]));
     }
     let m = crate::math::Matrix3::from_fn(|r, c| rows[r][c]);
-    let off = (m.transpose() * m - crate::math::Matrix3::identity()).abs().max();
+    let off = (m.transpose() * m - crate::math::Matrix3::identity())
+        .abs()
+        .max();
     if off > 1e-3 || m.determinant() <= 0.0 {
         return Err(format!(
             "the 3x3 block is not a rotation (|RᵀR - I| = {off:.2e}, det = {:.4}); give world_T_object as a rigid transform",
             m.determinant()
         ));
     }
-    let rotation = nalgebra::Rotation3::from_matrix_eps(&m, 1e-12, 100, nalgebra::Rotation3::identity());
-    Ok(Pose::from_parts(nalgebra::Translation3::new(rows[0][3], rows[1][3], rows[2][3]), rotation.into()))
+    let rotation =
+        nalgebra::Rotation3::from_matrix_eps(&m, 1e-12, 100, nalgebra::Rotation3::identity());
+    Ok(Pose::from_parts(
+        nalgebra::Translation3::new(rows[0][3], rows[1][3], rows[2][3]),
+        rotation.into(),
+    ))
 }
 
 #[cfg(test)]
@@ -165,14 +205,27 @@ mod tests {
     /// A 2 x 4 x 6 cm box resting on each of its six faces (the box centre at the origin).
     fn brick() -> ObjectData {
         let half = Vector3::new(0.01, 0.02, 0.03);
-        let faces = [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y(), Vector3::z(), -Vector3::z()];
+        let faces = [
+            Vector3::x(),
+            -Vector3::x(),
+            Vector3::y(),
+            -Vector3::y(),
+            Vector3::z(),
+            -Vector3::z(),
+        ];
         let placements = faces
             .iter()
             .map(|n| {
                 // Turn the face normal to world -z, then lift the box onto the table.
-                let r = Quat::rotation_between(n, &-Vector3::z()).unwrap_or_else(|| Quat::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+                let r = Quat::rotation_between(n, &-Vector3::z()).unwrap_or_else(|| {
+                    Quat::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+                });
                 let h = n.abs().dot(&half);
-                PlacementData { support: Support::Plane, station_t_object: Pose::from_parts(Vector3::new(0.0, 0.0, h).into(), r), fixed_grasp: None }
+                PlacementData {
+                    support: Support::Plane,
+                    station_t_object: Pose::from_parts(Vector3::new(0.0, 0.0, h).into(), r),
+                    fixed_grasp: None,
+                }
             })
             .collect();
         ObjectData {
@@ -190,10 +243,25 @@ mod tests {
     fn every_resting_pose_snaps_back_to_itself_and_its_table_pose() {
         let o = brick();
         for (i, p) in o.placements.iter().enumerate() {
-            let truth = TablePose { placement: PlacementId(i as u32), x: 0.4, y: -0.2, yaw: 2.5 };
-            let s = snap(&o, &truth.world_t_object(&p.station_t_object), &Tolerance::default()).unwrap();
+            let truth = TablePose {
+                placement: PlacementId(i as u32),
+                x: 0.4,
+                y: -0.2,
+                yaw: 2.5,
+            };
+            let s = snap(
+                &o,
+                &truth.world_t_object(&p.station_t_object),
+                &Tolerance::default(),
+            )
+            .unwrap();
             assert_eq!(s.pose.placement, truth.placement);
-            assert!((s.pose.x - 0.4).abs() < 1e-12 && (s.pose.y + 0.2).abs() < 1e-12 && (s.pose.yaw - 2.5).abs() < 1e-12, "{s:?}");
+            assert!(
+                (s.pose.x - 0.4).abs() < 1e-12
+                    && (s.pose.y + 0.2).abs() < 1e-12
+                    && (s.pose.yaw - 2.5).abs() < 1e-12,
+                "{s:?}"
+            );
             assert!(s.angle < 1e-12 && s.height.abs() < 1e-12, "{s:?}");
         }
     }
@@ -201,19 +269,45 @@ mod tests {
     #[test]
     fn a_tilt_beyond_the_tolerance_or_a_raised_part_is_refused_with_the_nearest_placement() {
         let o = brick();
-        let rest = TablePose { placement: PlacementId(4), x: 0.5, y: 0.0, yaw: 0.3 }.world_t_object(&o.placements[4].station_t_object);
+        let rest = TablePose {
+            placement: PlacementId(4),
+            x: 0.5,
+            y: 0.0,
+            yaw: 0.3,
+        }
+        .world_t_object(&o.placements[4].station_t_object);
         let tilt = |deg: f64| Pose::rotation(Vector3::x() * deg.to_radians()) * rest;
-        assert_eq!(snap(&o, &tilt(4.0), &Tolerance::default()).unwrap().pose.placement, PlacementId(4));
-        let n = snap(&o, &tilt(10.0), &Tolerance::default()).unwrap_err().unwrap();
+        assert_eq!(
+            snap(&o, &tilt(4.0), &Tolerance::default())
+                .unwrap()
+                .pose
+                .placement,
+            PlacementId(4)
+        );
+        let n = snap(&o, &tilt(10.0), &Tolerance::default())
+            .unwrap_err()
+            .unwrap();
         assert_eq!(n.placement, PlacementId(4));
         assert!((n.angle.to_degrees() - 10.0).abs() < 1e-9, "{n}");
         let raised = Pose::translation(0.0, 0.0, 0.2) * rest;
-        let n = snap(&o, &raised, &Tolerance::default()).unwrap_err().unwrap();
+        let n = snap(&o, &raised, &Tolerance::default())
+            .unwrap_err()
+            .unwrap();
         assert!((n.height - 0.2).abs() < 1e-12 && n.angle < 1e-9, "{n}");
-        assert!(n.to_string().contains("plane placement 4, 0.0 deg and 200.0 mm away"), "{n}");
+        assert!(
+            n.to_string()
+                .contains("plane placement 4, 0.0 deg and 200.0 mm away"),
+            "{n}"
+        );
         // A wider tolerance accepts the tilt.
-        let wide = Tolerance { angle: 12f64.to_radians(), height: 0.01 };
-        assert_eq!(snap(&o, &tilt(10.0), &wide).unwrap().pose.placement, PlacementId(4));
+        let wide = Tolerance {
+            angle: 12f64.to_radians(),
+            height: 0.01,
+        };
+        assert_eq!(
+            snap(&o, &tilt(10.0), &wide).unwrap().pose.placement,
+            PlacementId(4)
+        );
     }
 
     #[test]
@@ -221,14 +315,27 @@ mod tests {
         let p = pose_xyz_yaw(0.1, 0.2, 0.3, 0.7);
         let rows = pose_to_rows(&p);
         let back = pose_from_rows(&rows).unwrap();
-        assert!((back.translation.vector - p.translation.vector).norm() < 1e-15 && back.rotation.angle_to(&p.rotation) < 1e-12);
+        assert!(
+            (back.translation.vector - p.translation.vector).norm() < 1e-15
+                && back.rotation.angle_to(&p.rotation) < 1e-12
+        );
         // Six printed digits still pass and come back orthonormal.
         let rounded = rows.map(|r| r.map(|v| (v * 1e6).round() / 1e6));
-        let r = pose_from_rows(&rounded).unwrap().rotation.to_rotation_matrix();
-        assert!((r.matrix().transpose() * r.matrix() - crate::math::Matrix3::identity()).abs().max() < 1e-12);
+        let r = pose_from_rows(&rounded)
+            .unwrap()
+            .rotation
+            .to_rotation_matrix();
+        assert!(
+            (r.matrix().transpose() * r.matrix() - crate::math::Matrix3::identity())
+                .abs()
+                .max()
+                < 1e-12
+        );
         let mut scaled = rows;
         scaled[0][0] *= 1.1;
-        assert!(pose_from_rows(&scaled).unwrap_err().contains("not a rotation"));
+        assert!(pose_from_rows(&scaled)
+            .unwrap_err()
+            .contains("not a rotation"));
         let mut mirrored = rows;
         for row in mirrored.iter_mut().take(3) {
             row[2] = -row[2];

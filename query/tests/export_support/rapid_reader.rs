@@ -47,10 +47,28 @@ pub struct Data {
 /// One instruction of `main`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Instr {
-    MoveAbsJ { target: String, speed: String, time: Option<f64>, zone: String, tool: String },
-    MoveL { target: String, speed: String, time: Option<f64>, zone: String, tool: String, wobj: String },
-    Call { name: String, arg: f64 },
-    Conf { name: String },
+    MoveAbsJ {
+        target: String,
+        speed: String,
+        time: Option<f64>,
+        zone: String,
+        tool: String,
+    },
+    MoveL {
+        target: String,
+        speed: String,
+        time: Option<f64>,
+        zone: String,
+        tool: String,
+        wobj: String,
+    },
+    Call {
+        name: String,
+        arg: f64,
+    },
+    Conf {
+        name: String,
+    },
 }
 
 #[derive(Debug)]
@@ -83,7 +101,12 @@ fn parse_value(s: &str) -> Result<Value, String> {
                         *i += 1;
                         return Ok(Value::List(items));
                     }
-                    other => return Err(format!("expected , or ] at {i}, got {:?}", other.map(|c| *c as char))),
+                    other => {
+                        return Err(format!(
+                            "expected , or ] at {i}, got {:?}",
+                            other.map(|c| *c as char)
+                        ))
+                    }
                 }
             }
         }
@@ -95,7 +118,10 @@ fn parse_value(s: &str) -> Result<Value, String> {
         match tok {
             "TRUE" => Ok(Value::Bool(true)),
             "FALSE" => Ok(Value::Bool(false)),
-            _ => tok.parse::<f64>().map(Value::Num).map_err(|_| format!("not a number: `{tok}`")),
+            _ => tok
+                .parse::<f64>()
+                .map(Value::Num)
+                .map_err(|_| format!("not a number: `{tok}`")),
         }
     }
     let b = s.as_bytes();
@@ -119,7 +145,11 @@ fn split_opt(a: &str, opt: &str) -> Result<(String, Option<f64>), String> {
     let mut value = None;
     for p in parts {
         if let Some(v) = p.strip_prefix(&format!("{opt}:=")) {
-            value = Some(v.trim().parse::<f64>().map_err(|_| format!("bad \\{opt} in `{a}`"))?);
+            value = Some(
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("bad \\{opt} in `{a}`"))?,
+            );
         } else if p != "NoEOffs" && !p.starts_with("WObj:=") {
             return Err(format!("unknown optional argument `\\{p}` in `{a}`"));
         }
@@ -168,7 +198,9 @@ pub fn read(text: &str) -> Result<Module, String> {
         }
         if line == "ENDMODULE" {
             if let Some(p) = &in_proc {
-                return Err(at(format!("PROC {p} is not closed by ENDPROC before ENDMODULE")));
+                return Err(at(format!(
+                    "PROC {p} is not closed by ENDPROC before ENDMODULE"
+                )));
             }
             ended = true;
             continue;
@@ -177,7 +209,9 @@ pub fn read(text: &str) -> Result<Module, String> {
             if in_proc.is_some() {
                 return Err(at("PROC inside a PROC".into()));
             }
-            let name = rest.strip_suffix("()").ok_or_else(|| at("a PROC with parameters".into()))?;
+            let name = rest
+                .strip_suffix("()")
+                .ok_or_else(|| at("a PROC with parameters".into()))?;
             declare(name, "procedure", &mut seen_lower).map_err(at)?;
             in_proc = Some(name.to_string());
             procs.push(name.to_string());
@@ -189,23 +223,42 @@ pub fn read(text: &str) -> Result<Module, String> {
             }
             continue;
         }
-        let stmt = line.strip_suffix(';').ok_or_else(|| at("an instruction not terminated by `;`".into()))?;
+        let stmt = line
+            .strip_suffix(';')
+            .ok_or_else(|| at("an instruction not terminated by `;`".into()))?;
         if stmt.contains(';') {
             return Err(at("two statements on a line".into()));
         }
         match &in_proc {
             None => {
                 // [LOCAL] CONST|PERS|VAR type name := value
-                let (decl, value) = stmt.split_once(":=").ok_or_else(|| at("a declaration without :=".into()))?;
+                let (decl, value) = stmt
+                    .split_once(":=")
+                    .ok_or_else(|| at("a declaration without :=".into()))?;
                 let words: Vec<&str> = decl.split_whitespace().collect();
-                let words = if words.first() == Some(&"LOCAL") { &words[1..] } else { &words[..] };
-                let [storage, ty, name] = words else { return Err(at("a declaration that is not `[LOCAL] CONST|PERS|VAR type name`".into())) };
+                let words = if words.first() == Some(&"LOCAL") {
+                    &words[1..]
+                } else {
+                    &words[..]
+                };
+                let [storage, ty, name] = words else {
+                    return Err(at(
+                        "a declaration that is not `[LOCAL] CONST|PERS|VAR type name`".into(),
+                    ));
+                };
                 if !["CONST", "PERS", "VAR"].contains(storage) {
                     return Err(at(format!("unknown storage `{storage}`")));
                 }
                 declare(name, "data", &mut seen_lower).map_err(at)?;
                 let value = parse_value(value.trim()).map_err(at)?;
-                data.insert(name.to_string(), Data { storage: storage.to_string(), ty: ty.to_string(), value });
+                data.insert(
+                    name.to_string(),
+                    Data {
+                        storage: storage.to_string(),
+                        ty: ty.to_string(),
+                        value,
+                    },
+                );
             }
             Some(p) if p == "main" => {
                 let (op, rest) = stmt.split_once(' ').unwrap_or((stmt, ""));
@@ -220,19 +273,40 @@ pub fn read(text: &str) -> Result<Module, String> {
                         let zone = a[2].clone();
                         let (tool, _) = split_opt(&a[3], "T").map_err(at)?;
                         if op == "MoveAbsJ" {
-                            Instr::MoveAbsJ { target, speed, time, zone, tool }
+                            Instr::MoveAbsJ {
+                                target,
+                                speed,
+                                time,
+                                zone,
+                                tool,
+                            }
                         } else {
                             let wobj = a[3].split("\\WObj:=").nth(1).unwrap_or("wobj0").to_string();
-                            Instr::MoveL { target, speed, time, zone, tool, wobj }
+                            Instr::MoveL {
+                                target,
+                                speed,
+                                time,
+                                zone,
+                                tool,
+                                wobj,
+                            }
                         }
                     }
-                    "ConfJ" | "ConfL" => Instr::Conf { name: format!("{op} {}", rest.trim()) },
+                    "ConfJ" | "ConfL" => Instr::Conf {
+                        name: format!("{op} {}", rest.trim()),
+                    },
                     _ => {
                         if !is_identifier(op) {
                             return Err(at(format!("`{op}` is not a procedure name")));
                         }
-                        let arg = rest.trim().parse::<f64>().map_err(|_| at("a call whose argument is not one number".into()))?;
-                        Instr::Call { name: op.to_string(), arg }
+                        let arg = rest
+                            .trim()
+                            .parse::<f64>()
+                            .map_err(|_| at("a call whose argument is not one number".into()))?;
+                        Instr::Call {
+                            name: op.to_string(),
+                            arg,
+                        }
                     }
                 };
                 main.push(instr);
@@ -252,8 +326,20 @@ pub fn read(text: &str) -> Result<Module, String> {
     }
     for i in &main {
         let names: Vec<&String> = match i {
-            Instr::MoveAbsJ { target, speed, zone, tool, .. } => vec![target, speed, zone, tool],
-            Instr::MoveL { target, speed, zone, tool, .. } => vec![target, speed, zone, tool],
+            Instr::MoveAbsJ {
+                target,
+                speed,
+                zone,
+                tool,
+                ..
+            } => vec![target, speed, zone, tool],
+            Instr::MoveL {
+                target,
+                speed,
+                zone,
+                tool,
+                ..
+            } => vec![target, speed, zone, tool],
             _ => vec![],
         };
         for n in names {

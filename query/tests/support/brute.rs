@@ -5,7 +5,9 @@
 #![allow(dead_code)]
 
 use super::fixture;
-use regrasp_query::planner::{CellPickCheck, PickCheck, PickQuery, PickScene, PlanRequest, TablePose};
+use regrasp_query::planner::{
+    CellPickCheck, PickCheck, PickQuery, PickScene, PlanRequest, TablePose,
+};
 use regrasp_query::support::Support;
 
 /// Brute force over the tables: the fewest regrasps, with the pick check as the oracle at the
@@ -16,22 +18,42 @@ pub fn fewest_regrasps(db: &std::path::Path, r: &PlanRequest) -> Option<u32> {
     let sql = rusqlite::Connection::open(db).unwrap();
     let ids = |q: &str, a: i64| -> Vec<u32> {
         let mut st = sql.prepare(q).unwrap();
-        st.query_map([a], |row| row.get(0)).unwrap().map(Result::unwrap).collect()
+        st.query_map([a], |row| row.get(0))
+            .unwrap()
+            .map(Result::unwrap)
+            .collect()
     };
-    let in_k: Vec<u32> = if r.k == 0 { (0..16).collect() } else { ids("SELECT grasp_id FROM cluster_members WHERE representative = 1 AND k = ?1", r.k as i64) };
+    let in_k: Vec<u32> = if r.k == 0 {
+        (0..16).collect()
+    } else {
+        ids(
+            "SELECT grasp_id FROM cluster_members WHERE representative = 1 AND k = ?1",
+            r.k as i64,
+        )
+    };
     let grasps = fixture::grasps();
     let feasible_at = |p: &TablePose| -> Vec<u32> {
         let station_t_object = fixture::plane_placements()[p.placement.0 as usize];
         let world = p.world_t_object(&station_t_object);
-        ids("SELECT grasp_id FROM placement_grasps WHERE placement_id = ?1", p.placement.0 as i64)
-            .into_iter()
-            .filter(|g| in_k.contains(g))
-            .filter(|&g| {
-                let (gp, w) = grasps[g as usize];
-                let q = PickQuery { world_t_object: &world, grasp: regrasp_query::ids::GraspId(g), object_t_tcp: &gp, jaw_width: w, part_box: &fixture::part_box(), scene: PickScene::Task(r.supports) };
-                check.check(&q).is_ok()
-            })
-            .collect()
+        ids(
+            "SELECT grasp_id FROM placement_grasps WHERE placement_id = ?1",
+            p.placement.0 as i64,
+        )
+        .into_iter()
+        .filter(|g| in_k.contains(g))
+        .filter(|&g| {
+            let (gp, w) = grasps[g as usize];
+            let q = PickQuery {
+                world_t_object: &world,
+                grasp: regrasp_query::ids::GraspId(g),
+                object_t_tcp: &gp,
+                jaw_width: w,
+                part_box: &fixture::part_box(),
+                scene: PickScene::Task(r.supports),
+            };
+            check.check(&q).is_ok()
+        })
+        .collect()
     };
     let (s, g) = (feasible_at(&r.start), feasible_at(&r.goal));
     if s.iter().any(|x| g.contains(x)) {
@@ -39,11 +61,19 @@ pub fn fewest_regrasps(db: &std::path::Path, r: &PlanRequest) -> Option<u32> {
     }
     let nodes: Vec<Vec<u32>> = (0..25)
         .map(|n| {
-            let support: String = sql.query_row("SELECT support FROM nodes WHERE node_id = ?1", [n], |row| row.get(0)).unwrap();
+            let support: String = sql
+                .query_row("SELECT support FROM nodes WHERE node_id = ?1", [n], |row| {
+                    row.get(0)
+                })
+                .unwrap();
             let s = Support::from_name(&support).unwrap();
             let in_graph = r.supports.contains(s) && (s != Support::Gripper || in_k.contains(&13));
             let f = ids("SELECT grasp_id FROM reach WHERE node_id = ?1", n);
-            if in_graph { f.into_iter().filter(|x| in_k.contains(x)).collect() } else { Vec::new() }
+            if in_graph {
+                f.into_iter().filter(|x| in_k.contains(x)).collect()
+            } else {
+                Vec::new()
+            }
         })
         .collect();
     let share = |a: &[u32], b: &[u32]| a.iter().any(|x| b.contains(x));
@@ -64,4 +94,3 @@ pub fn fewest_regrasps(db: &std::path::Path, r: &PlanRequest) -> Option<u32> {
     }
     None
 }
-

@@ -39,7 +39,10 @@ enum Fixture {
 fn rows(v: &Value) -> Pose {
     let m = nalgebra::Matrix4::from_fn(|r, c| v[r][c].as_f64().unwrap());
     let rot = nalgebra::Rotation3::from_matrix_unchecked(m.fixed_view::<3, 3>(0, 0).into_owned());
-    Pose::from_parts(Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]).into(), rot.into())
+    Pose::from_parts(
+        Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]).into(),
+        rot.into(),
+    )
 }
 
 fn joints(v: &Value) -> [f64; 6] {
@@ -80,8 +83,19 @@ impl Checker {
     /// The checker of plans for one object of a database.
     pub fn for_object(db_path: &Path, cell: &Cell, name: &str) -> Checker {
         let db = Connection::open_with_flags(db_path, OpenFlags::SQLITE_OPEN_READ_ONLY).unwrap();
-        let object = db.query_row("SELECT object_id FROM objects WHERE name = ?1", [name], |r| r.get(0)).unwrap();
-        Checker { db, arm: Arm::from_model(&cell.robot).unwrap(), cell: cell.clone(), object }
+        let object = db
+            .query_row(
+                "SELECT object_id FROM objects WHERE name = ?1",
+                [name],
+                |r| r.get(0),
+            )
+            .unwrap();
+        Checker {
+            db,
+            arm: Arm::from_model(&cell.robot).unwrap(),
+            cell: cell.clone(),
+            object,
+        }
     }
 
     /// SQL with the object's id in place of `OBJECT`.
@@ -103,7 +117,13 @@ impl Checker {
     }
 
     /// Checks a plan from a table pose to a goal of either kind.
-    pub fn check_to(&self, start: (u32, f64, f64, f64), goal: Goal, supports: &str, plan: &Value) -> Result<(), String> {
+    pub fn check_to(
+        &self,
+        start: (u32, f64, f64, f64),
+        goal: Goal,
+        supports: &str,
+        plan: &Value,
+    ) -> Result<(), String> {
         if plan["found"] != true {
             return Err("plan not found".into());
         }
@@ -118,16 +138,31 @@ impl Checker {
         for (i, s) in steps.iter().enumerate() {
             let want = if i % 2 == 0 { "pick" } else { "place" };
             if s["action"] != want {
-                return Err(format!("step {i}: action {} instead of {want}", s["action"]));
+                return Err(format!(
+                    "step {i}: action {} instead of {want}",
+                    s["action"]
+                ));
             }
             if i % 2 == 1 && s["grasp"] != steps[i - 1]["grasp"] {
-                return Err(format!("step {i}: placed with grasp {} but picked with {}", s["grasp"], steps[i - 1]["grasp"]));
+                return Err(format!(
+                    "step {i}: placed with grasp {} but picked with {}",
+                    s["grasp"],
+                    steps[i - 1]["grasp"]
+                ));
             }
             if i % 2 == 0 && i > 0 {
                 // The part stays where it was placed until this pick.
-                close(&rows(&s["object_pose"]), &rows(&steps[i - 1]["object_pose"]), &format!("step {i}: part moved between place and pick"))?;
+                close(
+                    &rows(&s["object_pose"]),
+                    &rows(&steps[i - 1]["object_pose"]),
+                    &format!("step {i}: part moved between place and pick"),
+                )?;
                 if s["node"] != steps[i - 1]["node"] || s["node"].is_null() {
-                    return Err(format!("step {i}: picked at node {} after placing at {}", s["node"], steps[i - 1]["node"]));
+                    return Err(format!(
+                        "step {i}: picked at node {} after placing at {}",
+                        s["node"],
+                        steps[i - 1]["node"]
+                    ));
                 }
             }
             let last = i + 1 == steps.len();
@@ -145,32 +180,55 @@ impl Checker {
                         v.push(Fixture::Pin);
                     }
                     if supports.contains("gripper") {
-                        v.push(Fixture::FixedGripper { jaw_width: self.cell.gripper.stroke_max });
+                        v.push(Fixture::FixedGripper {
+                            jaw_width: self.cell.gripper.stroke_max,
+                        });
                     }
                     v
                 }
                 None => Vec::new(),
             };
             self.kinematics(s).map_err(|e| format!("step {i}: {e}"))?;
-            self.collisions(s, &fixtures).map_err(|e| format!("step {i}: {e}"))?;
+            self.collisions(s, &fixtures)
+                .map_err(|e| format!("step {i}: {e}"))?;
         }
         Ok(())
     }
 
     /// A step at the start or the goal: its support name, placement and object pose.
-    fn end_step(&self, s: &Value, name: &str, pose: (u32, f64, f64, f64)) -> Result<Option<Fixture>, String> {
+    fn end_step(
+        &self,
+        s: &Value,
+        name: &str,
+        pose: (u32, f64, f64, f64),
+    ) -> Result<Option<Fixture>, String> {
         if s["support"] != name || s["placement"] != pose.0 {
-            return Err(format!("{name} step at {} placement {}", s["support"], s["placement"]));
+            return Err(format!(
+                "{name} step at {} placement {}",
+                s["support"], s["placement"]
+            ));
         }
-        close(&rows(&s["object_pose"]), &self.task_pose(pose), &format!("{name} object pose"))?;
+        close(
+            &rows(&s["object_pose"]),
+            &self.task_pose(pose),
+            &format!("{name} object pose"),
+        )?;
         Ok(None)
     }
 
     /// The place step at a free goal: no placement, no node, the part at the goal pose with its box
     /// (its eight corners) above the table and outside the station fixtures in play.
-    fn free_goal_step(&self, s: &Value, goal: &Pose, supports: &str) -> Result<Option<Fixture>, String> {
+    fn free_goal_step(
+        &self,
+        s: &Value,
+        goal: &Pose,
+        supports: &str,
+    ) -> Result<Option<Fixture>, String> {
         if s["support"] != "goal" || !s["placement"].is_null() || !s["node"].is_null() {
-            return Err(format!("free goal step at {} placement {} node {}", s["support"], s["placement"], s["node"]));
+            return Err(format!(
+                "free goal step at {} placement {} node {}",
+                s["support"], s["placement"], s["node"]
+            ));
         }
         close(&rows(&s["object_pose"]), goal, "free goal object pose")?;
         let (lo, hi): (Vec<f64>, Vec<f64>) = self
@@ -179,13 +237,27 @@ impl Checker {
                 Ok(((0..3).map(|i| r.get(i)).collect::<Result<_, _>>()?, (3..6).map(|i| r.get(i)).collect::<Result<_, _>>()?))
             })
             .map_err(|e| format!("part box: {e}"))?;
-        let part = Obb::from_min_max(Vector3::new(lo[0], lo[1], lo[2]), Vector3::new(hi[0], hi[1], hi[2])).transformed(goal);
-        if let Some(c) = part.corners().iter().find(|c| c.z < -regrasp_query::planner::FREE_GOAL_TABLE_SLACK) {
-            return Err(format!("free goal: the part's box corner {c:?} is below the table"));
+        let part = Obb::from_min_max(
+            Vector3::new(lo[0], lo[1], lo[2]),
+            Vector3::new(hi[0], hi[1], hi[2]),
+        )
+        .transformed(goal);
+        if let Some(c) = part
+            .corners()
+            .iter()
+            .find(|c| c.z < -regrasp_query::planner::FREE_GOAL_TABLE_SLACK)
+        {
+            return Err(format!(
+                "free goal: the part's box corner {c:?} is below the table"
+            ));
         }
         let st = &self.cell.station;
         if supports.contains("pin") {
-            let pin = Capsule { a: Point3::new(st.position[0], st.position[1], 0.0), b: Point3::new(st.position[0], st.position[1], st.pin.height), radius: st.pin.radius };
+            let pin = Capsule {
+                a: Point3::new(st.position[0], st.position[1], 0.0),
+                b: Point3::new(st.position[0], st.position[1], st.pin.height),
+                radius: st.pin.radius,
+            };
             if capsule_obb::intersects(&pin, &part, 0.0) {
                 return Err("free goal: the part's box meets the pin".into());
             }
@@ -202,11 +274,20 @@ impl Checker {
                 Ok((r.get(0)?, r.get(1)?, r.get(2)?))
             })
             .map_err(|e| format!("node {node}: {e}"))?;
-        if s["support"] != support.as_str() || s["placement"] != placement || !supports.split('+').any(|x| x == support) {
+        if s["support"] != support.as_str()
+            || s["placement"] != placement
+            || !supports.split('+').any(|x| x == support)
+        {
             return Err(format!("node {node}: step says {} placement {}, the node is {support} placement {placement}", s["support"], s["placement"]));
         }
-        let world = self.cell.station.world_t_station() * pose_xyz_yaw(0.0, 0.0, 0.0, yaw) * self.station_t_object(placement as u32);
-        close(&rows(&s["object_pose"]), &world, &format!("node {node} object pose"))?;
+        let world = self.cell.station.world_t_station()
+            * pose_xyz_yaw(0.0, 0.0, 0.0, yaw)
+            * self.station_t_object(placement as u32);
+        close(
+            &rows(&s["object_pose"]),
+            &world,
+            &format!("node {node} object pose"),
+        )?;
         Ok(match support.as_str() {
             "pin" => Some(Fixture::Pin),
             "gripper" => {
@@ -231,7 +312,14 @@ impl Checker {
     fn kinematics(&self, s: &Value) -> Result<(), String> {
         let g = s["grasp"].as_i64().ok_or("no grasp")?;
         let object_t_tcp = pose_row(&self.db, &self.q("SELECT px, py, pz, qw, qx, qy, qz FROM grasps WHERE object_id = OBJECT AND grasp_id = ?1"), g);
-        let w: f64 = self.db.query_row(&self.q("SELECT jaw_width FROM grasps WHERE object_id = OBJECT AND grasp_id = ?1"), [g], |r| r.get(0)).unwrap();
+        let w: f64 = self
+            .db
+            .query_row(
+                &self.q("SELECT jaw_width FROM grasps WHERE object_id = OBJECT AND grasp_id = ?1"),
+                [g],
+                |r| r.get(0),
+            )
+            .unwrap();
         if (s["jaw_width"].as_f64().unwrap() - w).abs() > 1e-12 {
             return Err(format!("jaw width {} instead of {w}", s["jaw_width"]));
         }
@@ -240,15 +328,27 @@ impl Checker {
         let half_turn = Pose::rotation(Vector3::z() * std::f64::consts::PI);
         let direct = object * object_t_tcp;
         if close(&tcp, &direct, "").is_err() {
-            close(&tcp, &(direct * half_turn), "tcp_pose vs object_pose * grasp")?;
+            close(
+                &tcp,
+                &(direct * half_turn),
+                "tcp_pose vs object_pose * grasp",
+            )?;
         }
         let flange_t_tcp = self.cell.gripper.flange_t_tcp();
         let approach = tcp * Pose::translation(0.0, 0.0, -self.cell.approach_distance);
         let lift = Pose::translation(0.0, 0.0, self.cell.lift_height) * tcp;
         let branch = s["branch"].as_u64().ok_or("no branch")?;
-        for (key, want) in [("approach_joints", approach), ("joints", tcp), ("lift_joints", lift)] {
+        for (key, want) in [
+            ("approach_joints", approach),
+            ("joints", tcp),
+            ("lift_joints", lift),
+        ] {
             let q = joints(&s[key]);
-            close(&(self.arm.fk(&q) * flange_t_tcp), &want, &format!("FK({key})"))?;
+            close(
+                &(self.arm.fk(&q) * flange_t_tcp),
+                &want,
+                &format!("FK({key})"),
+            )?;
             if !self.cell.robot.limits.contains(&q) {
                 return Err(format!("{key} {q:?} outside the joint limits"));
             }
@@ -272,7 +372,11 @@ impl Checker {
                     // The capsule inscribed in the pin: it never reports a contact the pin has not.
                     let r = st.pin.radius;
                     let (x, y) = (st.position[0], st.position[1]);
-                    pins.push(Capsule { a: Point3::new(x, y, r), b: Point3::new(x, y, st.pin.height - r), radius: r });
+                    pins.push(Capsule {
+                        a: Point3::new(x, y, r),
+                        b: Point3::new(x, y, st.pin.height - r),
+                        radius: r,
+                    });
                 }
                 Fixture::FixedGripper { jaw_width } => {
                     let tcp = st.world_t_fixed_tcp();
@@ -281,8 +385,17 @@ impl Checker {
                     }
                     let top = st.fixed_gripper.tcp_height - g.tcp_offset;
                     let mount = Obb {
-                        pose: pose_xyz_yaw(st.position[0], st.position[1], top / 2.0, st.fixed_gripper.yaw),
-                        half: Vector3::new(st.fixed_gripper.mount_side / 2.0, st.fixed_gripper.mount_side / 2.0, top / 2.0),
+                        pose: pose_xyz_yaw(
+                            st.position[0],
+                            st.position[1],
+                            top / 2.0,
+                            st.fixed_gripper.yaw,
+                        ),
+                        half: Vector3::new(
+                            st.fixed_gripper.mount_side / 2.0,
+                            st.fixed_gripper.mount_side / 2.0,
+                            top / 2.0,
+                        ),
                     };
                     boxes.push(("mount", mount));
                 }
@@ -293,8 +406,16 @@ impl Checker {
         let w = s["jaw_width"].as_f64().unwrap();
         let approach_tcp = tcp * Pose::translation(0.0, 0.0, -self.cell.approach_distance);
         let lift_tcp = Pose::translation(0.0, 0.0, self.cell.lift_height) * tcp;
-        let on_base = |l: &LinkCapsule| [&l.from, &l.to].iter().all(|p| *p == "base" || *p == "shoulder_base");
-        for (key, at, width) in [("approach_joints", approach_tcp, g.open_width(w)), ("joints", tcp, w), ("lift_joints", lift_tcp, w)] {
+        let on_base = |l: &LinkCapsule| {
+            [&l.from, &l.to]
+                .iter()
+                .all(|p| *p == "base" || *p == "shoulder_base")
+        };
+        for (key, at, width) in [
+            ("approach_joints", approach_tcp, g.open_width(w)),
+            ("joints", tcp, w),
+            ("lift_joints", lift_tcp, w),
+        ] {
             let chain = self.arm.chain_points(&joints(&s[key]));
             for link in &self.cell.robot.links {
                 let cap = chain.capsule(link).unwrap();
@@ -306,7 +427,10 @@ impl Checker {
                         return Err(format!("{key}: link {} hits the {name}", link.name));
                     }
                 }
-                if pins.iter().any(|p| capsule_capsule::intersects(&cap, p, 0.0)) {
+                if pins
+                    .iter()
+                    .any(|p| capsule_capsule::intersects(&cap, p, 0.0))
+                {
                     return Err(format!("{key}: link {} hits the pin", link.name));
                 }
             }

@@ -98,7 +98,10 @@ pub fn plane_placements() -> Vec<Pose> {
         Quat::from_axis_angle(&Vector3::x_axis(), -FRAC_PI_2),
     ];
     let heights = [HALF[2], HALF[2], HALF[0], HALF[0], HALF[1], HALF[1]];
-    rots.iter().zip(heights).map(|(r, h)| Pose::from_parts(Vector3::new(0.0, 0.0, h).into(), *r)).collect()
+    rots.iter()
+        .zip(heights)
+        .map(|(r, h)| Pose::from_parts(Vector3::new(0.0, 0.0, h).into(), *r))
+        .collect()
 }
 
 /// The part box in the object frame.
@@ -112,10 +115,16 @@ fn gripper_clear(cell: &Cell, world_t_tcp: &Pose, w: f64, obstacles: &[Obb]) -> 
     let g = &cell.gripper;
     let approach = world_t_tcp * Pose::translation(0.0, 0.0, -cell.approach_distance);
     let table = HalfSpace::table(0.0);
-    [(world_t_tcp, g.boxes(w)), (&approach, g.boxes(g.open_width(w)))].iter().all(|(tcp, boxes)| {
+    [
+        (world_t_tcp, g.boxes(w)),
+        (&approach, g.boxes(g.open_width(w))),
+    ]
+    .iter()
+    .all(|(tcp, boxes)| {
         boxes.iter().all(|b| {
             let wb = b.transformed(tcp);
-            !table.intersects_obb(&wb, 0.001) && obstacles.iter().all(|o| !obb_obb::intersects(&wb, o, 0.0))
+            !table.intersects_obb(&wb, 0.001)
+                && obstacles.iter().all(|o| !obb_obb::intersects(&wb, o, 0.0))
         })
     })
 }
@@ -140,14 +149,27 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     let (g_pose, g_width) = grasps[fixed_grasp as usize];
     // The object in the station frame when the fixed gripper holds it.
     let gripper_placement = station.inverse() * fixed_tcp * g_pose.inverse();
-    let mut placements: Vec<(Support, Pose)> = plane_placements().into_iter().map(|p| (Support::Plane, p)).collect();
+    let mut placements: Vec<(Support, Pose)> = plane_placements()
+        .into_iter()
+        .map(|p| (Support::Plane, p))
+        .collect();
     placements.push((Support::Gripper, gripper_placement));
     let fixed_boxes: Vec<Obb> = {
-        let mut v: Vec<Obb> = cell.gripper.boxes(g_width).iter().map(|b| b.transformed(&fixed_tcp)).collect();
+        let mut v: Vec<Obb> = cell
+            .gripper
+            .boxes(g_width)
+            .iter()
+            .map(|b| b.transformed(&fixed_tcp))
+            .collect();
         let f = &cell.station.fixed_gripper;
         let top = f.tcp_height - cell.gripper.tcp_offset;
         v.push(Obb {
-            pose: pose_xyz_yaw(cell.station.position[0], cell.station.position[1], top / 2.0, f.yaw),
+            pose: pose_xyz_yaw(
+                cell.station.position[0],
+                cell.station.position[1],
+                top / 2.0,
+                f.yaw,
+            ),
             half: Vector3::new(f.mount_side / 2.0, f.mount_side / 2.0, top / 2.0),
         });
         v
@@ -162,7 +184,10 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
                     let (gp, w) = grasps[g as usize];
                     match support {
                         Support::Plane => gripper_clear(&cell, &(p * gp), w, &[]),
-                        _ => g != fixed_grasp && gripper_clear(&cell, &(station * p * gp), w, &fixed_boxes),
+                        _ => {
+                            g != fixed_grasp
+                                && gripper_clear(&cell, &(station * p * gp), w, &fixed_boxes)
+                        }
                     }
                 })
                 .collect()
@@ -171,7 +196,11 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     // Station nodes and reach.
     let mut nodes: Vec<(u32, u32, f64, Support)> = Vec::new();
     for (pid, (support, _)) in placements.iter().enumerate() {
-        let yaws: &[f64] = if *support == Support::Plane { &YAWS } else { &[0.0] };
+        let yaws: &[f64] = if *support == Support::Plane {
+            &YAWS
+        } else {
+            &[0.0]
+        };
         for (s, &yaw) in yaws.iter().enumerate() {
             nodes.push((pid as u32, s as u32, yaw, *support));
         }
@@ -193,7 +222,10 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     // Clusterings: k = 6 by side, k = 3 by axis; the representative is the lowest id.
     let clusters: Vec<(u32, Vec<u32>)> = vec![
         (6, (0..grasps.len()).map(|g| side_of(g) as u32).collect()),
-        (3, (0..grasps.len()).map(|g| (side_of(g) / 2) as u32).collect()),
+        (
+            3,
+            (0..grasps.len()).map(|g| (side_of(g) / 2) as u32).collect(),
+        ),
     ];
     let rep = |cl: &[u32], g: usize| cl.iter().position(|&c| c == cl[g]) == Some(g);
 
@@ -201,9 +233,17 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     let mut db = Connection::open(path).unwrap();
     let tx = db.transaction().unwrap();
     tx.execute_batch(DDL).unwrap();
-    tx.execute("INSERT INTO meta VALUES ('schema_version', ?1)", [schema_version.to_string()]).unwrap();
+    tx.execute(
+        "INSERT INTO meta VALUES ('schema_version', ?1)",
+        [schema_version.to_string()],
+    )
+    .unwrap();
     for set in SupportSet::PAPER {
-        tx.execute("INSERT INTO support_sets VALUES (?1, ?2)", params![set.name(), regrasp_query::store::support_mask(set)]).unwrap();
+        tx.execute(
+            "INSERT INTO support_sets VALUES (?1, ?2)",
+            params![set.name(), regrasp_query::store::support_mask(set)],
+        )
+        .unwrap();
     }
     for k in [0, 3, 6] {
         tx.execute("INSERT INTO ks VALUES (?1)", [k]).unwrap();
@@ -211,7 +251,16 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     let (lo, hi) = (-Vector3::from(HALF), Vector3::from(HALF));
     tx.execute(
         "INSERT INTO objects VALUES (0, 'bar', 'fixture', ?1, ?2, 0, 0, 0, ?3, ?4, ?5, ?6, ?7, ?8)",
-        params![grasps.len() as i64, 8.0 * HALF[0] * HALF[1] * HALF[2], lo.x, lo.y, lo.z, hi.x, hi.y, hi.z],
+        params![
+            grasps.len() as i64,
+            8.0 * HALF[0] * HALF[1] * HALF[2],
+            lo.x,
+            lo.y,
+            lo.z,
+            hi.x,
+            hi.y,
+            hi.z
+        ],
     )
     .unwrap();
     for (i, (p, w)) in grasps.iter().enumerate() {
@@ -224,7 +273,11 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     }
     for (k, cl) in &clusters {
         for (g, c) in cl.iter().enumerate() {
-            tx.execute("INSERT INTO cluster_members VALUES (0, ?1, ?2, ?3, ?4)", params![k, g as i64, c, rep(cl, g) as i64]).unwrap();
+            tx.execute(
+                "INSERT INTO cluster_members VALUES (0, ?1, ?2, ?3, ?4)",
+                params![k, g as i64, c, rep(cl, g) as i64],
+            )
+            .unwrap();
         }
     }
     for (pid, (support, p)) in placements.iter().enumerate() {
@@ -232,33 +285,68 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
         let fixed = (*support == Support::Gripper).then_some(fixed_grasp as i64);
         tx.execute(
             "INSERT INTO placements VALUES (0, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 1.0)",
-            params![pid as i64, support.name(), fixed, t[0], t[1], t[2], q[0], q[1], q[2], q[3]],
+            params![
+                pid as i64,
+                support.name(),
+                fixed,
+                t[0],
+                t[1],
+                t[2],
+                q[0],
+                q[1],
+                q[2],
+                q[3]
+            ],
         )
         .unwrap();
         for g in &usable[pid] {
-            tx.execute("INSERT INTO placement_grasps VALUES (0, ?1, ?2)", params![pid as i64, g]).unwrap();
+            tx.execute(
+                "INSERT INTO placement_grasps VALUES (0, ?1, ?2)",
+                params![pid as i64, g],
+            )
+            .unwrap();
         }
     }
     let bit = |s: Support| 1i64 << (s as u8);
     for (n, &(pid, sample, yaw, support)) in nodes.iter().enumerate() {
-        tx.execute("INSERT INTO nodes VALUES (0, ?1, ?2, ?3, ?4, ?5, ?6)", params![n as i64, pid, sample, yaw, support.name(), bit(support)])
-            .unwrap();
+        tx.execute(
+            "INSERT INTO nodes VALUES (0, ?1, ?2, ?3, ?4, ?5, ?6)",
+            params![n as i64, pid, sample, yaw, support.name(), bit(support)],
+        )
+        .unwrap();
     }
     for (n, g, s) in &reach {
-        tx.execute("INSERT INTO reach VALUES (0, ?1, ?2, ?3)", params![*n as i64, *g as i64, s.branch as i64]).unwrap();
+        tx.execute(
+            "INSERT INTO reach VALUES (0, ?1, ?2, ?3)",
+            params![*n as i64, *g as i64, s.branch as i64],
+        )
+        .unwrap();
     }
     for ((n, reason), count) in &failures {
-        tx.execute("INSERT INTO reach_failures VALUES (0, ?1, ?2, ?3)", params![*n as i64, reason, count]).unwrap();
+        tx.execute(
+            "INSERT INTO reach_failures VALUES (0, ?1, ?2, ?3)",
+            params![*n as i64, reason, count],
+        )
+        .unwrap();
     }
     let feasible = |n: usize, g: u32| reach.iter().any(|(m, h, _)| *m == n && *h == g);
     let mut edge_masks: Vec<(u32, i64)> = Vec::new();
-    for (k, member) in std::iter::once((0u32, vec![true; grasps.len()]))
-        .chain(clusters.iter().map(|(k, cl)| (*k, (0..grasps.len()).map(|g| rep(cl, g)).collect())))
-    {
-        let in_graph: Vec<bool> = nodes.iter().map(|&(_, _, _, s)| s != Support::Gripper || member[fixed_grasp as usize]).collect();
+    for (k, member) in std::iter::once((0u32, vec![true; grasps.len()])).chain(
+        clusters
+            .iter()
+            .map(|(k, cl)| (*k, (0..grasps.len()).map(|g| rep(cl, g)).collect())),
+    ) {
+        let in_graph: Vec<bool> = nodes
+            .iter()
+            .map(|&(_, _, _, s)| s != Support::Gripper || member[fixed_grasp as usize])
+            .collect();
         for (n, &(_, _, _, s)) in nodes.iter().enumerate() {
             if in_graph[n] {
-                tx.execute("INSERT INTO graph_nodes VALUES (0, ?1, ?2, ?3)", params![k, n as i64, bit(s)]).unwrap();
+                tx.execute(
+                    "INSERT INTO graph_nodes VALUES (0, ?1, ?2, ?3)",
+                    params![k, n as i64, bit(s)],
+                )
+                .unwrap();
             }
         }
         for b in 0..nodes.len() {
@@ -266,12 +354,13 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
                 if !(in_graph[a] && in_graph[b]) {
                     continue;
                 }
-                let count = (0..grasps.len() as u32).filter(|&g| member[g as usize] && feasible(a, g) && feasible(b, g)).count();
+                let count = (0..grasps.len() as u32)
+                    .filter(|&g| member[g as usize] && feasible(a, g) && feasible(b, g))
+                    .count();
                 let mask = bit(nodes[a].3) | bit(nodes[b].3);
                 if count > 0 {
                     edge_masks.push((k, mask));
                 }
-
             }
         }
     }
@@ -279,14 +368,30 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
         let m = regrasp_query::store::support_mask(set);
         for (k, _) in std::iter::once((0u32, ())).chain(clusters.iter().map(|(k, _)| (*k, ()))) {
             let nodes: i64 = tx
-                .query_row("SELECT COUNT(*) FROM graph_nodes WHERE k = ?1 AND (mask & ?2) = mask", params![k, m], |r| r.get(0))
+                .query_row(
+                    "SELECT COUNT(*) FROM graph_nodes WHERE k = ?1 AND (mask & ?2) = mask",
+                    params![k, m],
+                    |r| r.get(0),
+                )
                 .unwrap();
-            let edges = edge_masks.iter().filter(|&&(ek, em)| ek == k && em & m == em).count() as i64;
-            tx.execute("INSERT INTO graph_counts VALUES (0, ?1, ?2, ?3, ?4)", params![set.name(), k, nodes, edges]).unwrap();
+            let edges = edge_masks
+                .iter()
+                .filter(|&&(ek, em)| ek == k && em & m == em)
+                .count() as i64;
+            tx.execute(
+                "INSERT INTO graph_counts VALUES (0, ?1, ?2, ?3, ?4)",
+                params![set.name(), k, nodes, edges],
+            )
+            .unwrap();
         }
     }
     tx.commit().unwrap();
-    Fixture { path: path.to_path_buf(), fixed_grasp, nodes: nodes.len(), reach_rows: reach.len() }
+    Fixture {
+        path: path.to_path_buf(),
+        fixed_grasp,
+        nodes: nodes.len(),
+        reach_rows: reach.len(),
+    }
 }
 
 /// A fixture in a fresh temporary folder (kept alive by the returned guard).

@@ -26,7 +26,11 @@ impl ElShape {
         positive("width", self.width)?;
         positive("thickness", self.thickness)?;
         if self.width >= self.short_leg.min(self.long_leg) {
-            return Err(invalid("width", self.width, "must be below both leg lengths"));
+            return Err(invalid(
+                "width",
+                self.width,
+                "must be below both leg lengths",
+            ));
         }
         Ok(())
     }
@@ -62,7 +66,11 @@ impl TeeShape {
         positive("stem_width", self.stem_width)?;
         positive("thickness", self.thickness)?;
         if self.stem_width >= self.bar_length {
-            return Err(invalid("stem_width", self.stem_width, "must be below bar_length"));
+            return Err(invalid(
+                "stem_width",
+                self.stem_width,
+                "must be below bar_length",
+            ));
         }
         Ok(())
     }
@@ -70,8 +78,20 @@ impl TeeShape {
     /// The outline, counter-clockwise, m: the stem's foot centred on the origin.
     pub(super) fn outline(&self) -> Vec<Point2> {
         let (b, s) = (self.bar_length * MM / 2.0, self.stem_width * MM / 2.0);
-        let (y1, y2) = (self.stem_length * MM, (self.stem_length + self.bar_width) * MM);
-        vec![[-s, 0.0], [s, 0.0], [s, y1], [b, y1], [b, y2], [-b, y2], [-b, y1], [-s, y1]]
+        let (y1, y2) = (
+            self.stem_length * MM,
+            (self.stem_length + self.bar_width) * MM,
+        );
+        vec![
+            [-s, 0.0],
+            [s, 0.0],
+            [s, y1],
+            [b, y1],
+            [b, y2],
+            [-b, y2],
+            [-b, y1],
+            [-s, y1],
+        ]
     }
 }
 

@@ -34,7 +34,11 @@ impl HexNutShape {
         // Inside the hexagon's inscribed circle the bore leaves a wall all round, and every bore
         // vertex sees its nearest corner, which the zipper of the top and bottom annuli needs.
         if self.bore >= self.across_flats {
-            return Err(invalid("bore", self.bore, "must be below across_flats, or the bore cuts through the flats"));
+            return Err(invalid(
+                "bore",
+                self.bore,
+                "must be below across_flats, or the bore cuts through the flats",
+            ));
         }
         Ok(())
     }
@@ -42,7 +46,13 @@ impl HexNutShape {
     /// Hexagon side, top annulus, bore, bottom annulus, as a closed loop.
     pub(super) fn profile(&self) -> Vec<Ring> {
         let corner = self.across_flats * MM / 2.0 / (PI / 6.0).cos();
-        bored(6, corner, self.segments as usize, self.bore * MM / 2.0, self.thickness * MM)
+        bored(
+            6,
+            corner,
+            self.segments as usize,
+            self.bore * MM / 2.0,
+            self.thickness * MM,
+        )
     }
 }
 
@@ -68,7 +78,11 @@ impl WasherShape {
         positive("thickness", self.thickness)?;
         check_segments(self.segments)?;
         if self.inside_diameter >= self.outside_diameter {
-            return Err(invalid("inside_diameter", self.inside_diameter, "must be below outside_diameter"));
+            return Err(invalid(
+                "inside_diameter",
+                self.inside_diameter,
+                "must be below outside_diameter",
+            ));
         }
         Ok(())
     }
@@ -76,6 +90,12 @@ impl WasherShape {
     /// Outer side, top annulus, hole, bottom annulus, as a closed loop.
     pub(super) fn profile(&self) -> Vec<Ring> {
         let n = self.segments as usize;
-        bored(n, self.outside_diameter * MM / 2.0, n, self.inside_diameter * MM / 2.0, self.thickness * MM)
+        bored(
+            n,
+            self.outside_diameter * MM / 2.0,
+            n,
+            self.inside_diameter * MM / 2.0,
+            self.thickness * MM,
+        )
     }
 }

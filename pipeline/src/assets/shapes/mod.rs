@@ -90,7 +90,11 @@ pub(crate) fn positive(field: &str, value: Real) -> Result<(), ShapeError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(invalid(field, value, "must be a positive, finite length in mm"))
+        Err(invalid(
+            field,
+            value,
+            "must be a positive, finite length in mm",
+        ))
     }
 }
 
@@ -105,7 +109,11 @@ pub(crate) fn check_segments(segments: u32) -> Result<(), ShapeError> {
 
 /// An `Invalid` error.
 pub(crate) fn invalid(field: &str, value: impl ToString, reason: &str) -> ShapeError {
-    ShapeError::Invalid { field: field.to_string(), value: value.to_string(), reason: reason.to_string() }
+    ShapeError::Invalid {
+        field: field.to_string(),
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
 }
 
 impl Shape {

@@ -19,7 +19,9 @@ pub enum PolygonError {
         count: usize,
     },
     /// The outline runs clockwise or encloses no area.
-    #[error("the outline must run counter-clockwise around a positive area (signed area {area:.3e} m²)")]
+    #[error(
+        "the outline must run counter-clockwise around a positive area (signed area {area:.3e} m²)"
+    )]
     NotCounterClockwise {
         /// The signed area.
         area: Real,
@@ -129,7 +131,9 @@ fn in_triangle(p: Point2, a: Point2, b: Point2, c: Point2, eps: Real) -> bool {
 fn min_angle(a: Point2, b: Point2, c: Point2) -> Real {
     let angle = |p: Point2, q: Point2, r: Point2| {
         let (u, v) = ([q[0] - p[0], q[1] - p[1]], [r[0] - p[0], r[1] - p[1]]);
-        (u[0] * v[1] - u[1] * v[0]).abs().atan2(u[0] * v[0] + u[1] * v[1])
+        (u[0] * v[1] - u[1] * v[0])
+            .abs()
+            .atan2(u[0] * v[0] + u[1] * v[1])
     };
     angle(a, b, c).min(angle(b, c, a)).min(angle(c, a, b))
 }
@@ -154,8 +158,10 @@ pub fn triangulate(poly: &[Point2]) -> Result<Vec<[usize; 3]>, PolygonError> {
             if orient(a, b, c) <= eps {
                 continue; // reflex: not an ear
             }
-            let blocked =
-                left.iter().filter(|&&j| j != ia && j != ib && j != ic).any(|&j| in_triangle(poly[j], a, b, c, eps));
+            let blocked = left
+                .iter()
+                .filter(|&&j| j != ia && j != ib && j != ic)
+                .any(|&j| in_triangle(poly[j], a, b, c, eps));
             if blocked {
                 continue;
             }
@@ -198,7 +204,10 @@ pub fn extrude(poly: &[Point2], z0: Real, z1: Real) -> Result<Mesh, PolygonError
         triangles.push([idx(i), idx(j), idx(n + j)]);
         triangles.push([idx(i), idx(n + j), idx(n + i)]);
     }
-    Ok(Mesh { vertices, triangles })
+    Ok(Mesh {
+        vertices,
+        triangles,
+    })
 }
 
 #[cfg(test)]
@@ -253,14 +262,29 @@ mod tests {
         let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         let mut cw = square;
         cw.reverse();
-        assert!(matches!(triangulate(&cw), Err(PolygonError::NotCounterClockwise { .. })));
+        assert!(matches!(
+            triangulate(&cw),
+            Err(PolygonError::NotCounterClockwise { .. })
+        ));
         let bow_tie = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
-        assert!(matches!(triangulate(&bow_tie), Err(PolygonError::SelfIntersecting { .. })));
+        assert!(matches!(
+            triangulate(&bow_tie),
+            Err(PolygonError::SelfIntersecting { .. })
+        ));
         let collinear = [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        assert_eq!(triangulate(&collinear), Err(PolygonError::Collinear { vertex: 1 }));
+        assert_eq!(
+            triangulate(&collinear),
+            Err(PolygonError::Collinear { vertex: 1 })
+        );
         // A vertex touching a non-adjacent edge.
         let touching = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 0.0], [0.0, 2.0]];
-        assert!(matches!(triangulate(&touching), Err(PolygonError::SelfIntersecting { .. })));
-        assert_eq!(triangulate(&square[..2]), Err(PolygonError::TooFew { count: 2 }));
+        assert!(matches!(
+            triangulate(&touching),
+            Err(PolygonError::SelfIntersecting { .. })
+        ));
+        assert_eq!(
+            triangulate(&square[..2]),
+            Err(PolygonError::TooFew { count: 2 })
+        );
     }
 }

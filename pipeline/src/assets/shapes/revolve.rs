@@ -27,7 +27,11 @@ impl Ring {
     fn points(&self) -> impl Iterator<Item = Point3> + '_ {
         (0..self.sides).map(move |k| {
             let a = TAU * k as Real / self.sides as Real;
-            Point3::new(self.circumradius * a.cos(), self.circumradius * a.sin(), self.z)
+            Point3::new(
+                self.circumradius * a.cos(),
+                self.circumradius * a.sin(),
+                self.z,
+            )
         })
     }
 }
@@ -42,7 +46,13 @@ impl Ring {
 pub fn revolve(profile: &[Ring]) -> Mesh {
     let (mut mesh, starts) = rings(profile);
     for w in 0..profile.len().saturating_sub(1) {
-        loft(&mut mesh, starts[w], &profile[w], starts[w + 1], &profile[w + 1]);
+        loft(
+            &mut mesh,
+            starts[w],
+            &profile[w],
+            starts[w + 1],
+            &profile[w + 1],
+        );
     }
     if let (Some(first), Some(last)) = (profile.first(), profile.last()) {
         cap(&mut mesh, starts[0], first, false);
@@ -84,10 +94,26 @@ pub fn bored(
     height: Real,
 ) -> Vec<Ring> {
     vec![
-        Ring { sides: outer_sides, circumradius: outer_radius, z: 0.0 },
-        Ring { sides: outer_sides, circumradius: outer_radius, z: height },
-        Ring { sides: inner_sides, circumradius: inner_radius, z: height },
-        Ring { sides: inner_sides, circumradius: inner_radius, z: 0.0 },
+        Ring {
+            sides: outer_sides,
+            circumradius: outer_radius,
+            z: 0.0,
+        },
+        Ring {
+            sides: outer_sides,
+            circumradius: outer_radius,
+            z: height,
+        },
+        Ring {
+            sides: inner_sides,
+            circumradius: inner_radius,
+            z: height,
+        },
+        Ring {
+            sides: inner_sides,
+            circumradius: inner_radius,
+            z: 0.0,
+        },
     ]
 }
 
@@ -109,7 +135,8 @@ fn cap(mesh: &mut Mesh, start: u32, ring: &Ring, up: bool) {
     let n = ring.sides as u32;
     for k in 0..n {
         let (a, b) = (start + k, start + (k + 1) % n);
-        mesh.triangles.push(if up { [centre, a, b] } else { [centre, b, a] });
+        mesh.triangles
+            .push(if up { [centre, a, b] } else { [centre, b, a] });
     }
 }
 

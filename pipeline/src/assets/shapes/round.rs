@@ -30,7 +30,11 @@ impl LidShape {
         positive("knob_height", self.knob_height)?;
         check_segments(self.segments)?;
         if self.knob_diameter >= self.disc_diameter {
-            return Err(invalid("knob_diameter", self.knob_diameter, "must be below disc_diameter"));
+            return Err(invalid(
+                "knob_diameter",
+                self.knob_diameter,
+                "must be below disc_diameter",
+            ));
         }
         Ok(())
     }
@@ -39,12 +43,31 @@ impl LidShape {
     pub(super) fn profile(&self) -> Vec<Ring> {
         let n = self.segments as usize;
         let (rd, rk) = (self.disc_diameter * MM / 2.0, self.knob_diameter * MM / 2.0);
-        let (z1, z2) = (self.disc_thickness * MM, (self.disc_thickness + self.knob_height) * MM);
+        let (z1, z2) = (
+            self.disc_thickness * MM,
+            (self.disc_thickness + self.knob_height) * MM,
+        );
         vec![
-            Ring { sides: n, circumradius: rd, z: 0.0 },
-            Ring { sides: n, circumradius: rd, z: z1 },
-            Ring { sides: n, circumradius: rk, z: z1 },
-            Ring { sides: n, circumradius: rk, z: z2 },
+            Ring {
+                sides: n,
+                circumradius: rd,
+                z: 0.0,
+            },
+            Ring {
+                sides: n,
+                circumradius: rd,
+                z: z1,
+            },
+            Ring {
+                sides: n,
+                circumradius: rk,
+                z: z1,
+            },
+            Ring {
+                sides: n,
+                circumradius: rk,
+                z: z2,
+            },
         ]
     }
 }
@@ -76,7 +99,11 @@ impl ScrewShape {
         // Inside the hexagon's inscribed circle, every shank vertex sees its nearest corner, which
         // the annulus under the head needs.
         if self.shank_diameter >= self.head_across_flats {
-            return Err(invalid("shank_diameter", self.shank_diameter, "must be below head_across_flats"));
+            return Err(invalid(
+                "shank_diameter",
+                self.shank_diameter,
+                "must be below head_across_flats",
+            ));
         }
         Ok(())
     }
@@ -86,12 +113,31 @@ impl ScrewShape {
         let n = self.segments as usize;
         let rs = self.shank_diameter * MM / 2.0;
         let rh = self.head_across_flats * MM / 2.0 / (PI / 6.0).cos();
-        let (z1, z2) = (self.shank_length * MM, (self.shank_length + self.head_height) * MM);
+        let (z1, z2) = (
+            self.shank_length * MM,
+            (self.shank_length + self.head_height) * MM,
+        );
         vec![
-            Ring { sides: n, circumradius: rs, z: 0.0 },
-            Ring { sides: n, circumradius: rs, z: z1 },
-            Ring { sides: 6, circumradius: rh, z: z1 },
-            Ring { sides: 6, circumradius: rh, z: z2 },
+            Ring {
+                sides: n,
+                circumradius: rs,
+                z: 0.0,
+            },
+            Ring {
+                sides: n,
+                circumradius: rs,
+                z: z1,
+            },
+            Ring {
+                sides: 6,
+                circumradius: rh,
+                z: z1,
+            },
+            Ring {
+                sides: 6,
+                circumradius: rh,
+                z: z2,
+            },
         ]
     }
 }

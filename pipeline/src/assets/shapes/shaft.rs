@@ -36,15 +36,26 @@ impl SteppedShaftShape {
     pub(super) fn check(&self) -> Result<(), ShapeError> {
         let count = self.steps.len();
         if !(2..=8).contains(&count) {
-            return Err(invalid("steps", format!("a list of {count}"), "must list 2 to 8 sections"));
+            return Err(invalid(
+                "steps",
+                format!("a list of {count}"),
+                "must list 2 to 8 sections",
+            ));
         }
         for (i, step) in self.steps.iter().enumerate() {
             positive(&format!("steps[{i}].diameter"), step.diameter)?;
             positive(&format!("steps[{i}].length"), step.length)?;
             // Equal neighbours would make a shoulder of zero width: one section, written twice.
             if i > 0 && step.diameter == self.steps[i - 1].diameter {
-                let reason = format!("must differ from steps[{}].diameter (merge the two sections)", i - 1);
-                return Err(invalid(&format!("steps[{i}].diameter"), step.diameter, &reason));
+                let reason = format!(
+                    "must differ from steps[{}].diameter (merge the two sections)",
+                    i - 1
+                );
+                return Err(invalid(
+                    &format!("steps[{i}].diameter"),
+                    step.diameter,
+                    &reason,
+                ));
             }
         }
         check_segments(self.segments)
@@ -62,9 +73,17 @@ impl SteppedShaftShape {
         let mut z = 0.0;
         for step in &self.steps {
             let r = step.diameter * MM / 2.0;
-            rings.push(Ring { sides: n, circumradius: r, z: z * MM });
+            rings.push(Ring {
+                sides: n,
+                circumradius: r,
+                z: z * MM,
+            });
             z += step.length;
-            rings.push(Ring { sides: n, circumradius: r, z: z * MM });
+            rings.push(Ring {
+                sides: n,
+                circumradius: r,
+                z: z * MM,
+            });
         }
         rings
     }

@@ -27,7 +27,11 @@ impl BracketShape {
         positive("plate", self.plate)?;
         positive("width", self.width)?;
         if self.plate >= self.leg_x.min(self.leg_y) {
-            return Err(invalid("plate", self.plate, "must be below both leg lengths"));
+            return Err(invalid(
+                "plate",
+                self.plate,
+                "must be below both leg lengths",
+            ));
         }
         Ok(())
     }

@@ -58,7 +58,11 @@ impl StarShape {
             positive("stub", stub)?;
             let free = self.arm_length - corner;
             if stub >= free - 1e-3 {
-                return Err(invalid("stub", stub, &format!("must be below the arms' free side length {free:.3} mm")));
+                return Err(invalid(
+                    "stub",
+                    stub,
+                    &format!("must be below the arms' free side length {free:.3} mm"),
+                ));
             }
         }
         Ok(())

@@ -26,8 +26,10 @@ impl TubeShape {
         positive("length", self.length)?;
         check_segments(self.segments)?;
         if 2.0 * self.wall >= self.outside_diameter {
-            let reason =
-                format!("must be below the outside radius {} mm, or the tube has no bore", self.outside_diameter / 2.0);
+            let reason = format!(
+                "must be below the outside radius {} mm, or the tube has no bore",
+                self.outside_diameter / 2.0
+            );
             return Err(invalid("wall", self.wall, &reason));
         }
         Ok(())
@@ -41,6 +43,12 @@ impl TubeShape {
     /// Outer wall, top end, inner wall, bottom end, as a closed loop.
     pub(super) fn profile(&self) -> Vec<Ring> {
         let n = self.segments as usize;
-        bored(n, self.outside_diameter * MM / 2.0, n, self.inside_diameter() * MM / 2.0, self.length * MM)
+        bored(
+            n,
+            self.outside_diameter * MM / 2.0,
+            n,
+            self.inside_diameter() * MM / 2.0,
+            self.length * MM,
+        )
     }
 }

@@ -53,7 +53,12 @@ pub struct BuildCounts {
 }
 
 /// Builds `name`'s graph for `variant` (see the module doc).
-pub fn build_variant_object(variant: &Variant, name: &str, mesh_sha256: &str, solid: &Validated) -> Result<(ObjectGraph, BuildCounts), VariantBuildError> {
+pub fn build_variant_object(
+    variant: &Variant,
+    name: &str,
+    mesh_sha256: &str,
+    solid: &Validated,
+) -> Result<(ObjectGraph, BuildCounts), VariantBuildError> {
     let cell = &variant.cell;
     let grasps = plan_grasps(&solid.mesh, &cell.gripper, &variant.grasps)?.grasps;
     if grasps.is_empty() {
@@ -69,7 +74,13 @@ pub fn build_variant_object(variant: &Variant, name: &str, mesh_sha256: &str, so
     }
     let (lo, hi) = solid.mesh.aabb();
     let poses: Vec<_> = grasps.iter().map(|g| g.object_t_tcp).collect();
-    let c = cluster_grasps(&poses, (hi - lo).norm(), &[variant.k as usize], &variant.clusters)?.remove(0);
+    let c = cluster_grasps(
+        &poses,
+        (hi - lo).norm(),
+        &[variant.k as usize],
+        &variant.clusters,
+    )?
+    .remove(0);
     let cov = cover_placements(&c, &usable, variant.clusters.coverage_min);
     let stored = StoredClustering {
         k: variant.k,
@@ -83,11 +94,26 @@ pub fn build_variant_object(variant: &Variant, name: &str, mesh_sha256: &str, so
         grasps: grasps.len(),
         set: member.iter().filter(|&&m| m).count(),
         planes: planes.len(),
-        stranded: usable.iter().filter(|u| !u.iter().any(|&g| member[g])).count(),
+        stranded: usable
+            .iter()
+            .filter(|u| !u.iter().any(|&g| member[g]))
+            .count(),
         placements: [0; 3],
     };
-    let params = Params { placements: variant.placements.clone(), reach: variant.reach.clone() };
-    let build = build_object_with(cell, &params, name, mesh_sha256, solid, &grasps, std::slice::from_ref(&stored), Some(&member))?;
+    let params = Params {
+        placements: variant.placements.clone(),
+        reach: variant.reach.clone(),
+    };
+    let build = build_object_with(
+        cell,
+        &params,
+        name,
+        mesh_sha256,
+        solid,
+        &grasps,
+        std::slice::from_ref(&stored),
+        Some(&member),
+    )?;
     let mut counts = counts;
     for p in &build.graph.placements {
         counts.placements[p.support as usize] += 1;

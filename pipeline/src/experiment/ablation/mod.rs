@@ -86,8 +86,21 @@ impl Variant {
 
     /// A file-name stem for the variant's trials.
     pub fn slug(&self) -> String {
-        let s: String = self.label().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
-        s.split('_').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("_")
+        let s: String = self
+            .label()
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        s.split('_')
+            .filter(|p| !p.is_empty())
+            .collect::<Vec<_>>()
+            .join("_")
     }
 }
 
@@ -106,25 +119,66 @@ pub fn variants(default_cell: &Cell, k: u32, cells: &[(String, Cell)]) -> Vec<Va
     let height = default_cell.station.fixed_gripper.tcp_height;
     let mut out = vec![
         base.clone(),
-        with("contact depth", "the pads' centre only (depth_samples = 1)", "depth: centre", &|v| v.grasps.depth_samples = 1.0),
-        with("coverage representatives", "off (coverage_min = 0)", "no coverage", &|v| v.clusters.coverage_min = 0),
-        with("coverage representatives", "12 per plane placement (coverage_min = 12)", "coverage 12", &|v| v.clusters.coverage_min = 12),
-        with("station yaw samples", "1 per plane placement", "1 yaw", &|v| v.reach.yaw_samples = 1.0),
-        with("station yaw samples", "4 per plane placement", "4 yaws", &|v| v.reach.yaw_samples = 4.0),
-        with("pin criterion", "equilibrium with friction only (pin_strict = 0)", "pin: equil.", &|v| {
-            v.placements.pin_strict = 0.0;
-            v.placements.pin_curved_rims = 0.0;
-        }),
-        with("task positions", "the squares' corners (the paper's)", "corners", &|v| v.positions = Positions::Corners),
+        with(
+            "contact depth",
+            "the pads' centre only (depth_samples = 1)",
+            "depth: centre",
+            &|v| v.grasps.depth_samples = 1.0,
+        ),
+        with(
+            "coverage representatives",
+            "off (coverage_min = 0)",
+            "no coverage",
+            &|v| v.clusters.coverage_min = 0,
+        ),
+        with(
+            "coverage representatives",
+            "12 per plane placement (coverage_min = 12)",
+            "coverage 12",
+            &|v| v.clusters.coverage_min = 12,
+        ),
+        with(
+            "station yaw samples",
+            "1 per plane placement",
+            "1 yaw",
+            &|v| v.reach.yaw_samples = 1.0,
+        ),
+        with(
+            "station yaw samples",
+            "4 per plane placement",
+            "4 yaws",
+            &|v| v.reach.yaw_samples = 4.0,
+        ),
+        with(
+            "pin criterion",
+            "equilibrium with friction only (pin_strict = 0)",
+            "pin: equil.",
+            &|v| {
+                v.placements.pin_strict = 0.0;
+                v.placements.pin_curved_rims = 0.0;
+            },
+        ),
+        with(
+            "task positions",
+            "the squares' corners (the paper's)",
+            "corners",
+            &|v| v.positions = Positions::Corners,
+        ),
     ];
     for h in [height - 0.1, height + 0.1] {
-        out.push(with("fixed gripper height", &format!("TCP {h:.2} m above the table ({height:.2} m default)"), &format!("grip {h:.2} m"), &|v| {
-            v.cell.station.fixed_gripper.tcp_height = h
-        }));
+        out.push(with(
+            "fixed gripper height",
+            &format!("TCP {h:.2} m above the table ({height:.2} m default)"),
+            &format!("grip {h:.2} m"),
+            &|v| v.cell.station.fixed_gripper.tcp_height = h,
+        ));
     }
-    out.push(with("fixed gripper mounting", "jaws sideways (tilt = 90 deg about the closing axis)", "sideways", &|v| {
-        v.cell.station.fixed_gripper.tilt = std::f64::consts::FRAC_PI_2
-    }));
+    out.push(with(
+        "fixed gripper mounting",
+        "jaws sideways (tilt = 90 deg about the closing axis)",
+        "sideways",
+        &|v| v.cell.station.fixed_gripper.tilt = std::f64::consts::FRAC_PI_2,
+    ));
     for (name, cell) in cells {
         let mut v = Variant::baseline(cell, k);
         v.factor = "cell".into();
@@ -168,7 +222,11 @@ pub struct VariantRun {
 }
 
 /// Runs every variant (see the module doc); `note` gets a line per finished step.
-pub fn run_ablations(options: &AblationOptions, variants: Vec<Variant>, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<VariantRun>, ExperimentError> {
+pub fn run_ablations(
+    options: &AblationOptions,
+    variants: Vec<Variant>,
+    note: &(dyn Fn(&str) + Sync),
+) -> Result<Vec<VariantRun>, ExperimentError> {
     if options.trials == 0 {
         return Err(ExperimentError::NoTrials);
     }
@@ -178,10 +236,18 @@ pub fn run_ablations(options: &AblationOptions, variants: Vec<Variant>, note: &(
         Some(names) => names
             .iter()
             .map(|n| {
-                manifest.get(n).cloned().ok_or_else(|| ExperimentError::UnknownObject {
-                    name: n.clone(),
-                    known: manifest.objects().iter().map(|o| o.name.clone()).collect::<Vec<_>>().join(", "),
-                })
+                manifest
+                    .get(n)
+                    .cloned()
+                    .ok_or_else(|| ExperimentError::UnknownObject {
+                        name: n.clone(),
+                        known: manifest
+                            .objects()
+                            .iter()
+                            .map(|o| o.name.clone())
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    })
             })
             .collect::<Result<_, _>>()?,
     };
@@ -189,15 +255,25 @@ pub fn run_ablations(options: &AblationOptions, variants: Vec<Variant>, note: &(
     for e in &entries {
         objects.push(load_object(e)?);
     }
-    std::fs::create_dir_all(&options.scratch).map_err(|e| ExperimentError::Io { path: options.scratch.clone(), message: e.to_string() })?;
+    std::fs::create_dir_all(&options.scratch).map_err(|e| ExperimentError::Io {
+        path: options.scratch.clone(),
+        message: e.to_string(),
+    })?;
     let scratch = tempfile::Builder::new()
         .prefix(".ablations")
         .tempdir_in(&options.scratch)
-        .map_err(|e| ExperimentError::Io { path: options.scratch.clone(), message: e.to_string() })?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(options.threads).build()?;
+        .map_err(|e| ExperimentError::Io {
+            path: options.scratch.clone(),
+            message: e.to_string(),
+        })?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()?;
     // A cell changed in memory must pass every check a cell file does.
     for v in &variants {
-        v.cell.validate().map_err(regrasp_query::planner::QueryError::from)?;
+        v.cell
+            .validate()
+            .map_err(regrasp_query::planner::QueryError::from)?;
     }
     let mut out = Vec::new();
     for (i, variant) in variants.into_iter().enumerate() {
@@ -214,16 +290,36 @@ pub fn run_ablations(options: &AblationOptions, variants: Vec<Variant>, note: &(
                 Err(e) => builds.push((name, Err(e.to_string()))),
             }
         }
-        let db = scratch.path().join(format!("{i:02}_{}.sqlite", variant.slug()));
+        let db = scratch
+            .path()
+            .join(format!("{i:02}_{}.sqlite", variant.slug()));
         // The variant's cell digest (over its values in memory): the planners refuse another cell.
-        let digest = variant.cell.digests().map_err(regrasp_query::planner::QueryError::from)?.cell;
-        let meta = BTreeMap::from([(regrasp_query::cell::CellDigests::CELL_KEY.to_string(), digest)]);
-        write_database(&db, &graphs, &meta).map_err(|e| ExperimentError::Io { path: db.clone(), message: e.to_string() })?;
+        let digest = variant
+            .cell
+            .digests()
+            .map_err(regrasp_query::planner::QueryError::from)?
+            .cell;
+        let meta = BTreeMap::from([(
+            regrasp_query::cell::CellDigests::CELL_KEY.to_string(),
+            digest,
+        )]);
+        write_database(&db, &graphs, &meta).map_err(|e| ExperimentError::Io {
+            path: db.clone(),
+            message: e.to_string(),
+        })?;
         let build_s = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let rows = plan_variant(&db, &variant, &graphs.iter().map(|g| g.name.clone()).collect::<Vec<_>>(), options)?;
+        let rows = plan_variant(
+            &db,
+            &variant,
+            &graphs.iter().map(|g| g.name.clone()).collect::<Vec<_>>(),
+            options,
+        )?;
         let trials_s = t.elapsed().as_secs_f64();
-        std::fs::remove_file(&db).map_err(|e| ExperimentError::Io { path: db.clone(), message: e.to_string() })?;
+        std::fs::remove_file(&db).map_err(|e| ExperimentError::Io {
+            path: db.clone(),
+            message: e.to_string(),
+        })?;
         let found = rows.iter().filter(|r| r.found).count();
         note(&format!(
             "{:<60} built in {build_s:5.1} s, {} trials in {trials_s:5.1} s, {:.1} % found",
@@ -231,20 +327,42 @@ pub fn run_ablations(options: &AblationOptions, variants: Vec<Variant>, note: &(
             rows.len(),
             100.0 * found as f64 / rows.len().max(1) as f64
         ));
-        out.push(VariantRun { variant, builds, rows, build_s, trials_s });
+        out.push(VariantRun {
+            variant,
+            builds,
+            rows,
+            build_s,
+            trials_s,
+        });
     }
     Ok(out)
 }
 
 /// Plans the variant's tasks with the four support sets on its database.
-fn plan_variant(db: &Path, variant: &Variant, objects: &[String], options: &AblationOptions) -> Result<Vec<TrialRow>, ExperimentError> {
+fn plan_variant(
+    db: &Path,
+    variant: &Variant,
+    objects: &[String],
+    options: &AblationOptions,
+) -> Result<Vec<TrialRow>, ExperimentError> {
     let runner = Runner::with_cell(db, &variant.cell, options.threads)?;
     let mut rows = Vec::new();
     for name in objects {
         let (planes, _): (Vec<PlacementId>, _) = runner.object_info(name)?;
-        let tasks = trials_at(&variant.cell.grid, name, &planes, options.trials, options.seed, variant.positions);
+        let tasks = trials_at(
+            &variant.cell.grid,
+            name,
+            &planes,
+            options.trials,
+            options.seed,
+            variant.positions,
+        );
         for supports in SupportSet::PAPER {
-            let c = Config { object: name.clone(), supports, k: variant.k };
+            let c = Config {
+                object: name.clone(),
+                supports,
+                k: variant.k,
+            };
             rows.extend(runner.run(&c, &tasks, &|| {}));
         }
     }

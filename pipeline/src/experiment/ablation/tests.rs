@@ -25,28 +25,68 @@ fn a_graph_built_for_the_k_set_plans_as_the_whole_graph() {
     let solid = validate(box_mesh(0.03, 0.03, 0.12, Vector3::zeros())).unwrap();
     let k12 = g.clusterings.iter().find(|c| c.k == 12).unwrap().clone();
     let member = k12.member_mask();
-    let part = build_object_with(&cell, &Params::default(), "bar", "fixture", &solid, &g.grasps, std::slice::from_ref(&k12), Some(&member)).unwrap().graph;
-    assert!(part.reach.len() * 2 < g.reach.len(), "{} of {} reach rows", part.reach.len(), g.reach.len());
+    let part = build_object_with(
+        &cell,
+        &Params::default(),
+        "bar",
+        "fixture",
+        &solid,
+        &g.grasps,
+        std::slice::from_ref(&k12),
+        Some(&member),
+    )
+    .unwrap()
+    .graph;
+    assert!(
+        part.reach.len() * 2 < g.reach.len(),
+        "{} of {} reach rows",
+        part.reach.len(),
+        g.reach.len()
+    );
     assert!(part.reach.iter().all(|r| member[r.grasp.0 as usize]));
     // The fixed gripper holds only with grasps of the set.
-    assert!(part.placements.iter().filter_map(|p| p.fixed_grasp).all(|f| member[f.0 as usize]));
+    assert!(part
+        .placements
+        .iter()
+        .filter_map(|p| p.fixed_grasp)
+        .all(|f| member[f.0 as usize]));
     let part_db = dir.path().join("part.sqlite");
     write_database(&part_db, std::slice::from_ref(&part), &BTreeMap::new()).unwrap();
-    let planes: Vec<PlacementId> = (0..g.placements.len() as u32).filter(|&p| g.placements[p as usize].support == Support::Plane).map(PlacementId).collect();
+    let planes: Vec<PlacementId> = (0..g.placements.len() as u32)
+        .filter(|&p| g.placements[p as usize].support == Support::Plane)
+        .map(PlacementId)
+        .collect();
     let tasks = paper_trials(&cell.grid, "bar", &planes, 1, 5);
     let whole = Runner::new(&whole_db, &cell_path(), 2).unwrap();
     let restricted = Runner::with_cell(&part_db, &cell, 2).unwrap();
     let mut found = 0;
     for supports in SupportSet::PAPER {
-        let c = Config { object: "bar".into(), supports, k: 12 };
-        let (a, b) = (whole.run(&c, &tasks, &|| {}), restricted.run(&c, &tasks, &|| {}));
+        let c = Config {
+            object: "bar".into(),
+            supports,
+            k: 12,
+        };
+        let (a, b) = (
+            whole.run(&c, &tasks, &|| {}),
+            restricted.run(&c, &tasks, &|| {}),
+        );
         for (x, y) in a.iter().zip(&b) {
-            assert_eq!((x.found, x.regrasps, &x.reason), (y.found, y.regrasps, &y.reason), "{} {:?}", supports.name(), x.grid);
+            assert_eq!(
+                (x.found, x.regrasps, &x.reason),
+                (y.found, y.regrasps, &y.reason),
+                "{} {:?}",
+                supports.name(),
+                x.grid
+            );
             assert!(!y.found || y.checked_ok, "{}", y.check_error);
         }
         found += b.iter().filter(|r| r.found).count();
     }
-    assert!(found > 0 && found < 4 * tasks.len(), "{found} of {} found: the comparison says little", 4 * tasks.len());
+    assert!(
+        found > 0 && found < 4 * tasks.len(),
+        "{found} of {} found: the comparison says little",
+        4 * tasks.len()
+    );
 }
 
 /// The variant build clusters and covers as the clusters stage does, and the weaker pin criterion
@@ -59,19 +99,34 @@ fn variants_change_only_their_factor() {
     let (g, counts) = build_variant_object(&base, "box", "x", &solid).unwrap();
     assert_eq!(counts.grasps, g.grasps.len());
     assert!(counts.set >= 12 && counts.set < counts.grasps, "{counts:?}");
-    assert_eq!(counts.stranded, 0, "every face of a box is graspable: {counts:?}");
+    assert_eq!(
+        counts.stranded, 0,
+        "every face of a box is graspable: {counts:?}"
+    );
     assert_eq!(g.clusterings.len(), 1);
     let mut centre = base.clone();
     centre.grasps.depth_samples = 1.0;
     let (h, _) = build_variant_object(&centre, "box", "x", &solid).unwrap();
     assert!(h.grasps.len() < g.grasps.len() && h.grasps.iter().all(|x| x.contact_depth == 0.0));
     // Plane placements do not depend on the grasps.
-    let planes = |x: &crate::graph::ObjectGraph| x.placements.iter().filter(|p| p.support == Support::Plane).map(|p| p.station_t_object).collect::<Vec<_>>();
+    let planes = |x: &crate::graph::ObjectGraph| {
+        x.placements
+            .iter()
+            .filter(|p| p.support == Support::Plane)
+            .map(|p| p.station_t_object)
+            .collect::<Vec<_>>()
+    };
     assert_eq!(planes(&g), planes(&h));
     let mut one_yaw = base.clone();
     one_yaw.reach.yaw_samples = 1.0;
     let (y, _) = build_variant_object(&one_yaw, "box", "x", &solid).unwrap();
-    let plane_samples = |x: &crate::graph::ObjectGraph| x.nodes.iter().filter(|n| n.support == Support::Plane).map(|n| n.sample).max();
+    let plane_samples = |x: &crate::graph::ObjectGraph| {
+        x.nodes
+            .iter()
+            .filter(|n| n.support == Support::Plane)
+            .map(|n| n.sample)
+            .max()
+    };
     assert_eq!(plane_samples(&y), Some(0));
     assert_eq!(plane_samples(&g), Some(7));
 }

@@ -44,25 +44,38 @@ pub struct CheckObject {
 }
 
 fn support(name: &str) -> rusqlite::Result<Support> {
-    Support::from_name(name).ok_or_else(|| rusqlite::Error::InvalidColumnName(format!("support `{name}`")))
+    Support::from_name(name)
+        .ok_or_else(|| rusqlite::Error::InvalidColumnName(format!("support `{name}`")))
 }
 
 fn pose(r: &rusqlite::Row, at: usize) -> rusqlite::Result<Pose> {
     let f = |i: usize| r.get::<_, f64>(at + i);
     let (p, q) = ([f(0)?, f(1)?, f(2)?], [f(3)?, f(4)?, f(5)?, f(6)?]);
-    pose_from_parts(p, q).ok_or_else(|| rusqlite::Error::InvalidColumnName(format!("pose {p:?} {q:?} is not rigid")))
+    pose_from_parts(p, q)
+        .ok_or_else(|| rusqlite::Error::InvalidColumnName(format!("pose {p:?} {q:?} is not rigid")))
 }
 
 impl CheckObject {
     /// Reads an object's grasps, placements and nodes.
     pub fn load(db: &Connection, name: &str) -> rusqlite::Result<CheckObject> {
-        let id: i64 = db.query_row("SELECT object_id FROM objects WHERE name = ?1", [name], |r| r.get(0))?;
+        let id: i64 = db.query_row(
+            "SELECT object_id FROM objects WHERE name = ?1",
+            [name],
+            |r| r.get(0),
+        )?;
         let mut st = db.prepare("SELECT grasp_id, px, py, pz, qw, qx, qy, qz, jaw_width FROM grasps WHERE object_id = ?1 ORDER BY grasp_id")?;
         let mut grasps = Vec::new();
-        for (i, row) in st.query_map([id], |r| Ok((r.get::<_, i64>(0)?, pose(r, 1)?, r.get::<_, f64>(8)?)))?.enumerate() {
+        for (i, row) in st
+            .query_map([id], |r| {
+                Ok((r.get::<_, i64>(0)?, pose(r, 1)?, r.get::<_, f64>(8)?))
+            })?
+            .enumerate()
+        {
             let (g, p, w) = row?;
             if g != i as i64 {
-                return Err(rusqlite::Error::InvalidColumnName(format!("grasp ids not dense at {g}")));
+                return Err(rusqlite::Error::InvalidColumnName(format!(
+                    "grasp ids not dense at {g}"
+                )));
             }
             grasps.push((p, w));
         }
@@ -73,23 +86,46 @@ impl CheckObject {
         )?;
         let mut placements = Vec::new();
         for row in st.query_map([id], |r| {
-            Ok(CheckPlacement { support: support(&r.get::<_, String>(1)?)?, support_t_object: pose(r, 2)?, fixed_jaw: r.get(9)? })
+            Ok(CheckPlacement {
+                support: support(&r.get::<_, String>(1)?)?,
+                support_t_object: pose(r, 2)?,
+                fixed_jaw: r.get(9)?,
+            })
         })? {
             placements.push(row?);
         }
-        let mut st = db.prepare("SELECT node_id, placement_id, yaw, support FROM nodes WHERE object_id = ?1")?;
+        let mut st = db.prepare(
+            "SELECT node_id, placement_id, yaw, support FROM nodes WHERE object_id = ?1",
+        )?;
         let mut nodes = HashMap::new();
         for row in st.query_map([id], |r| {
-            Ok((r.get::<_, u32>(0)?, CheckNode { placement: r.get(1)?, yaw: r.get(2)?, support: support(&r.get::<_, String>(3)?)? }))
+            Ok((
+                r.get::<_, u32>(0)?,
+                CheckNode {
+                    placement: r.get(1)?,
+                    yaw: r.get(2)?,
+                    support: support(&r.get::<_, String>(3)?)?,
+                },
+            ))
         })? {
             let (n, node) = row?;
             nodes.insert(n, node);
         }
-        Ok(CheckObject { grasps, placements, nodes, ks: HashMap::new(), id })
+        Ok(CheckObject {
+            grasps,
+            placements,
+            nodes,
+            ks: HashMap::new(),
+            id,
+        })
     }
 
     /// The k set's grasps and graph nodes (read once per k).
-    pub fn k_sets(&mut self, db: &Connection, k: u32) -> rusqlite::Result<&(BTreeSet<u32>, BTreeSet<u32>)> {
+    pub fn k_sets(
+        &mut self,
+        db: &Connection,
+        k: u32,
+    ) -> rusqlite::Result<&(BTreeSet<u32>, BTreeSet<u32>)> {
         if !self.ks.contains_key(&k) {
             let ids = |sql: &str| -> rusqlite::Result<BTreeSet<u32>> {
                 let mut st = db.prepare(sql)?;

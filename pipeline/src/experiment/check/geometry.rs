@@ -9,10 +9,10 @@
 //! complaint here is a real defect and not a difference of margins. The pin is modelled by the
 //! capsule inscribed in it, which reports no contact the pin itself has not.
 
+use nalgebra::Matrix3;
 use regrasp_query::cell::{Cell, LinkCapsule};
 use regrasp_query::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
 use regrasp_query::kinematics::Arm;
-use nalgebra::Matrix3;
 use regrasp_query::math::{Point3, Pose, Vector3};
 use regrasp_query::plan::Step;
 use regrasp_query::shapes::{Capsule, Obb};
@@ -33,13 +33,17 @@ pub enum Fixture {
 pub fn pose_of(rows: &[[f64; 4]; 4]) -> Result<Pose, String> {
     let m = nalgebra::Matrix4::from_fn(|r, c| rows[r][c]);
     let r3 = m.fixed_view::<3, 3>(0, 0).into_owned();
-    let orthonormal = (r3.transpose() * r3 - nalgebra::Matrix3::identity()).norm() < 1e-9 && (r3.determinant() - 1.0).abs() < 1e-9;
+    let orthonormal = (r3.transpose() * r3 - nalgebra::Matrix3::identity()).norm() < 1e-9
+        && (r3.determinant() - 1.0).abs() < 1e-9;
     let last = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]] == [0.0, 0.0, 0.0, 1.0];
     if !(m.iter().all(|v| v.is_finite()) && orthonormal && last) {
         return Err(format!("pose {rows:?} is not rigid"));
     }
     let rot = nalgebra::Rotation3::from_matrix_unchecked(r3);
-    Ok(Pose::from_parts(Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]).into(), rot.into()))
+    Ok(Pose::from_parts(
+        Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]).into(),
+        rot.into(),
+    ))
 }
 
 /// Whether two poses agree within [`TOLERANCE`]; else what differs.
@@ -70,10 +74,21 @@ impl Geometry {
             .map(|o| {
                 let [x, y, z] = o.centre;
                 let [hx, hy, hz] = o.half_extents;
-                (format!("obstacle `{}`", o.name), Obb { pose: rigid(z_turn(o.yaw), Vector3::new(x, y, z)), half: Vector3::new(hx, hy, hz) })
+                (
+                    format!("obstacle `{}`", o.name),
+                    Obb {
+                        pose: rigid(z_turn(o.yaw), Vector3::new(x, y, z)),
+                        half: Vector3::new(hx, hy, hz),
+                    },
+                )
             })
             .collect();
-        Ok(Geometry { arm: Arm::from_model(&cell.robot)?, cell: cell.clone(), table: HalfSpace::table(0.0), obstacles })
+        Ok(Geometry {
+            arm: Arm::from_model(&cell.robot)?,
+            cell: cell.clone(),
+            table: HalfSpace::table(0.0),
+            obstacles,
+        })
     }
 
     /// The cell.
@@ -91,15 +106,26 @@ impl Geometry {
     /// FK of the step's three joint vectors against its TCP poses; limits; one branch.
     pub fn kinematics(&self, s: &Step, tcp: &Pose) -> Result<(), String> {
         let flange_t_tcp = self.cell.gripper.flange_t_tcp();
-        let joints = [("approach", &s.approach_joints), ("grasp", &s.joints), ("lift", &s.lift_joints)];
+        let joints = [
+            ("approach", &s.approach_joints),
+            ("grasp", &s.joints),
+            ("lift", &s.lift_joints),
+        ];
         for ((name, q), want) in joints.iter().zip(self.tcp_poses(tcp)) {
-            agree(&(self.arm.fk(q) * flange_t_tcp), &want, &format!("FK of the {name} joints vs the {name} pose"))?;
+            agree(
+                &(self.arm.fk(q) * flange_t_tcp),
+                &want,
+                &format!("FK of the {name} joints vs the {name} pose"),
+            )?;
             if !self.cell.robot.limits.contains(q) {
                 return Err(format!("{name} joints {q:?} outside the joint limits"));
             }
             let b = self.arm.branch_of(q).index();
             if b != s.branch {
-                return Err(format!("{name} joints on IK branch {b}, the step says {}", s.branch));
+                return Err(format!(
+                    "{name} joints on IK branch {b}, the step says {}",
+                    s.branch
+                ));
             }
         }
         Ok(())
@@ -109,20 +135,41 @@ impl Geometry {
     pub fn collisions(&self, s: &Step, tcp: &Pose, fixtures: &[Fixture]) -> Result<(), String> {
         let (boxes, pins) = self.fixture_shapes(fixtures);
         let g = &self.cell.gripper;
-        let on_base = |l: &LinkCapsule| [&l.from, &l.to].iter().all(|p| *p == "base" || *p == "shoulder_base");
+        let on_base = |l: &LinkCapsule| {
+            [&l.from, &l.to]
+                .iter()
+                .all(|p| *p == "base" || *p == "shoulder_base")
+        };
         let poses = self.tcp_poses(tcp);
-        let stages = [("approach", &s.approach_joints, poses[0], g.open_width(s.jaw_width)), ("grasp", &s.joints, poses[1], s.jaw_width), ("lift", &s.lift_joints, poses[2], s.jaw_width)];
+        let stages = [
+            (
+                "approach",
+                &s.approach_joints,
+                poses[0],
+                g.open_width(s.jaw_width),
+            ),
+            ("grasp", &s.joints, poses[1], s.jaw_width),
+            ("lift", &s.lift_joints, poses[2], s.jaw_width),
+        ];
         for (name, q, at, width) in stages {
             let chain = self.arm.chain_points(q);
             for link in &self.cell.robot.links {
-                let cap = chain.capsule(link).ok_or_else(|| format!("link {} names an unknown chain point", link.name))?;
+                let cap = chain
+                    .capsule(link)
+                    .ok_or_else(|| format!("link {} names an unknown chain point", link.name))?;
                 if !on_base(link) && self.table.intersects_capsule(&cap, 0.0) {
                     return Err(format!("{name}: arm link {} touches the table", link.name));
                 }
-                if let Some((what, _)) = boxes.iter().find(|(_, b)| capsule_obb::intersects(&cap, b, 0.0)) {
+                if let Some((what, _)) = boxes
+                    .iter()
+                    .find(|(_, b)| capsule_obb::intersects(&cap, b, 0.0))
+                {
                     return Err(format!("{name}: arm link {} touches the {what}", link.name));
                 }
-                if pins.iter().any(|p| capsule_capsule::intersects(&cap, p, 0.0)) {
+                if pins
+                    .iter()
+                    .any(|p| capsule_capsule::intersects(&cap, p, 0.0))
+                {
                     return Err(format!("{name}: arm link {} touches the pin", link.name));
                 }
             }
@@ -131,7 +178,9 @@ impl Geometry {
                 if self.table.intersects_obb(&wb, 0.0) {
                     return Err(format!("{name}: the gripper touches the table"));
                 }
-                if let Some((what, _)) = boxes.iter().find(|(_, o)| obb_obb::intersects(&wb, o, 0.0)) {
+                if let Some((what, _)) =
+                    boxes.iter().find(|(_, o)| obb_obb::intersects(&wb, o, 0.0))
+                {
                     return Err(format!("{name}: the gripper touches the {what}"));
                 }
                 if pins.iter().any(|p| capsule_obb::intersects(p, &wb, 0.0)) {
@@ -153,11 +202,19 @@ impl Geometry {
                 Fixture::Pin => {
                     let r = st.pin.radius;
                     let (x, y) = (st.position[0], st.position[1]);
-                    pins.push(Capsule { a: Point3::new(x, y, r), b: Point3::new(x, y, (st.pin.height - r).max(r)), radius: r });
+                    pins.push(Capsule {
+                        a: Point3::new(x, y, r),
+                        b: Point3::new(x, y, (st.pin.height - r).max(r)),
+                        radius: r,
+                    });
                 }
                 Fixture::FixedGripper(w) => {
                     let (tcp, mount) = fixed_gripper(&self.cell);
-                    boxes.extend(g.boxes(w).iter().map(|b| ("fixed gripper".to_string(), b.transformed(&tcp))));
+                    boxes.extend(
+                        g.boxes(w)
+                            .iter()
+                            .map(|b| ("fixed gripper".to_string(), b.transformed(&tcp))),
+                    );
                     boxes.push(("fixed gripper's mount".to_string(), mount));
                 }
             }
@@ -174,7 +231,12 @@ fn z_turn(a: f64) -> Matrix3<f64> {
 
 /// The rigid pose of a rotation matrix and a translation.
 fn rigid(r: Matrix3<f64>, t: Vector3) -> Pose {
-    Pose::from_parts(t.into(), nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(r)))
+    Pose::from_parts(
+        t.into(),
+        nalgebra::UnitQuaternion::from_rotation_matrix(
+            &nalgebra::Rotation3::from_matrix_unchecked(r),
+        ),
+    )
 }
 
 /// The fixed gripper's TCP and its mount in the world, from the cell's numbers: the TCP frame's
@@ -198,7 +260,10 @@ fn fixed_gripper(cell: &Cell) -> (Pose, Obb) {
     let back = Vector3::new(cy, sy, 0.0) * (half * st_);
     let top = flange.z + half * st_;
     let foot = flange - back;
-    let mount = Obb { pose: rigid(z_turn(f.yaw), Vector3::new(foot.x, foot.y, top / 2.0)), half: Vector3::new(half, half, top / 2.0) };
+    let mount = Obb {
+        pose: rigid(z_turn(f.yaw), Vector3::new(foot.x, foot.y, top / 2.0)),
+        half: Vector3::new(half, half, top / 2.0),
+    };
     (tcp, mount)
 }
 
@@ -208,21 +273,34 @@ mod tests {
 
     /// The corners of a box, rounded to the nanometre and sorted (the order of the axes differs).
     fn corners(b: &Obb) -> Vec<[i64; 3]> {
-        let mut v: Vec<[i64; 3]> = b.corners().iter().map(|p| [p.x, p.y, p.z].map(|c| (c * 1e9).round() as i64)).collect();
+        let mut v: Vec<[i64; 3]> = b
+            .corners()
+            .iter()
+            .map(|p| [p.x, p.y, p.z].map(|c| (c * 1e9).round() as i64))
+            .collect();
         v.sort();
         v
     }
 
     #[test]
     fn the_own_fixed_gripper_and_obstacles_agree_with_the_cell_model() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml");
         let mut cell = Cell::from_file(&path).unwrap();
-        for (tilt, yaw) in [(0.0, 0.0), (0.0, 0.4), (std::f64::consts::FRAC_PI_2, -2.68), (0.7, 1.3)] {
+        for (tilt, yaw) in [
+            (0.0, 0.0),
+            (0.0, 0.4),
+            (std::f64::consts::FRAC_PI_2, -2.68),
+            (0.7, 1.3),
+        ] {
             cell.station.fixed_gripper.tilt = tilt;
             cell.station.fixed_gripper.yaw = yaw;
             let (tcp, mount) = fixed_gripper(&cell);
             agree(&tcp, &cell.station.world_t_fixed_tcp(), "the fixed TCP").unwrap();
-            let theirs = cell.station.mount_box(cell.gripper.tcp_offset).transformed(&cell.station.world_t_station());
+            let theirs = cell
+                .station
+                .mount_box(cell.gripper.tcp_offset)
+                .transformed(&cell.station.world_t_station());
             assert_eq!(corners(&mount), corners(&theirs), "tilt {tilt}, yaw {yaw}");
         }
         let geo = Geometry::new(&cell).unwrap();

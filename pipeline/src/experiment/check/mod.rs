@@ -62,12 +62,26 @@ pub struct PlanChecker {
 impl PlanChecker {
     /// Opens the database read-only.
     pub fn open(db_path: &Path, cell: &Cell) -> Result<PlanChecker, CheckError> {
-        let open = |e: rusqlite::Error| CheckError::Open { path: db_path.to_path_buf(), message: e.to_string() };
+        let open = |e: rusqlite::Error| CheckError::Open {
+            path: db_path.to_path_buf(),
+            message: e.to_string(),
+        };
         if !db_path.is_file() {
-            return Err(CheckError::Open { path: db_path.to_path_buf(), message: "no such file".into() });
+            return Err(CheckError::Open {
+                path: db_path.to_path_buf(),
+                message: "no such file".into(),
+            });
         }
-        let db = Connection::open_with_flags(db_path, OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX).map_err(open)?;
-        Ok(PlanChecker { db, geometry: Geometry::new(cell)?, objects: HashMap::new() })
+        let db = Connection::open_with_flags(
+            db_path,
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+        )
+        .map_err(open)?;
+        Ok(PlanChecker {
+            db,
+            geometry: Geometry::new(cell)?,
+            objects: HashMap::new(),
+        })
     }
 
     /// Checks a found plan against its request; `Err` says the first defect, naming the step.
@@ -76,7 +90,15 @@ impl PlanChecker {
             return Err("the plan says it was not found".into());
         }
         if plan.object != req.object || plan.supports != req.supports.name() || plan.k != req.k {
-            return Err(format!("plan for {} / {} / k = {}, request for {} / {} / k = {}", plan.object, plan.supports, plan.k, req.object, req.supports.name(), req.k));
+            return Err(format!(
+                "plan for {} / {} / k = {}, request for {} / {} / k = {}",
+                plan.object,
+                plan.supports,
+                plan.k,
+                req.object,
+                req.supports.name(),
+                req.k
+            ));
         }
         let sql = |e: rusqlite::Error| format!("database: {e}");
         if !self.objects.contains_key(&req.object) {
@@ -88,64 +110,132 @@ impl PlanChecker {
         let object = &self.objects[&req.object];
         let steps = &plan.steps;
         if steps.is_empty() || steps.len() % 2 != 0 {
-            return Err(format!("{} steps: a plan is pairs of pick and place", steps.len()));
+            return Err(format!(
+                "{} steps: a plan is pairs of pick and place",
+                steps.len()
+            ));
         }
         if plan.regrasps != Some(steps.len() as u32 / 2 - 1) {
-            return Err(format!("regrasps {:?} with {} steps", plan.regrasps, steps.len()));
+            return Err(format!(
+                "regrasps {:?} with {} steps",
+                plan.regrasps,
+                steps.len()
+            ));
         }
         for (i, s) in steps.iter().enumerate() {
-            structure(steps, i).and_then(|_| self.step(object, req, steps, i)).map_err(|e| format!("step {i} ({:?} at {}): {e}", s.action, s.support))?;
+            structure(steps, i)
+                .and_then(|_| self.step(object, req, steps, i))
+                .map_err(|e| format!("step {i} ({:?} at {}): {e}", s.action, s.support))?;
         }
         Ok(())
     }
 
     /// The checks of step `i`.
-    fn step(&self, object: &CheckObject, req: &PlanRequest, steps: &[Step], i: usize) -> Result<(), String> {
+    fn step(
+        &self,
+        object: &CheckObject,
+        req: &PlanRequest,
+        steps: &[Step],
+        i: usize,
+    ) -> Result<(), String> {
         let s = &steps[i];
         let (k_grasps, k_nodes) = &object.ks[&req.k];
-        let &(object_t_tcp, jaw) = object.grasps.get(s.grasp as usize).ok_or_else(|| format!("grasp {} does not exist", s.grasp))?;
+        let &(object_t_tcp, jaw) = object
+            .grasps
+            .get(s.grasp as usize)
+            .ok_or_else(|| format!("grasp {} does not exist", s.grasp))?;
         if !k_grasps.contains(&s.grasp) {
-            return Err(format!("grasp {} is not in the grasp set of k = {}", s.grasp, req.k));
+            return Err(format!(
+                "grasp {} is not in the grasp set of k = {}",
+                s.grasp, req.k
+            ));
         }
         if (s.jaw_width - jaw).abs() > 1e-12 {
-            return Err(format!("jaw width {} m, grasp {} has {jaw} m", s.jaw_width, s.grasp));
+            return Err(format!(
+                "jaw width {} m, grasp {} has {jaw} m",
+                s.jaw_width, s.grasp
+            ));
         }
         let last = i + 1 == steps.len();
         let (world_t_object, fixtures) = if i == 0 || last {
-            let (name, pose) = if i == 0 { ("start", &req.start) } else { ("goal", &req.goal) };
+            let (name, pose) = if i == 0 {
+                ("start", &req.start)
+            } else {
+                ("goal", &req.goal)
+            };
             if s.support != name || s.placement != Some(pose.placement.0) || s.node.is_some() {
-                return Err(format!("expected at the {name} placement {}, got {} placement {:?} node {:?}", pose.placement.0, s.support, s.placement, s.node));
+                return Err(format!(
+                    "expected at the {name} placement {}, got {} placement {:?} node {:?}",
+                    pose.placement.0, s.support, s.placement, s.node
+                ));
             }
-            let p = object.placements.get(pose.placement.0 as usize).ok_or("no such placement")?;
+            let p = object
+                .placements
+                .get(pose.placement.0 as usize)
+                .ok_or("no such placement")?;
             if p.support != Support::Plane {
                 return Err(format!("the {name} placement is a {} placement", p.support));
             }
-            (pose_xyz_yaw(pose.x, pose.y, 0.0, pose.yaw) * p.support_t_object, task_fixtures(req.supports, self.geometry.cell()))
+            (
+                pose_xyz_yaw(pose.x, pose.y, 0.0, pose.yaw) * p.support_t_object,
+                task_fixtures(req.supports, self.geometry.cell()),
+            )
         } else {
             let n = s.node.ok_or("a station step without a node")?;
-            let node = object.nodes.get(&n).ok_or_else(|| format!("node {n} does not exist"))?;
+            let node = object
+                .nodes
+                .get(&n)
+                .ok_or_else(|| format!("node {n} does not exist"))?;
             if !k_nodes.contains(&n) {
                 return Err(format!("node {n} is not in the graph of k = {}", req.k));
             }
-            let p = object.placements.get(node.placement as usize).ok_or("the node's placement does not exist")?;
-            if !req.supports.contains(node.support) || p.support != node.support || s.support != node.support.name() || s.placement != Some(node.placement) {
-                return Err(format!("node {n} is {} placement {} (set {}), the step says {} placement {:?}", node.support, node.placement, req.supports.name(), s.support, s.placement));
+            let p = object
+                .placements
+                .get(node.placement as usize)
+                .ok_or("the node's placement does not exist")?;
+            if !req.supports.contains(node.support)
+                || p.support != node.support
+                || s.support != node.support.name()
+                || s.placement != Some(node.placement)
+            {
+                return Err(format!(
+                    "node {n} is {} placement {} (set {}), the step says {} placement {:?}",
+                    node.support,
+                    node.placement,
+                    req.supports.name(),
+                    s.support,
+                    s.placement
+                ));
             }
             let station = self.geometry.cell().station.world_t_station();
             let fixtures = match node.support {
                 Support::Plane => vec![],
                 Support::Pin => vec![Fixture::Pin],
-                Support::Gripper => vec![Fixture::FixedGripper(p.fixed_jaw.ok_or("a gripper placement without a fixed grasp")?)],
+                Support::Gripper => vec![Fixture::FixedGripper(
+                    p.fixed_jaw
+                        .ok_or("a gripper placement without a fixed grasp")?,
+                )],
             };
-            (station * pose_xyz_yaw(0.0, 0.0, 0.0, node.yaw) * p.support_t_object, fixtures)
+            (
+                station * pose_xyz_yaw(0.0, 0.0, 0.0, node.yaw) * p.support_t_object,
+                fixtures,
+            )
         };
         let object_pose = pose_of(&s.object_pose)?;
-        agree(&object_pose, &world_t_object, "object_pose vs the pose rebuilt from the task and the tables")?;
+        agree(
+            &object_pose,
+            &world_t_object,
+            "object_pose vs the pose rebuilt from the task and the tables",
+        )?;
         let tcp = pose_of(&s.tcp_pose)?;
         let direct = world_t_object * object_t_tcp;
         let half_turn = Pose::rotation(Vector3::z() * std::f64::consts::PI);
         if agree(&tcp, &direct, "").is_err() {
-            agree(&tcp, &(direct * half_turn), "tcp_pose vs object_pose * grasp")?;
+            agree(
+                &tcp,
+                &(direct * half_turn),
+                "tcp_pose vs object_pose * grasp",
+            )?;
         }
         self.geometry.kinematics(s, &tcp)?;
         self.geometry.collisions(s, &tcp, &fixtures)
@@ -168,19 +258,34 @@ fn task_fixtures(supports: SupportSet, cell: &Cell) -> Vec<Fixture> {
 /// Alternation, grasp continuity and node continuity of step `i`.
 fn structure(steps: &[Step], i: usize) -> Result<(), String> {
     let s = &steps[i];
-    let want = if i % 2 == 0 { Action::Pick } else { Action::Place };
+    let want = if i % 2 == 0 {
+        Action::Pick
+    } else {
+        Action::Place
+    };
     if s.action != want {
         return Err(format!("{:?} where a {want:?} belongs", s.action));
     }
     if i % 2 == 1 && s.grasp != steps[i - 1].grasp {
-        return Err(format!("placed with grasp {}, picked with grasp {}", s.grasp, steps[i - 1].grasp));
+        return Err(format!(
+            "placed with grasp {}, picked with grasp {}",
+            s.grasp,
+            steps[i - 1].grasp
+        ));
     }
     if i % 2 == 0 && i > 0 {
         let before = &steps[i - 1];
         if s.node.is_none() || s.node != before.node {
-            return Err(format!("picked at node {:?} after placing at node {:?}", s.node, before.node));
+            return Err(format!(
+                "picked at node {:?} after placing at node {:?}",
+                s.node, before.node
+            ));
         }
-        agree(&pose_of(&s.object_pose)?, &pose_of(&before.object_pose)?, "the part moved between the place and this pick")?;
+        agree(
+            &pose_of(&s.object_pose)?,
+            &pose_of(&before.object_pose)?,
+            "the part moved between the place and this pick",
+        )?;
     }
     Ok(())
 }

@@ -113,28 +113,53 @@ pub fn text_width(text: &str, size: f64) -> f64 {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 impl Figure {
     /// An empty figure.
     pub fn new(width: u32, height: u32) -> Figure {
-        Figure { width, height, items: Vec::new() }
+        Figure {
+            width,
+            height,
+            items: Vec::new(),
+        }
     }
 
     /// Adds a text item.
     pub fn text(&mut self, x: f64, y: f64, text: impl Into<String>, size: f64, anchor: Anchor) {
-        self.items.push(Item::Text { x, y, text: text.into(), size, anchor, colour: Colour::BLACK });
+        self.items.push(Item::Text {
+            x,
+            y,
+            text: text.into(),
+            size,
+            anchor,
+            colour: Colour::BLACK,
+        });
     }
 
     /// Adds a straight line.
     pub fn line(&mut self, a: (f64, f64), b: (f64, f64), colour: Colour, width: f64) {
-        self.items.push(Item::Line { points: vec![a, b], colour, width });
+        self.items.push(Item::Line {
+            points: vec![a, b],
+            colour,
+            width,
+        });
     }
 
     /// Adds a filled rectangle.
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64, fill: Colour, stroke: Option<Colour>) {
-        self.items.push(Item::Rect { x, y, w, h, fill, stroke });
+        self.items.push(Item::Rect {
+            x,
+            y,
+            w,
+            h,
+            fill,
+            stroke,
+        });
     }
 
     /// The figure as a standalone SVG document.
@@ -146,16 +171,43 @@ impl Figure {
         for item in &self.items {
             // Writing to a String cannot fail.
             let _ = match item {
-                Item::Rect { x, y, w, h, fill, stroke } => {
-                    let st = stroke.map_or(String::new(), |c| format!(" stroke=\"{}\" stroke-width=\"1\"", c.hex()));
+                Item::Rect {
+                    x,
+                    y,
+                    w,
+                    h,
+                    fill,
+                    stroke,
+                } => {
+                    let st = stroke.map_or(String::new(), |c| {
+                        format!(" stroke=\"{}\" stroke-width=\"1\"", c.hex())
+                    });
                     writeln!(s, "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{h:.1}\" fill=\"{}\"{st}/>", fill.hex())
                 }
-                Item::Line { points, colour, width } => {
-                    let pts: Vec<String> = points.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+                Item::Line {
+                    points,
+                    colour,
+                    width,
+                } => {
+                    let pts: Vec<String> = points
+                        .iter()
+                        .map(|(x, y)| format!("{x:.1},{y:.1}"))
+                        .collect();
                     writeln!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{width}\" stroke-linejoin=\"round\"/>", pts.join(" "), colour.hex())
                 }
-                Item::Dot { x, y, r, fill } => writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r:.1}\" fill=\"{}\"/>", fill.hex()),
-                Item::Text { x, y, text, size, anchor, colour } => {
+                Item::Dot { x, y, r, fill } => writeln!(
+                    s,
+                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r:.1}\" fill=\"{}\"/>",
+                    fill.hex()
+                ),
+                Item::Text {
+                    x,
+                    y,
+                    text,
+                    size,
+                    anchor,
+                    colour,
+                } => {
                     let a = match anchor {
                         Anchor::Start => "start",
                         Anchor::Middle => "middle",

@@ -29,7 +29,9 @@ pub fn load_font(path: &Path) -> Result<(), PlotError> {
         plotters::style::register_font(FAMILY, FontStyle::Normal, bytes)
             .map_err(|_| format!("{}: not a TrueType or OpenType font", path.display()))
     });
-    outcome.clone().map_err(|message| PlotError::Font { message })
+    outcome
+        .clone()
+        .map_err(|message| PlotError::Font { message })
 }
 
 fn rgb(c: Colour) -> RGBColor {
@@ -45,31 +47,70 @@ pub fn to_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     let (w, h) = (fig.width, fig.height);
     let mut buf = vec![255u8; w as usize * h as usize * 3];
     {
-        let draw_err = |e: &dyn std::fmt::Display| PlotError::Draw { message: e.to_string() };
+        let draw_err = |e: &dyn std::fmt::Display| PlotError::Draw {
+            message: e.to_string(),
+        };
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         for item in &fig.items {
             let r = match item {
-                Item::Rect { x, y, w, h, fill, stroke } => {
+                Item::Rect {
+                    x,
+                    y,
+                    w,
+                    h,
+                    fill,
+                    stroke,
+                } => {
                     let corners = [(px(*x), px(*y)), (px(x + w), px(y + h))];
-                    root.draw(&Rectangle::new(corners, rgb(*fill).filled())).and_then(|_| match stroke {
-                        Some(c) => root.draw(&Rectangle::new(corners, ShapeStyle { color: rgb(*c).to_rgba(), filled: false, stroke_width: 1 })),
-                        None => Ok(()),
-                    })
+                    root.draw(&Rectangle::new(corners, rgb(*fill).filled()))
+                        .and_then(|_| match stroke {
+                            Some(c) => root.draw(&Rectangle::new(
+                                corners,
+                                ShapeStyle {
+                                    color: rgb(*c).to_rgba(),
+                                    filled: false,
+                                    stroke_width: 1,
+                                },
+                            )),
+                            None => Ok(()),
+                        })
                 }
-                Item::Line { points, colour, width } => {
-                    let pts: Vec<(i32, i32)> = points.iter().map(|(x, y)| (px(*x), px(*y))).collect();
-                    let style = ShapeStyle { color: rgb(*colour).to_rgba(), filled: false, stroke_width: width.round().max(1.0) as u32 };
+                Item::Line {
+                    points,
+                    colour,
+                    width,
+                } => {
+                    let pts: Vec<(i32, i32)> =
+                        points.iter().map(|(x, y)| (px(*x), px(*y))).collect();
+                    let style = ShapeStyle {
+                        color: rgb(*colour).to_rgba(),
+                        filled: false,
+                        stroke_width: width.round().max(1.0) as u32,
+                    };
                     root.draw(&PathElement::new(pts, style))
                 }
-                Item::Dot { x, y, r, fill } => root.draw(&Circle::new((px(*x), px(*y)), px(*r).max(1), rgb(*fill).filled())),
-                Item::Text { x, y, text, size, anchor, colour } => {
+                Item::Dot { x, y, r, fill } => root.draw(&Circle::new(
+                    (px(*x), px(*y)),
+                    px(*r).max(1),
+                    rgb(*fill).filled(),
+                )),
+                Item::Text {
+                    x,
+                    y,
+                    text,
+                    size,
+                    anchor,
+                    colour,
+                } => {
                     let h = match anchor {
                         Anchor::Start => HPos::Left,
                         Anchor::Middle => HPos::Center,
                         Anchor::End => HPos::Right,
                     };
                     let c = rgb(*colour);
-                    let style = TextStyle::from((FAMILY, *size).into_font()).color(&c).pos(Pos::new(h, VPos::Center));
+                    let style = TextStyle::from((FAMILY, *size).into_font())
+                        .color(&c)
+                        .pos(Pos::new(h, VPos::Center));
                     root.draw(&Text::new(text.clone(), (px(*x), px(*y)), style))
                 }
             };
@@ -77,6 +118,12 @@ pub fn to_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
         }
         root.present().map_err(|e| draw_err(&e))?;
     }
-    let image = Image { width: w, height: h, pixels: buf.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect() };
-    encode_png(&image).map_err(|e| PlotError::Draw { message: e.to_string() })
+    let image = Image {
+        width: w,
+        height: h,
+        pixels: buf.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+    };
+    encode_png(&image).map_err(|e| PlotError::Draw {
+        message: e.to_string(),
+    })
 }

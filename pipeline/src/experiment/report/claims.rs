@@ -24,7 +24,11 @@ fn verdict(main: bool, second: bool) -> &'static str {
 
 /// Placements of an object on a support (0 when absent).
 pub fn placements(study: &Study, object: &str, support: &str) -> u64 {
-    study.placements.iter().find(|(o, s, _)| o == object && s == support).map_or(0, |p| p.2)
+    study
+        .placements
+        .iter()
+        .find(|(o, s, _)| o == object && s == support)
+        .map_or(0, |p| p.2)
 }
 
 /// A paired comparison in words: `+11.2 [+10.4, +12.0] points, p = 3.2e-41, beats`.
@@ -32,19 +36,32 @@ fn paired_text(p: &Paired) -> String {
     if p.n == 0 {
         return "not run".into();
     }
-    format!("{} points, p = {}, {}", diff_ci(p), p_text(p.ln_p()), verdict_text(p.verdict()).trim_matches('*'))
+    format!(
+        "{} points, p = {}, {}",
+        diff_ci(p),
+        p_text(p.ln_p()),
+        verdict_text(p.verdict()).trim_matches('*')
+    )
 }
 
 /// A list of names, "none" when empty.
 fn list(v: &[&str]) -> String {
-    if v.is_empty() { "none".to_string() } else { v.join(", ") }
+    if v.is_empty() {
+        "none".to_string()
+    } else {
+        v.join(", ")
+    }
 }
 
 /// The claims, as a markdown list.
 pub fn claims(study: &Study, _t: &Tallies) -> String {
     let k = study.options.k;
     let rows = &study.rows;
-    let (plane, pin, grip) = (SupportSet::of(&[Support::Plane]), SupportSet::of(&[Support::Plane, Support::Pin]), gripper_set());
+    let (plane, pin, grip) = (
+        SupportSet::of(&[Support::Plane]),
+        SupportSet::of(&[Support::Plane, Support::Pin]),
+        gripper_set(),
+    );
     let mut s = support_claims(rows, &study.objects, k, &|o, sup| placements(study, o, sup));
     claims_on_k_and_cost(&mut s, study, rows, k, (plane, pin, grip));
     s
@@ -54,8 +71,18 @@ pub fn claims(study: &Study, _t: &Tallies) -> String {
 /// plane, the pin poor on the screw, 3t > 3ts > 3t2s) on one set of trial rows at `k`, as a
 /// markdown list; `placements(object, support)` counts an object's placements on a support. The
 /// ablations state them per variant and cell.
-pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[String], k: u32, placements: &dyn Fn(&str, &str) -> u64) -> String {
-    let (plane, pin, grip, all) = (SupportSet::of(&[Support::Plane]), SupportSet::of(&[Support::Plane, Support::Pin]), gripper_set(), SupportSet::of(&Support::ALL));
+pub fn support_claims(
+    rows: &[crate::artifacts::results::TrialRow],
+    objs: &[String],
+    k: u32,
+    placements: &dyn Fn(&str, &str) -> u64,
+) -> String {
+    let (plane, pin, grip, all) = (
+        SupportSet::of(&[Support::Plane]),
+        SupportSet::of(&[Support::Plane, Support::Pin]),
+        gripper_set(),
+        SupportSet::of(&Support::ALL),
+    );
     let has = |name: &str| objs.iter().any(|o| o == name);
     let cmp = |o: Option<&str>, a: SupportSet, b: SupportSet| compare(rows, o, a, b, k);
     let rate = |o: Option<&str>, set: SupportSet| {
@@ -65,7 +92,11 @@ pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[Stri
     // An object's rate against every other object's trials together: (difference, interval).
     let against_others = |name: &str, set: SupportSet| {
         let one = counts(rows, Some(name), &set.name(), k);
-        let rest = objs.iter().filter(|o| *o != name).map(|o| counts(rows, Some(o), &set.name(), k)).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let rest = objs
+            .iter()
+            .filter(|o| *o != name)
+            .map(|o| counts(rows, Some(o), &set.name(), k))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
         let (f, n) = rest;
         let (d, ci) = independent(rest, one);
         (d, ci, rate_ci(f, n))
@@ -75,7 +106,10 @@ pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[Stri
     // The gripper support is best on most objects.
     let (mut best, mut level, mut below) = (Vec::new(), Vec::new(), Vec::new());
     for o in objs {
-        let v = [cmp(Some(o), plane, grip).verdict(), cmp(Some(o), pin, grip).verdict()];
+        let v = [
+            cmp(Some(o), plane, grip).verdict(),
+            cmp(Some(o), pin, grip).verdict(),
+        ];
         if v.iter().all(|x| *x == Verdict::Beats) {
             best.push(o.as_str());
         } else if v.contains(&Verdict::Loses) {
@@ -98,8 +132,13 @@ pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[Stri
     if has("1t1p") && objs.len() > 1 {
         let (d, ci, rest) = against_others("1t1p", plane);
         let low = ci.1 < 0.0;
-        let (vs_pin, vs_grip) = (cmp(Some("1t1p"), plane, pin), cmp(Some("1t1p"), plane, grip));
-        let helped = [&vs_pin, &vs_grip].iter().any(|p| p.verdict() == Verdict::Beats);
+        let (vs_pin, vs_grip) = (
+            cmp(Some("1t1p"), plane, pin),
+            cmp(Some("1t1p"), plane, grip),
+        );
+        let helped = [&vs_pin, &vs_grip]
+            .iter()
+            .any(|p| p.verdict() == Verdict::Beats);
         let _ = writeln!(
             s,
             "- *1t1p is hard for the plane alone.* 1t1p with the plane: {} against {rest} for the other objects together (difference {} [{}, {}] points); on 1t1p plane+pin against plane: {}; plane+gripper against plane: {}; it has {} plane placements: {}{}.",
@@ -126,7 +165,13 @@ pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[Stri
     }
     // 3t > 3ts > 3t2s, each step significant between the two objects' (independent) trials.
     if ["3t", "3ts", "3t2s"].iter().all(|o| has(o)) {
-        let step = |hi: &str, lo: &str, set: SupportSet| independent(counts(rows, Some(lo), &set.name(), k), counts(rows, Some(hi), &set.name(), k)).1;
+        let step = |hi: &str, lo: &str, set: SupportSet| {
+            independent(
+                counts(rows, Some(lo), &set.name(), k),
+                counts(rows, Some(hi), &set.name(), k),
+            )
+            .1
+        };
         let (mut holds, mut reversed) = (Vec::new(), Vec::new());
         for set in SupportSet::PAPER {
             let steps = [step("3t", "3ts", set), step("3ts", "3t2s", set)];
@@ -139,7 +184,18 @@ pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[Stri
                 }
             }
         }
-        let rates: Vec<String> = SupportSet::PAPER.iter().map(|&x| format!("{}: {} / {} / {}", x.name(), rate(Some("3t"), x), rate(Some("3ts"), x), rate(Some("3t2s"), x))).collect();
+        let rates: Vec<String> = SupportSet::PAPER
+            .iter()
+            .map(|&x| {
+                format!(
+                    "{}: {} / {} / {}",
+                    x.name(),
+                    rate(Some("3t"), x),
+                    rate(Some("3ts"), x),
+                    rate(Some("3t2s"), x)
+                )
+            })
+            .collect();
         let _ = writeln!(
             s,
             "- *3t > 3ts > 3t2s for every support.* 3t / 3ts / 3t2s: {}. Both steps significant (Newcombe interval of the difference above 0) for {} of 4 support sets ({}); significantly the other way: {}: {}.",
@@ -153,18 +209,32 @@ pub fn support_claims(rows: &[crate::artifacts::results::TrialRow], objs: &[Stri
 
 /// The claims on k (success rises and saturates) and on cost (Table I), which need the sweep and
 /// the build times of the main study.
-fn claims_on_k_and_cost(s: &mut String, study: &Study, rows: &[crate::artifacts::results::TrialRow], k: u32, (plane, pin, grip): (SupportSet, SupportSet, SupportSet)) {
+fn claims_on_k_and_cost(
+    s: &mut String,
+    study: &Study,
+    rows: &[crate::artifacts::results::TrialRow],
+    k: u32,
+    (plane, pin, grip): (SupportSet, SupportSet, SupportSet),
+) {
     // Rises with k and saturates after k = 8, over the clustered k (k = 0, every grasp, apart):
     // the largest clustered k beats the smallest, and the rise from 8 on is below the rise up to 8.
     let ks: Vec<u32> = sweep_order(study).into_iter().filter(|&k| k != 0).collect();
     if ks.contains(&8) && ks[0] < 8 && ks[ks.len() - 1] > 8 {
         let name = grip.name();
-        let step = |a: u32, b: u32| super::super::stats::paired_rows(rows, None, (&name, a), (&name, b));
+        let step =
+            |a: u32, b: u32| super::super::stats::paired_rows(rows, None, (&name, a), (&name, b));
         let (first, last) = (ks[0], ks[ks.len() - 1]);
         let (whole, early, late) = (step(first, last), step(first, 8), step(8, last));
         let steps: Vec<Verdict> = ks.windows(2).map(|w| step(w[0], w[1]).verdict()).collect();
         let n_of = |v: Verdict| steps.iter().filter(|x| **x == v).count();
-        let every = if study.ks.contains(&0) { format!("; every grasp (k = all) against k = {last}: {}", paired_text(&step(last, 0))) } else { String::new() };
+        let every = if study.ks.contains(&0) {
+            format!(
+                "; every grasp (k = all) against k = {last}: {}",
+                paired_text(&step(last, 0))
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             s,
             "- *Success rises with k and saturates after k = 8.* plane+gripper over all objects, k = {first} to {last}: {}; k = {first} to 8: {}; k = 8 to {last}: {}{every}. Of the {} steps between consecutive k, {} beat the smaller k, {} tie and {} are beaten. Saturation means the rise after k = 8 is significantly smaller than the rise up to it (the upper end of its interval below the lower end of the other's): {}.",
@@ -174,8 +244,14 @@ fn claims_on_k_and_cost(s: &mut String, study: &Study, rows: &[crate::artifacts:
     }
     // Timing order.
     let med = |x: SupportSet| median_mean(&latencies(study, x, k));
-    let build_ok: Vec<_> = study.builds.iter().filter_map(|b| b.as_ref().ok()).collect();
-    let build = |x: SupportSet| build_ok.iter().map(|b| b.set_total_s(x)).sum::<f64>() / build_ok.len().max(1) as f64;
+    let build_ok: Vec<_> = study
+        .builds
+        .iter()
+        .filter_map(|b| b.as_ref().ok())
+        .collect();
+    let build = |x: SupportSet| {
+        build_ok.iter().map(|b| b.set_total_s(x)).sum::<f64>() / build_ok.len().max(1) as f64
+    };
     let search_order = med(plane).1 <= med(pin).1 && med(pin).1 <= med(grip).1;
     let _ = write!(
         s,
@@ -183,11 +259,30 @@ fn claims_on_k_and_cost(s: &mut String, study: &Study, rows: &[crate::artifacts:
         med(plane).1, med(pin).1, med(grip).1, med(plane).0, med(pin).0, med(grip).0,
         if search_order { "the paper's order" } else { "another order than the paper's" }
     );
-    let _ = write!(s, "; times are compared by their measured means, which vary from run to run, not by a test");
+    let _ = write!(
+        s,
+        "; times are compared by their measured means, which vary from run to run, not by a test"
+    );
     if build_ok.is_empty() {
-        let _ = writeln!(s, "; build times not measured: {}.", verdict(search_order, false));
+        let _ = writeln!(
+            s,
+            "; build times not measured: {}.",
+            verdict(search_order, false)
+        );
     } else {
         let build_order = build(plane) <= build(pin) && build(pin) <= build(grip);
-        let _ = writeln!(s, "; build {:.2} / {:.2} / {:.2} s per object ({}): {}.", build(plane), build(pin), build(grip), if build_order { "the paper's order" } else { "another order" }, verdict(build_order, search_order));
+        let _ = writeln!(
+            s,
+            "; build {:.2} / {:.2} / {:.2} s per object ({}): {}.",
+            build(plane),
+            build(pin),
+            build(grip),
+            if build_order {
+                "the paper's order"
+            } else {
+                "another order"
+            },
+            verdict(build_order, search_order)
+        );
     }
 }

@@ -38,7 +38,12 @@ pub fn rate_ci(found: u64, trials: u64) -> String {
         return "–".into();
     }
     let (lo, hi) = wilson(found, trials);
-    format!("{:.1} % [{:.1}, {:.1}]", 100.0 * found as f64 / trials as f64, 100.0 * lo, 100.0 * hi)
+    format!(
+        "{:.1} % [{:.1}, {:.1}]",
+        100.0 * found as f64 / trials as f64,
+        100.0 * lo,
+        100.0 * hi
+    )
 }
 
 /// Percentage points with a sign, one decimal, without "-0.0".
@@ -52,7 +57,12 @@ pub fn diff_ci(p: &Paired) -> String {
     if p.n == 0 {
         return "–".into();
     }
-    format!("{} [{}, {}]", points(p.diff), points(p.ci.0), points(p.ci.1))
+    format!(
+        "{} [{}, {}]",
+        points(p.diff),
+        points(p.ci.0),
+        points(p.ci.1)
+    )
 }
 
 /// A p-value from its natural logarithm: three decimals down to 0.001, then `3.2e-41` (the
@@ -82,14 +92,22 @@ pub fn verdict_text(v: Verdict) -> &'static str {
 }
 
 /// B against A at k over the paired tasks of one object or every object (`None`).
-pub fn compare(rows: &[TrialRow], object: Option<&str>, a: SupportSet, b: SupportSet, k: u32) -> Paired {
+pub fn compare(
+    rows: &[TrialRow],
+    object: Option<&str>,
+    a: SupportSet,
+    b: SupportSet,
+    k: u32,
+) -> Paired {
     paired_rows(rows, object, (&a.name(), k), (&b.name(), k))
 }
 
 /// The success table: one row per object and a last row over every object together, each rate
 /// with its Wilson interval.
 pub fn success_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
-    let header: Vec<String> = std::iter::once("object".to_string()).chain(SupportSet::PAPER.iter().map(|x| x.name())).collect();
+    let header: Vec<String> = std::iter::once("object".to_string())
+        .chain(SupportSet::PAPER.iter().map(|x| x.name()))
+        .collect();
     let line = |label: String, object: Option<&str>| -> Vec<String> {
         std::iter::once(label)
             .chain(SupportSet::PAPER.iter().map(|x| {
@@ -105,9 +123,25 @@ pub fn success_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
 
 /// The paired-comparison table: per object and over every object, each of [`comparisons`].
 pub fn paired_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
-    let header: Vec<String> = ["object", "B vs A", "A", "B", "difference (points) [95 % CI]", "A only", "B only", "McNemar p", "verdict"].iter().map(|x| x.to_string()).collect();
+    let header: Vec<String> = [
+        "object",
+        "B vs A",
+        "A",
+        "B",
+        "difference (points) [95 % CI]",
+        "A only",
+        "B only",
+        "McNemar p",
+        "verdict",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
     let mut out = Vec::new();
-    let groups = objects.iter().map(|o| (o.clone(), Some(o.as_str()))).chain(std::iter::once(("**all objects**".to_string(), None)));
+    let groups = objects
+        .iter()
+        .map(|o| (o.clone(), Some(o.as_str())))
+        .chain(std::iter::once(("**all objects**".to_string(), None)));
     for (label, object) in groups {
         for (a, b) in comparisons() {
             let p = compare(rows, object, a, b, k);
@@ -121,8 +155,16 @@ pub fn paired_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
                 diff_ci(&p),
                 p.a_only.to_string(),
                 p.b_only.to_string(),
-                if p.n == 0 { "–".into() } else { p_text(p.ln_p()) },
-                if p.n == 0 { "–".into() } else { verdict_text(p.verdict()).into() },
+                if p.n == 0 {
+                    "–".into()
+                } else {
+                    p_text(p.ln_p())
+                },
+                if p.n == 0 {
+                    "–".into()
+                } else {
+                    verdict_text(p.verdict()).into()
+                },
             ]);
         }
     }
@@ -136,7 +178,10 @@ pub fn support_comparison(rows: &[TrialRow], objects: &[String], k: u32) -> Stri
     let mut s = String::new();
     let _ = writeln!(s, "Success rate per object and support set at k = {k}, with 95 % Wilson intervals (*all objects*: every object's trials together):\n");
     s += &success_table(rows, objects, k);
-    let _ = writeln!(s, "\nPaired comparisons at k = {k} (level {ALPHA}). {RULE}\n");
+    let _ = writeln!(
+        s,
+        "\nPaired comparisons at k = {k} (level {ALPHA}). {RULE}\n"
+    );
     s += &paired_table(rows, objects, k);
     s
 }
@@ -149,7 +194,10 @@ mod tests {
     fn numbers_are_formatted_as_the_report_shows_them() {
         assert_eq!(rate_ci(0, 0), "–");
         let (lo, hi) = wilson(1782, 3000);
-        assert_eq!(rate_ci(1782, 3000), format!("59.4 % [{:.1}, {:.1}]", 100.0 * lo, 100.0 * hi));
+        assert_eq!(
+            rate_ci(1782, 3000),
+            format!("59.4 % [{:.1}, {:.1}]", 100.0 * lo, 100.0 * hi)
+        );
         assert_eq!(points(-0.0004), "+0.0");
         assert_eq!(points(0.1123), "+11.2");
         assert_eq!(points(-0.05), "-5.0");

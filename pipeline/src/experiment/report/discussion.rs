@@ -1,15 +1,18 @@
 //! The discussion: the paper's claims tested against the measured numbers (`claims`), then
 //! hand-written explanations into which the binary puts the measured figures.
 
-use super::claims::{claims, placements};
 use super::super::study::{gripper_set, Study};
+use super::claims::{claims, placements};
 use super::{mean_over, pct, Tallies, SECTIONS};
 use regrasp_query::support::{Support, SupportSet};
 use std::fmt::Write;
 
 /// The discussion section.
 pub fn discussion(study: &Study, t: &Tallies) -> String {
-    let mut s = format!("{}\n\n### The paper's claims against these numbers (computed)\n\n", SECTIONS[10]);
+    let mut s = format!(
+        "{}\n\n### The paper's claims against these numbers (computed)\n\n",
+        SECTIONS[10]
+    );
     s += &claims(study, t);
     s.push('\n');
     s += &hand_written(study, t);
@@ -19,10 +22,28 @@ pub fn discussion(study: &Study, t: &Tallies) -> String {
 /// Shares of (no usable grasp at an end, an end unreachable, disconnected) among the trials of a
 /// support set at k, over every object.
 fn failure_shares(study: &Study, t: &Tallies, set: SupportSet, k: u32) -> (f64, f64, f64) {
-    let mine: Vec<_> = study.objects.iter().filter_map(|o| t.get(&(o.clone(), set.name(), k))).collect();
+    let mine: Vec<_> = study
+        .objects
+        .iter()
+        .filter_map(|o| t.get(&(o.clone(), set.name(), k)))
+        .collect();
     let n: u32 = mine.iter().map(|x| x.trials).sum();
-    let count = |names: &[&str]| mine.iter().map(|x| names.iter().map(|r| x.reasons.get(*r).copied().unwrap_or(0)).sum::<u32>()).sum::<u32>() as f64 / n.max(1) as f64;
-    (count(&["no_usable_grasp_at_start", "no_usable_grasp_at_goal"]), count(&["start_unreachable", "goal_unreachable"]), count(&["disconnected"]))
+    let count = |names: &[&str]| {
+        mine.iter()
+            .map(|x| {
+                names
+                    .iter()
+                    .map(|r| x.reasons.get(*r).copied().unwrap_or(0))
+                    .sum::<u32>()
+            })
+            .sum::<u32>() as f64
+            / n.max(1) as f64
+    };
+    (
+        count(&["no_usable_grasp_at_start", "no_usable_grasp_at_goal"]),
+        count(&["start_unreachable", "goal_unreachable"]),
+        count(&["disconnected"]),
+    )
 }
 
 /// The hand-written part, with the measured figures filled in.
@@ -33,7 +54,12 @@ fn hand_written(study: &Study, t: &Tallies) -> String {
     let plane = SupportSet::of(&[Support::Plane]);
     // Success among the graspable trials of every object together, with its Wilson interval.
     let graspable = |x: SupportSet| {
-        let (f, n) = objs.iter().filter_map(|o| t.get(&(o.to_string(), x.name(), k))).fold((0u64, 0u64), |(f, n), y| (f + y.found as u64, n + super::graspable(y) as u64));
+        let (f, n) = objs
+            .iter()
+            .filter_map(|o| t.get(&(o.to_string(), x.name(), k)))
+            .fold((0u64, 0u64), |(f, n), y| {
+                (f + y.found as u64, n + super::graspable(y) as u64)
+            });
         super::comparison::rate_ci(f, n)
     };
     let (gp, gg) = (graspable(plane), graspable(grip));
@@ -45,7 +71,10 @@ fn hand_written(study: &Study, t: &Tallies) -> String {
         .iter()
         .filter_map(|o| {
             let mine: Vec<_> = study.plane_usable.iter().filter(|p| &p.0 == o).collect();
-            let (at_k, at_all) = (mine.iter().filter(|p| p.3 == 0).count(), mine.iter().filter(|p| p.2 == 0).count());
+            let (at_k, at_all) = (
+                mine.iter().filter(|p| p.3 == 0).count(),
+                mine.iter().filter(|p| p.2 == 0).count(),
+            );
             (at_k > 0).then(|| format!("{o} {at_k} of {} ({at_all} with every grasp)", mine.len()))
         })
         .collect();

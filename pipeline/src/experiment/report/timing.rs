@@ -2,40 +2,84 @@
 //! the grid section.
 
 use super::super::complexity::{mean_complexity, mean_placement_complexity};
-use super::comparison::{counts, diff_ci, p_text, rate_ci, verdict_text};
 use super::super::stats::{grid_success, median_mean, paired_rows, quantile};
 use super::super::study::{gripper_set, Study};
+use super::comparison::{counts, diff_ci, p_text, rate_ci, verdict_text};
 use super::{heat_map_object, k_label, pct, table, Tallies, SECTIONS};
 use regrasp_query::support::{Support, SupportSet};
 use std::fmt::Write;
 
 /// The paper's Table I: (support set, build s, search s).
-pub const PAPER_TABLE_I: [(&str, f64, f64); 3] = [("plane", 41.1284, 0.0735), ("plane+pin", 84.4023, 0.2248), ("plane+gripper", 359.6374, 0.3794)];
+pub const PAPER_TABLE_I: [(&str, f64, f64); 3] = [
+    ("plane", 41.1284, 0.0735),
+    ("plane+pin", 84.4023, 0.2248),
+    ("plane+gripper", 359.6374, 0.3794),
+];
 /// The paper's Table II (gripper support, k = 24): nodes and edges before and after clustering.
 pub const PAPER_TABLE_II: [f64; 4] = [169.7, 29974.2, 25.2, 582.7];
 
 fn paper_row(set: SupportSet) -> Option<(f64, f64)> {
-    PAPER_TABLE_I.iter().find(|(n, _, _)| *n == set.name()).map(|(_, b, s)| (*b, *s))
+    PAPER_TABLE_I
+        .iter()
+        .find(|(n, _, _)| *n == set.name())
+        .map(|(_, b, s)| (*b, *s))
 }
 
 /// Latencies (µs) of every trial of a support set at k.
 pub fn latencies(study: &Study, set: SupportSet, k: u32) -> Vec<f64> {
     let name = set.name();
-    study.rows.iter().filter(|r| r.supports == name && r.k == k).map(|r| r.latency_us).collect()
+    study
+        .rows
+        .iter()
+        .filter(|r| r.supports == name && r.k == k)
+        .map(|r| r.latency_us)
+        .collect()
 }
 
 /// Table I.
 pub fn table_one(study: &Study, _t: &Tallies) -> String {
     let k = study.options.k;
     let mut s = format!("{}\n\n", SECTIONS[6]);
-    let ok: Vec<_> = study.builds.iter().filter_map(|b| b.as_ref().ok()).collect();
-    let header: Vec<String> = ["support set", "paper build (s)", "build (s, mean per object)", "placements", "usable grasps", "reach", "graph"].iter().map(|x| x.to_string()).collect();
+    let ok: Vec<_> = study
+        .builds
+        .iter()
+        .filter_map(|b| b.as_ref().ok())
+        .collect();
+    let header: Vec<String> = [
+        "support set",
+        "paper build (s)",
+        "build (s, mean per object)",
+        "placements",
+        "usable grasps",
+        "reach",
+        "graph",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
     let rows: Vec<Vec<String>> = SupportSet::PAPER
         .iter()
         .map(|&set| {
             let pb = paper_row(set).map_or("–".into(), |(b, _)| format!("{b:.1}"));
-            let mean = |f: &dyn Fn(&super::super::build::BuildTimes) -> f64| if ok.is_empty() { "–".to_string() } else { format!("{:.2}", ok.iter().map(|b| f(b)).sum::<f64>() / ok.len() as f64) };
-            let part = |g: fn(&super::super::build::SupportBuild) -> f64| mean(&|b| Support::ALL.iter().filter(|x| set.contains(**x)).map(|x| g(&b.supports[*x as usize])).sum());
+            let mean = |f: &dyn Fn(&super::super::build::BuildTimes) -> f64| {
+                if ok.is_empty() {
+                    "–".to_string()
+                } else {
+                    format!(
+                        "{:.2}",
+                        ok.iter().map(|b| f(b)).sum::<f64>() / ok.len() as f64
+                    )
+                }
+            };
+            let part = |g: fn(&super::super::build::SupportBuild) -> f64| {
+                mean(&|b| {
+                    Support::ALL
+                        .iter()
+                        .filter(|x| set.contains(**x))
+                        .map(|x| g(&b.supports[*x as usize]))
+                        .sum()
+                })
+            };
             vec![
                 set.name(),
                 pb,
@@ -43,7 +87,12 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
                 part(|x| x.placements_s),
                 part(|x| x.usable_s),
                 part(|x| x.reach_s),
-                mean(&|b| b.graph_s.iter().find(|(x, _)| *x == set).map_or(0.0, |(_, v)| *v)),
+                mean(&|b| {
+                    b.graph_s
+                        .iter()
+                        .find(|(x, _)| *x == set)
+                        .map_or(0.0, |(_, v)| *v)
+                }),
             ]
         })
         .collect();
@@ -59,16 +108,38 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
     }
     if !ok.is_empty() {
         s += "\nPer object and support (placements + usable grasps + reach, s; reach rows checked, feasible share). The last column says whether the timed reach rows (checked and feasible, per support: the reach stage's, or the re-run's) are exactly the database's, i.e. whether the timed work is the work that built the database:\n\n";
-        let header: Vec<String> = ["object", "plane (s)", "pin (s)", "gripper (s)", "plane rows", "pin rows", "gripper rows", "same as the database"].iter().map(|x| x.to_string()).collect();
+        let header: Vec<String> = [
+            "object",
+            "plane (s)",
+            "pin (s)",
+            "gripper (s)",
+            "plane rows",
+            "pin rows",
+            "gripper rows",
+            "same as the database",
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect();
         let rows: Vec<Vec<String>> = ok
             .iter()
             .map(|b| {
                 let mut r = vec![b.name.clone()];
                 r.extend(b.supports.iter().map(|x| format!("{:.2}", x.total_s())));
-                r.extend(b.supports.iter().map(|x| format!("{} ({})", x.reach_rows, pct(x.feasible as f64 / x.reach_rows.max(1) as f64))));
+                r.extend(b.supports.iter().map(|x| {
+                    format!(
+                        "{} ({})",
+                        x.reach_rows,
+                        pct(x.feasible as f64 / x.reach_rows.max(1) as f64)
+                    )
+                }));
                 let same = Support::ALL.iter().all(|sp| {
                     let x = &b.supports[*sp as usize];
-                    let db = study.reach_counts.iter().find(|c| c.0 == b.name && c.1 == sp.name()).map_or((0, 0), |c| (c.2, c.3));
+                    let db = study
+                        .reach_counts
+                        .iter()
+                        .find(|c| c.0 == b.name && c.1 == sp.name())
+                        .map_or((0, 0), |c| (c.2, c.3));
                     db == (x.reach_rows as u64, x.feasible as u64)
                 });
                 r.push(if same { "yes".into() } else { "**no**".into() });
@@ -78,14 +149,35 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
         s += &table(&header, &rows);
     }
     let _ = writeln!(s, "\nOnline search, per query over every object's trials at k = {k} (lazy checks: pick checks at the start and goal; re-searches: searches after a found path failed validation):\n");
-    let header: Vec<String> = ["support set", "paper search (s)", "median (ms)", "mean (ms)", "p99 (ms)", "max (ms)", "lazy checks", "re-searches"].iter().map(|x| x.to_string()).collect();
+    let header: Vec<String> = [
+        "support set",
+        "paper search (s)",
+        "median (ms)",
+        "mean (ms)",
+        "p99 (ms)",
+        "max (ms)",
+        "lazy checks",
+        "re-searches",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
     let rows: Vec<Vec<String>> = SupportSet::PAPER
         .iter()
         .map(|&set| {
             let lat = latencies(study, set, k);
             let (med, avg) = median_mean(&lat);
-            let mine: Vec<_> = study.rows.iter().filter(|r| r.supports == set.name() && r.k == k).collect();
-            let per = |f: fn(&crate::artifacts::results::TrialRow) -> u32| format!("{:.1}", mine.iter().map(|r| f(r) as f64).sum::<f64>() / mine.len().max(1) as f64);
+            let mine: Vec<_> = study
+                .rows
+                .iter()
+                .filter(|r| r.supports == set.name() && r.k == k)
+                .collect();
+            let per = |f: fn(&crate::artifacts::results::TrialRow) -> u32| {
+                format!(
+                    "{:.1}",
+                    mine.iter().map(|r| f(r) as f64).sum::<f64>() / mine.len().max(1) as f64
+                )
+            };
             vec![
                 set.name(),
                 paper_row(set).map_or("–".into(), |(_, s)| format!("{s:.4}")),
@@ -109,7 +201,11 @@ pub fn table_two(study: &Study) -> String {
     let k = study.options.k;
     let mut s = format!("{}\n\n", SECTIONS[7]);
     let c = &study.complexity;
-    let fmt = |v: Option<(f64, f64)>| v.map_or(("–".to_string(), "–".to_string()), |(n, e)| (format!("{n:.1}"), format!("{e:.1}")));
+    let fmt = |v: Option<(f64, f64)>| {
+        v.map_or(("–".to_string(), "–".to_string()), |(n, e)| {
+            (format!("{n:.1}"), format!("{e:.1}"))
+        })
+    };
     let reduction = |before: Option<(f64, f64)>, after: Option<(f64, f64)>| match (before, after) {
         (Some((_, b)), Some((_, a))) if a > 0.0 => format!("{:.0}x", b / a),
         _ => "–".into(),
@@ -143,22 +239,62 @@ pub fn table_two(study: &Study) -> String {
         format!("{:.0}x", p[1] / p[3]),
     ]];
     for set in SupportSet::PAPER {
-        let (pb, pa) = (mean_placement_complexity(c, &study.objects, set, 0), mean_placement_complexity(c, &study.objects, set, k));
-        let (gb, ga) = (mean_complexity(c, &study.objects, set, 0), mean_complexity(c, &study.objects, set, k));
+        let (pb, pa) = (
+            mean_placement_complexity(c, &study.objects, set, 0),
+            mean_placement_complexity(c, &study.objects, set, k),
+        );
+        let (gb, ga) = (
+            mean_complexity(c, &study.objects, set, 0),
+            mean_complexity(c, &study.objects, set, k),
+        );
         let ((pnb, peb), (pna, pea), (gnb, geb), (gna, gea)) = (fmt(pb), fmt(pa), fmt(gb), fmt(ga));
-        rows.push(vec![set.name(), pnb, peb, pna, pea, gnb, geb, gna, gea, format!("{} / {}", reduction(pb, pa), reduction(gb, ga))]);
+        rows.push(vec![
+            set.name(),
+            pnb,
+            peb,
+            pna,
+            pea,
+            gnb,
+            geb,
+            gna,
+            gea,
+            format!("{} / {}", reduction(pb, pa), reduction(gb, ga)),
+        ]);
     }
     s += &table(&header, &rows);
     let _ = writeln!(s, "\nMeans over the objects. *Placements* count the graph as the paper does: each distinct placement once, two placements joined when a grasp of the k set is feasible at both (at some rotation of each); the paper's gripper graph is our plane+gripper one (its start and goal are plane placements too). *Graph nodes* are what our planner searches: a placement with one sampled rotation about the station's axis (the reach stage's `yaw_samples` rotations of each plane placement and `azimuth_samples` of each pin placement, one of a gripper placement), joined when a grasp of the k set is feasible at both (the database's `graph_complexity` view). Before clustering is k = all (every grasp); after is k = {k}, whose gripper placements are those of the k set's grasps.\n\nPer object, plane+gripper:\n");
-    let header: Vec<String> = ["object", "placements (all)", "placement edges (all)", "placements (k)", "placement edges (k)", "graph nodes (all)", "graph edges (all)", "graph nodes (k)", "graph edges (k)"].iter().map(|x| x.replace("(k)", &format!("(k = {k})"))).collect();
+    let header: Vec<String> = [
+        "object",
+        "placements (all)",
+        "placement edges (all)",
+        "placements (k)",
+        "placement edges (k)",
+        "graph nodes (all)",
+        "graph edges (all)",
+        "graph nodes (k)",
+        "graph edges (k)",
+    ]
+    .iter()
+    .map(|x| x.replace("(k)", &format!("(k = {k})")))
+    .collect();
     let rows: Vec<Vec<String>> = study
         .objects
         .iter()
         .map(|o| {
             let one = std::slice::from_ref(o);
-            let count = |v: Option<(f64, f64)>| v.map_or(("–".to_string(), "–".to_string()), |(n, e)| (format!("{n:.0}"), format!("{e:.0}")));
-            let ((pnb, peb), (pna, pea)) = (count(mean_placement_complexity(c, one, gripper_set(), 0)), count(mean_placement_complexity(c, one, gripper_set(), k)));
-            let ((gnb, geb), (gna, gea)) = (count(mean_complexity(c, one, gripper_set(), 0)), count(mean_complexity(c, one, gripper_set(), k)));
+            let count = |v: Option<(f64, f64)>| {
+                v.map_or(("–".to_string(), "–".to_string()), |(n, e)| {
+                    (format!("{n:.0}"), format!("{e:.0}"))
+                })
+            };
+            let ((pnb, peb), (pna, pea)) = (
+                count(mean_placement_complexity(c, one, gripper_set(), 0)),
+                count(mean_placement_complexity(c, one, gripper_set(), k)),
+            );
+            let ((gnb, geb), (gna, gea)) = (
+                count(mean_complexity(c, one, gripper_set(), 0)),
+                count(mean_complexity(c, one, gripper_set(), k)),
+            );
             vec![o.clone(), pnb, peb, pna, pea, gnb, geb, gna, gea]
         })
         .collect();
@@ -185,7 +321,9 @@ pub fn k_sweep(study: &Study, _t: &Tallies) -> String {
         return s;
     }
     let name = gripper_set().name();
-    let header: Vec<String> = std::iter::once("object".to_string()).chain(ks.iter().map(|&k| format!("k = {}", k_label(k)))).collect();
+    let header: Vec<String> = std::iter::once("object".to_string())
+        .chain(ks.iter().map(|&k| format!("k = {}", k_label(k))))
+        .collect();
     let line = |label: String, object: Option<&str>| -> Vec<String> {
         std::iter::once(label)
             .chain(ks.iter().map(|&k| {
@@ -194,13 +332,29 @@ pub fn k_sweep(study: &Study, _t: &Tallies) -> String {
             }))
             .collect()
     };
-    let mut rows: Vec<Vec<String>> = study.objects.iter().map(|o| line(o.clone(), Some(o))).collect();
+    let mut rows: Vec<Vec<String>> = study
+        .objects
+        .iter()
+        .map(|o| line(o.clone(), Some(o)))
+        .collect();
     rows.push(line("**all objects**".into(), None));
     let _ = writeln!(s, "Success of plane+gripper with 95 % Wilson intervals (*all objects*: every object's trials together):\n");
     s += &table(&header, &rows);
     s += "\n![success against k](success_vs_k.svg)\n\nPaper: success increases with k for every object, but slowly after k = 8.\n\n";
     let _ = writeln!(s, "Each step in k against the one before, on the same tasks, over every object (the rule of the paired comparisons above; B is the larger grasp set):\n");
-    let header: Vec<String> = ["step (A → B)", "A", "B", "difference (points) [95 % CI]", "A only", "B only", "McNemar p", "verdict"].iter().map(|x| x.to_string()).collect();
+    let header: Vec<String> = [
+        "step (A → B)",
+        "A",
+        "B",
+        "difference (points) [95 % CI]",
+        "A only",
+        "B only",
+        "McNemar p",
+        "verdict",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
     let rows: Vec<Vec<String>> = ks
         .windows(2)
         .map(|w| {
@@ -230,23 +384,44 @@ pub fn k_sweep(study: &Study, _t: &Tallies) -> String {
 pub fn grid_section(study: &Study, t: &Tallies) -> String {
     let k = study.options.k;
     let mut s = format!("{}\n\n", SECTIONS[9]);
-    let Some(object) = heat_map_object(study, t) else { return s };
+    let Some(object) = heat_map_object(study, t) else {
+        return s;
+    };
     let _ = writeln!(s, "![success over the grid](success_grid_{object}.svg)\n\n`{object}` has the lowest mean success over the support sets, so its maps show the most failures. Success by distance of the task position from the robot's base axis, in thirds of the squares (near, middle, far), and squares where no trial succeeded:\n");
     let g = &study.grid;
-    let mut squares: Vec<(f64, u32, u32)> = (0..g.nx).flat_map(|i| (0..g.ny).map(move |j| (i, j))).map(|(i, j)| {
-        let [x, y] = g.position(i, j);
-        ((x * x + y * y).sqrt(), i, j)
-    }).collect();
+    let mut squares: Vec<(f64, u32, u32)> = (0..g.nx)
+        .flat_map(|i| (0..g.ny).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let [x, y] = g.position(i, j);
+            ((x * x + y * y).sqrt(), i, j)
+        })
+        .collect();
     squares.sort_by(|a, b| a.0.total_cmp(&b.0));
     let third = squares.len().div_ceil(3).max(1);
-    let header: Vec<String> = ["support set", "near", "middle", "far", "squares with no success"].iter().map(|x| x.to_string()).collect();
+    let header: Vec<String> = [
+        "support set",
+        "near",
+        "middle",
+        "far",
+        "squares with no success",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
     let rows: Vec<Vec<String>> = SupportSet::PAPER
         .iter()
         .map(|&set| {
             let map = grid_success(&study.rows, &(object.clone(), set.name(), k), g.nx, g.ny);
             let share = |part: &[(f64, u32, u32)]| {
-                let v: Vec<f64> = part.iter().filter_map(|&(_, i, j)| map[j as usize][i as usize]).collect();
-                if v.is_empty() { f64::NAN } else { v.iter().sum::<f64>() / v.len() as f64 }
+                let v: Vec<f64> = part
+                    .iter()
+                    .filter_map(|&(_, i, j)| map[j as usize][i as usize])
+                    .collect();
+                if v.is_empty() {
+                    f64::NAN
+                } else {
+                    v.iter().sum::<f64>() / v.len() as f64
+                }
             };
             let zero = map.iter().flatten().filter(|v| **v == Some(0.0)).count();
             let mut r = vec![set.name()];

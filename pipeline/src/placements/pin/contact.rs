@@ -76,7 +76,10 @@ pub fn slab_segments(
         }
     }
     // No triangle crosses the cut when the part is lower than the pin.
-    let top = verts.iter().map(|p| p.z).fold(Real::NEG_INFINITY, Real::max);
+    let top = verts
+        .iter()
+        .map(|p| p.z)
+        .fold(Real::NEG_INFINITY, Real::max);
     for t in triangles.iter().filter(|_| top > h) {
         let c = t.map(|i| verts[i as usize]);
         // Most triangles are wholly below or above the cut.
@@ -140,7 +143,12 @@ pub fn first_contact(segs: &[Segment], dir: P2, r: Real, tol: Real) -> Option<(R
     let s = best?;
     // The touching segments by decreasing reach, ties in mesh order: the order of the points.
     near.retain(|&(si, _)| si >= s - tol);
-    near.sort_by(|x, y| segs[y.1].reach().total_cmp(&segs[x.1].reach()).then(x.1.cmp(&y.1)));
+    near.sort_by(|x, y| {
+        segs[y.1]
+            .reach()
+            .total_cmp(&segs[x.1].reach())
+            .then(x.1.cmp(&y.1))
+    });
     let axis = [s * dir[0], s * dir[1]];
     let mut points: Vec<Point3> = Vec::new();
     let mut add = |p: Point3| {

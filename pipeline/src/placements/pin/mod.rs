@@ -26,9 +26,9 @@ use super::plane::rotation_edge_down;
 use super::{Origin, Part, Placement, PlacementParams, Support};
 use equilibrium::{equilibrium_forces, largest_divisor, Contact};
 use rayon::prelude::*;
-use std::collections::HashMap;
 use regrasp_query::cell::Station;
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
+use std::collections::HashMap;
 
 /// The cap of the pin stability figure (the largest friction divisor tried).
 pub const MAX_FRICTION_DIVISOR: Real = 20.0;
@@ -228,12 +228,12 @@ fn lean_on_edge(
     let strict = params.pin_strict >= 0.5;
     let curved = params.pin_curved_rims >= 0.5
         && rim_chord(
-        part,
-        sharp,
-        facet.polygon[k as usize],
-        facet.polygon[(k as usize + 1) % facet.polygon.len()],
-        params.pin_min_edge_angle.to_radians(),
-    );
+            part,
+            sharp,
+            facet.polygon[k as usize],
+            facet.polygon[(k as usize + 1) % facet.polygon.len()],
+            params.pin_min_edge_angle.to_radians(),
+        );
     let (pin, h) = (&station.pin, station.pin.height);
     let sides = params.pin_cone_sides as usize;
     let c = part.centre_of_mass;
@@ -337,7 +337,8 @@ fn lean_on_edge(
             } else {
                 Some(Vector3::x())
             };
-            let block = tip_axis.map_or(-1.0, |ax| tipping::tip_block(&table[0], &ax, &com, &pushes));
+            let block =
+                tip_axis.map_or(-1.0, |ax| tipping::tip_block(&table[0], &ax, &com, &pushes));
             if strict && block < params.pin_min_tip_block {
                 stats.tipping += 1;
                 continue;
@@ -358,7 +359,8 @@ fn lean_on_edge(
                     ..*c
                 })
                 .collect();
-            if strict && equilibrium_forces(&frictionless, &com, part.size, sides, safety).is_none() {
+            if strict && equilibrium_forces(&frictionless, &com, part.size, sides, safety).is_none()
+            {
                 stats.needs_pin_friction += 1;
                 continue;
             }
@@ -404,7 +406,11 @@ fn lean_on_edge(
 /// and their facets' edges farther); the 64-gon lid and screw 832 and 394, and keep no pin
 /// placement either way. With `pin_curved_rims` = 0 every orientation is tried. Returns, per
 /// pair, a flag per sampled tilt, and how many orientations were left out.
-fn sample_orientations(part: &Part, params: &PlacementParams, pairs: &[(u32, u32)]) -> (Vec<Vec<bool>>, u64) {
+fn sample_orientations(
+    part: &Part,
+    params: &PlacementParams,
+    pairs: &[(u32, u32)],
+) -> (Vec<Vec<bool>>, u64) {
     let tilts = params.tilts();
     // The faceted chords (`pin_curved_rims` = 0, the ablation's) stand on two points each, and
     // neighbouring chords' poses are not copies: all tried.
@@ -420,7 +426,11 @@ fn sample_orientations(part: &Part, params: &PlacementParams, pairs: &[(u32, u32
         };
         let mut flags = vec![false; tilts.len()];
         if frame.dihedral >= params.pin_min_edge_angle.to_radians() {
-            for (i, &tilt) in tilts.iter().enumerate().take_while(|(_, &t)| t < frame.dihedral - 1e-9) {
+            for (i, &tilt) in tilts
+                .iter()
+                .enumerate()
+                .take_while(|(_, &t)| t < frame.dihedral - 1e-9)
+            {
                 let q = rotation_edge_down(&frame.edge, &frame.down(tilt));
                 // |cos| of half the angle between the rotations.
                 if sample && tried.iter().any(|p| p.coords.dot(&q.coords).abs() > near) {
@@ -459,7 +469,10 @@ fn pair_frame(part: &Part, f: u32, k: u32) -> Option<PairFrame> {
     let nf = facet.normal;
     let ng = part.facets[neighbour as usize].normal;
     let corners = facet.corners(&part.hull);
-    let (a, b) = (corners[k as usize], corners[(k as usize + 1) % corners.len()]);
+    let (a, b) = (
+        corners[k as usize],
+        corners[(k as usize + 1) % corners.len()],
+    );
     Some(PairFrame {
         a,
         b,
@@ -477,7 +490,9 @@ fn sharp_edges(part: &Part, blunt: Real) -> HashMap<u32, Vec<u32>> {
     for facet in &part.facets {
         let m = facet.polygon.len();
         for k in 0..m {
-            let Some(g) = facet.neighbours[k] else { continue };
+            let Some(g) = facet.neighbours[k] else {
+                continue;
+            };
             let ng = part.facets[g as usize].normal;
             if facet.normal.dot(&ng).clamp(-1.0, 1.0).acos() < blunt {
                 continue;
@@ -541,7 +556,10 @@ mod tests {
         // head top's, 24 chords each; the seams along the sides are blunt (15 deg), and so is the
         // head's bottom rim, where the hull's cone from the shank end meets the head's side at
         // atan(4 / 60) = 3.8 deg.
-        let s = part_of(&stepped_cylinder(&[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)], 24));
+        let s = part_of(&stepped_cylinder(
+            &[(0.004, 0.0, 0.06), (0.008, 0.06, 0.066)],
+            24,
+        ));
         assert_eq!(chords(&s), (48, 48));
     }
 }

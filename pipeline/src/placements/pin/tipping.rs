@@ -52,17 +52,30 @@ mod tests {
         let p = Point3::new(0.0, 0.02, 0.04);
         let across = tip_block(&pivot, &axis, &com, &[(p, -Vector3::y())]);
         // The contact moves along (0, 0.04, -0.02)/|.|: the cosine with -(-y) is 0.04/0.0447.
-        assert!((across - 0.04 / 0.02f64.hypot(0.04)).abs() < 1e-12, "{across}");
+        assert!(
+            (across - 0.04 / 0.02f64.hypot(0.04)).abs() < 1e-12,
+            "{across}"
+        );
         // The pin pushing along the edge (normal -x): the contact's motion is at right angles.
         let along = tip_block(&pivot, &axis, &com, &[(p, -Vector3::x())]);
         assert!(along.abs() < 1e-12, "{along}");
         // A pin on the far side (normal +y) is left behind: negative.
         assert!(tip_block(&pivot, &axis, &com, &[(p, Vector3::y())]) < 0.0);
         // The best of several contacts counts.
-        let both = tip_block(&pivot, &axis, &com, &[(p, -Vector3::x()), (p, -Vector3::y())]);
+        let both = tip_block(
+            &pivot,
+            &axis,
+            &com,
+            &[(p, -Vector3::x()), (p, -Vector3::y())],
+        );
         assert_eq!(both, across);
         // Falling the other way (centre of mass at -y) reverses the motion.
-        let back = tip_block(&pivot, &axis, &Point3::new(0.0, -0.01, 0.03), &[(p, Vector3::y())]);
+        let back = tip_block(
+            &pivot,
+            &axis,
+            &Point3::new(0.0, -0.01, 0.03),
+            &[(p, Vector3::y())],
+        );
         assert!(back > 0.0, "{back}");
         assert_eq!(fall_axis(&pivot, &Point3::new(0.0, 0.0, 0.03)), None);
         let a = fall_axis(&pivot, &com).unwrap();

@@ -72,7 +72,11 @@ impl PlanCell {
                 Vector3::new(t.x[0], t.y[0], -0.03),
                 Vector3::new(t.x[1], t.y[1], 0.0),
             ),
-            obstacles: cell.obstacles.iter().map(|o| (o.name.clone(), o.obb())).collect(),
+            obstacles: cell
+                .obstacles
+                .iter()
+                .map(|o| (o.name.clone(), o.obb()))
+                .collect(),
             world_t_station: cell.station.world_t_station(),
             station: StationView::from_cell(cell),
             supports: supports

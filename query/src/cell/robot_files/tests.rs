@@ -316,7 +316,12 @@ fn axes_and_frames_outside_the_opw_form_are_refused_naming_the_joint_or_link() {
             "off horizontal",
         ),
         // Joint 4 out of the arm plane.
-        ("<axis xyz=\"1 0 0\"/>", "<axis xyz=\"1 0.1 0\"/>", "joint `joint_4`", "off perpendicular to joint 3's"),
+        (
+            "<axis xyz=\"1 0 0\"/>",
+            "<axis xyz=\"1 0.1 0\"/>",
+            "joint `joint_4`",
+            "off perpendicular to joint 3's",
+        ),
         // Joint 5 not perpendicular to joint 4.
         (
             "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.007128639793479\"",
