@@ -318,35 +318,7 @@ fn a_part_too_large_for_the_stroke_gets_zero_grasps_and_exit_code_3() {
 #[test]
 fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     let ws = workspace();
-    let only = ["--only", "el", "--cell", "assets/cells/default.toml"];
-    run_ok("grasps", &args(&only), ws.path());
-    // A coarser pin search and fewer rotation samples keep the test to seconds.
-    run_ok(
-        "placements",
-        &args(&[&only[..], &["--param", "pin_azimuth_step=45"]].concat()),
-        ws.path(),
-    );
-    run_ok(
-        "clusters",
-        &args(&["--only", "el", "--ks", "8,24"]),
-        ws.path(),
-    );
-    run_ok(
-        "reach",
-        &args(
-            &[
-                &only[..],
-                &["--param", "yaw_samples=4", "--param", "azimuth_samples=2"],
-            ]
-            .concat(),
-        ),
-        ws.path(),
-    );
-    let out = run_ok(
-        "graph",
-        &args(&[&only[..], &["--out", "data/regrasp.sqlite"]].concat()),
-        ws.path(),
-    );
+    let out = regrasp::build_chain(ws.path(), "el");
     assert!(out.contains("wrote data/regrasp.sqlite"), "{out}");
 
     // The stored edge counts equal a brute-force count from the Parquet files.

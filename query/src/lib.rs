@@ -11,6 +11,7 @@ pub mod ffi;
 pub mod ids;
 pub mod kinematics;
 pub mod math;
+pub mod motion;
 pub mod pick;
 pub mod plan;
 pub mod planner;

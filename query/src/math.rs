@@ -55,6 +55,19 @@ pub fn pose_to_rows(pose: &Pose) -> [[Real; 4]; 4] {
     rows
 }
 
+/// The pose of a row-major 4x4 rigid transform that is known to be one (the planner's own
+/// output, e.g. `Step::object_pose`): the rotation block is re-orthonormalised, not checked. Use
+/// `task::pose_from_rows` for a matrix from outside, which checks it.
+pub fn pose_of_rows(rows: &[[Real; 4]; 4]) -> Pose {
+    let m = Matrix3::from_fn(|r, c| rows[r][c]);
+    let rotation =
+        nalgebra::Rotation3::from_matrix_eps(&m, 1e-12, 100, nalgebra::Rotation3::identity());
+    Pose::from_parts(
+        nalgebra::Translation3::new(rows[0][3], rows[1][3], rows[2][3]),
+        rotation.into(),
+    )
+}
+
 /// A rotation about world z by `yaw` and a translation (x, y, z).
 pub fn pose_xyz_yaw(x: Real, y: Real, z: Real, yaw: Real) -> Pose {
     Pose::from_parts(

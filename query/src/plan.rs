@@ -44,6 +44,54 @@ pub struct Step {
     /// The IK branch of the three configurations (bit 2 back shoulder, bit 1 elbow down, bit 0
     /// wrist flip).
     pub branch: u8,
+    /// The time the step takes when the plan is run, s: the transit that leads to it, its
+    /// gripper actions and straight tool moves (`crate::export` timing). `None` in plans without
+    /// transits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration_s: Option<f64>,
+}
+
+/// A collision-checked joint path between two steps of a plan (or from or to home).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Transit {
+    /// The step it leads to (from the previous step's last configuration, or from home for step
+    /// 0); `None` for the return home after the last step.
+    pub to_step: Option<u32>,
+    /// How it was found: `straight`, `via` or `sampled` (`crate::motion`).
+    pub kind: crate::motion::TransitKind,
+    /// Whether the robot carries the part (from a pick's lift to the place's lift).
+    pub carrying: bool,
+    /// The supports standing at the station during the transit (`crate::motion::transit_scene`):
+    /// empty when every fixture of the support set stands there (a transit between task poses).
+    #[serde(default)]
+    pub station: Vec<String>,
+    /// The fixed gripper's jaw width during the transit when it stands, m: its grasp's while it
+    /// holds the part, else fully open.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed_jaw_width: Option<f64>,
+    /// The robot gripper's jaw widths at the two ends, m (it may change width on the way; both
+    /// are checked along the whole transit).
+    pub widths: [f64; 2],
+    /// Joint waypoints, rad, both ends included; consecutive waypoints are joined by checked
+    /// straight joint-space segments.
+    pub waypoints: Vec<[f64; 6]>,
+    /// Configurations checked for collisions while finding it.
+    pub checks: u32,
+}
+
+/// One point of a plan's timed trajectory (`crate::export::trajectory`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryPoint {
+    /// Time from the start, s.
+    pub t: f64,
+    /// The joints, rad.
+    pub joints: [f64; 6],
+    /// The gripper's jaw width, m.
+    pub gripper_width: f64,
+    /// The segment that ends here: home, transit, open, approach, close, lift, lower, retreat.
+    pub segment: String,
+    /// The step (from 0) it belongs to; `None` at home.
+    pub step: Option<u32>,
 }
 
 impl Step {
@@ -70,8 +118,21 @@ pub struct Timing {
     pub lazy_checks: u32,
     /// Searches run after a found path failed validation.
     pub re_searches: u32,
-    /// Station options (node, grasp) whose stored joints failed validation.
+    /// Station options (node, grasp) whose stored joints failed validation, or whose transit
+    /// could not be found.
     pub rejected_station_options: u32,
+    /// Planning the transits of validated paths, µs.
+    #[serde(default)]
+    pub transit_us: f64,
+    /// Configurations checked for collisions by the transit planner.
+    #[serde(default)]
+    pub transit_checks: u32,
+    /// Validated paths rejected because a transit could not be found.
+    #[serde(default)]
+    pub transit_failures: u32,
+    /// Transits of the returned plan and of rejected ones that needed a via or a sampled path.
+    #[serde(default)]
+    pub planned_transits: u32,
 }
 
 /// Why no plan was found (machine-readable; `Plan::reason` says it in words).
@@ -123,6 +184,15 @@ pub struct Plan {
     /// Which of the task's goals the plan reaches (for a found plan of `Planner::plan_task`).
     #[serde(rename = "goal", default, skip_serializing_if = "Option::is_none")]
     pub goal_choice: Option<GoalChoice>,
+    /// The time to run the plan from home back to home, s (`None` without transits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub execution_time_s: Option<f64>,
+    /// The collision-checked transits: one before each step and the return home.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub transits: Vec<Transit>,
+    /// The timed trajectory from home to home (empty without transits).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trajectory: Vec<TrajectoryPoint>,
 }
 
 /// How one end of a task was understood: a plane placement at a table pose (given, or snapped from
@@ -191,6 +261,7 @@ mod tests {
             approach_joints: [0.0; 6],
             lift_joints: [1.0; 6],
             branch: 3,
+            duration_s: None,
         };
         let plan = Plan {
             found: true,
@@ -206,6 +277,9 @@ mod tests {
             timing: Timing::default(),
             start_end: None,
             goal_choice: None,
+            execution_time_s: None,
+            transits: Vec::new(),
+            trajectory: Vec::new(),
         };
         let v: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
         assert_eq!(v["found"], true);

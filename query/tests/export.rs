@@ -275,7 +275,7 @@ fn check_csv(text: &str, t: &Trajectory) {
     assert!(text
         .lines()
         .take_while(|l| l.starts_with('#'))
-        .any(|l| l.contains("NOT collision-checked") && l.contains("issue 19")));
+        .any(|l| l.contains(t.transit_sentence())));
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(
         header,
@@ -320,10 +320,7 @@ fn check_json(text: &str, t: &Trajectory) {
         (v["format"].as_str(), v["version"].as_u64()),
         (Some("regrasp-trajectory"), Some(1))
     );
-    assert!(v["warning"]
-        .as_str()
-        .unwrap()
-        .contains("NOT collision-checked"));
+    assert_eq!(v["warning"].as_str(), Some(t.transit_sentence()));
     let ws = v["waypoints"].as_array().unwrap();
     assert_eq!(ws.len(), t.waypoints.len());
     for (j, w) in ws.iter().zip(&t.waypoints) {
@@ -367,10 +364,28 @@ fn multi_step_plans_export_to_trajectories_and_rapid_that_read_back() {
         assert_eq!(m.name, "RegraspTest");
         moves += check_round_trip(&m, &t, plan, &cell);
         linear_targets += m.data.values().filter(|d| d.ty == "robtarget").count();
-        // 4 waypoints per step, one more each pick (its close), the start (2) and the return home.
+        // A pick is transit, approach, close, lift; a place transit, lower, retreat; the start
+        // home and the return home; plus every opening (at the start, each place, and each pick
+        // whose pre-grasp width the gripper is not at already) and the checked transits'
+        // interior waypoints.
+        assert!(t.transits_checked);
+        let opens = t
+            .waypoints
+            .iter()
+            .filter(|w| w.segment == Segment::Open)
+            .count();
+        assert!(opens > plan.steps.len() / 2);
+        let vias: usize = plan.transits.iter().map(|t| t.waypoints.len() - 2).sum();
+        assert_eq!(
+            t.waypoints
+                .iter()
+                .filter(|w| w.pose == ArmPose::Via)
+                .count(),
+            vias
+        );
         assert_eq!(
             t.waypoints.len(),
-            4 * plan.steps.len() + plan.steps.len() / 2 + 3
+            3 * plan.steps.len() + plan.steps.len() / 2 + 2 + opens + vias
         );
     }
     assert!(
@@ -523,7 +538,11 @@ fn query_export_writes_the_three_files_atomically() {
         None,
     );
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("NOT collision-checked"), "{err}");
+    // The plan came from the current planner: its transits were checked, and the export says so.
+    assert!(
+        err.contains("transit moves were collision-checked"),
+        "{err}"
+    );
     let files: Vec<&str> = stdout.lines().collect();
     assert_eq!(files.len(), 3, "{stdout}");
     let mut names: Vec<String> = std::fs::read_dir(&out)

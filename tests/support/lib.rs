@@ -59,6 +59,39 @@ pub fn workspace() -> tempfile::TempDir {
     dir
 }
 
+/// Runs the whole chain (grasps, placements, clusters at k = 8 and 24, reach, graph) on one
+/// object of the embedded manifest in workspace `ws`, with coarser pin and station sampling to
+/// keep it to seconds; returns the graph stage's output. The database is `data/regrasp.sqlite`.
+pub fn build_chain(ws: &Path, object: &str) -> String {
+    let common = ["--manifest", "assets/objects.toml", "--data", "data"];
+    let only = ["--only", object, "--cell", "assets/cells/default.toml"];
+    let args = |extra: &[&[&str]]| -> Vec<String> {
+        common
+            .iter()
+            .chain(extra.iter().flat_map(|e| e.iter()))
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let run_args = |bin: &str, a: Vec<String>| {
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        run_ok(bin, &refs, ws)
+    };
+    run_args("grasps", args(&[&only]));
+    run_args(
+        "placements",
+        args(&[&only, &["--param", "pin_azimuth_step=45"]]),
+    );
+    run_args("clusters", args(&[&["--only", object, "--ks", "8,24"]]));
+    run_args(
+        "reach",
+        args(&[
+            &only,
+            &["--param", "yaw_samples=4", "--param", "azimuth_samples=2"],
+        ]),
+    );
+    run_args("graph", args(&[&only, &["--out", "data/regrasp.sqlite"]]))
+}
+
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for e in std::fs::read_dir(from).unwrap() {

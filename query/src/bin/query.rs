@@ -122,7 +122,8 @@ enum Command {
         object: String,
     },
     /// Export a found plan for the controller: a timed joint trajectory (CSV and JSON) and an ABB
-    /// RAPID module. Transit moves between stations are NOT collision-checked (issue 19).
+    /// RAPID module. The transits are the plan's collision-checked ones (a plan from an older
+    /// planner, without them, gets unchecked straight joint moves, and the files say so).
     Export {
         /// The plan, as `query plan` prints it, or `-` for standard input.
         #[arg(long)]
@@ -236,7 +237,7 @@ fn export(
     name: Option<&str>,
 ) -> ExitCode {
     use regrasp_query::export::{self, ExportError};
-    let result = (|| -> Result<(Vec<PathBuf>, f64), Box<dyn std::error::Error>> {
+    let result = (|| -> Result<(Vec<PathBuf>, f64, &'static str), Box<dyn std::error::Error>> {
         let text = if plan.as_os_str() == "-" {
             let mut t = String::new();
             std::io::Read::read_to_string(&mut std::io::stdin(), &mut t)
@@ -254,10 +255,11 @@ fn export(
             str::to_string,
         );
         let paths = export::write_files(&parsed, &cell, out, &name)?;
-        Ok((paths, export::trajectory(&parsed, &cell)?.duration()))
+        let t = export::trajectory(&parsed, &cell)?;
+        Ok((paths, t.duration(), t.transit_sentence()))
     })();
     match result {
-        Ok((paths, duration)) => {
+        Ok((paths, duration, transits)) => {
             for p in &paths {
                 // A closed stdout is not an error: the files are written.
                 let _ = std::io::Write::write_fmt(
@@ -265,7 +267,10 @@ fn export(
                     format_args!("{}\n", p.display()),
                 );
             }
-            eprintln!("query: exported {} files, {duration:.3} s of motion; transits are NOT collision-checked (issue 19)", paths.len());
+            eprintln!(
+                "query: exported {} files, {duration:.3} s of motion; {transits}",
+                paths.len()
+            );
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -60,7 +60,7 @@ impl Trajectory {
                 st.min_move_s,
                 st.gripper_s
             ),
-            format!("WARNING: {}", super::TRANSIT_WARNING),
+            format!("transits: {}", self.transit_sentence()),
         ]
     }
 }

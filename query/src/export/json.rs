@@ -48,7 +48,7 @@ impl Trajectory {
                 "gripper_s": st.gripper_s,
                 "sources": st.sources.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             },
-            "warning": super::TRANSIT_WARNING,
+            "warning": self.transit_sentence(),
             "duration": self.duration(),
             "waypoints": waypoints,
         });

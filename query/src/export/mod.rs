@@ -3,7 +3,8 @@
 //! [`Trajectory::to_json`]) and an ABB RAPID module ([`rapid`]).
 //!
 //! # The motion
-//! The robot starts at the robot file's home configuration and opens the gripper fully; then
+//! The robot starts at the robot file's home configuration and opens the gripper to the first
+//! pick's pre-grasp width; then
 //! every pick is a joint-space *transit* to its approach pose, an *open* to the pre-grasp width
 //! (`GripperModel::open_width`), a linear *approach* to the grasp pose, a *close* to the jaw width
 //! and a linear *lift*; every place is a transit to its lift pose, a linear *lower* to the grasp
@@ -11,14 +12,17 @@
 //! transit returns home. One waypoint per segment, each labelled with the segment that ends
 //! there ([`Segment`]); waypoint 0 is `home` at time 0.
 //!
-//! **The transits are joint-space straight lines and are not collision-checked** (only the
-//! approach, grasp and lift poses of each step are; collision-free transit is issue 19). The
-//! linear segments are straight TCP lines between poses that were checked; the poses between
-//! them were not.
+//! **The transits** are the plan's collision-checked transits (`Plan::transits`, found by
+//! `crate::motion`): their interior waypoints become transit waypoints of pose `via`. A plan
+//! without them (made by an older planner) gets unchecked joint-space straight lines, and every
+//! file says so ([`TRANSIT_WARNING`]). The linear segments are straight TCP lines between poses
+//! that were checked; the poses between them were not (joint interpolation leaves the line by
+//! about 2 mm at most on the demo plan).
 //!
 //! # Timing
-//! Each move takes the time its slowest joint needs at [`MotionSettings::speed_fraction`] of
-//! the axis speed limit; a linear move takes at least its TCP distance over
+//! Each joint move runs rest to rest on synchronised trapezoidal profiles, every joint within
+//! [`MotionSettings::speed_fraction`] of its axis speed and within its acceleration
+//! ([`MotionSettings::axis_accel`]); a linear move takes at least its TCP distance over
 //! [`MotionSettings::linear_speed`]; no move is shorter than [`MotionSettings::min_move_s`];
 //! a gripper segment takes [`MotionSettings::gripper_s`]. Durations are rounded up to whole
 //! milliseconds, so times are exact in the files and strictly increase. The figures come from
@@ -28,9 +32,10 @@
 //! ```
 //! # use regrasp_query::export::MotionSettings;
 //! let s = MotionSettings::defaults(0.093);
-//! // Joint 1 turning 50 degrees at a quarter of its 200 deg/s: 1 s.
+//! // Joint 1 turning 50 degrees at a quarter of its 200 deg/s, accelerating at 800 deg/s²:
+//! // 1 s at full speed plus 50/800 s to speed up and slow down.
 //! let t = s.joint_move_s(&[0.0; 6], &[50f64.to_radians(), 0.0, 0.0, 0.0, 0.0, 0.0]);
-//! assert!((t - 1.0).abs() < 1e-12);
+//! assert!((t - 1.0625).abs() < 1e-12);
 //! ```
 
 mod csv;
@@ -252,6 +257,8 @@ pub enum ArmPose {
     Grasp,
     /// A step's lift configuration.
     Lift,
+    /// A waypoint of a checked transit between two of them.
+    Via,
 }
 
 impl ArmPose {
@@ -262,6 +269,7 @@ impl ArmPose {
             ArmPose::Approach => "approach",
             ArmPose::Grasp => "grasp",
             ArmPose::Lift => "lift",
+            ArmPose::Via => "via",
         }
     }
 }
@@ -302,11 +310,30 @@ pub struct Trajectory {
     pub settings: MotionSettings,
     /// The waypoints in order; the first is `home` at time 0.
     pub waypoints: Vec<Waypoint>,
+    /// Whether the transits came from the plan's collision-checked transits (else they are
+    /// unchecked straight joint lines: a plan made without them).
+    pub transits_checked: bool,
 }
 
-/// The sentence every file carries about the transits.
+impl Trajectory {
+    /// The sentence about the transits for the files: [`TRANSIT_NOTE`] or [`TRANSIT_WARNING`].
+    pub fn transit_sentence(&self) -> &'static str {
+        if self.transits_checked {
+            TRANSIT_NOTE
+        } else {
+            TRANSIT_WARNING
+        }
+    }
+}
+
+/// The sentence a file carries about the transits of a plan made without them (an older plan):
+/// joint-space straight lines that were not checked.
 pub const TRANSIT_WARNING: &str = "transit moves (joint-space straight lines between stations) are NOT collision-checked: \
-     only each step's approach, grasp and lift poses are (collision-free transit is issue 19); run it first at low speed";
+     only each step's approach, grasp and lift poses are; plan again with a current planner, or run it first at low speed";
+
+/// The sentence a file carries about the transits of a plan made with them.
+pub const TRANSIT_NOTE: &str = "transit moves were collision-checked by the planner (regrasp_query::motion) against the cell's models \
+     (link capsules, gripper boxes, the part's box) at 5 mm resolution; the cell itself was not: run it first at low speed";
 
 /// The largest distance between a step's `tcp_pose` and the TCP its grasp joints give, m, and
 /// angle, rad, before the plan counts as made with another cell.
@@ -468,13 +495,16 @@ pub fn trajectory_with(
     };
     let g = &cell.gripper;
     let home = cell.robot.home;
+    // The gripper opens at home to the first pick's pre-grasp width: the width its transit was
+    // checked with.
+    let first_open = g.open_width(plan.steps[0].jaw_width);
     push(
         &mut out,
         &mut ms,
         Segment::Home,
         ArmPose::Home,
         home,
-        g.stroke_max,
+        first_open,
         None,
     );
     push(
@@ -483,13 +513,35 @@ pub fn trajectory_with(
         Segment::Open,
         ArmPose::Home,
         home,
-        g.stroke_max,
+        first_open,
         None,
     );
-    let mut width = g.stroke_max;
+    let mut width = first_open;
+    // The interior waypoints of the plan's checked transit leading to step `i` (`None`: home),
+    // pushed as transit segments before the transit's last one.
+    let checked = plan.transits.len() == plan.steps.len() + 1;
+    let vias = |to: Option<usize>| -> Vec<[f64; 6]> {
+        if !checked {
+            return Vec::new();
+        }
+        let t = &plan.transits[to.unwrap_or(plan.steps.len())];
+        let n = t.waypoints.len();
+        t.waypoints[1.min(n)..n.saturating_sub(1).max(1.min(n))].to_vec()
+    };
     for (i, s) in plan.steps.iter().enumerate() {
         let open = g.open_width(s.jaw_width);
         let step = Some(i);
+        for q in vias(step) {
+            push(
+                &mut out,
+                &mut ms,
+                Segment::Transit,
+                ArmPose::Via,
+                q,
+                width,
+                step,
+            );
+        }
         match s.action {
             Action::Pick => {
                 push(
@@ -501,15 +553,17 @@ pub fn trajectory_with(
                     width,
                     step,
                 );
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Open,
-                    ArmPose::Approach,
-                    s.approach_joints,
-                    open,
-                    step,
-                );
+                if open != width {
+                    push(
+                        &mut out,
+                        &mut ms,
+                        Segment::Open,
+                        ArmPose::Approach,
+                        s.approach_joints,
+                        open,
+                        step,
+                    );
+                }
                 push(
                     &mut out,
                     &mut ms,
@@ -580,6 +634,17 @@ pub fn trajectory_with(
             }
         }
     }
+    for q in vias(None) {
+        push(
+            &mut out,
+            &mut ms,
+            Segment::Transit,
+            ArmPose::Via,
+            q,
+            width,
+            None,
+        );
+    }
     push(
         &mut out,
         &mut ms,
@@ -598,6 +663,7 @@ pub fn trajectory_with(
         gripper: cell.gripper.name.clone(),
         settings,
         waypoints: out,
+        transits_checked: checked,
     })
 }
 

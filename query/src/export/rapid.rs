@@ -5,7 +5,7 @@
 //! target per waypoint of the [`trajectory`](super::trajectory), then `PROC main()`:
 //!
 //! - `MoveAbsJ` to a `jointtarget` (degrees, external axes `9E9`) for the start at home and every
-//!   transit. Transits are NOT collision-checked (issue 19).
+//!   transit waypoint (the module header says whether the plan's transits were collision-checked).
 //! - `MoveL` to a `robtarget` for the approach, lift, lower and retreat: the TCP moves on the
 //!   straight line the pick check assumed. A robtarget is the TCP pose of the waypoint's joints
 //!   (forward kinematics, mm and a unit quaternion `[q1, q2, q3, q4]` = `[w, x, y, z]`) in
@@ -373,7 +373,7 @@ pub fn rapid_of(
                         num(st.jaw_width * 1000.0, dw)
                     ));
                 }
-                None => l("        ! back home; transit NOT collision-checked".to_string()),
+                None => l("        ! back home".to_string()),
             }
         }
         let dur = if i == 0 {

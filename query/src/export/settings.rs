@@ -20,6 +20,10 @@ pub const IRB140_AXIS_SPEED_DEG_S: [f64; 6] = [200.0, 200.0, 260.0, 360.0, 360.0
 /// accelerations, and the transits are not collision-checked (issue 19), so they run slowly
 /// enough to be watched and stopped.
 pub const DEFAULT_SPEED_FRACTION: f64 = 0.25;
+/// The axis accelerations, deg/s²: not in ABB's product specification (the controller's
+/// motion planner sets them per payload), so a conservative assumption: each axis reaches its
+/// full speed in 0.25 s (four times the axis speed per second).
+pub const DEFAULT_AXIS_ACCEL_DEG_S2: [f64; 6] = [800.0, 800.0, 1040.0, 1440.0, 1440.0, 1800.0];
 /// The TCP speed of the linear approach, lift, lower and retreat moves, m/s.
 pub const DEFAULT_LINEAR_SPEED: f64 = 0.1;
 /// The shortest timed move, s (a move of almost no travel still starts and stops).
@@ -35,6 +39,8 @@ pub const DEFAULT_GRIPPER_MASS: f64 = 0.925;
 pub struct MotionSettings {
     /// Maximum speed of each axis, rad/s.
     pub axis_speed: [f64; 6],
+    /// Maximum acceleration of each axis, rad/s² (joint moves are trapezoidal, rest to rest).
+    pub axis_accel: [f64; 6],
     /// Fraction of `axis_speed` a joint move runs at, in (0, 1].
     pub speed_fraction: f64,
     /// TCP speed of the linear moves, m/s.
@@ -63,6 +69,7 @@ struct RobotMotionFile {
 #[serde(deny_unknown_fields)]
 struct RobotMotion {
     axis_speed_deg_s: Option<[f64; 6]>,
+    axis_accel_deg_s2: Option<[f64; 6]>,
     speed_fraction: Option<f64>,
     linear_speed: Option<f64>,
     min_move_s: Option<f64>,
@@ -116,6 +123,7 @@ impl MotionSettings {
     pub fn defaults(base_z: f64) -> MotionSettings {
         MotionSettings {
             axis_speed: IRB140_AXIS_SPEED_DEG_S.map(f64::to_radians),
+            axis_accel: DEFAULT_AXIS_ACCEL_DEG_S2.map(f64::to_radians),
             speed_fraction: DEFAULT_SPEED_FRACTION,
             linear_speed: DEFAULT_LINEAR_SPEED,
             min_move_s: DEFAULT_MIN_MOVE_S,
@@ -148,6 +156,18 @@ impl MotionSettings {
                     ));
                 }
                 s.axis_speed = v.map(f64::to_radians);
+            }
+            if let Some(v) = m.axis_accel_deg_s2 {
+                if let Some(i) =
+                    (0..6).find(|&i| !(v[i].is_finite() && v[i] > 0.0 && v[i] <= 100_000.0))
+                {
+                    return Err(bad(
+                        &format!("axis_accel_deg_s2[{i}]"),
+                        v[i].to_string(),
+                        "must be within (0, 100000] deg/s²",
+                    ));
+                }
+                s.axis_accel = v.map(f64::to_radians);
             }
             if let Some(v) = m.speed_fraction {
                 if !(v > 0.0 && v <= 1.0) {
@@ -219,12 +239,11 @@ impl MotionSettings {
         Ok(s)
     }
 
-    /// The duration of a joint move from `a` to `b`, s: the time the slowest joint needs at
-    /// `speed_fraction` of its axis speed, at least `min_move_s`.
+    /// The duration of a joint move from `a` to `b`, s: rest to rest, each joint on a
+    /// trapezoidal profile at `speed_fraction` of its axis speed and its full acceleration, all
+    /// synchronised to the slowest (`crate::motion::timing`); at least `min_move_s`.
     pub fn joint_move_s(&self, a: &[f64; 6], b: &[f64; 6]) -> f64 {
-        let t = (0..6)
-            .map(|i| (b[i] - a[i]).abs() / (self.speed_fraction * self.axis_speed[i]))
-            .fold(0.0, f64::max);
-        t.max(self.min_move_s)
+        let speed = self.axis_speed.map(|v| v * self.speed_fraction);
+        crate::motion::timing::segment_s(a, b, &speed, &self.axis_accel).max(self.min_move_s)
     }
 }

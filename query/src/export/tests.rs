@@ -30,6 +30,7 @@ fn plan(cell: &Cell) -> Plan {
             approach_joints: approach,
             lift_joints: lift,
             branch: 0,
+            duration_s: None,
         }
     };
     Plan {
@@ -49,6 +50,9 @@ fn plan(cell: &Cell) -> Plan {
         timing: Timing::default(),
         start_end: None,
         goal_choice: None,
+        execution_time_s: None,
+        transits: Vec::new(),
+        trajectory: Vec::new(),
     }
 }
 
@@ -62,8 +66,8 @@ fn the_trajectory_follows_the_documented_segments_and_timing() {
     assert_eq!(
         names,
         [
-            "home", "open", "transit", "open", "approach", "close", "lift", "transit", "lower",
-            "open", "retreat", "transit"
+            "home", "open", "transit", "approach", "close", "lift", "transit", "lower", "open",
+            "retreat", "transit"
         ]
     );
     assert_eq!(t.waypoints[0].time, 0.0);
@@ -77,13 +81,19 @@ fn the_trajectory_follows_the_documented_segments_and_timing() {
         a.time,
         b.time
     );
-    // Gripper segments take the fixed time; the close narrows to the jaw width.
+    // Gripper segments take the fixed time; the gripper opens at home to the first pick's
+    // pre-grasp width (so no second opening at its approach); the close narrows to the jaw width.
     assert!((t.waypoints[1].time - s.gripper_s).abs() < 1e-9);
-    assert_eq!(t.waypoints[5].gripper_width, 0.03);
+    assert!((t.waypoints[1].gripper_width - cell.gripper.open_width(0.03)).abs() < 1e-15);
+    assert_eq!(t.waypoints[4].gripper_width, 0.03);
     assert!((t.waypoints[3].gripper_width - cell.gripper.open_width(0.03)).abs() < 1e-15);
     assert!(t.waypoints.windows(2).all(|w| w[1].time > w[0].time));
-    assert_eq!(t.waypoints[4].joints, p.steps[0].joints);
-    assert_eq!(t.waypoints[8].joints, p.steps[1].joints);
+    assert_eq!(t.waypoints[3].joints, p.steps[0].joints);
+    assert_eq!(t.waypoints[7].joints, p.steps[1].joints);
+    assert!(
+        !t.transits_checked,
+        "a plan without transits gets the warning"
+    );
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use super::bounds::Aabb;
 use super::checker::{Link, PickChecker};
-use super::{Collision, Scene};
+use super::{Collision, PickParams, Scene};
 use crate::collide::capsule_obb;
 use crate::kinematics::ChainPoints;
 use crate::math::{Point3, Pose, Vector3};
@@ -93,7 +93,19 @@ impl PickChecker {
         boxes: &[Obb; 5],
         part: PartBox<'_>,
     ) -> Option<Collision> {
-        let p = &self.params;
+        self.collision_with(scene, q, world_t_tcp, boxes, part, &self.params)
+    }
+
+    /// [`PickChecker::collision_at_tcp`] with the given clearances.
+    fn collision_with(
+        &self,
+        scene: &Scene,
+        q: &[f64; 6],
+        world_t_tcp: &Pose,
+        boxes: &[Obb; 5],
+        part: PartBox<'_>,
+        p: &PickParams,
+    ) -> Option<Collision> {
         let hit = |part: &Arc<str>, obstacle: &Arc<str>| {
             Some(Collision {
                 part: part.clone(),
@@ -136,6 +148,91 @@ impl PickChecker {
                 let m = p.gripper_obstacle_clearance;
                 if bounds.overlaps(&o.bounds, m) && o.shape.hits_obb(&w, m) {
                     return hit(name, &o.name);
+                }
+            }
+        }
+        None
+    }
+}
+
+/// What a transit configuration carries and passes, and which contacts it is allowed (see
+/// [`PickChecker::transit_collision`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransitBodies<'a> {
+    /// The gripper's jaw width, m.
+    pub jaw_width: f64,
+    /// The carried part's box in the TCP frame (`tcp_T_object * part_box`), or `None` for an
+    /// empty hand.
+    pub held: Option<&'a Obb>,
+    /// The part's box where it rests in the world (empty hand), or `None`.
+    pub resting: Option<&'a Obb>,
+    /// Skip the gripper against the resting part: on the exit line of an approach pose, where
+    /// the grasp stage proved the open hand clear of the part's mesh along the approach axis
+    /// (the box is only a loose model of it there).
+    pub skip_gripper_resting: bool,
+    /// Skip the carried part against the support's fixtures: on the exit line of a lift pose,
+    /// the vertical line along which the pin or the fixed gripper releases the part.
+    pub skip_held_fixtures: bool,
+}
+
+impl PickChecker {
+    /// The first contact of one transit configuration `q`, every clearance of
+    /// [`PickChecker::params`] grown by `grow` (m): the arm links and the gripper against the
+    /// table and the scene's obstacles (as at a pick), the links against the part (resting, or
+    /// carried: the links rigid with the flange excepted), and besides what a pick tests:
+    /// - the gripper's boxes against the resting part's box (`grow` as the clearance);
+    /// - the carried part's box against the table (`gripper_table_clearance + grow`) and every
+    ///   obstacle of the scene, the support's fixtures included (`grow`).
+    ///
+    /// `None` when the configuration is free.
+    pub fn transit_collision(
+        &self,
+        scene: &Scene,
+        q: &[f64; 6],
+        bodies: &TransitBodies<'_>,
+        grow: f64,
+    ) -> Option<Collision> {
+        let tcp = self.arm.fk(q) * self.flange_t_tcp;
+        let boxes = self.gripper.boxes(bodies.jaw_width);
+        let held = bodies.held.map(|b| b.transformed(&tcp));
+        let part = match (&held, bodies.resting) {
+            (Some(h), _) => PartBox::Carried(h),
+            (None, Some(r)) => PartBox::Resting(r),
+            (None, None) => PartBox::None,
+        };
+        let p = &self.params;
+        let grown = PickParams {
+            gripper_table_clearance: p.gripper_table_clearance + grow,
+            gripper_obstacle_clearance: p.gripper_obstacle_clearance + grow,
+            link_clearance: p.link_clearance + grow,
+        };
+        if let Some(c) = self.collision_with(scene, q, &tcp, &boxes, part, &grown) {
+            return Some(c);
+        }
+        let hit = |part: &Arc<str>, obstacle: &Arc<str>| {
+            Some(Collision {
+                part: part.clone(),
+                obstacle: obstacle.clone(),
+            })
+        };
+        if let (Some(r), false) = (bodies.resting, bodies.skip_gripper_resting) {
+            for (b, name) in boxes.iter().zip(&self.gripper_names) {
+                if crate::collide::obb_obb::intersects(&b.transformed(&tcp), r, grow) {
+                    return hit(name, &self.part_name);
+                }
+            }
+        }
+        if let Some(h) = &held {
+            if scene.table.intersects_obb(h, grown.gripper_table_clearance) {
+                return hit(&self.part_name, &self.table_name);
+            }
+            let bounds = Aabb::of_obb(h);
+            for o in &scene.obstacles {
+                if !o.blocks_part && bodies.skip_held_fixtures {
+                    continue;
+                }
+                if bounds.overlaps(&o.bounds, grow) && o.shape.hits_obb(h, grow) {
+                    return hit(&self.part_name, &o.name);
                 }
             }
         }

@@ -70,7 +70,7 @@ mod tests;
 mod tests_brute;
 
 pub use checker::{PickChecker, Workspace};
-pub use collision::PartBox;
+pub use collision::{PartBox, TransitBodies};
 pub use infeasible::{Collision, Failure, Infeasible, PickPose};
 pub use scene::{Obstacle, Scene, SceneError, Shape, VerticalCylinder};
 

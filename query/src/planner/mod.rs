@@ -16,8 +16,14 @@
 //!    and the search runs again. Only a validated plan is returned.
 //! 5. When no path remains, the reason is found by checking the remaining candidates: start
 //!    unreachable, goal unreachable, or a graph that does not connect them.
-//! 6. With several goals, steps 3-5 run for each, sharing the start's checks and the ruled-out
-//!    station options; the best plan wins (`Planner::plan_task`).
+//! 6. A validated path gets its transits (`crate::motion`): collision-checked joint paths from
+//!    home to the first approach, between the steps and back home, and its timing. A transit
+//!    that cannot be found rules out an option of the path as a failed validation does (the
+//!    station option at the transit's station end, else the start or goal candidate; counted
+//!    in `Timing::transit_failures`) and the search runs again.
+//! 7. With several goals, steps 3-6 run for each, sharing the start's checks and the ruled-out
+//!    station options; the best plan wins (`Planner::plan_task`): fewest regrasps, then the
+//!    shortest execution time.
 //!
 //! Bad input (unknown object or k, a placement out of range or not on the plane, a NaN or
 //! off-table pose) is a `QueryError`, not a plan.
@@ -39,7 +45,10 @@ pub use request::{PlanRequest, QueryError, TablePose};
 pub use resolve::FREE_GOAL_TABLE_SLACK;
 
 use crate::cell::{Cell, CellDigests};
+use crate::export::MotionSettings;
+use crate::ids;
 use crate::kinematics::Arm;
+use crate::motion::{PartModel, TransitPlanner};
 use crate::plan::{self, FailureCode, GoalChoice, Plan, Timing};
 use crate::store::GraphDb;
 use crate::support::Support;
@@ -55,6 +64,9 @@ pub struct Planner<C: PickCheck = CellPickCheck> {
     cell: Cell,
     arm: Arm,
     checker: C,
+    /// The transit planner; `None` plans without transits (`Planner::without_transits`).
+    transit: Option<TransitPlanner>,
+    settings: MotionSettings,
 }
 
 fn micros(since: Instant) -> f64 {
@@ -100,12 +112,29 @@ impl<C: PickCheck> Planner<C> {
     /// A planner over an open database for a cell, with a pick checker.
     pub fn new(db: GraphDb, cell: Cell, checker: C) -> Result<Self, QueryError> {
         let arm = Arm::from_model(&cell.robot)?;
+        let transit = Some(TransitPlanner::new(&cell)?);
+        let settings = MotionSettings::for_cell(&cell)?;
         Ok(Planner {
             db,
             cell,
             arm,
             checker,
+            transit,
+            settings,
         })
+    }
+
+    /// The same planner without transits: plans keep the pick checks of their steps only, with
+    /// no transits, timing or trajectory (as plans were before `crate::motion`; for studies of
+    /// the graph alone, and tests whose checker is not the cell's).
+    pub fn without_transits(mut self) -> Self {
+        self.transit = None;
+        self
+    }
+
+    /// The transit planner, if transits are planned.
+    pub fn transit_planner(&self) -> Option<&TransitPlanner> {
+        self.transit.as_ref()
     }
 
     /// The database.
@@ -187,6 +216,10 @@ impl<C: PickCheck> Planner<C> {
             supports: task.supports,
             world_t_station: self.cell.station.world_t_station(),
         };
+        let motion = self.transit.as_ref().map(|t| Motion {
+            planner: t,
+            settings: &self.settings,
+        });
         let mut plan = Plan {
             found: false,
             object: task.object.clone(),
@@ -201,13 +234,24 @@ impl<C: PickCheck> Planner<C> {
             timing: Timing::default(),
             start_end: Some(start_end),
             goal_choice: None,
+            execution_time_s: None,
+            transits: Vec::new(),
+            trajectory: Vec::new(),
         };
         let candidates = ends.len() as u32;
         let mut removed = Removed::new();
         let mut best: Option<(Found, u32, plan::ResolvedEnd)> = None;
         let mut failures: Vec<(FailureCode, String)> = Vec::new();
         for (index, mut goal, resolved) in ends {
-            match solve(&ctx, &mut start, &mut goal, &mut removed, &mut timing) {
+            match solve(
+                &ctx,
+                motion.as_ref(),
+                &plan,
+                &mut start,
+                &mut goal,
+                &mut removed,
+                &mut timing,
+            ) {
                 Ok(found) => {
                     if best.as_ref().is_none_or(|(b, ..)| found.beats(b)) {
                         best = Some((found, index, resolved));
@@ -223,6 +267,9 @@ impl<C: PickCheck> Planner<C> {
                 plan.branch_changes = Some(found.branch_changes);
                 plan.joint_travel = Some(found.joint_travel);
                 plan.steps = found.steps;
+                plan.transits = found.transits;
+                plan.trajectory = found.trajectory;
+                plan.execution_time_s = found.execution_time_s;
                 plan.goal_choice = Some(GoalChoice {
                     index,
                     candidates,
@@ -246,23 +293,37 @@ struct Found {
     branch_changes: u32,
     joint_travel: f64,
     steps: Vec<crate::plan::Step>,
+    transits: Vec<crate::plan::Transit>,
+    trajectory: Vec<crate::plan::TrajectoryPoint>,
+    execution_time_s: Option<f64>,
 }
 
 impl Found {
-    /// Whether this plan beats `other` among goals: fewer regrasps, then fewer branch changes,
-    /// then less joint travel (`total_cmp`: the travel is a finite sum of joint distances).
+    /// Whether this plan beats `other` among goals: fewer regrasps, then a shorter execution
+    /// time (when planned with transits), then fewer branch changes, then less joint travel
+    /// (`total_cmp`: finite sums).
     fn beats(&self, other: &Found) -> bool {
-        let order =
-            (self.regrasps, self.branch_changes).cmp(&(other.regrasps, other.branch_changes));
-        order
+        let time = |f: &Found| f.execution_time_s.unwrap_or(0.0);
+        self.regrasps
+            .cmp(&other.regrasps)
+            .then(time(self).total_cmp(&time(other)))
+            .then(self.branch_changes.cmp(&other.branch_changes))
             .then(self.joint_travel.total_cmp(&other.joint_travel))
             .is_lt()
     }
 }
 
+/// What the transits of a query need.
+struct Motion<'a> {
+    planner: &'a TransitPlanner,
+    settings: &'a MotionSettings,
+}
+
 /// The search and validation loop for one goal (module documentation, steps 3-5).
 fn solve<C: PickCheck>(
     ctx: &Ctx<C>,
+    motion: Option<&Motion>,
+    shell: &Plan,
     start: &mut End,
     goal: &mut End,
     removed: &mut Removed,
@@ -297,7 +358,7 @@ fn solve<C: PickCheck>(
         }
         timing.validation_us += micros(t);
         if let Some(steps) = steps {
-            break Ok(Found {
+            let mut found = Found {
                 regrasps: path.hops.len() as u32 - 1,
                 branch_changes: steps
                     .windows(2)
@@ -305,11 +366,147 @@ fn solve<C: PickCheck>(
                     .count() as u32,
                 joint_travel: joint_travel(&steps),
                 steps,
-            });
+                transits: Vec::new(),
+                trajectory: Vec::new(),
+                execution_time_s: None,
+            };
+            let Some(m) = motion else {
+                break Ok(found);
+            };
+            let t = Instant::now();
+            let done = transits(
+                ctx, m, shell, &path, &mut found, start, goal, removed, timing,
+            );
+            timing.transit_us += micros(t);
+            if done {
+                break Ok(found);
+            }
         }
     };
     timing.re_searches += searches.saturating_sub(1);
     result
+}
+
+/// Plans the transits of a validated path and times it. On success fills `found` and returns
+/// true; when a transit cannot be found, rules out an option of the path (the station option at
+/// the transit's station end, else the start or goal candidate) and returns false.
+#[allow(clippy::too_many_arguments)]
+fn transits<C: PickCheck>(
+    ctx: &Ctx<C>,
+    m: &Motion,
+    shell: &Plan,
+    path: &search::Path,
+    found: &mut Found,
+    start: &mut End,
+    goal: &mut End,
+    removed: &mut Removed,
+    timing: &mut Timing,
+) -> bool {
+    use search::Vertex;
+    // Step 2h picks at hops[h].from, step 2h + 1 places at hops[h].to, both with hops[h].grasp.
+    let vertex_of = |step: usize| {
+        let hop = &path.hops[step / 2];
+        (if step % 2 == 0 { hop.from } else { hop.to }, hop.grasp)
+    };
+    let fixed_widths: Vec<Option<f64>> = (0..found.steps.len())
+        .map(|i| match vertex_of(i) {
+            (Vertex::Station(n), _) if i % 2 == 1 => {
+                let node = &ctx.graph.nodes[n as usize];
+                ctx.object.placements[node.placement.0 as usize]
+                    .fixed_grasp
+                    .map(|f| ctx.object.grasps[f.0 as usize].jaw_width)
+            }
+            _ => None,
+        })
+        .collect();
+    let part = PartModel {
+        part_box: &ctx.object.part_box,
+        fixed_widths: &fixed_widths,
+    };
+    let result = m
+        .planner
+        .plan_steps(ctx.cell, ctx.supports, &part, &found.steps);
+    match result {
+        Ok(transits) => {
+            timing.transit_checks += transits.iter().map(|t| t.checks).sum::<u32>();
+            timing.planned_transits += transits
+                .iter()
+                .filter(|t| t.kind != crate::motion::TransitKind::Straight)
+                .count() as u32;
+            let mut plan = Plan {
+                found: true,
+                steps: std::mem::take(&mut found.steps),
+                transits,
+                ..shell.clone()
+            };
+            match crate::export::trajectory_with(&plan, ctx.cell, m.settings.clone()) {
+                Ok(traj) => {
+                    let mut durations = vec![0.0; plan.steps.len()];
+                    let mut last = 0.0;
+                    for w in &traj.waypoints {
+                        if let Some(i) = w.step {
+                            durations[i] += w.time - last;
+                        }
+                        last = w.time;
+                    }
+                    for (s, d) in plan.steps.iter_mut().zip(durations) {
+                        s.duration_s = Some(d);
+                    }
+                    found.execution_time_s = Some(traj.duration());
+                    found.trajectory = traj
+                        .waypoints
+                        .iter()
+                        .map(|w| crate::plan::TrajectoryPoint {
+                            t: w.time,
+                            joints: w.joints,
+                            gripper_width: w.gripper_width,
+                            segment: w.segment.name().to_string(),
+                            step: w.step.map(|i| i as u32),
+                        })
+                        .collect();
+                }
+                Err(e) => {
+                    // The planner's own steps always export; a failure here is a bug worth
+                    // seeing, not a plan to return.
+                    panic!("a validated plan did not time: {e}");
+                }
+            }
+            found.steps = plan.steps;
+            found.transits = std::mem::take(&mut plan.transits);
+            true
+        }
+        Err(f) => {
+            timing.transit_failures += 1;
+            timing.transit_checks += f.failure.checks;
+            let n = found.steps.len();
+            let reason = format!("transit: {}", f.failure.reason);
+            // The option to rule out: the station end of the failing transit, else an end.
+            let candidates: Vec<(Vertex, ids::GraspId)> = match f.index {
+                0 => vec![vertex_of(0)],
+                i if i == n => vec![vertex_of(n - 1)],
+                i if i % 2 == 1 => vec![vertex_of(i), vertex_of(i - 1)],
+                i => vec![vertex_of(i)],
+            };
+            let station = candidates
+                .iter()
+                .find(|(v, _)| matches!(v, Vertex::Station(_)));
+            match station.or(candidates.last()) {
+                Some(&(Vertex::Station(node), g)) => {
+                    if removed.insert((node, g)) {
+                        timing.rejected_station_options += 1;
+                    }
+                }
+                Some(&(v, g)) => {
+                    let end = if v == Vertex::Start { start } else { goal };
+                    if let Some(slot) = end.slot(g) {
+                        end.status[slot] = ends::Status::Infeasible(reason);
+                    }
+                }
+                None => {}
+            }
+            false
+        }
+    }
 }
 
 /// The failure of a task none of whose goals has a plan: with one goal, its failure; with

@@ -181,6 +181,9 @@ pub enum QueryError {
     /// A task could not be read (`crate::task`).
     #[error(transparent)]
     BadTask(#[from] crate::task::TaskError),
+    /// A motion file beside the robot or gripper file is bad (the transits' timing).
+    #[error(transparent)]
+    Motion(#[from] crate::export::ExportError),
     /// A snapping tolerance is not a finite non-negative number.
     #[error("{0}")]
     BadTolerance(String),

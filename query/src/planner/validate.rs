@@ -195,6 +195,7 @@ impl<C: PickCheck> Ctx<'_, C> {
             approach_joints: motion.approach,
             lift_joints: motion.lift,
             branch: motion.branch.index(),
+            duration_s: None,
         })
     }
 }
