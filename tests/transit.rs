@@ -103,18 +103,19 @@ struct Recheck<'a> {
 }
 
 impl Recheck<'_> {
-    /// The solids of a transit's scene, from what the plan says stood at the station.
-    fn solids(&self, set: SupportSet, t: &Transit) -> Vec<Solid> {
+    /// The solids of a transit's scene, from what the plan says stood at the station (`standing`,
+    /// or every fixture of the set when empty).
+    fn solids(&self, set: SupportSet, t: &Transit, standing: &[String]) -> Vec<Solid> {
         let mut s = vec![Solid::Table];
         for o in &self.cell.obstacles {
             s.push(Solid::Box(o.name.clone(), o.obb()));
         }
         let st = &self.cell.station;
         let stands = |name: &str| {
-            if t.station.is_empty() {
+            if standing.is_empty() {
                 set.name().split('+').any(|n| n == name)
             } else {
-                t.station.iter().any(|n| n == name)
+                standing.iter().any(|n| n == name)
             }
         };
         if stands("pin") {
@@ -258,10 +259,23 @@ impl Recheck<'_> {
             let held = prev
                 .filter(|_| carrying)
                 .map(|p| pose_of_rows(&p.tcp_pose).inverse() * pose_of_rows(&p.object_pose));
-            let solids = self.solids(set, t);
-            checked += self
-                .path(w, &t.widths, held.as_ref(), &solids)
-                .map_err(|e| format!("transit {i} ({:?}): {e}", t.kind))?;
+            // Between station steps on different supports, each exit line stands with its own
+            // end's fixture and the middle with none; otherwise one scene throughout.
+            let parts: Vec<(&[[f64; 6]], Vec<Solid>)> = if t.station.len() == 2 {
+                let (a, b) = (t.exits[0], w.len() - 1 - t.exits[1]);
+                vec![
+                    (&w[..=a], self.solids(set, t, &t.station[..1])),
+                    (&w[a..=b], self.solids(set, t, &["plane".to_string()])),
+                    (&w[b..], self.solids(set, t, &t.station[1..])),
+                ]
+            } else {
+                vec![(&w[..], self.solids(set, t, &t.station))]
+            };
+            for (path, solids) in parts {
+                checked += self
+                    .path(path, &t.widths, held.as_ref(), &solids)
+                    .map_err(|e| format!("transit {i} ({:?}): {e}", t.kind))?;
+            }
         }
         Ok(checked)
     }
@@ -385,6 +399,8 @@ fn a_post_across_the_straight_joint_path_is_gone_round() {
             exit: Exit::None,
         },
         scene: &scene,
+        scene_to: &scene,
+        scene_middle: &scene,
         widths: [w, w],
         held: None,
         resting: None,

@@ -63,6 +63,9 @@ pub struct Transit {
     pub carrying: bool,
     /// The supports standing at the station during the transit (`crate::motion::transit_scene`):
     /// empty when every fixture of the support set stands there (a transit between task poses).
+    /// Two when the transit joins station steps on different supports: the first stands on the
+    /// departure's exit line, the second on the arrival's, none in between (the station changes
+    /// support while the part is away).
     #[serde(default)]
     pub station: Vec<String>,
     /// The fixed gripper's jaw width during the transit when it stands, m: its grasp's while it
@@ -75,6 +78,10 @@ pub struct Transit {
     /// Joint waypoints, rad, both ends included; consecutive waypoints are joined by checked
     /// straight joint-space segments.
     pub waypoints: Vec<[f64; 6]>,
+    /// The segments on each end's exit line (back along the tool axis from an approach pose,
+    /// up from a lift pose): the first `exits[0]` and the last `exits[1]` segments.
+    #[serde(default)]
+    pub exits: [usize; 2],
     /// Configurations checked for collisions while finding it.
     pub checks: u32,
 }

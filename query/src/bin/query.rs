@@ -374,6 +374,8 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
     let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
     let mut latency = Vec::with_capacity(tasks.len());
     let mut lazy = 0u64;
+    let mut transit_us = Vec::with_capacity(tasks.len());
+    let (mut transit_failures, mut planned_transits, mut exec) = (0u64, 0u64, Vec::new());
     for task in &tasks {
         let request = PlanRequest {
             object: c.object.clone(),
@@ -386,6 +388,10 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
         let plan = planner.plan(&request)?;
         latency.push(t.elapsed().as_secs_f64() * 1e6);
         lazy += plan.timing.lazy_checks as u64;
+        transit_us.push(plan.timing.transit_us);
+        transit_failures += plan.timing.transit_failures as u64;
+        planned_transits += plan.timing.planned_transits as u64;
+        exec.extend(plan.execution_time_s);
         match plan.regrasps {
             Some(r) if plan.found => {
                 found += 1;
@@ -399,12 +405,14 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
             }
         }
     }
-    latency.sort_by(f64::total_cmp);
-    let q = |f: f64| {
-        latency
-            .get(((latency.len() as f64 - 1.0) * f).round() as usize)
-            .copied()
-            .unwrap_or(0.0)
+    let quantiles = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let q = |f: f64| {
+            v.get(((v.len() as f64 - 1.0) * f).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+        };
+        serde_json::json!({ "median": q(0.5), "p99": q(0.99), "max": q(1.0) })
     };
     let summary = serde_json::json!({
         "object": c.object,
@@ -417,8 +425,12 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
         "regrasps": regrasps.iter().map(|(k, v)| (k.to_string(), *v)).collect::<BTreeMap<_, _>>(),
         "failures": reasons,
         "load_us": load_us,
-        "latency_us": { "median": q(0.5), "p99": q(0.99), "max": q(1.0) },
+        "latency_us": quantiles(&mut latency),
         "mean_lazy_checks": if tasks.is_empty() { 0.0 } else { lazy as f64 / tasks.len() as f64 },
+        "transit_us": quantiles(&mut transit_us),
+        "transit_failures": transit_failures,
+        "planned_transits": planned_transits,
+        "execution_time_s": quantiles(&mut exec),
     });
     outln!(ExitCode::SUCCESS; "{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
     Ok(ExitCode::SUCCESS)

@@ -188,13 +188,32 @@ impl TransitPlanner {
                 }
                 (None, None) => break,
             };
-            let scene = transit_scene(cell, supports, &station, fixed_closed)
-                .map_err(|e| fail(i, e.to_string()))?;
+            let scene_of = |standing: &[Support]| {
+                transit_scene(cell, supports, standing, fixed_closed)
+                    .map_err(|e| fail(i, e.to_string()))
+            };
+            // Between two station steps on different supports the station changes support
+            // while the part is away: each exit line with its own end's fixture, the middle with
+            // neither.
+            let swap = station.len() == 2;
+            let scene = scene_of(if swap { &station[..1] } else { &station })?;
+            let (scene_to, scene_middle) = if swap {
+                (
+                    Some(scene_of(&station[1..])?),
+                    Some(scene_of(&[Support::Plane])?),
+                )
+            } else {
+                (None, None)
+            };
             let scene = &scene;
+            let scene_to = scene_to.as_ref().unwrap_or(scene);
+            let scene_middle = scene_middle.as_ref().unwrap_or(scene);
             let req = TransitRequest {
                 from,
                 to,
                 scene,
+                scene_to,
+                scene_middle,
                 widths,
                 held,
                 resting,
@@ -209,6 +228,7 @@ impl TransitPlanner {
                         || (station.is_empty() && supports.contains(Support::Gripper)))
                     .then(|| fixed_closed.unwrap_or(cell.gripper.stroke_max)),
                     widths,
+                    exits: path.exits,
                     waypoints: path.waypoints,
                     checks: path.checks,
                 }),

@@ -51,6 +51,9 @@ pub struct TransitPath {
     pub kind: TransitKind,
     /// The waypoints, both ends included, rad.
     pub waypoints: Vec<[f64; 6]>,
+    /// The segments on the exit line of each end: the first `exits[0]` segments leave `from`,
+    /// the last `exits[1]` arrive at `to`.
+    pub exits: [usize; 2],
     /// Configurations checked for collisions.
     pub checks: u32,
 }
@@ -109,8 +112,14 @@ pub struct TransitRequest<'a> {
     pub from: TransitEnd,
     /// The second end.
     pub to: TransitEnd,
-    /// The static obstacles (table, cell obstacles, the support set's fixtures in their state).
+    /// The static obstacles (table, cell obstacles, the support set's fixtures in their state)
+    /// on the exit line of `from`, ...
     pub scene: &'a Scene,
+    /// ... on the exit line of `to` (the same scene unless the station changes support while
+    /// the robot carries the part between two station steps on different supports) ...
+    pub scene_to: &'a Scene,
+    /// ... and between the exit lines.
+    pub scene_middle: &'a Scene,
     /// The jaw widths on the way, m (equal when the width does not change).
     pub widths: [f64; 2],
     /// The carried part's box in the TCP frame, or `None` for an empty hand.
@@ -163,15 +172,16 @@ impl TransitPlanner {
             checks: 0,
         };
         let fail = |reason: String, checks| TransitFailure { reason, checks };
-        let exit_a = match run.exit(&req.from) {
+        let exit_a = match run.exit(&req.from, req.scene) {
             Ok(p) => p,
             Err(r) => return Err(fail(format!("leaving: {r}"), run.checks)),
         };
-        let exit_b = match run.exit(&req.to) {
+        let exit_b = match run.exit(&req.to, req.scene_to) {
             Ok(p) => p,
             Err(r) => return Err(fail(format!("arriving: {r}"), run.checks)),
         };
         let (a, b) = (*exit_a.last().unwrap(), *exit_b.last().unwrap());
+        let exits = [exit_a.len() - 1, exit_b.len() - 1];
         let join = |middle: Vec<[f64; 6]>| {
             let mut w = exit_a.clone();
             w.extend(middle.into_iter().skip(1));
@@ -179,11 +189,12 @@ impl TransitPlanner {
             w.dedup();
             w
         };
-        let blocked = match run.segment(&a, &b, None) {
+        let blocked = match run.segment(&a, &b, None, req.scene_middle) {
             Ok(()) => {
                 return Ok(TransitPath {
                     kind: TransitKind::Straight,
                     waypoints: join(vec![a, b]),
+                    exits,
                     checks: run.checks,
                 })
             }
@@ -196,11 +207,12 @@ impl TransitPlanner {
             let path = [a, va, vb, b];
             if path
                 .windows(2)
-                .all(|w| run.segment(&w[0], &w[1], None).is_ok())
+                .all(|w| run.segment(&w[0], &w[1], None, req.scene_middle).is_ok())
             {
                 return Ok(TransitPath {
                     kind: TransitKind::Via,
                     waypoints: join(path.to_vec()),
+                    exits,
                     checks: run.checks,
                 });
             }
@@ -209,7 +221,8 @@ impl TransitPlanner {
         let limits = self.checker.arm().limits().clone();
         let bound = run.bound;
         let metric = |x: &[f64; 6], y: &[f64; 6]| bound.sweep(x, y);
-        let mut free = |x: &[f64; 6], y: &[f64; 6]| run.segment(x, y, None).is_ok();
+        let mut free =
+            |x: &[f64; 6], y: &[f64; 6]| run.segment(x, y, None, req.scene_middle).is_ok();
         let found = rrt_connect(
             a,
             b,
@@ -226,6 +239,7 @@ impl TransitPlanner {
                 Ok(TransitPath {
                     kind: TransitKind::Sampled,
                     waypoints: join(p),
+                    exits,
                     checks: run.checks,
                 })
             }
@@ -271,13 +285,12 @@ impl Run<'_> {
     }
 
     /// The first contact at `q` at either width, or `None`.
-    fn contact(&mut self, q: &[f64; 6], on_exit: Option<Exit>) -> Option<String> {
+    fn contact(&mut self, q: &[f64; 6], on_exit: Option<Exit>, scene: &Scene) -> Option<String> {
         let c = &self.planner.checker;
         let [w0, w1] = self.req.widths;
         self.checks += 1;
         for w in if w0 == w1 { vec![w0] } else { vec![w0, w1] } {
-            if let Some(hit) = c.transit_collision(self.req.scene, q, &self.bodies(w, on_exit), 0.0)
-            {
+            if let Some(hit) = c.transit_collision(scene, q, &self.bodies(w, on_exit), 0.0) {
                 return Some(format!("{} vs {}", hit.part, hit.obstacle));
             }
         }
@@ -286,11 +299,17 @@ impl Run<'_> {
 
     /// Whether the straight segment `a`–`b` is free (ends included), sampled so that no point
     /// moves more than the resolution between samples; the first contact otherwise.
-    fn segment(&mut self, a: &[f64; 6], b: &[f64; 6], on_exit: Option<Exit>) -> Result<(), String> {
+    fn segment(
+        &mut self,
+        a: &[f64; 6],
+        b: &[f64; 6],
+        on_exit: Option<Exit>,
+        scene: &Scene,
+    ) -> Result<(), String> {
         let n = self.bound.steps(a, b, self.planner.params.resolution);
         for j in 0..=n {
             let q = lerp(a, b, j as f64 / n as f64);
-            if let Some(c) = self.contact(&q, on_exit) {
+            if let Some(c) = self.contact(&q, on_exit, scene) {
                 return Err(format!("{c} (sample {j} of {n})"));
             }
         }
@@ -318,7 +337,7 @@ impl Run<'_> {
 
     /// The exit line of an end: configurations from its own outwards, each consecutive pair a
     /// checked segment (with the exit's exemption), the last clear of everything.
-    fn exit(&mut self, end: &TransitEnd) -> Result<Vec<[f64; 6]>, String> {
+    fn exit(&mut self, end: &TransitEnd, scene: &Scene) -> Result<Vec<[f64; 6]>, String> {
         let mut path = vec![end.q];
         if end.exit == Exit::None {
             return Ok(path);
@@ -328,7 +347,7 @@ impl Run<'_> {
         let mut d = 0.0;
         loop {
             let q = *path.last().unwrap();
-            if self.contact(&q, None).is_none() {
+            if self.contact(&q, None, scene).is_none() {
                 return Ok(path);
             }
             d += p.exit_step;
@@ -336,7 +355,7 @@ impl Run<'_> {
                 return Err(format!(
                     "still in contact {:.0} mm out: {}",
                     p.exit_max * 1e3,
-                    self.contact(&q, None).unwrap_or_default()
+                    self.contact(&q, None, scene).unwrap_or_default()
                 ));
             }
             let t = match end.exit {
@@ -344,7 +363,7 @@ impl Run<'_> {
                 _ => Pose::translation(0.0, 0.0, d) * start,
             };
             let next = self.ik_near(&t, &q).ok_or("exit line unreachable")?;
-            self.segment(&q, &next, Some(end.exit))
+            self.segment(&q, &next, Some(end.exit), scene)
                 .map_err(|c| format!("exit line hits {c} {:.0} mm out", d * 1e3))?;
             path.push(next);
         }
