@@ -8,7 +8,7 @@
 use regrasp_pipeline::assets::Manifest;
 use regrasp_pipeline::mesh::load_mesh;
 use regrasp_query::cell::Cell;
-use regrasp_query::kinematics::Arm;
+use regrasp_query::kinematics::{closest_to, Arm};
 use regrasp_query::math::{pose_of_rows, Point3, Pose, Vector3};
 use regrasp_query::motion::{Exit, TransitEnd, TransitKind, TransitPlanner, TransitRequest};
 use regrasp_query::pick::Scene;
@@ -191,24 +191,60 @@ impl Recheck<'_> {
         None
     }
 
-    /// Re-checks a path of joint waypoints at the dense step; the number of configurations.
+    /// Re-checks a path of joint waypoints at the dense step, each segment a straight joint line
+    /// or, where `linear` says so, a straight TCP line (sampled every millimetre by IK on the
+    /// segment's branch, nearest the previous sample); the number of configurations.
     fn path(
         &self,
         w: &[[f64; 6]],
+        linear: &[bool],
         widths: &[f64; 2],
         held: Option<&Pose>,
         solids: &[Solid],
     ) -> Result<usize, String> {
         let mut n_checked = 0;
-        for pair in w.windows(2) {
+        let flange_t_tcp = self.cell.gripper.flange_t_tcp();
+        for (k, pair) in w.windows(2).enumerate() {
             let (a, b) = (pair[0], pair[1]);
-            let most = (0..6).map(|i| (b[i] - a[i]).abs()).fold(0.0, f64::max);
-            let n = ((most / STEP).ceil() as usize).max(1);
-            for j in 0..=n {
-                let s = j as f64 / n as f64;
-                let q: [f64; 6] = std::array::from_fn(|i| a[i] + (b[i] - a[i]) * s);
+            let configs: Vec<[f64; 6]> = if linear.get(k).copied().unwrap_or(false) {
+                let (ta, tb) = (
+                    self.arm.fk(&a) * flange_t_tcp,
+                    self.arm.fk(&b) * flange_t_tcp,
+                );
+                let d = (tb.translation.vector - ta.translation.vector).norm();
+                let n = ((d / 0.001).ceil() as usize).max(1);
+                let branch = self.arm.branch_of(&a);
+                let mut prev = a;
+                let mut out = vec![a];
+                for j in 1..=n {
+                    let t = ta.lerp_slerp(&tb, j as f64 / n as f64);
+                    let sols = self.arm.ik(&(t * flange_t_tcp.inverse()));
+                    let q = closest_to(sols.in_branch(branch), &prev)
+                        .ok_or_else(|| format!("segment {k}: the TCP line leaves the reach"))?
+                        .joints;
+                    out.push(q);
+                    prev = q;
+                }
+                let last = out.last().unwrap();
+                if (0..6).any(|i| (last[i] - b[i]).abs() > 1e-6) {
+                    return Err(format!(
+                        "segment {k}: the TCP line does not end at its waypoint"
+                    ));
+                }
+                out
+            } else {
+                let most = (0..6).map(|i| (b[i] - a[i]).abs()).fold(0.0, f64::max);
+                let n = ((most / STEP).ceil() as usize).max(1);
+                (0..=n)
+                    .map(|j| {
+                        let s = j as f64 / n as f64;
+                        std::array::from_fn(|i| a[i] + (b[i] - a[i]) * s)
+                    })
+                    .collect()
+            };
+            for q in configs {
                 if let Some(h) = self.hit(&q, widths, held, solids) {
-                    return Err(h);
+                    return Err(format!("segment {k}: {h}"));
                 }
                 n_checked += 1;
             }
@@ -261,19 +297,31 @@ impl Recheck<'_> {
                 .map(|p| pose_of_rows(&p.tcp_pose).inverse() * pose_of_rows(&p.object_pose));
             // Between station steps on different supports, each exit line stands with its own
             // end's fixture and the middle with none; otherwise one scene throughout.
-            let parts: Vec<(&[[f64; 6]], Vec<Solid>)> = if t.station.len() == 2 {
+            if t.linear.len() + 1 != w.len() {
+                return Err(format!(
+                    "transit {i}: {} segment kinds for {} waypoints",
+                    t.linear.len(),
+                    w.len()
+                ));
+            }
+            let l = &t.linear;
+            let parts: Vec<(&[[f64; 6]], &[bool], Vec<Solid>)> = if t.station.len() == 2 {
                 let (a, b) = (t.exits[0], w.len() - 1 - t.exits[1]);
                 vec![
-                    (&w[..=a], self.solids(set, t, &t.station[..1])),
-                    (&w[a..=b], self.solids(set, t, &["plane".to_string()])),
-                    (&w[b..], self.solids(set, t, &t.station[1..])),
+                    (&w[..=a], &l[..a], self.solids(set, t, &t.station[..1])),
+                    (
+                        &w[a..=b],
+                        &l[a..b],
+                        self.solids(set, t, &["plane".to_string()]),
+                    ),
+                    (&w[b..], &l[b..], self.solids(set, t, &t.station[1..])),
                 ]
             } else {
-                vec![(&w[..], self.solids(set, t, &t.station))]
+                vec![(&w[..], &l[..], self.solids(set, t, &t.station))]
             };
-            for (path, solids) in parts {
+            for (path, linear, solids) in parts {
                 checked += self
-                    .path(path, &t.widths, held.as_ref(), &solids)
+                    .path(path, linear, &t.widths, held.as_ref(), &solids)
                     .map_err(|e| format!("transit {i} ({:?}): {e}", t.kind))?;
             }
         }
@@ -420,9 +468,9 @@ fn a_post_across_the_straight_joint_path_is_gone_round() {
         s
     };
     // The straight line does hit the post (by this file's sampling), the planned path does not.
-    let straight = re.path(&[home, far], &[w, w], None, &solids);
+    let straight = re.path(&[home, far], &[false], &[w, w], None, &solids);
     assert!(straight.unwrap_err().contains("post"));
-    re.path(&path.waypoints, &[w, w], None, &solids)
+    re.path(&path.waypoints, &path.linear, &[w, w], None, &solids)
         .unwrap_or_else(|e| panic!("{:?} path hits: {e}", path.kind));
     // Seeded: the same request gives the same path.
     assert_eq!(planner.plan(&req).unwrap(), path);

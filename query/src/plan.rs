@@ -76,8 +76,12 @@ pub struct Transit {
     /// are checked along the whole transit).
     pub widths: [f64; 2],
     /// Joint waypoints, rad, both ends included; consecutive waypoints are joined by checked
-    /// straight joint-space segments.
+    /// straight segments.
     pub waypoints: Vec<[f64; 6]>,
+    /// For each segment, whether it is a straight TCP line (the robot moves linearly, as on an
+    /// approach), else a straight joint-space line.
+    #[serde(default)]
+    pub linear: Vec<bool>,
     /// The segments on each end's exit line (back along the tool axis from an approach pose,
     /// up from a lift pose): the first `exits[0]` and the last `exits[1]` segments.
     #[serde(default)]

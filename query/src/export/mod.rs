@@ -180,6 +180,9 @@ pub enum Segment {
     Lower,
     /// A linear move from the grasp pose back to the approach pose (place).
     Retreat,
+    /// A linear move of a checked transit: an exit line (back along the tool axis from an
+    /// approach pose, up from a lift pose) or a via line.
+    Line,
 }
 
 /// How a segment moves the robot.
@@ -195,7 +198,7 @@ pub enum Motion {
 
 impl Segment {
     /// Every segment.
-    pub const ALL: [Segment; 8] = [
+    pub const ALL: [Segment; 9] = [
         Segment::Home,
         Segment::Transit,
         Segment::Open,
@@ -204,6 +207,7 @@ impl Segment {
         Segment::Lift,
         Segment::Lower,
         Segment::Retreat,
+        Segment::Line,
     ];
 
     /// Its name in the files.
@@ -217,6 +221,7 @@ impl Segment {
             Segment::Lift => "lift",
             Segment::Lower => "lower",
             Segment::Retreat => "retreat",
+            Segment::Line => "line",
         }
     }
 
@@ -230,7 +235,11 @@ impl Segment {
         match self {
             Segment::Home | Segment::Transit => Motion::Joint,
             Segment::Open | Segment::Close => Motion::Gripper,
-            Segment::Approach | Segment::Lift | Segment::Lower | Segment::Retreat => Motion::Linear,
+            Segment::Approach
+            | Segment::Lift
+            | Segment::Lower
+            | Segment::Retreat
+            | Segment::Line => Motion::Linear,
         }
     }
 }
@@ -518,36 +527,41 @@ pub fn trajectory_with(
     );
     let mut width = first_open;
     // The interior waypoints of the plan's checked transit leading to step `i` (`None`: home),
-    // pushed as transit segments before the transit's last one.
+    // with the segment that ends at each (a joint transit or a linear line), and the segment of
+    // its last move.
     let checked = plan.transits.len() == plan.steps.len() + 1;
-    let vias = |to: Option<usize>| -> Vec<[f64; 6]> {
+    let segment_of = |linear: bool| {
+        if linear {
+            Segment::Line
+        } else {
+            Segment::Transit
+        }
+    };
+    let vias = |to: Option<usize>| -> (Vec<([f64; 6], Segment)>, Segment) {
         if !checked {
-            return Vec::new();
+            return (Vec::new(), Segment::Transit);
         }
         let t = &plan.transits[to.unwrap_or(plan.steps.len())];
         let n = t.waypoints.len();
-        t.waypoints[1.min(n)..n.saturating_sub(1).max(1.min(n))].to_vec()
+        let linear = |k: usize| t.linear.get(k).copied().unwrap_or(false);
+        let inner = (1..n.saturating_sub(1))
+            .map(|k| (t.waypoints[k], segment_of(linear(k - 1))))
+            .collect();
+        (inner, segment_of(n >= 2 && linear(n - 2)))
     };
     for (i, s) in plan.steps.iter().enumerate() {
         let open = g.open_width(s.jaw_width);
         let step = Some(i);
-        for q in vias(step) {
-            push(
-                &mut out,
-                &mut ms,
-                Segment::Transit,
-                ArmPose::Via,
-                q,
-                width,
-                step,
-            );
+        let (inner, last) = vias(step);
+        for (q, seg) in inner {
+            push(&mut out, &mut ms, seg, ArmPose::Via, q, width, step);
         }
         match s.action {
             Action::Pick => {
                 push(
                     &mut out,
                     &mut ms,
-                    Segment::Transit,
+                    last,
                     ArmPose::Approach,
                     s.approach_joints,
                     width,
@@ -597,7 +611,7 @@ pub fn trajectory_with(
                 push(
                     &mut out,
                     &mut ms,
-                    Segment::Transit,
+                    last,
                     ArmPose::Lift,
                     s.lift_joints,
                     width,
@@ -634,26 +648,11 @@ pub fn trajectory_with(
             }
         }
     }
-    for q in vias(None) {
-        push(
-            &mut out,
-            &mut ms,
-            Segment::Transit,
-            ArmPose::Via,
-            q,
-            width,
-            None,
-        );
+    let (inner, last) = vias(None);
+    for (q, seg) in inner {
+        push(&mut out, &mut ms, seg, ArmPose::Via, q, width, None);
     }
-    push(
-        &mut out,
-        &mut ms,
-        Segment::Transit,
-        ArmPose::Home,
-        home,
-        width,
-        None,
-    );
+    push(&mut out, &mut ms, last, ArmPose::Home, home, width, None);
     Ok(Trajectory {
         object: plan.object.clone(),
         supports: plan.supports.clone(),

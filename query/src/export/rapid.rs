@@ -391,7 +391,11 @@ pub fn rapid_of(
             ),
             Segment::Open => format!("GripperOpen {width};"),
             Segment::Close => format!("GripperClose {width};"),
-            Segment::Approach | Segment::Lift | Segment::Lower | Segment::Retreat => {
+            Segment::Approach
+            | Segment::Lift
+            | Segment::Lower
+            | Segment::Retreat
+            | Segment::Line => {
                 format!(
                     "MoveL {n}, {SPEED_LINEAR}\\T:={}, {ZONE}, {TOOL}\\WObj:=wobj0;",
                     num(dur, dt)

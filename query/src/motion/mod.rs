@@ -13,14 +13,17 @@
 //!    approach axis) has already vouched for these lines' first centimetres. On the exit line that
 //!    one pair is not tested; everything else is. Steps of 1 cm, at most 20 cm.
 //! 2. **The straight joint-space line** between the exit lines' outer ends.
-//! 3. Else **raised vias**: both ends' TCPs raised by 10, 20 or 30 cm (same IK branch), joined by
-//!    straight lines.
+//! 3. Else **vias**: both ends' TCPs moved on along their exit directions by 10, 20 or 30 cm
+//!    (back along the tool axis from an approach, up from a lift or home), then raised in world z
+//!    by as much (same IK branch), joined by straight lines.
 //! 4. Else **RRT-Connect** in joint space within the joint limits (`rrt`), seeded from the
 //!    planner's seed and the ends, then shortened by random shortcuts.
 //!
-//! **Checks.** Every straight segment is sampled so that no point of the arm, the gripper or the
+//! **Checks.** Every straight segment is walked so that no point of the arm, the gripper or the
 //! carried part moves more than `MotionParams::resolution` (5 mm) between two checked
-//! configurations (`bound::SweepBound`, from the joint steps and the link lengths). At each sample:
+//! configurations (`bound::SweepBound`, from the joint steps and the link lengths), or more than
+//! the clearance measured at the configuration a step leaves where that is larger (up to 4 cm:
+//! no contact can then occur within the step at all). At each sample:
 //! the arm's link capsules and the gripper's boxes against the table and every obstacle of the
 //! scene (the cell's, and the station's pin, fixed gripper and mount in their current state), the
 //! links against the part, the gripper against the resting part's box, and the carried part's box
@@ -230,6 +233,7 @@ impl TransitPlanner {
                     widths,
                     exits: path.exits,
                     waypoints: path.waypoints,
+                    linear: path.linear,
                     checks: path.checks,
                 }),
                 Err(failure) => return Err(PlanTransitFailure { index: i, failure }),

@@ -51,8 +51,11 @@ pub struct TransitPath {
     pub kind: TransitKind,
     /// The waypoints, both ends included, rad.
     pub waypoints: Vec<[f64; 6]>,
-    /// The segments on the exit line of each end: the first `exits[0]` segments leave `from`,
-    /// the last `exits[1]` arrive at `to`.
+    /// For each segment (`waypoints.len() - 1`), whether the robot moves it as a straight TCP
+    /// line (checked at IK samples along the line), else as a straight joint-space line.
+    pub linear: Vec<bool>,
+    /// The segments on the exit line of each end (0 or 1): the first `exits[0]` segments leave
+    /// `from`, the last `exits[1]` arrive at `to`.
     pub exits: [usize; 2],
     /// Configurations checked for collisions.
     pub checks: u32,
@@ -128,6 +131,10 @@ pub struct TransitRequest<'a> {
     pub resting: Option<&'a Obb>,
 }
 
+/// The largest clearance a segment's walk uses for one step, m: pairs clear by more count as
+/// this far (each is tested once at this margin beyond its clearance).
+const CLEARANCE_CAP: f64 = 0.04;
+
 /// Plans transits in one cell. Immutable; `Send + Sync`.
 #[derive(Clone, Debug)]
 pub struct TransitPlanner {
@@ -181,40 +188,58 @@ impl TransitPlanner {
             Err(r) => return Err(fail(format!("arriving: {r}"), run.checks)),
         };
         let (a, b) = (*exit_a.last().unwrap(), *exit_b.last().unwrap());
-        let exits = [exit_a.len() - 1, exit_b.len() - 1];
-        let join = |middle: Vec<[f64; 6]>| {
-            let mut w = exit_a.clone();
-            w.extend(middle.into_iter().skip(1));
-            w.extend(exit_b.iter().rev().skip(1));
-            w.dedup();
-            w
+        let exits = [(exit_a.len() > 1) as usize, (exit_b.len() > 1) as usize];
+        // The path: the exit line from `from` (one straight TCP move), the middle, the exit line
+        // into `to`.
+        let join = |middle: Poly| {
+            let mut p = Poly::at(req.from.q);
+            p.linear_to(a);
+            p.append(middle);
+            p.linear_to(req.to.q);
+            p
+        };
+        let done = |kind, p: Poly, checks| TransitPath {
+            kind,
+            waypoints: p.points,
+            linear: p.linear,
+            exits,
+            checks,
         };
         let blocked = match run.segment(&a, &b, None, req.scene_middle) {
             Ok(()) => {
-                return Ok(TransitPath {
-                    kind: TransitKind::Straight,
-                    waypoints: join(vec![a, b]),
-                    exits,
-                    checks: run.checks,
-                })
+                let mut m = Poly::at(a);
+                m.joint_to(b);
+                return Ok(done(TransitKind::Straight, join(m), run.checks));
             }
             Err(c) => c,
         };
-        for h in self.params.via_heights {
-            let (Some(va), Some(vb)) = (run.raised(&a, h), run.raised(&b, h)) else {
+        // Vias: both ends moved on along their exit directions (back along the tool axis from an
+        // approach, up from a lift or home), then both raised in world z, each on a straight TCP
+        // line, joined by a straight joint line.
+        let passes = [true, false]
+            .into_iter()
+            .flat_map(|along| self.params.via_heights.map(|h| (along, h)));
+        for (along, h) in passes {
+            let dir = |exit: Exit| match (along, exit) {
+                (true, Exit::Tool) => Exit::Tool,
+                _ => Exit::Up,
+            };
+            if !along && req.from.exit != Exit::Tool && req.to.exit != Exit::Tool {
+                continue; // the same vias as the first pass
+            }
+            let Ok(up_a) = run.line(&a, dir(req.from.exit), h, None, req.scene_middle) else {
                 continue;
             };
-            let path = [a, va, vb, b];
-            if path
-                .windows(2)
-                .all(|w| run.segment(&w[0], &w[1], None, req.scene_middle).is_ok())
-            {
-                return Ok(TransitPath {
-                    kind: TransitKind::Via,
-                    waypoints: join(path.to_vec()),
-                    exits,
-                    checks: run.checks,
-                });
+            let Ok(up_b) = run.line(&b, dir(req.to.exit), h, None, req.scene_middle) else {
+                continue;
+            };
+            let (va, vb) = (*up_a.last().unwrap(), *up_b.last().unwrap());
+            if run.segment(&va, &vb, None, req.scene_middle).is_ok() {
+                let mut m = Poly::at(a);
+                m.linear_to(va);
+                m.joint_to(vb);
+                m.linear_to(b);
+                return Ok(done(TransitKind::Via, join(m), run.checks));
             }
         }
         let mut rng = SplitMix64::new(self.seed_of(&a, &b));
@@ -236,12 +261,11 @@ impl TransitPlanner {
         match found {
             Some(p) => {
                 let p = shortcut(p, self.params.rrt.shortcut_tries, &mut rng, &mut free);
-                Ok(TransitPath {
-                    kind: TransitKind::Sampled,
-                    waypoints: join(p),
-                    exits,
-                    checks: run.checks,
-                })
+                let mut m = Poly::at(a);
+                for q in p.into_iter().skip(1) {
+                    m.joint_to(q);
+                }
+                Ok(done(TransitKind::Sampled, join(m), run.checks))
             }
             None => Err(fail(
                 format!(
@@ -261,6 +285,45 @@ impl TransitPlanner {
             h = (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3);
         }
         h
+    }
+}
+
+/// A path being assembled: waypoints, and for each segment whether it is a straight TCP line
+/// (else a straight joint line). Zero-length segments are left out.
+struct Poly {
+    points: Vec<[f64; 6]>,
+    linear: Vec<bool>,
+}
+
+impl Poly {
+    fn at(q: [f64; 6]) -> Poly {
+        Poly {
+            points: vec![q],
+            linear: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, q: [f64; 6], linear: bool) {
+        if self.points.last() != Some(&q) {
+            self.points.push(q);
+            self.linear.push(linear);
+        }
+    }
+
+    fn joint_to(&mut self, q: [f64; 6]) {
+        self.push(q, false);
+    }
+
+    fn linear_to(&mut self, q: [f64; 6]) {
+        self.push(q, true);
+    }
+
+    fn append(&mut self, other: Poly) {
+        let start = other.points[0];
+        self.push(start, true);
+        for (q, l) in other.points.into_iter().skip(1).zip(other.linear) {
+            self.push(q, l);
+        }
     }
 }
 
@@ -284,21 +347,35 @@ impl Run<'_> {
         }
     }
 
-    /// The first contact at `q` at either width, or `None`.
-    fn contact(&mut self, q: &[f64; 6], on_exit: Option<Exit>, scene: &Scene) -> Option<String> {
+    /// The clearance at `q` at either width (capped at `cap`), or the first contact.
+    fn clearance(
+        &mut self,
+        q: &[f64; 6],
+        on_exit: Option<Exit>,
+        scene: &Scene,
+        cap: f64,
+    ) -> Result<f64, String> {
         let c = &self.planner.checker;
         let [w0, w1] = self.req.widths;
         self.checks += 1;
+        let mut least = cap;
         for w in if w0 == w1 { vec![w0] } else { vec![w0, w1] } {
-            if let Some(hit) = c.transit_collision(scene, q, &self.bodies(w, on_exit), 0.0) {
-                return Some(format!("{} vs {}", hit.part, hit.obstacle));
+            match c.transit_clearance(scene, q, &self.bodies(w, on_exit), cap) {
+                Ok(d) => least = least.min(d),
+                Err(hit) => return Err(format!("{} vs {}", hit.part, hit.obstacle)),
             }
         }
-        None
+        Ok(least)
     }
 
-    /// Whether the straight segment `a`–`b` is free (ends included), sampled so that no point
-    /// moves more than the resolution between samples; the first contact otherwise.
+    /// The first contact at `q` at either width, or `None`.
+    fn contact(&mut self, q: &[f64; 6], on_exit: Option<Exit>, scene: &Scene) -> Option<String> {
+        self.clearance(q, on_exit, scene, 0.0).err()
+    }
+
+    /// Whether the straight segment `a`–`b` is free (ends included); the first contact
+    /// otherwise. Walked from `a`: each step moves no point farther than the clearance measured
+    /// at the configuration it leaves, or than the resolution where that is smaller.
     fn segment(
         &mut self,
         a: &[f64; 6],
@@ -306,14 +383,20 @@ impl Run<'_> {
         on_exit: Option<Exit>,
         scene: &Scene,
     ) -> Result<(), String> {
-        let n = self.bound.steps(a, b, self.planner.params.resolution);
-        for j in 0..=n {
-            let q = lerp(a, b, j as f64 / n as f64);
-            if let Some(c) = self.contact(&q, on_exit, scene) {
-                return Err(format!("{c} (sample {j} of {n})"));
+        let res = self.planner.params.resolution;
+        let sweep = self.bound.sweep(a, b);
+        let mut s = 0.0;
+        loop {
+            let q = lerp(a, b, s);
+            let d = self
+                .clearance(&q, on_exit, scene, CLEARANCE_CAP)
+                .map_err(|c| format!("{c} at {:.0} % of the segment", s * 100.0))?;
+            if s >= 1.0 {
+                return Ok(());
             }
+            let step = if sweep > 0.0 { d.max(res) / sweep } else { 1.0 };
+            s = (s + step).min(1.0);
         }
-        Ok(())
     }
 
     /// The TCP of `q`.
@@ -329,43 +412,58 @@ impl Run<'_> {
         closest_to(sols.in_branch(arm.branch_of(q)), q).map(|s| s.joints)
     }
 
-    /// `q` with its TCP raised by `h` in world z (same branch, nearest), if reachable.
-    fn raised(&self, q: &[f64; 6], h: f64) -> Option<[f64; 6]> {
-        let t = Pose::translation(0.0, 0.0, h) * self.tcp(q);
-        self.ik_near(&t, q)
+    /// A straight TCP line from `q`: back along the tool axis (`Exit::Tool`) or up in world z
+    /// (otherwise), in steps of `exit_step`, each a checked segment (with the exemption of
+    /// `exempt`, on an exit line). With `until_clear`, it stops at the first configuration clear
+    /// of everything; else it runs `length`. The configurations from `q` on.
+    fn line(
+        &mut self,
+        q: &[f64; 6],
+        dir: Exit,
+        length: f64,
+        exempt: Option<Exit>,
+        scene: &Scene,
+    ) -> Result<Vec<[f64; 6]>, String> {
+        let start = self.tcp(q);
+        let step = self.planner.params.exit_step;
+        let until_clear = exempt.is_some();
+        let mut path = vec![*q];
+        let mut d = 0.0;
+        loop {
+            let q = *path.last().unwrap();
+            if until_clear && self.contact(&q, None, scene).is_none() {
+                return Ok(path);
+            }
+            if d >= length - 1e-12 {
+                return match until_clear {
+                    true => Err(format!(
+                        "still in contact {:.0} mm out: {}",
+                        length * 1e3,
+                        self.contact(&q, None, scene).unwrap_or_default()
+                    )),
+                    false => Ok(path),
+                };
+            }
+            d = (d + step).min(length);
+            let t = match dir {
+                Exit::Tool => start * Pose::translation(0.0, 0.0, -d),
+                _ => Pose::translation(0.0, 0.0, d) * start,
+            };
+            let next = self.ik_near(&t, &q).ok_or("line unreachable")?;
+            self.segment(&q, &next, exempt, scene)
+                .map_err(|c| format!("line hits {c} {:.0} mm out", d * 1e3))?;
+            path.push(next);
+        }
     }
 
     /// The exit line of an end: configurations from its own outwards, each consecutive pair a
     /// checked segment (with the exit's exemption), the last clear of everything.
     fn exit(&mut self, end: &TransitEnd, scene: &Scene) -> Result<Vec<[f64; 6]>, String> {
-        let mut path = vec![end.q];
         if end.exit == Exit::None {
-            return Ok(path);
+            return Ok(vec![end.q]);
         }
-        let start = self.tcp(&end.q);
-        let p = self.planner.params;
-        let mut d = 0.0;
-        loop {
-            let q = *path.last().unwrap();
-            if self.contact(&q, None, scene).is_none() {
-                return Ok(path);
-            }
-            d += p.exit_step;
-            if d > p.exit_max + 1e-12 {
-                return Err(format!(
-                    "still in contact {:.0} mm out: {}",
-                    p.exit_max * 1e3,
-                    self.contact(&q, None, scene).unwrap_or_default()
-                ));
-            }
-            let t = match end.exit {
-                Exit::Tool => start * Pose::translation(0.0, 0.0, -d),
-                _ => Pose::translation(0.0, 0.0, d) * start,
-            };
-            let next = self.ik_near(&t, &q).ok_or("exit line unreachable")?;
-            self.segment(&q, &next, Some(end.exit), scene)
-                .map_err(|c| format!("exit line hits {c} {:.0} mm out", d * 1e3))?;
-            path.push(next);
-        }
+        let max = self.planner.params.exit_max;
+        self.line(&end.q, end.exit, max, Some(end.exit), scene)
+            .map_err(|e| format!("exit {e}"))
     }
 }

@@ -176,66 +176,127 @@ pub struct TransitBodies<'a> {
 }
 
 impl PickChecker {
-    /// The first contact of one transit configuration `q`, every clearance of
-    /// [`PickChecker::params`] grown by `grow` (m): the arm links and the gripper against the
-    /// table and the scene's obstacles (as at a pick), the links against the part (resting, or
-    /// carried: the links rigid with the flange excepted), and besides what a pick tests:
-    /// - the gripper's boxes against the resting part's box (`grow` as the clearance);
-    /// - the carried part's box against the table (`gripper_table_clearance + grow`) and every
-    ///   obstacle of the scene, the support's fixtures included (`grow`).
-    ///
-    /// `None` when the configuration is free.
+    /// The first contact of one transit configuration `q` (see
+    /// [`PickChecker::transit_clearance`]), or `None` when it is free.
     pub fn transit_collision(
         &self,
         scene: &Scene,
         q: &[f64; 6],
         bodies: &TransitBodies<'_>,
-        grow: f64,
     ) -> Option<Collision> {
+        self.transit_clearance(scene, q, bodies, 0.0).err()
+    }
+
+    /// How far one transit configuration `q` is from violating a clearance, m, as a lower bound
+    /// capped at `cap` (so a motion on which no point travels farther stays clear), or its
+    /// first contact. Tested, with the clearances of [`PickChecker::params`]:
+    /// - the arm's link capsules against the table (not the links on the base), the scene's
+    ///   obstacles and the part (resting; or carried, the links rigid with the flange excepted);
+    /// - the gripper's boxes against the table and the obstacles (as at a pick), and against the
+    ///   resting part's box (no clearance);
+    /// - the carried part's box against the table (`gripper_table_clearance`) and every obstacle
+    ///   of the scene, the support's fixtures included (no clearance).
+    ///
+    /// Distances to the table are exact; to a box, capsule or cylinder the bound is `cap` when
+    /// the pair is clear at `cap` beyond its clearance (`2 cap` for a link against the carried
+    /// part, which both move), else 0 (clear, but near).
+    pub fn transit_clearance(
+        &self,
+        scene: &Scene,
+        q: &[f64; 6],
+        bodies: &TransitBodies<'_>,
+        cap: f64,
+    ) -> Result<f64, Collision> {
         let tcp = self.arm.fk(q) * self.flange_t_tcp;
         let boxes = self.gripper.boxes(bodies.jaw_width);
         let held = bodies.held.map(|b| b.transformed(&tcp));
-        let part = match (&held, bodies.resting) {
-            (Some(h), _) => PartBox::Carried(h),
-            (None, Some(r)) => PartBox::Resting(r),
-            (None, None) => PartBox::None,
-        };
         let p = &self.params;
-        let grown = PickParams {
-            gripper_table_clearance: p.gripper_table_clearance + grow,
-            gripper_obstacle_clearance: p.gripper_obstacle_clearance + grow,
-            link_clearance: p.link_clearance + grow,
+        let hit = |part: &Arc<str>, obstacle: &Arc<str>| Collision {
+            part: part.clone(),
+            obstacle: obstacle.clone(),
         };
-        if let Some(c) = self.collision_with(scene, q, &tcp, &boxes, part, &grown) {
-            return Some(c);
+        let mut least = cap;
+        // One pair: `hits(margin)` says whether the pair comes within `margin`. `both` when both
+        // bodies move (a link and the carried part): they may close in twice as fast.
+        let mut pair = |hits: &dyn Fn(f64) -> bool, clearance: f64, both: bool| -> bool {
+            let reach = if both { 2.0 * cap } else { cap };
+            if cap > 0.0 && !hits(clearance + reach) {
+                return true;
+            }
+            if hits(clearance) {
+                return false;
+            }
+            least = 0.0;
+            true
+        };
+        let chain = self.chain_at(q, &(tcp * self.tcp_t_flange));
+        let mut table_least = f64::INFINITY;
+        for link in &self.links {
+            let cap_ = link.capsule(&chain);
+            if !link.on_base {
+                let d = scene.table.capsule_signed_distance(&cap_) - p.link_clearance;
+                if d <= 0.0 {
+                    return Err(hit(&link.name, &self.table_name));
+                }
+                table_least = table_least.min(d);
+            }
+            let bounds = Aabb::of_capsule(&cap_);
+            for o in &scene.obstacles {
+                let near = |m: f64| bounds.overlaps(&o.bounds, m) && o.shape.hits_capsule(&cap_, m);
+                if !pair(&near, p.link_clearance, false) {
+                    return Err(hit(&link.name, &o.name));
+                }
+            }
+            let part_box = match (&held, bodies.resting) {
+                (Some(h), _) if !link.on_flange => Some(h),
+                (None, Some(r)) => Some(r),
+                _ => None,
+            };
+            if let Some(b) = part_box {
+                let near = |m: f64| capsule_obb::intersects(&cap_, b, m);
+                if !pair(&near, p.link_clearance, held.is_some()) {
+                    return Err(hit(&link.name, &self.part_name));
+                }
+            }
         }
-        let hit = |part: &Arc<str>, obstacle: &Arc<str>| {
-            Some(Collision {
-                part: part.clone(),
-                obstacle: obstacle.clone(),
-            })
-        };
-        if let (Some(r), false) = (bodies.resting, bodies.skip_gripper_resting) {
-            for (b, name) in boxes.iter().zip(&self.gripper_names) {
-                if crate::collide::obb_obb::intersects(&b.transformed(&tcp), r, grow) {
-                    return hit(name, &self.part_name);
+        for (b, name) in boxes.iter().zip(&self.gripper_names) {
+            let w = b.transformed(&tcp);
+            let d = scene.table.obb_signed_distance(&w) - p.gripper_table_clearance;
+            if d <= 0.0 {
+                return Err(hit(name, &self.table_name));
+            }
+            table_least = table_least.min(d);
+            let bounds = Aabb::of_obb(&w);
+            for o in &scene.obstacles {
+                let near = |m: f64| bounds.overlaps(&o.bounds, m) && o.shape.hits_obb(&w, m);
+                if !pair(&near, p.gripper_obstacle_clearance, false) {
+                    return Err(hit(name, &o.name));
+                }
+            }
+            if let (Some(r), false) = (bodies.resting, bodies.skip_gripper_resting) {
+                let near = |m: f64| crate::collide::obb_obb::intersects(&w, r, m);
+                if !pair(&near, 0.0, false) {
+                    return Err(hit(name, &self.part_name));
                 }
             }
         }
         if let Some(h) = &held {
-            if scene.table.intersects_obb(h, grown.gripper_table_clearance) {
-                return hit(&self.part_name, &self.table_name);
+            let d = scene.table.obb_signed_distance(h) - p.gripper_table_clearance;
+            if d <= 0.0 {
+                return Err(hit(&self.part_name, &self.table_name));
             }
+            table_least = table_least.min(d);
             let bounds = Aabb::of_obb(h);
             for o in &scene.obstacles {
                 if !o.blocks_part && bodies.skip_held_fixtures {
                     continue;
                 }
-                if bounds.overlaps(&o.bounds, grow) && o.shape.hits_obb(h, grow) {
-                    return hit(&self.part_name, &o.name);
+                let near = |m: f64| bounds.overlaps(&o.bounds, m) && o.shape.hits_obb(h, m);
+                if !pair(&near, 0.0, false) {
+                    return Err(hit(&self.part_name, &o.name));
                 }
             }
         }
-        None
+        Ok(least.min(table_least))
     }
 }
