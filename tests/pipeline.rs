@@ -115,7 +115,7 @@ fn grasps_placements_then_clusters_write_readable_artifacts_that_cover_every_res
         );
     }
     assert!(
-        clusterings[0].coverage.len() > 0,
+        !clusterings[0].coverage.is_empty(),
         "k = 4 cannot cover every resting pose of the L with 4 grasps"
     );
     // Coverage off: the same clustering, no extras.

@@ -14,6 +14,7 @@ use regrasp_query::planner::TablePose;
 use regrasp_query::rng::SplitMix64;
 use regrasp_query::store::{ObjectData, PlacementData};
 use regrasp_query::task::{snap, Tolerance};
+use std::f64::consts::{PI, TAU};
 
 /// The part's plane placements as the planner holds them.
 fn object_data(manifest: &Manifest, name: &str) -> ObjectData {
@@ -83,7 +84,7 @@ fn disturbed_resting_poses_of_every_part_snap_back_and_tilted_ones_are_refused()
                         placement: PlacementId(i as u32),
                         x: 0.2 + 0.6 * rng.next_f64(),
                         y: -0.4 + 0.8 * rng.next_f64(),
-                        yaw: (rng.next_f64() * 2.0 - 1.0) * 3.14,
+                        yaw: (rng.next_f64() * 2.0 - 1.0) * PI,
                     };
                     let rest = truth.world_t_object(&p.station_t_object);
                     let shift = unit(&mut rng) * 0.002 * rng.next_f64();
@@ -126,10 +127,10 @@ fn disturbed_resting_poses_of_every_part_snap_back_and_tilted_ones_are_refused()
                         placement: PlacementId(i as u32),
                         x: 0.5,
                         y: 0.0,
-                        yaw: rng.next_f64() * 6.28,
+                        yaw: rng.next_f64() * TAU,
                     }
                     .world_t_object(&p.station_t_object);
-                    let a = rng.next_f64() * 6.28;
+                    let a = rng.next_f64() * TAU;
                     let tilted = turned(
                         &rest,
                         &centre,

@@ -231,9 +231,7 @@ fn a_robot_file_names_exactly_one_source_of_kinematics() {
     let opw = "[robot.opw]\na1 = 0.07\na2 = 0.0\nb = 0.0\nc1 = 0.352\nc2 = 0.36\nc3 = 0.38\nc4 = 0.065\noffsets = [0.0, 0.0, -1.5707963267948966, 0.0, 0.0, 0.0]\nsigns = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]\n";
     let e = robot_error(&format!("urdf = \"irb140.urdf\"\n{opw}"));
     assert!(e.contains("arm.toml: field `robot` = robot.opw and robot.urdf: needs its kinematics from exactly one of"), "{e}");
-    let e = robot_error(&format!(
-        "urdf = \"irb140.urdf\"\nopw_yaml = \"opw_parameters_irb140.yaml\"\n"
-    ));
+    let e = robot_error("urdf = \"irb140.urdf\"\nopw_yaml = \"opw_parameters_irb140.yaml\"\n");
     assert!(
         e.contains("field `robot` = robot.urdf and robot.opw_yaml"),
         "{e}"

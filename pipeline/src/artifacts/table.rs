@@ -879,6 +879,7 @@ mod tests {
 
     #[test]
     fn a_flipped_byte_in_a_data_page_is_refused_naming_the_file_never_read_as_other_values() {
+        use std::f64::consts::FRAC_1_SQRT_2;
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("demo.parquet");
         let n = 1000u32;
@@ -886,7 +887,7 @@ mod tests {
             &SCHEMA,
             vec![
                 Column::U32((0..n).collect()),
-                Column::F64((0..n).map(|i| (i as f64 * 0.7071).sin()).collect()),
+                Column::F64((0..n).map(|i| (i as f64 * FRAC_1_SQRT_2).sin()).collect()),
                 Column::Bool((0..n).map(|i| i % 3 == 0).collect()),
                 Column::Utf8((0..n).map(|i| format!("reason {}", i % 7)).collect()),
             ],

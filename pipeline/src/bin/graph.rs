@@ -66,7 +66,7 @@ fn run(args: &Args) -> anyhow::Result<()> {
     args.common.init_threads()?;
     // Objects in parallel; results in manifest order, so the database does not depend on the
     // thread count.
-    let loaded: Vec<anyhow::Result<(ObjectGraph, BTreeMap<String, String>, f64, f64)>> = objects
+    let loaded: Vec<anyhow::Result<_>> = objects
         .par_iter()
         .map(|entry| {
             let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);

@@ -57,8 +57,7 @@ pub fn read_complexity(db: &Path) -> rusqlite::Result<Vec<Complexity>> {
             Ok((name.clone(), placement_counts(&conn, *id)?))
         })
         .collect::<rusqlite::Result<Vec<_>>>()?;
-    let counted: BTreeMap<String, BTreeMap<(String, u32), (u64, u64)>> =
-        counted.into_iter().collect();
+    let counted: BTreeMap<String, _> = counted.into_iter().collect();
     for r in &mut rows {
         if let Some(&(p, e)) = counted
             .get(&r.object)

@@ -231,7 +231,7 @@ mod tests {
                 rng = rng
                     .wrapping_mul(6364136223846793005)
                     .wrapping_add(1442695040888963407);
-                if (rng >> 33) % 3 != 0 {
+                if !(rng >> 33).is_multiple_of(3) {
                     feasible.push((n, GraspId(g)));
                 }
             }

@@ -15,6 +15,7 @@ use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
 use crate::mesh::Mesh;
 use regrasp_query::math::{Point3, Real, Vector3};
 use regrasp_query::rng::SplitMix64;
+use std::cmp::Ordering;
 
 /// A surface sample: its index, the triangle it lies on and the point.
 #[derive(Clone, Copy, Debug)]
@@ -174,7 +175,7 @@ fn exits_along(cx: &Context, p: &Point3, dir: &Vector3) -> Vec<(Real, usize)> {
             continue;
         }
         let dist = n.dot(&(mesh.corners(t)[0] - p)) / denom;
-        if !(dist > from) {
+        if dist.partial_cmp(&from) != Some(Ordering::Greater) {
             from += lift * 10.0;
             continue;
         }

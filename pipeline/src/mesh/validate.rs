@@ -1,6 +1,7 @@
 //! Validation of a loaded mesh: finite, non-degenerate, closed, consistently and outwardly oriented.
 
 use super::{MassProperties, Mesh};
+use std::cmp::Ordering;
 use std::collections::HashMap;
 
 /// A defect that makes a mesh unusable as a solid.
@@ -123,7 +124,7 @@ pub fn validate(mut mesh: Mesh) -> Result<Validated, MeshDefect> {
     for t in 0..mesh.triangles.len() {
         let area = mesh.area(t);
         let [a, b, c] = mesh.triangles[t];
-        if a == b || b == c || a == c || !(area > min_area) {
+        if a == b || b == c || a == c || area.partial_cmp(&min_area) != Some(Ordering::Greater) {
             return Err(MeshDefect::Degenerate { triangle: t, area });
         }
     }

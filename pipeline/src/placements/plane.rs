@@ -5,6 +5,7 @@ use super::plane2d;
 use super::smooth;
 use super::{Origin, Part, Placement, PlacementParams, Support};
 use regrasp_query::math::{Matrix3, Pose, Quat, Real, Vector3};
+use std::cmp::Ordering;
 
 /// Counts of the plane placement search.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -161,8 +162,8 @@ pub fn plane_outcomes(
         let o = match (outcome[i], sampled_of[i]) {
             (Some(o), _) => o,
             (None, Some(of)) => FacetOutcome::RollCopy { of },
-            // false for NaN too
-            (None, None) if !(m > 0.0) => FacetOutcome::Outside,
+            // Not above 0, NaN included.
+            (None, None) if m.partial_cmp(&0.0) != Some(Ordering::Greater) => FacetOutcome::Outside,
             (None, None) if m < params.plane_min_margin => FacetOutcome::Margin,
             (None, None) => {
                 out.push(Placement {

@@ -209,8 +209,10 @@ fn fixed_gripper_placements_hold_the_weight() {
         );
         let mut kept_at = Vec::new();
         for force in [235.0, 100.0, 20.0] {
-            let mut params = PlacementParams::default();
-            params.grip_force = force;
+            let params = PlacementParams {
+                grip_force: force,
+                ..PlacementParams::default()
+            };
             let part = Part::new(&v.mesh, &v.mass, &params).unwrap();
             let (placed, stats) = gripper_placements(&part, &cell, &refs, &params).unwrap();
             for p in &placed {

@@ -322,7 +322,7 @@ fn the_equilibrium_only_criterion_keeps_a_superset() {
     };
     let weak = PlacementParams {
         pin_strict: 0.0,
-        ..strict.clone()
+        ..strict
     };
     let mut more = 0;
     for (name, v) in lean_solids() {

@@ -59,6 +59,9 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 4]; 4]) -> PyResult<Bound<'py, PyA
     PyArray1::from_vec(py, flat).reshape([4, 4])
 }
 
+/// A placement as `Planner.placements` returns it: (id, support, station_T_object).
+type PyPlacement<'py> = (u32, String, Bound<'py, PyArray2<f64>>);
+
 /// The planner over a regrasp database for one cell.
 #[pyclass(frozen, module = "regrasp")]
 struct Planner {
@@ -193,11 +196,7 @@ impl Planner {
     /// An object's placements as `(id, support, station_T_object)`: the support "plane", "pin" or
     /// "gripper", the pose a 4x4 array (for a plane placement, the resting pose at the origin with
     /// yaw 0: a table pose (x, y, yaw) puts the part at Trans(x, y, 0) Rz(yaw) station_T_object).
-    fn placements<'py>(
-        &self,
-        py: Python<'py>,
-        object: &str,
-    ) -> PyResult<Vec<(u32, String, Bound<'py, PyArray2<f64>>)>> {
+    fn placements<'py>(&self, py: Python<'py>, object: &str) -> PyResult<Vec<PyPlacement<'py>>> {
         let data = self.lock().db().object(object).map_err(error)?;
         data.placements
             .iter()

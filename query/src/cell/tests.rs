@@ -365,12 +365,12 @@ fn a_bad_obstacle_is_refused_naming_the_field_and_the_value() {
         e.contains("cell.obstacles[0].half_extents[1]") && e.contains("positive"),
         "{e}"
     );
-    let e = refused(&"\n[[cell.obstacles]]\nname = \"wall\"\ncentre = [nan, -0.7, 0.1]\nhalf_extents = [0.02, 0.02, 0.1]\n".to_string());
+    let e = refused("\n[[cell.obstacles]]\nname = \"wall\"\ncentre = [nan, -0.7, 0.1]\nhalf_extents = [0.02, 0.02, 0.1]\n");
     assert!(
         e.contains("cell.obstacles[0].centre[0]") && e.contains("NaN"),
         "{e}"
     );
-    let e = refused(&"\n[[cell.obstacles]]\nname = \"wall\"\ncentre = [0.3, -0.7, 0.1]\nhalf_extents = [0.02, inf, 0.1]\n".to_string());
+    let e = refused("\n[[cell.obstacles]]\nname = \"wall\"\ncentre = [0.3, -0.7, 0.1]\nhalf_extents = [0.02, inf, 0.1]\n");
     assert!(
         e.contains("cell.obstacles[0].half_extents[1]") && e.contains("inf"),
         "{e}"
@@ -483,7 +483,8 @@ fn the_cell_digest_changes_with_an_obstacle_and_with_values_changed_in_memory() 
     let (_, again) = cell_from("default.toml", &[], "");
     assert_eq!(again.unwrap().digests().unwrap(), a);
     // Changed in memory after reading: another cell, though the files are the same.
-    let changes: Vec<Box<dyn Fn(&mut Cell)>> = vec![
+    type Change<'a> = Box<dyn Fn(&mut Cell) + 'a>;
+    let changes: Vec<Change> = vec![
         Box::new(|c| c.station.fixed_gripper.tilt = std::f64::consts::FRAC_PI_2),
         Box::new(|c| c.station.fixed_gripper.tcp_height += 0.01),
         Box::new(|c| c.obstacles.push(walled.obstacles[0].clone())),

@@ -170,7 +170,7 @@ impl MotionSettings {
                 s.linear_speed = v;
             }
             if let Some(v) = m.min_move_s {
-                if !(v >= 0.001 && v <= 60.0) {
+                if !(0.001..=60.0).contains(&v) {
                     return Err(bad(
                         "min_move_s",
                         v.to_string(),
@@ -188,7 +188,7 @@ impl MotionSettings {
                 message: format!("field `motion.{field}` = {value}: {reason}"),
             };
             if let Some(v) = m.actuation_s {
-                if !(v >= 0.001 && v <= 60.0) {
+                if !(0.001..=60.0).contains(&v) {
                     return Err(bad(
                         "actuation_s",
                         v.to_string(),

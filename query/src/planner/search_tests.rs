@@ -189,7 +189,7 @@ fn search_matches_exhaustive_enumeration() {
     let mut rng = SplitMix64(11);
     let mut found = 0;
     for case in 0..400 {
-        let (n, grasps) = (2 + rng.below(6) as usize, 3 + rng.below(6) as usize);
+        let (n, grasps) = (2 + rng.below(6), 3 + rng.below(6));
         let g = graph(&mut rng, n, grasps);
         let (s, t) = (end(&mut rng, grasps), end(&mut rng, grasps));
         let got = search(&g, &s, &t, &Removed::new());

@@ -63,7 +63,7 @@ mod tests {
         let mut counts = [0u32; 5];
         for _ in 0..50_000 {
             let v = r.below(5);
-            counts[v as usize] += 1;
+            counts[v] += 1;
             let u = r.next_f64();
             assert!((0.0..1.0).contains(&u));
         }

@@ -101,8 +101,8 @@ pub fn build_variant_object(
         placements: [0; 3],
     };
     let params = Params {
-        placements: variant.placements.clone(),
-        reach: variant.reach.clone(),
+        placements: variant.placements,
+        reach: variant.reach,
     };
     let build = build_object_with(
         cell,

@@ -109,7 +109,7 @@ impl PlanChecker {
         object.k_sets(&self.db, req.k).map_err(sql)?;
         let object = &self.objects[&req.object];
         let steps = &plan.steps;
-        if steps.is_empty() || steps.len() % 2 != 0 {
+        if steps.is_empty() || !steps.len().is_multiple_of(2) {
             return Err(format!(
                 "{} steps: a plan is pairs of pick and place",
                 steps.len()
@@ -258,7 +258,7 @@ fn task_fixtures(supports: SupportSet, cell: &Cell) -> Vec<Fixture> {
 /// Alternation, grasp continuity and node continuity of step `i`.
 fn structure(steps: &[Step], i: usize) -> Result<(), String> {
     let s = &steps[i];
-    let want = if i % 2 == 0 {
+    let want = if i.is_multiple_of(2) {
         Action::Pick
     } else {
         Action::Place
@@ -273,7 +273,7 @@ fn structure(steps: &[Step], i: usize) -> Result<(), String> {
             steps[i - 1].grasp
         ));
     }
-    if i % 2 == 0 && i > 0 {
+    if i.is_multiple_of(2) && i > 0 {
         let before = &steps[i - 1];
         if s.node.is_none() || s.node != before.node {
             return Err(format!(
