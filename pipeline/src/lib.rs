@@ -2,6 +2,12 @@
 //! input rows to output rows; the binaries in `src/bin/` only parse arguments, call a stage and map
 //! its result to an exit code.
 
+// The stages' errors name everything a user needs to fix the input (the file, the entry, the
+// field, its value and what is allowed: `ManifestError::Field` is 128 bytes, and
+// `ExperimentError` wraps it), and each is returned at most once per run, on the way to an exit
+// code. Boxing them would make every error site and `matches!` longer for no measurable gain.
+#![allow(clippy::result_large_err)]
+
 /// `println!` for the stage binaries' reports: a closed stdout (`graph | head -c5`) is not an
 /// error (the output is a report; the artifacts are the product), so a failed write is ignored
 /// instead of panicking.

@@ -135,6 +135,9 @@ fn check_round_trip(m: &Module, t: &Trajectory, plan: &Plan, cell: &Cell) -> usi
                 assert_eq!(d.ty, "jointtarget", "{target}");
                 let joints = d.value.list()[0].nums();
                 assert_eq!(d.value.list()[1].nums(), vec![9e9; 6]);
+                // Joint j of the module and of the plan, and its number in the message; indexing
+                // (unlike a zip) also fails on a module with fewer than six joints.
+                #[allow(clippy::needless_range_loop)]
                 for j in 0..6 {
                     assert!(
                         (joints[j] - w.joints[j].to_degrees()).abs() <= 0.5e-4 + 1e-9,
@@ -166,6 +169,9 @@ fn check_round_trip(m: &Module, t: &Trajectory, plan: &Plan, cell: &Cell) -> usi
                 let v = d.value.list();
                 let tcp = arm.fk(&w.joints) * flange_t_tcp;
                 let p = v[0].nums();
+                // Coordinate k of the module's position and of the TCP's; indexing (unlike a zip)
+                // also fails on a position with fewer than three.
+                #[allow(clippy::needless_range_loop)]
                 for k in 0..3 {
                     assert!(
                         (p[k] - tcp.translation.vector[k] * 1000.0).abs() <= 0.5e-3 + 1e-9,

@@ -6,6 +6,8 @@
 //! is an error naming the file, the field and the value). A robot may take its kinematics from a
 //! URDF or an OPW YAML file instead (`robot_files`).
 
+// `cell::cell` holds the `Cell` type, re-exported below; renaming the file would only move code.
+#[allow(clippy::module_inception)]
 mod cell;
 mod gripper;
 mod obstacles;

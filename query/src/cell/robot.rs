@@ -282,6 +282,8 @@ impl RobotModel {
             }
         };
         let home = rad(r.home_deg);
+        // Joint i of four parallel arrays, and its index in the message: clearer than a zip.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..6 {
             c.require(
                 home[i] >= limits.min[i] && home[i] <= limits.max[i],
