@@ -713,7 +713,7 @@ fn confdata_matches_the_arm_geometry() {
     assert!(seen.iter().all(|&n| n > 100), "{seen:?}");
 }
 
-/// On the pipeline's database (`data/regrasp.sqlite`, or `REGRASP_CHECK_DB`), as `real_data.rs`:
+/// On the pipeline's database (`data/regrasp.sqlite`, or `REGRASP_CHECK_DB`):
 /// the demo plan (`make demo`) and the found plans of 40 seeded random tasks per object
 /// (plane+gripper, k = 24) export and read back. Says so and checks nothing without a database.
 #[test]

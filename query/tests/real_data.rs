@@ -1,6 +1,7 @@
-//! Plans on the pipeline's database pass the independent checker. Runs when
-//! `data/regrasp.sqlite` exists (or `REGRASP_CHECK_DB` names another database); says so and
-//! checks nothing otherwise. `REGRASP_CHECK_OBJECTS` (comma-separated) limits the objects.
+//! Random plans pass the independent checker: on the database `REGRASP_CHECK_DB` names (the
+//! pipeline's, `data/regrasp.sqlite`, at k = 24), or else on the fixture database built afresh
+//! (`support/fixture.rs`: the bar at every k it has), so the test always checks plans.
+//! `REGRASP_CHECK_OBJECTS` (comma-separated) limits the objects.
 
 mod support;
 
@@ -12,16 +13,23 @@ use support::checker::{Checker, Task};
 use support::fixture;
 
 #[test]
-fn random_plans_on_the_pipeline_database_pass_the_checker() {
-    let db: PathBuf = std::env::var("REGRASP_CHECK_DB")
-        .map(Into::into)
-        .unwrap_or_else(|_| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/regrasp.sqlite")
-        });
-    if !db.is_file() {
-        eprintln!("real_data: {} is absent, nothing to check", db.display());
-        return;
-    }
+fn random_plans_on_the_given_or_the_fixture_database_pass_the_checker() {
+    // The fixture's folder lives until the end of the test.
+    let (_fixture_dir, db, ks): (_, PathBuf, &[u32]) = match std::env::var_os("REGRASP_CHECK_DB") {
+        Some(db) => {
+            let db = PathBuf::from(db);
+            assert!(
+                db.is_file(),
+                "REGRASP_CHECK_DB: {} is not a file",
+                db.display()
+            );
+            (None, db, &[24])
+        }
+        None => {
+            let (dir, f) = fixture::current();
+            (Some(dir), f.path, &[0, 3, 6])
+        }
+    };
     let mut p = Planner::open(&db, &fixture::cell_path()).unwrap();
     let objects: Vec<String> = match std::env::var("REGRASP_CHECK_OBJECTS") {
         Ok(v) => v.split(',').map(str::to_string).collect(),
@@ -36,15 +44,16 @@ fn random_plans_on_the_pipeline_database_pass_the_checker() {
     let (mut checked, mut regrasping) = (0, 0);
     for name in &objects {
         let checker = Checker::for_object(&db, &cell, name);
-        for set in SupportSet::PAPER {
-            let Ok(loaded) = p.db().graph(name, set, 24) else {
+        // Every paper support set at each k.
+        for (k, set) in ks.iter().flat_map(|&k| SupportSet::PAPER.map(|s| (k, s))) {
+            let Ok(loaded) = p.db().graph(name, set, k) else {
                 continue;
             };
             for t in random_tasks(&cell.grid, &loaded.object, 60, 7) {
                 let r = PlanRequest {
                     object: name.clone(),
                     supports: set,
-                    k: 24,
+                    k,
                     start: t.start,
                     goal: t.goal,
                 };
