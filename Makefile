@@ -3,7 +3,9 @@
 # so a second `make all` does no work. A stage whose binary does not exist yet says so and fails.
 #
 #   make all         assets, grasps, placements, clusters, reach, graph, experiment (embedded default)
-#   make test        the whole test suite
+#   make test        lint, then the whole test suite
+#   make lint        cargo fmt --check and clippy with warnings as errors, over every target of the
+#                    Rust crates (CI runs it through `make test`: a fmt or clippy finding fails it)
 #   make bench       the benchmarks (release build, fixed inputs)
 #   make demo        plan one task with the query CLI and export it for the controller
 #   make render      pictures of grasps, placements and graphs under data/render/
@@ -31,7 +33,7 @@ empty    :=
 space    := $(empty) $(empty)
 comma    := ,
 
-.PHONY: all assets test bench demo clean build render python $(STAGES)
+.PHONY: all assets test lint bench demo clean build render python $(STAGES)
 .DELETE_ON_ERROR:
 
 all: experiment
@@ -133,7 +135,14 @@ $(VENV)/.installed: $(CODE) query/python/pyproject.toml query/python/regrasp.pyi
 	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q -m query/python/Cargo.toml
 	touch $@
 
-test: python
+# Formatting and clippy's lints, warnings as errors, on every target (tests, benches, examples).
+# The Python module's crate is left out, as in every workspace build above; lint it by hand with
+# `cargo clippy --release -p regrasp-python --all-targets -- -D warnings`.
+lint:
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --release $(RUST_CRATES) --all-targets -- -D warnings
+
+test: lint python
 	$(CARGO) build --release $(RUST_CRATES) --bins
 	$(CARGO) test --release $(RUST_CRATES)
 	$(VENV)/bin/pytest -q query/python/tests
