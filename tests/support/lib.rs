@@ -51,6 +51,37 @@ pub fn run_ok(bin_name: &str, args: &[&str], cwd: &Path) -> String {
     text
 }
 
+/// Runs the stages from grasps to graph on one object of `assets/objects.toml` in `ws`, writing
+/// `data/<object>/*.parquet` and `data/regrasp.sqlite` (graphs at k = 8, 24 and every grasp) in
+/// about a second: coarse grasps (one contact depth, hand rotations every 60 degrees, a 12 mm
+/// grid on the facets; 260 grasps of `el`) and four rotation samples at the station. Placements
+/// keep their defaults, so the experiment's build times rerun them as the database has them.
+pub fn small_database(ws: &Path, object: &str) {
+    let cell = "--cell assets/cells/default.toml";
+    let coarse = concat!(
+        "--param depth_samples=1 --param facet_spacing=0.012 ",
+        "--param rotation_step=1.0471975511965976"
+    );
+    let stages = [
+        ("grasps", format!("{cell} {coarse}")),
+        ("placements", cell.to_string()),
+        ("clusters", "--ks 8,24".to_string()),
+        (
+            "reach",
+            format!("{cell} --param yaw_samples=4 --param azimuth_samples=2"),
+        ),
+        ("graph", format!("{cell} --out data/regrasp.sqlite")),
+    ];
+    for (stage, extra) in &stages {
+        let args: Vec<&str> = ["--manifest", "assets/objects.toml", "--data", "data"]
+            .into_iter()
+            .chain(["--only", object])
+            .chain(extra.split(' '))
+            .collect();
+        run_ok(stage, &args, ws);
+    }
+}
+
 /// A temporary workspace with a copy of `assets/` (manifest, meshes, cell files), so a test can
 /// change inputs without touching the repository.
 pub fn workspace() -> tempfile::TempDir {
