@@ -318,6 +318,7 @@ fn a_part_too_large_for_the_stroke_gets_zero_grasps_and_exit_code_3() {
 #[test]
 fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     let ws = workspace();
+    let only = ["--only", "el", "--cell", "assets/cells/default.toml"];
     let out = regrasp::build_chain(ws.path(), "el");
     assert!(out.contains("wrote data/regrasp.sqlite"), "{out}");
 

@@ -96,6 +96,9 @@ fn box_points(b: &Obb, frame: &Pose, out: &mut Vec<Point3>) {
     }
 }
 
+/// A stretch of a transit's path: its waypoints, its segments' kinds, and its scene.
+type Part<'p> = (&'p [[f64; 6]], &'p [bool], Vec<Solid>);
+
 struct Recheck<'a> {
     cell: &'a Cell,
     arm: Arm,
@@ -305,7 +308,7 @@ impl Recheck<'_> {
                 ));
             }
             let l = &t.linear;
-            let parts: Vec<(&[[f64; 6]], &[bool], Vec<Solid>)> = if t.station.len() == 2 {
+            let parts: Vec<Part> = if t.station.len() == 2 {
                 let (a, b) = (t.exits[0], w.len() - 1 - t.exits[1]);
                 vec![
                     (&w[..=a], &l[..a], self.solids(set, t, &t.station[..1])),

@@ -157,6 +157,7 @@ fn step_at(cell: &Cell, tcp: Pose, jaw: f64) -> Option<Step> {
         approach_joints: same(&approach)?,
         lift_joints: same(&lift)?,
         branch: g.branch.index(),
+        duration_s: None,
     })
 }
 

@@ -95,12 +95,11 @@ fn extend(
 
 /// A collision-free path from `start` to `goal` (both included), or `None` after
 /// `params.max_iterations`. `free(a, b)` says whether the straight segment is free;
-/// `lo`/`hi` are the joint limits sampled within.
+/// `[lo, hi]` are the joint limits sampled within.
 pub fn rrt_connect(
     start: [f64; 6],
     goal: [f64; 6],
-    lo: &[f64; 6],
-    hi: &[f64; 6],
+    [lo, hi]: [&[f64; 6]; 2],
     params: &RrtParams,
     rng: &mut SplitMix64,
     metric: &impl Fn(&[f64; 6], &[f64; 6]) -> f64,
@@ -217,8 +216,16 @@ mod tests {
         let run = |seed| {
             let mut rng = SplitMix64::new(seed);
             let mut free = |a: &[f64; 6], b: &[f64; 6]| seg_free(a, b, 200);
-            let p = rrt_connect(start, goal, &lo, &hi, &params, &mut rng, &metric, &mut free)
-                .expect("a path");
+            let p = rrt_connect(
+                start,
+                goal,
+                [&lo, &hi],
+                &params,
+                &mut rng,
+                &metric,
+                &mut free,
+            )
+            .expect("a path");
             shortcut(p, params.shortcut_tries, &mut rng, &mut free)
         };
         let p = run(3);
@@ -241,8 +248,7 @@ mod tests {
         assert!(rrt_connect(
             start,
             goal,
-            &lo,
-            &hi,
+            [&lo, &hi],
             &small,
             &mut rng,
             &metric,

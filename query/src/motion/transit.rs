@@ -251,8 +251,7 @@ impl TransitPlanner {
         let found = rrt_connect(
             a,
             b,
-            &limits.min,
-            &limits.max,
+            [&limits.min, &limits.max],
             &self.params.rrt,
             &mut rng,
             &metric,

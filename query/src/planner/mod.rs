@@ -406,7 +406,14 @@ fn transits<C: PickCheck>(
     // Step 2h picks at hops[h].from, step 2h + 1 places at hops[h].to, both with hops[h].grasp.
     let vertex_of = |step: usize| {
         let hop = &path.hops[step / 2];
-        (if step % 2 == 0 { hop.from } else { hop.to }, hop.grasp)
+        (
+            if step.is_multiple_of(2) {
+                hop.from
+            } else {
+                hop.to
+            },
+            hop.grasp,
+        )
     };
     let fixed_widths: Vec<Option<f64>> = (0..found.steps.len())
         .map(|i| match vertex_of(i) {
@@ -492,9 +499,7 @@ fn transits<C: PickCheck>(
                 .find(|(v, _)| matches!(v, Vertex::Station(_)));
             match station.or(candidates.last()) {
                 Some(&(Vertex::Station(node), g)) => {
-                    if removed.insert((node, g)) {
-                        timing.rejected_station_options += 1;
-                    }
+                    timing.rejected_station_options += removed.insert((node, g)) as u32;
                 }
                 Some(&(v, g)) => {
                     let end = if v == Vertex::Start { start } else { goal };

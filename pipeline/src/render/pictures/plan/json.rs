@@ -192,6 +192,7 @@ mod tests {
             approach_joints: [0.0; 6],
             lift_joints: [0.0; 6],
             branch: 0,
+            duration_s: None,
         };
         // Built through serde so that fields the planner adds later (optional ones) do not break
         // this test.
