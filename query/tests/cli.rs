@@ -184,7 +184,7 @@ fn random_is_seeded_and_summarises() {
         let (code, out, err) = query(&args);
         assert_eq!(code, 0, "{err}");
         let mut v: serde_json::Value = serde_json::from_str(&out).unwrap();
-        for key in ["latency_us", "load_us"] {
+        for key in ["latency_us", "load_us", "transit_us"] {
             v.as_object_mut().unwrap().remove(key);
         }
         v

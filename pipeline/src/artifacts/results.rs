@@ -9,7 +9,7 @@ use std::path::Path;
 /// The schema of `trials.parquet`.
 pub const TRIALS: Schema = Schema {
     name: "trials",
-    version: 1,
+    version: 2,
     columns: &[
         ColumnSpec { name: "object", kind: Utf8, unit: "", doc: "The object's name." },
         ColumnSpec {
@@ -55,6 +55,10 @@ pub const TRIALS: Schema = Schema {
             doc: "True when the plan was found and passed the experiment's independent plan checker.",
         },
         ColumnSpec { name: "check_error", kind: Utf8, unit: "", doc: "What the independent checker found wrong with a found plan; empty otherwise." },
+        ColumnSpec { name: "transit_us", kind: F64, unit: "us", doc: "Time planning the transits of validated paths within the query (part of `latency_us`)." },
+        ColumnSpec { name: "transit_failures", kind: U32, unit: "", doc: "Validated paths rejected because a transit could not be found." },
+        ColumnSpec { name: "planned_transits", kind: U32, unit: "", doc: "Transits that needed a via or a sampled path (not the straight joint line), over the query." },
+        ColumnSpec { name: "execution_time_s", kind: F64, unit: "s", doc: "Time to run the found plan from home to home (the exported trajectory's timing); -1 when not found." },
     ],
 };
 
@@ -101,6 +105,14 @@ pub struct TrialRow {
     pub checked_ok: bool,
     /// The checker's complaint, empty otherwise.
     pub check_error: String,
+    /// Transit planning time, µs.
+    pub transit_us: f64,
+    /// Paths rejected for a transit.
+    pub transit_failures: u32,
+    /// Transits that were not the straight line.
+    pub planned_transits: u32,
+    /// The plan's execution time, s; `None` when not found.
+    pub execution_time_s: Option<f64>,
 }
 
 /// The trials table, rows in the given order.
@@ -141,6 +153,10 @@ pub fn trials_table(rows: &[TrialRow]) -> Table {
             u(|r| r.steps),
             b(|r| r.checked_ok),
             text(|r| &r.check_error),
+            x(|r| r.transit_us),
+            u(|r| r.transit_failures),
+            u(|r| r.planned_transits),
+            x(|r| r.execution_time_s.unwrap_or(-1.0)),
         ],
     )
 }
@@ -176,12 +192,25 @@ pub fn read_trials(path: &Path) -> Result<(Vec<TrialRow>, Provenance), ArtifactE
         t.u32("steps")?,
     );
     let (found, regrasps, ok) = (t.bool("found")?, t.i32("regrasps")?, t.bool("checked_ok")?);
+    let (transit, tfail, planned, exec) = (
+        t.f64("transit_us")?,
+        t.u32("transit_failures")?,
+        t.u32("planned_transits")?,
+        t.f64("execution_time_s")?,
+    );
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         let regrasps = match (found[r], regrasps[r]) {
             (true, n) if n >= 0 => Some(n as u32),
             (false, -1) => None,
             (f, n) => return Err(t.row_error(r, "regrasps", format!("{n} with found = {f}"))),
+        };
+        let execution_time_s = match (found[r], exec[r]) {
+            (true, e) if e >= 0.0 => Some(e),
+            (false, -1.0) => None,
+            (f, e) => {
+                return Err(t.row_error(r, "execution_time_s", format!("{e} with found = {f}")))
+            }
         };
         out.push(TrialRow {
             object: object[r].clone(),
@@ -204,6 +233,10 @@ pub fn read_trials(path: &Path) -> Result<(Vec<TrialRow>, Provenance), ArtifactE
             steps: steps[r],
             checked_ok: ok[r],
             check_error: check_error[r].clone(),
+            transit_us: transit[r],
+            transit_failures: tfail[r],
+            planned_transits: planned[r],
+            execution_time_s,
         });
     }
     Ok((out, prov))
@@ -244,6 +277,10 @@ mod tests {
             steps: if found { 4 } else { 0 },
             checked_ok: found,
             check_error: String::new(),
+            transit_us: 950.0,
+            transit_failures: 0,
+            planned_transits: 1,
+            execution_time_s: found.then_some(17.25),
         }
     }
 

@@ -165,6 +165,10 @@ impl Runner {
             steps: 0,
             checked_ok: false,
             check_error: String::new(),
+            transit_us: 0.0,
+            transit_failures: 0,
+            planned_transits: 0,
+            execution_time_s: None,
         };
         let mut w = self.worker();
         match w.planner.plan(&req) {
@@ -176,6 +180,9 @@ impl Runner {
                 row.found = plan.found;
                 row.regrasps = plan.regrasps.filter(|_| plan.found);
                 row.steps = plan.steps.len() as u32;
+                (row.transit_us, row.transit_failures, row.planned_transits) =
+                    (tm.transit_us, tm.transit_failures, tm.planned_transits);
+                row.execution_time_s = plan.execution_time_s.filter(|_| plan.found);
                 if plan.found {
                     match w.checker.check(&req, &plan) {
                         Ok(()) => row.checked_ok = true,

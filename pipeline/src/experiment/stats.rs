@@ -399,6 +399,10 @@ mod tests {
             steps: 0,
             checked_ok: found,
             check_error: String::new(),
+            transit_us: 0.0,
+            transit_failures: 0,
+            planned_transits: 0,
+            execution_time_s: found.then_some(10.0),
         }
     }
 

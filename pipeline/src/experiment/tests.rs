@@ -338,6 +338,7 @@ fn a_whole_study_on_the_fixture_checks_every_plan_writes_every_output_and_ignore
                 latency_us: 0.0,
                 load_us: 0.0,
                 search_us: 0.0,
+                transit_us: 0.0,
                 ..r.clone()
             })
             .collect()

@@ -282,6 +282,43 @@ impl Plan {
     fn timing<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         loads(py, &serde_json::to_string(&self.0.timing).map_err(error)?)
     }
+    /// The time to run the plan from home back to home, s (None when not found).
+    #[getter]
+    fn execution_time_s(&self) -> Option<f64> {
+        self.0.execution_time_s
+    }
+    /// The timed trajectory as arrays: `(t, joints, gripper_width, segment)`, with `t` (n,) s,
+    /// `joints` (n, 6) rad, `gripper_width` (n,) m and `segment` a list of n names (empty arrays
+    /// when not found).
+    #[getter]
+    #[allow(clippy::type_complexity)]
+    fn trajectory<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Vec<String>,
+    )> {
+        let tr = &self.0.trajectory;
+        let t: Vec<f64> = tr.iter().map(|p| p.t).collect();
+        let joints: Vec<f64> = tr.iter().flat_map(|p| p.joints).collect();
+        let width: Vec<f64> = tr.iter().map(|p| p.gripper_width).collect();
+        let names = tr.iter().map(|p| p.segment.clone()).collect();
+        Ok((
+            PyArray1::from_vec(py, t),
+            PyArray1::from_vec(py, joints).reshape([tr.len(), 6])?,
+            PyArray1::from_vec(py, width),
+            names,
+        ))
+    }
+    /// The collision-checked transits (a list of dicts: `to_step`, `kind`, `carrying`,
+    /// `waypoints`, `linear`, ...), one before each step and the return home.
+    #[getter]
+    fn transits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        loads(py, &serde_json::to_string(&self.0.transits).map_err(error)?)
+    }
     /// How the task's start was understood (a dict; None for `Planner.plan`).
     #[getter]
     fn start<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {

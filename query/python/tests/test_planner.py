@@ -49,6 +49,15 @@ def test_a_plan_is_the_clis_plan_with_numpy_poses_and_joints(fixture_db, cell, q
     np.testing.assert_array_equal(plan.steps[3].object_pose, np.array(d["steps"][3]["object_pose"]))
     # The part stays where it was placed until it is picked again.
     np.testing.assert_array_equal(plan.steps[1].object_pose, plan.steps[2].object_pose)
+    # The plan is executable: a transit before each step and home, and a timed trajectory whose
+    # arrays hold the JSON's numbers and end at the execution time.
+    assert len(plan.transits) == len(plan.steps) + 1
+    assert plan.transits[0]["waypoints"][-1] == d["steps"][0]["approach_joints"]
+    t, joints, width, segment = plan.trajectory
+    assert joints.shape == (len(t), 6) and width.shape == t.shape and len(segment) == len(t)
+    assert np.all(np.diff(t) > 0) and t[-1] == pytest.approx(plan.execution_time_s)
+    np.testing.assert_array_equal(joints[3], d["trajectory"][3]["joints"])
+    assert segment[0] == "home" and "transit" in segment
 
 
 def test_a_task_with_a_measured_start_and_a_free_goal_plans(fixture_db, cell):

@@ -388,17 +388,6 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
         let plan = planner.plan(&request)?;
         latency.push(t.elapsed().as_secs_f64() * 1e6);
         lazy += plan.timing.lazy_checks as u64;
-        if std::env::var_os("DBG").is_some() && plan.timing.transit_us > 20000.0 {
-            eprintln!(
-                "slow {:.0} us: {:?} {:?}",
-                plan.timing.transit_us,
-                plan.transits
-                    .iter()
-                    .map(|t| (t.kind, t.waypoints.len(), t.checks, t.exits))
-                    .collect::<Vec<_>>(),
-                plan.timing
-            );
-        }
         transit_us.push(plan.timing.transit_us);
         transit_failures += plan.timing.transit_failures as u64;
         planned_transits += plan.timing.planned_transits as u64;

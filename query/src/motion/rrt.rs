@@ -7,8 +7,11 @@
 //! point more than 10 cm. Nearest neighbours by linear scan: the trees stay small (hundreds of
 //! nodes) and a scan is deterministic.
 //!
-//! Written here rather than taken from a crate: the `rrt` crate draws from `rand::thread_rng`,
-//! which cannot be seeded, and plans must be the same bytes on every run.
+//! Written here rather than taken from the `rrt` crate (openrr): its `dual_rrt_connect` tests
+//! only the points it adds (`is_free(point)`), not the segments between them, and measures
+//! Euclidean joint distance in a k-d tree; a transit must be checked along every segment at the
+//! 5 mm sweep resolution, with the sweep bound as the metric. The sampler is our seeded
+//! SplitMix64, so plans are the same bytes on every run.
 
 use super::bound::lerp;
 use crate::rng::SplitMix64;

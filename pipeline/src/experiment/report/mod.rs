@@ -284,6 +284,7 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
     let _ = writeln!(s, "\nRegrasps are the intermediate placements of a found plan (0: a single pick and place), averaged over the found plans at k = {k}.\n");
 
     s += &timing::table_one(study, &t);
+    s += &timing::executable(study);
     s += &timing::table_two(study);
     s += &timing::k_sweep(study, &t);
     s += &timing::grid_section(study, &t);

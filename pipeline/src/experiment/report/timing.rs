@@ -195,6 +195,75 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
     s
 }
 
+/// The executable plans: per support set at k, the found plans' execution times (home to home,
+/// the exported trajectory's timing), how many needed a transit other than the straight joint
+/// line, the transit planning time and the paths rejected for a transit.
+pub fn executable(study: &Study) -> String {
+    let k = study.options.k;
+    let mut s = String::from(
+        "### Executable plans: transits and execution times
+
+",
+    );
+    let header: Vec<String> = [
+        "support set",
+        "found plans",
+        "execution time median (s)",
+        "p90 (s)",
+        "plans with a planned transit",
+        "transit planning median (ms)",
+        "p99 (ms)",
+        "paths rejected for a transit",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
+    let rows: Vec<Vec<String>> = SupportSet::PAPER
+        .iter()
+        .map(|&set| {
+            let name = set.name();
+            let found: Vec<_> = study
+                .rows
+                .iter()
+                .filter(|r| r.supports == name && r.k == k && r.found)
+                .collect();
+            let exec: Vec<f64> = found.iter().filter_map(|r| r.execution_time_s).collect();
+            let transit: Vec<f64> = found.iter().map(|r| r.transit_us / 1e3).collect();
+            let planned = found.iter().filter(|r| r.planned_transits > 0).count();
+            let rejected: u64 = study
+                .rows
+                .iter()
+                .filter(|r| r.supports == name && r.k == k)
+                .map(|r| r.transit_failures as u64)
+                .sum();
+            let f = |v: f64, d: usize| {
+                if v.is_finite() {
+                    format!("{v:.d$}")
+                } else {
+                    "–".into()
+                }
+            };
+            vec![
+                name,
+                found.len().to_string(),
+                f(median_mean(&exec).0, 1),
+                f(quantile(&exec, 0.9), 1),
+                format!(
+                    "{planned} ({})",
+                    pct(planned as f64 / found.len().max(1) as f64)
+                ),
+                f(median_mean(&transit).0, 2),
+                f(quantile(&transit, 0.99), 2),
+                rejected.to_string(),
+            ]
+        })
+        .collect();
+    s += &table(&header, &rows);
+    let _ = writeln!(s, "
+At k = {k}. Every found plan carries collision-checked transits (`regrasp_query::motion`): home to the first approach, between the steps, and back home; the execution time is that of its exported trajectory (joint moves rest to rest on trapezoids at the motion file's speed fraction of the axis speeds, linear moves at most 0.1 m/s, 0.6 s a gripper action). A *planned* transit needed vias or a sampled path instead of the straight joint line (counted over the query, rejected paths included). Transit planning time is part of the search time above.\n");
+    s
+}
+
 /// Table II, both ways: the paper's (distinct placements) and our graph's (placement and rotation
 /// sample pairs).
 pub fn table_two(study: &Study) -> String {
