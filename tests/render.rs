@@ -142,6 +142,13 @@ fn render_draws_grasps_placements_a_graph_and_a_plan_of_a_small_database() {
         glb.len(),
         "the glTF header's length is the file's"
     );
+    // The plan carries its trajectory, so its motion is written too, as an animated glTF.
+    assert!(out.contains("plan_motion.glb ("), "{out}");
+    let motion = std::fs::read(dir.join("plan_motion.glb")).unwrap();
+    let json_len = u32::from_le_bytes(motion[12..16].try_into().unwrap()) as usize;
+    let doc: serde_json::Value = serde_json::from_slice(&motion[20..20 + json_len]).unwrap();
+    assert_eq!(doc["animations"][0]["name"], "motion");
+    assert!(doc["animations"][0]["channels"].as_array().unwrap().len() >= 2 * 6);
 }
 
 #[test]

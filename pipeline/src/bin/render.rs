@@ -30,7 +30,7 @@ use regrasp_pipeline::render::pictures::placements::{
     placements_sheet, PlacementView, StationView,
 };
 use regrasp_pipeline::render::pictures::plan::{
-    frames_from_plan_json, keyframes_sheet, plan_glb, PlanCell,
+    frames_from_plan_json, keyframes_sheet, motion_glb, plan_glb, PlanCell,
 };
 use regrasp_pipeline::render::{write_atomic, write_png};
 use regrasp_pipeline::stage::{check_mesh, load_object, run_each, CommonArgs, LoadedObject};
@@ -303,8 +303,24 @@ fn run_plan(o: &PlanOptions) -> anyhow::Result<u8> {
         &dir.join("plan.glb"),
         &plan_glb(&pc, &object.solid.mesh, &frames)?,
     )?;
+    // The motion itself, when the plan carries its timed trajectory (a plan of a planner with
+    // transits): sampled every 0.1 s.
+    let plan = regrasp_query::export::plan_from_json(&text)
+        .with_context(|| o.plan.display().to_string())?;
+    let motion = if plan.trajectory.is_empty() {
+        String::new()
+    } else {
+        write_atomic(
+            &dir.join("plan_motion.glb"),
+            &motion_glb(&pc, &object.solid.mesh, &plan, 0.1)?,
+        )?;
+        format!(
+            ", plan_motion.glb ({:.1} s of motion)",
+            plan.execution_time_s.unwrap_or(0.0)
+        )
+    };
     regrasp_pipeline::outln!(
-        "render: {} steps -> {}/plan_keyframes.png, plan.glb",
+        "render: {} steps -> {}/plan_keyframes.png, plan.glb{motion}",
         frames.len(),
         dir.display()
     );

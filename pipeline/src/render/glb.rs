@@ -84,10 +84,12 @@ impl Builder {
         self.materials.len() - 1
     }
 
-    /// A root node named `name` with one child per (non-empty) mesh of `scene`; returns its index.
-    fn group(&mut self, name: &str, scene: &Scene) -> usize {
+    /// A root node named `name` with one child per (non-empty) mesh of `scene`; returns its index
+    /// and, per child, its node index and the index of its mesh in `scene`.
+    fn group(&mut self, name: &str, scene: &Scene) -> (usize, Vec<(usize, usize)>) {
         let mut children = Vec::new();
-        for m in &scene.meshes {
+        let mut kept = Vec::new();
+        for (index, m) in scene.meshes.iter().enumerate() {
             let (mut pos, mut nor) = (Vec::new(), Vec::new());
             for t in 0..m.mesh.triangles.len() {
                 let c = m.mesh.corners(t);
@@ -118,13 +120,14 @@ impl Builder {
                 "rotation": [q.x, q.y, q.z, q.w],
             }));
             children.push(self.nodes.len() - 1);
+            kept.push((self.nodes.len() - 1, index));
         }
         let mut node = json!({"name": name, "rotation": Z_UP_TO_Y_UP});
         if !children.is_empty() {
             node["children"] = json!(children);
         }
         self.nodes.push(node);
-        self.nodes.len() - 1
+        (self.nodes.len() - 1, kept)
     }
 }
 
@@ -133,8 +136,8 @@ impl Builder {
 /// Fails when there is nothing to export (no mesh with a triangle anywhere).
 pub fn scenes_glb(static_scene: &Scene, steps: &[(String, Scene)]) -> Result<Vec<u8>, RenderError> {
     let mut b = Builder::default();
-    let fixed = b.group("static", static_scene);
-    let roots: Vec<usize> = steps.iter().map(|(name, s)| b.group(name, s)).collect();
+    let fixed = b.group("static", static_scene).0;
+    let roots: Vec<usize> = steps.iter().map(|(name, s)| b.group(name, s).0).collect();
     if b.meshes.is_empty() {
         return Err(RenderError::BadInput("glb: no triangles to export".into()));
     }
@@ -166,12 +169,18 @@ pub fn scenes_glb(static_scene: &Scene, steps: &[(String, Scene)]) -> Result<Vec
         }
         doc["animations"] = json!([{"name": "steps", "samplers": samplers, "channels": channels}]);
     }
+    finish(&mut doc, b)
+}
+
+/// The document's node, accessor, view and buffer lists, and the file: header, JSON chunk, BIN
+/// chunk.
+fn finish(doc: &mut Value, b: Builder) -> Result<Vec<u8>, RenderError> {
     doc["nodes"] = json!(b.nodes);
     doc["accessors"] = json!(b.accessors);
     doc["bufferViews"] = json!(b.views);
     doc["buffers"] = json!([{"byteLength": b.bin.len()}]);
     let mut text =
-        serde_json::to_vec(&doc).map_err(|e| RenderError::BadInput(format!("glb JSON: {e}")))?;
+        serde_json::to_vec(&*doc).map_err(|e| RenderError::BadInput(format!("glb JSON: {e}")))?;
     while text.len() % 4 != 0 {
         text.push(b' ');
     }
@@ -186,4 +195,70 @@ pub fn scenes_glb(static_scene: &Scene, steps: &[(String, Scene)]) -> Result<Vec
     out.extend(CHUNK_BIN.to_le_bytes());
     out.extend(&b.bin);
     Ok(out)
+}
+
+/// A static scene and one moving group as binary glTF with an animation `motion`: the group's
+/// meshes are those of `first` (the motion's first frame), and node `i` follows the rigid poses
+/// `poses[k][i]` at `times[k]` (s): its transform at frame k is `poses[k][i] poses[0][i]⁻¹`
+/// applied to its first-frame pose, interpolated linearly (translations) and by slerp
+/// (rotations) between frames.
+///
+/// Fails when there is nothing to export, or the poses do not match the meshes or the times.
+pub fn motion_glb(
+    static_scene: &Scene,
+    first: &Scene,
+    times: &[f64],
+    poses: &[Vec<regrasp_query::math::Pose>],
+) -> Result<Vec<u8>, RenderError> {
+    let n = first.meshes.len();
+    if times.len() != poses.len() || times.is_empty() || poses.iter().any(|p| p.len() != n) {
+        return Err(RenderError::BadInput(
+            "glb: the motion's poses do not match its meshes and times".into(),
+        ));
+    }
+    let mut b = Builder::default();
+    let fixed = b.group("static", static_scene).0;
+    let (root, kept) = b.group("motion", first);
+    if b.meshes.is_empty() {
+        return Err(RenderError::BadInput("glb: no triangles to export".into()));
+    }
+    let t: Vec<f32> = times.iter().map(|&x| x as f32).collect();
+    let input = b.floats(&t, "SCALAR", 1, true, false);
+    let (mut samplers, mut channels) = (Vec::new(), Vec::new());
+    for &(node, i) in &kept {
+        let base = first.meshes[i].pose;
+        let p0 = poses[0][i].inverse();
+        let (mut tr, mut rot) = (Vec::new(), Vec::new());
+        let mut last: Option<nalgebra::Quaternion<f64>> = None;
+        for frame in poses {
+            let m = frame[i] * p0 * base;
+            let v = m.translation.vector;
+            tr.extend([v.x as f32, v.y as f32, v.z as f32]);
+            let mut q = *m.rotation.quaternion();
+            // Keep consecutive quaternions in one hemisphere, so slerp takes the short way.
+            if last.is_some_and(|l| l.dot(&q) < 0.0) {
+                q = -q;
+            }
+            last = Some(q);
+            rot.extend([q.i as f32, q.j as f32, q.k as f32, q.w as f32]);
+        }
+        for (path, data, kind, width) in
+            [("translation", tr, "VEC3", 3), ("rotation", rot, "VEC4", 4)]
+        {
+            let output = b.floats(&data, kind, width, false, false);
+            samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
+            channels.push(
+                json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": path}}),
+            );
+        }
+    }
+    let mut doc = json!({
+        "asset": {"version": "2.0", "generator": "regrasp-pipeline render"},
+        "scene": 0,
+        "scenes": [{"name": "plan motion", "nodes": [fixed, root]}],
+        "meshes": b.meshes.clone(),
+        "materials": b.materials.clone(),
+        "animations": [{"name": "motion", "samplers": samplers, "channels": channels}],
+    });
+    finish(&mut doc, b)
 }

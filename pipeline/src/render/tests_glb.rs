@@ -2,7 +2,7 @@
 //! frames it exports.
 
 use super::meshes::*;
-use super::pictures::plan::{moving_scene, plan_glb, PlanCell, PlanFrame};
+use super::pictures::plan::{motion_glb, moving_scene, plan_glb, PlanCell, PlanFrame};
 use super::*;
 use regrasp_query::cell::Cell;
 use regrasp_query::math::{Point3, Pose, Vector3};
@@ -48,6 +48,7 @@ fn check_glb(bytes: &[u8]) -> Value {
         let width = match a["type"].as_str().unwrap() {
             "SCALAR" => 1,
             "VEC3" => 3,
+            "VEC4" => 4,
             t => panic!("type {t}"),
         };
         let count = a["count"].as_u64().unwrap() as usize;
@@ -264,4 +265,154 @@ fn the_static_scene_draws_the_cell_obstacles_where_they_stand() {
             .obstacles
             .is_empty()
     );
+}
+
+/// The floats of accessor `a` of a GLB.
+fn accessor_floats(bytes: &[u8], doc: &Value, a: usize) -> Vec<f32> {
+    let json_len = u32_at(bytes, 12);
+    let bin = &bytes[20 + json_len + 8..];
+    let acc = &doc["accessors"][a];
+    let view = &doc["bufferViews"][acc["bufferView"].as_u64().unwrap() as usize];
+    let (o, l) = (
+        view["byteOffset"].as_u64().unwrap() as usize,
+        view["byteLength"].as_u64().unwrap() as usize,
+    );
+    bin[o..o + l]
+        .chunks(4)
+        .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+        .collect()
+}
+
+#[test]
+fn the_motion_animation_moves_each_node_where_the_trajectory_puts_it() {
+    use regrasp_query::math::pose_to_rows;
+    let cell = cell();
+    let pc = PlanCell::from_cell(&cell, &[Support::Plane]).unwrap();
+    let part = box_mesh(Vector3::new(0.02, 0.02, 0.02));
+    let home = cell.robot.home;
+    let grasp = [0.1, 0.5, 0.2, 0.0, 0.8, 0.0];
+    let lift = [0.1, 0.45, 0.2, 0.0, 0.85, 0.0];
+    let place = [-0.3, 0.5, 0.2, 0.0, 0.8, 0.0];
+    let tcp = |q: &[f64; 6]| pc.world_t_tcp(q);
+    // The part held 3 cm along the TCP's z from the TCP.
+    let tcp_t_object = Pose::translation(0.0, 0.0, 0.03);
+    let obj0 = tcp(&grasp) * tcp_t_object;
+    let obj1 = tcp(&place) * tcp_t_object;
+    let step = |action: &str, q: [f64; 6], obj: &Pose| {
+        serde_json::json!({
+            "action": action, "support": "start", "placement": 0, "node": null, "grasp": 0,
+            "object_pose": pose_to_rows(obj), "tcp_pose": pose_to_rows(&tcp(&q)),
+            "jaw_width": 0.04, "joints": q, "approach_joints": q, "lift_joints": q, "branch": 0,
+        })
+    };
+    let point = |t: f64, q: [f64; 6], w: f64, segment: &str, step: Option<u32>| serde_json::json!({"t": t, "joints": q, "gripper_width": w, "segment": segment, "step": step});
+    let plan: regrasp_query::plan::Plan = serde_json::from_value(serde_json::json!({
+        "found": true, "object": "cube", "supports": "plane", "k": 0, "regrasps": 0,
+        "steps": [step("pick", grasp, &obj0), step("place", place, &obj1)],
+        "timing": regrasp_query::plan::Timing::default(),
+        "execution_time_s": 5.0,
+        "trajectory": [
+            point(0.0, home, 0.06, "home", None),
+            point(1.0, grasp, 0.06, "transit", Some(0)),
+            point(1.6, grasp, 0.04, "close", Some(0)),
+            point(2.0, lift, 0.04, "lift", Some(0)),
+            point(3.0, place, 0.04, "transit", Some(1)),
+            point(3.6, place, 0.06, "open", Some(1)),
+            point(5.0, home, 0.06, "transit", None),
+        ],
+    }))
+    .unwrap();
+    let glb = motion_glb(&pc, &part, &plan, 0.25).unwrap();
+    let doc = check_glb(&glb);
+    let anim = &doc["animations"][0];
+    assert_eq!(anim["name"], "motion");
+    let nodes = doc["nodes"].as_array().unwrap();
+    let node_of = |name: &str| {
+        nodes
+            .iter()
+            .position(|n| n["name"] == format!("motion/{name}"))
+            .unwrap_or_else(|| panic!("no node motion/{name}"))
+    };
+    // The animated pose of a node at the key time `t`.
+    let animated = |node: usize, t: f32| -> Pose {
+        let mut tr = None;
+        let mut rot = None;
+        for c in anim["channels"].as_array().unwrap() {
+            if c["target"]["node"].as_u64().unwrap() as usize != node {
+                continue;
+            }
+            let sampler = &anim["samplers"][c["sampler"].as_u64().unwrap() as usize];
+            let times = accessor_floats(&glb, &doc, sampler["input"].as_u64().unwrap() as usize);
+            let k = times
+                .iter()
+                .position(|x| (x - t).abs() < 1e-6)
+                .expect("a key at t");
+            let out = accessor_floats(&glb, &doc, sampler["output"].as_u64().unwrap() as usize);
+            match c["target"]["path"].as_str().unwrap() {
+                "translation" => {
+                    tr = Some(Vector3::new(
+                        out[3 * k] as f64,
+                        out[3 * k + 1] as f64,
+                        out[3 * k + 2] as f64,
+                    ))
+                }
+                "rotation" => {
+                    let q = nalgebra::Quaternion::new(
+                        out[4 * k + 3] as f64,
+                        out[4 * k] as f64,
+                        out[4 * k + 1] as f64,
+                        out[4 * k + 2] as f64,
+                    );
+                    rot = Some(nalgebra::UnitQuaternion::from_quaternion(q));
+                }
+                p => panic!("path {p}"),
+            }
+        }
+        Pose::from_parts(nalgebra::Translation3::from(tr.unwrap()), rot.unwrap())
+    };
+    let close = |a: &Pose, b: &Pose| {
+        (a.translation.vector - b.translation.vector).norm() < 1e-5
+            && a.rotation.angle_to(&b.rotation) < 1e-5
+    };
+    // The part: resting at the start until the close, carried at the lift, resting where placed
+    // after the open.
+    let p = node_of("part");
+    assert!(close(&animated(p, 1.0), &obj0));
+    assert!(close(&animated(p, 2.0), &(tcp(&lift) * tcp_t_object)));
+    assert!(close(&animated(p, 5.0), &obj1));
+    // A link: its capsule's axis, moved by the node's animated transform from where it was baked
+    // (home), lands on the chain points at each key (independent of the poses the export used).
+    let link = &cell
+        .robot
+        .links
+        .iter()
+        .find(|l| l.name == "forearm")
+        .unwrap();
+    let axis = |q: &[f64; 6]| {
+        let c = pc.arm.chain_points(q).capsule(link).unwrap();
+        (c.a, c.b)
+    };
+    let f = node_of("forearm");
+    let (a0, b0) = axis(&home);
+    for (t, q) in [(1.0, grasp), (2.0, lift), (3.0, place)] {
+        let m = animated(f, t);
+        let (a, b) = axis(&q);
+        assert!(
+            (m * a0 - a).norm() < 1e-5 && (m * b0 - b).norm() < 1e-5,
+            "forearm at {t} s"
+        );
+    }
+    // The gripper's pads follow the TCP and the width.
+    let pad = node_of("gripper/pad+");
+    let expected = cell.gripper.boxes(0.04)[3].transformed(&tcp(&lift)).pose;
+    assert!(close(&animated(pad, 2.0), &expected));
+    // A plan without a trajectory has nothing to animate.
+    let none = regrasp_query::plan::Plan {
+        trajectory: Vec::new(),
+        ..plan
+    };
+    assert!(motion_glb(&pc, &part, &none, 0.25)
+        .unwrap_err()
+        .to_string()
+        .contains("no trajectory"));
 }

@@ -4,11 +4,12 @@
 use super::placements::{add_support, StationView};
 use super::{render_framed, PART_COLOUR, TABLE_COLOUR};
 use crate::mesh::Mesh;
-use crate::render::meshes::{add_capsule, add_gripper, add_obb, add_obb_wireframe};
+use crate::render::meshes::{add_capsule, add_gripper, add_obb, add_obb_wireframe, gripper_boxes};
 use crate::render::{compose_grid, Image, RenderError, Rgb, Scene, View};
 use regrasp_query::cell::{Cell, GripperModel, LinkCapsule};
 use regrasp_query::kinematics::Arm;
-use regrasp_query::math::{Point3, Pose, Vector3};
+use regrasp_query::math::{Point3, Pose, Quat, Vector3};
+use regrasp_query::plan::{Action, Plan};
 use regrasp_query::shapes::Obb;
 use regrasp_query::support::Support;
 
@@ -218,4 +219,143 @@ pub fn plan_glb(
         })
         .collect();
     crate::render::glb::scenes_glb(&static_scene(cell), &steps)
+}
+
+/// The rigid pose of each mesh of [`moving_scene`] at `frame`, in the scene's order: a link's
+/// frame from its capsule's axis (origin at its first end, z along it: the capsule is round about
+/// its axis, so its roll does not show), each gripper box's pose, and the part's.
+pub fn moving_poses(cell: &PlanCell, frame: &PlanFrame) -> Vec<Pose> {
+    let points = cell.arm.chain_points(&frame.joints);
+    let mut out: Vec<Pose> = cell
+        .links
+        .iter()
+        .filter_map(|link| points.capsule(link))
+        .map(|c| axis_frame(&c.a, &c.b))
+        .collect();
+    let tcp = cell.world_t_tcp(&frame.joints);
+    out.extend(
+        gripper_boxes(&cell.gripper, &tcp, frame.jaw_width)
+            .iter()
+            .map(|b| b.pose),
+    );
+    out.push(frame.world_t_object);
+    out
+}
+
+/// A frame at `a` whose z axis points to `b` (any roll; the identity rotation when `a` = `b`).
+fn axis_frame(a: &Point3, b: &Point3) -> Pose {
+    let rotation = (b - a)
+        .try_normalize(1e-12)
+        .and_then(|z| Quat::rotation_between(&Vector3::z(), &z))
+        .unwrap_or_else(|| {
+            if (b - a).z < 0.0 {
+                Quat::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+            } else {
+                Quat::identity()
+            }
+        });
+    Pose::from_parts(nalgebra::Translation3::from(a.coords), rotation)
+}
+
+/// The plan's motion sampled every `dt` seconds and at every trajectory point: the joints and the
+/// gripper width interpolated linearly in time between the trajectory's points, the part resting
+/// where it was last placed, or carried from each pick's close to the next place's open. Fails
+/// when the plan has no trajectory (not found, or made without transits).
+pub fn motion_frames(
+    cell: &PlanCell,
+    plan: &Plan,
+    dt: f64,
+) -> Result<Vec<(f64, PlanFrame)>, RenderError> {
+    let tr = &plan.trajectory;
+    if !plan.found || tr.len() < 2 || plan.steps.is_empty() {
+        return Err(RenderError::BadInput(
+            "plan: no trajectory to animate (a found plan of a planner with transits has one)"
+                .into(),
+        ));
+    }
+    let pose = |rows: &[[f64; 4]; 4], i: usize, what: &str| {
+        pose_from_rows(rows).ok_or_else(|| {
+            RenderError::BadInput(format!("plan: step {i}: `{what}` is not a rigid transform"))
+        })
+    };
+    // The part after each trajectory point: resting at a world pose, or held (tcp_T_object).
+    let mut held: Option<Pose> = None;
+    let mut resting = pose(&plan.steps[0].object_pose, 0, "object_pose")?;
+    let mut states = Vec::with_capacity(tr.len());
+    for p in tr {
+        if let Some(i) = p.step.map(|i| i as usize) {
+            let s = plan.steps.get(i).ok_or_else(|| {
+                RenderError::BadInput(format!("plan: the trajectory names step {i}"))
+            })?;
+            match (p.segment.as_str(), s.action) {
+                ("close", Action::Pick) => {
+                    let tcp = pose(&s.tcp_pose, i, "tcp_pose")?;
+                    held = Some(tcp.inverse() * pose(&s.object_pose, i, "object_pose")?);
+                }
+                ("open", Action::Place) => {
+                    held = None;
+                    resting = pose(&s.object_pose, i, "object_pose")?;
+                }
+                _ => {}
+            }
+        }
+        states.push((held, resting, p.step));
+    }
+    let end = tr[tr.len() - 1].t;
+    let mut times: Vec<f64> = (0..)
+        .map(|k| k as f64 * dt)
+        .take_while(|t| *t < end)
+        .chain(tr.iter().map(|p| p.t))
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut k = 0;
+    let mut out = Vec::with_capacity(times.len());
+    for t in times {
+        while k + 2 < tr.len() && tr[k + 1].t <= t {
+            k += 1;
+        }
+        let (a, b) = (&tr[k], &tr[k + 1]);
+        let s = if b.t > a.t {
+            ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let joints: [f64; 6] =
+            std::array::from_fn(|i| a.joints[i] + (b.joints[i] - a.joints[i]) * s);
+        // The part's state: that after point k until point k + 1 is reached.
+        let (held, resting, step) = states[if s >= 1.0 { k + 1 } else { k }];
+        let world_t_object = match held {
+            Some(tcp_t_object) => cell.world_t_tcp(&joints) * tcp_t_object,
+            None => resting,
+        };
+        let label = step.map_or("home".to_string(), |i| format!("step {}", i + 1));
+        out.push((
+            t,
+            PlanFrame {
+                label,
+                joints,
+                world_t_object,
+                jaw_width: a.gripper_width + (b.gripper_width - a.gripper_width) * s,
+                support: None,
+            },
+        ));
+    }
+    Ok(out)
+}
+
+/// The plan's motion as binary glTF: the static cell and one animated group (arm links, gripper,
+/// part) whose nodes follow [`motion_frames`] at `dt` (animation `motion`, in seconds of the
+/// plan's execution).
+pub fn motion_glb(
+    cell: &PlanCell,
+    mesh: &Mesh,
+    plan: &Plan,
+    dt: f64,
+) -> Result<Vec<u8>, RenderError> {
+    let frames = motion_frames(cell, plan, dt)?;
+    let first = moving_scene(cell, mesh, &frames[0].1);
+    let times: Vec<f64> = frames.iter().map(|f| f.0).collect();
+    let poses: Vec<Vec<Pose>> = frames.iter().map(|f| moving_poses(cell, &f.1)).collect();
+    crate::render::glb::motion_glb(&static_scene(cell), &first, &times, &poses)
 }
