@@ -135,7 +135,8 @@ pub struct Timing {
     /// Planning the transits of validated paths, µs.
     #[serde(default)]
     pub transit_us: f64,
-    /// Configurations checked for collisions by the transit planner.
+    /// Configurations checked for collisions by the transit planner (a transit answered from
+    /// its cache counts the checks it took when it was planned).
     #[serde(default)]
     pub transit_checks: u32,
     /// Validated paths rejected because a transit could not be found.
@@ -144,6 +145,9 @@ pub struct Timing {
     /// Transits of the returned plan and of rejected ones that needed a via or a sampled path.
     #[serde(default)]
     pub planned_transits: u32,
+    /// Transits answered from the transit planner's cache (planned by an earlier query).
+    #[serde(default)]
+    pub transit_cache_hits: u32,
 }
 
 /// Why no plan was found (machine-readable; `Plan::reason` says it in words).

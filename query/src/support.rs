@@ -53,6 +53,11 @@ impl SupportSet {
         SupportSet(supports.iter().fold(0, |m, s| m | (1 << *s as u8)))
     }
 
+    /// The set as a bit mask: plane 1, pin 2, gripper 4 (the database's `support_sets.mask`).
+    pub fn bits(self) -> u8 {
+        self.0
+    }
+
     /// Whether `s` is in the set.
     pub fn contains(self, s: Support) -> bool {
         self.0 & (1 << s as u8) != 0

@@ -221,7 +221,12 @@ impl TransitPlanner {
                 held,
                 resting,
             };
-            match self.plan(&req) {
+            // The scenes are decided by the support set, what stands at the station, and the
+            // fixed gripper's width.
+            let mut scene_key = vec![supports.bits() as u64, station.len() as u64];
+            scene_key.extend(station.iter().map(|s| *s as u64));
+            scene_key.push(fixed_closed.map_or(u64::MAX, f64::to_bits));
+            match self.plan_cached(&req, &scene_key) {
                 Ok(path) => out.push(Transit {
                     to_step: next.map(|_| i as u32),
                     kind: path.kind,
@@ -246,4 +251,64 @@ impl TransitPlanner {
 /// The pose of a step's row-major matrix (re-exported for the tests' own checkers).
 pub fn step_pose(rows: &[[f64; 4]; 4]) -> Pose {
     pose_of_rows(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cell::Cell;
+
+    fn cell() -> Cell {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
+        Cell::from_file(&path).unwrap()
+    }
+
+    /// A free move is the straight joint line; the cache answers a repeated request with the
+    /// same path, and a changed request is planned again.
+    #[test]
+    fn a_free_move_is_straight_and_the_cache_gives_the_same_answer() {
+        let cell = cell();
+        let planner = TransitPlanner::new(&cell).unwrap();
+        let scene = Scene::of_cell(&cell).unwrap();
+        let home = cell.robot.home;
+        let mut turned = home;
+        turned[0] += 0.4;
+        let w = cell.gripper.stroke_max;
+        let req = TransitRequest {
+            from: TransitEnd {
+                q: home,
+                exit: Exit::None,
+            },
+            to: TransitEnd {
+                q: turned,
+                exit: Exit::None,
+            },
+            scene: &scene,
+            scene_to: &scene,
+            scene_middle: &scene,
+            widths: [w, w],
+            held: None,
+            resting: None,
+        };
+        let direct = planner.plan(&req).unwrap();
+        assert_eq!(direct.kind, TransitKind::Straight);
+        assert_eq!(direct.waypoints, vec![home, turned]);
+        assert_eq!(direct.linear, vec![false]);
+        // The walk checked more than the two ends, and fewer than the fixed 5 mm sampling would.
+        let bound = bound::SweepBound::new(&cell, None);
+        let fixed = bound.steps(&home, &turned, 0.005) as u32 + 1;
+        assert!(
+            direct.checks > 2 && direct.checks < fixed,
+            "{} of {fixed}",
+            direct.checks
+        );
+        assert_eq!(planner.cache_hits(), 0);
+        assert_eq!(planner.plan_cached(&req, &[1]).unwrap(), direct);
+        assert_eq!(planner.plan_cached(&req, &[1]).unwrap(), direct);
+        assert_eq!(planner.cache_hits(), 1);
+        // Another scene key is another request.
+        planner.plan_cached(&req, &[2]).unwrap();
+        assert_eq!(planner.cache_hits(), 1);
+    }
 }

@@ -8,6 +8,9 @@ use crate::math::Pose;
 use crate::pick::{PickChecker, PickError, Scene, TransitBodies};
 use crate::rng::SplitMix64;
 use crate::shapes::Obb;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// How a transit leaves (or reaches) one of its ends before the free joint-space part.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -141,7 +144,13 @@ pub struct TransitPlanner {
     checker: PickChecker,
     cell: Cell,
     params: MotionParams,
+    /// Transits already planned, by their request's bits (`TransitPlanner::plan_cached`).
+    cache: Arc<Mutex<HashMap<Vec<u64>, Result<TransitPath, TransitFailure>>>>,
+    hits: Arc<AtomicU64>,
 }
+
+/// The most transits the cache holds before it is emptied.
+const CACHE_CAPACITY: usize = 20_000;
 
 impl TransitPlanner {
     /// The planner of a cell with the default parameters and the pick check's clearances.
@@ -150,6 +159,8 @@ impl TransitPlanner {
             checker: PickChecker::new(cell)?,
             cell: cell.clone(),
             params: MotionParams::default(),
+            cache: Arc::default(),
+            hits: Arc::default(),
         })
     }
 
@@ -162,6 +173,36 @@ impl TransitPlanner {
     /// The parameters.
     pub fn params(&self) -> &MotionParams {
         &self.params
+    }
+
+    /// [`TransitPlanner::plan`], remembered: a request with the same bits (ends, widths, part
+    /// boxes, and `scene_key`, which must name the scenes) gets the answer planned the first time.
+    /// Planning is deterministic (the sampled search is seeded from the ends), so a remembered
+    /// answer is the one planning again would give, and plans do not depend on what was asked
+    /// before. The cache holds at most 20,000 transits and is emptied when full.
+    pub fn plan_cached(
+        &self,
+        req: &TransitRequest,
+        scene_key: &[u64],
+    ) -> Result<TransitPath, TransitFailure> {
+        let key = request_key(req, scene_key);
+        if let Some(hit) = self.cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+            self.hits.fetch_add(1, Ordering::Relaxed);
+            return hit;
+        }
+        let answer = self.plan(req);
+        if let Ok(mut c) = self.cache.lock() {
+            if c.len() >= CACHE_CAPACITY {
+                c.clear();
+            }
+            c.insert(key, answer.clone());
+        }
+        answer
+    }
+
+    /// The transits answered from the cache so far.
+    pub fn cache_hits(&self) -> u64 {
+        self.hits.load(Ordering::Relaxed)
     }
 
     /// The arm.
@@ -216,30 +257,37 @@ impl TransitPlanner {
         // Vias: both ends moved on along their exit directions (back along the tool axis from an
         // approach, up from a lift or home), then both raised in world z, each on a straight TCP
         // line, joined by a straight joint line.
-        let passes = [true, false]
-            .into_iter()
-            .flat_map(|along| self.params.via_heights.map(|h| (along, h)));
-        for (along, h) in passes {
-            let dir = |exit: Exit| match (along, exit) {
-                (true, Exit::Tool) => Exit::Tool,
-                _ => Exit::Up,
-            };
-            if !along && req.from.exit != Exit::Tool && req.to.exit != Exit::Tool {
+        // Vias, in three passes over the heights: both ends moved on along their exit
+        // directions (back along the tool axis from an approach, up from a lift or home); both
+        // raised in world z; both moved back along the tool axis and then raised (approach
+        // ends; the others raised twice as far). Each move a straight TCP line, the two vias
+        // joined by a joint line.
+        let has_tool = req.from.exit == Exit::Tool || req.to.exit == Exit::Tool;
+        for pass in [Pass::Along, Pass::Raise, Pass::Both] {
+            if pass != Pass::Along && !has_tool {
                 continue; // the same vias as the first pass
             }
-            let Ok(up_a) = run.line(&a, dir(req.from.exit), h, None, req.scene_middle) else {
-                continue;
-            };
-            let Ok(up_b) = run.line(&b, dir(req.to.exit), h, None, req.scene_middle) else {
-                continue;
-            };
-            let (va, vb) = (*up_a.last().unwrap(), *up_b.last().unwrap());
-            if run.segment(&va, &vb, None, req.scene_middle).is_ok() {
-                let mut m = Poly::at(a);
-                m.linear_to(va);
-                m.joint_to(vb);
-                m.linear_to(b);
-                return Ok(done(TransitKind::Via, join(m), run.checks));
+            for h in self.params.via_heights {
+                let Some(up_a) = run.via(&a, req.from.exit, pass, h, req.scene_middle) else {
+                    continue;
+                };
+                let Some(up_b) = run.via(&b, req.to.exit, pass, h, req.scene_middle) else {
+                    continue;
+                };
+                let (va, vb) = (*up_a.last().unwrap(), *up_b.last().unwrap());
+                if run.segment(&va, &vb, None, req.scene_middle).is_ok() {
+                    let mut m = Poly::at(a);
+                    for q in &up_a[1..] {
+                        m.linear_to(*q);
+                    }
+                    for q in up_b.iter().rev() {
+                        m.linear_to(*q);
+                    }
+                    // The joint segment is the one from `va` to `vb`.
+                    let k = up_a.len() - 1;
+                    m.linear[k] = false;
+                    return Ok(done(TransitKind::Via, join(m), run.checks));
+                }
             }
         }
         let mut rng = SplitMix64::new(self.seed_of(&a, &b));
@@ -324,6 +372,46 @@ impl Poly {
             self.push(q, l);
         }
     }
+}
+
+/// The bits of a request that decide its answer (with the caller's scene key).
+fn request_key(req: &TransitRequest, scene_key: &[u64]) -> Vec<u64> {
+    let mut k: Vec<u64> = scene_key.to_vec();
+    let exit = |e: Exit| match e {
+        Exit::None => 0,
+        Exit::Tool => 1,
+        Exit::Up => 2,
+    };
+    for end in [&req.from, &req.to] {
+        k.extend(end.q.iter().map(|v| v.to_bits()));
+        k.push(exit(end.exit));
+    }
+    k.extend(req.widths.iter().map(|v| v.to_bits()));
+    for b in [req.held, req.resting] {
+        match b {
+            None => k.push(0),
+            Some(b) => {
+                k.push(1);
+                let t = b.pose.translation.vector;
+                let q = b.pose.rotation.coords;
+                k.extend(
+                    t.iter()
+                        .chain(q.iter())
+                        .chain(b.half.iter())
+                        .map(|v| v.to_bits()),
+                );
+            }
+        }
+    }
+    k
+}
+
+/// How a via moves an end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    Along,
+    Raise,
+    Both,
 }
 
 /// One transit being planned.
@@ -448,11 +536,38 @@ impl Run<'_> {
                 Exit::Tool => start * Pose::translation(0.0, 0.0, -d),
                 _ => Pose::translation(0.0, 0.0, d) * start,
             };
-            let next = self.ik_near(&t, &q).ok_or("line unreachable")?;
+            let next = self
+                .ik_near(&t, &q)
+                .ok_or_else(|| format!("line leaves the reach {:.0} mm out", d * 1e3))?;
             self.segment(&q, &next, exempt, scene)
                 .map_err(|c| format!("line hits {c} {:.0} mm out", d * 1e3))?;
             path.push(next);
         }
+    }
+
+    /// The via of an end for one pass and height: the ends of its straight TCP lines from `q`
+    /// (`q` first), each line checked; `None` when a line is blocked or leaves the reach.
+    fn via(
+        &mut self,
+        q: &[f64; 6],
+        exit: Exit,
+        pass: Pass,
+        h: f64,
+        scene: &Scene,
+    ) -> Option<Vec<[f64; 6]>> {
+        let moves: &[(Exit, f64)] = match (pass, exit) {
+            (Pass::Along, Exit::Tool) => &[(Exit::Tool, 1.0)],
+            (Pass::Both, Exit::Tool) => &[(Exit::Tool, 1.0), (Exit::Up, 1.0)],
+            (Pass::Both, _) => &[(Exit::Up, 2.0)],
+            _ => &[(Exit::Up, 1.0)],
+        };
+        let mut out = vec![*q];
+        for &(dir, f) in moves {
+            let from = *out.last().unwrap();
+            let line = self.line(&from, dir, h * f, None, scene).ok()?;
+            out.push(*line.last().unwrap());
+        }
+        Some(out)
     }
 
     /// The exit line of an end: configurations from its own outwards, each consecutive pair a

@@ -430,9 +430,11 @@ fn transits<C: PickCheck>(
         part_box: &ctx.object.part_box,
         fixed_widths: &fixed_widths,
     };
+    let hits = m.planner.cache_hits();
     let result = m
         .planner
         .plan_steps(ctx.cell, ctx.supports, &part, &found.steps);
+    timing.transit_cache_hits += (m.planner.cache_hits() - hits) as u32;
     match result {
         Ok(transits) => {
             timing.transit_checks += transits.iter().map(|t| t.checks).sum::<u32>();
