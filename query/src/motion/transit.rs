@@ -145,9 +145,12 @@ pub struct TransitPlanner {
     cell: Cell,
     params: MotionParams,
     /// Transits already planned, by their request's bits (`TransitPlanner::plan_cached`).
-    cache: Arc<Mutex<HashMap<Vec<u64>, Result<TransitPath, TransitFailure>>>>,
+    cache: Arc<Mutex<TransitCache>>,
     hits: Arc<AtomicU64>,
 }
+
+/// Planned transits by their request's bits.
+type TransitCache = HashMap<Vec<u64>, Result<TransitPath, TransitFailure>>;
 
 /// The most transits the cache holds before it is emptied.
 const CACHE_CAPACITY: usize = 20_000;
