@@ -10,7 +10,7 @@ use regrasp_pipeline::mesh::load_mesh;
 use regrasp_query::cell::Cell;
 use regrasp_query::kinematics::{closest_to, Arm};
 use regrasp_query::math::{pose_of_rows, Point3, Pose, Vector3};
-use regrasp_query::motion::{Exit, TransitEnd, TransitKind, TransitPlanner, TransitRequest};
+use regrasp_query::motion::{TransitKind, TransitPlanner, TransitRequest};
 use regrasp_query::pick::Scene;
 use regrasp_query::plan::{Plan, Transit};
 use regrasp_query::planner::tasks::random_tasks;
@@ -440,22 +440,7 @@ fn a_post_across_the_straight_joint_path_is_gone_round() {
     let scene = Scene::of_cell(&cell).unwrap();
     let planner = TransitPlanner::new(&cell).unwrap();
     let w = cell.gripper.stroke_max;
-    let req = TransitRequest {
-        from: TransitEnd {
-            q: home,
-            exit: Exit::None,
-        },
-        to: TransitEnd {
-            q: far,
-            exit: Exit::None,
-        },
-        scene: &scene,
-        scene_to: &scene,
-        scene_middle: &scene,
-        widths: [w, w],
-        held: None,
-        resting: None,
-    };
+    let req = TransitRequest::free(home, far, &scene, w);
     let path = planner.plan(&req).expect("a way round the post");
     assert_ne!(path.kind, TransitKind::Straight);
     let re = Recheck {

@@ -93,13 +93,8 @@ mod tests {
     use super::*;
     use crate::kinematics::Arm;
     use crate::math::Point3;
+    use crate::pick::test_support::cell;
     use crate::rng::SplitMix64;
-
-    fn cell() -> Cell {
-        let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
-        Cell::from_file(&path).unwrap()
-    }
 
     /// The bound holds: on random segments, no chain point or gripper corner moves farther
     /// between two samples than the bound says (measured by FK at 64 sub-steps per step).

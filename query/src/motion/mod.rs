@@ -256,13 +256,7 @@ pub fn step_pose(rows: &[[f64; 4]; 4]) -> Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cell::Cell;
-
-    fn cell() -> Cell {
-        let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
-        Cell::from_file(&path).unwrap()
-    }
+    use crate::pick::test_support::cell;
 
     /// A free move is the straight joint line; the cache answers a repeated request with the
     /// same path, and a changed request is planned again.
@@ -275,22 +269,7 @@ mod tests {
         let mut turned = home;
         turned[0] += 0.4;
         let w = cell.gripper.stroke_max;
-        let req = TransitRequest {
-            from: TransitEnd {
-                q: home,
-                exit: Exit::None,
-            },
-            to: TransitEnd {
-                q: turned,
-                exit: Exit::None,
-            },
-            scene: &scene,
-            scene_to: &scene,
-            scene_middle: &scene,
-            widths: [w, w],
-            held: None,
-            resting: None,
-        };
+        let req = TransitRequest::free(home, turned, &scene, w);
         let direct = planner.plan(&req).unwrap();
         assert_eq!(direct.kind, TransitKind::Straight);
         assert_eq!(direct.waypoints, vec![home, turned]);

@@ -138,6 +138,29 @@ pub struct TransitRequest<'a> {
 /// this far (each is tested once at this margin beyond its clearance).
 const CLEARANCE_CAP: f64 = 0.04;
 
+impl<'a> TransitRequest<'a> {
+    /// A move of the empty hand, at jaw width `width` (m), between two configurations, with no
+    /// part in the cell and no exit lines, in one scene.
+    pub fn free(from: [f64; 6], to: [f64; 6], scene: &'a Scene, width: f64) -> TransitRequest<'a> {
+        TransitRequest {
+            from: TransitEnd {
+                q: from,
+                exit: Exit::None,
+            },
+            to: TransitEnd {
+                q: to,
+                exit: Exit::None,
+            },
+            scene,
+            scene_to: scene,
+            scene_middle: scene,
+            widths: [width, width],
+            held: None,
+            resting: None,
+        }
+    }
+}
+
 /// Plans transits in one cell. Immutable; `Send + Sync`.
 #[derive(Clone, Debug)]
 pub struct TransitPlanner {

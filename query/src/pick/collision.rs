@@ -2,7 +2,7 @@
 
 use super::bounds::Aabb;
 use super::checker::{Link, PickChecker};
-use super::{Collision, PickParams, Scene};
+use super::{Collision, Scene};
 use crate::collide::capsule_obb;
 use crate::kinematics::ChainPoints;
 use crate::math::{Point3, Pose, Vector3};
@@ -93,19 +93,7 @@ impl PickChecker {
         boxes: &[Obb; 5],
         part: PartBox<'_>,
     ) -> Option<Collision> {
-        self.collision_with(scene, q, world_t_tcp, boxes, part, &self.params)
-    }
-
-    /// [`PickChecker::collision_at_tcp`] with the given clearances.
-    fn collision_with(
-        &self,
-        scene: &Scene,
-        q: &[f64; 6],
-        world_t_tcp: &Pose,
-        boxes: &[Obb; 5],
-        part: PartBox<'_>,
-        p: &PickParams,
-    ) -> Option<Collision> {
+        let p = &self.params;
         let hit = |part: &Arc<str>, obstacle: &Arc<str>| {
             Some(Collision {
                 part: part.clone(),

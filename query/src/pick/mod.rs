@@ -63,7 +63,7 @@ mod infeasible;
 mod scene;
 
 #[cfg(test)]
-mod test_support;
+pub(crate) mod test_support;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
