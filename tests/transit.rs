@@ -1,5 +1,5 @@
-//! Executable plans: every transit of seeded random plans, on a database the real stages built,
-//! re-checked by dense sampling with this file's own geometry (points on the link capsules, grids
+//! Executable plans: every transit and every straight tool move (approach and lift lines) of
+//! seeded random plans, on a database the real stages built, re-checked by dense sampling with this file's own geometry (points on the link capsules, grids
 //! on the gripper's boxes, the carried part's mesh vertices; point-in-shape tests against the
 //! table, the station's fixtures and the cell's obstacles), at a finer step than the planner's;
 //! the timing against the axis limits; and a post across the straight joint path, which the
@@ -327,6 +327,28 @@ impl Recheck<'_> {
                     .path(path, linear, &t.widths, held.as_ref(), &solids)
                     .map_err(|e| format!("transit {i} ({:?}): {e}", t.kind))?;
             }
+        }
+        // Each step's straight tool moves, in the scene of its pick check: the station's support
+        // (the fixed gripper at the width the neighbouring transit records), or at a task pose
+        // every fixture of the set.
+        for (i, s) in steps.iter().enumerate() {
+            let pick = s.action == regrasp_query::plan::Action::Pick;
+            let t = &plan.transits[if pick { i } else { i + 1 }];
+            let standing: Vec<String> = match s.support.as_str() {
+                "start" | "goal" => Vec::new(),
+                x => vec![x.to_string()],
+            };
+            let solids = self.solids(set, t, &standing);
+            let open = self.cell.gripper.open_width(s.jaw_width);
+            let line = [s.joints, s.approach_joints];
+            checked += self
+                .path(&line, &[true], &[open, open], None, &solids)
+                .map_err(|e| format!("step {i} approach line: {e}"))?;
+            let held = pose_of_rows(&s.tcp_pose).inverse() * pose_of_rows(&s.object_pose);
+            let line = [s.joints, s.lift_joints];
+            checked += self
+                .path(&line, &[true], &[s.jaw_width; 2], Some(&held), &solids)
+                .map_err(|e| format!("step {i} lift line: {e}"))?;
         }
         Ok(checked)
     }

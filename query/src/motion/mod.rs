@@ -42,8 +42,8 @@ pub mod timing;
 mod transit;
 
 pub use transit::{
-    Exit, MotionParams, TransitEnd, TransitFailure, TransitKind, TransitPath, TransitPlanner,
-    TransitRequest,
+    Exit, MotionParams, ToolMoves, TransitEnd, TransitFailure, TransitKind, TransitPath,
+    TransitPlanner, TransitRequest,
 };
 
 use crate::cell::Cell;
@@ -84,11 +84,14 @@ pub fn transit_scene(
     Ok(scene)
 }
 
-/// The transits of a plan's steps that failed: the index of the transit (0: from home) and why.
+/// A motion of a plan that failed: the index of the transit (0: from home), or the step whose
+/// straight tool moves failed, and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanTransitFailure {
     /// Which transit: 0 leads to step 0; `i` leads to step `i`; `steps.len()` returns home.
     pub index: usize,
+    /// The step whose approach or lift line failed (then `index` is that step's too).
+    pub step: Option<usize>,
     /// Why.
     pub failure: TransitFailure,
 }
@@ -98,8 +101,8 @@ pub struct PlanTransitFailure {
 pub struct PartModel<'a> {
     /// The part's box in the object frame.
     pub part_box: &'a Obb,
-    /// For each step, the fixed gripper's jaw width when the step places the part in the fixed
-    /// gripper (the part stays there until the next pick).
+    /// For each step at the fixed gripper, its jaw width (a place leaves the part there until the
+    /// next pick, which takes it from there).
     pub fixed_widths: &'a [Option<f64>],
 }
 
@@ -115,6 +118,7 @@ impl TransitPlanner {
     ) -> Result<Vec<Transit>, PlanTransitFailure> {
         let fail = |index, reason: String| PlanTransitFailure {
             index,
+            step: None,
             failure: TransitFailure { reason, checks: 0 },
         };
         let open = |s: &Step| cell.gripper.open_width(s.jaw_width);
@@ -241,7 +245,40 @@ impl TransitPlanner {
                     linear: path.linear,
                     checks: path.checks,
                 }),
-                Err(failure) => return Err(PlanTransitFailure { index: i, failure }),
+                Err(failure) => {
+                    return Err(PlanTransitFailure {
+                        index: i,
+                        step: None,
+                        failure,
+                    })
+                }
+            }
+            // The straight tool moves of the step the transit led to, in its pick check's scene.
+            if let Some(n) = next {
+                let support = Support::from_name(&n.support);
+                let own: Vec<Support> = support.into_iter().collect();
+                let fixed = part.fixed_widths.get(i).copied().flatten();
+                let scene = transit_scene(cell, supports, &own, fixed)
+                    .map_err(|e| fail(i, e.to_string()))?;
+                let obj = obj(n);
+                let tcp_t_object = pose_of_rows(&n.tcp_pose).inverse() * obj;
+                let moves = ToolMoves {
+                    scene: &scene,
+                    grasp: n.joints,
+                    approach: n.approach_joints,
+                    lift: n.lift_joints,
+                    open_width: open(n),
+                    jaw_width: n.jaw_width,
+                    resting: &part.part_box.transformed(&obj),
+                    held: &part.part_box.transformed(&tcp_t_object),
+                };
+                if let Err(failure) = self.check_tool_moves(&moves) {
+                    return Err(PlanTransitFailure {
+                        index: i,
+                        step: Some(i),
+                        failure,
+                    });
+                }
             }
         }
         Ok(out)

@@ -138,6 +138,28 @@ pub struct TransitRequest<'a> {
 /// this far (each is tested once at this margin beyond its clearance).
 const CLEARANCE_CAP: f64 = 0.04;
 
+/// The straight tool moves of one pick or place (`TransitPlanner::check_tool_moves`).
+#[derive(Clone, Copy, Debug)]
+pub struct ToolMoves<'a> {
+    /// The obstacles of the step's pick check (the station's fixture in its state, or the
+    /// support set's fixtures at a task pose).
+    pub scene: &'a Scene,
+    /// Joints at the grasp, approach and lift poses, rad.
+    pub grasp: [f64; 6],
+    /// See `grasp`.
+    pub approach: [f64; 6],
+    /// See `grasp`.
+    pub lift: [f64; 6],
+    /// The pre-grasp width the hand approaches at, m.
+    pub open_width: f64,
+    /// The jaw width on the part, m.
+    pub jaw_width: f64,
+    /// The part's box where it rests (world).
+    pub resting: &'a Obb,
+    /// The part's box in the TCP frame while held.
+    pub held: &'a Obb,
+}
+
 impl<'a> TransitRequest<'a> {
     /// A move of the empty hand, at jaw width `width` (m), between two configurations, with no
     /// part in the cell and no exit lines, in one scene.
@@ -226,6 +248,73 @@ impl TransitPlanner {
         answer
     }
 
+    /// Checks the straight tool moves of one step (`moves`): the approach line, back along the
+    /// tool axis from the grasp to the approach pose with the hand open, and the lift line, up
+    /// from the grasp to the lift pose with the hand closed on the part; each at IK samples every
+    /// `exit_step` joined by walked joint segments, as a transit's lines. On the approach line
+    /// the gripper is not tested against the resting part's box (the grasp stage checked the
+    /// open hand along that line against the mesh); on the lift line the carried part is not
+    /// tested against the table and the support it leaves. Each line must end at the step's own
+    /// configuration. Returns the configurations checked.
+    pub fn check_tool_moves(&self, moves: &ToolMoves) -> Result<u32, TransitFailure> {
+        let grasp = TransitEnd {
+            q: moves.grasp,
+            exit: Exit::None,
+        };
+        let lines = [
+            (
+                "approach",
+                Exit::Tool,
+                self.cell.approach_distance,
+                Exempt::GripperResting,
+                moves.open_width,
+                None,
+                Some(moves.resting),
+                moves.approach,
+            ),
+            (
+                "lift",
+                Exit::Up,
+                self.cell.lift_height,
+                Exempt::HeldSupportTable,
+                moves.jaw_width,
+                Some(moves.held),
+                None,
+                moves.lift,
+            ),
+        ];
+        let mut checks = 0;
+        for (name, dir, length, exempt, width, held, resting, end) in lines {
+            let req = TransitRequest {
+                from: grasp,
+                to: grasp,
+                scene: moves.scene,
+                scene_to: moves.scene,
+                scene_middle: moves.scene,
+                widths: [width, width],
+                held,
+                resting,
+            };
+            let mut run = Run {
+                planner: self,
+                req: &req,
+                bound: SweepBound::new(&self.cell, held),
+                checks: 0,
+            };
+            let line = run.line(&moves.grasp, dir, length, (exempt, false), moves.scene);
+            checks += run.checks;
+            let fail = |reason: String| TransitFailure { reason, checks };
+            let line = line.map_err(|e| fail(format!("{name} {e}")))?;
+            let last = line.last().unwrap();
+            if (0..6).any(|i| (last[i] - end[i]).abs() > 1e-6) {
+                return Err(fail(format!(
+                    "the {name} line ends at another configuration than the step's"
+                )));
+            }
+        }
+        Ok(checks)
+    }
+
     /// The transits answered from the cache so far.
     pub fn cache_hits(&self) -> u64 {
         self.hits.load(Ordering::Relaxed)
@@ -272,7 +361,7 @@ impl TransitPlanner {
             exits,
             checks,
         };
-        let blocked = match run.segment(&a, &b, None, req.scene_middle) {
+        let blocked = match run.segment(&a, &b, Exempt::None, req.scene_middle) {
             Ok(()) => {
                 let mut m = Poly::at(a);
                 m.joint_to(b);
@@ -301,7 +390,10 @@ impl TransitPlanner {
                     continue;
                 };
                 let (va, vb) = (*up_a.last().unwrap(), *up_b.last().unwrap());
-                if run.segment(&va, &vb, None, req.scene_middle).is_ok() {
+                if run
+                    .segment(&va, &vb, Exempt::None, req.scene_middle)
+                    .is_ok()
+                {
                     let mut m = Poly::at(a);
                     for q in &up_a[1..] {
                         m.linear_to(*q);
@@ -321,7 +413,7 @@ impl TransitPlanner {
         let bound = run.bound;
         let metric = |x: &[f64; 6], y: &[f64; 6]| bound.sweep(x, y);
         let mut free =
-            |x: &[f64; 6], y: &[f64; 6]| run.segment(x, y, None, req.scene_middle).is_ok();
+            |x: &[f64; 6], y: &[f64; 6]| run.segment(x, y, Exempt::None, req.scene_middle).is_ok();
         let found = rrt_connect(
             a,
             b,
@@ -432,6 +524,20 @@ fn request_key(req: &TransitRequest, scene_key: &[u64]) -> Vec<u64> {
     k
 }
 
+/// The pair a checked segment leaves out (see `TransitBodies`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Exempt {
+    /// Nothing: every pair is tested.
+    None,
+    /// The gripper against the resting part (an approach line).
+    GripperResting,
+    /// The carried part against the support's fixtures (a lift's exit line).
+    HeldSupport,
+    /// The carried part against the fixtures and the table (the lift from the grasp, where the
+    /// part leaves the table).
+    HeldSupportTable,
+}
+
 /// How a via moves an end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Pass {
@@ -450,13 +556,14 @@ struct Run<'a> {
 
 impl Run<'_> {
     /// The bodies at one configuration, with the exit lines' exemptions.
-    fn bodies(&self, width: f64, on_exit: Option<Exit>) -> TransitBodies<'_> {
+    fn bodies(&self, width: f64, exempt: Exempt) -> TransitBodies<'_> {
         TransitBodies {
             jaw_width: width,
             held: self.req.held,
             resting: self.req.resting,
-            skip_gripper_resting: on_exit == Some(Exit::Tool),
-            skip_held_fixtures: on_exit == Some(Exit::Up),
+            skip_gripper_resting: exempt == Exempt::GripperResting,
+            skip_held_fixtures: matches!(exempt, Exempt::HeldSupport | Exempt::HeldSupportTable),
+            skip_held_table: exempt == Exempt::HeldSupportTable,
         }
     }
 
@@ -464,7 +571,7 @@ impl Run<'_> {
     fn clearance(
         &mut self,
         q: &[f64; 6],
-        on_exit: Option<Exit>,
+        exempt: Exempt,
         scene: &Scene,
         cap: f64,
     ) -> Result<f64, String> {
@@ -473,7 +580,7 @@ impl Run<'_> {
         self.checks += 1;
         let mut least = cap;
         for w in if w0 == w1 { vec![w0] } else { vec![w0, w1] } {
-            match c.transit_clearance(scene, q, &self.bodies(w, on_exit), cap) {
+            match c.transit_clearance(scene, q, &self.bodies(w, exempt), cap) {
                 Ok(d) => least = least.min(d),
                 Err(hit) => return Err(format!("{} vs {}", hit.part, hit.obstacle)),
             }
@@ -482,8 +589,8 @@ impl Run<'_> {
     }
 
     /// The first contact at `q` at either width, or `None`.
-    fn contact(&mut self, q: &[f64; 6], on_exit: Option<Exit>, scene: &Scene) -> Option<String> {
-        self.clearance(q, on_exit, scene, 0.0).err()
+    fn contact(&mut self, q: &[f64; 6], exempt: Exempt, scene: &Scene) -> Option<String> {
+        self.clearance(q, exempt, scene, 0.0).err()
     }
 
     /// Whether the straight segment `a`–`b` is free (ends included); the first contact
@@ -493,7 +600,7 @@ impl Run<'_> {
         &mut self,
         a: &[f64; 6],
         b: &[f64; 6],
-        on_exit: Option<Exit>,
+        exempt: Exempt,
         scene: &Scene,
     ) -> Result<(), String> {
         let res = self.planner.params.resolution;
@@ -502,7 +609,7 @@ impl Run<'_> {
         loop {
             let q = lerp(a, b, s);
             let d = self
-                .clearance(&q, on_exit, scene, CLEARANCE_CAP)
+                .clearance(&q, exempt, scene, CLEARANCE_CAP)
                 .map_err(|c| format!("{c} at {:.0} % of the segment", s * 100.0))?;
             if s >= 1.0 {
                 return Ok(());
@@ -526,25 +633,24 @@ impl Run<'_> {
     }
 
     /// A straight TCP line from `q`: back along the tool axis (`Exit::Tool`) or up in world z
-    /// (otherwise), in steps of `exit_step`, each a checked segment (with the exemption of
-    /// `exempt`, on an exit line). With `until_clear`, it stops at the first configuration clear
-    /// of everything; else it runs `length`. The configurations from `q` on.
+    /// (otherwise), in steps of `exit_step`, each a checked segment with the exemption
+    /// `exempt`. With `until_clear`, it stops at the first configuration clear of everything;
+    /// else it runs `length`. The configurations from `q` on.
     fn line(
         &mut self,
         q: &[f64; 6],
         dir: Exit,
         length: f64,
-        exempt: Option<Exit>,
+        (exempt, until_clear): (Exempt, bool),
         scene: &Scene,
     ) -> Result<Vec<[f64; 6]>, String> {
         let start = self.tcp(q);
         let step = self.planner.params.exit_step;
-        let until_clear = exempt.is_some();
         let mut path = vec![*q];
         let mut d = 0.0;
         loop {
             let q = *path.last().unwrap();
-            if until_clear && self.contact(&q, None, scene).is_none() {
+            if until_clear && self.contact(&q, Exempt::None, scene).is_none() {
                 return Ok(path);
             }
             if d >= length - 1e-12 {
@@ -552,7 +658,7 @@ impl Run<'_> {
                     true => Err(format!(
                         "still in contact {:.0} mm out: {}",
                         length * 1e3,
-                        self.contact(&q, None, scene).unwrap_or_default()
+                        self.contact(&q, Exempt::None, scene).unwrap_or_default()
                     )),
                     false => Ok(path),
                 };
@@ -590,7 +696,9 @@ impl Run<'_> {
         let mut out = vec![*q];
         for &(dir, f) in moves {
             let from = *out.last().unwrap();
-            let line = self.line(&from, dir, h * f, None, scene).ok()?;
+            let line = self
+                .line(&from, dir, h * f, (Exempt::None, false), scene)
+                .ok()?;
             out.push(*line.last().unwrap());
         }
         Some(out)
@@ -603,7 +711,11 @@ impl Run<'_> {
             return Ok(vec![end.q]);
         }
         let max = self.planner.params.exit_max;
-        self.line(&end.q, end.exit, max, Some(end.exit), scene)
+        let exempt = match end.exit {
+            Exit::Tool => Exempt::GripperResting,
+            _ => Exempt::HeldSupport,
+        };
+        self.line(&end.q, end.exit, max, (exempt, true), scene)
             .map_err(|e| format!("exit {e}"))
     }
 }

@@ -161,6 +161,9 @@ pub struct TransitBodies<'a> {
     /// Skip the carried part against the support's fixtures: on the exit line of a lift pose,
     /// the vertical line along which the pin or the fixed gripper releases the part.
     pub skip_held_fixtures: bool,
+    /// Skip the carried part against the table: on the lift from the grasp pose, where the part
+    /// rests on the table at the start.
+    pub skip_held_table: bool,
 }
 
 impl PickChecker {
@@ -269,11 +272,13 @@ impl PickChecker {
             }
         }
         if let Some(h) = &held {
-            let d = scene.table.obb_signed_distance(h) - p.gripper_table_clearance;
-            if d <= 0.0 {
-                return Err(hit(&self.part_name, &self.table_name));
+            if !bodies.skip_held_table {
+                let d = scene.table.obb_signed_distance(h) - p.gripper_table_clearance;
+                if d <= 0.0 {
+                    return Err(hit(&self.part_name, &self.table_name));
+                }
+                table_least = table_least.min(d);
             }
-            table_least = table_least.min(d);
             let bounds = Aabb::of_obb(h);
             for o in &scene.obstacles {
                 if !o.blocks_part && bodies.skip_held_fixtures {

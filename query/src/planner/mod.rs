@@ -417,7 +417,7 @@ fn transits<C: PickCheck>(
     };
     let fixed_widths: Vec<Option<f64>> = (0..found.steps.len())
         .map(|i| match vertex_of(i) {
-            (Vertex::Station(n), _) if i % 2 == 1 => {
+            (Vertex::Station(n), _) => {
                 let node = &ctx.graph.nodes[n as usize];
                 ctx.object.placements[node.placement.0 as usize]
                     .fixed_grasp
@@ -490,11 +490,12 @@ fn transits<C: PickCheck>(
             let n = found.steps.len();
             let reason = format!("transit: {}", f.failure.reason);
             // The option to rule out: the station end of the failing transit, else an end.
-            let candidates: Vec<(Vertex, ids::GraspId)> = match f.index {
-                0 => vec![vertex_of(0)],
-                i if i == n => vec![vertex_of(n - 1)],
-                i if i % 2 == 1 => vec![vertex_of(i), vertex_of(i - 1)],
-                i => vec![vertex_of(i)],
+            let candidates: Vec<(Vertex, ids::GraspId)> = match (f.step, f.index) {
+                (Some(s), _) => vec![vertex_of(s)],
+                (None, 0) => vec![vertex_of(0)],
+                (None, i) if i == n => vec![vertex_of(n - 1)],
+                (None, i) if i % 2 == 1 => vec![vertex_of(i), vertex_of(i - 1)],
+                (None, i) => vec![vertex_of(i)],
             };
             let station = candidates
                 .iter()
