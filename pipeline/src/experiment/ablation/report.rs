@@ -135,7 +135,9 @@ pub fn markdown(
 ) -> String {
     let mut s = String::new();
     let sets: Vec<String> = SupportSet::PAPER.iter().map(|x| x.name()).collect();
-    let k = runs.first().map_or(24, |r| r.variant.k);
+    let k = runs
+        .first()
+        .map_or(regrasp_query::task::DEFAULT_K, |r| r.variant.k);
     let _ = writeln!(s, "# {title}\n");
     let _ = writeln!(
         s,

@@ -280,20 +280,18 @@ pub fn table_two(study: &Study) -> String {
         _ => "–".into(),
     };
     let header: Vec<String> = [
-        "support set",
-        "placements before (k = all)",
-        "placement edges before",
-        "placements after (k = 24)",
-        "placement edges after",
-        "graph nodes before",
-        "graph edges before",
-        "graph nodes after",
-        "graph edges after",
-        "edge reduction (placements / graph)",
+        "support set".to_string(),
+        "placements before (k = all)".into(),
+        "placement edges before".into(),
+        format!("placements after (k = {k})"),
+        "placement edges after".into(),
+        "graph nodes before".into(),
+        "graph edges before".into(),
+        "graph nodes after".into(),
+        "graph edges after".into(),
+        "edge reduction (placements / graph)".into(),
     ]
-    .iter()
-    .map(|x| x.replace("24", &k.to_string()))
-    .collect();
+    .to_vec();
     let p = PAPER_TABLE_II;
     let mut rows = vec![vec![
         "paper: gripper".to_string(),
