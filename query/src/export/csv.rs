@@ -53,9 +53,14 @@ impl Trajectory {
             ),
             "units: time s, joints rad, gripper width m (pad to pad); world frame = robot base frame".to_string(),
             format!(
-                "timing: joint moves at {} x the axis speeds [{}] deg/s, linear moves at most {} m/s, at least {} s a move, {} s a gripper action",
+                "timing: joint moves rest to rest at {} x the axis speeds [{}] deg/s and the accelerations [{}] deg/s^2, linear moves at most {} m/s, at least {} s a move, {} s a gripper action",
                 st.speed_fraction,
                 speeds.join(", "),
+                st.axis_accel
+                    .iter()
+                    .map(|v| format!("{:.0}", v.to_degrees()))
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 st.linear_speed,
                 st.min_move_s,
                 st.gripper_s

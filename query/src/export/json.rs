@@ -42,6 +42,7 @@ impl Trajectory {
             "units": {"time": "s", "joints": "rad", "gripper_width": "m", "frame": "robot base (the plan's world)"},
             "timing": {
                 "axis_speed_deg_s": st.axis_speed.map(f64::to_degrees),
+                "axis_accel_deg_s2": st.axis_accel.map(f64::to_degrees),
                 "speed_fraction": st.speed_fraction,
                 "linear_speed_m_s": st.linear_speed,
                 "min_move_s": st.min_move_s,

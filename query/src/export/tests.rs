@@ -209,6 +209,16 @@ fn motion_files_override_defaults_and_bad_values_are_named() {
         e.contains("arm.motion.toml: field `motion.speed_fraction` = 1.5: must be within (0, 1]"),
         "{e}"
     );
+    std::fs::write(
+        dir.join("arm.motion.toml"),
+        "[motion]\naxis_accel_deg_s2 = [800, 800, 0, 1, 1, 1]\n",
+    )
+    .unwrap();
+    let e = MotionSettings::for_cell(&c).unwrap_err().to_string();
+    assert!(
+        e.contains("field `motion.axis_accel_deg_s2[2]` = 0: must be within (0, 100000]"),
+        "{e}"
+    );
     std::fs::write(dir.join("arm.motion.toml"), "[motion]\nspeed = 1\n").unwrap();
     assert!(MotionSettings::for_cell(&c)
         .unwrap_err()
@@ -229,7 +239,8 @@ fn the_committed_motion_files_give_the_defaults() {
     let d = MotionSettings::defaults(c.gripper.base_z);
     for i in 0..6 {
         assert!((s.axis_speed[i] - d.axis_speed[i]).abs() < 1e-12);
+        assert!((s.axis_accel[i] - d.axis_accel[i]).abs() < 1e-12);
     }
-    s.axis_speed = d.axis_speed;
+    (s.axis_speed, s.axis_accel) = (d.axis_speed, d.axis_accel);
     assert_eq!(s, d);
 }
