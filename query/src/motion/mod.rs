@@ -47,7 +47,7 @@ pub use transit::{
 };
 
 use crate::cell::Cell;
-use crate::math::{pose_of_rows, Pose};
+use crate::math::pose_of_rows;
 use crate::pick::{Scene, SceneError};
 use crate::plan::{Action, Step, Transit};
 use crate::shapes::Obb;
@@ -283,11 +283,6 @@ impl TransitPlanner {
         }
         Ok(out)
     }
-}
-
-/// The pose of a step's row-major matrix (re-exported for the tests' own checkers).
-pub fn step_pose(rows: &[[f64; 4]; 4]) -> Pose {
-    pose_of_rows(rows)
 }
 
 #[cfg(test)]

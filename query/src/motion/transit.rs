@@ -579,7 +579,10 @@ impl Run<'_> {
         let [w0, w1] = self.req.widths;
         self.checks += 1;
         let mut least = cap;
-        for w in if w0 == w1 { vec![w0] } else { vec![w0, w1] } {
+        // The second width only when the gripper changes width on the way (no allocation: this
+        // runs at every checked configuration).
+        let widths = if w0 == w1 { &[w0][..] } else { &[w0, w1][..] };
+        for &w in widths {
             match c.transit_clearance(scene, q, &self.bodies(w, exempt), cap) {
                 Ok(d) => least = least.min(d),
                 Err(hit) => return Err(format!("{} vs {}", hit.part, hit.obstacle)),
