@@ -45,11 +45,17 @@ RUST_CRATES := --workspace --exclude regrasp-python
 build:
 	$(CARGO) build --release $(RUST_CRATES) --bins
 
+# The study and the pictures (experiment, ablations, render) are binaries of the presentation
+# crate regrasp-report (pipeline/report/); the stages are binaries of regrasp-pipeline.
+REPORT_BINS := experiment ablations render
+crate_dir = $(if $(filter $(1),$(REPORT_BINS)),pipeline/report,pipeline)
+crate_of  = $(if $(filter $(1),$(REPORT_BINS)),regrasp-report,regrasp-pipeline)
+
 # Runs stage $(1) with the given arguments, or fails saying the stage is not built yet.
 define run_stage
-	@if [ ! -f pipeline/src/bin/$(1).rs ]; then \
-	  echo "make: the $(1) stage is not built yet (no pipeline/src/bin/$(1).rs); nothing written" >&2; exit 1; fi
-	$(CARGO) build --release -p regrasp-pipeline --bin $(1)
+	@if [ ! -f $(call crate_dir,$(1))/src/bin/$(1).rs ]; then \
+	  echo "make: the $(1) stage is not built yet (no $(call crate_dir,$(1))/src/bin/$(1).rs); nothing written" >&2; exit 1; fi
+	$(CARGO) build --release -p $(call crate_of,$(1)) --bin $(1)
 	$(BIN)/$(1) $(2)
 	@mkdir -p $(DATA)/.stamps && touch $(call STAMP,$(1))
 endef
@@ -120,7 +126,7 @@ demo: $(call STAMP,graph)
 # Pictures under $(DATA)/render/<object>/: grasps, the k = 24 grasp set (once clustered) and
 # the placements on each support (once placed). Cheap, so it always reruns.
 render: $(call STAMP,grasps)
-	$(CARGO) build --release -p regrasp-pipeline --bin render
+	$(CARGO) build --release -p regrasp-report --bin render
 	$(BIN)/render all --manifest $(MANIFEST) --cell $(CELL) --data $(DATA) --out $(DATA)/render
 
 # The Python package, built by maturin into a virtual environment of the project's own (the

@@ -7,7 +7,7 @@
 use regrasp::{run, small_database, workspace};
 use regrasp_pipeline::artifacts::read_artifact;
 use regrasp_pipeline::artifacts::results::TRIALS;
-use regrasp_pipeline::experiment::plot::DEFAULT_FONT;
+use regrasp_report::experiment::plot::DEFAULT_FONT;
 
 const PAPER_SETS: [&str; 4] = ["plane", "plane+pin", "plane+gripper", "plane+pin+gripper"];
 

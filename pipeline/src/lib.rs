@@ -31,12 +31,10 @@ macro_rules! out {
 pub mod artifacts;
 pub mod assets;
 pub mod clusters;
-pub mod experiment;
 pub mod graph;
 pub mod grasps;
 pub mod mesh;
 pub mod params;
 pub mod placements;
 pub mod reach;
-pub mod render;
 pub mod stage;

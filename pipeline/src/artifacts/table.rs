@@ -441,6 +441,23 @@ pub fn temp_file_for(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
         .tempfile_in(dir)
 }
 
+/// Writes `bytes` to `path` atomically: the parent folders are created, the bytes go to a
+/// temporary file beside it ([`temp_file_for`]), are synced, and the file is renamed into place,
+/// so a reader never sees half a file and a failed write leaves the old file as it was.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write as _;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let mut tmp = temp_file_for(path)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
 /// Removes the temporary files that interrupted atomic writes of `paths` left behind (a killed
 /// stage cannot remove its own): in each file's folder, only the names that start with
 /// [`temp_prefix`] of that file. Returns the files removed. Stages call it before writing, so

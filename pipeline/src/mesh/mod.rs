@@ -2,8 +2,9 @@
 
 mod load;
 mod mass;
-#[cfg(test)]
-pub(crate) mod tests_support;
+/// Small hand-built meshes (a box, its STL bytes) for the tests of this crate and of the
+/// presentation crate's study fixtures; public so that `regrasp-report`'s tests can build them.
+pub mod tests_support;
 mod validate;
 
 pub use load::{

@@ -87,9 +87,11 @@ impl StageTimes {
     /// Writes the file atomically (a temporary file renamed into place).
     pub fn write(&self, path: &Path) -> Result<(), ArtifactError> {
         let text = serde_json::to_string_pretty(self).expect("plain numbers and strings serialise");
-        crate::render::write_atomic(path, text.as_bytes()).map_err(|e| ArtifactError::Io {
-            path: path.to_path_buf(),
-            source: std::io::Error::other(e.to_string()),
+        crate::artifacts::write_bytes_atomic(path, text.as_bytes()).map_err(|source| {
+            ArtifactError::Io {
+                path: path.to_path_buf(),
+                source,
+            }
         })
     }
 

@@ -2,7 +2,6 @@
 //! atomically (a temporary file in the target folder, then a rename).
 
 use super::{Image, RenderError};
-use std::io::Write;
 use std::path::Path;
 
 /// The image as PNG bytes (RGB, 8 bits per channel, adaptive filtering, balanced compression).
@@ -39,20 +38,8 @@ pub fn write_png(path: &Path, image: &Image) -> Result<(), RenderError> {
 /// Writes bytes to `path` through a temporary file in the same folder and a rename, so a reader
 /// never sees half a file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
-    let io = |source| RenderError::Io {
+    crate::artifacts::write_bytes_atomic(path, bytes).map_err(|source| RenderError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    std::fs::create_dir_all(dir).map_err(io)?;
-    // `.<name>.tmpXXXXXX`, mode 0644 subject to the umask: a picture is for everyone who can
-    // read the folder.
-    let mut tmp = crate::artifacts::temp_file_for(path).map_err(io)?;
-    tmp.write_all(bytes).map_err(io)?;
-    tmp.as_file().sync_all().map_err(io)?;
-    tmp.persist(path).map_err(|e| io(e.error))?;
-    Ok(())
+    })
 }

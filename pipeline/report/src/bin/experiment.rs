@@ -9,11 +9,11 @@
 use anyhow::Context;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use regrasp_pipeline::experiment::report::{k_label, pct};
-use regrasp_pipeline::experiment::stats::{median_mean, tally};
-use regrasp_pipeline::experiment::trials::DEFAULT_SEED;
-use regrasp_pipeline::experiment::{plot, run_study, write_outputs, Options, Progress, Study};
 use regrasp_query::support::SupportSet;
+use regrasp_report::experiment::report::{k_label, pct};
+use regrasp_report::experiment::stats::{median_mean, tally};
+use regrasp_report::experiment::trials::DEFAULT_SEED;
+use regrasp_report::experiment::{plot, run_study, write_outputs, Options, Progress, Study};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 
 /// The reference cell file.
 pub fn cell_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cells/default.toml")
 }
 
 /// Writes `<dir>/regrasp.sqlite` with the bar; returns its path and the build.

@@ -285,7 +285,7 @@ mod tests {
     #[test]
     fn the_own_fixed_gripper_and_obstacles_agree_with_the_cell_model() {
         let path =
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml");
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cells/wall.toml");
         let mut cell = Cell::from_file(&path).unwrap();
         for (tilt, yaw) in [
             (0.0, 0.0),

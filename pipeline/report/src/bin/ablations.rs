@@ -13,10 +13,10 @@ use anyhow::Context;
 use clap::Parser;
 use regrasp_pipeline::artifacts::results::{trials_table, TRIALS};
 use regrasp_pipeline::artifacts::{write_artifact, Provenance};
-use regrasp_pipeline::experiment::ablation::{report, run_ablations, variants, AblationOptions};
-use regrasp_pipeline::experiment::plot;
-use regrasp_pipeline::experiment::trials::DEFAULT_SEED;
 use regrasp_query::cell::Cell;
+use regrasp_report::experiment::ablation::{report, run_ablations, variants, AblationOptions};
+use regrasp_report::experiment::plot;
+use regrasp_report::experiment::trials::DEFAULT_SEED;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -175,7 +175,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         png.is_ok(),
     )?);
     let path = args.out.join(format!("{}.md", args.name));
-    regrasp_pipeline::render::write_atomic(&path, text.as_bytes())
+    regrasp_report::render::write_atomic(&path, text.as_bytes())
         .with_context(|| path.display().to_string())?;
     written.push(path);
     regrasp_pipeline::stage::clean_stale_temps("ablations", &written)?;

@@ -21,21 +21,19 @@ use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::object_dir;
 use regrasp_pipeline::artifacts::placements::{read_placements, PLACEMENTS};
 use regrasp_pipeline::grasps::Grasp;
-use regrasp_pipeline::render::graph_db::read_graph;
-use regrasp_pipeline::render::pictures::graph::{graph_png, graph_svg, heaviest_edges};
-use regrasp_pipeline::render::pictures::grasps::{
-    grasps_picture, representatives_picture, representatives_sheet,
-};
-use regrasp_pipeline::render::pictures::placements::{
-    placements_sheet, PlacementView, StationView,
-};
-use regrasp_pipeline::render::pictures::plan::{
-    frames_from_plan_json, keyframes_sheet, motion_glb, plan_glb, PlanCell,
-};
-use regrasp_pipeline::render::{write_atomic, write_png};
 use regrasp_pipeline::stage::{check_mesh, load_object, run_each, CommonArgs, LoadedObject};
 use regrasp_query::cell::Cell;
 use regrasp_query::support::{Support, SupportSet};
+use regrasp_report::render::graph_db::read_graph;
+use regrasp_report::render::pictures::graph::{graph_png, graph_svg, heaviest_edges};
+use regrasp_report::render::pictures::grasps::{
+    grasps_picture, representatives_picture, representatives_sheet,
+};
+use regrasp_report::render::pictures::placements::{placements_sheet, PlacementView, StationView};
+use regrasp_report::render::pictures::plan::{
+    frames_from_plan_json, keyframes_sheet, motion_glb, plan_glb, PlanCell,
+};
+use regrasp_report::render::{write_atomic, write_png};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

@@ -183,7 +183,7 @@ fn glb_export_has_valid_chunks_accessors_and_step_nodes() {
 
 pub(super) fn cell() -> Cell {
     Cell::from_file(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml"),
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cells/default.toml"),
     )
     .unwrap()
 }
@@ -232,7 +232,7 @@ fn key_frame_scene_puts_the_gripper_at_the_forward_kinematics_tcp() {
 #[test]
 fn the_static_scene_draws_the_cell_obstacles_where_they_stand() {
     let cell = Cell::from_file(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/wall.toml"),
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cells/wall.toml"),
     )
     .unwrap();
     let pc = PlanCell::from_cell(&cell, &[Support::Plane]).unwrap();
