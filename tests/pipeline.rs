@@ -2,12 +2,11 @@
 //! artifacts read back, the output does not depend on the thread count, and a stale input is
 //! refused with a message naming the file.
 
-/// The query crate's independent plan checker (its own SQL, FK and collide primitives), here on a
-/// database the real stages built.
-#[path = "../query/tests/support/checker.rs"]
-mod checker;
-
 use regrasp::{run, run_ok, workspace};
+use regrasp_query::check::{CheckTask, Goal, PlanChecker};
+use regrasp_query::ids::PlacementId;
+use regrasp_query::planner::TablePose;
+use regrasp_query::support::SupportSet;
 use regrasp_pipeline::artifacts::clusters::read_clusters;
 use regrasp_pipeline::artifacts::grasps::read_grasps;
 
@@ -432,16 +431,30 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     let db_path = ws.path().join("data/regrasp.sqlite");
     let cell =
         regrasp_query::cell::Cell::from_file(&ws.path().join("assets/cells/default.toml")).unwrap();
-    let checker = checker::Checker::for_object(&db_path, &cell, "el");
+    // The query crate's independent plan checker (its own SQL, FK and collide primitives), here
+    // on a database the real stages built.
+    let checker = PlanChecker::open(&db_path, &cell).unwrap();
+    let at = |v: &serde_json::Value| TablePose {
+        placement: PlacementId(v["placement"].as_u64().unwrap() as u32),
+        x: v["table_pose"][0].as_f64().unwrap(),
+        y: v["table_pose"][1].as_f64().unwrap(),
+        yaw: v["table_pose"][2].as_f64().unwrap(),
+    };
+    let el = |supports: &str, k: u32, start: TablePose, goal: Goal| CheckTask {
+        object: "el".into(),
+        supports: SupportSet::from_name(supports).unwrap(),
+        k,
+        start,
+        goal,
+    };
+    let there = TablePose {
+        placement: PlacementId(0),
+        x: 0.5,
+        y: 0.0,
+        yaw: 0.3,
+    };
     checker
-        .check(
-            &checker::Task {
-                start: (0, 0.5, 0.0, 0.3),
-                goal: (0, 0.5, 0.0, 0.3),
-            },
-            "plane+gripper",
-            &json,
-        )
+        .check_json(&el("plane+gripper", 0, there, Goal::Table(there)), &json)
         .unwrap();
     // The example task files (a measured start to a set of goals; a free goal held above the
     // table) plan on it, and their plans pass the independent checker.
@@ -467,36 +480,24 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
             (Some(0), &serde_json::json!(true)),
             "{file}: {json}"
         );
-        let s = &json["start"];
-        let t = |v: &serde_json::Value, i: usize| v["table_pose"][i].as_f64().unwrap();
-        let start = (
-            s["placement"].as_u64().unwrap() as u32,
-            t(s, 0),
-            t(s, 1),
-            t(s, 2),
-        );
-        let g = &json["goal"];
-        let goal = match g["placement"].as_u64() {
-            Some(p) => checker::Goal::Table((p as u32, t(g, 0), t(g, 1), t(g, 2))),
-            None => {
-                let m = nalgebra::Matrix4::from_fn(|r, c| g["object_pose"][r][c].as_f64().unwrap());
-                checker::Goal::Free(
-                    regrasp_query::task::pose_from_rows(&std::array::from_fn(|r| {
-                        std::array::from_fn(|c| m[(r, c)])
-                    }))
-                    .unwrap(),
-                )
-            }
-        };
-        let supports = serde_json::from_str::<serde_json::Value>(
+        let file_task = serde_json::from_str::<serde_json::Value>(
             &std::fs::read_to_string(ws.path().join(&task)).unwrap(),
         )
-        .unwrap()["supports"]
-            .as_str()
-            .unwrap()
-            .to_string();
+        .unwrap();
+        let (supports, k) = (
+            file_task["supports"].as_str().unwrap(),
+            file_task["k"].as_u64().unwrap() as u32,
+        );
+        // A free goal is the file's pose; a table goal the one of the file's goals the plan chose.
+        let goal = match file_task["goal"].get("pose") {
+            Some(rows) => {
+                let rows: [[f64; 4]; 4] = serde_json::from_value(rows.clone()).unwrap();
+                Goal::Free(regrasp_query::task::pose_from_rows(&rows).unwrap())
+            }
+            None => Goal::Table(at(&json["goal"])),
+        };
         checker
-            .check_to(start, goal, &supports, &json)
+            .check_json(&el(supports, k, at(&json["start"]), goal), &json)
             .unwrap_or_else(|e| panic!("{file}: {e}"));
     }
 

@@ -5,6 +5,8 @@
 #![deny(missing_docs)]
 
 pub mod cell;
+#[cfg(feature = "check")]
+pub mod check;
 pub mod collide;
 pub mod export;
 pub mod ffi;

@@ -2,6 +2,10 @@
 
 mod support;
 
+use regrasp_query::check::{CheckTask, Goal, PlanChecker};
+use regrasp_query::ids::PlacementId;
+use regrasp_query::planner::TablePose;
+use regrasp_query::support::SupportSet;
 use std::process::Command;
 use support::fixture;
 
@@ -15,6 +19,28 @@ fn query(args: &[&str]) -> (i32, String, String) {
         String::from_utf8(out.stdout).unwrap(),
         String::from_utf8(out.stderr).unwrap(),
     )
+}
+
+/// The CLI's plan of the bar from placement 2 at (0.5, 0.1, 0) to placement 4 there, with the
+/// fixed gripper, in its JSON form, passes the independent checker.
+fn checked(db: &std::path::Path, plan: &serde_json::Value) {
+    let at = |p: u32| TablePose {
+        placement: PlacementId(p),
+        x: 0.5,
+        y: 0.1,
+        yaw: 0.0,
+    };
+    let task = CheckTask {
+        object: "bar".into(),
+        supports: SupportSet::from_name("plane+gripper").unwrap(),
+        k: 0,
+        start: at(2),
+        goal: Goal::Table(at(4)),
+    };
+    PlanChecker::open(db, &fixture::cell())
+        .unwrap()
+        .check_json(&task, plan)
+        .unwrap();
 }
 
 #[test]
@@ -45,13 +71,7 @@ fn plan_prints_a_checked_plan_no_plan_exits_3_usage_2_errors_1() {
     );
     assert_eq!(code, 0, "{err}");
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let task = support::checker::Task {
-        start: (2, 0.5, 0.1, 0.0),
-        goal: (4, 0.5, 0.1, 0.0),
-    };
-    support::checker::Checker::new(&f.path, &fixture::cell())
-        .check(&task, "plane+gripper", &plan)
-        .unwrap();
+    checked(&f.path, &plan);
     // Not found: exit 3 (distinct from a usage error), still a JSON plan with its reason.
     let (code, out, _) = query(
         &[
@@ -317,13 +337,7 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
     ]);
     assert_eq!(code, 0, "{err}");
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let t = support::checker::Task {
-        start: (2, 0.5, 0.1, 0.0),
-        goal: (4, 0.5, 0.1, 0.0),
-    };
-    support::checker::Checker::new(&f.path, &fixture::cell())
-        .check(&t, "plane+gripper", &plan)
-        .unwrap();
+    checked(&f.path, &plan);
     assert_eq!(
         (
             plan["goal"]["index"].as_u64(),

@@ -3,12 +3,13 @@
 
 mod support;
 
+use regrasp_query::check::{CheckTask, Goal, PlanChecker};
 use regrasp_query::ids::PlacementId;
 use regrasp_query::math::{pose_to_rows, Pose, Vector3};
 use regrasp_query::planner::TablePose;
+use regrasp_query::support::SupportSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use support::checker::{Checker, Goal, Task};
 use support::fixture;
 
 fn manifest() -> PathBuf {
@@ -104,12 +105,25 @@ fn a_c_program_plans_through_the_abi() {
     let plan = json("plan");
     assert_eq!(plan["found"], true, "{plan}");
     assert_eq!(plan["regrasps"], 1);
-    let task = Task {
-        start: (2, 0.5, 0.1, 0.0),
-        goal: (4, 0.5, 0.1, 0.0),
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
+    let at = |p: u32, x: f64, y: f64, yaw: f64| TablePose {
+        placement: PlacementId(p),
+        x,
+        y,
+        yaw,
     };
-    Checker::new(&f.path, &fixture::cell())
-        .check(&task, "plane+gripper", &plan)
+    let bar = |start: TablePose, goal: Goal| CheckTask {
+        object: "bar".into(),
+        supports: SupportSet::from_name("plane+gripper").unwrap(),
+        k: 0,
+        start,
+        goal,
+    };
+    checker
+        .check_json(
+            &bar(at(2, 0.5, 0.1, 0.0), Goal::Table(at(4, 0.5, 0.1, 0.0))),
+            &plan,
+        )
         .unwrap();
 
     // regrasp_export gives exactly the library's export of the plan, in each format.
@@ -155,8 +169,8 @@ fn a_c_program_plans_through_the_abi() {
         "{task}"
     );
     let [x, y, yaw] = [0, 1, 2].map(|i| task["start"]["table_pose"][i].as_f64().unwrap());
-    Checker::new(&f.path, &fixture::cell())
-        .check_to((2, x, y, yaw), Goal::Free(free), "plane+gripper", &task)
+    checker
+        .check_json(&bar(at(2, x, y, yaw), Goal::Free(free)), &task)
         .unwrap();
     assert!(json("bad_task")["error"]
         .as_str()

@@ -3,6 +3,7 @@
 
 mod support;
 
+use regrasp_query::check::PlanChecker;
 use regrasp_query::ids::PlacementId;
 use regrasp_query::plan::{FailureCode, Plan};
 use regrasp_query::planner::tasks::random_tasks;
@@ -11,7 +12,6 @@ use regrasp_query::planner::{
 };
 use regrasp_query::store::{GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
-use support::checker::{Checker, Task};
 use support::fixture::{self, IN_GRIPPER, ON_MINUS_X, ON_MINUS_Y, ON_PLUS_X, UPRIGHT, UPSIDE_DOWN};
 
 fn set(s: &str) -> SupportSet {
@@ -37,24 +37,15 @@ fn request(supports: &str, k: u32, start: TablePose, goal: TablePose) -> PlanReq
     }
 }
 
-fn task_of(r: &PlanRequest) -> Task {
-    let t = |p: &TablePose| (p.placement.0, p.x, p.y, p.yaw);
-    Task {
-        start: t(&r.start),
-        goal: t(&r.goal),
-    }
-}
-
 fn planner(path: &std::path::Path) -> Planner {
     Planner::open(path, &fixture::cell_path()).unwrap()
 }
 
 /// Plans and, when found, checks the plan with the independent checker.
-fn plan_checked(p: &mut Planner, checker: &Checker, r: &PlanRequest) -> Plan {
+fn plan_checked(p: &mut Planner, checker: &PlanChecker, r: &PlanRequest) -> Plan {
     let plan = p.plan(r).unwrap();
     if plan.found {
-        let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
-        if let Err(e) = checker.check(&task_of(r), &r.supports.name(), &json) {
+        if let Err(e) = checker.check(r, &plan) {
             panic!(
                 "plan for {r:?} fails the checker: {e}\n{}",
                 plan.to_json_pretty()
@@ -68,7 +59,7 @@ fn plan_checked(p: &mut Planner, checker: &Checker, r: &PlanRequest) -> Plan {
 fn plans_pass_the_checker_and_have_the_fewest_regrasps() {
     let (_dir, f) = fixture::current();
     let mut p = planner(&f.path);
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     let places = [UPRIGHT, UPSIDE_DOWN, ON_MINUS_X, ON_PLUS_X, ON_MINUS_Y, 5];
     let spots = [(0.5, 0.0, 0.3), (0.4, 0.25, -1.2), (0.65, -0.3, 2.5)];
     let mut found_by_regrasps = [0usize; 4];
@@ -100,7 +91,7 @@ fn plans_pass_the_checker_and_have_the_fewest_regrasps() {
 fn the_route_follows_the_supports_in_play() {
     let (_dir, f) = fixture::current();
     let mut p = planner(&f.path);
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     // Flipping the lying bar over takes three plane regrasps from this spot.
     let flip = request(
         "plane",
@@ -141,7 +132,7 @@ fn the_route_follows_the_supports_in_play() {
 fn start_equal_to_goal_is_a_direct_pick_and_place() {
     let (_dir, f) = fixture::current();
     let mut p = planner(&f.path);
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     for placement in [UPRIGHT, UPSIDE_DOWN, ON_MINUS_X, ON_PLUS_X, ON_MINUS_Y] {
         for (x, y, yaw) in [(0.5, 0.0, 0.0), (0.3, -0.2, 1.0), (0.7, 0.3, -2.0)] {
             let t = pose(placement, x, y, yaw);
@@ -358,7 +349,7 @@ fn repeated_queries_give_identical_plans_from_the_cache() {
 fn seeded_random_tasks_give_checked_plans() {
     let (_dir, f) = fixture::current();
     let mut p = planner(&f.path);
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     let object = p.db().object("bar").unwrap();
     let tasks = random_tasks(&p.cell().grid.clone(), &object, 150, 42);
     assert_eq!(
@@ -398,7 +389,7 @@ fn station_steps_are_rechecked_against_the_cell_in_use() {
     std::fs::write(&other, text).unwrap();
     let other_cell = regrasp_query::cell::Cell::from_file(&other).unwrap();
     let mut p = Planner::open(&f.path, &other).unwrap();
-    let checker = Checker::new(&f.path, &other_cell);
+    let checker = PlanChecker::open(&f.path, &other_cell).unwrap();
     let turn = request(
         "plane+gripper",
         0,
@@ -418,74 +409,6 @@ fn station_steps_are_rechecked_against_the_cell_in_use() {
             "the lift is this cell's 7 cm, not the database's 8 cm"
         );
     }
-}
-
-#[test]
-fn the_checker_rejects_tampered_plans() {
-    let (_dir, f) = fixture::current();
-    let mut p = planner(&f.path);
-    let checker = Checker::new(&f.path, &fixture::cell());
-    let r = request(
-        "gripper",
-        0,
-        pose(ON_MINUS_X, 0.5, 0.1, 0.0),
-        pose(ON_MINUS_Y, 0.5, 0.1, 0.0),
-    );
-    let plan = p.plan(&r).unwrap();
-    let good: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
-    assert!(checker.check(&task_of(&r), "gripper", &good).is_ok());
-    let tamper = |f: &dyn Fn(&mut serde_json::Value)| {
-        let mut v = good.clone();
-        f(&mut v);
-        checker.check(&task_of(&r), "gripper", &v)
-    };
-    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
-    let cases: Vec<(&str, Edit)> = vec![
-        (
-            "a joint",
-            Box::new(|v| {
-                v["steps"][0]["joints"][1] =
-                    (v["steps"][0]["joints"][1].as_f64().unwrap() + 0.01).into()
-            }),
-        ),
-        (
-            "the lift joints",
-            Box::new(|v| v["steps"][1]["lift_joints"] = v["steps"][1]["joints"].clone()),
-        ),
-        (
-            "the grasp of a place",
-            Box::new(|v| {
-                v["steps"][1]["grasp"] = (v["steps"][1]["grasp"].as_u64().unwrap() + 1).into()
-            }),
-        ),
-        (
-            "the part between place and pick",
-            Box::new(|v| v["steps"][2]["object_pose"][0][3] = 0.3.into()),
-        ),
-        (
-            "the goal pose",
-            Box::new(|v| v["steps"][3]["object_pose"][1][3] = 0.2.into()),
-        ),
-        (
-            "the jaw width",
-            Box::new(|v| v["steps"][0]["jaw_width"] = 0.05.into()),
-        ),
-        ("the regrasp count", Box::new(|v| v["regrasps"] = 0.into())),
-        (
-            "the node's support",
-            Box::new(|v| v["steps"][1]["support"] = "plane".into()),
-        ),
-        (
-            "the branch",
-            Box::new(|v| v["steps"][0]["branch"] = 7.into()),
-        ),
-    ];
-    for (what, f) in cases {
-        assert!(tamper(&*f).is_err(), "tampering with {what} goes unnoticed");
-    }
-    // A plan through the fixed gripper where it is not offered is caught as well.
-    assert_eq!(good["steps"][1]["support"], "gripper");
-    assert!(checker.check(&task_of(&r), "plane+pin", &good).is_err());
 }
 
 #[test]

@@ -5,11 +5,11 @@
 
 mod support;
 
+use regrasp_query::check::PlanChecker;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
 use regrasp_query::support::SupportSet;
 use std::path::PathBuf;
-use support::checker::{Checker, Task};
 use support::fixture;
 
 #[test]
@@ -42,8 +42,8 @@ fn random_plans_on_the_given_or_the_fixture_database_pass_the_checker() {
     };
     let cell = fixture::cell();
     let (mut checked, mut regrasping) = (0, 0);
+    let checker = PlanChecker::open(&db, &cell).unwrap();
     for name in &objects {
-        let checker = Checker::for_object(&db, &cell, name);
         // Every paper support set at each k.
         for (k, set) in ks.iter().flat_map(|&k| SupportSet::PAPER.map(|s| (k, s))) {
             let Ok(loaded) = p.db().graph(name, set, k) else {
@@ -62,12 +62,7 @@ fn random_plans_on_the_given_or_the_fixture_database_pass_the_checker() {
                     assert!(plan.reason.is_some() && plan.reason_code.is_some());
                     continue;
                 }
-                let task = Task {
-                    start: (t.start.placement.0, t.start.x, t.start.y, t.start.yaw),
-                    goal: (t.goal.placement.0, t.goal.x, t.goal.y, t.goal.yaw),
-                };
-                let json: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
-                if let Err(e) = checker.check(&task, &set.name(), &json) {
+                if let Err(e) = checker.check(&r, &plan) {
                     panic!(
                         "{name} {}: {r:?}: {e}\n{}",
                         set.name(),

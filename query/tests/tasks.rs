@@ -4,6 +4,7 @@
 
 mod support;
 
+use regrasp_query::check::{CheckTask, Goal, PlanChecker};
 use regrasp_query::ids::PlacementId;
 use regrasp_query::math::{pose_xyz_yaw, Pose, Vector3};
 use regrasp_query::plan::Plan;
@@ -11,7 +12,6 @@ use regrasp_query::planner::{PlanRequest, Planner, QueryError, TablePose};
 use regrasp_query::rng::SplitMix64;
 use regrasp_query::support::SupportSet;
 use regrasp_query::task::{GoalPose, StartPose, Task, Tolerance};
-use support::checker::{Checker, Goal};
 use support::fixture::{self, ON_MINUS_X, ON_MINUS_Y, ON_PLUS_X, UPRIGHT, UPSIDE_DOWN};
 
 fn table(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
@@ -67,22 +67,22 @@ fn perturb(rng: &mut SplitMix64, pose: &Pose, deg: f64, mm: f64) -> Pose {
         * pose
 }
 
-fn json(plan: &Plan) -> serde_json::Value {
-    serde_json::from_str(&plan.to_json()).unwrap()
-}
-
-fn checked(checker: &Checker, plan: &Plan, goal: Goal, supports: &str) {
+/// Checks a task's plan (every task here is at k = 0) with the independent checker, from the
+/// start the plan says it understood to `goal`.
+fn checked(checker: &PlanChecker, plan: &Plan, goal: Goal, supports: &str) {
     let start = plan
         .start_end
         .as_ref()
         .expect("a task plan says how its start was understood");
     let [x, y, yaw] = start.table_pose.unwrap();
-    if let Err(e) = checker.check_to(
-        (start.placement.unwrap(), x, y, yaw),
+    let task = CheckTask {
+        object: "bar".into(),
+        supports: SupportSet::from_name(supports).unwrap(),
+        k: 0,
+        start: table(start.placement.unwrap(), x, y, yaw),
         goal,
-        supports,
-        &json(plan),
-    ) {
+    };
+    if let Err(e) = checker.check_task(&task, plan) {
         panic!("plan fails the checker: {e}\n{}", plan.to_json_pretty());
     }
 }
@@ -91,7 +91,7 @@ fn checked(checker: &Checker, plan: &Plan, goal: Goal, supports: &str) {
 fn measured_start_poses_snap_to_their_resting_pose_and_plan_as_it() {
     let (_dir, f) = fixture::current();
     let mut p = Planner::open(&f.path, &fixture::cell_path()).unwrap();
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     let mut rng = SplitMix64(21);
     let goal = table(UPRIGHT, 0.5, 0.0, 0.0);
     let mut found = 0;
@@ -152,7 +152,7 @@ fn measured_start_poses_snap_to_their_resting_pose_and_plan_as_it() {
                 checked(
                     &checker,
                     &plan,
-                    Goal::Table((goal.placement.0, goal.x, goal.y, goal.yaw)),
+                    Goal::Table(goal),
                     "plane+gripper",
                 );
             }
@@ -186,7 +186,7 @@ fn measured_start_poses_snap_to_their_resting_pose_and_plan_as_it() {
 fn a_free_goal_held_upright_above_the_table_is_planned_and_checked() {
     let (_dir, f) = fixture::current();
     let mut p = Planner::open(&f.path, &fixture::cell_path()).unwrap();
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     let station = fixture::cell().station.position;
     // The bar upright, its foot 0.2 m above the table, beside the station (as in a machine's chuck).
     let upright = fixture::plane_placements()[UPRIGHT as usize];
@@ -271,7 +271,7 @@ fn a_free_goal_held_upright_above_the_table_is_planned_and_checked() {
 fn a_set_of_goals_gives_the_best_of_their_plans() {
     let (_dir, f) = fixture::current();
     let mut p = Planner::open(&f.path, &fixture::cell_path()).unwrap();
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     let start = table(ON_MINUS_X, 0.7, 0.3, 0.0);
     let options = [
         table(ON_PLUS_X, 0.7, 0.3, 0.0),
@@ -321,7 +321,7 @@ fn a_set_of_goals_gives_the_best_of_their_plans() {
         checked(
             &checker,
             &set,
-            Goal::Table((g.placement.0, g.x, g.y, g.yaw)),
+            Goal::Table(g),
             supports,
         );
     }
@@ -350,7 +350,7 @@ fn a_set_of_goals_gives_the_best_of_their_plans() {
 fn a_yaw_range_goal_takes_its_best_sample_and_a_single_goal_plans_as_the_request() {
     let (_dir, f) = fixture::current();
     let mut p = Planner::open(&f.path, &fixture::cell_path()).unwrap();
-    let checker = Checker::new(&f.path, &fixture::cell());
+    let checker = PlanChecker::open(&f.path, &fixture::cell()).unwrap();
     let start = table(ON_MINUS_X, 0.45, 0.2, 0.3);
     let range = GoalPose::YawRange {
         placement: PlacementId(ON_MINUS_Y),
@@ -404,7 +404,7 @@ fn a_yaw_range_goal_takes_its_best_sample_and_a_single_goal_plans_as_the_request
     checked(
         &checker,
         &set,
-        Goal::Table((ON_MINUS_Y, x, y, yaw)),
+        Goal::Table(table(ON_MINUS_Y, x, y, yaw)),
         "plane+gripper",
     );
     // One table goal: plan_task and plan give the same plan.

@@ -5,7 +5,7 @@
 //! of the database (k = 0: before clustering), on the same seeded tasks ([`trials`]): every
 //! square of the task grid, 10 trials per square, start and goal at the square's centre with
 //! random plane placements and yaws. Success means the planner returned a validated plan; every
-//! found plan is re-checked by an independent checker ([`check`]).
+//! found plan is re-checked by the independent checker, `regrasp_query::check`.
 //!
 //! Outputs ([`write_outputs`]): `trials.parquet` (one row per trial, schema
 //! `artifacts::results::TRIALS`), `report.md` with the paper's figures beside ours
@@ -14,7 +14,6 @@
 
 pub mod ablation;
 pub mod build;
-pub mod check;
 pub mod complexity;
 pub mod plot;
 pub mod report;
@@ -42,7 +41,7 @@ pub enum ExperimentError {
     Query(#[from] regrasp_query::planner::QueryError),
     /// The plan checker cannot be set up.
     #[error(transparent)]
-    Check(#[from] check::CheckError),
+    Check(#[from] regrasp_query::check::CheckError),
     /// The thread pool cannot be built.
     #[error("thread pool: {0}")]
     Pool(#[from] rayon::ThreadPoolBuildError),

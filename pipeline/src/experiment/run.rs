@@ -2,12 +2,12 @@
 //! reads), every found plan re-checked, results collected in trial order so that they do not
 //! depend on the number of threads (only the measured times do).
 
-use super::check::PlanChecker;
 use super::trials::Trial;
 use super::ExperimentError;
 use crate::artifacts::results::TrialRow;
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
+use regrasp_query::check::PlanChecker;
 use regrasp_query::ids::PlacementId;
 use regrasp_query::plan::FailureCode;
 use regrasp_query::planner::{PlanRequest, Planner};

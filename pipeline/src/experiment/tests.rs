@@ -1,17 +1,16 @@
 //! Tests of the experiment on a small database made by the pipeline's code (`tests_fixture`):
-//! the checker passes the planner's plans and catches corrupted ones; a whole study runs, every
+//! the shared checker (`regrasp_query::check`, whose own tests tamper with plans in every way)
+//! passes the planner's plans on this database and is live on it; a whole study runs, every
 //! found plan passes the checker, results round-trip, the report has every section, and the
 //! results do not depend on the thread count.
 
-use super::check::{Fixture, Geometry, PlanChecker};
 use super::study::{run_study, write_outputs, Options, Progress};
 use super::tests_fixture::{bar_db, cell_path};
 use super::trials::paper_trials;
 use crate::artifacts::results::read_trials;
 use regrasp_query::cell::Cell;
-use regrasp_query::kinematics::Arm;
-use regrasp_query::math::{Pose, Vector3};
-use regrasp_query::plan::{Action, Plan, Step};
+use regrasp_query::check::PlanChecker;
+use regrasp_query::plan::Plan;
 use regrasp_query::planner::{PlanRequest, Planner};
 use regrasp_query::support::{Support, SupportSet};
 use std::sync::OnceLock;
@@ -66,9 +65,9 @@ fn found_plans(n: usize) -> Vec<(PlanRequest, Plan)> {
 }
 
 #[test]
-fn the_checker_passes_planned_plans_and_catches_corrupted_ones() {
+fn the_shared_checker_passes_the_planners_plans_on_a_pipeline_database_and_is_live_on_it() {
     let cell = Cell::from_file(&cell_path()).unwrap();
-    let mut checker = PlanChecker::open(&fixture().1, &cell).unwrap();
+    let checker = PlanChecker::open(&fixture().1, &cell).unwrap();
     let plans = found_plans(4);
     for (req, plan) in &plans {
         checker
@@ -79,181 +78,18 @@ fn the_checker_passes_planned_plans_and_catches_corrupted_ones() {
         .iter()
         .find(|(_, p)| p.regrasps > Some(0))
         .expect("a plan with a regrasp");
-    let corrupt = |f: &dyn Fn(&mut Plan)| {
-        let mut p = plan.clone();
-        f(&mut p);
-        PlanChecker::open(&fixture().1, &cell)
-            .unwrap()
-            .check(req, &p)
-            .unwrap_err()
-    };
-    let e = corrupt(&|p| p.steps[1].joints[0] += 0.01);
+    // A station step's joint moved, and the request of another k: this database's rows are read.
+    let mut moved = plan.clone();
+    moved.steps[1].joints[0] += 0.01;
+    let e = checker.check(req, &moved).unwrap_err();
     assert!(
         e.contains("step 1") && e.contains("FK of the grasp joints"),
         "{e}"
     );
-    let e = corrupt(&|p| p.steps[2].lift_joints[3] -= 0.02);
-    assert!(
-        e.contains("step 2") && e.contains("FK of the lift joints"),
-        "{e}"
-    );
-    // Another grasp for a whole transfer: the TCP is no longer object pose x grasp.
-    let other = (plan.steps[0].grasp + 1) % 40;
-    let e = corrupt(&|p| {
-        p.steps[0].grasp = other;
-        p.steps[1].grasp = other;
-    });
-    assert!(
-        e.contains("step 0")
-            && (e.contains("tcp_pose")
-                || e.contains("not in the grasp set")
-                || e.contains("jaw width")),
-        "{e}"
-    );
-    let e = corrupt(&|p| p.steps.last_mut().unwrap().object_pose[0][3] += 0.01);
-    assert!(e.contains("object_pose"), "{e}");
-    let e = corrupt(&|p| p.steps[1].action = Action::Pick);
-    assert!(e.contains("step 1") && e.contains("Place belongs"), "{e}");
-    let e = corrupt(&|p| {
-        p.steps.pop();
-    });
-    assert!(e.contains("steps"), "{e}");
-    let e = corrupt(&|p| p.regrasps = Some(p.regrasps.unwrap() + 1));
-    assert!(e.contains("regrasps"), "{e}");
-    // The request of another support set or k is not this plan's.
     let mut other_req = req.clone();
     other_req.k = 4;
-    assert!(checker
-        .check(&other_req, plan)
-        .unwrap_err()
-        .contains("request for"));
-}
-
-/// A step at a TCP pose with joints by IK (all three poses on the grasp's first branch).
-fn step_at(cell: &Cell, tcp: Pose, jaw: f64) -> Option<Step> {
-    let arm = Arm::from_model(&cell.robot).unwrap();
-    let flange = |t: &Pose| t * cell.gripper.flange_t_tcp().inverse();
-    let approach = tcp * Pose::translation(0.0, 0.0, -cell.approach_distance);
-    let lift = Pose::translation(0.0, 0.0, cell.lift_height) * tcp;
-    let at = arm.ik(&flange(&tcp));
-    let g = at.iter().find(|s| cell.robot.limits.contains(&s.joints))?;
-    let same = |p: &Pose| {
-        arm.ik(&flange(p))
-            .iter()
-            .filter(|s| s.branch == g.branch && cell.robot.limits.contains(&s.joints))
-            .map(|s| s.joints)
-            .next()
-    };
-    Some(Step {
-        action: Action::Pick,
-        support: "start".into(),
-        placement: Some(0),
-        node: None,
-        grasp: 0,
-        object_pose: Step::rows(&tcp),
-        tcp_pose: Step::rows(&tcp),
-        jaw_width: jaw,
-        joints: g.joints,
-        approach_joints: same(&approach)?,
-        lift_joints: same(&lift)?,
-        branch: g.branch.index(),
-        duration_s: None,
-    })
-}
-
-#[test]
-fn the_geometry_check_finds_table_and_fixture_contacts() {
-    let cell = Cell::from_file(&cell_path()).unwrap();
-    let geo = Geometry::new(&cell).unwrap();
-    // Gripper pointing down (approach = world -z) above a point of the grid.
-    let down = |x: f64, y: f64, z: f64| {
-        Pose::new(
-            Vector3::new(x, y, z),
-            Vector3::new(std::f64::consts::PI, 0.0, 0.0),
-        )
-    };
-    let high = down(0.5, 0.1, 0.10);
-    let s = step_at(&cell, high, 0.03).expect("reachable");
-    geo.kinematics(&s, &high).unwrap();
-    geo.collisions(&s, &high, &[]).unwrap();
-    // 5 mm above the table, the pads (about 19 mm below the TCP) are in it.
-    let low = down(0.5, 0.1, 0.005);
-    let s = step_at(&cell, low, 0.03).expect("reachable");
-    geo.kinematics(&s, &low).unwrap();
-    let e = geo.collisions(&s, &low, &[]).unwrap_err();
-    assert!(e.contains("gripper touches the table"), "{e}");
-    // Closed to 5 mm around the station's axis, 6 cm above the table: the pads overlap the pin
-    // (radius 8 mm, 8 cm high) and the fixed gripper's mount, but only when they stand there.
-    let st = cell.station.position;
-    let over_pin = down(st[0], st[1], 0.06);
-    let s = step_at(&cell, over_pin, 0.005).expect("reachable");
-    geo.collisions(&s, &over_pin, &[]).unwrap();
-    let e = geo.collisions(&s, &over_pin, &[Fixture::Pin]).unwrap_err();
-    assert!(e.contains("pin"), "{e}");
-    let e = geo
-        .collisions(&s, &over_pin, &[Fixture::FixedGripper(0.02)])
-        .unwrap_err();
-    assert!(e.contains("fixed gripper"), "{e}");
-}
-
-#[test]
-fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gripper() {
-    let down = |x: f64, y: f64, z: f64, turn: f64| {
-        Pose::from_parts(
-            nalgebra::Translation3::new(x, y, z),
-            nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn),
-        ) * Pose::new(
-            Vector3::zeros(),
-            Vector3::new(std::f64::consts::PI, 0.0, 0.0),
-        )
-    };
-    // A post 15 cm tall, 2 cm square, its near face 5.2 cm from a grasp point along +y: top down
-    // with the jaws 6 cm apart (8 cm open on the approach), closing along x the hand clears it,
-    // closing along y the open finger (5.8 cm out) is in it on the approach.
-    let mut cell = Cell::from_file(&cell_path()).unwrap();
-    cell.obstacles.push(regrasp_query::cell::BoxObstacle {
-        name: "post".into(),
-        centre: [0.44, 0.062, 0.075],
-        half_extents: [0.01, 0.01, 0.075],
-        yaw: 0.0,
-    });
-    cell.validate().unwrap();
-    let geo = Geometry::new(&cell).unwrap();
-    let along_x = down(0.44, 0.0, 0.02, std::f64::consts::FRAC_PI_2);
-    let s = step_at(&cell, along_x, 0.06).expect("reachable");
-    geo.kinematics(&s, &along_x).unwrap();
-    geo.collisions(&s, &along_x, &[]).unwrap();
-    let along_y = down(0.44, 0.0, 0.02, 0.0);
-    let s = step_at(&cell, along_y, 0.06).expect("reachable");
-    let e = geo.collisions(&s, &along_y, &[]).unwrap_err();
-    assert!(
-        e.starts_with("approach: the gripper touches the obstacle `post`"),
-        "{e}"
-    );
-    // The same step in the cell without the post is free: it is the obstacle, at every step.
-    Geometry::new(&Cell::from_file(&cell_path()).unwrap())
-        .unwrap()
-        .collisions(&s, &along_y, &[])
-        .unwrap();
-    // Jaws sideways (yaw 0: approach along +x), the fixed gripper's body lies 4.8 to 14.1 cm
-    // behind its TCP along -x, 3.75 cm above and below its height: a robot gripper pointing down
-    // 9 cm behind the station, its pads 3 to 7 cm above the fixed TCP, is in it; jaws up it is not.
-    let mut side = Cell::from_file(&cell_path()).unwrap();
-    side.station.fixed_gripper.tilt = std::f64::consts::FRAC_PI_2;
-    side.validate().unwrap();
-    let [sx, sy] = side.station.position;
-    let h = side.station.fixed_gripper.tcp_height;
-    let behind = down(sx - 0.09, sy, h + 0.05, 0.0);
-    let s = step_at(&side, behind, 0.02).expect("reachable");
-    let e = Geometry::new(&side)
-        .unwrap()
-        .collisions(&s, &behind, &[Fixture::FixedGripper(0.02)])
-        .unwrap_err();
-    assert!(e.contains("touches the fixed gripper"), "{e}");
-    Geometry::new(&Cell::from_file(&cell_path()).unwrap())
-        .unwrap()
-        .collisions(&s, &behind, &[Fixture::FixedGripper(0.02)])
-        .unwrap();
+    let e = checker.check(&other_req, plan).unwrap_err();
+    assert!(e.contains("request for"), "{e}");
 }
 
 fn options(threads: usize) -> Options {

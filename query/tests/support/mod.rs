@@ -1,5 +1,5 @@
-//! Shared test support: the fixture database and the independent plan checker.
+//! Shared test support: the fixture database and the brute-force search (the independent plan
+//! checker is the library's, `regrasp_query::check`).
 
 pub mod brute;
-pub mod checker;
 pub mod fixture;

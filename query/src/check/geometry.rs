@@ -6,16 +6,20 @@
 //! out), not with the cell's or the pick scene's pose functions.
 //!
 //! Margins are zero (touching counts as a collision), weaker than the planner's clearances, so a
-//! complaint here is a real defect and not a difference of margins. The pin is modelled by the
-//! capsule inscribed in it, which reports no contact the pin itself has not.
+//! complaint here is a real defect and not a difference of margins. Against the arm and the
+//! gripper the pin is modelled by the capsule inscribed in it, which reports no contact the pin
+//! itself has not. The part's box at a free goal is tested against the capsule that covers the
+//! pin (from the table to its top, of its radius): a box clear of it is clear of the pin, so
+//! a free goal that passes cannot stand in the pin (the planner tests the cylinder itself).
 
 use nalgebra::Matrix3;
-use regrasp_query::cell::{Cell, LinkCapsule};
-use regrasp_query::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
-use regrasp_query::kinematics::Arm;
-use regrasp_query::math::{Point3, Pose, Vector3};
-use regrasp_query::plan::Step;
-use regrasp_query::shapes::{Capsule, Obb};
+use crate::cell::{Cell, LinkCapsule};
+use crate::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
+use crate::kinematics::Arm;
+use crate::math::{Point3, Pose, Vector3};
+use crate::plan::Step;
+use crate::planner::FREE_GOAL_TABLE_SLACK;
+use crate::shapes::{Capsule, Obb};
 
 /// Position tolerance (m) and rotation tolerance (rad) of pose comparisons.
 pub const TOLERANCE: f64 = 1e-6;
@@ -67,7 +71,7 @@ pub struct Geometry {
 
 impl Geometry {
     /// From a cell.
-    pub fn new(cell: &Cell) -> Result<Geometry, regrasp_query::kinematics::KinematicsError> {
+    pub fn new(cell: &Cell) -> Result<Geometry, crate::kinematics::KinematicsError> {
         let obstacles = cell
             .obstacles
             .iter()
@@ -187,6 +191,39 @@ impl Geometry {
                     return Err(format!("{name}: the gripper touches the pin"));
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// The part's box (world frame) at a free goal: at most
+    /// [`FREE_GOAL_TABLE_SLACK`] below the table top, clear of the cell's obstacles and of
+    /// `fixtures` (the pin by its covering capsule).
+    pub fn part_clearance(&self, part: &Obb, fixtures: &[Fixture]) -> Result<(), String> {
+        if let Some(c) = part.corners().iter().find(|c| c.z < -FREE_GOAL_TABLE_SLACK) {
+            return Err(format!(
+                "the part's box corner ({:.4}, {:.4}, {:.4}) is {:.1} mm below the table top",
+                c.x,
+                c.y,
+                c.z,
+                -c.z * 1e3
+            ));
+        }
+        let (boxes, _) = self.fixture_shapes(fixtures);
+        if let Some((what, _)) = boxes
+            .iter()
+            .find(|(_, b)| obb_obb::intersects(part, b, 0.0))
+        {
+            return Err(format!("the part's box meets the {what}"));
+        }
+        let st = &self.cell.station;
+        let (x, y) = (st.position[0], st.position[1]);
+        let covering = Capsule {
+            a: Point3::new(x, y, 0.0),
+            b: Point3::new(x, y, st.pin.height),
+            radius: st.pin.radius,
+        };
+        if fixtures.contains(&Fixture::Pin) && capsule_obb::intersects(&covering, part, 0.0) {
+            return Err("the part's box meets the pin".into());
         }
         Ok(())
     }

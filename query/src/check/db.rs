@@ -1,8 +1,9 @@
 //! What the plan checker reads from `regrasp.sqlite`, with its own SQL (not through the
 //! planner's store), once per object and k.
 
-use regrasp_query::math::{pose_from_parts, Pose};
-use regrasp_query::support::Support;
+use crate::math::{pose_from_parts, Pose, Vector3};
+use crate::shapes::Obb;
+use crate::support::Support;
 use rusqlite::Connection;
 use std::collections::{BTreeSet, HashMap};
 
@@ -30,7 +31,7 @@ pub struct CheckNode {
 }
 
 /// One object's rows.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct CheckObject {
     /// Grasps by id: `object_T_tcp` and jaw width.
     pub grasps: Vec<(Pose, f64)>,
@@ -38,6 +39,8 @@ pub struct CheckObject {
     pub placements: Vec<CheckPlacement>,
     /// Station nodes by id.
     pub nodes: HashMap<u32, CheckNode>,
+    /// The part's box in the object frame (the `objects` row's), for free goals.
+    pub part_box: Obb,
     /// Per k: the grasp ids of the k set and the nodes of its graph.
     pub ks: HashMap<u32, (BTreeSet<u32>, BTreeSet<u32>)>,
     id: i64,
@@ -58,10 +61,20 @@ fn pose(r: &rusqlite::Row, at: usize) -> rusqlite::Result<Pose> {
 impl CheckObject {
     /// Reads an object's grasps, placements and nodes.
     pub fn load(db: &Connection, name: &str) -> rusqlite::Result<CheckObject> {
-        let id: i64 = db.query_row(
-            "SELECT object_id FROM objects WHERE name = ?1",
+        let (id, part_box): (i64, Obb) = db.query_row(
+            "SELECT object_id, box_min_x, box_min_y, box_min_z, box_max_x, box_max_y, box_max_z \
+             FROM objects WHERE name = ?1",
             [name],
-            |r| r.get(0),
+            |r| {
+                let f = |i: usize| r.get::<_, f64>(i);
+                Ok((
+                    r.get(0)?,
+                    Obb::from_min_max(
+                        Vector3::new(f(1)?, f(2)?, f(3)?),
+                        Vector3::new(f(4)?, f(5)?, f(6)?),
+                    ),
+                ))
+            },
         )?;
         let mut st = db.prepare("SELECT grasp_id, px, py, pz, qw, qx, qy, qz, jaw_width FROM grasps WHERE object_id = ?1 ORDER BY grasp_id")?;
         let mut grasps = Vec::new();
@@ -115,6 +128,7 @@ impl CheckObject {
             grasps,
             placements,
             nodes,
+            part_box,
             ks: HashMap::new(),
             id,
         })
