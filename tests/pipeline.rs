@@ -3,12 +3,12 @@
 //! refused with a message naming the file.
 
 use regrasp::{run, run_ok, workspace};
+use regrasp_pipeline::artifacts::clusters::read_clusters;
+use regrasp_pipeline::artifacts::grasps::read_grasps;
 use regrasp_query::check::{CheckTask, Goal, PlanChecker};
 use regrasp_query::ids::PlacementId;
 use regrasp_query::planner::TablePose;
 use regrasp_query::support::SupportSet;
-use regrasp_pipeline::artifacts::clusters::read_clusters;
-use regrasp_pipeline::artifacts::grasps::read_grasps;
 
 const COMMON: [&str; 4] = ["--manifest", "assets/objects.toml", "--data", "data"];
 

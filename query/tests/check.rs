@@ -139,7 +139,10 @@ fn a_regrasp_through_the_fixed_gripper_tampered_in_every_way_is_refused_with_the
         }),
         &["step 0", "grasp 99 does not exist"],
     );
-    says(&t(&|p| p.steps[0].jaw_width = 0.05), &["step 0", "jaw width"]);
+    says(
+        &t(&|p| p.steps[0].jaw_width = 0.05),
+        &["step 0", "jaw width"],
+    );
     // A step dropped; a pair dropped (the regrasp left out, the count fixed up); the count wrong.
     says(
         &t(&|p| {
@@ -154,7 +157,10 @@ fn a_regrasp_through_the_fixed_gripper_tampered_in_every_way_is_refused_with_the
         }),
         &["step 1", "placed with grasp", "picked with grasp"],
     );
-    says(&t(&|p| p.regrasps = Some(0)), &["regrasps Some(0) with 4 steps"]);
+    says(
+        &t(&|p| p.regrasps = Some(0)),
+        &["regrasps Some(0) with 4 steps"],
+    );
     says(
         &t(&|p| p.steps[1].action = Action::Pick),
         &["step 1", "Pick where a Place belongs"],
@@ -204,7 +210,10 @@ fn a_regrasp_through_the_fixed_gripper_tampered_in_every_way_is_refused_with_the
     let e = checker
         .check(&request("plane+pin", 0, r.start, r.goal), &plan)
         .unwrap_err();
-    says(&e, &["plan for bar / gripper / k = 0, request for bar / plane+pin"]);
+    says(
+        &e,
+        &["plan for bar / gripper / k = 0, request for bar / plane+pin"],
+    );
     // Through the fixed gripper where the set does not offer it, even when the plan says so.
     let pin = request("plane+pin", 0, r.start, r.goal);
     let e = tampered(&checker, &CheckTask::from(&pin), &plan, &|p| {
@@ -261,7 +270,10 @@ fn grasps_and_nodes_outside_the_graph_of_k_are_refused() {
     });
     says(
         &e,
-        &["step 0", &format!("grasp {} is not in the grasp set of k = 3", outside[0])],
+        &[
+            "step 0",
+            &format!("grasp {} is not in the grasp set of k = 3", outside[0]),
+        ],
     );
     // A node of the plan taken out of the graph of k in a copy of the database: the checker
     // reads the copy's graph.
@@ -348,7 +360,11 @@ fn a_free_goal_shifted_into_the_table_or_a_fixture_is_refused() {
         let e = shifted(Pose::translation(0.0, 0.0, -0.205)).unwrap_err();
         says(
             &e,
-            &[&format!("step {last}"), "free goal", "5.0 mm below the table top"],
+            &[
+                &format!("step {last}"),
+                "free goal",
+                "5.0 mm below the table top",
+            ],
         );
         // Down the station's axis, the foot 5 cm up: in the pin (8 cm) and in the fixed
         // gripper's open jaws, when they stand; else the arm's joints no longer reach it.

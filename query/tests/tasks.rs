@@ -149,12 +149,7 @@ fn measured_start_poses_snap_to_their_resting_pose_and_plan_as_it() {
             );
             if plan.found {
                 found += 1;
-                checked(
-                    &checker,
-                    &plan,
-                    Goal::Table(goal),
-                    "plane+gripper",
-                );
+                checked(&checker, &plan, Goal::Table(goal), "plane+gripper");
             }
         }
     }
@@ -318,12 +313,7 @@ fn a_set_of_goals_gives_the_best_of_their_plans() {
         assert_eq!(key(&set), key(&alone[best]), "{supports}");
         assert_eq!(set.steps, alone[best].steps);
         let g = options[best];
-        checked(
-            &checker,
-            &set,
-            Goal::Table(g),
-            supports,
-        );
+        checked(&checker, &set, Goal::Table(g), supports);
     }
     // No goal reachable: the failure names each goal's reason.
     let far = [

@@ -12,7 +12,6 @@
 //! pin (from the table to its top, of its radius): a box clear of it is clear of the pin, so
 //! a free goal that passes cannot stand in the pin (the planner tests the cylinder itself).
 
-use nalgebra::Matrix3;
 use crate::cell::{Cell, LinkCapsule};
 use crate::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
 use crate::kinematics::Arm;
@@ -20,6 +19,7 @@ use crate::math::{Point3, Pose, Vector3};
 use crate::plan::Step;
 use crate::planner::FREE_GOAL_TABLE_SLACK;
 use crate::shapes::{Capsule, Obb};
+use nalgebra::Matrix3;
 
 /// Position tolerance (m) and rotation tolerance (rad) of pose comparisons.
 pub const TOLERANCE: f64 = 1e-6;

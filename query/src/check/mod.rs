@@ -171,8 +171,7 @@ impl PlanChecker {
         if !plan.found {
             return Err("the plan says it was not found".into());
         }
-        if plan.object != task.object || plan.supports != task.supports.name() || plan.k != task.k
-        {
+        if plan.object != task.object || plan.supports != task.supports.name() || plan.k != task.k {
             return Err(format!(
                 "plan for {} / {} / k = {}, request for {} / {} / k = {}",
                 plan.object,

@@ -142,7 +142,6 @@ fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gr
         .unwrap();
 }
 
-
 #[test]
 fn the_part_box_at_a_free_goal_is_held_to_the_table_the_fixtures_and_the_obstacles() {
     let mut cell = Cell::from_file(&cell_path()).unwrap();
@@ -185,7 +184,10 @@ fn the_part_box_at_a_free_goal_is_held_to_the_table_the_fixtures_and_the_obstacl
     let e = geo
         .part_clearance(&column(sx, sy, 0.001, 0.4), &[Fixture::FixedGripper(open)])
         .unwrap_err();
-    assert!(e.starts_with("the part's box meets the fixed gripper"), "{e}");
+    assert!(
+        e.starts_with("the part's box meets the fixed gripper"),
+        "{e}"
+    );
     // The post stands whatever the set.
     let e = geo
         .part_clearance(&column(0.44, 0.062, 0.1, 0.3), &[])
