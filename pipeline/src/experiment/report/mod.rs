@@ -139,7 +139,7 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
     s += &format!("{}\n\n", SECTIONS[1]);
     let found: Vec<_> = study.rows.iter().filter(|r| r.found).collect();
     let failed: Vec<_> = found.iter().filter(|r| !r.checked_ok).collect();
-    let _ = writeln!(s, "Every found plan was re-checked by the experiment's independent checker (`experiment::check`: poses rebuilt from the database tables with its own SQL, forward kinematics against every TCP pose, joint limits and IK branch, arm and gripper against the table and the station fixtures, step continuity). **{} plans checked, {} failed.**\n", found.len(), failed.len());
+    let _ = writeln!(s, "Every found plan was re-checked by the independent plan checker (`regrasp_query::check`: poses rebuilt from the database tables with its own SQL, forward kinematics against every TCP pose, joint limits and IK branch, arm and gripper against the table, the cell's obstacles and the station fixtures, step continuity). **{} plans checked, {} failed.**\n", found.len(), failed.len());
     for r in failed.iter().take(10) {
         let _ = writeln!(
             s,
