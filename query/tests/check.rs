@@ -6,32 +6,12 @@
 mod support;
 
 use regrasp_query::check::{CheckTask, Goal, PlanChecker};
-use regrasp_query::ids::PlacementId;
 use regrasp_query::math::{pose_xyz_yaw, Pose};
 use regrasp_query::plan::{Action, Plan};
-use regrasp_query::planner::{PlanRequest, Planner, TablePose};
+use regrasp_query::planner::Planner;
 use regrasp_query::support::SupportSet;
 use regrasp_query::task::{GoalPose, StartPose, Task};
-use support::fixture::{self, ON_MINUS_X, ON_MINUS_Y, UPRIGHT};
-
-fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
-    TablePose {
-        placement: PlacementId(p),
-        x,
-        y,
-        yaw,
-    }
-}
-
-fn request(supports: &str, k: u32, start: TablePose, goal: TablePose) -> PlanRequest {
-    PlanRequest {
-        object: "bar".into(),
-        supports: SupportSet::from_name(supports).unwrap(),
-        k,
-        start,
-        goal,
-    }
-}
+use support::fixture::{self, pose, request, ON_MINUS_X, ON_MINUS_Y, UPRIGHT};
 
 /// The checker's message for `plan` changed by `edit`, which must be an error.
 fn tampered(

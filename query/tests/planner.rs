@@ -4,38 +4,16 @@
 mod support;
 
 use regrasp_query::check::PlanChecker;
-use regrasp_query::ids::PlacementId;
 use regrasp_query::plan::{FailureCode, Plan};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{
-    CellPickCheck, CheckedPick, PickCheck, PickQuery, PlanRequest, Planner, QueryError, TablePose,
+    CellPickCheck, CheckedPick, PickCheck, PickQuery, PlanRequest, Planner, QueryError,
 };
 use regrasp_query::store::{GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
-use support::fixture::{self, IN_GRIPPER, ON_MINUS_X, ON_MINUS_Y, ON_PLUS_X, UPRIGHT, UPSIDE_DOWN};
-
-fn set(s: &str) -> SupportSet {
-    SupportSet::from_name(s).unwrap()
-}
-
-fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
-    TablePose {
-        placement: PlacementId(p),
-        x,
-        y,
-        yaw,
-    }
-}
-
-fn request(supports: &str, k: u32, start: TablePose, goal: TablePose) -> PlanRequest {
-    PlanRequest {
-        object: "bar".into(),
-        supports: set(supports),
-        k,
-        start,
-        goal,
-    }
-}
+use support::fixture::{
+    self, pose, request, IN_GRIPPER, ON_MINUS_X, ON_MINUS_Y, ON_PLUS_X, UPRIGHT, UPSIDE_DOWN,
+};
 
 fn planner(path: &std::path::Path) -> Planner {
     Planner::open(path, &fixture::cell_path()).unwrap()

@@ -15,6 +15,19 @@ fn cell_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml")
 }
 
+/// The reference cell with a post 15 cm tall, 2 cm square, centred at (0.44, 0.062).
+fn cell_with_post() -> Cell {
+    let mut cell = Cell::from_file(&cell_path()).unwrap();
+    cell.obstacles.push(crate::cell::BoxObstacle {
+        name: "post".into(),
+        centre: [0.44, 0.062, 0.075],
+        half_extents: [0.01, 0.01, 0.075],
+        yaw: 0.0,
+    });
+    cell.validate().unwrap();
+    cell
+}
+
 /// A step at a TCP pose with joints by IK (all three poses on the grasp's first branch).
 fn step_at(cell: &Cell, tcp: Pose, jaw: f64) -> Option<Step> {
     let arm = Arm::from_model(&cell.robot).unwrap();
@@ -96,14 +109,7 @@ fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gr
     // A post 15 cm tall, 2 cm square, its near face 5.2 cm from a grasp point along +y: top down
     // with the jaws 6 cm apart (8 cm open on the approach), closing along x the hand clears it,
     // closing along y the open finger (5.8 cm out) is in it on the approach.
-    let mut cell = Cell::from_file(&cell_path()).unwrap();
-    cell.obstacles.push(crate::cell::BoxObstacle {
-        name: "post".into(),
-        centre: [0.44, 0.062, 0.075],
-        half_extents: [0.01, 0.01, 0.075],
-        yaw: 0.0,
-    });
-    cell.validate().unwrap();
+    let cell = cell_with_post();
     let geo = Geometry::new(&cell).unwrap();
     let along_x = down(0.44, 0.0, 0.02, std::f64::consts::FRAC_PI_2);
     let s = step_at(&cell, along_x, 0.06).expect("reachable");
@@ -144,14 +150,7 @@ fn the_geometry_check_finds_contacts_with_cell_obstacles_and_a_sideways_fixed_gr
 
 #[test]
 fn the_part_box_at_a_free_goal_is_held_to_the_table_the_fixtures_and_the_obstacles() {
-    let mut cell = Cell::from_file(&cell_path()).unwrap();
-    cell.obstacles.push(crate::cell::BoxObstacle {
-        name: "post".into(),
-        centre: [0.44, 0.062, 0.075],
-        half_extents: [0.01, 0.01, 0.075],
-        yaw: 0.0,
-    });
-    cell.validate().unwrap();
+    let cell = cell_with_post();
     let geo = Geometry::new(&cell).unwrap();
     let st = cell.station.clone();
     let [sx, sy] = st.position;

@@ -9,8 +9,10 @@
 
 use regrasp_query::cell::Cell;
 use regrasp_query::collide::{halfspace::HalfSpace, obb_obb};
+use regrasp_query::ids::PlacementId;
 use regrasp_query::math::{pose_to_parts, pose_xyz_yaw, Matrix3, Pose, Quat, Vector3};
 use regrasp_query::pick::{PickChecker, Scene, Workspace};
+use regrasp_query::planner::{PlanRequest, TablePose};
 use regrasp_query::shapes::Obb;
 use regrasp_query::store::schema::{DDL, SCHEMA_VERSION};
 use regrasp_query::support::{Support, SupportSet};
@@ -30,6 +32,27 @@ pub const ON_MINUS_Y: u32 = 4;
 pub const IN_GRIPPER: u32 = 6;
 /// Yaw samples of the station nodes.
 pub const YAWS: [f64; 4] = [0.0, FRAC_PI_2, PI, -FRAC_PI_2];
+
+/// A table pose of the bar.
+pub fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
+    TablePose {
+        placement: PlacementId(p),
+        x,
+        y,
+        yaw,
+    }
+}
+
+/// A request for the bar with a support set by name ("plane+gripper").
+pub fn request(supports: &str, k: u32, start: TablePose, goal: TablePose) -> PlanRequest {
+    PlanRequest {
+        object: "bar".into(),
+        supports: SupportSet::from_name(supports).unwrap(),
+        k,
+        start,
+        goal,
+    }
+}
 
 /// The reference cell.
 pub fn cell_path() -> PathBuf {
