@@ -61,10 +61,10 @@ fn main() {
             let points = embed_poses(&poses, 2.0 * half.norm(), params.position_weight);
             let init = kmeans::kmeans_pp(&points, k, params.seed_for(k));
             let start = Instant::now();
-            let lloyd = kmeans::run(&points, &init, Algorithm::Lloyd, params.max_iterations);
+            let lloyd = kmeans::run(&points, &init, Algorithm::Lloyd, params.max_iterations());
             tl += start.elapsed().as_secs_f64();
             let start = Instant::now();
-            let elkan = kmeans::run(&points, &init, Algorithm::Elkan, params.max_iterations);
+            let elkan = kmeans::run(&points, &init, Algorithm::Elkan, params.max_iterations());
             te += start.elapsed().as_secs_f64();
             assert_eq!(
                 lloyd.assignment, elkan.assignment,

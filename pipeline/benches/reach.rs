@@ -1,21 +1,15 @@
 //! Benchmark of the reach stage: µs per pick check and per arm-collision check on seeded inputs
 //! at the station, then the stage on the real objects (grasps from `data/<object>/grasps.parquet`,
-//! k = 24 representatives from `clusters.parquet`, placements computed by the placements library
-//! as the placements stage does), at k = 24 and with all grasps.
+//! k = 24 representatives from `clusters.parquet`, placements computed by the placements stage's
+//! `run` with the k = 24 set's holds in the fixed gripper), at k = 24 and with all grasps.
 //!
 //! Run: `cargo bench -p regrasp-pipeline --bench reach` (after `make clusters`).
 
 use regrasp_pipeline::artifacts::clusters::read_clusters;
 use regrasp_pipeline::artifacts::grasps::read_grasps;
-use regrasp_pipeline::artifacts::placements::PlacementRow;
 use regrasp_pipeline::assets::Manifest;
-use regrasp_pipeline::placements::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part,
-    Placement, PlacementParams,
-};
-use regrasp_pipeline::reach::{
-    part_box, reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary,
-};
+use regrasp_pipeline::placements::{GraspRef, Part, PlacementParams};
+use regrasp_pipeline::reach::{reach_rows, ReachGrasp, ReachInput, ReachParams, ReachSummary};
 use regrasp_pipeline::stage::load_object;
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -169,38 +163,6 @@ fn micro(cell: &Cell) {
     }
 }
 
-/// The placement rows and usable pairs of one object, as the placements stage computes them:
-/// gripper placements from the k = 24 representatives.
-fn placements_of(
-    cell: &Cell,
-    part: &Part,
-    grasps: &[GraspRef],
-    reps: &[GraspRef],
-) -> (Vec<PlacementRow>, Vec<(PlacementId, GraspId)>) {
-    let params = PlacementParams::default();
-    let mut all: Vec<Placement> = plane_placements(part, &params).0;
-    all.extend(pin_placements(part, &cell.station, &params).0);
-    all.extend(gripper_placements(part, cell, reps, &params).unwrap().0);
-    let (usable, _) = usable_grasps(cell, &all, grasps, &params).unwrap();
-    let rows = all
-        .iter()
-        .map(|p| PlacementRow {
-            support: p.support,
-            fixed_grasp: match p.origin {
-                Origin::Grasp { grasp, .. } => Some(grasp),
-                _ => None,
-            },
-            station_t_object: p.station_t_object,
-            stability: p.stability.unwrap_or(0.0),
-        })
-        .collect();
-    let pairs = usable
-        .iter()
-        .map(|u| (PlacementId(u.placement), grasps[u.grasp as usize].id))
-        .collect();
-    (rows, pairs)
-}
-
 /// The stage on every object of the manifest that has grasps and clusters.
 fn stage(cell: &Cell, root: &Path) {
     let manifest = Manifest::from_file(&root.join("assets/objects.toml")).expect("manifest");
@@ -225,12 +187,8 @@ fn stage(cell: &Cell, root: &Path) {
             continue;
         };
         let object = load_object(entry).expect("mesh");
-        let part = Part::new(
-            &object.solid.mesh,
-            &object.solid.mass,
-            &PlacementParams::default(),
-        )
-        .expect("part");
+        let params_p = PlacementParams::default();
+        let part = Part::new(&object.solid.mesh, &object.solid.mass, &params_p).expect("part");
         let refs = GraspRef::all(&grasps);
         // The fixed gripper holds the k = 24 set's grasps at the pads' centre, as the stage does.
         let set = c24.grasp_set();
@@ -239,7 +197,9 @@ fn stage(cell: &Cell, root: &Path) {
             .filter(|r| set.binary_search(&r.id.0).is_ok())
             .collect();
         let start = Instant::now();
-        let (placements, all_pairs) = placements_of(cell, &part, &refs, &reps);
+        let set = regrasp_pipeline::placements::run(&part, cell, &reps, &refs, &params_p)
+            .expect("placements");
+        let (placements, all_pairs) = (set.rows(&grasps), set.pairs());
         let t_place = start.elapsed().as_secs_f64();
         let is_rep: Vec<bool> = c24.member_mask();
         let pairs24: Vec<_> = all_pairs
@@ -247,20 +207,9 @@ fn stage(cell: &Cell, root: &Path) {
             .copied()
             .filter(|(_, g)| is_rep[g.0 as usize])
             .collect();
-        let reach_grasps: Vec<ReachGrasp> = grasps
-            .iter()
-            .map(|g| ReachGrasp {
-                object_t_tcp: g.object_t_tcp,
-                jaw_width: g.jaw_width,
-            })
-            .collect();
+        let reach_grasps = ReachGrasp::of(&grasps);
         let run = |pairs: &[(PlacementId, GraspId)]| {
-            let input = ReachInput {
-                placements: &placements,
-                usable: pairs,
-                grasps: &reach_grasps,
-                part_box: part_box(&object.solid.mesh),
-            };
+            let input = ReachInput::new(&placements, pairs, &reach_grasps, &object.solid.mesh);
             let start = Instant::now();
             let rows = reach_rows(cell, &input, &params).unwrap();
             (

@@ -65,6 +65,22 @@ pub fn help(decls: &[ParamDecl]) -> String {
     s
 }
 
+/// A stage's declared parameters as the stage driver ([`crate::stage::Config`]) handles them:
+/// defaults, overrides by name, the range check and the values to record. `declare_params!`
+/// implements it; the struct's own `validate` is the check.
+pub trait StageParams: Default + Clone {
+    /// The stage's error for an unknown name or a bad value.
+    type Error: std::error::Error + Send + Sync + 'static;
+    /// Every parameter, in declaration order.
+    const DECLARATIONS: &'static [ParamDecl];
+    /// Sets the parameter `name` to `value`; an unknown name is an error naming it.
+    fn set_param(&mut self, name: &str, value: f64) -> Result<(), Self::Error>;
+    /// Checks every value (the struct's `validate`).
+    fn check(&self) -> Result<(), Self::Error>;
+    /// The (name, value) pairs to record, in declaration order.
+    fn values(&self) -> Vec<(&'static str, f64)>;
+}
+
 /// Declares a stage's parameter struct `$ty` and its declarations `$decls`; `set` reports an
 /// unknown name with the struct-like error variant `$err::$variant { name }`.
 #[macro_export]
@@ -110,6 +126,20 @@ macro_rules! declare_params {
                 $crate::params::problems($decls, &self.describe())
             }
         }
+
+        impl $crate::params::StageParams for $ty {
+            type Error = $err;
+            const DECLARATIONS: &'static [$crate::params::ParamDecl] = $decls;
+            fn set_param(&mut self, name: &str, value: f64) -> Result<(), $err> {
+                self.set(name, value)
+            }
+            fn check(&self) -> Result<(), $err> {
+                self.validate()
+            }
+            fn values(&self) -> Vec<(&'static str, f64)> {
+                self.describe()
+            }
+        }
     };
 }
 
@@ -117,14 +147,28 @@ macro_rules! declare_params {
 mod tests {
     use super::*;
 
-    #[derive(Debug, PartialEq)]
+    #[derive(Debug, PartialEq, thiserror::Error)]
     pub enum DemoError {
+        #[error("unknown {name}")]
         Unknown { name: String },
+        #[error("{0:?}")]
+        Bad(Vec<String>),
     }
 
     crate::declare_params! { Demo, DEMO, DemoError::Unknown,
         width = 0.5, "m", [0.0, 1.0], false, "A width.";
         count = 3.0, "1", [1.0, 10.0], true, "A count.";
+    }
+
+    impl Demo {
+        fn validate(&self) -> Result<(), DemoError> {
+            let p = self.problems();
+            if p.is_empty() {
+                Ok(())
+            } else {
+                Err(DemoError::Bad(p))
+            }
+        }
     }
 
     #[test]
@@ -147,5 +191,7 @@ mod tests {
             })
         );
         assert!(help(DEMO).contains("count") && help(DEMO).contains("A width."));
+        assert!(StageParams::check(&d).is_err());
+        assert!(StageParams::check(&Demo::default()).is_ok());
     }
 }

@@ -5,6 +5,7 @@
 use super::{
     read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
 };
+use crate::clusters::StoredClustering;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -37,46 +38,6 @@ pub const CLUSTERS: Schema = Schema {
         },
     ],
 };
-
-/// One k's clustering as stored: cluster per grasp, the representatives in cluster order and the
-/// coverage representatives.
-#[derive(Clone, Debug, PartialEq)]
-pub struct StoredClustering {
-    /// The requested k.
-    pub k: u32,
-    /// Cluster of each grasp, by grasp id.
-    pub cluster: Vec<u32>,
-    /// Representative grasp id of each cluster (its member nearest the centre), in cluster order.
-    pub representatives: Vec<u32>,
-    /// The coverage representatives, ascending grasp ids (none of them in `representatives`).
-    pub coverage: Vec<u32>,
-    /// Distance of each grasp to its centre.
-    pub distance_to_centre: Vec<f64>,
-}
-
-impl StoredClustering {
-    /// The grasp set of k: the representatives and the coverage representatives, ascending.
-    pub fn grasp_set(&self) -> Vec<u32> {
-        let mut set: Vec<u32> = self
-            .representatives
-            .iter()
-            .chain(&self.coverage)
-            .copied()
-            .collect();
-        set.sort_unstable();
-        set.dedup();
-        set
-    }
-
-    /// Whether grasp `g` is in the grasp set of k (per grasp id: a mask of the grasp count).
-    pub fn member_mask(&self) -> Vec<bool> {
-        let mut mask = vec![false; self.cluster.len()];
-        for g in self.representatives.iter().chain(&self.coverage) {
-            mask[*g as usize] = true;
-        }
-        mask
-    }
-}
 
 /// The table for `object` from its clusterings (each covering every grasp, in grasp id order).
 pub fn clusters_table(object: &str, clusterings: &[StoredClustering]) -> Table {

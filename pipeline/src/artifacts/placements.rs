@@ -4,8 +4,9 @@
 use super::{
     read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
 };
+use crate::placements::{PlacementLimit, PlacementRow};
 use regrasp_query::ids::{GraspId, PlacementId};
-use regrasp_query::math::{pose_from_parts, pose_to_parts, Pose};
+use regrasp_query::math::{pose_from_parts, pose_to_parts};
 use regrasp_query::support::Support;
 use std::path::Path;
 
@@ -71,28 +72,6 @@ pub const PLACEMENT_GRASPS: Schema = Schema {
         },
     ],
 };
-
-/// One placement as stored.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlacementRow {
-    /// The support.
-    pub support: Support,
-    /// The fixed gripper's grasp, for the gripper support.
-    pub fixed_grasp: Option<GraspId>,
-    /// `station_t_object` (see the schema).
-    pub station_t_object: Pose,
-    /// The stability figure (see the schema).
-    pub stability: f64,
-}
-
-/// The margin that limits a placement (see the schema's `limited_by` and `margin`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlacementLimit {
-    /// The margin's name.
-    pub by: &'static str,
-    /// The margin over its threshold.
-    pub ratio: f64,
-}
 
 /// The placements table, ids in row order, with each placement's limiting margin.
 pub fn placements_table(object: &str, rows: &[PlacementRow], limits: &[PlacementLimit]) -> Table {
@@ -240,6 +219,7 @@ pub fn read_placement_grasps(
 mod tests {
     use super::super::write_artifact;
     use super::*;
+    use regrasp_query::math::Pose;
     use std::collections::BTreeMap;
 
     #[test]

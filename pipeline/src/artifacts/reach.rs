@@ -5,6 +5,7 @@ use super::{
     read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema,
     Table,
 };
+use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
 use std::path::Path;
 
@@ -106,25 +107,6 @@ pub const REACH: Schema = Schema {
     version: 1,
     columns: &COLUMNS,
 };
-
-/// One row of reach results.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReachRow {
-    /// The placement.
-    pub placement: PlacementId,
-    /// The rotation sample index.
-    pub sample: u32,
-    /// The rotation about the station's vertical axis, rad.
-    pub yaw: f64,
-    /// The robot grasp.
-    pub grasp: GraspId,
-    /// Why it is infeasible; `None` when feasible.
-    pub reason: Option<String>,
-    /// The IK branch.
-    pub branch: u32,
-    /// Joints at approach, grasp and lift (NaN when infeasible).
-    pub joints: [[f64; 6]; 3],
-}
 
 /// The reach table.
 pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {

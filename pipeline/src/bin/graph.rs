@@ -9,19 +9,16 @@ use clap::Parser;
 use rayon::prelude::*;
 use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
-use regrasp_pipeline::artifacts::object_dir;
 use regrasp_pipeline::artifacts::placements::{
     read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS,
 };
 use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
 use regrasp_pipeline::assets::ObjectEntry;
 use regrasp_pipeline::graph::{write_database, ObjectGraph};
-use regrasp_pipeline::stage::{
-    check_cell, check_mesh, check_upstream, clean_stale_temps, load_object, CommonArgs,
-};
+use regrasp_pipeline::stage::{clean_stale_temps, CommonArgs, Config, NoParams};
 use regrasp_query::cell::CellDigests;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -57,28 +54,20 @@ fn main() -> ExitCode {
 fn run(args: &Args) -> anyhow::Result<()> {
     let started = Instant::now();
     clean_stale_temps("graph", std::slice::from_ref(&args.out))?;
-    let cell = regrasp_query::cell::Cell::from_file(&args.cell)?;
-    let objects = args.common.objects()?;
+    let config: Config<NoParams> = Config::new("graph", &args.common, Some(&args.cell), &[])?;
     let mut meta = BTreeMap::new();
     meta.insert("cell_file".to_string(), args.cell.display().to_string());
-    let digests = cell.digests()?;
-    meta.insert(CellDigests::CELL_KEY.to_string(), digests.cell.clone());
-    args.common.init_threads()?;
+    let digest = config.cell().digest(CellDigests::CELL_KEY).to_string();
+    meta.insert(CellDigests::CELL_KEY.to_string(), digest);
     // Objects in parallel; results in manifest order, so the database does not depend on the
     // thread count.
-    let loaded: Vec<anyhow::Result<_>> = objects
+    let loaded: Vec<anyhow::Result<_>> = config
+        .objects
         .par_iter()
         .map(|entry| {
             let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
-            let g = load(
-                &args.common.data,
-                entry,
-                (&digests, &args.cell),
-                &mut m,
-                &mut read_s,
-                &mut build_s,
-            )
-            .with_context(|| format!("object `{}`", entry.name))?;
+            let g = load(&config, entry, &mut m, &mut read_s, &mut build_s)
+                .with_context(|| format!("object `{}`", entry.name))?;
             Ok((g, m, read_s, build_s))
         })
         .collect();
@@ -118,90 +107,56 @@ fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Reads one object's artifacts, each checked against the mesh, the cell and the artifacts it
+/// was made from, and assembles its graph.
 fn load(
-    data: &Path,
+    config: &Config<NoParams>,
     entry: &ObjectEntry,
-    (digests, cell): (&CellDigests, &Path),
     meta: &mut BTreeMap<String, String>,
     read_s: &mut f64,
     build_s: &mut f64,
 ) -> anyhow::Result<ObjectGraph> {
     let t = Instant::now();
-    let object = load_object(entry)?;
-    let dir = object_dir(data, &entry.name);
-    let path = |name: &str| dir.join(format!("{name}.parquet"));
-
-    let (grasps, gp) = read_grasps(&path(GRASPS.name))?;
-    check_mesh(&object, &path(GRASPS.name), &gp)?;
-    check_cell(
-        &path(GRASPS.name),
-        &gp,
-        CellDigests::GRIPPER_KEY,
-        &digests.gripper,
-        cell,
-    )?;
-    let (placements, pp) = read_placements(&path(PLACEMENTS.name), grasps.len())?;
-    check_mesh(&object, &path(PLACEMENTS.name), &pp)?;
-    check_cell(
-        &path(PLACEMENTS.name),
-        &pp,
-        CellDigests::CELL_KEY,
-        &digests.cell,
-        cell,
-    )?;
-    check_upstream(&path(PLACEMENTS.name), &pp, GRASPS.name, &gp.digest())?;
-    let (usable, up) =
-        read_placement_grasps(&path(PLACEMENT_GRASPS.name), placements.len(), grasps.len())?;
-    check_mesh(&object, &path(PLACEMENT_GRASPS.name), &up)?;
-    check_upstream(
-        &path(PLACEMENT_GRASPS.name),
-        &up,
-        PLACEMENTS.name,
-        &pp.digest(),
-    )?;
+    let run = config.object_run(entry)?;
+    let grasps = run.read(&GRASPS, read_grasps)?;
+    run.check_cell(&grasps, CellDigests::GRIPPER_KEY)?;
+    let n = grasps.rows.len();
+    let placements = run.read(&PLACEMENTS, |p| read_placements(p, n))?;
+    run.check_cell(&placements, CellDigests::CELL_KEY)?;
+    placements.made_from(GRASPS.name, &grasps)?;
+    let np = placements.rows.len();
+    let usable = run.read(&PLACEMENT_GRASPS, |p| read_placement_grasps(p, np, n))?;
+    usable.made_from(PLACEMENTS.name, &placements)?;
     // The coverage representatives were chosen from these placements' usable grasps.
-    let (clusterings, cp) = read_clusters(&path(CLUSTERS.name), grasps.len())?;
-    check_mesh(&object, &path(CLUSTERS.name), &cp)?;
-    check_upstream(&path(CLUSTERS.name), &cp, GRASPS.name, &gp.digest())?;
-    check_upstream(
-        &path(CLUSTERS.name),
-        &cp,
-        PLACEMENT_GRASPS.name,
-        &up.digest(),
-    )?;
-    let (reach, rp) = read_reach(&path(REACH.name), placements.len(), grasps.len(), false)?;
-    check_mesh(&object, &path(REACH.name), &rp)?;
-    check_cell(
-        &path(REACH.name),
-        &rp,
-        CellDigests::CELL_KEY,
-        &digests.cell,
-        cell,
-    )?;
-    check_upstream(&path(REACH.name), &rp, PLACEMENTS.name, &pp.digest())?;
-
-    for (name, p) in [
-        (GRASPS.name, &gp),
-        (CLUSTERS.name, &cp),
-        (PLACEMENTS.name, &pp),
-        (REACH.name, &rp),
+    let clusters = run.read(&CLUSTERS, |p| read_clusters(p, n))?;
+    clusters.made_from(GRASPS.name, &grasps)?;
+    clusters.made_from(PLACEMENT_GRASPS.name, &usable)?;
+    let reach = run.read(&REACH, |p| read_reach(p, np, n, false))?;
+    run.check_cell(&reach, CellDigests::CELL_KEY)?;
+    reach.made_from(PLACEMENTS.name, &placements)?;
+    for (name, digest) in [
+        (GRASPS.name, grasps.digest()),
+        (CLUSTERS.name, clusters.digest()),
+        (PLACEMENTS.name, placements.digest()),
+        (REACH.name, reach.digest()),
     ] {
-        meta.insert(format!("{}.{name}", entry.name), p.digest());
+        meta.insert(format!("{}.{name}", entry.name), digest);
     }
-    let mass = object.solid.mass;
     *read_s += t.elapsed().as_secs_f64();
     let t = Instant::now();
+    let object = &run.object;
+    let mass = object.solid.mass;
     let graph = ObjectGraph::assemble(
         entry.name.clone(),
         object.mesh_sha256.clone(),
         object.solid.mesh.aabb(),
         mass.volume,
         mass.centre_of_mass,
-        grasps,
-        clusterings,
-        placements,
-        usable,
-        reach,
+        grasps.rows,
+        clusters.rows,
+        placements.rows,
+        usable.rows,
+        reach.rows,
     );
     *build_s += t.elapsed().as_secs_f64();
     Ok(graph)

@@ -7,13 +7,9 @@
 
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{grasps_table, GRASPS};
-use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::grasps::{plan_grasps, GraspParams, DECLARATIONS};
-use regrasp_pipeline::stage::{
-    clean_stale_temps, exit_code, load_object, run_each, usage, CellStageArgs,
-};
-use regrasp_query::cell::{Cell, CellDigests};
-use std::collections::BTreeMap;
+use regrasp_pipeline::stage::{exit_code, CellStageArgs, Config};
+use regrasp_query::cell::CellDigests;
 use std::process::ExitCode;
 
 /// Compute force-closure grasps of the cell's gripper on each object of the manifest.
@@ -30,65 +26,35 @@ fn main() -> ExitCode {
 
 fn run(args: &Args) -> anyhow::Result<u8> {
     // Configuration first: every error before any computing starts.
-    let cell = Cell::from_file(&args.stage.cell)?;
-    let mut params = GraspParams::default();
-    for (name, v) in args.stage.overrides()? {
-        params.set(name, v).map_err(usage)?;
-    }
-    params.validate().map_err(usage)?;
-    let objects = args.stage.common.objects()?;
-    args.stage.common.init_threads()?;
-    let mut recorded: BTreeMap<String, String> = params
-        .describe()
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    for (k, v) in cell.gripper.describe() {
-        recorded.insert(format!("gripper.{k}"), v.to_string());
+    let mut config: Config<GraspParams> = args.stage.config("grasps")?;
+    let gripper = config.cell().cell.gripper.clone();
+    for (k, v) in gripper.describe() {
+        config.record(&format!("gripper.{k}"), v);
     }
     // The gripper file's digest: placements, reach and graph refuse these grasps with another.
-    recorded.insert(CellDigests::GRIPPER_KEY.into(), cell.digests()?.gripper);
+    config.record_digests(&[CellDigests::GRIPPER_KEY]);
     let mut empty = Vec::new();
-    let report = run_each(
-        "grasps",
-        &objects,
-        |o| o.name.clone(),
-        |entry| -> anyhow::Result<String> {
-            let path = object_dir(&args.stage.common.data, &entry.name).join(GRASPS.file_name());
-            clean_stale_temps("grasps", std::slice::from_ref(&path))?;
-            let object = load_object(entry)?;
-            let set = plan_grasps(&object.solid.mesh, &cell.gripper, &params)?;
-            let provenance = Provenance {
-                schema: GRASPS.name.into(),
-                schema_version: GRASPS.version,
-                object: entry.name.clone(),
-                mesh_sha256: object.mesh_sha256.clone(),
-                params: recorded.clone(),
-                upstream: BTreeMap::new(),
-            };
-            write_artifact(
-                &path,
-                &GRASPS,
-                &grasps_table(&entry.name, &set.grasps),
-                &provenance,
-            )?;
-            if set.grasps.is_empty() {
-                empty.push(entry.name.clone());
-            }
-            Ok(format!(
-                "{:>5} grasps (facet {}, curved {}), {} candidate poses",
-                set.grasps.len(),
-                set.stats.kept_facet,
-                set.stats.kept_curved,
-                set.stats.candidates
-            ))
-        },
-    );
+    let report = config.run_objects(&[GRASPS.file_name()], |run| {
+        let set = plan_grasps(&run.object.solid.mesh, &gripper, &config.params)?;
+        let name = &run.object.entry.name;
+        let provenance = run.provenance(&GRASPS, None, &[]);
+        run.write(&GRASPS, &grasps_table(name, &set.grasps), &provenance)?;
+        if set.grasps.is_empty() {
+            empty.push(name.clone());
+        }
+        Ok(format!(
+            "{:>5} grasps (facet {}, curved {}), {} candidate poses",
+            set.grasps.len(),
+            set.stats.kept_facet,
+            set.stats.kept_curved,
+            set.stats.candidates
+        ))
+    });
     for name in &empty {
         eprintln!(
             "grasps: {name}: zero grasps: no pair of contacts fits the stroke of {} m with force closure and \
              without collision (is the part too large for the gripper?)",
-            cell.gripper.stroke_max
+            gripper.stroke_max
         );
     }
     Ok(match (report.failed, empty.len()) {

@@ -14,22 +14,15 @@
 use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{
-    placement_grasps_table, placements_table, PlacementLimit, PlacementRow, PLACEMENTS,
-    PLACEMENT_GRASPS,
+    placement_grasps_table, placements_table, PLACEMENTS, PLACEMENT_GRASPS,
 };
-use regrasp_pipeline::artifacts::{object_dir, write_artifact, Provenance};
 use regrasp_pipeline::placements::{
-    gripper_placements, limiting_margin, pin_placements, plane_placements, usable_grasps, GraspRef,
-    Origin, Part, PlacementParams, DECLARATIONS,
+    GraspRef, Part, PlacementParams, PlacementSet, PlacementStats, DECLARATIONS,
 };
-use regrasp_pipeline::stage::{
-    check_cell, check_mesh, clean_stale_temps, exit_code, load_object, run_each, upstream, usage,
-    CellStageArgs,
-};
-use regrasp_query::cell::{Cell, CellDigests};
+use regrasp_pipeline::stage::{exit_code, CellStageArgs, Config};
+use regrasp_query::cell::CellDigests;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::Support;
-use std::collections::BTreeMap;
 use std::process::ExitCode;
 
 /// Find each object's placements on the station's supports and the grasps usable at each.
@@ -45,167 +38,107 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> anyhow::Result<u8> {
-    let cell = Cell::from_file(&args.stage.cell)?;
-    let mut params = PlacementParams::default();
-    for (name, v) in args.stage.overrides()? {
-        params.set(name, v).map_err(usage)?;
-    }
-    params.validate().map_err(usage)?;
-    let objects = args.stage.common.objects()?;
-    args.stage.common.init_threads()?;
-    let mut recorded: BTreeMap<String, String> = params
-        .describe()
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
+    let mut config: Config<PlacementParams> = args.stage.config("placements")?;
     // The description files' digests: reach and graph refuse these placements with another cell.
-    let digests = cell.digests()?;
-    recorded.insert(CellDigests::CELL_KEY.into(), digests.cell.clone());
-    recorded.insert(CellDigests::ROBOT_KEY.into(), digests.robot.clone());
-    recorded.insert(CellDigests::GRIPPER_KEY.into(), digests.gripper.clone());
-    let report = run_each(
-        "placements",
-        &objects,
-        |o| o.name.clone(),
-        |entry| -> anyhow::Result<String> {
-            let dir = object_dir(&args.stage.common.data, &entry.name);
-            clean_stale_temps(
-                "placements",
-                &[
-                    dir.join(PLACEMENTS.file_name()),
-                    dir.join(PLACEMENT_GRASPS.file_name()),
-                ],
-            )?;
-            let object = load_object(entry)?;
-            let grasps_path = dir.join(GRASPS.file_name());
-            let (grasps, upstream) = upstream(read_grasps(&grasps_path), "grasps")?;
-            check_mesh(&object, &grasps_path, &upstream)?;
-            check_cell(
-                &grasps_path,
-                &upstream,
-                CellDigests::GRIPPER_KEY,
-                &digests.gripper,
-                &args.stage.cell,
-            )?;
-            let refs = GraspRef::all(&grasps);
-            let fixed = GraspRef::fixed_holds(&grasps);
-            // The manifest's density for this part, else the run's; recorded with the other inputs.
-            let params = params.for_object(entry.density);
-            let mut recorded = recorded.clone();
-            recorded.insert("density".into(), params.density.to_string());
-            let part = Part::new(&object.solid.mesh, &object.solid.mass, &params)?;
-            let (mut all, plane_stats) = plane_placements(&part, &params);
-            let (pin, pin_stats) = pin_placements(&part, &cell.station, &params);
-            let (gripper, gripper_stats) = gripper_placements(&part, &cell, &fixed, &params)?;
-            all.extend(pin);
-            all.extend(gripper);
-            let (usable, _) = usable_grasps(&cell, &all, &refs, &params)?;
-            let rows: Vec<PlacementRow> = all
-                .iter()
-                .map(|p| {
-                    let fixed_grasp = match p.origin {
-                        Origin::Grasp { grasp, .. } => Some(grasp),
-                        _ => None,
-                    };
-                    let stability = match (p.stability, fixed_grasp) {
-                        (Some(s), _) => s,
-                        (None, Some(g)) => grasps[g.0 as usize].quality,
-                        (None, None) => f64::NAN,
-                    };
-                    PlacementRow {
-                        support: p.support,
-                        fixed_grasp,
-                        station_t_object: p.station_t_object,
-                        stability,
-                    }
-                })
-                .collect();
-            let limits: Vec<PlacementLimit> = all
-                .iter()
-                .map(|p| {
-                    let (by, ratio) = limiting_margin(p, &params);
-                    PlacementLimit { by, ratio }
-                })
-                .collect();
-            let pairs: Vec<(PlacementId, GraspId)> = usable
-                .iter()
-                .map(|u| (PlacementId(u.placement), GraspId(u.grasp)))
-                .collect();
-            let provenance = Provenance {
-                schema: PLACEMENTS.name.into(),
-                schema_version: PLACEMENTS.version,
-                object: entry.name.clone(),
-                mesh_sha256: object.mesh_sha256.clone(),
-                params: recorded,
-                upstream: BTreeMap::from([(GRASPS.name.to_string(), upstream.digest())]),
-            };
-            write_artifact(
-                &dir.join(PLACEMENTS.file_name()),
-                &PLACEMENTS,
-                &placements_table(&entry.name, &rows, &limits),
-                &provenance,
-            )?;
-            let pg_provenance = Provenance {
-                schema: PLACEMENT_GRASPS.name.into(),
-                schema_version: PLACEMENT_GRASPS.version,
-                upstream: BTreeMap::from([(PLACEMENTS.name.to_string(), provenance.digest())]),
-                ..provenance.clone()
-            };
-            write_artifact(
-                &dir.join(PLACEMENT_GRASPS.file_name()),
-                &PLACEMENT_GRASPS,
-                &placement_grasps_table(&entry.name, &pairs),
-                &pg_provenance,
-            )?;
-            let unpickable = unpickable_lines(&all, &pairs, &object.solid.mesh.vertices, &grasps);
-            let count = |s: Support| rows.iter().filter(|r| r.support == s).count();
-            let usable_at = |s: Support| {
-                pairs
-                    .iter()
-                    .filter(|(p, _)| rows[p.0 as usize].support == s)
-                    .count()
-            };
-            let (p, g) = (&pin_stats, &gripper_stats);
-            Ok(format!(
-            "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}; \
-             plane facets {} dropped: outside {}, margin {}, rolls away {}, rolled copies {}; \
-             pin orientations {} leaning too little {}; pin candidates {} dropped: no contact {}, rim contact {}, no equilibrium {}, tipping {}, held only by pin friction {}, penetrating {}, duplicates {}; \
-             gripper dropped: table {}, mount {}, obstacle {}, slip {}",
-            count(Support::Plane),
-            count(Support::Pin),
-            count(Support::Gripper),
-            usable_at(Support::Plane),
-            usable_at(Support::Pin),
-            usable_at(Support::Gripper),
-            plane_stats.facets,
-            plane_stats.rejected_outside,
-            plane_stats.rejected_margin,
-            plane_stats.rejected_rolls_away,
-            plane_stats.roll_copies,
-            p.orientations,
-            p.barely_leaning,
-            p.candidates,
-            p.no_contact,
-            p.rim_contact,
-            p.unstable,
-            p.tipping,
-            p.needs_pin_friction,
-            p.penetrating,
-            p.duplicates,
-            g.rejected_table,
-            g.rejected_mount,
-            g.rejected_obstacle,
-            g.rejected_slip
-        ) + &unpickable)
-        },
-    );
+    config.record_digests(&[
+        CellDigests::CELL_KEY,
+        CellDigests::ROBOT_KEY,
+        CellDigests::GRIPPER_KEY,
+    ]);
+    let cell = &config.cell().cell;
+    let outputs = [PLACEMENTS.file_name(), PLACEMENT_GRASPS.file_name()];
+    let report = config.run_objects(&outputs, |run| {
+        let grasps = run.read(&GRASPS, read_grasps)?;
+        run.check_cell(&grasps, CellDigests::GRIPPER_KEY)?;
+        let grasps_digest = grasps.digest();
+        let grasps = grasps.rows;
+        let entry = &run.object.entry;
+        // The manifest's density for this part, else the run's; recorded with the other inputs.
+        let params = config.params.for_object(entry.density);
+        let mut recorded = config.recorded.clone();
+        recorded.insert("density".into(), params.density.to_string());
+        let solid = &run.object.solid;
+        let part = Part::new(&solid.mesh, &solid.mass, &params)?;
+        let fixed = GraspRef::fixed_holds(&grasps);
+        let set = regrasp_pipeline::placements::run(
+            &part,
+            cell,
+            &fixed,
+            &GraspRef::all(&grasps),
+            &params,
+        )?;
+        let rows = set.rows(&grasps);
+        let pairs = set.pairs();
+        let provenance =
+            run.provenance(&PLACEMENTS, Some(recorded), &[(GRASPS.name, grasps_digest)]);
+        let table = placements_table(&entry.name, &rows, &set.limits(&params));
+        run.write(&PLACEMENTS, &table, &provenance)?;
+        let pg_provenance = run.provenance(
+            &PLACEMENT_GRASPS,
+            Some(provenance.params.clone()),
+            &[(PLACEMENTS.name, provenance.digest())],
+        );
+        let table = placement_grasps_table(&entry.name, &pairs);
+        run.write(&PLACEMENT_GRASPS, &table, &pg_provenance)?;
+        let unpickable = unpickable_lines(&set, &pairs, &solid.mesh.vertices, &grasps);
+        Ok(summary(&set, &pairs) + &unpickable)
+    });
     Ok(report.exit_code() as u8)
+}
+
+/// The counts of one part's placements: per support, the usable pairs per support, and why
+/// candidates were dropped.
+fn summary(set: &PlacementSet, pairs: &[(PlacementId, GraspId)]) -> String {
+    let count = |s: Support| set.placements.iter().filter(|p| p.support == s).count();
+    let usable_at = |s: Support| {
+        pairs
+            .iter()
+            .filter(|(p, _)| set.placements[p.0 as usize].support == s)
+            .count()
+    };
+    let PlacementStats {
+        plane: a,
+        pin: p,
+        gripper: g,
+        ..
+    } = &set.stats;
+    format!(
+        "placements plane {:>2}, pin {:>3}, gripper {:>4}; usable (placement, grasp) pairs plane {}, pin {}, gripper {}; \
+         plane facets {} dropped: outside {}, margin {}, rolls away {}, rolled copies {}; \
+         pin orientations {} leaning too little {}; pin candidates {} dropped: no contact {}, rim contact {}, no equilibrium {}, tipping {}, held only by pin friction {}, penetrating {}, duplicates {}; \
+         gripper dropped: table {}, mount {}, obstacle {}, slip {}",
+        count(Support::Plane),
+        count(Support::Pin),
+        count(Support::Gripper),
+        usable_at(Support::Plane),
+        usable_at(Support::Pin),
+        usable_at(Support::Gripper),
+        a.facets,
+        a.rejected_outside,
+        a.rejected_margin,
+        a.rejected_rolls_away,
+        a.roll_copies,
+        p.orientations,
+        p.barely_leaning,
+        p.candidates,
+        p.no_contact,
+        p.rim_contact,
+        p.unstable,
+        p.tipping,
+        p.needs_pin_friction,
+        p.penetrating,
+        p.duplicates,
+        g.rejected_table,
+        g.rejected_mount,
+        g.rejected_obstacle,
+        g.rejected_slip
+    )
 }
 
 /// One line per plane placement without a usable grasp, saying why from the geometry (empty when
 /// every resting pose can be picked).
 fn unpickable_lines(
-    all: &[regrasp_pipeline::placements::Placement],
+    set: &PlacementSet,
     pairs: &[(PlacementId, GraspId)],
     vertices: &[regrasp_query::math::Point3],
     grasps: &[regrasp_pipeline::grasps::Grasp],
@@ -213,7 +146,8 @@ fn unpickable_lines(
     use regrasp_pipeline::placements::unpickable::{closing_lines, why_unpickable};
     let lines = closing_lines(grasps);
     let mut out = String::new();
-    for (i, p) in all
+    for (i, p) in set
+        .placements
         .iter()
         .enumerate()
         .filter(|(_, p)| p.support == Support::Plane)

@@ -51,6 +51,7 @@ mod embed;
 pub mod kmeans;
 mod params;
 pub mod rng;
+mod stage;
 pub mod synthetic;
 #[cfg(test)]
 mod tests;
@@ -58,7 +59,8 @@ mod tests;
 pub use coverage::{cover_placements, Coverage};
 pub use embed::{embed_pose, embed_poses, grasp_distance, orientation_features, EMBED_DIM};
 pub use kmeans::{Algorithm, KMeansStats};
-pub use params::{ClusterParams, ParamSpec, CLUSTER_PARAM_SPECS, DEFAULT_KS};
+pub use params::{ClusterParams, CLUSTER_PARAMS, DEFAULT_KS};
+pub use stage::{plane_usable, run, ClusterInput, ClusterRun, StoredClustering};
 
 use kmeans::{distance, Points};
 use rayon::prelude::*;
@@ -84,6 +86,22 @@ pub enum ClusterError {
     PositionWeight {
         /// The bad value.
         value: f64,
+    },
+    /// A parameter outside its declared range.
+    #[error("clusters parameter `{name}` = {value}: {reason}")]
+    BadParam {
+        /// The parameter.
+        name: &'static str,
+        /// The bad value.
+        value: f64,
+        /// What is allowed.
+        reason: String,
+    },
+    /// A `--param` name that is not a parameter.
+    #[error("unknown clusters parameter `{name}`")]
+    UnknownParam {
+        /// The name given.
+        name: String,
     },
     /// A cap of zero iterations.
     #[error("max_iterations = 0: must be at least 1")]
@@ -117,7 +135,7 @@ pub struct Clustering {
 /// Clusters the grasps `poses` (`object_T_tcp`) for every k in `ks`, in the order of `ks`.
 ///
 /// Arguments: `object_size` is the normalisation length n of the metric (m), by default the
-/// object's bounding-box diagonal; `params` as declared in [`CLUSTER_PARAM_SPECS`].
+/// object's bounding-box diagonal; `params` as declared in [`CLUSTER_PARAMS`].
 ///
 /// Behaviour: a k at least the number of grasps keeps every grasp as its own cluster (its own
 /// representative, distance 0); no grasps give one empty clustering per k. The result does not
@@ -188,7 +206,12 @@ fn cluster_points(points: &Points, k: usize, params: &ClusterParams) -> Clusteri
         };
     }
     let initial = kmeans::kmeans_pp(points, k, params.seed_for(k));
-    let result = kmeans::run(points, &initial, params.algorithm, params.max_iterations);
+    let result = kmeans::run(
+        points,
+        &initial,
+        params.algorithm(),
+        params.max_iterations(),
+    );
     let distance_to_centre: Vec<f64> = (0..n)
         .map(|i| {
             distance(

@@ -1,4 +1,7 @@
-//! The parameters of the clusters stage, declared once (name, default, unit, doc).
+//! The parameters of the clusters stage, declared once (`declare_params!`: name, default, unit,
+//! range, doc): the struct, its defaults, the CLI help, the recorded inputs and the setter by
+//! name. The clusters binary's own flags (`--position-weight`, `--seed`, `--lloyd`,
+//! `--coverage-min`) set the same declared parameters.
 
 use super::kmeans::Algorithm;
 use super::ClusterError;
@@ -6,110 +9,66 @@ use super::ClusterError;
 /// The k values clustered by default; 24 is the paper's starting value.
 pub const DEFAULT_KS: [usize; 9] = [1, 2, 4, 8, 12, 16, 24, 32, 48];
 
-/// The declaration of one parameter, for CLI help and documentation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ParamSpec {
-    /// The name, as recorded in artifacts and used as a CLI flag.
-    pub name: &'static str,
-    /// The default value, as text.
-    pub default: &'static str,
-    /// The unit ("1" for a pure number).
-    pub unit: &'static str,
-    /// One sentence saying what it does.
-    pub doc: &'static str,
-}
-
-/// The parameters of [`ClusterParams`], in the order of [`ClusterParams::describe`].
-pub const CLUSTER_PARAM_SPECS: [ParamSpec; 5] = [
-    ParamSpec {
-        name: "position_weight",
-        default: "0.3",
-        unit: "1",
-        doc: "The paper's s: weight of squared position differences; orientation gets 1 - s, \
-              and 1 - s > s, so 0 < s < 0.5.",
-    },
-    ParamSpec {
-        name: "max_iterations",
-        default: "300",
-        unit: "1",
-        doc: "At most this many k-means assignment steps per k (most runs converge long before).",
-    },
-    ParamSpec {
-        name: "seed",
-        default: "20170904",
-        unit: "1",
-        doc: "Seed of the k-means++ initialisation; the run for a given k uses seed ^ k mixed.",
-    },
-    ParamSpec {
-        name: "algorithm",
-        default: "elkan",
-        unit: "-",
-        doc: "k-means assignment step: elkan (accelerated) or lloyd (reference); same result.",
-    },
-    ParamSpec {
-        name: "coverage_min",
-        default: "3",
-        unit: "1",
-        doc:
-            "Each plane placement keeps at least min(coverage_min, its usable count) usable grasps \
-              in the grasp set of every k, by coverage representatives added after k-means; 0: off.",
-    },
-];
-
-/// Parameters of the clusters stage (the object size and the k list are inputs, passed
-/// separately to [`super::cluster_grasps`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ClusterParams {
-    /// s, the weight of position in the metric, in (0, 0.5).
-    pub position_weight: f64,
-    /// The cap on assignment steps per k, at least 1.
-    pub max_iterations: usize,
-    /// The base seed of the k-means++ initialisation.
-    pub seed: u64,
-    /// Elkan or Lloyd (same result; Elkan is faster).
-    pub algorithm: Algorithm,
-    /// The usable grasps each plane placement keeps per k (capped by its usable count), by
-    /// coverage representatives ([`super::cover_placements`]); 0 turns coverage off.
-    pub coverage_min: usize,
-}
-
-impl Default for ClusterParams {
-    fn default() -> Self {
-        Self {
-            position_weight: 0.3,
-            max_iterations: 300,
-            seed: 20170904,
-            algorithm: Algorithm::Elkan,
-            coverage_min: 3,
-        }
-    }
+crate::declare_params! { ClusterParams, CLUSTER_PARAMS, ClusterError::UnknownParam,
+    position_weight = 0.3, "1", [0.0, 0.5], false,
+        "The paper's s: weight of squared position differences; orientation gets 1 - s, and 1 - s > s, so 0 < s < 0.5.";
+    max_iterations = 300.0, "1", [1.0, 1.0e9], true,
+        "At most this many k-means assignment steps per k (most runs converge long before).";
+    seed = 20170904.0, "1", [0.0, 9.0e15], true,
+        "Seed of the k-means++ initialisation; the run for a given k uses seed ^ k mixed.";
+    lloyd = 0.0, "1", [0.0, 1.0], true,
+        "k-means assignment step: 0 Elkan's (accelerated), 1 plain Lloyd iterations (the reference); same result.";
+    coverage_min = 3.0, "1", [0.0, 1.0e6], true,
+        "Each plane placement keeps at least min(coverage_min, its usable count) usable grasps in the grasp set of every k, by coverage representatives added after k-means; 0: off.";
 }
 
 impl ClusterParams {
-    /// (name, value) pairs, named as in [`CLUSTER_PARAM_SPECS`], for an artifact's recorded inputs.
-    pub fn describe(&self) -> Vec<(&'static str, String)> {
-        let values = [
-            format!("{}", self.position_weight),
-            self.max_iterations.to_string(),
-            self.seed.to_string(),
-            self.algorithm.name().to_string(),
-            self.coverage_min.to_string(),
-        ];
-        CLUSTER_PARAM_SPECS
-            .iter()
-            .map(|p| p.name)
-            .zip(values)
-            .collect()
+    /// The k-means assignment step.
+    pub fn algorithm(&self) -> Algorithm {
+        if self.lloyd == 1.0 {
+            Algorithm::Lloyd
+        } else {
+            Algorithm::Elkan
+        }
     }
 
-    /// Checks the ranges, naming the bad value.
+    /// These parameters with the given assignment step.
+    pub fn with_algorithm(self, algorithm: Algorithm) -> ClusterParams {
+        ClusterParams {
+            lloyd: f64::from(u8::from(algorithm == Algorithm::Lloyd)),
+            ..self
+        }
+    }
+
+    /// The cap on assignment steps per k.
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations as usize
+    }
+
+    /// The usable grasps each plane placement keeps per k (capped by its usable count), by
+    /// coverage representatives ([`super::cover_placements`]); 0 turns coverage off.
+    pub fn coverage_min(&self) -> usize {
+        self.coverage_min as usize
+    }
+
+    /// Checks the ranges, naming the bad value: s strictly inside (0, 0.5), at least one
+    /// iteration, then every value against its declaration.
     pub fn validate(&self) -> Result<(), ClusterError> {
         let s = self.position_weight;
         if !(s > 0.0 && s < 0.5) {
             return Err(ClusterError::PositionWeight { value: s });
         }
-        if self.max_iterations == 0 {
+        if self.max_iterations == 0.0 {
             return Err(ClusterError::MaxIterations);
+        }
+        for ((name, value), decl) in self.describe().into_iter().zip(CLUSTER_PARAMS) {
+            if let Some(reason) = decl.broken_rule(value) {
+                return Err(ClusterError::BadParam {
+                    name,
+                    value,
+                    reason,
+                });
+            }
         }
         Ok(())
     }
@@ -117,7 +76,7 @@ impl ClusterParams {
     /// The seed of the run for `k`: distinct per k, so that the k runs are independent.
     pub fn seed_for(&self, k: usize) -> u64 {
         crate::clusters::rng::SplitMix64::new(
-            self.seed ^ (k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
+            (self.seed as u64) ^ (k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
         )
         .next_u64()
     }
@@ -129,12 +88,19 @@ mod tests {
 
     #[test]
     fn defaults_agree_with_the_declarations() {
-        let described = ClusterParams::default().describe();
-        assert_eq!(described.len(), CLUSTER_PARAM_SPECS.len());
-        for ((name, value), spec) in described.iter().zip(&CLUSTER_PARAM_SPECS) {
-            assert_eq!(*name, spec.name);
-            assert_eq!(value, spec.default, "default of {name}");
+        let p = ClusterParams::default();
+        let described = p.describe();
+        assert_eq!(described.len(), CLUSTER_PARAMS.len());
+        for ((name, value), decl) in described.iter().zip(CLUSTER_PARAMS) {
+            assert_eq!(*name, decl.name);
+            assert_eq!(*value, decl.default, "default of {name}");
         }
+        assert_eq!(p.algorithm(), Algorithm::Elkan);
+        assert_eq!((p.max_iterations(), p.coverage_min()), (300, 3));
+        assert_eq!(
+            p.with_algorithm(Algorithm::Lloyd).algorithm(),
+            Algorithm::Lloyd
+        );
     }
 
     #[test]
@@ -152,9 +118,24 @@ mod tests {
             );
         }
         let p = ClusterParams {
-            max_iterations: 0,
+            max_iterations: 0.0,
             ..ok
         };
         assert!(matches!(p.validate(), Err(ClusterError::MaxIterations)));
+        for (name, value) in [("seed", 1.5), ("lloyd", 2.0), ("coverage_min", -1.0)] {
+            let mut p = ok;
+            p.set(name, value).unwrap();
+            assert!(
+                matches!(p.validate(), Err(ClusterError::BadParam { name: n, .. }) if n == name),
+                "{name} = {value}"
+            );
+        }
+        let mut p = ok;
+        assert_eq!(
+            p.set("nope", 1.0),
+            Err(ClusterError::UnknownParam {
+                name: "nope".into()
+            })
+        );
     }
 }

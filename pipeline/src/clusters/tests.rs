@@ -11,10 +11,7 @@ fn grasps(n: usize, seed: u64) -> (Vec<Pose>, f64) {
 }
 
 fn with_algorithm(algorithm: Algorithm) -> ClusterParams {
-    ClusterParams {
-        algorithm,
-        ..ClusterParams::default()
-    }
+    ClusterParams::default().with_algorithm(algorithm)
 }
 
 #[test]
@@ -192,6 +189,15 @@ fn output_is_deterministic_across_runs_and_thread_counts() {
     assert_eq!(one, run(2));
     assert_eq!(one, run(1));
     // A different seed gives a different (valid) clustering for a k > 1.
-    let other = cluster_grasps(&poses, size, &[16], &ClusterParams { seed: 1, ..params }).unwrap();
+    let other = cluster_grasps(
+        &poses,
+        size,
+        &[16],
+        &ClusterParams {
+            seed: 1.0,
+            ..params
+        },
+    )
+    .unwrap();
     assert_ne!(other[0].assignment, one[5].assignment);
 }

@@ -7,17 +7,16 @@
 //! The same run assembles the object's whole graph ([`ObjectBuild::graph`]), as the graph stage
 //! would from the artifacts, so small test databases are made by this very code.
 
-use crate::artifacts::clusters::StoredClustering;
-use crate::artifacts::placements::PlacementRow;
-use crate::artifacts::reach::ReachRow;
+use crate::clusters::StoredClustering;
 use crate::graph::{build_graphs, Node, ObjectGraph};
 use crate::grasps::Grasp;
 use crate::mesh::Validated;
+use crate::placements::PlacementRow;
 use crate::placements::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, Origin, Part,
-    Placement, PlacementError, PlacementParams,
+    place_on, usable_grasps, usable_pairs, GraspRef, Part, PlacementError, PlacementParams,
 };
-use crate::reach::{part_box, reach_rows, ReachError, ReachGrasp, ReachInput, ReachParams};
+use crate::reach::ReachRow;
+use crate::reach::{reach_rows, ReachError, ReachGrasp, ReachInput, ReachParams};
 use crate::stage::timings::StageTimes;
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -270,48 +269,29 @@ fn run(
         .into_iter()
         .filter(keep)
         .collect();
-    let reach_grasps: Vec<ReachGrasp> = grasps
-        .iter()
-        .map(|g| ReachGrasp {
-            object_t_tcp: g.object_t_tcp,
-            jaw_width: g.jaw_width,
-        })
-        .collect();
+    let reach_grasps = ReachGrasp::of(grasps);
     let t = Instant::now();
     let part = Part::new(&solid.mesh, &solid.mass, pp)?;
     let part_s = secs(t);
-    let pbox = part_box(&solid.mesh);
     let mut supports: [SupportBuild; 3] = Default::default();
     let mut rows: Vec<PlacementRow> = Vec::new();
     let mut lean = Lean::default();
     for s in Support::ALL {
         let b = &mut supports[s as usize];
         let t = Instant::now();
-        let placed: Vec<Placement> = match s {
-            Support::Plane => plane_placements(&part, pp).0,
-            Support::Pin => pin_placements(&part, &cell.station, pp).0,
-            Support::Gripper => gripper_placements(&part, cell, &fixed, pp)?.0,
-        };
+        let placed = place_on(&part, cell, s, &fixed, pp)?;
         b.placements_s = part_s + secs(t);
         let t = Instant::now();
         let (pairs, _) = usable_grasps(cell, &placed, &refs, pp)?;
         b.usable_s = secs(t);
-        let own: Vec<PlacementRow> = placed.iter().map(|p| placement_row(p, grasps)).collect();
-        let own_pairs: Vec<(PlacementId, GraspId)> = pairs
-            .iter()
-            .map(|u| (PlacementId(u.placement), GraspId(u.grasp)))
-            .collect();
+        let own: Vec<PlacementRow> = placed.iter().map(|p| p.row(grasps)).collect();
+        let own_pairs = usable_pairs(&pairs);
         // Renumber into the object's placement ids (plane, pin, gripper: the stage's order).
         let offset = rows.len() as u32;
         let own_reach = match reach {
             ReachTiming::Rerun => {
                 let t = Instant::now();
-                let input = ReachInput {
-                    placements: &own,
-                    usable: &own_pairs,
-                    grasps: &reach_grasps,
-                    part_box: pbox,
-                };
+                let input = ReachInput::new(&own, &own_pairs, &reach_grasps, &solid.mesh);
                 let own_reach = reach_rows(cell, &input, rp)?;
                 b.reach_s = secs(t);
                 own_reach
@@ -417,25 +397,6 @@ fn set_nodes(
         .filter_map(|&(p, s, g)| index.get(&(p, s)).map(|&n| (n, g)))
         .collect();
     (nodes, feasible)
-}
-
-/// The stored row of a placement (as the placements stage writes it).
-fn placement_row(p: &Placement, grasps: &[Grasp]) -> PlacementRow {
-    let fixed_grasp = match p.origin {
-        Origin::Grasp { grasp, .. } => Some(grasp),
-        _ => None,
-    };
-    let stability = match (p.stability, fixed_grasp) {
-        (Some(s), _) => s,
-        (None, Some(g)) => grasps[g.0 as usize].quality,
-        (None, None) => f64::NAN,
-    };
-    PlacementRow {
-        support: p.support,
-        fixed_grasp,
-        station_t_object: p.station_t_object,
-        stability,
-    }
 }
 
 #[cfg(test)]

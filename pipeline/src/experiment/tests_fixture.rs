@@ -5,14 +5,12 @@
 //! the coverage representatives the clusters stage would add.
 
 use super::build::{build_object, ObjectBuild};
-use crate::artifacts::clusters::StoredClustering;
-use crate::clusters::{cluster_grasps, cover_placements, ClusterParams};
+use crate::clusters::{plane_usable, ClusterInput, ClusterParams};
 use crate::graph::{write_database, ObjectGraph};
 use crate::grasps::{plan_grasps, GraspParams};
 use crate::mesh::{tests_support::box_mesh, validate};
 use regrasp_query::cell::Cell;
 use regrasp_query::math::Vector3;
-use regrasp_query::support::Support;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -31,55 +29,23 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
     assert!(all.len() >= 24, "{} grasps on the bar", all.len());
     let step = all.len().div_ceil(40);
     let grasps: Vec<_> = all.into_iter().step_by(step).collect();
-    let poses: Vec<_> = grasps.iter().map(|g| g.object_t_tcp).collect();
     let (lo, hi) = solid.mesh.aabb();
     let params = ClusterParams::default();
-    let clusters = cluster_grasps(&poses, (hi - lo).norm(), &[4, 12], &params).unwrap();
-    let stored = |coverage: &dyn Fn(usize) -> Vec<u32>| -> Vec<StoredClustering> {
-        clusters
-            .iter()
-            .enumerate()
-            .map(|(i, c)| StoredClustering {
-                k: c.k as u32,
-                cluster: c.assignment.clone(),
-                representatives: c.representative.iter().map(|&r| r as u32).collect(),
-                coverage: coverage(i),
-                distance_to_centre: c.distance_to_centre.clone(),
-            })
-            .collect()
+    let ks = [4, 12];
+    // Without plane placements there is nothing to cover: the clusterings alone.
+    let mut input = ClusterInput {
+        grasps: &grasps,
+        plane_usable: &[],
+        object_size: (hi - lo).norm(),
     };
-    let plain = build_object(
-        &cell,
-        "bar",
-        "fixture",
-        &solid,
-        &grasps,
-        &stored(&|_| Vec::new()),
-    )
-    .unwrap();
+    let plain_clusters = crate::clusters::run(&input, &ks, &params).unwrap().stored;
+    let plain = build_object(&cell, "bar", "fixture", &solid, &grasps, &plain_clusters).unwrap();
     // The coverage representatives, as the clusters stage adds them from the plane placements'
     // usable grasps (placements and reach do not depend on the clustering).
     let g = plain.graph;
-    let plane: Vec<u32> = (0..g.placements.len() as u32)
-        .filter(|&p| g.placements[p as usize].support == Support::Plane)
-        .collect();
-    let usable: Vec<Vec<usize>> = plane
-        .iter()
-        .map(|&p| {
-            g.placement_grasps
-                .iter()
-                .filter(|(q, _)| q.0 == p)
-                .map(|(_, h)| h.0 as usize)
-                .collect()
-        })
-        .collect();
-    let extras = |i: usize| {
-        cover_placements(&clusters[i], &usable, params.coverage_min)
-            .extras
-            .iter()
-            .map(|&e| e as u32)
-            .collect()
-    };
+    let (_, usable) = plane_usable(&g.placements, &g.placement_grasps);
+    input.plane_usable = &usable;
+    let clusters = crate::clusters::run(&input, &ks, &params).unwrap().stored;
     let graph = ObjectGraph::assemble(
         g.name,
         g.mesh_sha256,
@@ -87,7 +53,7 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
         g.volume,
         g.com,
         g.grasps,
-        stored(&extras),
+        clusters,
         g.placements,
         g.placement_grasps,
         g.reach,

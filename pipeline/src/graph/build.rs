@@ -1,9 +1,9 @@
 //! The regrasp graph of one object, in memory: station nodes, their membership per k, and the
 //! edges per k with the number of grasps each carries.
 
-use crate::artifacts::clusters::StoredClustering;
-use crate::artifacts::placements::PlacementRow;
-use crate::artifacts::reach::ReachRow;
+use crate::clusters::StoredClustering;
+use crate::placements::PlacementRow;
+use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;

@@ -12,10 +12,10 @@ mod sqlite;
 pub use build::{build_graphs, station_nodes, Edge, KGraph, Node};
 pub use sqlite::{write_database, GraphDbError};
 
-use crate::artifacts::clusters::StoredClustering;
-use crate::artifacts::placements::PlacementRow;
-use crate::artifacts::reach::ReachRow;
+use crate::clusters::StoredClustering;
 use crate::grasps::Grasp;
+use crate::placements::PlacementRow;
+use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::math::{Point3, Real};
 

@@ -48,7 +48,9 @@ pub use params::{PlacementParams, DECLARATIONS};
 pub use part::Part;
 pub use pin::{pin_placements, Lean, PinLimit, PinStats, MAX_FRICTION_DIVISOR};
 pub use plane::{plane_outcomes, plane_placements, FacetOutcome, PlaneStats};
-pub use stage::{place, PlacementSet, PlacementStats};
+pub use stage::{
+    place_on, run, usable_pairs, PlacementLimit, PlacementRow, PlacementSet, PlacementStats,
+};
 pub use usable::{usable_grasps, Usable, UsableStats};
 
 use regrasp_query::ids::GraspId;

@@ -1,10 +1,85 @@
-//! The whole stage for one part: the placements on the three supports and the usable grasps.
+//! The whole stage for one part: the placements on the three supports and the usable grasps
+//! ([`run`]), and the rows it stores ([`PlacementRow`], [`PlacementLimit`]; their Parquet
+//! conversion is `artifacts::placements`).
 
 use super::{
-    gripper_placements, pin_placements, plane_placements, usable_grasps, GraspRef, GripperStats,
-    Part, PinStats, Placement, PlacementError, PlacementParams, PlaneStats, Usable, UsableStats,
+    gripper_placements, limiting_margin, pin_placements, plane_placements, usable_grasps, GraspRef,
+    GripperStats, Origin, Part, PinStats, Placement, PlacementError, PlacementParams, PlaneStats,
+    Usable, UsableStats,
 };
+use crate::grasps::Grasp;
 use regrasp_query::cell::Cell;
+use regrasp_query::ids::{GraspId, PlacementId};
+use regrasp_query::math::Pose;
+use regrasp_query::support::Support;
+
+/// One placement as stored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacementRow {
+    /// The support.
+    pub support: Support,
+    /// The fixed gripper's grasp, for the gripper support.
+    pub fixed_grasp: Option<GraspId>,
+    /// `station_t_object` (see the schema).
+    pub station_t_object: Pose,
+    /// The stability figure (see the schema).
+    pub stability: f64,
+}
+
+/// The margin that limits a placement (see the schema's `limited_by` and `margin`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacementLimit {
+    /// The margin's name.
+    pub by: &'static str,
+    /// The margin over its threshold.
+    pub ratio: f64,
+}
+
+impl Placement {
+    /// The stored row of this placement: a gripper placement's stability is its fixed grasp's
+    /// force-closure quality (`grasps` are the part's grasps by id).
+    pub fn row(&self, grasps: &[Grasp]) -> PlacementRow {
+        let fixed_grasp = match self.origin {
+            Origin::Grasp { grasp, .. } => Some(grasp),
+            _ => None,
+        };
+        let stability = match (self.stability, fixed_grasp) {
+            (Some(s), _) => s,
+            (None, Some(g)) => grasps[g.0 as usize].quality,
+            (None, None) => f64::NAN,
+        };
+        PlacementRow {
+            support: self.support,
+            fixed_grasp,
+            station_t_object: self.station_t_object,
+            stability,
+        }
+    }
+}
+
+/// The placements of the part on one support at the cell's station (gripper: one per kept grasp
+/// of `fixed`), without their usable grasps: [`run`] for one support, as the experiment times it.
+pub fn place_on(
+    part: &Part,
+    cell: &Cell,
+    support: Support,
+    fixed: &[GraspRef],
+    params: &PlacementParams,
+) -> Result<Vec<Placement>, PlacementError> {
+    Ok(match support {
+        Support::Plane => plane_placements(part, params).0,
+        Support::Pin => pin_placements(part, &cell.station, params).0,
+        Support::Gripper => gripper_placements(part, cell, fixed, params)?.0,
+    })
+}
+
+/// The usable (placement, grasp) pairs as the stage stores them.
+pub fn usable_pairs(usable: &[Usable]) -> Vec<(PlacementId, GraspId)> {
+    usable
+        .iter()
+        .map(|u| (PlacementId(u.placement), GraspId(u.grasp)))
+        .collect()
+}
 
 /// Everything the stage found for one part.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,12 +150,36 @@ impl PlacementStats {
     }
 }
 
+impl PlacementSet {
+    /// The stored rows, by placement id (`grasps`: the part's grasps by id, see
+    /// [`Placement::row`]).
+    pub fn rows(&self, grasps: &[Grasp]) -> Vec<PlacementRow> {
+        self.placements.iter().map(|p| p.row(grasps)).collect()
+    }
+
+    /// The limiting margin of each placement, by placement id.
+    pub fn limits(&self, params: &PlacementParams) -> Vec<PlacementLimit> {
+        self.placements
+            .iter()
+            .map(|p| {
+                let (by, ratio) = limiting_margin(p, params);
+                PlacementLimit { by, ratio }
+            })
+            .collect()
+    }
+
+    /// The usable (placement, grasp) pairs as stored.
+    pub fn pairs(&self) -> Vec<(PlacementId, GraspId)> {
+        usable_pairs(&self.usable)
+    }
+}
+
 /// Runs the stage for one part: plane and pin placements at the cell's station, one gripper
 /// placement per kept grasp of `fixed` (the fixed gripper's grasps, e.g. the k representatives),
 /// and the `robot` grasps usable at each placement.
 ///
 /// Errors on bad parameters or a grasp with a jaw width outside the stroke or a non-finite pose.
-pub fn place(
+pub fn run(
     part: &Part,
     cell: &Cell,
     fixed: &[GraspRef],

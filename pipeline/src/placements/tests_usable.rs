@@ -342,7 +342,7 @@ fn place_orders_the_supports_and_does_not_depend_on_the_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| place(&part, &cell, &fixed, &robot, &params).unwrap())
+        pool.install(|| super::run(&part, &cell, &fixed, &robot, &params).unwrap())
     };
     let (a, b) = (run(1), run(2));
     assert_eq!(a, b);
@@ -359,7 +359,7 @@ fn place_orders_the_supports_and_does_not_depend_on_the_thread_count() {
     assert_eq!(s.usable.pairs, (a.placements.len() * robot.len()) as u64);
     // A subset of the fixed grasps gives the matching subset of gripper placements and pairs.
     let half: Vec<GraspRef> = fixed.iter().step_by(2).copied().collect();
-    let c = place(&part, &cell, &half, &robot, &params).unwrap();
+    let c = super::run(&part, &cell, &half, &robot, &params).unwrap();
     let grip = |set: &PlacementSet| -> Vec<(GraspId, Vec<u32>)> {
         set.placements
             .iter()

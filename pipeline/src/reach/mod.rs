@@ -24,9 +24,9 @@ mod tests_support;
 pub use params::{ReachParams, REACH_PARAMS};
 pub use summary::{ReachSummary, SupportTally};
 
-use crate::artifacts::placements::PlacementRow;
-use crate::artifacts::reach::ReachRow;
+use crate::grasps::Grasp;
 use crate::mesh::Mesh;
+use crate::placements::PlacementRow;
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -35,6 +35,25 @@ use regrasp_query::pick::{PickChecker, PickError, Scene, SceneError, Workspace};
 use regrasp_query::shapes::Obb;
 use regrasp_query::support::Support;
 
+/// One row of reach results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReachRow {
+    /// The placement.
+    pub placement: PlacementId,
+    /// The rotation sample index.
+    pub sample: u32,
+    /// The rotation about the station's vertical axis, rad.
+    pub yaw: f64,
+    /// The robot grasp.
+    pub grasp: GraspId,
+    /// Why it is infeasible; `None` when feasible.
+    pub reason: Option<String>,
+    /// The IK branch.
+    pub branch: u32,
+    /// Joints at approach, grasp and lift (NaN when infeasible).
+    pub joints: [[f64; 6]; 3],
+}
+
 /// A robot grasp as this stage needs it: the TCP in the object frame and the jaw width.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReachGrasp {
@@ -42,6 +61,19 @@ pub struct ReachGrasp {
     pub object_t_tcp: Pose,
     /// Pad-to-pad distance on the part, m.
     pub jaw_width: Real,
+}
+
+impl ReachGrasp {
+    /// The stage's view of a part's grasps, by id.
+    pub fn of(grasps: &[Grasp]) -> Vec<ReachGrasp> {
+        grasps
+            .iter()
+            .map(|g| ReachGrasp {
+                object_t_tcp: g.object_t_tcp,
+                jaw_width: g.jaw_width,
+            })
+            .collect()
+    }
 }
 
 /// One object's inputs.
@@ -55,6 +87,23 @@ pub struct ReachInput<'a> {
     pub grasps: &'a [ReachGrasp],
     /// The part's collision box, object frame.
     pub part_box: Obb,
+}
+
+impl<'a> ReachInput<'a> {
+    /// The inputs of a part whose mesh is `mesh` (its collision box is [`part_box`]).
+    pub fn new(
+        placements: &'a [PlacementRow],
+        usable: &'a [(PlacementId, GraspId)],
+        grasps: &'a [ReachGrasp],
+        mesh: &Mesh,
+    ) -> ReachInput<'a> {
+        ReachInput {
+            placements,
+            usable,
+            grasps,
+            part_box: part_box(mesh),
+        }
+    }
 }
 
 /// A bad input or configuration of the reach stage.
@@ -132,13 +181,13 @@ pub fn reach_rows(
     input: &ReachInput<'_>,
     params: &ReachParams,
 ) -> Result<Vec<ReachRow>, ReachError> {
-    Ok(reach_rows_timed(cell, input, params)?.0)
+    Ok(run(cell, input, params)?.0)
 }
 
-/// [`reach_rows`], with the wall time of the checks per support (`Support::ALL` order), s: the
+/// Runs the stage for one object: [`reach_rows`], with the wall time of the checks per support (`Support::ALL` order), s: the
 /// rows of each run of placements of one support are checked in parallel and timed together
 /// (the stage's placements come plane, pin, gripper; the rows are the same either way).
-pub fn reach_rows_timed(
+pub fn run(
     cell: &Cell,
     input: &ReachInput<'_>,
     params: &ReachParams,

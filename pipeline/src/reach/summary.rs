@@ -1,7 +1,7 @@
 //! The per-object summary of the reach stage: rows, feasible share per support, top reasons.
 
-use crate::artifacts::placements::PlacementRow;
-use crate::artifacts::reach::ReachRow;
+use crate::placements::PlacementRow;
+use crate::reach::ReachRow;
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;
 use std::fmt;

@@ -3,7 +3,7 @@
 
 use super::tests_support::*;
 use super::*;
-use crate::artifacts::reach::ReachRow;
+use crate::reach::ReachRow;
 use regrasp_query::kinematics::Arm;
 use regrasp_query::math::{Pose, Quat, Vector3};
 
@@ -287,7 +287,7 @@ fn timing_per_support_changes_no_row() {
         grasps: &grasps,
         part_box: part(),
     };
-    let (timed, seconds) = reach_rows_timed(&cell, &input, &params).unwrap();
+    let (timed, seconds) = super::run(&cell, &input, &params).unwrap();
     // Compared as text: infeasible rows hold NaN joints, which are not equal to themselves.
     let text = |r: &[ReachRow]| format!("{r:?}");
     assert!(text(&timed) == text(&rows), "the timed rows differ");
@@ -298,7 +298,7 @@ fn timing_per_support_changes_no_row() {
         usable: &plane,
         ..input
     };
-    let (only, seconds) = reach_rows_timed(&cell, &input, &params).unwrap();
+    let (only, seconds) = super::run(&cell, &input, &params).unwrap();
     assert!(
         text(&only) == text(&rows[..only.len()]),
         "the plane's rows differ"

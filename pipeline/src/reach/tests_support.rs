@@ -2,7 +2,7 @@
 //! gripper, with grasps on all its faces) and an independent re-check of a row.
 
 use super::ReachGrasp;
-use crate::artifacts::placements::PlacementRow;
+use crate::placements::PlacementRow;
 use regrasp_query::cell::Cell;
 use regrasp_query::collide::{capsule_capsule, capsule_obb, obb_obb};
 use regrasp_query::ids::GraspId;

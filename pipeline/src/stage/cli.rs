@@ -95,17 +95,12 @@ pub struct CellStageArgs {
 }
 
 impl CellStageArgs {
-    /// The `--param` overrides as numbers; a value that is not one is an error naming it.
-    pub fn overrides(&self) -> anyhow::Result<Vec<(&str, f64)>> {
-        self.params
-            .iter()
-            .map(|(name, value)| {
-                let v: f64 = value
-                    .parse()
-                    .map_err(|_| usage(format!("--param {name}={value}: not a number")))?;
-                Ok((name.as_str(), v))
-            })
-            .collect()
+    /// The stage's configuration from these options (see [`super::Config::new`]).
+    pub fn config<P: crate::params::StageParams>(
+        &self,
+        stage: &'static str,
+    ) -> anyhow::Result<super::Config<P>> {
+        super::Config::new(stage, &self.common, Some(&self.cell), &self.params)
     }
 }
 

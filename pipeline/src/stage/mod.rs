@@ -1,8 +1,10 @@
-//! What every stage binary shares: loading the manifest's objects with their validated meshes,
-//! running a stage over them so that one object's failure is reported while the others go on, and
-//! the per-object summary line.
+//! What every stage binary shares: the driver ([`Config`]: configuration -> checked inputs ->
+//! the stage's `run` -> artifacts with provenance), loading the manifest's objects with their
+//! validated meshes, running a stage over them so that one object's failure is reported while the
+//! others go on, and the per-object summary line.
 
 mod cli;
+mod driver;
 mod objects;
 pub mod timings;
 
@@ -10,6 +12,8 @@ pub use cli::{
     error_text, exit_code, parse_param, parse_threads, study_exit_code, upstream, usage,
     CellStageArgs, CommonArgs, UsageError, MAX_THREADS,
 };
+
+pub use driver::{CellInput, Config, Input, NoParams, ObjectRun};
 
 pub use objects::{
     check_cell, check_mesh, check_upstream, load_object, mesh_sha256, stage_of, LoadedObject,

@@ -79,6 +79,32 @@ pub fn times_path(dir: &Path, stage: &str) -> PathBuf {
 }
 
 impl StageTimes {
+    /// The reach stage's measurement: the checks' wall time per support (`per_support`,
+    /// `Support::ALL` order) with the rows and feasible rows of each, for the reach artifact of
+    /// provenance digest `artifact_digest`.
+    pub fn of_reach(
+        artifact_digest: String,
+        placements: &[crate::placements::PlacementRow],
+        rows: &[crate::reach::ReachRow],
+        per_support: [f64; 3],
+    ) -> StageTimes {
+        let mut times = StageTimes {
+            stage: "reach".into(),
+            artifact_digest,
+            threads: rayon::current_num_threads(),
+            ..StageTimes::default()
+        };
+        for s in Support::ALL {
+            times.supports[s as usize].main_s = per_support[s as usize];
+        }
+        for r in rows {
+            let t = &mut times.supports[placements[r.placement.0 as usize].support as usize];
+            t.rows += 1;
+            t.kept += r.reason.is_none() as u64;
+        }
+        times
+    }
+
     /// One support's entry.
     pub fn of(&self, s: Support) -> &SupportTime {
         &self.supports[s as usize]

@@ -8,8 +8,7 @@
 //! defaults the result at that k is the database's (`tests::the_baseline_variant_plans_as_the_database`).
 
 use super::Variant;
-use crate::artifacts::clusters::StoredClustering;
-use crate::clusters::{cluster_grasps, cover_placements};
+use crate::clusters::ClusterInput;
 use crate::experiment::build::{build_object_with, BuildError, Params};
 use crate::graph::ObjectGraph;
 use crate::grasps::{plan_grasps, GraspError};
@@ -73,22 +72,14 @@ pub fn build_variant_object(
         usable[u.placement as usize].push(u.grasp as usize);
     }
     let (lo, hi) = solid.mesh.aabb();
-    let poses: Vec<_> = grasps.iter().map(|g| g.object_t_tcp).collect();
-    let c = cluster_grasps(
-        &poses,
-        (hi - lo).norm(),
-        &[variant.k as usize],
-        &variant.clusters,
-    )?
-    .remove(0);
-    let cov = cover_placements(&c, &usable, variant.clusters.coverage_min);
-    let stored = StoredClustering {
-        k: variant.k,
-        cluster: c.assignment.clone(),
-        representatives: c.representative.iter().map(|&r| r as u32).collect(),
-        coverage: cov.extras.iter().map(|&e| e as u32).collect(),
-        distance_to_centre: c.distance_to_centre.clone(),
+    let input = ClusterInput {
+        grasps: &grasps,
+        plane_usable: &usable,
+        object_size: (hi - lo).norm(),
     };
+    let stored = crate::clusters::run(&input, &[variant.k as usize], &variant.clusters)?
+        .stored
+        .remove(0);
     let member = stored.member_mask();
     let counts = BuildCounts {
         grasps: grasps.len(),

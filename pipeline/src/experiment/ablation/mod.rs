@@ -129,13 +129,13 @@ pub fn variants(default_cell: &Cell, k: u32, cells: &[(String, Cell)]) -> Vec<Va
             "coverage representatives",
             "off (coverage_min = 0)",
             "no coverage",
-            &|v| v.clusters.coverage_min = 0,
+            &|v| v.clusters.coverage_min = 0.0,
         ),
         with(
             "coverage representatives",
             "12 per plane placement (coverage_min = 12)",
             "coverage 12",
-            &|v| v.clusters.coverage_min = 12,
+            &|v| v.clusters.coverage_min = 12.0,
         ),
         with(
             "station yaw samples",
