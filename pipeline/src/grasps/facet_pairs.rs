@@ -117,48 +117,20 @@ pub fn plan_pair(
     cx: &Context,
     stats: &mut GraspStats,
 ) -> Vec<Grasp> {
-    let Context {
-        mesh,
-        collider,
-        gripper,
-        params,
-        depths,
-        ..
-    } = *cx;
     let (fa, fb) = (&facets[job.a], &facets[job.b]);
     let y = job.axis;
-    let u = reference_direction(mesh, fa, &y);
-    let v = y.cross(&u);
-    let origin = fa.centroid;
-    let to2 = |p: &Point3| P2::new((p - origin).dot(&u), (p - origin).dot(&v));
-    let project = |f: &Facet| -> Vec<[P2; 3]> {
-        f.triangles
-            .iter()
-            .map(|&t| {
-                let [p, q, r] = mesh.corners(t);
-                ccw_triangle(to2(&p), to2(&q), to2(&r))
-            })
-            .collect()
+    let u = reference_direction(cx.mesh, fa, &y);
+    let plane = PairPlane {
+        origin: fa.centroid,
+        u,
+        v: y.cross(&u),
     };
-    let (ta, tb) = (project(fa), project(fb));
-    let mut pieces = Vec::new();
-    for s in &ta {
-        let sp = Piece::new(s.to_vec());
-        for c in &tb {
-            let cp = Piece::new(c.to_vec());
-            if sp.boxes_overlap(&cp.lo, &cp.hi) {
-                let piece = Piece::new(clip_convex(s, c));
-                // Slivers below a square micrometre are rounding, not overlap.
-                if piece.pts.len() >= 3 && piece.area > 1e-12 {
-                    pieces.push(piece);
-                }
-            }
-        }
-    }
+    let pieces = overlap_pieces(cx.mesh, &plane, fa, fb);
     if pieces.is_empty() {
         stats.pairs_rejected_no_overlap += 1;
         return Vec::new();
     }
+    let (params, gripper) = (cx.params, cx.gripper);
     let overlap: Real = pieces.iter().map(|p| p.area).sum();
     let centre2 = pieces
         .iter()
@@ -179,70 +151,171 @@ pub fn plan_pair(
     let range =
         |l: Real, h: Real, c: Real| ((l - c) / s).ceil() as i64..=((h - c) / s).floor() as i64;
     let pad_area = gripper.pad_width * gripper.pad_length;
-    let need =
-        params.min_coverage * pad_area.min(best_cover(&pieces, overlap, gripper)) * (1.0 - 1e-9);
-    let angles = rotation_angles(params.rotation_step);
-    let (hw, hl) = (gripper.pad_width / 2.0, gripper.pad_length / 2.0);
+    let pair = Pair {
+        job,
+        fa,
+        fb,
+        plane,
+        need: params.min_coverage
+            * pad_area.min(best_cover(&pieces, overlap, gripper))
+            * (1.0 - 1e-9),
+        pieces,
+        angles: rotation_angles(params.rotation_step),
+        cx,
+    };
     let mut out = Vec::new();
     for i in range(lo.x, hi.x, centre2.x) {
         for j in range(lo.y, hi.y, centre2.y) {
             let g = centre2 + P2::new(i as Real * s, j as Real * s);
-            if !pieces.iter().any(|p| contains_convex(&p.pts, &g, 1e-12)) {
-                continue;
-            }
-            let base = origin + u * g.x + v * g.y;
-            let hit =
-                |f: &Facet| base + y * (f.normal.dot(&(f.centroid - base)) / f.normal.dot(&y));
-            let (c0, c1) = (hit(fa), hit(fb));
-            let w = (c1 - c0).dot(&y);
-            if w < gripper.stroke_min || w > params.max_width(gripper) {
-                stats.rejected_stroke += 1;
-                continue;
-            }
-            let Some(quality) = force_closure(&c0, &fa.normal, &c1, &fb.normal, params.friction)
-            else {
-                stats.samples_rejected_cone += 1;
-                continue;
-            };
-            let centre = Point3::from((c0.coords + c1.coords) * 0.5);
-            for &angle in &angles {
-                let Some(pose) = tcp_pose(&centre, &y, &u, angle) else {
-                    continue;
-                };
-                // The pad rectangle in plane coordinates: x2 across the pad, z2 along the approach.
-                let z2 = P2::new(angle.cos(), angle.sin());
-                let x2 = P2::new(-angle.sin(), angle.cos());
-                for &depth in depths {
-                    stats.candidates += 1;
-                    let c = g - z2 * depth;
-                    let rect = [
-                        c - x2 * hw - z2 * hl,
-                        c - x2 * hw + z2 * hl,
-                        c + x2 * hw + z2 * hl,
-                        c + x2 * hw - z2 * hl,
-                    ];
-                    if covered_area(&pieces, &rect) < need {
-                        stats.rejected_coverage += 1;
-                        continue;
-                    }
-                    let pose = at_depth(&pose, depth);
-                    if collider.collides(&pose, w) {
-                        stats.rejected_collision += 1;
-                        continue;
-                    }
-                    out.push(Grasp {
-                        object_t_tcp: pose,
-                        jaw_width: w,
-                        contact_depth: depth,
-                        contacts: [c0, c1],
-                        normals: [fa.normal, fb.normal],
-                        quality,
-                        family: GraspFamily::Facet,
-                        source: job.index,
-                    });
+            pair.grasps_at(g, stats, &mut out);
+        }
+    }
+    out
+}
+
+/// The plane coordinates of a facet pair: `origin` (the first facet's centroid) and the axes
+/// `u`, `v` across the closing axis.
+struct PairPlane {
+    origin: Point3,
+    u: Vector3,
+    v: Vector3,
+}
+
+impl PairPlane {
+    fn to2(&self, p: &Point3) -> P2 {
+        P2::new(
+            (p - self.origin).dot(&self.u),
+            (p - self.origin).dot(&self.v),
+        )
+    }
+}
+
+/// The overlap of the two facets seen along the closing axis: the convex pieces where a
+/// triangle of one covers a triangle of the other (slivers below a square micrometre dropped).
+fn overlap_pieces(mesh: &Mesh, plane: &PairPlane, fa: &Facet, fb: &Facet) -> Vec<Piece> {
+    let project = |f: &Facet| -> Vec<[P2; 3]> {
+        f.triangles
+            .iter()
+            .map(|&t| {
+                let [p, q, r] = mesh.corners(t);
+                ccw_triangle(plane.to2(&p), plane.to2(&q), plane.to2(&r))
+            })
+            .collect()
+    };
+    let (ta, tb) = (project(fa), project(fb));
+    let mut pieces = Vec::new();
+    for s in &ta {
+        let sp = Piece::new(s.to_vec());
+        for c in &tb {
+            let cp = Piece::new(c.to_vec());
+            if sp.boxes_overlap(&cp.lo, &cp.hi) {
+                let piece = Piece::new(clip_convex(s, c));
+                // Slivers below a square micrometre are rounding, not overlap.
+                if piece.pts.len() >= 3 && piece.area > 1e-12 {
+                    pieces.push(piece);
                 }
             }
         }
     }
-    out
+    pieces
+}
+
+/// One facet pair being sampled, with what all its grasp centres share.
+struct Pair<'a> {
+    job: &'a PairJob,
+    fa: &'a Facet,
+    fb: &'a Facet,
+    plane: PairPlane,
+    pieces: Vec<Piece>,
+    /// The least pad area on both facets.
+    need: Real,
+    angles: Vec<Real>,
+    cx: &'a Context<'a>,
+}
+
+impl Pair<'_> {
+    /// The grasps centred at `g` (plane coordinates) of the grid, when it lies in the overlap:
+    /// the contacts on both facets, the stroke and force-closure checks, then every hand
+    /// rotation and contact depth.
+    fn grasps_at(&self, g: P2, stats: &mut GraspStats, out: &mut Vec<Grasp>) {
+        if !self
+            .pieces
+            .iter()
+            .any(|p| contains_convex(&p.pts, &g, 1e-12))
+        {
+            return;
+        }
+        let (params, gripper) = (self.cx.params, self.cx.gripper);
+        let (fa, fb, y) = (self.fa, self.fb, self.job.axis);
+        let base = self.plane.origin + self.plane.u * g.x + self.plane.v * g.y;
+        let hit = |f: &Facet| base + y * (f.normal.dot(&(f.centroid - base)) / f.normal.dot(&y));
+        let (c0, c1) = (hit(fa), hit(fb));
+        let w = (c1 - c0).dot(&y);
+        if w < gripper.stroke_min || w > params.max_width(gripper) {
+            stats.rejected_stroke += 1;
+            return;
+        }
+        let Some(quality) = force_closure(&c0, &fa.normal, &c1, &fb.normal, params.friction) else {
+            stats.samples_rejected_cone += 1;
+            return;
+        };
+        let centre = Point3::from((c0.coords + c1.coords) * 0.5);
+        for &angle in &self.angles {
+            let Some(pose) = tcp_pose(&centre, &y, &self.plane.u, angle) else {
+                continue;
+            };
+            let grasp = Grasp {
+                object_t_tcp: pose,
+                jaw_width: w,
+                contact_depth: 0.0,
+                contacts: [c0, c1],
+                normals: [fa.normal, fb.normal],
+                quality,
+                family: GraspFamily::Facet,
+                source: self.job.index,
+            };
+            self.at_depths(g, angle, &grasp, stats, out);
+        }
+    }
+
+    /// `grasp` (at the pads' centre, the hand turned by `angle`) at every contact depth whose
+    /// pad rectangle covers enough of both facets and whose hand does not collide.
+    fn at_depths(
+        &self,
+        g: P2,
+        angle: Real,
+        grasp: &Grasp,
+        stats: &mut GraspStats,
+        out: &mut Vec<Grasp>,
+    ) {
+        let gripper = self.cx.gripper;
+        let (hw, hl) = (gripper.pad_width / 2.0, gripper.pad_length / 2.0);
+        // The pad rectangle in plane coordinates: x2 across the pad, z2 along the approach.
+        let z2 = P2::new(angle.cos(), angle.sin());
+        let x2 = P2::new(-angle.sin(), angle.cos());
+        for &depth in self.cx.depths {
+            stats.candidates += 1;
+            let c = g - z2 * depth;
+            let rect = [
+                c - x2 * hw - z2 * hl,
+                c - x2 * hw + z2 * hl,
+                c + x2 * hw + z2 * hl,
+                c + x2 * hw - z2 * hl,
+            ];
+            if covered_area(&self.pieces, &rect) < self.need {
+                stats.rejected_coverage += 1;
+                continue;
+            }
+            let pose = at_depth(&grasp.object_t_tcp, depth);
+            if self.cx.collider.collides(&pose, grasp.jaw_width) {
+                stats.rejected_collision += 1;
+                continue;
+            }
+            out.push(Grasp {
+                object_t_tcp: pose,
+                contact_depth: depth,
+                ..grasp.clone()
+            });
+        }
+    }
 }

@@ -126,7 +126,9 @@ impl<P: StageParams> Config<P> {
 
     /// The cell; panics for a stage configured without one (a bug of the binary).
     pub fn cell(&self) -> &CellInput {
-        self.cell.as_ref().expect("the stage was configured with a cell")
+        self.cell
+            .as_ref()
+            .expect("the stage was configured with a cell")
     }
 
     /// Records `value` under `key` in every artifact of the run.

@@ -49,6 +49,24 @@ fn pose_at(row: &Row, first: usize) -> rusqlite::Result<Option<Pose>> {
 
 /// Loads an object's grasps, placements, usable plane grasps and k values.
 pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, StoreError> {
+    let part_box = load_part_box(c, id)?;
+    let grasps = load_grasps(c, id, name)?;
+    let placements = load_placements(c, id, name, grasps.len())?;
+    let usable = load_usable(c, id, name, &placements, grasps.len())?;
+    let ks = load_ks(c, id)?;
+    Ok(ObjectData {
+        id,
+        name: name.to_string(),
+        part_box,
+        grasps,
+        placements,
+        usable,
+        ks,
+    })
+}
+
+/// The part's collision box, from the object's bounding box.
+fn load_part_box(c: &Ctx, id: u32) -> Result<crate::shapes::Obb, StoreError> {
     let sql = |e| c.sql(e);
     let mut st = c
         .conn
@@ -65,8 +83,12 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             ))
         })
         .map_err(sql)?;
-    let part_box = ObjectData::part_box_of(lo, hi);
+    Ok(ObjectData::part_box_of(lo, hi))
+}
 
+/// The object's grasps by id (ids checked dense from 0).
+fn load_grasps(c: &Ctx, id: u32, name: &str) -> Result<Vec<GraspData>, StoreError> {
+    let sql = |e| c.sql(e);
     let mut grasps = Vec::new();
     let mut st = c
         .conn
@@ -93,7 +115,17 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             }
         }
     }
+    Ok(grasps)
+}
 
+/// The object's placements by id (ids checked dense, fixed grasps below `grasp_count`).
+fn load_placements(
+    c: &Ctx,
+    id: u32,
+    name: &str,
+    grasp_count: usize,
+) -> Result<Vec<PlacementData>, StoreError> {
+    let sql = |e| c.sql(e);
     let mut placements = Vec::new();
     let mut st = c
         .conn
@@ -117,7 +149,7 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             .ok_or_else(|| bad(&format!("unknown support `{support}`")))?;
         let station_t_object = pose.ok_or_else(|| bad("bad pose"))?;
         let fixed_grasp = match fixed {
-            Some(g) if g >= 0 && (g as usize) < grasps.len() => Some(GraspId(g as u32)),
+            Some(g) if g >= 0 && (g as usize) < grasp_count => Some(GraspId(g as u32)),
             Some(g) if g >= 0 => return Err(bad(&format!("fixed grasp {g} out of range"))),
             _ => None,
         };
@@ -127,7 +159,18 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             fixed_grasp,
         });
     }
+    Ok(placements)
+}
 
+/// The usable grasps of each plane placement (empty for the other supports).
+fn load_usable(
+    c: &Ctx,
+    id: u32,
+    name: &str,
+    placements: &[PlacementData],
+    grasp_count: usize,
+) -> Result<Vec<Vec<GraspId>>, StoreError> {
+    let sql = |e| c.sql(e);
     // Per plane placement, a primary-key range (a join over placements scans every row).
     let mut usable = vec![Vec::new(); placements.len()];
     let mut st = c
@@ -141,7 +184,7 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
         let mut rows = st.query(params![id, p as i64]).map_err(sql)?;
         while let Some(r) = rows.next().map_err(sql)? {
             let g: i64 = r.get(0).map_err(sql)?;
-            if g < 0 || g as usize >= grasps.len() {
+            if g < 0 || g as usize >= grasp_count {
                 return Err(c.corrupt(format!(
                     "placement_grasps: object {name} placement {p}: grasp {g} out of range"
                 )));
@@ -149,7 +192,12 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             usable[p].push(GraspId(g as u32));
         }
     }
+    Ok(usable)
+}
 
+/// The k values the object was clustered for, after 0 (every grasp).
+fn load_ks(c: &Ctx, id: u32) -> Result<Vec<u32>, StoreError> {
+    let sql = |e| c.sql(e);
     let mut ks = vec![0u32];
     let mut st = c
         .conn
@@ -162,15 +210,7 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
             ks.push(k as u32);
         }
     }
-    Ok(ObjectData {
-        id,
-        name: name.to_string(),
-        part_box,
-        grasps,
-        placements,
-        usable,
-        ks,
-    })
+    Ok(ks)
 }
 
 /// The grasp ids of the k set, as a membership vector.

@@ -218,29 +218,105 @@ fn lean_on_edge(
     let Some(frame) = pair_frame(part, f, k) else {
         return (out, stats);
     };
-    let dihedral = frame.dihedral;
-    if dihedral < params.pin_min_edge_angle.to_radians() {
+    if frame.dihedral < params.pin_min_edge_angle.to_radians() {
         stats.blunt_edges += 1;
         return (out, stats);
     }
-    let (a, b, edge) = (frame.a, frame.b, frame.edge);
-    // The weaker criterion of the ablation (`pin_strict` = 0) skips the tipping tests.
-    let strict = params.pin_strict >= 0.5;
-    let curved = params.pin_curved_rims >= 0.5
-        && rim_chord(
-            part,
-            sharp,
-            facet.polygon[k as usize],
-            facet.polygon[(k as usize + 1) % facet.polygon.len()],
-            params.pin_min_edge_angle.to_radians(),
-        );
-    let (pin, h) = (&station.pin, station.pin.height);
-    let sides = params.pin_cone_sides as usize;
-    let c = part.centre_of_mass;
+    let edge = EdgeLean {
+        part,
+        station,
+        params,
+        facet: f,
+        edge: k,
+        // The weaker criterion of the ablation (`pin_strict` = 0) skips the tipping tests.
+        strict: params.pin_strict >= 0.5,
+        curved: params.pin_curved_rims >= 0.5
+            && rim_chord(
+                part,
+                sharp,
+                facet.polygon[k as usize],
+                facet.polygon[(k as usize + 1) % facet.polygon.len()],
+                params.pin_min_edge_angle.to_radians(),
+            ),
+    };
     for (tilt, _) in params.tilts().into_iter().zip(tried).filter(|(_, &t)| t) {
         stats.orientations += 1;
-        let down = frame.down(tilt);
-        let q = rotation_edge_down(&edge, &down);
+        let Some(tilted) = edge.tilted(&frame, tilt, &mut stats) else {
+            continue;
+        };
+        let h = station.pin.height;
+        let segs =
+            contact::slab_segments(&tilted.verts, &part.feature_edges, &part.mesh.triangles, h);
+        for azimuth in params.azimuths() {
+            stats.candidates += 1;
+            match edge.at_azimuth(&tilted, &segs, azimuth) {
+                Ok(p) => out.push(p),
+                Err(reject) => reject.count(&mut stats),
+            }
+        }
+    }
+    (out, stats)
+}
+
+/// One (facet, edge) pair being leaned on the pin, with what all its candidates share.
+struct EdgeLean<'a> {
+    part: &'a Part,
+    station: &'a Station,
+    params: &'a PlacementParams,
+    facet: u32,
+    edge: u32,
+    /// The strict criterion (lean margin, tipping block, pin frictionless).
+    strict: bool,
+    /// The edge is a chord of a curved rim: the part stands on the chord's middle.
+    curved: bool,
+}
+
+/// The part tilted about the edge, resting on the table, before the pin comes in.
+struct Tilted {
+    tilt: Real,
+    /// Object frame to the leaning frame (the edge along x, the table at z = 0).
+    lean: Pose,
+    /// The centre of mass, leaning frame.
+    com: Point3,
+    /// The side the part falls to: the sign of y towards which its centre of mass lies.
+    w: Real,
+    /// The mesh's vertices, leaning frame.
+    verts: Vec<Point3>,
+    /// The table contacts, leaning frame.
+    table: Vec<Point3>,
+}
+
+/// Why a pin candidate was dropped (each counted in [`PinStats`]).
+enum Reject {
+    NoContact,
+    RimContact,
+    Unstable,
+    Penetrating,
+    Tipping,
+    NeedsPinFriction,
+}
+
+impl Reject {
+    fn count(self, stats: &mut PinStats) {
+        *match self {
+            Reject::NoContact => &mut stats.no_contact,
+            Reject::RimContact => &mut stats.rim_contact,
+            Reject::Unstable => &mut stats.unstable,
+            Reject::Penetrating => &mut stats.penetrating,
+            Reject::Tipping => &mut stats.tipping,
+            Reject::NeedsPinFriction => &mut stats.needs_pin_friction,
+        } += 1;
+    }
+}
+
+impl EdgeLean<'_> {
+    /// The part tilted by `tilt` about the edge onto the table, or `None` (counted) when it
+    /// balances on the edge or leans too little to stay against the pin.
+    fn tilted(&self, frame: &PairFrame, tilt: Real, stats: &mut PinStats) -> Option<Tilted> {
+        let (part, params) = (self.part, self.params);
+        let (a, b) = (frame.a, frame.b);
+        let c = part.centre_of_mass;
+        let q = rotation_edge_down(&frame.edge, &frame.down(tilt));
         let rc = q * c.coords;
         // Lowest point on the table, measured after the rotation (the same, up to rounding, as
         // the largest `down · p`).
@@ -255,13 +331,10 @@ fn lean_on_edge(
         let side = (lean * a).y;
         if side.abs() < 1e-9 * part.size {
             stats.balanced += 1;
-            continue;
+            return None;
         }
-        // The part falls away from the edge, towards its centre of mass: w = sign(0 - side) y.
-        let w = -side.signum();
-        let verts: Vec<Point3> = part.mesh.vertices.iter().map(|p| lean * p).collect();
         // On a chord of a curved rim the real part stands on one point, the chord's middle.
-        let table: Vec<Point3> = if curved {
+        let table: Vec<Point3> = if self.curved {
             vec![lean * Point3::from((a.coords + b.coords) / 2.0)]
         } else {
             part.hull
@@ -274,127 +347,156 @@ fn lean_on_edge(
         // The part must lean on the pin with a margin: the centre of mass beyond the standing
         // edge (or point) by pin_min_lean of its height, else a small rocking away from the pin
         // tips it over the edge the other way (the plane margin's twin).
-        let beyond = if curved {
+        let beyond = if self.curved {
             (table[0] - com).xy().norm()
         } else {
             side.abs()
         };
-        if strict && beyond < params.pin_min_lean * com.z {
+        if self.strict && beyond < params.pin_min_lean * com.z {
             stats.barely_leaning += 1;
-            continue;
+            return None;
         }
-        let segs = contact::slab_segments(&verts, &part.feature_edges, &part.mesh.triangles, h);
-        for azimuth in params.azimuths() {
-            stats.candidates += 1;
-            let dir = [azimuth.sin(), w * azimuth.cos()];
-            let Some((s, touch)) = contact::first_contact(&segs, dir, pin.radius, 1e-9) else {
-                stats.no_contact += 1;
-                continue;
-            };
-            if touch.iter().any(|p| p.z > h - params.pin_top_margin) {
-                stats.rim_contact += 1;
-                continue;
-            }
-            let axis = Vector3::new(s * dir[0], s * dir[1], 0.0);
-            // Pyramids aligned with the geometry: along the table edge (+x here), along the pin axis.
-            let mut contacts: Vec<Contact> = table
-                .iter()
-                .map(|&p| Contact {
-                    point: p,
-                    normal: Vector3::z(),
-                    tangent: Vector3::x(),
-                    friction: station.table_friction,
-                })
-                .collect();
-            for p in &touch {
-                let n = Vector3::new(p.x - axis.x, p.y - axis.y, 0.0).normalize();
-                contacts.push(Contact {
-                    point: *p,
-                    normal: n,
-                    tangent: Vector3::z(),
-                    friction: pin.friction,
-                });
-            }
-            let safety = params.pin_safety_factor;
-            let Some(forces) = equilibrium_forces(&contacts, &com, part.size, sides, safety) else {
-                stats.unstable += 1;
-                continue;
-            };
-            let clear =
-                contact::clearance_to_axis(&verts, &part.mesh.triangles, [axis.x, axis.y], h);
-            if clear < pin.radius - 1e-9 || verts.iter().any(|p| p.z < -1e-9) {
-                stats.penetrating += 1;
-                continue;
-            }
-            // Gravity's tipping must be blocked by the pin: about the standing edge (along +x
-            // here), or on a point about the horizontal axis across the fall.
-            let pushes: Vec<(Point3, Vector3)> = contacts[table.len()..]
-                .iter()
-                .map(|c| (c.point, c.normal))
-                .collect();
-            let tip_axis = if curved {
-                tipping::fall_axis(&table[0], &com)
-            } else {
-                Some(Vector3::x())
-            };
-            let block =
-                tip_axis.map_or(-1.0, |ax| tipping::tip_block(&table[0], &ax, &com, &pushes));
-            if strict && block < params.pin_min_tip_block {
-                stats.tipping += 1;
-                continue;
-            }
-            // The pin's push alone must hold the part: equilibrium with the pin frictionless (and
-            // the table's friction reduced). Pin friction holds only while something presses the
-            // part against the pin, and released at rest nothing does. With the table's friction
-            // unbounded, this fails exactly when a small motion exists that lowers the centre of
-            // mass, leaves the table contacts in place and moves no pin contact into the pin
-            // (Farkas): the test for every tipping and rolling at once, about the standing edge,
-            // about either end of it, and on a curved rim's point about any axis. With it
-            // reduced, slipping on the table is covered too.
-            let frictionless: Vec<Contact> = contacts
-                .iter()
-                .enumerate()
-                .map(|(i, c)| Contact {
-                    friction: if i < table.len() { c.friction } else { 0.0 },
-                    ..*c
-                })
-                .collect();
-            if strict && equilibrium_forces(&frictionless, &com, part.size, sides, safety).is_none()
-            {
-                stats.needs_pin_friction += 1;
-                continue;
-            }
-            let divisor = largest_divisor(
-                &contacts,
-                &com,
-                part.size,
-                sides,
-                safety,
-                MAX_FRICTION_DIVISOR,
-            );
-            // Pin at the origin, then the projected centre of mass turned onto +x.
-            let yaw = -(-dir[1]).atan2(-dir[0]);
-            let place =
-                Pose::rotation(Vector3::z() * yaw) * Pose::translation(-axis.x, -axis.y, 0.0);
-            out.push(Placement {
-                support: Support::Pin,
-                station_t_object: place * lean,
-                stability: Some(divisor),
-                origin: Origin::Lean(Lean {
-                    facet: f,
-                    edge: k,
-                    tilt,
-                    azimuth,
-                    table_contacts: table.iter().map(|p| place * p).collect(),
-                    pin_contacts: touch.iter().map(|p| place * p).collect(),
-                    forces: forces.iter().map(|v| place * v).collect(),
-                    tip_block: block,
-                    curved_stand: curved,
-                }),
+        Some(Tilted {
+            tilt,
+            lean,
+            com,
+            // The part falls away from the edge, towards its centre of mass: w = sign(0 - side) y.
+            w: -side.signum(),
+            verts: part.mesh.vertices.iter().map(|p| lean * p).collect(),
+            table,
+        })
+    }
+
+    /// The candidate with the pin coming in at `azimuth` from the side the part falls to: its
+    /// placement, or why it is dropped.
+    fn at_azimuth(
+        &self,
+        t: &Tilted,
+        segs: &[contact::Segment],
+        azimuth: Real,
+    ) -> Result<Placement, Reject> {
+        let (part, params, pin) = (self.part, self.params, &self.station.pin);
+        let h = pin.height;
+        let dir = [azimuth.sin(), t.w * azimuth.cos()];
+        let (s, touch) =
+            contact::first_contact(segs, dir, pin.radius, 1e-9).ok_or(Reject::NoContact)?;
+        if touch.iter().any(|p| p.z > h - params.pin_top_margin) {
+            return Err(Reject::RimContact);
+        }
+        let axis = Vector3::new(s * dir[0], s * dir[1], 0.0);
+        let contacts = self.contacts(&t.table, &touch, &axis);
+        let (sides, safety) = (params.pin_cone_sides as usize, params.pin_safety_factor);
+        let forces = equilibrium_forces(&contacts, &t.com, part.size, sides, safety)
+            .ok_or(Reject::Unstable)?;
+        let clear = contact::clearance_to_axis(&t.verts, &part.mesh.triangles, [axis.x, axis.y], h);
+        if clear < pin.radius - 1e-9 || t.verts.iter().any(|p| p.z < -1e-9) {
+            return Err(Reject::Penetrating);
+        }
+        let block = self.tip_block(t, &contacts);
+        if self.strict && block < params.pin_min_tip_block {
+            return Err(Reject::Tipping);
+        }
+        if self.strict && !self.holds_without_pin_friction(t, &contacts) {
+            return Err(Reject::NeedsPinFriction);
+        }
+        let divisor = largest_divisor(
+            &contacts,
+            &t.com,
+            part.size,
+            sides,
+            safety,
+            MAX_FRICTION_DIVISOR,
+        );
+        // Pin at the origin, then the projected centre of mass turned onto +x.
+        let yaw = -(-dir[1]).atan2(-dir[0]);
+        let place = Pose::rotation(Vector3::z() * yaw) * Pose::translation(-axis.x, -axis.y, 0.0);
+        Ok(Placement {
+            support: Support::Pin,
+            station_t_object: place * t.lean,
+            stability: Some(divisor),
+            origin: Origin::Lean(Lean {
+                facet: self.facet,
+                edge: self.edge,
+                tilt: t.tilt,
+                azimuth,
+                table_contacts: t.table.iter().map(|p| place * p).collect(),
+                pin_contacts: touch.iter().map(|p| place * p).collect(),
+                forces: forces.iter().map(|v| place * v).collect(),
+                tip_block: block,
+                curved_stand: self.curved,
+            }),
+        })
+    }
+
+    /// The table contacts then the pin contacts (pushed away from the pin's `axis`), with
+    /// pyramids aligned with the geometry: along the table edge (+x here), along the pin axis.
+    fn contacts(&self, table: &[Point3], touch: &[Point3], axis: &Vector3) -> Vec<Contact> {
+        let mut contacts: Vec<Contact> = table
+            .iter()
+            .map(|&p| Contact {
+                point: p,
+                normal: Vector3::z(),
+                tangent: Vector3::x(),
+                friction: self.station.table_friction,
+            })
+            .collect();
+        for p in touch {
+            let n = Vector3::new(p.x - axis.x, p.y - axis.y, 0.0).normalize();
+            contacts.push(Contact {
+                point: *p,
+                normal: n,
+                tangent: Vector3::z(),
+                friction: self.station.pin.friction,
             });
         }
+        contacts
     }
-    (out, stats)
+
+    /// How firmly the pin blocks gravity's tipping: about the standing edge (along +x here), or
+    /// on a point about the horizontal axis across the fall; -1 when there is no such axis.
+    fn tip_block(&self, t: &Tilted, contacts: &[Contact]) -> Real {
+        let pushes: Vec<(Point3, Vector3)> = contacts[t.table.len()..]
+            .iter()
+            .map(|c| (c.point, c.normal))
+            .collect();
+        let tip_axis = if self.curved {
+            tipping::fall_axis(&t.table[0], &t.com)
+        } else {
+            Some(Vector3::x())
+        };
+        tip_axis.map_or(-1.0, |ax| {
+            tipping::tip_block(&t.table[0], &ax, &t.com, &pushes)
+        })
+    }
+
+    /// Whether the pin's push alone holds the part: equilibrium with the pin frictionless (and
+    /// the table's friction reduced). Pin friction holds only while something presses the part
+    /// against the pin, and released at rest nothing does. With the table's friction unbounded,
+    /// this fails exactly when a small motion exists that lowers the centre of mass, leaves the
+    /// table contacts in place and moves no pin contact into the pin (Farkas): the test for
+    /// every tipping and rolling at once, about the standing edge, about either end of it, and
+    /// on a curved rim's point about any axis. With it reduced, slipping on the table is
+    /// covered too.
+    fn holds_without_pin_friction(&self, t: &Tilted, contacts: &[Contact]) -> bool {
+        let frictionless: Vec<Contact> = contacts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Contact {
+                friction: if i < t.table.len() { c.friction } else { 0.0 },
+                ..*c
+            })
+            .collect();
+        let p = self.params;
+        let sides = p.pin_cone_sides as usize;
+        equilibrium_forces(
+            &frictionless,
+            &t.com,
+            self.part.size,
+            sides,
+            p.pin_safety_factor,
+        )
+        .is_some()
+    }
 }
 
 /// Which tilts of each (facet, edge) pair to try: all below the edge's dihedral, but those whose
