@@ -3,19 +3,8 @@
 mod support;
 
 use std::process::Command;
+use support::cli::{plan_args, query};
 use support::fixture;
-
-fn query(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_query"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 #[test]
 fn plan_prints_a_checked_plan_no_plan_exits_3_usage_2_errors_1() {
@@ -23,19 +12,7 @@ fn plan_prints_a_checked_plan_no_plan_exits_3_usage_2_errors_1() {
     let db = f.path.to_str().unwrap();
     let cell = fixture::cell_path();
     let cell = cell.to_str().unwrap();
-    let base = [
-        "plan",
-        "--db",
-        db,
-        "--cell",
-        cell,
-        "--object",
-        "bar",
-        "--supports",
-        "plane,gripper",
-        "--k",
-        "0",
-    ];
+    let base = plan_args(db, cell);
     let (code, out, err) = query(
         &[
             &base[..],
@@ -238,19 +215,7 @@ fn a_closed_stdout_ends_quietly_with_the_normal_code() {
     let (code, err) = query_closed_stdout(&["inspect", "--db", db, "--object", "bar"]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("panicked") && err.is_empty(), "{err}");
-    let base = [
-        "plan",
-        "--db",
-        db,
-        "--cell",
-        cell,
-        "--object",
-        "bar",
-        "--supports",
-        "plane,gripper",
-        "--k",
-        "0",
-    ];
+    let base = plan_args(db, cell);
     let (code, err) = query_closed_stdout(
         &[
             &base[..],

@@ -18,7 +18,7 @@ use regrasp_query::kinematics::{Arm, ChainPoint};
 use regrasp_query::plan::{Action, Plan};
 use regrasp_query::planner::{PlanRequest, Planner, TablePose};
 use regrasp_query::support::SupportSet;
-use std::process::Command;
+use support::cli::{plan_args, query_stdin};
 use support::fixture;
 
 fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
@@ -476,60 +476,25 @@ fn refused_exports_name_the_step_and_value() {
     ));
 }
 
-fn query(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_query"))
-        .args(args)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.unwrap_or("").as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
 #[test]
 fn query_export_writes_the_three_files_atomically() {
     let (dir, f) = fixture::current();
     let db = f.path.to_str().unwrap();
     let cell_path = fixture::cell_path();
     let cell = cell_path.to_str().unwrap();
-    let (code, plan_json, err) = query(
+    let (code, plan_json, err) = query_stdin(
         &[
-            "plan",
-            "--db",
-            db,
-            "--cell",
-            cell,
-            "--object",
-            "bar",
-            "--supports",
-            "plane,gripper",
-            "--k",
-            "0",
-            "--start",
-            "2,0.5,0.1,0",
-            "--goal",
-            "4,0.5,0.1,0",
-        ],
+            &plan_args(db, cell)[..],
+            &["--start", "2,0.5,0.1,0", "--goal", "4,0.5,0.1,0"],
+        ]
+        .concat(),
         None,
     );
     assert_eq!(code, 0, "{err}");
     let plan_file = dir.path().join("plan.json");
     std::fs::write(&plan_file, &plan_json).unwrap();
     let out = dir.path().join("robot/programs");
-    let (code, stdout, err) = query(
+    let (code, stdout, err) = query_stdin(
         &[
             "export",
             "--plan",
@@ -579,7 +544,7 @@ fn query_export_writes_the_three_files_atomically() {
 
     // From standard input with the default name; the same bytes as from the file.
     let out2 = dir.path().join("again");
-    let (code, _, err) = query(
+    let (code, _, err) = query_stdin(
         &[
             "export",
             "--plan",
@@ -600,7 +565,7 @@ fn query_export_writes_the_three_files_atomically() {
     // A bad name: exit 2, nothing written. A plan not found: exit 3. A step out of limits:
     // exit 1 naming it. A plan that is no plan: exit 1 naming the file.
     let out3 = dir.path().join("refused");
-    let (code, _, err) = query(
+    let (code, _, err) = query_stdin(
         &[
             "export",
             "--plan",
@@ -617,27 +582,15 @@ fn query_export_writes_the_three_files_atomically() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("name `bad name`"), "{err}");
     assert!(!out3.exists());
-    let (_, not_found, _) = query(
+    let (_, not_found, _) = query_stdin(
         &[
-            "plan",
-            "--db",
-            db,
-            "--cell",
-            cell,
-            "--object",
-            "bar",
-            "--supports",
-            "plane,gripper",
-            "--k",
-            "0",
-            "--start",
-            "0,1.15,0.9,0",
-            "--goal",
-            "0,0.5,0,-1.0",
-        ],
+            &plan_args(db, cell)[..],
+            &["--start", "0,1.15,0.9,0", "--goal", "0,0.5,0,-1.0"],
+        ]
+        .concat(),
         None,
     );
-    let (code, _, err) = query(
+    let (code, _, err) = query_stdin(
         &[
             "export",
             "--plan",
@@ -653,7 +606,7 @@ fn query_export_writes_the_three_files_atomically() {
     assert!(err.contains("the plan was not found"), "{err}");
     let mut v: serde_json::Value = serde_json::from_str(&plan_json).unwrap();
     v["steps"][2]["lift_joints"][0] = serde_json::json!(3.5);
-    let (code, _, err) = query(
+    let (code, _, err) = query_stdin(
         &[
             "export",
             "--plan",
@@ -670,7 +623,7 @@ fn query_export_writes_the_three_files_atomically() {
         err.contains("step 3 (pick at ") && err.contains("lift joint 1 = 200.5352 deg"),
         "{err}"
     );
-    let (code, _, err) = query(
+    let (code, _, err) = query_stdin(
         &[
             "export",
             "--plan",

@@ -5,28 +5,23 @@
 //! is written and a message says why: the part is too large for the stroke everywhere, or has no
 //! antipodal pair); 1 also for a refused configuration (cell, manifest); 2 bad arguments (usage).
 
-use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{grasps_table, GRASPS};
 use regrasp_pipeline::grasps::{plan_grasps, GraspParams, DECLARATIONS};
 use regrasp_pipeline::stage::{exit_code, CellStageArgs, Config};
 use regrasp_query::cell::CellDigests;
 use std::process::ExitCode;
 
-/// Compute force-closure grasps of the cell's gripper on each object of the manifest.
-#[derive(Parser)]
-#[command(version, after_help = regrasp_pipeline::params::help(DECLARATIONS))]
-struct Args {
-    #[command(flatten)]
-    stage: CellStageArgs,
-}
-
 fn main() -> ExitCode {
-    exit_code("grasps", run(&Args::parse()))
+    let args = CellStageArgs::parse(
+        "Compute force-closure grasps of the cell's gripper on each object of the manifest.",
+        DECLARATIONS,
+    );
+    exit_code("grasps", run(&args))
 }
 
-fn run(args: &Args) -> anyhow::Result<u8> {
+fn run(args: &CellStageArgs) -> anyhow::Result<u8> {
     // Configuration first: every error before any computing starts.
-    let mut config: Config<GraspParams> = args.stage.config("grasps")?;
+    let mut config: Config<GraspParams> = args.config("grasps")?;
     let gripper = config.cell().cell.gripper.clone();
     for (k, v) in gripper.describe() {
         config.record(&format!("gripper.{k}"), v);

@@ -11,7 +11,6 @@
 //! gripper; parts without one take the `density` parameter (aluminium by default). Each
 //! artifact records the density it was made with.
 
-use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{
     placement_grasps_table, placements_table, PLACEMENTS, PLACEMENT_GRASPS,
@@ -25,20 +24,16 @@ use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::support::Support;
 use std::process::ExitCode;
 
-/// Find each object's placements on the station's supports and the grasps usable at each.
-#[derive(Parser)]
-#[command(version, after_help = regrasp_pipeline::params::help(DECLARATIONS))]
-struct Args {
-    #[command(flatten)]
-    stage: CellStageArgs,
-}
-
 fn main() -> ExitCode {
-    exit_code("placements", run(&Args::parse()))
+    let args = CellStageArgs::parse(
+        "Find each object's placements on the station's supports and the grasps usable at each.",
+        DECLARATIONS,
+    );
+    exit_code("placements", run(&args))
 }
 
-fn run(args: &Args) -> anyhow::Result<u8> {
-    let mut config: Config<PlacementParams> = args.stage.config("placements")?;
+fn run(args: &CellStageArgs) -> anyhow::Result<u8> {
+    let mut config: Config<PlacementParams> = args.config("placements")?;
     // The description files' digests: reach and graph refuse these placements with another cell.
     config.record_digests(&[
         CellDigests::CELL_KEY,

@@ -6,7 +6,6 @@
 //! configuration or inputs made with another cell (naming both digests); 2 bad arguments (usage).
 //! Prints the share of grid squares and station poses the arm reaches (IK) first.
 
-use clap::Parser;
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{
     read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS,
@@ -18,21 +17,17 @@ use regrasp_pipeline::stage::{exit_code, CellStageArgs, Config};
 use regrasp_query::cell::CellDigests;
 use std::process::ExitCode;
 
-/// Check approach, grasp and lift of every usable grasp at every placement of the support station.
-#[derive(Parser)]
-#[command(version, after_help = regrasp_pipeline::params::help(REACH_PARAMS))]
-struct Args {
-    #[command(flatten)]
-    stage: CellStageArgs,
-}
-
 fn main() -> ExitCode {
-    exit_code("reach", run(&Args::parse()))
+    let args = CellStageArgs::parse(
+        "Check approach, grasp and lift of every usable grasp at every placement of the support station.",
+        REACH_PARAMS,
+    );
+    exit_code("reach", run(&args))
 }
 
-fn run(args: &Args) -> anyhow::Result<u8> {
+fn run(args: &CellStageArgs) -> anyhow::Result<u8> {
     // Configuration first: every error before any computing starts.
-    let mut config: Config<ReachParams> = args.stage.config("reach")?;
+    let mut config: Config<ReachParams> = args.config("reach")?;
     config.record_digests(&[CellDigests::CELL_KEY]);
     let (approach, lift) = (
         config.cell().cell.approach_distance,
@@ -41,11 +36,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     config.record("approach_distance", approach);
     config.record("lift_height", lift);
     let cell = &config.cell().cell;
-    regrasp_pipeline::outln!(
-        "reach: {}: {}",
-        args.stage.cell.display(),
-        cell.reachability()?
-    );
+    regrasp_pipeline::outln!("reach: {}: {}", args.cell.display(), cell.reachability()?);
     let outputs = [REACH.file_name(), format!("{}.times.json", REACH.name)];
     let report = config.run_objects(&outputs, |run| {
         let grasps = run.read(&GRASPS, read_grasps)?;

@@ -95,6 +95,19 @@ pub struct CellStageArgs {
 }
 
 impl CellStageArgs {
+    /// Parses the command line of a stage binary (exiting with clap's message and code 2 on a
+    /// usage error): `about` is its help's first line, `decls` its parameters, listed after the
+    /// options.
+    pub fn parse(about: &'static str, decls: &[crate::params::ParamDecl]) -> CellStageArgs {
+        use clap::{Args, FromArgMatches};
+        let command = CellStageArgs::augment_args(clap::Command::new(env!("CARGO_PKG_NAME")))
+            .version(env!("CARGO_PKG_VERSION"))
+            .about(about)
+            .after_help(crate::params::help(decls));
+        let matches = command.get_matches();
+        CellStageArgs::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    }
+
     /// The stage's configuration from these options (see [`super::Config::new`]).
     pub fn config<P: crate::params::StageParams>(
         &self,

@@ -2,4 +2,5 @@
 
 pub mod brute;
 pub mod checker;
+pub mod cli;
 pub mod fixture;
