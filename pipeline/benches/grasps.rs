@@ -19,13 +19,8 @@ fn main() {
     let gripper = GripperModel::from_file(&root.join("assets/grippers/robotiq_2f85.toml"))
         .expect("gripper file");
     // Overrides as `name=value` arguments: `cargo bench ... -- facet_spacing=0.006`.
-    let mut params = GraspParams::default();
-    for arg in std::env::args().skip(1).filter(|a| a.contains('=')) {
-        let (k, v) = arg.split_once('=').expect("contains =");
-        let v: f64 = v.parse().unwrap_or_else(|_| panic!("{arg}: not a number"));
-        params.set(k, v).unwrap_or_else(|e| panic!("{e}"));
-    }
-    params.validate().unwrap_or_else(|e| panic!("{e}"));
+    let params: GraspParams = regrasp_pipeline::params::from_words(std::env::args().skip(1))
+        .unwrap_or_else(|e| panic!("{e}"));
     println!("params: {:?}", params.describe());
     let mut objects: Vec<(String, Mesh)> = Vec::new();
     // The eight objects count towards the total; the catalogue's parts are listed after them

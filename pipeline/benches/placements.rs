@@ -42,13 +42,8 @@ fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (T, f64) {
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let cell = Cell::from_file(&root.join("assets/cells/default.toml")).expect("cell file");
-    let mut params = PlacementParams::default();
-    for arg in std::env::args().skip(1).filter(|a| a.contains('=')) {
-        let (k, v) = arg.split_once('=').expect("contains =");
-        let v: f64 = v.parse().unwrap_or_else(|_| panic!("{arg}: not a number"));
-        params.set(k, v).unwrap_or_else(|e| panic!("{e}"));
-    }
-    params.validate().unwrap_or_else(|e| panic!("{e}"));
+    let params: PlacementParams = regrasp_pipeline::params::from_words(std::env::args().skip(1))
+        .unwrap_or_else(|e| panic!("{e}"));
     println!("params: {:?}", params.describe());
     println!("rayon threads: {}", rayon::current_num_threads());
     let manifest =

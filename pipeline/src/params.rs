@@ -53,6 +53,18 @@ pub fn problems(decls: &[ParamDecl], values: &[(&'static str, f64)]) -> Vec<Stri
         .collect()
 }
 
+/// The first value that breaks its declaration, as (name, value, the rule it breaks): what a
+/// stage's `validate` turns into its own error.
+pub fn first_broken(
+    decls: &[ParamDecl],
+    values: &[(&'static str, f64)],
+) -> Option<(&'static str, f64, String)> {
+    decls
+        .iter()
+        .zip(values)
+        .find_map(|(d, &(name, v))| d.broken_rule(v).map(|rule| (name, v, rule)))
+}
+
 /// The CLI help text listing the parameters.
 pub fn help(decls: &[ParamDecl]) -> String {
     let mut s = String::from("Parameters (--param name=value):\n");
@@ -79,6 +91,21 @@ pub trait StageParams: Default + Clone {
     fn check(&self) -> Result<(), Self::Error>;
     /// The (name, value) pairs to record, in declaration order.
     fn values(&self) -> Vec<(&'static str, f64)>;
+}
+
+/// A stage's parameters from `name=value` words (the benches' command lines; other words are
+/// ignored), checked; the error names the word or the value.
+pub fn from_words<P: StageParams>(words: impl IntoIterator<Item = String>) -> Result<P, String> {
+    let mut params = P::default();
+    for word in words {
+        let Some((name, value)) = word.split_once('=') else {
+            continue;
+        };
+        let v: f64 = value.parse().map_err(|_| format!("{word}: not a number"))?;
+        params.set_param(name, v).map_err(|e| e.to_string())?;
+    }
+    params.check().map_err(|e| e.to_string())?;
+    Ok(params)
 }
 
 /// Declares a stage's parameter struct `$ty` and its declarations `$decls`; `set` reports an
@@ -192,6 +219,15 @@ mod tests {
         );
         assert!(help(DEMO).contains("count") && help(DEMO).contains("A width."));
         assert!(StageParams::check(&d).is_err());
+        let broken = first_broken(DEMO, &d.describe()).unwrap();
+        assert_eq!((broken.0, broken.1), ("width", 7.0));
+        assert!(first_broken(DEMO, &Demo::default().describe()).is_none());
+        let words = ["micro", "count=4"].map(String::from);
+        assert_eq!(from_words::<Demo>(words).unwrap().count, 4.0);
+        assert!(from_words::<Demo>(["count=x".to_string()])
+            .unwrap_err()
+            .contains("count=x"));
+        assert!(from_words::<Demo>(["count=0".to_string()]).is_err());
         assert!(StageParams::check(&Demo::default()).is_ok());
     }
 }

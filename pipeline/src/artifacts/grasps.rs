@@ -1,10 +1,11 @@
 //! `grasps.parquet`: one row per force-closure grasp of an object.
 
 use super::{
-    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+    pose_columns, read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance,
+    Schema, Table,
 };
 use crate::grasps::{Grasp, GraspFamily};
-use regrasp_query::math::{pose_from_parts, pose_to_parts, Point3, Vector3};
+use regrasp_query::math::{Point3, Vector3};
 use std::path::Path;
 
 const fn col(
@@ -58,43 +59,31 @@ pub const GRASPS: Schema = Schema {
 /// The table of `grasps` for `object`, ids in order.
 pub fn grasps_table(object: &str, grasps: &[Grasp]) -> Table {
     let f = |g: fn(&Grasp) -> f64| Column::F64(grasps.iter().map(g).collect());
-    let parts: Vec<_> = grasps
-        .iter()
-        .map(|g| pose_to_parts(&g.object_t_tcp))
-        .collect();
-    let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
-    let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
-    Table::new(
-        &GRASPS,
-        vec![
-            Column::U32((0..grasps.len() as u32).collect()),
-            Column::Utf8(vec![object.to_string(); grasps.len()]),
-            p(0),
-            p(1),
-            p(2),
-            q(0),
-            q(1),
-            q(2),
-            q(3),
-            f(|g| g.jaw_width),
-            f(|g| g.contact_depth),
-            f(|g| g.contacts[0].x),
-            f(|g| g.contacts[0].y),
-            f(|g| g.contacts[0].z),
-            f(|g| g.contacts[1].x),
-            f(|g| g.contacts[1].y),
-            f(|g| g.contacts[1].z),
-            f(|g| g.normals[0].x),
-            f(|g| g.normals[0].y),
-            f(|g| g.normals[0].z),
-            f(|g| g.normals[1].x),
-            f(|g| g.normals[1].y),
-            f(|g| g.normals[1].z),
-            f(|g| g.quality),
-            Column::Utf8(grasps.iter().map(|g| g.family.name().to_string()).collect()),
-            Column::U32(grasps.iter().map(|g| g.source).collect()),
-        ],
-    )
+    let mut columns = vec![
+        Column::U32((0..grasps.len() as u32).collect()),
+        Column::Utf8(vec![object.to_string(); grasps.len()]),
+    ];
+    columns.extend(pose_columns(grasps.iter().map(|g| &g.object_t_tcp)));
+    columns.extend([
+        f(|g| g.jaw_width),
+        f(|g| g.contact_depth),
+        f(|g| g.contacts[0].x),
+        f(|g| g.contacts[0].y),
+        f(|g| g.contacts[0].z),
+        f(|g| g.contacts[1].x),
+        f(|g| g.contacts[1].y),
+        f(|g| g.contacts[1].z),
+        f(|g| g.normals[0].x),
+        f(|g| g.normals[0].y),
+        f(|g| g.normals[0].z),
+        f(|g| g.normals[1].x),
+        f(|g| g.normals[1].y),
+        f(|g| g.normals[1].z),
+        f(|g| g.quality),
+        Column::Utf8(grasps.iter().map(|g| g.family.name().to_string()).collect()),
+        Column::U32(grasps.iter().map(|g| g.source).collect()),
+    ]);
+    Table::new(&GRASPS, columns)
 }
 
 /// Reads `grasps.parquet`: the grasps in id order (ids checked dense from 0) and the provenance.
@@ -102,8 +91,7 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
     let (t, prov) = read_artifact(path, &GRASPS)?;
     let ids = t.u32("grasp_id")?;
     let c = |n: &str| t.f64(n);
-    let (px, py, pz) = (c("px")?, c("py")?, c("pz")?);
-    let (qw, qx, qy, qz) = (c("qw")?, c("qx")?, c("qy")?, c("qz")?);
+    let poses = t.poses()?;
     let jaw = c("jaw_width")?;
     let depth = c("contact_depth")?;
     let cs = [
@@ -126,14 +114,7 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
                 format!("{} where {} was expected (ids are dense from 0)", ids[r], r),
             ));
         }
-        let pose = pose_from_parts([px[r], py[r], pz[r]], [qw[r], qx[r], qy[r], qz[r]])
-            .ok_or_else(|| {
-                t.row_error(
-                    r,
-                    "qw",
-                    "the pose is not finite or its quaternion is not unit",
-                )
-            })?;
+        let pose = poses.pose(r)?;
         if !(jaw[r].is_finite() && jaw[r] >= 0.0) {
             return Err(t.row_error(r, "jaw_width", format!("{} is not a width", jaw[r])));
         }

@@ -16,8 +16,9 @@ mod table;
 pub use docs::{reference_markdown, schema_markdown};
 pub use provenance::{sha256_hex, Provenance, CHECKSUMS_KEY, PROVENANCE_KEY};
 pub use table::{
-    read_artifact, read_artifact_columns, remove_stale_temps, temp_file_for, temp_prefix,
-    write_artifact, ArtifactError, Column, ColumnKind, ColumnSpec, Schema, Table,
+    pose_columns, read_artifact, read_artifact_columns, remove_stale_temps, temp_file_for,
+    temp_prefix, write_artifact, ArtifactError, Column, ColumnKind, ColumnSpec, PoseColumns,
+    Schema, Table,
 };
 
 use std::path::{Path, PathBuf};

@@ -2,11 +2,11 @@
 //! `placement_grasps.parquet` (the robot grasps usable at each placement).
 
 use super::{
-    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+    pose_columns, read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance,
+    Schema, Table,
 };
 use crate::placements::{PlacementLimit, PlacementRow};
 use regrasp_query::ids::{GraspId, PlacementId};
-use regrasp_query::math::{pose_from_parts, pose_to_parts};
 use regrasp_query::support::Support;
 use std::path::Path;
 
@@ -76,35 +76,23 @@ pub const PLACEMENT_GRASPS: Schema = Schema {
 /// The placements table, ids in row order, with each placement's limiting margin.
 pub fn placements_table(object: &str, rows: &[PlacementRow], limits: &[PlacementLimit]) -> Table {
     assert_eq!(rows.len(), limits.len(), "one limit per placement");
-    let parts: Vec<_> = rows
-        .iter()
-        .map(|r| pose_to_parts(&r.station_t_object))
-        .collect();
-    let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
-    let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
-    Table::new(
-        &PLACEMENTS,
-        vec![
-            Column::U32((0..rows.len() as u32).collect()),
-            Column::Utf8(vec![object.to_string(); rows.len()]),
-            Column::Utf8(rows.iter().map(|r| r.support.name().to_string()).collect()),
-            Column::I32(
-                rows.iter()
-                    .map(|r| r.fixed_grasp.map_or(-1, |g| g.0 as i32))
-                    .collect(),
-            ),
-            p(0),
-            p(1),
-            p(2),
-            q(0),
-            q(1),
-            q(2),
-            q(3),
-            Column::F64(rows.iter().map(|r| r.stability).collect()),
-            Column::Utf8(limits.iter().map(|l| l.by.to_string()).collect()),
-            Column::F64(limits.iter().map(|l| l.ratio).collect()),
-        ],
-    )
+    let mut columns = vec![
+        Column::U32((0..rows.len() as u32).collect()),
+        Column::Utf8(vec![object.to_string(); rows.len()]),
+        Column::Utf8(rows.iter().map(|r| r.support.name().to_string()).collect()),
+        Column::I32(
+            rows.iter()
+                .map(|r| r.fixed_grasp.map_or(-1, |g| g.0 as i32))
+                .collect(),
+        ),
+    ];
+    columns.extend(pose_columns(rows.iter().map(|r| &r.station_t_object)));
+    columns.extend([
+        Column::F64(rows.iter().map(|r| r.stability).collect()),
+        Column::Utf8(limits.iter().map(|l| l.by.to_string()).collect()),
+        Column::F64(limits.iter().map(|l| l.ratio).collect()),
+    ]);
+    Table::new(&PLACEMENTS, columns)
 }
 
 /// The usable-grasps table from (placement, grasp) pairs.
@@ -128,10 +116,8 @@ pub fn read_placements(
     let ids = t.u32("placement_id")?;
     let support = t.utf8("support")?;
     let fixed = t.i32("fixed_grasp_id")?;
-    let c = |n: &str| t.f64(n);
-    let (px, py, pz) = (c("px")?, c("py")?, c("pz")?);
-    let (qw, qx, qy, qz) = (c("qw")?, c("qx")?, c("qy")?, c("qz")?);
-    let stability = c("stability")?;
+    let poses = t.poses()?;
+    let stability = t.f64("stability")?;
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         if ids[r] != r as u32 {
@@ -168,14 +154,7 @@ pub fn read_placements(
                 ))
             }
         };
-        let pose = pose_from_parts([px[r], py[r], pz[r]], [qw[r], qx[r], qy[r], qz[r]])
-            .ok_or_else(|| {
-                t.row_error(
-                    r,
-                    "qw",
-                    "the pose is not finite or its quaternion is not unit",
-                )
-            })?;
+        let pose = poses.pose(r)?;
         out.push(PlacementRow {
             support: s,
             fixed_grasp,
@@ -196,20 +175,8 @@ pub fn read_placement_grasps(
     let (ps, gs) = (t.u32("placement_id")?, t.u32("grasp_id")?);
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
-        if ps[r] as usize >= placement_count {
-            return Err(t.row_error(
-                r,
-                "placement_id",
-                format!("{} but there are {placement_count} placements", ps[r]),
-            ));
-        }
-        if gs[r] as usize >= grasp_count {
-            return Err(t.row_error(
-                r,
-                "grasp_id",
-                format!("{} but there are {grasp_count} grasps", gs[r]),
-            ));
-        }
+        t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
+        t.id_below(r, "grasp_id", gs[r], grasp_count, "grasps")?;
         out.push((PlacementId(ps[r]), GraspId(gs[r])));
     }
     Ok((out, prov))

@@ -160,20 +160,8 @@ pub fn read_reach(
     }
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
-        if ps[r] as usize >= placement_count {
-            return Err(t.row_error(
-                r,
-                "placement_id",
-                format!("{} but there are {placement_count} placements", ps[r]),
-            ));
-        }
-        if gs[r] as usize >= grasp_count {
-            return Err(t.row_error(
-                r,
-                "grasp_id",
-                format!("{} but there are {grasp_count} grasps", gs[r]),
-            ));
-        }
+        t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
+        t.id_below(r, "grasp_id", gs[r], grasp_count, "grasps")?;
         let mut joints = [[f64::NAN; 6]; 3];
         for (i, col) in q.iter().enumerate() {
             joints[i / 6][i % 6] = col[r];

@@ -10,6 +10,7 @@ use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
+use regrasp_query::math::{pose_from_parts, pose_to_parts, Pose};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -302,44 +303,47 @@ impl Table {
         }
     }
 
-    /// The u32 column `name`.
-    pub fn u32(&self, name: &str) -> Result<&[u32], ArtifactError> {
-        match self.get(name)? {
-            Column::U32(v) => Ok(v),
-            _ => Err(self.wrong(name, "u32")),
-        }
+    typed_columns! {
+        /// The u32 column `name`.
+        u32: U32, u32, "u32";
+        /// The i32 column `name`.
+        i32: I32, i32, "i32";
+        /// The f64 column `name`.
+        f64: F64, f64, "f64";
+        /// The bool column `name`.
+        bool: Bool, bool, "bool";
+        /// The text column `name`.
+        utf8: Utf8, String, "string";
     }
 
-    /// The i32 column `name`.
-    pub fn i32(&self, name: &str) -> Result<&[i32], ArtifactError> {
-        match self.get(name)? {
-            Column::I32(v) => Ok(v),
-            _ => Err(self.wrong(name, "i32")),
+    /// Refuses row `row` of `column` when its id `value` is not below `count`, saying there are
+    /// `count` `what`.
+    pub fn id_below(
+        &self,
+        row: usize,
+        column: &str,
+        value: u32,
+        count: usize,
+        what: &str,
+    ) -> Result<(), ArtifactError> {
+        if value as usize >= count {
+            return Err(self.row_error(
+                row,
+                column,
+                format!("{value} but there are {count} {what}"),
+            ));
         }
+        Ok(())
     }
 
-    /// The f64 column `name`.
-    pub fn f64(&self, name: &str) -> Result<&[f64], ArtifactError> {
-        match self.get(name)? {
-            Column::F64(v) => Ok(v),
-            _ => Err(self.wrong(name, "f64")),
-        }
-    }
-
-    /// The bool column `name`.
-    pub fn bool(&self, name: &str) -> Result<&[bool], ArtifactError> {
-        match self.get(name)? {
-            Column::Bool(v) => Ok(v),
-            _ => Err(self.wrong(name, "bool")),
-        }
-    }
-
-    /// The text column `name`.
-    pub fn utf8(&self, name: &str) -> Result<&[String], ArtifactError> {
-        match self.get(name)? {
-            Column::Utf8(v) => Ok(v),
-            _ => Err(self.wrong(name, "string")),
-        }
+    /// The pose columns `px` .. `qz` (see [`pose_columns`]).
+    pub fn poses(&self) -> Result<PoseColumns<'_>, ArtifactError> {
+        let c = |n: &str| self.f64(n);
+        Ok(PoseColumns {
+            table: self,
+            p: [c("px")?, c("py")?, c("pz")?],
+            q: [c("qw")?, c("qx")?, c("qy")?, c("qz")?],
+        })
     }
 
     /// An error about `row` of column `column`, naming this table's file.
@@ -350,6 +354,57 @@ impl Table {
             column: column.into(),
             problem: problem.into(),
         }
+    }
+}
+
+/// Generates the typed column getters of [`Table`]: `name: Variant, element type, "kind"`.
+macro_rules! typed_columns {
+    ($( #[doc = $doc:literal] $name:ident: $variant:ident, $ty:ty, $kind:literal; )*) => {
+        $(
+            #[doc = $doc]
+            pub fn $name(&self, name: &str) -> Result<&[$ty], ArtifactError> {
+                match self.get(name)? {
+                    Column::$variant(v) => Ok(v),
+                    _ => Err(self.wrong(name, $kind)),
+                }
+            }
+        )*
+    };
+}
+use typed_columns;
+
+/// The seven columns of a pose, `px`, `py`, `pz` (position, m) and `qw`, `qx`, `qy`, `qz` (unit
+/// quaternion, w >= 0), in that order, of `poses`.
+pub fn pose_columns<'a>(poses: impl Iterator<Item = &'a Pose>) -> Vec<Column> {
+    let parts: Vec<_> = poses.map(pose_to_parts).collect();
+    let p = |i: usize| Column::F64(parts.iter().map(|(p, _)| p[i]).collect());
+    let q = |i: usize| Column::F64(parts.iter().map(|(_, q)| q[i]).collect());
+    vec![p(0), p(1), p(2), q(0), q(1), q(2), q(3)]
+}
+
+/// A table's pose columns, read ([`Table::poses`]).
+pub struct PoseColumns<'t> {
+    table: &'t Table,
+    p: [&'t [f64]; 3],
+    q: [&'t [f64]; 4],
+}
+
+impl PoseColumns<'_> {
+    /// The pose of row `r`; a non-finite one or one whose quaternion is not unit is an error
+    /// naming the row.
+    pub fn pose(&self, r: usize) -> Result<Pose, ArtifactError> {
+        let (p, q) = (&self.p, &self.q);
+        pose_from_parts(
+            [p[0][r], p[1][r], p[2][r]],
+            [q[0][r], q[1][r], q[2][r], q[3][r]],
+        )
+        .ok_or_else(|| {
+            self.table.row_error(
+                r,
+                "qw",
+                "the pose is not finite or its quaternion is not unit",
+            )
+        })
     }
 }
 

@@ -61,14 +61,14 @@ impl ClusterParams {
         if self.max_iterations == 0.0 {
             return Err(ClusterError::MaxIterations);
         }
-        for ((name, value), decl) in self.describe().into_iter().zip(CLUSTER_PARAMS) {
-            if let Some(reason) = decl.broken_rule(value) {
-                return Err(ClusterError::BadParam {
-                    name,
-                    value,
-                    reason,
-                });
-            }
+        if let Some((name, value, reason)) =
+            crate::params::first_broken(CLUSTER_PARAMS, &self.describe())
+        {
+            return Err(ClusterError::BadParam {
+                name,
+                value,
+                reason,
+            });
         }
         Ok(())
     }

@@ -63,14 +63,14 @@ impl PlacementParams {
     /// Checks every value against its declared range, and the tilt range; the first bad value is
     /// an error naming the parameter.
     pub fn validate(&self) -> Result<(), PlacementError> {
-        for ((name, value), decl) in self.describe().into_iter().zip(DECLARATIONS) {
-            if let Some(reason) = decl.broken_rule(value) {
-                return Err(PlacementError::BadParam {
-                    name,
-                    value,
-                    reason,
-                });
-            }
+        if let Some((name, value, reason)) =
+            crate::params::first_broken(DECLARATIONS, &self.describe())
+        {
+            return Err(PlacementError::BadParam {
+                name,
+                value,
+                reason,
+            });
         }
         if self.pin_tilt_max < self.pin_tilt_min {
             return Err(PlacementError::BadParam {

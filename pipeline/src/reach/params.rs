@@ -21,14 +21,14 @@ crate::declare_params! { ReachParams, REACH_PARAMS, ReachError::UnknownParam,
 impl ReachParams {
     /// Checks every value against its declaration; the first bad one is an error naming it.
     pub fn validate(&self) -> Result<(), ReachError> {
-        for ((name, value), d) in self.describe().into_iter().zip(REACH_PARAMS) {
-            if let Some(reason) = d.broken_rule(value) {
-                return Err(ReachError::BadParam {
-                    name,
-                    value,
-                    reason,
-                });
-            }
+        if let Some((name, value, reason)) =
+            crate::params::first_broken(REACH_PARAMS, &self.describe())
+        {
+            return Err(ReachError::BadParam {
+                name,
+                value,
+                reason,
+            });
         }
         Ok(())
     }

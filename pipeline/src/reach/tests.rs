@@ -9,16 +9,21 @@ use regrasp_query::math::{Pose, Quat, Vector3};
 
 const FIXED: u32 = 2; // a grasp on the +x face, closing along z
 
-fn run(cell: &Cell, params: &ReachParams) -> (Vec<PlacementRow>, Vec<ReachGrasp>, Vec<ReachRow>) {
-    let placements = placements(cell, FIXED);
-    let grasps = box_grasps();
-    let usable: Vec<_> = (0..3u32)
+/// Every grasp usable at each of the three placements, grasps in descending order.
+fn every_pair(grasps: &[ReachGrasp]) -> Vec<(PlacementId, GraspId)> {
+    (0..3u32)
         .flat_map(|p| {
             (0..grasps.len() as u32)
                 .rev()
                 .map(move |g| (PlacementId(p), GraspId(g)))
         })
-        .collect();
+        .collect()
+}
+
+fn run(cell: &Cell, params: &ReachParams) -> (Vec<PlacementRow>, Vec<ReachGrasp>, Vec<ReachRow>) {
+    let placements = placements(cell, FIXED);
+    let grasps = box_grasps();
+    let usable = every_pair(&grasps);
     let input = ReachInput {
         placements: &placements,
         usable: &usable,
@@ -274,13 +279,7 @@ fn timing_per_support_changes_no_row() {
     let cell = cell();
     let params = ReachParams::default();
     let (placements, grasps, rows) = run(&cell, &params);
-    let usable: Vec<_> = (0..3u32)
-        .flat_map(|p| {
-            (0..grasps.len() as u32)
-                .rev()
-                .map(move |g| (PlacementId(p), GraspId(g)))
-        })
-        .collect();
+    let usable = every_pair(&grasps);
     let input = ReachInput {
         placements: &placements,
         usable: &usable,
