@@ -175,7 +175,7 @@ fn hand_boxes(g: &GripperModel, p: &GraspParams, w: Real) -> Vec<(&'static str, 
     );
     let palm = g.base_z - g.tcp_offset;
     let (d, tol, s) = (
-        p.approach_distance,
+        p.open_approach_length,
         p.contact_tolerance,
         (w + g.pregrasp_opening).min(g.stroke_max),
     );

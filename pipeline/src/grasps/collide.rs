@@ -58,7 +58,7 @@ impl HandCollider {
             mesh: trimesh,
             lo: lo.coords,
             hi: hi.coords,
-            approach: params.approach_distance,
+            approach: params.open_approach_length,
             gripper: gripper.clone(),
             tolerance: params.contact_tolerance,
         })

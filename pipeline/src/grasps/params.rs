@@ -30,8 +30,8 @@ crate::declare_params! { GraspParams, DECLARATIONS, GraspError::UnknownParam,
         "Seed of the curved-region sampler (an integer; the same seed gives the same grasps).";
     contact_tolerance = 0.0005, "m", [0.0, 0.005], false,
         "The pad boxes are pulled back this far off their contact faces so that touching is not colliding.";
-    approach_distance = 0.03, "m", [0.0, 1.0], false,
-        "Length of the straight approach along +z with the fingers fully open that must be free of the part.";
+    open_approach_length = 0.03, "m", [0.0, 1.0], false,
+        "Length of the straight approach along +z with the fingers fully open that must be free of the part (was `approach_distance`, which now names only the cell's pre-grasp distance).";
     dedup_distance = 0.001, "m", [0.0, 0.05], false,
         "Two grasps whose contacts are this close (either pairing) and approaches this parallel are one.";
     dedup_angle = 0.05, "rad", [0.0, 1.0], false,
@@ -40,6 +40,22 @@ crate::declare_params! { GraspParams, DECLARATIONS, GraspError::UnknownParam,
         "Contact depths sampled on the pads, evenly from the pads' centre to tip_margin behind the fingertips (1: the centre only).";
     tip_margin = 0.003, "m", [0.0, 0.05], false,
         "Least distance of a contact behind the fingertip edge of the pads, along the approach.";
+}
+
+/// The grasp parameters renamed, as (old name, new name): `--param` with an old name is refused
+/// naming the new one.
+pub const RENAMED: &[(&str, &str)] = &[("approach_distance", "open_approach_length")];
+
+/// What an unknown grasp parameter `name` was renamed to, as a hint for its error message.
+pub(super) fn renamed_hint(name: &str) -> String {
+    RENAMED
+        .iter()
+        .find(|(old, _)| *old == name)
+        .map_or(String::new(), |(_, new)| {
+            format!(
+                " (renamed `{new}`: `approach_distance` is the cell's pre-grasp distance, in its TOML file)"
+            )
+        })
 }
 
 impl GraspParams {
@@ -91,5 +107,24 @@ impl GraspParams {
         } else {
             Err(GraspError::BadParams { problems })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_renamed_parameter_is_refused_naming_its_new_name() {
+        let e = GraspParams::default()
+            .set("approach_distance", 0.03)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`approach_distance`") && e.contains("renamed `open_approach_length`"),
+            "{e}"
+        );
+        let other = GraspParams::default().set("nothing", 1.0).unwrap_err();
+        assert!(!other.to_string().contains("renamed"), "{other}");
     }
 }

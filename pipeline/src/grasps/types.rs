@@ -153,7 +153,10 @@ pub enum GraspError {
         problems: Vec<String>,
     },
     /// `GraspParams::set` was given a name that is not a parameter.
-    #[error("unknown grasp parameter `{name}`")]
+    #[error(
+        "unknown grasp parameter `{name}`{}",
+        super::params::renamed_hint(name)
+    )]
     UnknownParam {
         /// The name given.
         name: String,
