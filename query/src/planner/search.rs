@@ -129,11 +129,11 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
     let ds = from_start.dist;
     let dg = layers(graph, goal, removed, r, None).dist;
     let mut p = Programme::new(graph, removed, r, &ds, &dg);
-    p.from_start(start, &ds);
+    p.seed_first_layer(start, &ds);
     for h in 1..r as usize {
         p.relax(h);
     }
-    let (changes, v, b, g) = p.into_goal(goal)?;
+    let (changes, v, b, g) = p.best_exit(goal)?;
     p.walk_back(changes, v, b, g)
 }
 
@@ -229,7 +229,7 @@ impl<'a> Programme<'a> {
     }
 
     /// Layer 1: placed from the start.
-    fn from_start(&mut self, start: &End, ds: &[u32]) {
+    fn seed_first_layer(&mut self, start: &End, ds: &[u32]) {
         let graph = self.graph;
         for (s, &g) in start.candidates.iter().enumerate() {
             if !start.alive(s) {
@@ -330,7 +330,7 @@ impl<'a> Programme<'a> {
     }
 
     /// Out of the last layer to the goal: (changes, node, branch, grasp) of the cheapest exit.
-    fn into_goal(&self, goal: &End) -> Option<(u32, u32, u8, GraspId)> {
+    fn best_exit(&self, goal: &End) -> Option<(u32, u32, u8, GraspId)> {
         let mut end: Option<(u32, u32, u8, GraspId)> = None;
         // The goal's live candidates by grasp id (a dense table: the last layer may hold every
         // node).
