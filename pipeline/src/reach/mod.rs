@@ -184,9 +184,10 @@ pub fn reach_rows(
     Ok(run(cell, input, params)?.0)
 }
 
-/// Runs the stage for one object: [`reach_rows`], with the wall time of the checks per support (`Support::ALL` order), s: the
-/// rows of each run of placements of one support are checked in parallel and timed together
-/// (the stage's placements come plane, pin, gripper; the rows are the same either way).
+/// Runs the stage for one object: [`reach_rows`], with the wall time of the checks per support
+/// (`Support::ALL` order), s: the rows of each run of placements of one support are checked in
+/// parallel and timed together (the stage's placements come plane, pin, gripper; the rows are
+/// the same either way).
 pub fn run(
     cell: &Cell,
     input: &ReachInput<'_>,
@@ -194,55 +195,14 @@ pub fn run(
 ) -> Result<(Vec<ReachRow>, [f64; 3]), ReachError> {
     params.validate()?;
     let checker = PickChecker::with_params(cell, params.pick_params())?;
-    let np = input.placements.len();
-    let mut per_placement: Vec<Vec<u32>> = vec![Vec::new(); np];
-    for &(p, g) in input.usable {
-        let bad = |problem| ReachError::BadPair {
-            placement: p.0,
-            grasp: g.0,
-            problem,
-        };
-        if p.0 as usize >= np {
-            return Err(bad("no such placement"));
-        }
-        if g.0 as usize >= input.grasps.len() {
-            return Err(bad("no such grasp"));
-        }
-        per_placement[p.0 as usize].push(g.0);
-    }
-    for (p, list) in per_placement.iter_mut().enumerate() {
-        list.sort_unstable();
-        if let Some(w) = list.windows(2).find(|w| w[0] == w[1]) {
-            return Err(ReachError::BadPair {
-                placement: p as u32,
-                grasp: w[0],
-                problem: "listed twice",
-            });
-        }
-    }
+    let per_placement = usable_by_placement(input)?;
     let scenes = input
         .placements
         .iter()
         .enumerate()
         .map(|(i, p)| placement_scene(cell, i, p, input.grasps))
         .collect::<Result<Vec<Scene>, ReachError>>()?;
-    // One task per output row, in output order.
-    let mut tasks: Vec<(u32, u32, f64, u32)> = Vec::new();
-    for (p, placement) in input.placements.iter().enumerate() {
-        if per_placement[p].is_empty() {
-            continue;
-        }
-        for (s, yaw) in sample_yaws(placement.support, params)
-            .into_iter()
-            .enumerate()
-        {
-            tasks.extend(
-                per_placement[p]
-                    .iter()
-                    .map(|&g| (p as u32, s as u32, yaw, g)),
-            );
-        }
-    }
+    let tasks = row_tasks(input.placements, &per_placement, params);
     let check = |ws: &mut Workspace, &(p, s, yaw, g): &(u32, u32, f64, u32)| {
         let placement = &input.placements[p as usize];
         let grasp = &input.grasps[g as usize];
@@ -290,6 +250,63 @@ pub fn run(
         start = end;
     }
     Ok((rows, seconds))
+}
+
+/// The usable grasps of each placement, ascending; a pair naming a missing placement or grasp,
+/// or listed twice, is an error.
+fn usable_by_placement(input: &ReachInput<'_>) -> Result<Vec<Vec<u32>>, ReachError> {
+    let np = input.placements.len();
+    let mut per_placement: Vec<Vec<u32>> = vec![Vec::new(); np];
+    for &(p, g) in input.usable {
+        let bad = |problem| ReachError::BadPair {
+            placement: p.0,
+            grasp: g.0,
+            problem,
+        };
+        if p.0 as usize >= np {
+            return Err(bad("no such placement"));
+        }
+        if g.0 as usize >= input.grasps.len() {
+            return Err(bad("no such grasp"));
+        }
+        per_placement[p.0 as usize].push(g.0);
+    }
+    for (p, list) in per_placement.iter_mut().enumerate() {
+        list.sort_unstable();
+        if let Some(w) = list.windows(2).find(|w| w[0] == w[1]) {
+            return Err(ReachError::BadPair {
+                placement: p as u32,
+                grasp: w[0],
+                problem: "listed twice",
+            });
+        }
+    }
+    Ok(per_placement)
+}
+
+/// One task per output row, in output order: (placement, sample, yaw, grasp).
+fn row_tasks(
+    placements: &[PlacementRow],
+    per_placement: &[Vec<u32>],
+    params: &ReachParams,
+) -> Vec<(u32, u32, f64, u32)> {
+    let mut tasks = Vec::new();
+    for (p, placement) in placements.iter().enumerate() {
+        if per_placement[p].is_empty() {
+            continue;
+        }
+        for (s, yaw) in sample_yaws(placement.support, params)
+            .into_iter()
+            .enumerate()
+        {
+            tasks.extend(
+                per_placement[p]
+                    .iter()
+                    .map(|&g| (p as u32, s as u32, yaw, g)),
+            );
+        }
+    }
+    tasks
 }
 
 /// The scene of a placement's support (the fixed gripper at its grasp's jaw width).
