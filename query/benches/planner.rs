@@ -10,25 +10,14 @@
 //! (default 24). Targets with transits: query median < 5 ms, p99 < 50 ms with a warm cache;
 //! transits of a found plan median < 1 ms.
 
+mod common;
+
+use common::{env_or, quantile};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
 use regrasp_query::support::SupportSet;
 use std::path::Path;
 use std::time::Instant;
-
-fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
-fn quantile(sorted: &[f64], f: f64) -> f64 {
-    sorted
-        .get(((sorted.len() as f64 - 1.0) * f).round() as usize)
-        .copied()
-        .unwrap_or(f64::NAN)
-}
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");

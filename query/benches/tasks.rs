@@ -9,6 +9,9 @@
 //! (default 2000 per object), `REGRASP_BENCH_K` (default 24), `REGRASP_BENCH_SUPPORTS` (default
 //! plane+gripper). Target: pose-given median and p99 within 2x of id-given.
 
+mod common;
+
+use common::{env_or, quantile};
 use regrasp_query::math::{Pose, Vector3};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
@@ -17,20 +20,6 @@ use regrasp_query::support::SupportSet;
 use regrasp_query::task::{GoalPose, StartPose, Task, Tolerance};
 use std::path::Path;
 use std::time::Instant;
-
-fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
-fn quantile(sorted: &[f64], f: f64) -> f64 {
-    sorted
-        .get(((sorted.len() as f64 - 1.0) * f).round() as usize)
-        .copied()
-        .unwrap_or(f64::NAN)
-}
 
 fn stats(v: &mut [f64]) -> [f64; 3] {
     v.sort_by(f64::total_cmp);
