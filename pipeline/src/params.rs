@@ -53,6 +53,18 @@ pub fn problems(decls: &[ParamDecl], values: &[(&'static str, f64)]) -> Vec<Stri
         .collect()
 }
 
+/// The first value that breaks its declaration, as (name, value, the rule it breaks): what a
+/// stage's `validate` turns into its own error.
+pub fn first_broken(
+    decls: &[ParamDecl],
+    values: &[(&'static str, f64)],
+) -> Option<(&'static str, f64, String)> {
+    decls
+        .iter()
+        .zip(values)
+        .find_map(|(d, &(name, v))| d.broken_rule(v).map(|rule| (name, v, rule)))
+}
+
 /// The CLI help text listing the parameters.
 pub fn help(decls: &[ParamDecl]) -> String {
     let mut s = String::from("Parameters (--param name=value):\n");
@@ -63,6 +75,37 @@ pub fn help(decls: &[ParamDecl]) -> String {
         );
     }
     s
+}
+
+/// A stage's declared parameters as the stage driver ([`crate::stage::Config`]) handles them:
+/// defaults, overrides by name, the range check and the values to record. `declare_params!`
+/// implements it; the struct's own `validate` is the check.
+pub trait StageParams: Default + Clone {
+    /// The stage's error for an unknown name or a bad value.
+    type Error: std::error::Error + Send + Sync + 'static;
+    /// Every parameter, in declaration order.
+    const DECLARATIONS: &'static [ParamDecl];
+    /// Sets the parameter `name` to `value`; an unknown name is an error naming it.
+    fn set_param(&mut self, name: &str, value: f64) -> Result<(), Self::Error>;
+    /// Checks every value (the struct's `validate`).
+    fn check(&self) -> Result<(), Self::Error>;
+    /// The (name, value) pairs to record, in declaration order.
+    fn values(&self) -> Vec<(&'static str, f64)>;
+}
+
+/// A stage's parameters from `name=value` words (the benches' command lines; other words are
+/// ignored), checked; the error names the word or the value.
+pub fn from_words<P: StageParams>(words: impl IntoIterator<Item = String>) -> Result<P, String> {
+    let mut params = P::default();
+    for word in words {
+        let Some((name, value)) = word.split_once('=') else {
+            continue;
+        };
+        let v: f64 = value.parse().map_err(|_| format!("{word}: not a number"))?;
+        params.set_param(name, v).map_err(|e| e.to_string())?;
+    }
+    params.check().map_err(|e| e.to_string())?;
+    Ok(params)
 }
 
 /// Declares a stage's parameter struct `$ty` and its declarations `$decls`; `set` reports an
@@ -110,6 +153,20 @@ macro_rules! declare_params {
                 $crate::params::problems($decls, &self.describe())
             }
         }
+
+        impl $crate::params::StageParams for $ty {
+            type Error = $err;
+            const DECLARATIONS: &'static [$crate::params::ParamDecl] = $decls;
+            fn set_param(&mut self, name: &str, value: f64) -> Result<(), $err> {
+                self.set(name, value)
+            }
+            fn check(&self) -> Result<(), $err> {
+                self.validate()
+            }
+            fn values(&self) -> Vec<(&'static str, f64)> {
+                self.describe()
+            }
+        }
     };
 }
 
@@ -117,14 +174,28 @@ macro_rules! declare_params {
 mod tests {
     use super::*;
 
-    #[derive(Debug, PartialEq)]
+    #[derive(Debug, PartialEq, thiserror::Error)]
     pub enum DemoError {
+        #[error("unknown {name}")]
         Unknown { name: String },
+        #[error("{0:?}")]
+        Bad(Vec<String>),
     }
 
     crate::declare_params! { Demo, DEMO, DemoError::Unknown,
         width = 0.5, "m", [0.0, 1.0], false, "A width.";
         count = 3.0, "1", [1.0, 10.0], true, "A count.";
+    }
+
+    impl Demo {
+        fn validate(&self) -> Result<(), DemoError> {
+            let p = self.problems();
+            if p.is_empty() {
+                Ok(())
+            } else {
+                Err(DemoError::Bad(p))
+            }
+        }
     }
 
     #[test]
@@ -147,5 +218,16 @@ mod tests {
             })
         );
         assert!(help(DEMO).contains("count") && help(DEMO).contains("A width."));
+        assert!(StageParams::check(&d).is_err());
+        let broken = first_broken(DEMO, &d.describe()).unwrap();
+        assert_eq!((broken.0, broken.1), ("width", 7.0));
+        assert!(first_broken(DEMO, &Demo::default().describe()).is_none());
+        let words = ["micro", "count=4"].map(String::from);
+        assert_eq!(from_words::<Demo>(words).unwrap().count, 4.0);
+        assert!(from_words::<Demo>(["count=x".to_string()])
+            .unwrap_err()
+            .contains("count=x"));
+        assert!(from_words::<Demo>(["count=0".to_string()]).is_err());
+        assert!(StageParams::check(&Demo::default()).is_ok());
     }
 }

@@ -5,6 +5,7 @@ use super::{
     read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema,
     Table,
 };
+use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
 use std::path::Path;
 
@@ -107,25 +108,6 @@ pub const REACH: Schema = Schema {
     columns: &COLUMNS,
 };
 
-/// One row of reach results.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReachRow {
-    /// The placement.
-    pub placement: PlacementId,
-    /// The rotation sample index.
-    pub sample: u32,
-    /// The rotation about the station's vertical axis, rad.
-    pub yaw: f64,
-    /// The robot grasp.
-    pub grasp: GraspId,
-    /// Why it is infeasible; `None` when feasible.
-    pub reason: Option<String>,
-    /// The IK branch.
-    pub branch: u32,
-    /// Joints at approach, grasp and lift (NaN when infeasible).
-    pub joints: [[f64; 6]; 3],
-}
-
 /// The reach table.
 pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
     let mut cols = vec![
@@ -178,20 +160,8 @@ pub fn read_reach(
     }
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
-        if ps[r] as usize >= placement_count {
-            return Err(t.row_error(
-                r,
-                "placement_id",
-                format!("{} but there are {placement_count} placements", ps[r]),
-            ));
-        }
-        if gs[r] as usize >= grasp_count {
-            return Err(t.row_error(
-                r,
-                "grasp_id",
-                format!("{} but there are {grasp_count} grasps", gs[r]),
-            ));
-        }
+        t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
+        t.id_below(r, "grasp_id", gs[r], grasp_count, "grasps")?;
         let mut joints = [[f64::NAN; 6]; 3];
         for (i, col) in q.iter().enumerate() {
             joints[i / 6][i % 6] = col[r];

@@ -24,9 +24,9 @@ mod tests_support;
 pub use params::{ReachParams, REACH_PARAMS};
 pub use summary::{ReachSummary, SupportTally};
 
-use crate::artifacts::placements::PlacementRow;
-use crate::artifacts::reach::ReachRow;
+use crate::grasps::Grasp;
 use crate::mesh::Mesh;
+use crate::placements::PlacementRow;
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -35,6 +35,25 @@ use regrasp_query::pick::{PickChecker, PickError, Scene, SceneError, Workspace};
 use regrasp_query::shapes::Obb;
 use regrasp_query::support::Support;
 
+/// One row of reach results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReachRow {
+    /// The placement.
+    pub placement: PlacementId,
+    /// The rotation sample index.
+    pub sample: u32,
+    /// The rotation about the station's vertical axis, rad.
+    pub yaw: f64,
+    /// The robot grasp.
+    pub grasp: GraspId,
+    /// Why it is infeasible; `None` when feasible.
+    pub reason: Option<String>,
+    /// The IK branch.
+    pub branch: u32,
+    /// Joints at approach, grasp and lift (NaN when infeasible).
+    pub joints: [[f64; 6]; 3],
+}
+
 /// A robot grasp as this stage needs it: the TCP in the object frame and the jaw width.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReachGrasp {
@@ -42,6 +61,19 @@ pub struct ReachGrasp {
     pub object_t_tcp: Pose,
     /// Pad-to-pad distance on the part, m.
     pub jaw_width: Real,
+}
+
+impl ReachGrasp {
+    /// The stage's view of a part's grasps, by id.
+    pub fn of(grasps: &[Grasp]) -> Vec<ReachGrasp> {
+        grasps
+            .iter()
+            .map(|g| ReachGrasp {
+                object_t_tcp: g.object_t_tcp,
+                jaw_width: g.jaw_width,
+            })
+            .collect()
+    }
 }
 
 /// One object's inputs.
@@ -55,6 +87,23 @@ pub struct ReachInput<'a> {
     pub grasps: &'a [ReachGrasp],
     /// The part's collision box, object frame.
     pub part_box: Obb,
+}
+
+impl<'a> ReachInput<'a> {
+    /// The inputs of a part whose mesh is `mesh` (its collision box is [`part_box`]).
+    pub fn new(
+        placements: &'a [PlacementRow],
+        usable: &'a [(PlacementId, GraspId)],
+        grasps: &'a [ReachGrasp],
+        mesh: &Mesh,
+    ) -> ReachInput<'a> {
+        ReachInput {
+            placements,
+            usable,
+            grasps,
+            part_box: part_box(mesh),
+        }
+    }
 }
 
 /// A bad input or configuration of the reach stage.
@@ -132,68 +181,28 @@ pub fn reach_rows(
     input: &ReachInput<'_>,
     params: &ReachParams,
 ) -> Result<Vec<ReachRow>, ReachError> {
-    Ok(reach_rows_timed(cell, input, params)?.0)
+    Ok(run(cell, input, params)?.0)
 }
 
-/// [`reach_rows`], with the wall time of the checks per support (`Support::ALL` order), s: the
-/// rows of each run of placements of one support are checked in parallel and timed together
-/// (the stage's placements come plane, pin, gripper; the rows are the same either way).
-pub fn reach_rows_timed(
+/// Runs the stage for one object: [`reach_rows`], with the wall time of the checks per support
+/// (`Support::ALL` order), s: the rows of each run of placements of one support are checked in
+/// parallel and timed together (the stage's placements come plane, pin, gripper; the rows are
+/// the same either way).
+pub fn run(
     cell: &Cell,
     input: &ReachInput<'_>,
     params: &ReachParams,
 ) -> Result<(Vec<ReachRow>, [f64; 3]), ReachError> {
     params.validate()?;
     let checker = PickChecker::with_params(cell, params.pick_params())?;
-    let np = input.placements.len();
-    let mut per_placement: Vec<Vec<u32>> = vec![Vec::new(); np];
-    for &(p, g) in input.usable {
-        let bad = |problem| ReachError::BadPair {
-            placement: p.0,
-            grasp: g.0,
-            problem,
-        };
-        if p.0 as usize >= np {
-            return Err(bad("no such placement"));
-        }
-        if g.0 as usize >= input.grasps.len() {
-            return Err(bad("no such grasp"));
-        }
-        per_placement[p.0 as usize].push(g.0);
-    }
-    for (p, list) in per_placement.iter_mut().enumerate() {
-        list.sort_unstable();
-        if let Some(w) = list.windows(2).find(|w| w[0] == w[1]) {
-            return Err(ReachError::BadPair {
-                placement: p as u32,
-                grasp: w[0],
-                problem: "listed twice",
-            });
-        }
-    }
+    let per_placement = usable_by_placement(input)?;
     let scenes = input
         .placements
         .iter()
         .enumerate()
         .map(|(i, p)| placement_scene(cell, i, p, input.grasps))
         .collect::<Result<Vec<Scene>, ReachError>>()?;
-    // One task per output row, in output order.
-    let mut tasks: Vec<(u32, u32, f64, u32)> = Vec::new();
-    for (p, placement) in input.placements.iter().enumerate() {
-        if per_placement[p].is_empty() {
-            continue;
-        }
-        for (s, yaw) in sample_yaws(placement.support, params)
-            .into_iter()
-            .enumerate()
-        {
-            tasks.extend(
-                per_placement[p]
-                    .iter()
-                    .map(|&g| (p as u32, s as u32, yaw, g)),
-            );
-        }
-    }
+    let tasks = row_tasks(input.placements, &per_placement, params);
     let check = |ws: &mut Workspace, &(p, s, yaw, g): &(u32, u32, f64, u32)| {
         let placement = &input.placements[p as usize];
         let grasp = &input.grasps[g as usize];
@@ -241,6 +250,63 @@ pub fn reach_rows_timed(
         start = end;
     }
     Ok((rows, seconds))
+}
+
+/// The usable grasps of each placement, ascending; a pair naming a missing placement or grasp,
+/// or listed twice, is an error.
+fn usable_by_placement(input: &ReachInput<'_>) -> Result<Vec<Vec<u32>>, ReachError> {
+    let np = input.placements.len();
+    let mut per_placement: Vec<Vec<u32>> = vec![Vec::new(); np];
+    for &(p, g) in input.usable {
+        let bad = |problem| ReachError::BadPair {
+            placement: p.0,
+            grasp: g.0,
+            problem,
+        };
+        if p.0 as usize >= np {
+            return Err(bad("no such placement"));
+        }
+        if g.0 as usize >= input.grasps.len() {
+            return Err(bad("no such grasp"));
+        }
+        per_placement[p.0 as usize].push(g.0);
+    }
+    for (p, list) in per_placement.iter_mut().enumerate() {
+        list.sort_unstable();
+        if let Some(w) = list.windows(2).find(|w| w[0] == w[1]) {
+            return Err(ReachError::BadPair {
+                placement: p as u32,
+                grasp: w[0],
+                problem: "listed twice",
+            });
+        }
+    }
+    Ok(per_placement)
+}
+
+/// One task per output row, in output order: (placement, sample, yaw, grasp).
+fn row_tasks(
+    placements: &[PlacementRow],
+    per_placement: &[Vec<u32>],
+    params: &ReachParams,
+) -> Vec<(u32, u32, f64, u32)> {
+    let mut tasks = Vec::new();
+    for (p, placement) in placements.iter().enumerate() {
+        if per_placement[p].is_empty() {
+            continue;
+        }
+        for (s, yaw) in sample_yaws(placement.support, params)
+            .into_iter()
+            .enumerate()
+        {
+            tasks.extend(
+                per_placement[p]
+                    .iter()
+                    .map(|&g| (p as u32, s as u32, yaw, g)),
+            );
+        }
+    }
+    tasks
 }
 
 /// The scene of a placement's support (the fixed gripper at its grasp's jaw width).

@@ -2,4 +2,5 @@
 //! checker is the library's, `regrasp_query::check`).
 
 pub mod brute;
+pub mod cli;
 pub mod fixture;
