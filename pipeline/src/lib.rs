@@ -32,6 +32,7 @@ pub mod artifacts;
 pub mod assets;
 pub mod clusters;
 pub mod experiment;
+pub mod geom2d;
 pub mod graph;
 pub mod grasps;
 pub mod mesh;

@@ -1,4 +1,4 @@
-//! Collision shapes of the cell, as plain data: oriented boxes and capsules.
+//! Collision shapes of the cell, as plain data: oriented boxes, capsules and vertical cylinders.
 //!
 //! The algorithms that test them live in `collide`; these types only hold geometry.
 
@@ -68,6 +68,38 @@ impl Capsule {
     /// Lowest z of the capsule.
     pub fn min_z(&self) -> Real {
         self.a.z.min(self.b.z) - self.radius
+    }
+}
+
+/// A vertical cylinder standing on the table (the pin): axis through world (x, y), from `bottom`
+/// to `top`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VerticalCylinder {
+    /// World (x, y) of the axis, m.
+    pub centre: [Real; 2],
+    /// z of the bottom face, m.
+    pub bottom: Real,
+    /// z of the top face, m.
+    pub top: Real,
+    /// Radius, m.
+    pub radius: Real,
+}
+
+impl VerticalCylinder {
+    /// The capsule around the axis from `bottom` to `top`: it holds the cylinder.
+    pub fn hull(&self) -> Capsule {
+        let [x, y] = self.centre;
+        Capsule {
+            a: Point3::new(x, y, self.bottom),
+            b: Point3::new(x, y, self.top),
+            radius: self.radius,
+        }
+    }
+
+    /// Whether the z range `[lo, hi]` meets the cylinder's slab grown by `margin`.
+    pub fn slab_meets(&self, lo: Real, hi: Real, margin: Real) -> bool {
+        let m = margin.max(0.0);
+        lo <= self.top + m && hi >= self.bottom - m
     }
 }
 

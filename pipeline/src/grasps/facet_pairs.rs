@@ -6,8 +6,8 @@
 use super::closure::force_closure;
 use super::facets::Facet;
 use super::frame::{at_depth, rotation_angles, tcp_pose};
-use super::poly2d::{ccw_triangle, clip_convex, contains_convex, covered_area, Piece, P2};
 use super::{Context, Grasp, GraspFamily, GraspParams, GraspStats};
+use crate::geom2d::{ccw_triangle, clip_convex, contains_convex, covered_area, Piece, P2};
 use crate::mesh::Mesh;
 use regrasp_query::cell::GripperModel;
 use regrasp_query::math::{Point3, Real, Vector3};

@@ -29,7 +29,6 @@ mod facet_pairs;
 pub mod facets;
 mod frame;
 mod params;
-pub mod poly2d;
 pub mod solids;
 mod types;
 

@@ -2,7 +2,7 @@
 //! across each polygon edge.
 
 use super::hull::Hull;
-use super::plane2d::{self, P2};
+use crate::geom2d::{self, P2};
 use regrasp_query::math::{Point3, Real, Vector3};
 use std::collections::HashMap;
 
@@ -43,7 +43,7 @@ impl Facet {
             .iter()
             .map(|&i| {
                 let p = hull.points[i as usize].coords;
-                [u.dot(&p), v.dot(&p)]
+                P2::new(u.dot(&p), v.dot(&p))
             })
             .collect()
     }
@@ -108,14 +108,14 @@ pub fn merge_facets(hull: &Hull, tol: Real) -> Vec<Facet> {
             .iter()
             .map(|&i| {
                 let p = hull.points[i as usize].coords;
-                [u.dot(&p), v.dot(&p)]
+                P2::new(u.dot(&p), v.dot(&p))
             })
             .collect();
-        facet.polygon = plane2d::convex_hull_2d(&pts, tol)
+        facet.polygon = geom2d::convex_hull_2d(&pts, tol)
             .into_iter()
             .map(|k| members[k])
             .collect();
-        facet.area = 0.5 * plane2d::area2(&facet.polygon_2d(hull));
+        facet.area = 0.5 * geom2d::area2(&facet.polygon_2d(hull));
         if facet.polygon.len() >= 3 {
             facets.push(facet);
         }

@@ -8,13 +8,14 @@
 //! the pads ([`hold_ratio`] below `grip_safety_factor`). The part against the fingers and pads was
 //! checked by the grasp stage, which built the grasp.
 
-use super::collide::{obb_aabb, triangle_obb};
+use super::collide::obb_aabb;
 use super::tree::TriangleTree;
 use super::{
     check_grasp, GraspRef, Origin, Part, Placement, PlacementError, PlacementParams, Support,
 };
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
+use regrasp_query::collide::triangle_obb;
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
 use regrasp_query::shapes::Obb;
 
@@ -135,7 +136,9 @@ pub fn gripper_placements(
             let base = cell.gripper.boxes(g.jaw_width)[0].transformed(&g.object_t_tcp);
             let touches = |b: &Obb| {
                 let bb = obb_aabb(b);
-                tree.any(&bb, |t| triangle_obb(&part.mesh.corners(t), b))
+                tree.any(&bb, |t| {
+                    triangle_obb::intersects(&part.mesh.corners(t), b, 0.0)
+                })
             };
             if [mount.transformed(&object_t_station), base]
                 .iter()

@@ -32,7 +32,6 @@ mod params;
 mod part;
 mod pin;
 mod plane;
-mod plane2d;
 pub mod smooth;
 mod stage;
 #[cfg(test)]

@@ -1,9 +1,9 @@
 //! Plane placements: the part resting on one facet of its convex hull on the table.
 
 use super::facets::Facet;
-use super::plane2d;
 use super::smooth;
 use super::{Origin, Part, Placement, PlacementParams, Support};
+use crate::geom2d::{self, P2};
 use regrasp_query::math::{Matrix3, Pose, Quat, Real, Vector3};
 use std::cmp::Ordering;
 
@@ -54,8 +54,10 @@ pub fn facet_margin(part: &Part, facet: &Facet) -> Real {
     let c = part.centre_of_mass.coords;
     let height = facet.offset - facet.normal.dot(&c);
     let (u, v) = facet.basis();
-    let d =
-        plane2d::signed_boundary_distance(&facet.polygon_2d(&part.hull), [u.dot(&c), v.dot(&c)]);
+    let d = geom2d::signed_boundary_distance(
+        &facet.polygon_2d(&part.hull),
+        P2::new(u.dot(&c), v.dot(&c)),
+    );
     d / height
 }
 

@@ -9,8 +9,8 @@
 //! ([`generator_margin`]), and rolling about the axis is neutral when the centre of mass is on it.
 
 use super::facets::Facet;
-use super::plane2d;
 use super::Part;
+use crate::geom2d::{self, P2};
 use regrasp_query::math::{Matrix3, Point3, Real, Vector3};
 
 /// A ring of facets approximating a surface of revolution.
@@ -233,7 +233,11 @@ pub fn generator_margin(part: &Part, ring: &Ring, facet: &Facet) -> Real {
     let g = ring.axis - facet.normal * ring.axis.dot(&facet.normal);
     let g = if g.norm() > 1e-9 { g.normalize() } else { u };
     let poly = facet.polygon_2d(&part.hull);
-    let reach = plane2d::chord_reach(&poly, [u.dot(&c), v.dot(&c)], [u.dot(&g), v.dot(&g)]);
+    let reach = geom2d::chord_reach(
+        &poly,
+        P2::new(u.dot(&c), v.dot(&c)),
+        P2::new(u.dot(&g), v.dot(&g)),
+    );
     reach / height
 }
 

@@ -12,14 +12,14 @@
 //! tests them at every yaw sample (its scene holds them), which keeps this stage's answer a
 //! superset of what reach can use.
 
-use super::collide::{aabb_overlap, obb_aabb, obb_vertical_cylinder};
+use super::collide::{aabb_overlap, obb_aabb, MARGIN};
 use super::gripper::{mount_box, station_obstacles, station_t_fixed_tcp};
 use super::{check_grasp, GraspRef, Origin, Placement, PlacementError, PlacementParams, Support};
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
-use regrasp_query::collide::obb_obb;
+use regrasp_query::collide::{obb_cylinder::obb_cylinder, obb_obb};
 use regrasp_query::math::{Matrix3, Point3, Pose, Real, Vector3};
-use regrasp_query::shapes::Obb;
+use regrasp_query::shapes::{Obb, VerticalCylinder};
 
 /// One usable (placement, grasp) pair: indices into the slices given to [`usable_grasps`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -175,8 +175,16 @@ fn check(hand: &Hand, place: &Place, obstacle: &Obstacle, p: &PlacementParams) -
         Obstacle::Pin { radius, height } => {
             let (r, h) = (*radius, *height);
             let pin = (Point3::new(-r, -r, 0.0), Point3::new(r, r, h));
+            let cylinder = VerticalCylinder {
+                centre: [0.0, 0.0],
+                bottom: 0.0,
+                top: h,
+                radius: r,
+            };
             (0..10)
-                .any(|i| aabb_overlap(&bounds(i), &pin) && obb_vertical_cylinder(&posed(i), r, h))
+                .any(|i| {
+                    aabb_overlap(&bounds(i), &pin) && obb_cylinder(&posed(i), &cylinder, MARGIN)
+                })
                 .then_some(Reject::Support)
         }
         Obstacle::Gripper(g) => {

@@ -9,7 +9,8 @@
 use super::{Cell, Checker, ConfigError};
 use crate::collide::{capsule_obb, obb_obb};
 use crate::math::{pose_xyz_yaw, Point3, Vector3};
-use crate::pick::{Shape, VerticalCylinder};
+use crate::pick::Shape;
+use crate::shapes::VerticalCylinder;
 use crate::shapes::{Capsule, Obb};
 use serde::Deserialize;
 use std::path::Path;

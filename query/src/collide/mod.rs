@@ -1,5 +1,6 @@
 //! Collision queries between the cell's shapes: capsules (arm links), oriented boxes (gripper,
-//! supports, fixtures) and half-spaces (the table `z <= h`).
+//! supports, fixtures), vertical cylinders (the pin), triangles (a part's mesh) and half-spaces
+//! (the table `z <= h`).
 //!
 //! One file per shape pair, as in parry. Each pair has `intersects(a, b, margin)`: true when the
 //! shapes are within `margin` metres of each other (touching counts; a negative margin counts as
@@ -26,9 +27,11 @@
 pub mod capsule_capsule;
 pub mod capsule_obb;
 pub mod halfspace;
+pub mod obb_cylinder;
 pub mod obb_obb;
 pub mod point;
 pub mod segment;
+pub mod triangle_obb;
 
 #[cfg(test)]
 mod test_support;

@@ -58,7 +58,6 @@
 mod bounds;
 mod checker;
 mod collision;
-mod cylinder;
 mod infeasible;
 mod scene;
 
@@ -69,10 +68,11 @@ mod tests;
 #[cfg(test)]
 mod tests_brute;
 
+pub use crate::shapes::VerticalCylinder;
 pub use checker::{PickChecker, Workspace};
 pub use collision::{PartBox, TransitBodies};
 pub use infeasible::{Collision, Failure, Infeasible, PickPose};
-pub use scene::{Obstacle, Scene, SceneError, Shape, VerticalCylinder};
+pub use scene::{Obstacle, Scene, SceneError, Shape};
 
 use crate::kinematics::KinematicsError;
 

@@ -2,45 +2,14 @@
 //! support in use.
 
 use super::bounds::Aabb;
-use super::cylinder::obb_cylinder;
 use crate::cell::{Cell, GRIPPER_PARTS};
-use crate::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
-use crate::math::{Point3, Real, Vector3};
-use crate::shapes::{Capsule, Obb};
+use crate::collide::{
+    capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_cylinder::obb_cylinder, obb_obb,
+};
+use crate::math::{Real, Vector3};
+use crate::shapes::{Capsule, Obb, VerticalCylinder};
 use crate::support::Support;
 use std::sync::Arc;
-
-/// A vertical cylinder standing on the table (the pin): axis through world (x, y), from `bottom`
-/// to `top`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct VerticalCylinder {
-    /// World (x, y) of the axis, m.
-    pub centre: [Real; 2],
-    /// z of the bottom face, m.
-    pub bottom: Real,
-    /// z of the top face, m.
-    pub top: Real,
-    /// Radius, m.
-    pub radius: Real,
-}
-
-impl VerticalCylinder {
-    /// The capsule around the axis from `bottom` to `top`: it holds the cylinder.
-    pub fn hull(&self) -> Capsule {
-        let [x, y] = self.centre;
-        Capsule {
-            a: Point3::new(x, y, self.bottom),
-            b: Point3::new(x, y, self.top),
-            radius: self.radius,
-        }
-    }
-
-    /// Whether the z range `[lo, hi]` meets the cylinder's slab grown by `margin`.
-    fn slab_meets(&self, lo: Real, hi: Real, margin: Real) -> bool {
-        let m = margin.max(0.0);
-        lo <= self.top + m && hi >= self.bottom - m
-    }
-}
 
 /// The geometry of an obstacle.
 #[derive(Clone, Copy, Debug, PartialEq)]

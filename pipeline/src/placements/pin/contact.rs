@@ -6,7 +6,7 @@
 //! triangles cross the plane z = h. A disc of radius `r` first touches a convex polygon on its
 //! boundary, so the clipped triangles' edges are all that a first contact needs.
 
-use super::super::plane2d::{self, P2};
+use crate::geom2d::{self, P2};
 use regrasp_query::math::{Point3, Real};
 
 /// Part vertices whose z is at most this are on the table (rounding of the pose).
@@ -30,7 +30,7 @@ impl Segment {
 }
 
 fn xy(p: &Point3) -> P2 {
-    [p.x, p.y]
+    P2::new(p.x, p.y)
 }
 
 fn lerp(p: &Point3, q: &Point3, t: Real) -> Point3 {
@@ -130,7 +130,7 @@ pub fn first_contact(segs: &[Segment], dir: P2, r: Real, tol: Real) -> Option<(R
         if best.is_some_and(|b| ahead + r < b - tol) {
             continue;
         }
-        let Some(s) = plane2d::ray_last_within(dir, xy(&seg.a), xy(&seg.b), r) else {
+        let Some(s) = geom2d::ray_last_within(dir, xy(&seg.a), xy(&seg.b), r) else {
             continue;
         };
         if best.is_none_or(|b| s > b) {
@@ -149,7 +149,7 @@ pub fn first_contact(segs: &[Segment], dir: P2, r: Real, tol: Real) -> Option<(R
             .total_cmp(&segs[x.1].reach())
             .then(x.1.cmp(&y.1))
     });
-    let axis = [s * dir[0], s * dir[1]];
+    let axis = P2::new(s * dir[0], s * dir[1]);
     let mut points: Vec<Point3> = Vec::new();
     let mut add = |p: Point3| {
         if !points.iter().any(|q| (q - p).norm() < 1e-7) {
@@ -162,13 +162,13 @@ pub fn first_contact(segs: &[Segment], dir: P2, r: Real, tol: Real) -> Option<(R
         }
         let seg = &segs[i];
         let (a, b) = (xy(&seg.a), xy(&seg.b));
-        let len = plane2d_norm([b[0] - a[0], b[1] - a[1]]);
+        let len = plane2d_norm(P2::new(b[0] - a[0], b[1] - a[1]));
         if len < 1e-12 {
             add(seg.a);
             add(seg.b);
         } else {
-            let (_, q) = plane2d::segment_distance(axis, a, b);
-            let t = plane2d_norm([q[0] - a[0], q[1] - a[1]]) / len;
+            let (_, q) = geom2d::segment_distance(axis, a, b);
+            let t = plane2d_norm(P2::new(q[0] - a[0], q[1] - a[1])) / len;
             add(lerp(&seg.a, &seg.b, t));
         }
     }
@@ -203,11 +203,11 @@ pub fn clearance_to_axis(verts: &[Point3], triangles: &[[u32; 3]], axis: P2, h: 
             continue;
         }
         let shadow: Vec<P2> = poly.iter().map(xy).collect();
-        let hull: Vec<P2> = plane2d::convex_hull_2d(&shadow, 0.0)
+        let hull: Vec<P2> = geom2d::convex_hull_2d(&shadow, 0.0)
             .into_iter()
             .map(|i| shadow[i])
             .collect();
-        best = best.min(plane2d::convex_distance(&hull, axis));
+        best = best.min(geom2d::convex_distance(&hull, axis));
     }
     best
 }
@@ -247,7 +247,7 @@ mod tests {
         edges.sort_unstable();
         edges.dedup();
         let segs = slab_segments(&b.mesh.vertices, &edges, &b.mesh.triangles, 0.08);
-        let (s, pts) = first_contact(&segs, [1.0, 0.0], 0.008, 1e-9).unwrap();
+        let (s, pts) = first_contact(&segs, P2::new(1.0, 0.0), 0.008, 1e-9).unwrap();
         assert!(
             (s - 0.028).abs() < 1e-12,
             "face at x = 0.02 plus the radius: {s}"
@@ -258,30 +258,30 @@ mod tests {
             "{pts:?}"
         );
         assert!(pts.len() >= 2, "the vertical face touches along a line");
-        let clear = clearance_to_axis(&b.mesh.vertices, &b.mesh.triangles, [s, 0.0], 0.08);
+        let clear = clearance_to_axis(&b.mesh.vertices, &b.mesh.triangles, P2::new(s, 0.0), 0.08);
         assert!((clear - 0.008).abs() < 1e-12);
         // Along a diagonal, the pin meets the vertical edge at the box corner.
-        let d = [0.6, 0.8];
+        let d = P2::new(0.6, 0.8);
         let (s, pts) = first_contact(&segs, d, 0.008, 1e-9).unwrap();
-        let corner = [0.02, 0.01];
+        let corner = P2::new(0.02, 0.01);
         let dist = ((s * d[0] - corner[0]).powi(2) + (s * d[1] - corner[1]).powi(2)).sqrt();
         assert!(dist >= 0.008 - 1e-12);
         assert!(
             clearance_to_axis(
                 &b.mesh.vertices,
                 &b.mesh.triangles,
-                [s * d[0], s * d[1]],
+                P2::new(s * d[0], s * d[1]),
                 0.08
             ) >= 0.008 - 1e-12
         );
         assert!(!pts.is_empty());
         // A pin lower than the box still meets it; one that passes beside it does not.
-        assert!(first_contact(&segs, [0.0, -1.0], 0.008, 1e-9).is_some());
+        assert!(first_contact(&segs, P2::new(0.0, -1.0), 0.008, 1e-9).is_some());
         let far = Segment {
             a: Point3::new(1.0, 1.0, 0.0),
             b: Point3::new(1.0, 2.0, 0.0),
         };
         assert_eq!(far.reach(), 5f64.sqrt());
-        assert!(first_contact(&[far], [1.0, 0.0], 0.008, 1e-9).is_none());
+        assert!(first_contact(&[far], P2::new(1.0, 0.0), 0.008, 1e-9).is_none());
     }
 }

@@ -24,6 +24,7 @@ pub mod tipping;
 
 use super::plane::rotation_edge_down;
 use super::{Origin, Part, Placement, PlacementParams, Support};
+use crate::geom2d::P2;
 use equilibrium::{equilibrium_forces, largest_divisor, Contact};
 use rayon::prelude::*;
 use regrasp_query::cell::Station;
@@ -286,7 +287,7 @@ fn lean_on_edge(
         let segs = contact::slab_segments(&verts, &part.feature_edges, &part.mesh.triangles, h);
         for azimuth in params.azimuths() {
             stats.candidates += 1;
-            let dir = [azimuth.sin(), w * azimuth.cos()];
+            let dir = P2::new(azimuth.sin(), w * azimuth.cos());
             let Some((s, touch)) = contact::first_contact(&segs, dir, pin.radius, 1e-9) else {
                 stats.no_contact += 1;
                 continue;
@@ -320,8 +321,12 @@ fn lean_on_edge(
                 stats.unstable += 1;
                 continue;
             };
-            let clear =
-                contact::clearance_to_axis(&verts, &part.mesh.triangles, [axis.x, axis.y], h);
+            let clear = contact::clearance_to_axis(
+                &verts,
+                &part.mesh.triangles,
+                P2::new(axis.x, axis.y),
+                h,
+            );
             if clear < pin.radius - 1e-9 || verts.iter().any(|p| p.z < -1e-9) {
                 stats.penetrating += 1;
                 continue;

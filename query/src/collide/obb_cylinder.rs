@@ -2,8 +2,7 @@
 //! convex polytope, which meets the cylinder when its shadow on the xy plane comes within the
 //! radius of the axis.
 
-use super::scene::VerticalCylinder;
-use crate::shapes::Obb;
+use crate::shapes::{Obb, VerticalCylinder};
 
 /// At most 8 corners and 12 edges × 2 planes.
 const MAX_POINTS: usize = 32;
@@ -101,8 +100,8 @@ fn shadow_distance(pts: &mut [[f64; 2]], p: [f64; 2]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::collide::test_support::Rng;
     use crate::math::{Point3, Pose, Vector3};
-    use crate::pick::test_support::Rng;
 
     #[test]
     fn exact_against_dense_sampling() {
