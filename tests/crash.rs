@@ -162,8 +162,12 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
                     return Err(format!("a reader saw k in {ks:?}"));
                 }
                 let k = *ks.last().unwrap();
-                db.graph("cube", regrasp_query::support::SupportSet::PAPER[2], k)
-                    .map_err(|e| format!("graph: {e}"))?;
+                db.graph(
+                    "cube",
+                    regrasp_query::support::SupportSet::PAPER[2],
+                    regrasp_query::ids::GraspSet::from_k(k),
+                )
+                .map_err(|e| format!("graph: {e}"))?;
                 reads.fetch_add(1, Ordering::Relaxed);
             }
             Ok(())

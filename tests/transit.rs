@@ -404,7 +404,12 @@ fn every_transit_of_seeded_plans_is_free_at_a_finer_step_and_timed_within_the_li
     let mut p = Planner::open(&ws.path().join("data/regrasp.sqlite"), &cell_path).unwrap();
     let (mut plans, mut configs, mut planned) = (0, 0, 0);
     for set in SupportSet::PAPER {
-        let object = p.db().graph("el", set, 24).unwrap().object.clone();
+        let object = p
+            .db()
+            .graph("el", set, regrasp_query::ids::GraspSet::from_k(24))
+            .unwrap()
+            .object
+            .clone();
         for t in random_tasks(&cell.grid, &object, 12, 11) {
             let r = PlanRequest {
                 object: "el".into(),

@@ -92,7 +92,7 @@ fn main() {
     for name in &names {
         let loaded = planner
             .db()
-            .graph(name, supports, k)
+            .graph(name, supports, regrasp_query::ids::GraspSet::from_k(k))
             .expect("the graph loads");
         let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
         let mut rng = SplitMix64(7);

@@ -1,6 +1,7 @@
 //! A plan: the steps of a regrasp sequence, or why there is none, with timing figures; and its
 //! JSON form (DESIGN.md, "Plan output").
 
+use crate::ids::NodeId;
 use crate::math::{pose_to_rows, Pose};
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +27,7 @@ pub struct Step {
     /// station node's placement; `None` at a free goal pose (not resting on the table).
     pub placement: Option<u32>,
     /// The station node, for a step at the station.
-    pub node: Option<u32>,
+    pub node: Option<NodeId>,
     /// The robot grasp.
     pub grasp: u32,
     /// The part in the world (world_T_object), row-major 4x4.

@@ -27,6 +27,11 @@ impl Support {
         }
     }
 
+    /// The support's bit in a set's mask: plane 1, pin 2, gripper 4 (see [`SupportSet::bits`]).
+    pub fn bit(self) -> u8 {
+        1 << self as u8
+    }
+
     /// Parses a name; `None` for anything else.
     pub fn from_name(s: &str) -> Option<Support> {
         Support::ALL.into_iter().find(|x| x.name() == s)
@@ -50,7 +55,7 @@ impl SupportSet {
 
     /// The set of the given supports.
     pub fn of(supports: &[Support]) -> SupportSet {
-        SupportSet(supports.iter().fold(0, |m, s| m | (1 << *s as u8)))
+        SupportSet(supports.iter().fold(0, |m, s| m | s.bit()))
     }
 
     /// The set as a bit mask: plane 1, pin 2, gripper 4 (the database's `support_sets.mask`).
@@ -60,7 +65,7 @@ impl SupportSet {
 
     /// Whether `s` is in the set.
     pub fn contains(self, s: Support) -> bool {
-        self.0 & (1 << s as u8) != 0
+        self.0 & s.bit() != 0
     }
 
     /// The name: supports joined by '+', in the fixed order ("plane+gripper").

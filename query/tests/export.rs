@@ -765,7 +765,10 @@ fn the_demo_plan_and_random_plans_on_the_pipeline_database_read_back() {
         .map(|s| s.to_string())
         .collect::<Vec<_>>()
     {
-        let Ok(loaded) = p.db().graph(&name, set, 24) else {
+        let Ok(loaded) = p
+            .db()
+            .graph(&name, set, regrasp_query::ids::GraspSet::from_k(24))
+        else {
             continue;
         };
         for t in regrasp_query::planner::tasks::random_tasks(&cell.grid, &loaded.object, 40, 18) {

@@ -48,12 +48,24 @@ fn unknown_object_and_k_are_typed_errors() {
     let (_dir, f) = fixture::current();
     let mut db = GraphDb::open(&f.path).unwrap();
     assert_eq!(db.object_names(), vec!["bar"]);
-    let e = db.graph("nut", SupportSet::PAPER[0], 0).unwrap_err();
+    let e = db
+        .graph(
+            "nut",
+            SupportSet::PAPER[0],
+            regrasp_query::ids::GraspSet::from_k(0),
+        )
+        .unwrap_err();
     assert!(
         matches!(&e, StoreError::UnknownObject { name, known } if name == "nut" && known == "bar"),
         "{e}"
     );
-    let e = db.graph("bar", SupportSet::PAPER[0], 5).unwrap_err();
+    let e = db
+        .graph(
+            "bar",
+            SupportSet::PAPER[0],
+            regrasp_query::ids::GraspSet::from_k(5),
+        )
+        .unwrap_err();
     assert!(
         matches!(&e, StoreError::UnknownK { k: 5, available, .. } if available == "0, 3, 6"),
         "{e}"
@@ -67,7 +79,9 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
     let sql = Connection::open(&f.path).unwrap();
     for set in SupportSet::PAPER {
         for k in [0u32, 3, 6] {
-            let loaded = db.graph("bar", set, k).unwrap();
+            let loaded = db
+                .graph("bar", set, regrasp_query::ids::GraspSet::from_k(k))
+                .unwrap();
             assert!(!loaded.cached);
             let g = &loaded.graph;
             let in_k: Vec<u32> = if k == 0 {
@@ -92,7 +106,7 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
                 })
                 .collect();
             assert_eq!(
-                g.nodes.iter().map(|n| n.id).collect::<Vec<_>>(),
+                g.nodes.iter().map(|n| n.id.0).collect::<Vec<_>>(),
                 want_nodes,
                 "{} k {k}",
                 set.name()
@@ -110,12 +124,12 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
             for node in &g.nodes {
                 assert_eq!(
                     node.options.iter().map(|o| o.grasp.0).collect::<Vec<_>>(),
-                    feasible(node.id)
+                    feasible(node.id.0)
                 );
             }
             // Neighbours: the nodes sharing a feasible grasp of k, which is what the pipeline's
             // edges table stores (edges whose two supports are in the set).
-            let mask = regrasp_query::store::support_mask(set);
+            let mask = i64::from(set.bits());
             let mut st = sql
                 .prepare("SELECT node_a, node_b FROM edges WHERE k = ?1 AND (mask & ?2) = mask")
                 .unwrap();
@@ -126,16 +140,16 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
                 .collect();
             let mut walked = std::collections::BTreeSet::new();
             for (i, a) in g.nodes.iter().enumerate() {
-                let fa = feasible(a.id);
+                let fa = feasible(a.id.0);
                 for v in g.neighbours(i as u32) {
                     let b = &g.nodes[v as usize];
                     assert!(
-                        feasible(b.id).iter().any(|x| fa.contains(x)),
+                        feasible(b.id.0).iter().any(|x| fa.contains(x)),
                         "{}-{} share no grasp",
                         a.id,
                         b.id
                     );
-                    walked.insert((a.id.min(b.id), a.id.max(b.id)));
+                    walked.insert((a.id.0.min(b.id.0), a.id.0.max(b.id.0)));
                 }
             }
             assert_eq!(walked, stored, "{} k {k}", set.name());
@@ -152,7 +166,9 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
                 assert_eq!(g.candidates[p as usize], want);
             }
             assert!(
-                db.graph("bar", set, k).unwrap().cached,
+                db.graph("bar", set, regrasp_query::ids::GraspSet::from_k(k))
+                    .unwrap()
+                    .cached,
                 "second load comes from the cache"
             );
         }

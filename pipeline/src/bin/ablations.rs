@@ -50,7 +50,7 @@ struct Args {
     #[arg(long, default_value_t = 0, value_parser = regrasp_pipeline::stage::parse_threads)]
     threads: usize,
     /// k of the support comparison (the paper: 24).
-    #[arg(long, default_value_t = 24)]
+    #[arg(long, default_value_t = regrasp_query::task::DEFAULT_K)]
     k: u32,
     /// The TrueType font of the PNG figure's text (a missing font skips the PNG).
     #[arg(long, default_value = plot::DEFAULT_FONT)]

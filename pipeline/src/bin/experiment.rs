@@ -40,7 +40,7 @@ struct Args {
     #[arg(long, default_value_t = 0, value_parser = regrasp_pipeline::stage::parse_threads)]
     threads: usize,
     /// k of the support-set comparison (the paper: 24).
-    #[arg(long, default_value_t = 24)]
+    #[arg(long, default_value_t = regrasp_query::task::DEFAULT_K)]
     k: u32,
     /// Base seed of the tasks.
     #[arg(long, default_value_t = DEFAULT_SEED)]
@@ -178,10 +178,8 @@ fn summary(study: &Study) {
     let grip = SupportSet::PAPER[2];
     if !study.ks.is_empty() {
         regrasp_pipeline::outln!("\nplane+gripper success against k (mean over objects):");
-        // Ascending, with k = 0 (every grasp, the most) last.
-        let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
-        ks.extend(study.ks.iter().copied().filter(|&k| k == 0));
-        for &kk in &ks {
+        // Ascending, with every grasp (the most) last.
+        for kk in regrasp_pipeline::experiment::report::sweep_order(&study) {
             let v: Vec<f64> = study
                 .objects
                 .iter()

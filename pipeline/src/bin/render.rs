@@ -73,7 +73,7 @@ struct GraphOptions {
     #[arg(long, default_value = "plane,pin,gripper")]
     supports: String,
     /// The clustering (0: every grasp).
-    #[arg(long, default_value_t = 24)]
+    #[arg(long, default_value_t = regrasp_query::task::DEFAULT_K)]
     k: u32,
     /// Where the files go: <out>/<object>/.
     #[arg(long, default_value = "data/render")]
@@ -101,7 +101,7 @@ struct Options {
     #[arg(long, default_value = "data/render")]
     out: PathBuf,
     /// The clustering whose representatives are drawn.
-    #[arg(long, default_value_t = 24)]
+    #[arg(long, default_value_t = regrasp_query::task::DEFAULT_K)]
     k: u32,
     /// Width of the grasp pictures, px.
     #[arg(long, default_value_t = 400)]

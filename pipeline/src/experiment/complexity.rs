@@ -71,7 +71,7 @@ pub fn read_complexity(db: &Path) -> rusqlite::Result<Vec<Complexity>> {
 
 /// The support bit of a support (plane 1, pin 2, gripper 4, as the database's masks).
 fn bit(s: Support) -> usize {
-    1 << s as usize
+    usize::from(s.bit())
 }
 
 /// The paper's counts of one object (`object_id`) for every paper support set and k of its
@@ -187,11 +187,7 @@ pub fn placement_counts(
             }
         }
         for set in SupportSet::PAPER {
-            let mask: usize = Support::ALL
-                .iter()
-                .filter(|s| set.contains(**s))
-                .map(|s| bit(*s))
-                .sum();
+            let mask = usize::from(set.bits());
             let placements = per_support
                 .iter()
                 .filter(|(kk, s, _)| {

@@ -16,6 +16,7 @@ use crate::assets::Manifest;
 use crate::stage::timings::{times_path, StageTimes};
 use crate::stage::{check_mesh, load_object};
 use regrasp_query::cell::{Cell, TaskGrid};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::support::{Support, SupportSet};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -243,7 +244,7 @@ fn config_tasks<'a>(
     tasks: &'a [super::trials::Trial],
     all_trials: u32,
 ) -> std::borrow::Cow<'a, [super::trials::Trial]> {
-    if c.k == 0 && tasks.iter().any(|t| t.trial >= all_trials) {
+    if GraspSet::from_k(c.k).is_all() && tasks.iter().any(|t| t.trial >= all_trials) {
         std::borrow::Cow::Owned(
             tasks
                 .iter()

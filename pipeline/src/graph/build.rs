@@ -4,7 +4,7 @@
 use crate::artifacts::clusters::StoredClustering;
 use crate::artifacts::placements::PlacementRow;
 use crate::artifacts::reach::ReachRow;
-use regrasp_query::ids::{GraspId, PlacementId};
+use regrasp_query::ids::{GraspId, GraspSet, PlacementId};
 use regrasp_query::support::Support;
 use std::collections::BTreeMap;
 
@@ -45,7 +45,7 @@ pub struct KGraph {
 
 /// The support bit of a mask (plane 1, pin 2, gripper 4).
 pub fn support_bit(s: Support) -> u32 {
-    1 << (s as u32)
+    u32::from(s.bit())
 }
 
 /// The station nodes of an object: one per distinct (placement, sample) in the reach rows, in
@@ -89,7 +89,7 @@ pub fn build_graphs(
     nodes: &[Node],
     feasible: &[(u32, GraspId)],
 ) -> Vec<KGraph> {
-    let mut sets: Vec<(u32, Vec<bool>)> = vec![(0, vec![true; grasp_count])];
+    let mut sets: Vec<(u32, Vec<bool>)> = vec![(GraspSet::All.k(), vec![true; grasp_count])];
     for c in clusterings {
         let mut member = c.member_mask();
         member.resize(grasp_count, false);

@@ -240,11 +240,7 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
 
 /// The support bits of a set.
 fn set_mask(set: SupportSet) -> u32 {
-    Support::ALL
-        .iter()
-        .filter(|s| set.contains(**s))
-        .map(|s| support_bit(*s))
-        .sum()
+    u32::from(set.bits())
 }
 
 /// Inserts rows of four integers, many rows per statement (millions of reach rows: one

@@ -23,11 +23,7 @@ pub fn read_graph(
 ) -> Result<(Vec<GraphNode>, Vec<GraphEdge>), RenderError> {
     let fail = |e: rusqlite::Error| RenderError::BadInput(format!("{}: {e}", db.display()));
     let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY).map_err(fail)?;
-    let mask: i64 = Support::ALL
-        .iter()
-        .filter(|s| supports.contains(**s))
-        .map(|s| 1i64 << (*s as u8))
-        .sum();
+    let mask = i64::from(supports.bits());
     let object_id: Option<i64> = conn
         .query_row(
             "SELECT object_id FROM objects WHERE name = ?1",

@@ -153,7 +153,9 @@ impl Planner {
         let set = self::supports(supports)?;
         py.detach(|| {
             let mut p = self.lock();
-            let loaded = p.db().graph(&object, set, k)?;
+            let loaded = p
+                .db()
+                .graph(&object, set, regrasp_query::ids::GraspSet::from_k(k))?;
             let tasks = random_tasks(&p.cell().grid, &loaded.object, n, seed);
             let tuple = |t: &TablePose| (t.placement.0, t.x, t.y, t.yaw);
             tasks

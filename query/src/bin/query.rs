@@ -20,6 +20,7 @@
 //! quietly with the code it would have had.
 
 use clap::{Args, Parser, Subcommand};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner, QueryError, TablePose};
 use regrasp_query::store::{GraphDb, StoreError};
@@ -74,9 +75,9 @@ struct Common {
     /// The supports the station offers, e.g. "plane,gripper" (names: plane, pin, gripper).
     #[arg(long, default_value = "plane")]
     supports: String,
-    /// The grasp set: 0 for every grasp, else the number of clusters.
-    #[arg(long, default_value_t = DEFAULT_K)]
-    k: u32,
+    /// The grasp set: `all` (or 0) for every grasp, else the number of clusters.
+    #[arg(long, default_value_t = GraspSet::Clustered(DEFAULT_K))]
+    k: GraspSet,
 }
 
 #[derive(Subcommand)]
@@ -99,9 +100,9 @@ enum Command {
         /// The supports the station offers, e.g. "plane,gripper" (names: plane, pin, gripper).
         #[arg(long)]
         supports: Option<String>,
-        /// The grasp set: 0 for every grasp, else the number of clusters [default: 24].
+        /// The grasp set: `all` (or 0) for every grasp, else the number of clusters [default: 24].
         #[arg(long)]
-        k: Option<u32>,
+        k: Option<GraspSet>,
         /// Start pose: PLACEMENT,X,Y,YAW (a plane placement id, metres, radians).
         #[arg(long, allow_hyphen_values = true, required_unless_present = "task")]
         start: Option<String>,
@@ -206,7 +207,7 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
                     let request = PlanRequest {
                         object: object.unwrap_or_default(),
                         supports: supports(set.as_deref().unwrap_or("plane"))?,
-                        k: k.unwrap_or(DEFAULT_K),
+                        k: k.map_or(DEFAULT_K, GraspSet::k),
                         start: TablePose::parse(&start.unwrap_or_default())?,
                         goal: TablePose::parse(&goal.unwrap_or_default())?,
                     };
@@ -321,12 +322,13 @@ fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
                     |r| Ok((r.get(0)?, r.get(1)?)),
                 )
                 .map_err(|source| StoreError::Sql { path: path.to_path_buf(), source })?;
-            if k == 0 {
+            let grasps = GraspSet::from_k(k);
+            if grasps.is_all() {
                 // Before clustering the graph is large: counts only.
                 outln!(ExitCode::SUCCESS; "{:<22} {:>4} {:>6} {:>7} {:>9} {:>6} {:>6} {:>8}", set.name(), k, nodes, edges, "-", "-", "-", "-");
                 continue;
             }
-            let graph = db.graph(name, set, k)?.graph;
+            let graph = db.graph(name, set, grasps)?.graph;
             let mut d: Vec<usize> = (0..graph.nodes.len() as u32)
                 .map(|n| graph.neighbours(n).len())
                 .collect();
@@ -380,7 +382,7 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
         let request = PlanRequest {
             object: c.object.clone(),
             supports: set,
-            k: c.k,
+            k: c.k.k(),
             start: task.start,
             goal: task.goal,
         };
@@ -417,7 +419,7 @@ fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
     let summary = serde_json::json!({
         "object": c.object,
         "supports": set.name(),
-        "k": c.k,
+        "k": c.k.k(),
         "tasks": tasks.len(),
         "seed": seed,
         "found": found,

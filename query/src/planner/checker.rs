@@ -99,7 +99,7 @@ impl CellPickCheck {
 
     /// The scene used at the task poses for a support set.
     pub fn scene(&self, supports: SupportSet) -> &Scene {
-        &self.scenes[crate::store::support_mask(supports) as usize]
+        &self.scenes[supports.bits() as usize]
     }
 
     /// The obstacles of a pick's scene: a task scene is prebuilt; a station scene is built for
@@ -122,7 +122,7 @@ impl CellPickCheck {
 /// The scene at the task poses for a support set: the table and the cell's obstacles with the
 /// station fixtures the set has (the fixed gripper open and empty).
 pub(crate) fn task_scene(cell: &Cell, supports: SupportSet) -> Result<Scene, SceneError> {
-    task_scene_of_mask(cell, crate::store::support_mask(supports) as u8)
+    task_scene_of_mask(cell, supports.bits())
 }
 
 /// The table and the cell's obstacles with the fixtures of the supports in `mask` (plane 1,
@@ -130,8 +130,8 @@ pub(crate) fn task_scene(cell: &Cell, supports: SupportSet) -> Result<Scene, Sce
 fn task_scene_of_mask(cell: &Cell, mask: u8) -> Result<Scene, SceneError> {
     let mut scene = Scene::of_cell(cell)?;
     let open = cell.gripper.stroke_max;
-    for (bit, support, width) in [(2u8, Support::Pin, None), (4, Support::Gripper, Some(open))] {
-        if mask & bit != 0 {
+    for (support, width) in [(Support::Pin, None), (Support::Gripper, Some(open))] {
+        if mask & support.bit() != 0 {
             scene.add_support(cell, support, width)?;
         }
     }

@@ -46,7 +46,7 @@ pub use resolve::FREE_GOAL_TABLE_SLACK;
 
 use crate::cell::{Cell, CellDigests};
 use crate::export::MotionSettings;
-use crate::ids;
+use crate::ids::{self, GraspSet};
 use crate::kinematics::Arm;
 use crate::motion::{PartModel, TransitPlanner};
 use crate::plan::{self, FailureCode, GoalChoice, Plan, Timing};
@@ -191,7 +191,9 @@ impl<C: PickCheck> Planner<C> {
                 request::check_pose("goal", p, &self.cell.table)?;
             }
         }
-        let loaded = self.db.graph(&task.object, task.supports, task.k)?;
+        let loaded = self
+            .db
+            .graph(&task.object, task.supports, GraspSet::from_k(task.k))?;
         let mut timing = Timing {
             cached: loaded.cached,
             load_us: if loaded.cached { 0.0 } else { micros(t0) },
@@ -619,7 +621,7 @@ fn classify<C: PickCheck>(
         format!(
             "graph disconnected: start and goal are both reachable, but no sequence of station placements of {} at k = {} connects them ({} station nodes)",
             g.supports.name(),
-            g.k,
+            g.grasps.k(),
             g.nodes.len()
         ),
     )

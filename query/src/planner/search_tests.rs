@@ -45,7 +45,7 @@ fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize) -> Graph {
         .into_iter()
         .enumerate()
         .map(|(id, options)| StationNode {
-            id: id as u32,
+            id: crate::ids::NodeId(id as u32),
             placement: PlacementId(id as u32),
             support: Support::Plane,
             yaw: 0.0,
@@ -61,7 +61,7 @@ fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize) -> Graph {
     }
     Graph {
         supports: SupportSet::PAPER[0],
-        k: 0,
+        grasps: crate::ids::GraspSet::All,
         in_k: vec![true; grasps],
         nodes,
         nodes_of_grasp,

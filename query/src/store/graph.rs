@@ -1,7 +1,7 @@
 //! The in-memory form of one object's data and of its regrasp graph for one support set and k,
 //! as the planner reads them.
 
-use crate::ids::{GraspId, PlacementId};
+use crate::ids::{GraspId, GraspSet, NodeId, PlacementId};
 use crate::kinematics::Branch;
 use crate::math::{Pose, Vector3};
 use crate::shapes::Obb;
@@ -82,7 +82,7 @@ pub struct StationOption {
 #[derive(Clone, Debug, PartialEq)]
 pub struct StationNode {
     /// `nodes.node_id`.
-    pub id: u32,
+    pub id: NodeId,
     /// The placement.
     pub placement: PlacementId,
     /// Its support.
@@ -104,8 +104,8 @@ pub struct StationNode {
 pub struct Graph {
     /// The support set.
     pub supports: SupportSet,
-    /// k (0: every grasp).
-    pub k: u32,
+    /// The grasp set.
+    pub grasps: GraspSet,
     /// Whether each grasp id is in the k set.
     pub in_k: Vec<bool>,
     /// Station nodes whose support is in the set and that belong to the graph of k.

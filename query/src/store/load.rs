@@ -3,20 +3,11 @@
 
 use super::graph::{Graph, GraspData, ObjectData, PlacementData, StationNode};
 use super::StoreError;
-use crate::ids::{GraspId, PlacementId};
+use crate::ids::{GraspId, GraspSet, NodeId, PlacementId};
 use crate::math::{pose_from_parts, pose_xyz_yaw, Pose};
 use crate::support::{Support, SupportSet};
 use rusqlite::{params, Connection, Row};
 use std::path::Path;
-
-/// The mask of a support set in the schema's convention (plane 1, pin 2, gripper 4).
-pub fn support_mask(set: SupportSet) -> i64 {
-    Support::ALL
-        .iter()
-        .filter(|s| set.contains(**s))
-        .map(|s| 1i64 << (*s as u8))
-        .sum()
-}
 
 /// Context for errors: the file, and a helper to wrap SQLite errors.
 pub(super) struct Ctx<'a> {
@@ -174,11 +165,12 @@ pub(super) fn load_object(c: &Ctx, id: u32, name: &str) -> Result<ObjectData, St
 }
 
 /// The grasp ids of the k set, as a membership vector.
-fn k_set(c: &Ctx, object: &ObjectData, k: u32) -> Result<Vec<bool>, StoreError> {
+fn k_set(c: &Ctx, object: &ObjectData, grasps: GraspSet) -> Result<Vec<bool>, StoreError> {
     let n = object.grasps.len();
-    if k == 0 {
-        return Ok(vec![true; n]);
-    }
+    let k = match grasps {
+        GraspSet::All => return Ok(vec![true; n]),
+        GraspSet::Clustered(k) => k,
+    };
     let mut in_k = vec![false; n];
     let mut st = c
         .conn
@@ -207,11 +199,12 @@ pub(super) fn load_graph(
     c: &Ctx,
     object: &ObjectData,
     supports: SupportSet,
-    k: u32,
+    grasps: GraspSet,
 ) -> Result<Graph, StoreError> {
     let sql = |e| c.sql(e);
-    let mask = support_mask(supports);
-    let in_k = k_set(c, object, k)?;
+    let mask = supports.bits();
+    let k = grasps.k();
+    let in_k = k_set(c, object, grasps)?;
 
     // Nodes of the graph of k whose support is in the set; `local` maps node ids to indices.
     let mut nodes: Vec<StationNode> = Vec::new();
@@ -247,7 +240,7 @@ pub(super) fn load_graph(
         }
         local[idx] = nodes.len() as u32;
         nodes.push(StationNode {
-            id: id as u32,
+            id: NodeId(id as u32),
             placement: PlacementId(pid as u32),
             support: p.support,
             yaw,
@@ -272,7 +265,7 @@ pub(super) fn load_graph(
         .collect();
     Ok(Graph {
         supports,
-        k,
+        grasps,
         in_k,
         nodes,
         nodes_of_grasp,

@@ -10,5 +10,4 @@ pub mod schema;
 
 pub use error::StoreError;
 pub use graph::{Graph, GraspData, Motion, ObjectData, PlacementData, StationNode, StationOption};
-pub use load::support_mask;
 pub use reader::{GraphDb, Loaded};

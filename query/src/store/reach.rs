@@ -20,7 +20,7 @@ pub(super) fn load_options(
 ) -> Result<(), StoreError> {
     const COLS: &str = "node_id, grasp_id, branch";
     let sql = |e| c.sql(e);
-    let ids: Vec<u32> = nodes.iter().map(|n| n.id).collect();
+    let ids: Vec<u32> = nodes.iter().map(|n| n.id.0).collect();
     let node_count = nodes.len();
     let mut add = |r: &Row| -> Result<(), StoreError> {
         let (id, g, b): (i64, i64, i64) = (

@@ -4,6 +4,7 @@ use super::graph::{Graph, ObjectData};
 use super::load::{load_graph, load_object, Ctx};
 use super::schema::SCHEMA_VERSION;
 use super::StoreError;
+use crate::ids::GraspSet;
 use crate::support::SupportSet;
 use rusqlite::{Connection, OpenFlags};
 use std::collections::HashMap;
@@ -168,8 +169,9 @@ impl GraphDb {
         &mut self,
         name: &str,
         supports: SupportSet,
-        k: u32,
+        grasps: GraspSet,
     ) -> Result<Loaded, StoreError> {
+        let k = grasps.k();
         let object = self.object(name)?;
         if let Some(g) = self.graphs.get(&(object.id, supports, k)) {
             return Ok(Loaded {
@@ -195,7 +197,7 @@ impl GraphDb {
             path: &self.path,
             conn: &self.conn,
         };
-        let g = Arc::new(load_graph(&ctx, &object, supports, k)?);
+        let g = Arc::new(load_graph(&ctx, &object, supports, grasps)?);
         self.graphs.insert((object.id, supports, k), g.clone());
         Ok(Loaded {
             object,

@@ -241,7 +241,7 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
     for set in SupportSet::PAPER {
         tx.execute(
             "INSERT INTO support_sets VALUES (?1, ?2)",
-            params![set.name(), regrasp_query::store::support_mask(set)],
+            params![set.name(), i64::from(set.bits())],
         )
         .unwrap();
     }
@@ -365,7 +365,7 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
         }
     }
     for set in SupportSet::PAPER {
-        let m = regrasp_query::store::support_mask(set);
+        let m = i64::from(set.bits());
         for (k, _) in std::iter::once((0u32, ())).chain(clusters.iter().map(|(k, _)| (*k, ()))) {
             let nodes: i64 = tx
                 .query_row(

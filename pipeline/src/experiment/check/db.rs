@@ -1,6 +1,7 @@
 //! What the plan checker reads from `regrasp.sqlite`, with its own SQL (not through the
 //! planner's store), once per object and k.
 
+use regrasp_query::ids::GraspSet;
 use regrasp_query::math::{pose_from_parts, Pose};
 use regrasp_query::support::Support;
 use rusqlite::Connection;
@@ -132,10 +133,9 @@ impl CheckObject {
                 let rows = st.query_map(rusqlite::params![self.id, k], |r| r.get::<_, u32>(0))?;
                 rows.collect()
             };
-            let grasps = if k == 0 {
-                (0..self.grasps.len() as u32).collect()
-            } else {
-                ids("SELECT grasp_id FROM cluster_members WHERE object_id = ?1 AND k = ?2 AND representative = 1")?
+            let grasps = match GraspSet::from_k(k) {
+                GraspSet::All => (0..self.grasps.len() as u32).collect(),
+                GraspSet::Clustered(_) => ids("SELECT grasp_id FROM cluster_members WHERE object_id = ?1 AND k = ?2 AND representative = 1")?,
             };
             let nodes = ids("SELECT node_id FROM graph_nodes WHERE object_id = ?1 AND k = ?2")?;
             self.ks.insert(k, (grasps, nodes));

@@ -181,7 +181,7 @@ impl PlanChecker {
                 task_fixtures(req.supports, self.geometry.cell()),
             )
         } else {
-            let n = s.node.ok_or("a station step without a node")?;
+            let n = s.node.ok_or("a station step without a node")?.0;
             let node = object
                 .nodes
                 .get(&n)

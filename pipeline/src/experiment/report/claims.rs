@@ -10,6 +10,7 @@ use super::super::study::{gripper_set, Study};
 use super::comparison::{compare, counts, diff_ci, p_text, rate_ci, verdict_text};
 use super::timing::{latencies, sweep_order};
 use super::{mean_over, Tallies};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::support::{Support, SupportSet};
 use std::fmt::Write;
 
@@ -218,7 +219,10 @@ fn claims_on_k_and_cost(
 ) {
     // Rises with k and saturates after k = 8, over the clustered k (k = 0, every grasp, apart):
     // the largest clustered k beats the smallest, and the rise from 8 on is below the rise up to 8.
-    let ks: Vec<u32> = sweep_order(study).into_iter().filter(|&k| k != 0).collect();
+    let ks: Vec<u32> = sweep_order(study)
+        .into_iter()
+        .filter(|&k| !GraspSet::from_k(k).is_all())
+        .collect();
     if ks.contains(&8) && ks[0] < 8 && ks[ks.len() - 1] > 8 {
         let name = grip.name();
         let step =

@@ -110,11 +110,7 @@ pub fn figures(study: &Study, t: &Tallies) -> Vec<(String, Figure)> {
         grouped_bars_ci(&title, &categories, &series, &intervals, "success rate"),
     ));
     if !study.ks.is_empty() {
-        // k ascending, with k = 0 (every grasp) last: "before clustering" is the most grasps.
-        let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
-        if study.ks.contains(&0) {
-            ks.push(0);
-        }
+        let ks = super::timing::sweep_order(study);
         let labels: Vec<String> = ks.iter().map(|&k| k_label(k)).collect();
         let mut lines: Vec<Series> = study
             .objects

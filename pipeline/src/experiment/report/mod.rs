@@ -6,6 +6,7 @@ pub mod comparison;
 mod discussion;
 pub mod figures;
 mod timing;
+pub use timing::sweep_order;
 
 pub use comparison::support_comparison;
 pub use figures::{heat_map_object, set_colour};
@@ -13,6 +14,7 @@ pub use figures::{heat_map_object, set_colour};
 use super::plot::Figure;
 use super::stats::{tally, Key, Tally};
 use super::study::Study;
+use regrasp_query::ids::GraspSet;
 use regrasp_query::support::SupportSet;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -36,13 +38,9 @@ pub const SECTIONS: [&str; 12] = [
     "## How the figures were measured",
 ];
 
-/// "all" for k = 0 (every grasp), else k.
+/// The grasp set's label: "all" for every grasp (stored k = 0), else k.
 pub fn k_label(k: u32) -> String {
-    if k == 0 {
-        "all".into()
-    } else {
-        k.to_string()
-    }
+    GraspSet::from_k(k).to_string()
 }
 
 /// A share as a percentage with one decimal ("–" for NaN).

@@ -6,6 +6,7 @@ use super::super::stats::{grid_success, median_mean, paired_rows, quantile};
 use super::super::study::{gripper_set, Study};
 use super::comparison::{counts, diff_ci, p_text, rate_ci, verdict_text};
 use super::{heat_map_object, k_label, pct, table, Tallies, SECTIONS};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::support::{Support, SupportSet};
 use std::fmt::Write;
 
@@ -370,11 +371,13 @@ pub fn table_two(study: &Study) -> String {
     s
 }
 
-/// The k values of the sweep in plotting order: ascending, k = 0 (every grasp) last.
+/// The k values of the sweep in plotting order: the clustered ones as the study lists them
+/// (ascending), every grasp last ("before clustering" is the most grasps).
 pub fn sweep_order(study: &Study) -> Vec<u32> {
-    let mut ks: Vec<u32> = study.ks.iter().copied().filter(|&k| k != 0).collect();
-    if study.ks.contains(&0) {
-        ks.push(0);
+    let sets: Vec<GraspSet> = study.ks.iter().map(|&k| GraspSet::from_k(k)).collect();
+    let mut ks: Vec<u32> = sets.iter().filter(|s| !s.is_all()).map(|s| s.k()).collect();
+    if sets.contains(&GraspSet::All) {
+        ks.push(GraspSet::All.k());
     }
     ks
 }

@@ -180,7 +180,7 @@ mod tests {
             action,
             support: support.into(),
             placement: Some(1),
-            node: Some(4),
+            node: Some(regrasp_query::ids::NodeId(4)),
             grasp: 9,
             object_pose: Step::rows(&Pose::new(
                 Vector3::new(0.5, -0.2, 0.01),
