@@ -223,3 +223,56 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod faer_measurement {
+    use super::*;
+    use crate::placements::tests_support::Rng;
+    use faer::linalg::solvers::SolveLstsq;
+
+    /// Temporary: the passive-set least-squares step, stack QR against faer's QR.
+    #[test]
+    #[ignore]
+    fn stack_qr_against_faer_qr() {
+        let mut rng = Rng::new(3);
+        let problems: Vec<(DMatrix<f64>, DVector<f64>, Vec<usize>)> = (0..20_000)
+            .map(|i| {
+                let k = 1 + i % 6;
+                let a = DMatrix::from_fn(6, 24, |_, _| rng.uniform(-1.0, 1.0));
+                let b = DVector::from_fn(6, |_, _| rng.uniform(-1.0, 1.0));
+                (a, b, (0..k).map(|c| c * 4).collect())
+            })
+            .collect();
+        let t = std::time::Instant::now();
+        let mut s1 = 0.0;
+        for _ in 0..10 {
+            for (a, b, cols) in &problems {
+                s1 += qr_solve(a, b, cols).unwrap()[0];
+            }
+        }
+        let ours = t.elapsed().as_secs_f64() / (10.0 * problems.len() as f64);
+        let t = std::time::Instant::now();
+        let mut s2 = 0.0;
+        let mut diff = 0.0f64;
+        for rep in 0..10 {
+            for (a, b, cols) in &problems {
+                let sub = faer::Mat::from_fn(6, cols.len(), |r, c| a[(r, cols[c])]);
+                let rhs = faer::Mat::from_fn(6, 1, |r, _| b[r]);
+                let x = sub.qr().solve_lstsq(&rhs);
+                s2 += x[(0, 0)];
+                if rep == 0 {
+                    let y = qr_solve(a, b, cols).unwrap();
+                    for (c, v) in y.iter().enumerate() {
+                        diff = diff.max((v - x[(c, 0)]).abs());
+                    }
+                }
+            }
+        }
+        let theirs = t.elapsed().as_secs_f64() / (10.0 * problems.len() as f64);
+        eprintln!(
+            "passive-set solve 6 x 1..6: stack QR {:.0} ns, faer QR {:.0} ns; max |difference| {diff:e} ({s1} {s2})",
+            ours * 1e9,
+            theirs * 1e9
+        );
+    }
+}
