@@ -9,6 +9,7 @@
 use regrasp::{bin, run_ok, workspace};
 use regrasp_pipeline::artifacts::grasps::read_grasps;
 use regrasp_pipeline::artifacts::placements::{read_placement_grasps, read_placements};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::rng::SplitMix64;
 use regrasp_query::store::GraphDb;
 use std::path::{Path, PathBuf};
@@ -165,7 +166,7 @@ fn killed_stages_leave_old_or_new_complete_files_and_the_next_run_recovers() {
                 db.graph(
                     "cube",
                     regrasp_query::support::SupportSet::PAPER[2],
-                    regrasp_query::ids::GraspSet::from_k(k),
+                    GraspSet::from_k(k),
                 )
                 .map_err(|e| format!("graph: {e}"))?;
                 reads.fetch_add(1, Ordering::Relaxed);

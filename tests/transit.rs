@@ -8,6 +8,7 @@
 use regrasp_pipeline::assets::Manifest;
 use regrasp_pipeline::mesh::load_mesh;
 use regrasp_query::cell::Cell;
+use regrasp_query::ids::GraspSet;
 use regrasp_query::kinematics::{closest_to, Arm};
 use regrasp_query::math::{pose_of_rows, Point3, Pose, Vector3};
 use regrasp_query::motion::{TransitKind, TransitPlanner, TransitRequest};
@@ -406,7 +407,7 @@ fn every_transit_of_seeded_plans_is_free_at_a_finer_step_and_timed_within_the_li
     for set in SupportSet::PAPER {
         let object = p
             .db()
-            .graph("el", set, regrasp_query::ids::GraspSet::from_k(24))
+            .graph("el", set, GraspSet::Clustered(24))
             .unwrap()
             .object
             .clone();

@@ -10,6 +10,7 @@
 //! (default 24). Targets with transits: query median < 5 ms, p99 < 50 ms with a warm cache;
 //! transits of a found plan median < 1 ms.
 
+use regrasp_query::ids::GraspSet;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
 use regrasp_query::support::SupportSet;
@@ -87,17 +88,13 @@ fn main() {
     for name in &objects {
         for (set, pooled) in all.iter_mut() {
             let t = Instant::now();
-            let loaded =
-                match planner
-                    .db()
-                    .graph(name, *set, regrasp_query::ids::GraspSet::from_k(k))
-                {
-                    Ok(l) => l,
-                    Err(e) => {
-                        println!("{name:<10} {:<22} skipped: {e}", set.name());
-                        continue;
-                    }
-                };
+            let loaded = match planner.db().graph(name, *set, GraspSet::from_k(k)) {
+                Ok(l) => l,
+                Err(e) => {
+                    println!("{name:<10} {:<22} skipped: {e}", set.name());
+                    continue;
+                }
+            };
             let load_ms = t.elapsed().as_secs_f64() * 1e3;
             let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
             let (mut found, mut regrasps, mut lazy, mut searches) = (0usize, 0u64, 0u64, 0u64);

@@ -9,6 +9,7 @@
 //! (default 2000 per object), `REGRASP_BENCH_K` (default 24), `REGRASP_BENCH_SUPPORTS` (default
 //! plane+gripper). Target: pose-given median and p99 within 2x of id-given.
 
+use regrasp_query::ids::GraspSet;
 use regrasp_query::math::{Pose, Vector3};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
@@ -92,7 +93,7 @@ fn main() {
     for name in &names {
         let loaded = planner
             .db()
-            .graph(name, supports, regrasp_query::ids::GraspSet::from_k(k))
+            .graph(name, supports, GraspSet::from_k(k))
             .expect("the graph loads");
         let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
         let mut rng = SplitMix64(7);

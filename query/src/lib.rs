@@ -1,7 +1,7 @@
 //! Online regrasp planning for a robot cell: the cell model, IRB140 kinematics, collision
 //! primitives, the regrasp graph reader and the planner.
 //!
-//! This crate is what cell software embeds; it stays light (no Arrow, Parquet, rayon or faer).
+//! This crate is what cell software embeds; it stays light (no Arrow, Parquet or rayon).
 #![deny(missing_docs)]
 
 pub mod cell;

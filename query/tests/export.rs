@@ -13,7 +13,7 @@ mod support;
 use rapid_reader::{Instr, Module};
 use regrasp_query::cell::Cell;
 use regrasp_query::export::{self, ArmPose, Motion, Segment, Trajectory};
-use regrasp_query::ids::PlacementId;
+use regrasp_query::ids::{GraspSet, PlacementId};
 use regrasp_query::kinematics::{Arm, ChainPoint};
 use regrasp_query::plan::{Action, Plan};
 use regrasp_query::planner::{PlanRequest, Planner, TablePose};
@@ -765,10 +765,7 @@ fn the_demo_plan_and_random_plans_on_the_pipeline_database_read_back() {
         .map(|s| s.to_string())
         .collect::<Vec<_>>()
     {
-        let Ok(loaded) = p
-            .db()
-            .graph(&name, set, regrasp_query::ids::GraspSet::from_k(24))
-        else {
+        let Ok(loaded) = p.db().graph(&name, set, GraspSet::Clustered(24)) else {
             continue;
         };
         for t in regrasp_query::planner::tasks::random_tasks(&cell.grid, &loaded.object, 40, 18) {

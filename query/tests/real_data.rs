@@ -5,6 +5,7 @@
 
 mod support;
 
+use regrasp_query::ids::GraspSet;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
 use regrasp_query::support::SupportSet;
@@ -46,10 +47,7 @@ fn random_plans_on_the_given_or_the_fixture_database_pass_the_checker() {
         let checker = Checker::for_object(&db, &cell, name);
         // Every paper support set at each k.
         for (k, set) in ks.iter().flat_map(|&k| SupportSet::PAPER.map(|s| (k, s))) {
-            let Ok(loaded) = p
-                .db()
-                .graph(name, set, regrasp_query::ids::GraspSet::from_k(k))
-            else {
+            let Ok(loaded) = p.db().graph(name, set, GraspSet::from_k(k)) else {
                 continue;
             };
             for t in random_tasks(&cell.grid, &loaded.object, 60, 7) {

@@ -3,7 +3,7 @@
 
 mod support;
 
-use regrasp_query::ids::GraspId;
+use regrasp_query::ids::{GraspId, GraspSet};
 use regrasp_query::store::{GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
 use rusqlite::Connection;
@@ -49,22 +49,14 @@ fn unknown_object_and_k_are_typed_errors() {
     let mut db = GraphDb::open(&f.path).unwrap();
     assert_eq!(db.object_names(), vec!["bar"]);
     let e = db
-        .graph(
-            "nut",
-            SupportSet::PAPER[0],
-            regrasp_query::ids::GraspSet::from_k(0),
-        )
+        .graph("nut", SupportSet::PAPER[0], GraspSet::All)
         .unwrap_err();
     assert!(
         matches!(&e, StoreError::UnknownObject { name, known } if name == "nut" && known == "bar"),
         "{e}"
     );
     let e = db
-        .graph(
-            "bar",
-            SupportSet::PAPER[0],
-            regrasp_query::ids::GraspSet::from_k(5),
-        )
+        .graph("bar", SupportSet::PAPER[0], GraspSet::Clustered(5))
         .unwrap_err();
     assert!(
         matches!(&e, StoreError::UnknownK { k: 5, available, .. } if available == "0, 3, 6"),
@@ -79,9 +71,7 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
     let sql = Connection::open(&f.path).unwrap();
     for set in SupportSet::PAPER {
         for k in [0u32, 3, 6] {
-            let loaded = db
-                .graph("bar", set, regrasp_query::ids::GraspSet::from_k(k))
-                .unwrap();
+            let loaded = db.graph("bar", set, GraspSet::from_k(k)).unwrap();
             assert!(!loaded.cached);
             let g = &loaded.graph;
             let in_k: Vec<u32> = if k == 0 {
@@ -166,9 +156,7 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
                 assert_eq!(g.candidates[p as usize], want);
             }
             assert!(
-                db.graph("bar", set, regrasp_query::ids::GraspSet::from_k(k))
-                    .unwrap()
-                    .cached,
+                db.graph("bar", set, GraspSet::from_k(k)).unwrap().cached,
                 "second load comes from the cache"
             );
         }

@@ -1,27 +1,19 @@
-//! Axis-aligned bounds for culling before the exact tests of `regrasp_query::collide`
-//! (`triangle_obb`, `obb_cylinder`, `obb_obb`), which the stage uses with the same rounding
-//! margin as these bounds.
+//! The placements stage's culling bounds, as (min, max) corner points, and the rounding margin
+//! it uses with the exact tests of `regrasp_query::collide` (`triangle_obb`, `obb_cylinder`,
+//! `obb_obb`, and `aabb` for the bounds themselves).
 
-use regrasp_query::math::{Matrix3, Point3, Real, Vector3};
+use regrasp_query::collide::aabb::Aabb;
+use regrasp_query::math::{Point3, Real};
 use regrasp_query::shapes::Obb;
 
 /// The rounding margin of the stage's collision tests, m: touching counts as intersecting, and
 /// a contact within 1e-12 m of touching does too.
 pub const MARGIN: Real = 1e-12;
 
-/// The box's axes (columns) and centre.
-fn frame(b: &Obb) -> (Matrix3, Vector3) {
-    (
-        *b.pose.rotation.to_rotation_matrix().matrix(),
-        b.pose.translation.vector,
-    )
-}
-
-/// The axis-aligned bounds (min, max) of a box.
+/// The axis-aligned bounds (min, max) of a box: [`Aabb::of_obb`] as the corner points.
 pub fn obb_aabb(b: &Obb) -> (Point3, Point3) {
-    let (r, c) = frame(b);
-    let e = Vector3::from_fn(|i, _| (0..3).map(|k| (r[(i, k)] * b.half[k]).abs()).sum());
-    (Point3::from(c - e), Point3::from(c + e))
+    let a = Aabb::of_obb(b);
+    (Point3::from(a.min), Point3::from(a.max))
 }
 
 /// Whether two axis-aligned bounds overlap.

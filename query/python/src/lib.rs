@@ -21,7 +21,7 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use regrasp_query::export;
-use regrasp_query::ids::PlacementId;
+use regrasp_query::ids::{GraspSet, PlacementId};
 use regrasp_query::plan;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, QueryError, TablePose};
@@ -153,9 +153,7 @@ impl Planner {
         let set = self::supports(supports)?;
         py.detach(|| {
             let mut p = self.lock();
-            let loaded = p
-                .db()
-                .graph(&object, set, regrasp_query::ids::GraspSet::from_k(k))?;
+            let loaded = p.db().graph(&object, set, GraspSet::from_k(k))?;
             let tasks = random_tasks(&p.cell().grid, &loaded.object, n, seed);
             let tuple = |t: &TablePose| (t.placement.0, t.x, t.y, t.yaw);
             tasks
@@ -399,7 +397,7 @@ impl Step {
     /// The station node, for a step at the station.
     #[getter]
     fn node(&self) -> Option<u32> {
-        self.0.node
+        self.0.node.map(|n| n.0)
     }
     /// The robot grasp.
     #[getter]

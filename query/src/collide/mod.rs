@@ -1,6 +1,6 @@
 //! Collision queries between the cell's shapes: capsules (arm links), oriented boxes (gripper,
 //! supports, fixtures), vertical cylinders (the pin), triangles (a part's mesh) and half-spaces
-//! (the table `z <= h`).
+//! (the table `z <= h`), and axis-aligned bounds for culling before them (`aabb`).
 //!
 //! One file per shape pair, as in parry. Each pair has `intersects(a, b, margin)`: true when the
 //! shapes are within `margin` metres of each other (touching counts; a negative margin counts as
@@ -24,6 +24,7 @@
 //! assert!(!HalfSpace::table(0.0).intersects_capsule(&cap, 0.0));
 //! ```
 
+pub mod aabb;
 pub mod capsule_capsule;
 pub mod capsule_obb;
 pub mod halfspace;

@@ -1,8 +1,8 @@
 //! Collisions of the arm and the gripper at one configuration.
 
-use super::bounds::Aabb;
 use super::checker::{Link, PickChecker};
 use super::{Collision, Scene};
+use crate::collide::aabb::Aabb;
 use crate::collide::capsule_obb;
 use crate::kinematics::ChainPoints;
 use crate::math::{Point3, Pose, Vector3};

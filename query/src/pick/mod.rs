@@ -55,7 +55,6 @@
 //! assert_eq!(no.to_string(), "grasp: unreachable");
 //! ```
 
-mod bounds;
 mod checker;
 mod collision;
 mod infeasible;

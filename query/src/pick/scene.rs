@@ -1,8 +1,8 @@
 //! The static obstacles of a pick: the table, the cell's obstacles and the geometry of the
 //! support in use.
 
-use super::bounds::Aabb;
 use crate::cell::{Cell, GRIPPER_PARTS};
+use crate::collide::aabb::Aabb;
 use crate::collide::{
     capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_cylinder::obb_cylinder, obb_obb,
 };

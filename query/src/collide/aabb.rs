@@ -3,10 +3,12 @@
 use crate::math::{Real, Vector3};
 use crate::shapes::{Capsule, Obb};
 
-/// An axis-aligned box in the world frame.
+/// An axis-aligned box (in the frame of the shapes it bounds).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Aabb {
+pub struct Aabb {
+    /// The lower corner.
     pub min: Vector3,
+    /// The upper corner.
     pub max: Vector3,
 }
 
