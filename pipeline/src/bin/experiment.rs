@@ -179,7 +179,7 @@ fn summary(study: &Study) {
     if !study.ks.is_empty() {
         regrasp_pipeline::outln!("\nplane+gripper success against k (mean over objects):");
         // Ascending, with every grasp (the most) last.
-        for kk in regrasp_pipeline::experiment::report::sweep_order(&study) {
+        for kk in regrasp_pipeline::experiment::report::sweep_order(study) {
             let v: Vec<f64> = study
                 .objects
                 .iter()
