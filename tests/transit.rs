@@ -8,6 +8,7 @@
 use regrasp_pipeline::assets::Manifest;
 use regrasp_pipeline::mesh::load_mesh;
 use regrasp_query::cell::Cell;
+use regrasp_query::ids::GraspSet;
 use regrasp_query::kinematics::{closest_to, Arm};
 use regrasp_query::math::{pose_of_rows, Point3, Pose, Vector3};
 use regrasp_query::motion::{TransitKind, TransitPlanner, TransitRequest};
@@ -404,7 +405,12 @@ fn every_transit_of_seeded_plans_is_free_at_a_finer_step_and_timed_within_the_li
     let mut p = Planner::open(&ws.path().join("data/regrasp.sqlite"), &cell_path).unwrap();
     let (mut plans, mut configs, mut planned) = (0, 0, 0);
     for set in SupportSet::PAPER {
-        let object = p.db().graph("el", set, 24).unwrap().object.clone();
+        let object = p
+            .db()
+            .graph("el", set, GraspSet::Clustered(24))
+            .unwrap()
+            .object
+            .clone();
         for t in random_tasks(&cell.grid, &object, 12, 11) {
             let r = PlanRequest {
                 object: "el".into(),

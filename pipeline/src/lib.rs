@@ -31,6 +31,7 @@ macro_rules! out {
 pub mod artifacts;
 pub mod assets;
 pub mod clusters;
+pub mod geom2d;
 pub mod graph;
 pub mod grasps;
 pub mod mesh;

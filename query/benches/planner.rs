@@ -13,6 +13,7 @@
 mod common;
 
 use common::{env_or, quantile};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
 use regrasp_query::support::SupportSet;
@@ -76,7 +77,7 @@ fn main() {
     for name in &objects {
         for (set, pooled) in all.iter_mut() {
             let t = Instant::now();
-            let loaded = match planner.db().graph(name, *set, k) {
+            let loaded = match planner.db().graph(name, *set, GraspSet::from_k(k)) {
                 Ok(l) => l,
                 Err(e) => {
                     println!("{name:<10} {:<22} skipped: {e}", set.name());

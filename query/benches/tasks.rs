@@ -12,6 +12,7 @@
 mod common;
 
 use common::{env_or, quantile};
+use regrasp_query::ids::GraspSet;
 use regrasp_query::math::{Pose, Vector3};
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner};
@@ -81,7 +82,7 @@ fn main() {
     for name in &names {
         let loaded = planner
             .db()
-            .graph(name, supports, k)
+            .graph(name, supports, GraspSet::from_k(k))
             .expect("the graph loads");
         let tasks = random_tasks(&planner.cell().grid, &loaded.object, n, 1);
         let mut rng = SplitMix64(7);

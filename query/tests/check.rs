@@ -6,6 +6,7 @@
 mod support;
 
 use regrasp_query::check::{CheckTask, Goal, PlanChecker};
+use regrasp_query::ids::NodeId;
 use regrasp_query::math::{pose_xyz_yaw, Pose};
 use regrasp_query::plan::{Action, Plan};
 use regrasp_query::planner::Planner;
@@ -169,13 +170,13 @@ fn a_regrasp_through_the_fixed_gripper_tampered_in_every_way_is_refused_with_the
     );
     says(
         &t(&|p| {
-            p.steps[1].node = Some(999);
-            p.steps[2].node = Some(999);
+            p.steps[1].node = Some(NodeId(999));
+            p.steps[2].node = Some(NodeId(999));
         }),
         &["step 1", "node 999 does not exist"],
     );
     says(
-        &t(&|p| p.steps[2].node = p.steps[2].node.map(|n| n + 1)),
+        &t(&|p| p.steps[2].node = p.steps[2].node.map(|n| NodeId(n.0 + 1))),
         &["step 2", "picked at node"],
     );
     // The ends: the start step moved to a station node; not found; another request.
@@ -271,7 +272,7 @@ fn grasps_and_nodes_outside_the_graph_of_k_are_refused() {
     let deleted = c
         .execute(
             "DELETE FROM graph_nodes WHERE object_id = 0 AND k = 0 AND node_id = ?1",
-            [n],
+            [n.0],
         )
         .unwrap();
     assert!(deleted > 0);

@@ -328,7 +328,7 @@ impl PlanChecker {
         s: &Step,
     ) -> Result<(Pose, Vec<Fixture>), String> {
         let (_, k_nodes) = &object.ks[&task.k];
-        let n = s.node.ok_or("a station step without a node")?;
+        let n = s.node.ok_or("a station step without a node")?.0;
         let node = object
             .nodes
             .get(&n)

@@ -24,6 +24,7 @@ pub mod tipping;
 
 use super::plane::rotation_edge_down;
 use super::{Origin, Part, Placement, PlacementParams, Support};
+use crate::geom2d::P2;
 use equilibrium::{equilibrium_forces, largest_divisor, Contact};
 use rayon::prelude::*;
 use regrasp_query::cell::Station;
@@ -377,7 +378,7 @@ impl EdgeLean<'_> {
     ) -> Result<Placement, Reject> {
         let (part, params, pin) = (self.part, self.params, &self.station.pin);
         let h = pin.height;
-        let dir = [azimuth.sin(), t.w * azimuth.cos()];
+        let dir = P2::new(azimuth.sin(), t.w * azimuth.cos());
         let (s, touch) =
             contact::first_contact(segs, dir, pin.radius, 1e-9).ok_or(Reject::NoContact)?;
         if touch.iter().any(|p| p.z > h - params.pin_top_margin) {
@@ -388,7 +389,8 @@ impl EdgeLean<'_> {
         let (sides, safety) = (params.pin_cone_sides as usize, params.pin_safety_factor);
         let forces = equilibrium_forces(&contacts, &t.com, part.size, sides, safety)
             .ok_or(Reject::Unstable)?;
-        let clear = contact::clearance_to_axis(&t.verts, &part.mesh.triangles, [axis.x, axis.y], h);
+        let clear =
+            contact::clearance_to_axis(&t.verts, &part.mesh.triangles, P2::new(axis.x, axis.y), h);
         if clear < pin.radius - 1e-9 || t.verts.iter().any(|p| p.z < -1e-9) {
             return Err(Reject::Penetrating);
         }
