@@ -50,9 +50,6 @@ impl Face {
 /// Returns an error when the points span no volume (fewer than four, or all within `eps` of a
 /// plane). `eps` is 1e-8 of the bounding-box diagonal.
 pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
-    let flat = |what: &str| PlacementError::FlatHull {
-        reason: what.to_string(),
-    };
     if points.len() < 4 {
         return Err(flat("fewer than four points"));
     }
@@ -62,6 +59,36 @@ pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
         hi = hi.sup(p);
     }
     let eps = 1e-8 * (hi - lo).norm().max(1e-12);
+    let (ids, below) = initial_simplex(points, eps)?;
+    let mut hull = Quickhull {
+        points,
+        eps,
+        faces: Vec::new(),
+        edges: HashMap::new(),
+    };
+    hull.seed(ids, below);
+    let mut stack: Vec<usize> = (0..hull.faces.len()).collect();
+    while let Some(fi) = stack.pop() {
+        if !hull.faces[fi].alive || hull.faces[fi].outside.is_empty() {
+            continue;
+        }
+        let apex = hull.farthest_outside(fi);
+        let (visible, horizon) = hull.visible_region(fi, &points[apex as usize]);
+        stack.extend(hull.replace(&visible, &horizon, apex));
+    }
+    Ok(compact(points, &hull.faces, eps))
+}
+
+fn flat(what: &str) -> PlacementError {
+    PlacementError::FlatHull {
+        reason: what.to_string(),
+    }
+}
+
+/// The four points of the first tetrahedron: the lowest in x, the farthest from it, the farthest
+/// from their line, the farthest from their plane; and whether the fourth lies on the side the
+/// first three's normal points to. Errors when the points span no volume.
+fn initial_simplex(points: &[Point3], eps: Real) -> Result<([u32; 4], bool), PlacementError> {
     let farthest = |f: &dyn Fn(&Point3) -> Real| {
         let mut best = (0usize, Real::NEG_INFINITY);
         for (i, p) in points.iter().enumerate() {
@@ -88,60 +115,82 @@ pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
     if d3 <= eps {
         return Err(flat("all points are coplanar"));
     }
-    let ids = [i0, i1, i2, i3].map(|i| i as u32);
-    let mut faces: Vec<Face> = Vec::new();
-    let mut edges: HashMap<(u32, u32), usize> = HashMap::new();
     let below = (points[i3] - p0).dot(&normal) > 0.0;
-    let tets: [[usize; 3]; 4] = if below {
-        [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]]
-    } else {
-        [[0, 1, 2], [0, 3, 1], [1, 3, 2], [2, 3, 0]]
-    };
-    for t in tets {
-        add_face(&mut faces, &mut edges, points, t.map(|k| ids[k]));
+    Ok(([i0, i1, i2, i3].map(|i| i as u32), below))
+}
+
+/// The hull under construction: faces (dead ones kept, so indices stay valid) and the directed
+/// edge -> face map of the live ones.
+struct Quickhull<'a> {
+    points: &'a [Point3],
+    eps: Real,
+    faces: Vec<Face>,
+    edges: HashMap<(u32, u32), usize>,
+}
+
+impl Quickhull<'_> {
+    fn add_face(&mut self, v: [u32; 3]) {
+        let id = self.faces.len();
+        self.faces.push(Face::new(self.points, v));
+        for e in 0..3 {
+            self.edges.insert((v[e], v[(e + 1) % 3]), id);
+        }
     }
-    for (i, p) in points.iter().enumerate() {
-        if ids.contains(&(i as u32)) {
-            continue;
-        }
-        if let Some(f) = faces.iter_mut().find(|f| f.dist(p) > eps) {
-            f.outside.push(i as u32);
-        }
-    }
-    let mut stack: Vec<usize> = (0..faces.len()).collect();
-    while let Some(fi) = stack.pop() {
-        if !faces[fi].alive || faces[fi].outside.is_empty() {
-            continue;
-        }
-        let apex = {
-            let f = &faces[fi];
-            let mut best = (f.outside[0], f.dist(&points[f.outside[0] as usize]));
-            for &q in &f.outside[1..] {
-                let d = f.dist(&points[q as usize]);
-                if d > best.1 {
-                    best = (q, d);
-                }
-            }
-            best.0
+
+    /// The outward tetrahedron over `ids`, with every other point given to the first face it
+    /// lies outside of.
+    fn seed(&mut self, ids: [u32; 4], below: bool) {
+        let tets: [[usize; 3]; 4] = if below {
+            [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]]
+        } else {
+            [[0, 1, 2], [0, 3, 1], [1, 3, 2], [2, 3, 0]]
         };
-        let ap = points[apex as usize];
-        // Visible faces: connected region around `fi` whose planes `apex` is above.
+        for t in tets {
+            self.add_face(t.map(|k| ids[k]));
+        }
+        let eps = self.eps;
+        for (i, p) in self.points.iter().enumerate() {
+            if ids.contains(&(i as u32)) {
+                continue;
+            }
+            if let Some(f) = self.faces.iter_mut().find(|f| f.dist(p) > eps) {
+                f.outside.push(i as u32);
+            }
+        }
+    }
+
+    /// The point of face `fi`'s outside set farthest above its plane (the first of equals).
+    fn farthest_outside(&self, fi: usize) -> u32 {
+        let f = &self.faces[fi];
+        let mut best = (f.outside[0], f.dist(&self.points[f.outside[0] as usize]));
+        for &q in &f.outside[1..] {
+            let d = f.dist(&self.points[q as usize]);
+            if d > best.1 {
+                best = (q, d);
+            }
+        }
+        best.0
+    }
+
+    /// The connected region around face `fi` whose planes `apex` is above (marked dead), and the
+    /// directed edges on its border that live faces share.
+    fn visible_region(&mut self, fi: usize, apex: &Point3) -> (Vec<usize>, Vec<(u32, u32)>) {
         let mut visible = vec![fi];
-        faces[fi].alive = false;
+        self.faces[fi].alive = false;
         let mut k = 0;
         let mut horizon: Vec<(u32, u32)> = Vec::new();
         while k < visible.len() {
-            let v = faces[visible[k]].v;
+            let v = self.faces[visible[k]].v;
             for e in 0..3 {
                 let (a, b) = (v[e], v[(e + 1) % 3]);
-                let Some(&nb) = edges.get(&(b, a)) else {
+                let Some(&nb) = self.edges.get(&(b, a)) else {
                     continue;
                 };
-                if !faces[nb].alive {
+                if !self.faces[nb].alive {
                     continue;
                 }
-                if faces[nb].dist(&ap) > eps {
-                    faces[nb].alive = false;
+                if self.faces[nb].dist(apex) > self.eps {
+                    self.faces[nb].alive = false;
                     visible.push(nb);
                 } else {
                     horizon.push((a, b));
@@ -150,41 +199,46 @@ pub fn convex_hull(points: &[Point3]) -> Result<Hull, PlacementError> {
             k += 1;
         }
         // An edge first seen as horizon may later turn out to border a visible face.
-        horizon.retain(|&(a, b)| edges.get(&(b, a)).is_some_and(|&nb| faces[nb].alive));
+        horizon.retain(|&(a, b)| {
+            self.edges
+                .get(&(b, a))
+                .is_some_and(|&nb| self.faces[nb].alive)
+        });
+        (visible, horizon)
+    }
+
+    /// Replaces the visible faces by a cone from `apex` over the horizon and hands their outside
+    /// points (but the apex) to the new faces; returns the new faces' indices.
+    fn replace(
+        &mut self,
+        visible: &[usize],
+        horizon: &[(u32, u32)],
+        apex: u32,
+    ) -> std::ops::Range<usize> {
         let mut orphans: Vec<u32> = Vec::new();
-        for &vf in &visible {
-            let v = faces[vf].v;
+        for &vf in visible {
+            let v = self.faces[vf].v;
             for e in 0..3 {
-                edges.remove(&(v[e], v[(e + 1) % 3]));
+                self.edges.remove(&(v[e], v[(e + 1) % 3]));
             }
-            orphans.extend(faces[vf].outside.drain(..).filter(|&q| q != apex));
+            orphans.extend(self.faces[vf].outside.drain(..).filter(|&q| q != apex));
         }
-        let first_new = faces.len();
-        for &(a, b) in &horizon {
-            add_face(&mut faces, &mut edges, points, [a, b, apex]);
+        let first_new = self.faces.len();
+        for &(a, b) in horizon {
+            self.add_face([a, b, apex]);
         }
         orphans.sort_unstable();
+        let eps = self.eps;
         for q in orphans {
-            let p = points[q as usize];
-            if let Some(f) = faces[first_new..].iter_mut().find(|f| f.dist(&p) > eps) {
+            let p = self.points[q as usize];
+            if let Some(f) = self.faces[first_new..]
+                .iter_mut()
+                .find(|f| f.dist(&p) > eps)
+            {
                 f.outside.push(q);
             }
         }
-        stack.extend(first_new..faces.len());
-    }
-    Ok(compact(points, &faces, eps))
-}
-
-fn add_face(
-    faces: &mut Vec<Face>,
-    edges: &mut HashMap<(u32, u32), usize>,
-    pts: &[Point3],
-    v: [u32; 3],
-) {
-    let id = faces.len();
-    faces.push(Face::new(pts, v));
-    for e in 0..3 {
-        edges.insert((v[e], v[(e + 1) % 3]), id);
+        first_new..self.faces.len()
     }
 }
 
