@@ -45,26 +45,24 @@ pub fn read_graph(
         .map_err(fail)?;
     let object_id = object_id
         .ok_or_else(|| RenderError::BadInput(format!("{}: no object `{object}`", db.display())))?;
-    let mut stmt = conn
-        .prepare(
-            "SELECT n.node_id, n.placement_id, n.yaw, n.support FROM graph_nodes g \
-             JOIN nodes n ON n.object_id = g.object_id AND n.node_id = g.node_id \
-             WHERE g.object_id = ?1 AND g.k = ?2 AND (g.mask & ?3) = g.mask ORDER BY n.node_id",
-        )
-        .map_err(fail)?;
-    let rows = stmt
-        .query_map(params![object_id, k, mask], |r| {
+    let rows = select(
+        &conn,
+        "SELECT n.node_id, n.placement_id, n.yaw, n.support FROM graph_nodes g \
+         JOIN nodes n ON n.object_id = g.object_id AND n.node_id = g.node_id \
+         WHERE g.object_id = ?1 AND g.k = ?2 AND (g.mask & ?3) = g.mask ORDER BY n.node_id",
+        (object_id, k, mask),
+        |r| {
             Ok((
                 r.get::<_, i64>(0)?,
                 r.get::<_, i64>(1)?,
                 r.get::<_, f64>(2)?,
                 r.get::<_, String>(3)?,
             ))
-        })
-        .map_err(fail)?;
+        },
+    )
+    .map_err(fail)?;
     let (mut nodes, mut index) = (Vec::new(), BTreeMap::new());
-    for row in rows {
-        let (id, placement, yaw, support) = row.map_err(fail)?;
+    for (id, placement, yaw, support) in rows {
         let s = Support::from_name(&support).ok_or_else(|| {
             RenderError::BadInput(format!(
                 "{}: node {id} has support `{support}`",
@@ -80,24 +78,22 @@ pub fn read_graph(
             ),
         });
     }
-    let mut stmt = conn
-        .prepare(
-            "SELECT node_a, node_b, grasp_count FROM edges \
-             WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask ORDER BY node_a, node_b",
-        )
-        .map_err(fail)?;
-    let rows = stmt
-        .query_map(params![object_id, k, mask], |r| {
+    let rows = select(
+        &conn,
+        "SELECT node_a, node_b, grasp_count FROM edges \
+         WHERE object_id = ?1 AND k = ?2 AND (mask & ?3) = mask ORDER BY node_a, node_b",
+        (object_id, k, mask),
+        |r| {
             Ok((
                 r.get::<_, i64>(0)?,
                 r.get::<_, i64>(1)?,
                 r.get::<_, i64>(2)?,
             ))
-        })
-        .map_err(fail)?;
+        },
+    )
+    .map_err(fail)?;
     let mut edges = Vec::new();
-    for row in rows {
-        let (a, b, w) = row.map_err(fail)?;
+    for (a, b, w) in rows {
         // An edge whose end is not a node of this graph (it should not happen) is not drawn.
         if let (Some(&a), Some(&b)) = (index.get(&a), index.get(&b)) {
             edges.push(GraphEdge {
@@ -108,6 +104,18 @@ pub fn read_graph(
         }
     }
     Ok((nodes, edges))
+}
+
+/// Every row of a query on (object id, k, support mask), each read by `row`.
+fn select<T>(
+    conn: &Connection,
+    sql: &str,
+    (object_id, k, mask): (i64, u32, i64),
+    row: impl FnMut(&rusqlite::Row<'_>) -> rusqlite::Result<T>,
+) -> rusqlite::Result<Vec<T>> {
+    conn.prepare(sql)?
+        .query_map(params![object_id, k, mask], row)?
+        .collect()
 }
 
 #[cfg(test)]

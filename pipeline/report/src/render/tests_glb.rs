@@ -161,12 +161,7 @@ fn glb_export_has_valid_chunks_accessors_and_step_nodes() {
         "one material per colour"
     );
     assert_eq!(doc["scenes"].as_array().unwrap().len(), 4);
-    let names: Vec<&str> = doc["nodes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n["name"].as_str().unwrap())
-        .collect();
+    let names = node_names(&doc);
     for want in [
         "static",
         "static/table",
@@ -179,6 +174,16 @@ fn glb_export_has_valid_chunks_accessors_and_step_nodes() {
     let anim = &doc["animations"][0];
     assert_eq!(anim["channels"].as_array().unwrap().len(), 3);
     assert!(glb::scenes_glb(&Scene::new(), &[]).is_err());
+}
+
+/// The names of a glTF document's nodes.
+fn node_names(doc: &Value) -> Vec<&str> {
+    doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["name"].as_str().unwrap())
+        .collect()
 }
 
 pub(super) fn cell() -> Cell {
@@ -217,12 +222,7 @@ fn key_frame_scene_puts_the_gripper_at_the_forward_kinematics_tcp() {
     assert!(lo.x < 0.07 && hi.x > 0.45 && (hi.z - (0.712 + 0.06)).abs() < 1e-9);
     let glb = plan_glb(&pc, &part, &[frame.clone(), frame]).unwrap();
     let doc = check_glb(&glb);
-    let names: Vec<&str> = doc["nodes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n["name"].as_str().unwrap())
-        .collect();
+    let names = node_names(&doc);
     assert!(
         names.contains(&"step 2: pick plane/upper_arm") && names.contains(&"static/mount"),
         "{names:?}"

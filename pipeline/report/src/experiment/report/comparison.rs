@@ -105,16 +105,12 @@ pub fn compare(
 /// The success table: one row per object and a last row over every object together, each rate
 /// with its Wilson interval.
 pub fn success_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
-    let header: Vec<String> = std::iter::once("object".to_string())
-        .chain(SupportSet::PAPER.iter().map(|x| x.name()))
-        .collect();
+    let header = super::object_set_header();
     let line = |label: String, object: Option<&str>| -> Vec<String> {
-        std::iter::once(label)
-            .chain(SupportSet::PAPER.iter().map(|x| {
-                let (f, n) = counts(rows, object, &x.name(), k);
-                rate_ci(f, n)
-            }))
-            .collect()
+        super::labelled_row(label, |x| {
+            let (f, n) = counts(rows, object, &x.name(), k);
+            rate_ci(f, n)
+        })
     };
     let mut out: Vec<Vec<String>> = objects.iter().map(|o| line(o.clone(), Some(o))).collect();
     out.push(line("**all objects**".into(), None));
@@ -123,7 +119,7 @@ pub fn success_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
 
 /// The paired-comparison table: per object and over every object, each of [`comparisons`].
 pub fn paired_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
-    let header: Vec<String> = [
+    let header = super::header(&[
         "object",
         "B vs A",
         "A",
@@ -133,10 +129,7 @@ pub fn paired_table(rows: &[TrialRow], objects: &[String], k: u32) -> String {
         "B only",
         "McNemar p",
         "verdict",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
+    ]);
     let mut out = Vec::new();
     let groups = objects
         .iter()

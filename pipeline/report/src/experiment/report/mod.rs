@@ -54,6 +54,28 @@ pub fn pct(v: f64) -> String {
     }
 }
 
+/// A table header from its column names.
+pub fn header(columns: &[&str]) -> Vec<String> {
+    columns.iter().map(|x| x.to_string()).collect()
+}
+
+/// One row per paper support set, in [`SupportSet::PAPER`] order.
+pub fn per_set(row: impl FnMut(SupportSet) -> Vec<String>) -> Vec<Vec<String>> {
+    SupportSet::PAPER.iter().copied().map(row).collect()
+}
+
+/// The header "object" then one column per paper support set.
+pub fn object_set_header() -> Vec<String> {
+    labelled_row("object".to_string(), |x| x.name())
+}
+
+/// A row: its label, then one cell per paper support set.
+pub fn labelled_row(label: String, cell: impl FnMut(SupportSet) -> String) -> Vec<String> {
+    std::iter::once(label)
+        .chain(SupportSet::PAPER.iter().copied().map(cell))
+        .collect()
+}
+
 /// A markdown table.
 pub fn table(header: &[String], rows: &[Vec<String>]) -> String {
     let mut s = format!(
@@ -163,9 +185,7 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
     s.push('\n');
 
     s += &format!("{}\n\n", SECTIONS[2]);
-    let header: Vec<String> = std::iter::once("object".to_string())
-        .chain(SupportSet::PAPER.iter().map(|x| x.name()))
-        .collect();
+    let header = object_set_header();
     let _ = writeln!(s, "Success at k = {k}, with 95 % Wilson score intervals (*all objects*: every object's trials together, which is the mean over objects when each has as many trials):\n");
     s += &comparison::success_table(&study.rows, &study.objects, k);
     let _ = writeln!(s, "\nThe same trials without those whose start or goal placement has no usable grasp in the grasp set of k = {k} (`no_usable_grasp_at_*`: the same trials for every support set, and no support can help them), i.e. success among the tasks whose ends can be grasped at all:\n");
@@ -183,30 +203,24 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
         .objects
         .iter()
         .map(|ob| {
-            std::iter::once(ob.clone())
-                .chain(SupportSet::PAPER.iter().map(|&x| {
-                    graspable_ci(
-                        &t.get(&(ob.clone(), x.name(), k))
-                            .into_iter()
-                            .collect::<Vec<_>>(),
-                    )
-                }))
-                .collect()
-        })
-        .collect();
-    rows.push(
-        std::iter::once("**all objects**".to_string())
-            .chain(SupportSet::PAPER.iter().map(|&x| {
+            labelled_row(ob.clone(), |x| {
                 graspable_ci(
-                    &study
-                        .objects
-                        .iter()
-                        .filter_map(|ob| t.get(&(ob.clone(), x.name(), k)))
+                    &t.get(&(ob.clone(), x.name(), k))
+                        .into_iter()
                         .collect::<Vec<_>>(),
                 )
-            }))
-            .collect(),
-    );
+            })
+        })
+        .collect();
+    rows.push(labelled_row("**all objects**".to_string(), |x| {
+        graspable_ci(
+            &study
+                .objects
+                .iter()
+                .filter_map(|ob| t.get(&(ob.clone(), x.name(), k)))
+                .collect::<Vec<_>>(),
+        )
+    }));
     s += &table(&header, &rows);
     let _ = writeln!(s, "\n![success per object and support set](success_by_support.svg)\n\nPaper (Fig. 7, read qualitatively from its bar chart): the fixed gripper gives the highest success for most objects, close to 100 % for some; the plane alone does poorly on 1t1p and the pin does poorly on the screw; for el and 1t1p the gripper does not clearly beat the pin, for 3t2s it is slightly lower; 3t > 3ts > 3t2s for every support.\n");
 
@@ -218,16 +232,13 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
     s += &format!("{}\n\n", SECTIONS[4]);
     s += &reasons_table(study, &t);
     let _ = writeln!(s, "\nPlane placements (the tasks' start and goal placements) without any usable grasp, with every grasp and with the grasp set of k = {k} (usable: the gripper, open on the approach and closed on the part, clears the table):\n");
-    let header_u: Vec<String> = [
+    let header_u = self::header(&[
         "object",
         "plane placements",
         "without a usable grasp",
         &format!("without a usable grasp at k = {k}"),
         "usable grasps per placement (all / k)",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
+    ]);
     let rows_u: Vec<Vec<String>> = study
         .objects
         .iter()
@@ -255,31 +266,25 @@ pub fn markdown(study: &Study, command: &str, png_note: Option<String>) -> Strin
         .objects
         .iter()
         .map(|ob| {
-            std::iter::once(ob.clone())
-                .chain(SupportSet::PAPER.iter().map(|&x| {
-                    t.get(&(ob.clone(), x.name(), k))
-                        .and_then(Tally::mean_regrasps)
-                        .map_or("–".into(), |m| format!("{m:.2}"))
-                }))
-                .collect()
+            labelled_row(ob.clone(), |x| {
+                t.get(&(ob.clone(), x.name(), k))
+                    .and_then(Tally::mean_regrasps)
+                    .map_or("–".into(), |m| format!("{m:.2}"))
+            })
         })
         .collect();
-    rows.push(
-        std::iter::once("**mean**".to_string())
-            .chain(SupportSet::PAPER.iter().map(|&x| {
-                let m = mean_over(&study.objects, |ob| {
-                    t.get(&(ob.to_string(), x.name(), k))
-                        .and_then(Tally::mean_regrasps)
-                        .unwrap_or(f64::NAN)
-                });
-                if m.is_finite() {
-                    format!("**{m:.2}**")
-                } else {
-                    "–".into()
-                }
-            }))
-            .collect(),
-    );
+    rows.push(labelled_row("**mean**".to_string(), |x| {
+        let m = mean_over(&study.objects, |ob| {
+            t.get(&(ob.to_string(), x.name(), k))
+                .and_then(Tally::mean_regrasps)
+                .unwrap_or(f64::NAN)
+        });
+        if m.is_finite() {
+            format!("**{m:.2}**")
+        } else {
+            "–".into()
+        }
+    }));
     s += &table(&header, &rows);
     let _ = writeln!(s, "\nRegrasps are the intermediate placements of a found plan (0: a single pick and place), averaged over the found plans at k = {k}.\n");
 
@@ -316,37 +321,34 @@ fn reasons_table(study: &Study, t: &Tallies) -> String {
         .into_iter()
         .chain(names.iter().cloned())
         .collect();
-    let rows: Vec<Vec<String>> = SupportSet::PAPER
-        .iter()
-        .map(|set| {
-            let mine: Vec<&Tally> = study
-                .objects
-                .iter()
-                .filter_map(|o| t.get(&(o.clone(), set.name(), k)))
-                .collect();
-            let n: u32 = mine.iter().map(|x| x.trials).sum();
-            let share = |c: u32| {
-                if n == 0 {
-                    "–".into()
-                } else {
-                    pct(c as f64 / n as f64)
-                }
-            };
-            let mut row = vec![
-                set.name(),
-                n.to_string(),
-                share(mine.iter().map(|x| x.found).sum()),
-            ];
-            row.extend(names.iter().map(|r| {
-                share(
-                    mine.iter()
-                        .map(|x| x.reasons.get(r).copied().unwrap_or(0))
-                        .sum(),
-                )
-            }));
-            row
-        })
-        .collect();
+    let rows: Vec<Vec<String>> = per_set(|set| {
+        let mine: Vec<&Tally> = study
+            .objects
+            .iter()
+            .filter_map(|o| t.get(&(o.clone(), set.name(), k)))
+            .collect();
+        let n: u32 = mine.iter().map(|x| x.trials).sum();
+        let share = |c: u32| {
+            if n == 0 {
+                "–".into()
+            } else {
+                pct(c as f64 / n as f64)
+            }
+        };
+        let mut row = vec![
+            set.name(),
+            n.to_string(),
+            share(mine.iter().map(|x| x.found).sum()),
+        ];
+        row.extend(names.iter().map(|r| {
+            share(
+                mine.iter()
+                    .map(|x| x.reasons.get(r).copied().unwrap_or(0))
+                    .sum(),
+            )
+        }));
+        row
+    });
     let mut s = table(&header, &rows);
     s += "\nShares of all trials at the default k, over every object: `start_unreachable` / `goal_unreachable`: no grasp of the start (goal) placement is feasible at that pose (IK, joint limits or collisions), `no_usable_grasp_at_*`: the placement has no grasp of the k set at all, `disconnected`: both ends are reachable but no sequence of station placements connects them.\n";
     s

@@ -45,7 +45,7 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
         .iter()
         .filter_map(|b| b.as_ref().ok())
         .collect();
-    let header: Vec<String> = [
+    let header = super::header(&[
         "support set",
         "paper build (s)",
         "build (s, mean per object)",
@@ -53,49 +53,43 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
         "usable grasps",
         "reach",
         "graph",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
-    let rows: Vec<Vec<String>> = SupportSet::PAPER
-        .iter()
-        .map(|&set| {
-            let pb = paper_row(set).map_or("–".into(), |(b, _)| format!("{b:.1}"));
-            let mean = |f: &dyn Fn(&super::super::build::BuildTimes) -> f64| {
-                if ok.is_empty() {
-                    "–".to_string()
-                } else {
-                    format!(
-                        "{:.2}",
-                        ok.iter().map(|b| f(b)).sum::<f64>() / ok.len() as f64
-                    )
-                }
-            };
-            let part = |g: fn(&super::super::build::SupportBuild) -> f64| {
-                mean(&|b| {
-                    Support::ALL
-                        .iter()
-                        .filter(|x| set.contains(**x))
-                        .map(|x| g(&b.supports[*x as usize]))
-                        .sum()
-                })
-            };
-            vec![
-                set.name(),
-                pb,
-                mean(&|b| b.set_total_s(set)),
-                part(|x| x.placements_s),
-                part(|x| x.usable_s),
-                part(|x| x.reach_s),
-                mean(&|b| {
-                    b.graph_s
-                        .iter()
-                        .find(|(x, _)| *x == set)
-                        .map_or(0.0, |(_, v)| *v)
-                }),
-            ]
-        })
-        .collect();
+    ]);
+    let rows: Vec<Vec<String>> = super::per_set(|set| {
+        let pb = paper_row(set).map_or("–".into(), |(b, _)| format!("{b:.1}"));
+        let mean = |f: &dyn Fn(&super::super::build::BuildTimes) -> f64| {
+            if ok.is_empty() {
+                "–".to_string()
+            } else {
+                format!(
+                    "{:.2}",
+                    ok.iter().map(|b| f(b)).sum::<f64>() / ok.len() as f64
+                )
+            }
+        };
+        let part = |g: fn(&super::super::build::SupportBuild) -> f64| {
+            mean(&|b| {
+                Support::ALL
+                    .iter()
+                    .filter(|x| set.contains(**x))
+                    .map(|x| g(&b.supports[*x as usize]))
+                    .sum()
+            })
+        };
+        vec![
+            set.name(),
+            pb,
+            mean(&|b| b.set_total_s(set)),
+            part(|x| x.placements_s),
+            part(|x| x.usable_s),
+            part(|x| x.reach_s),
+            mean(&|b| {
+                b.graph_s
+                    .iter()
+                    .find(|(x, _)| *x == set)
+                    .map_or(0.0, |(_, v)| *v)
+            }),
+        ]
+    });
     s += "Offline build, seconds (placements, usable grasps and reach of the set's supports, then its graph):\n\n";
     s += &table(&header, &rows);
     if study.builds.is_empty() {
@@ -108,7 +102,7 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
     }
     if !ok.is_empty() {
         s += "\nPer object and support (placements + usable grasps + reach, s; reach rows checked, feasible share). The last column says whether the timed reach rows (checked and feasible, per support: the reach stage's, or the re-run's) are exactly the database's, i.e. whether the timed work is the work that built the database:\n\n";
-        let header: Vec<String> = [
+        let header = super::header(&[
             "object",
             "plane (s)",
             "pin (s)",
@@ -117,10 +111,7 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
             "pin rows",
             "gripper rows",
             "same as the database",
-        ]
-        .iter()
-        .map(|x| x.to_string())
-        .collect();
+        ]);
         let rows: Vec<Vec<String>> = ok
             .iter()
             .map(|b| {
@@ -149,7 +140,7 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
         s += &table(&header, &rows);
     }
     let _ = writeln!(s, "\nOnline search, per query over every object's trials at k = {k} (lazy checks: pick checks at the start and goal; re-searches: searches after a found path failed validation):\n");
-    let header: Vec<String> = [
+    let header = super::header(&[
         "support set",
         "paper search (s)",
         "median (ms)",
@@ -158,38 +149,32 @@ pub fn table_one(study: &Study, _t: &Tallies) -> String {
         "max (ms)",
         "lazy checks",
         "re-searches",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
-    let rows: Vec<Vec<String>> = SupportSet::PAPER
-        .iter()
-        .map(|&set| {
-            let lat = latencies(study, set, k);
-            let (med, avg) = median_mean(&lat);
-            let mine: Vec<_> = study
-                .rows
-                .iter()
-                .filter(|r| r.supports == set.name() && r.k == k)
-                .collect();
-            let per = |f: fn(&crate::artifacts::results::TrialRow) -> u32| {
-                format!(
-                    "{:.1}",
-                    mine.iter().map(|r| f(r) as f64).sum::<f64>() / mine.len().max(1) as f64
-                )
-            };
-            vec![
-                set.name(),
-                paper_row(set).map_or("–".into(), |(_, s)| format!("{s:.4}")),
-                format!("{:.3}", med / 1e3),
-                format!("{:.3}", avg / 1e3),
-                format!("{:.3}", quantile(&lat, 0.99) / 1e3),
-                format!("{:.1}", quantile(&lat, 1.0) / 1e3),
-                per(|r| r.lazy_checks),
-                per(|r| r.re_searches),
-            ]
-        })
-        .collect();
+    ]);
+    let rows: Vec<Vec<String>> = super::per_set(|set| {
+        let lat = latencies(study, set, k);
+        let (med, avg) = median_mean(&lat);
+        let mine: Vec<_> = study
+            .rows
+            .iter()
+            .filter(|r| r.supports == set.name() && r.k == k)
+            .collect();
+        let per = |f: fn(&crate::artifacts::results::TrialRow) -> u32| {
+            format!(
+                "{:.1}",
+                mine.iter().map(|r| f(r) as f64).sum::<f64>() / mine.len().max(1) as f64
+            )
+        };
+        vec![
+            set.name(),
+            paper_row(set).map_or("–".into(), |(_, s)| format!("{s:.4}")),
+            format!("{:.3}", med / 1e3),
+            format!("{:.3}", avg / 1e3),
+            format!("{:.3}", quantile(&lat, 0.99) / 1e3),
+            format!("{:.1}", quantile(&lat, 1.0) / 1e3),
+            per(|r| r.lazy_checks),
+            per(|r| r.re_searches),
+        ]
+    });
     s += &table(&header, &rows);
     s.push('\n');
     s
@@ -205,7 +190,7 @@ pub fn executable(study: &Study) -> String {
 
 ",
     );
-    let header: Vec<String> = [
+    let header = super::header(&[
         "support set",
         "found plans",
         "execution time median (s)",
@@ -214,50 +199,44 @@ pub fn executable(study: &Study) -> String {
         "transit planning median (ms)",
         "p99 (ms)",
         "paths rejected for a transit",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
-    let rows: Vec<Vec<String>> = SupportSet::PAPER
-        .iter()
-        .map(|&set| {
-            let name = set.name();
-            let found: Vec<_> = study
-                .rows
-                .iter()
-                .filter(|r| r.supports == name && r.k == k && r.found)
-                .collect();
-            let exec: Vec<f64> = found.iter().filter_map(|r| r.execution_time_s).collect();
-            let transit: Vec<f64> = found.iter().map(|r| r.transit_us / 1e3).collect();
-            let planned = found.iter().filter(|r| r.planned_transits > 0).count();
-            let rejected: u64 = study
-                .rows
-                .iter()
-                .filter(|r| r.supports == name && r.k == k)
-                .map(|r| r.transit_failures as u64)
-                .sum();
-            let f = |v: f64, d: usize| {
-                if v.is_finite() {
-                    format!("{v:.d$}")
-                } else {
-                    "–".into()
-                }
-            };
-            vec![
-                name,
-                found.len().to_string(),
-                f(median_mean(&exec).0, 1),
-                f(quantile(&exec, 0.9), 1),
-                format!(
-                    "{planned} ({})",
-                    pct(planned as f64 / found.len().max(1) as f64)
-                ),
-                f(median_mean(&transit).0, 2),
-                f(quantile(&transit, 0.99), 2),
-                rejected.to_string(),
-            ]
-        })
-        .collect();
+    ]);
+    let rows: Vec<Vec<String>> = super::per_set(|set| {
+        let name = set.name();
+        let found: Vec<_> = study
+            .rows
+            .iter()
+            .filter(|r| r.supports == name && r.k == k && r.found)
+            .collect();
+        let exec: Vec<f64> = found.iter().filter_map(|r| r.execution_time_s).collect();
+        let transit: Vec<f64> = found.iter().map(|r| r.transit_us / 1e3).collect();
+        let planned = found.iter().filter(|r| r.planned_transits > 0).count();
+        let rejected: u64 = study
+            .rows
+            .iter()
+            .filter(|r| r.supports == name && r.k == k)
+            .map(|r| r.transit_failures as u64)
+            .sum();
+        let f = |v: f64, d: usize| {
+            if v.is_finite() {
+                format!("{v:.d$}")
+            } else {
+                "–".into()
+            }
+        };
+        vec![
+            name,
+            found.len().to_string(),
+            f(median_mean(&exec).0, 1),
+            f(quantile(&exec, 0.9), 1),
+            format!(
+                "{planned} ({})",
+                pct(planned as f64 / found.len().max(1) as f64)
+            ),
+            f(median_mean(&transit).0, 2),
+            f(quantile(&transit, 0.99), 2),
+            rejected.to_string(),
+        ]
+    });
     s += &table(&header, &rows);
     let _ = writeln!(s, "
 At k = {k}. Every found plan carries collision-checked transits (`regrasp_query::motion`): home to the first approach, between the steps, and back home; the execution time is that of its exported trajectory (joint moves rest to rest on trapezoids at the motion file's speed fraction of the axis speeds, linear moves at most 0.1 m/s, 0.6 s a gripper action). A *planned* transit needed vias or a sampled path instead of the straight joint line (counted over the query, rejected paths included). Transit planning time is part of the search time above.\n");
@@ -409,7 +388,7 @@ pub fn k_sweep(study: &Study, _t: &Tallies) -> String {
     s += &table(&header, &rows);
     s += "\n![success against k](success_vs_k.svg)\n\nPaper: success increases with k for every object, but slowly after k = 8.\n\n";
     let _ = writeln!(s, "Each step in k against the one before, on the same tasks, over every object (the rule of the paired comparisons above; B is the larger grasp set):\n");
-    let header: Vec<String> = [
+    let header = super::header(&[
         "step (A → B)",
         "A",
         "B",
@@ -418,10 +397,7 @@ pub fn k_sweep(study: &Study, _t: &Tallies) -> String {
         "B only",
         "McNemar p",
         "verdict",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
+    ]);
     let rows: Vec<Vec<String>> = ks
         .windows(2)
         .map(|w| {
@@ -465,39 +441,33 @@ pub fn grid_section(study: &Study, t: &Tallies) -> String {
         .collect();
     squares.sort_by(|a, b| a.0.total_cmp(&b.0));
     let third = squares.len().div_ceil(3).max(1);
-    let header: Vec<String> = [
+    let header = super::header(&[
         "support set",
         "near",
         "middle",
         "far",
         "squares with no success",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
-    let rows: Vec<Vec<String>> = SupportSet::PAPER
-        .iter()
-        .map(|&set| {
-            let map = grid_success(&study.rows, &(object.clone(), set.name(), k), g.nx, g.ny);
-            let share = |part: &[(f64, u32, u32)]| {
-                let v: Vec<f64> = part
-                    .iter()
-                    .filter_map(|&(_, i, j)| map[j as usize][i as usize])
-                    .collect();
-                if v.is_empty() {
-                    f64::NAN
-                } else {
-                    v.iter().sum::<f64>() / v.len() as f64
-                }
-            };
-            let zero = map.iter().flatten().filter(|v| **v == Some(0.0)).count();
-            let mut r = vec![set.name()];
-            r.extend(squares.chunks(third).map(|c| pct(share(c))));
-            r.resize(4, "–".into());
-            r.push(format!("{zero} of {}", g.nx * g.ny));
-            r
-        })
-        .collect();
+    ]);
+    let rows: Vec<Vec<String>> = super::per_set(|set| {
+        let map = grid_success(&study.rows, &(object.clone(), set.name(), k), g.nx, g.ny);
+        let share = |part: &[(f64, u32, u32)]| {
+            let v: Vec<f64> = part
+                .iter()
+                .filter_map(|&(_, i, j)| map[j as usize][i as usize])
+                .collect();
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                v.iter().sum::<f64>() / v.len() as f64
+            }
+        };
+        let zero = map.iter().flatten().filter(|v| **v == Some(0.0)).count();
+        let mut r = vec![set.name()];
+        r.extend(squares.chunks(third).map(|c| pct(share(c))));
+        r.resize(4, "–".into());
+        r.push(format!("{zero} of {}", g.nx * g.ny));
+        r
+    });
     s += &table(&header, &rows);
     s.push('\n');
     s

@@ -107,13 +107,24 @@ pub fn grasps_picture(
         grasps.len(),
         grasps.len() - facet
     );
+    labelled_three_quarter(&scene, name, width, height, &label)
+}
+
+/// A scene framed from three quarters, labelled.
+fn labelled_three_quarter(
+    scene: &Scene,
+    name: &str,
+    width: u32,
+    height: u32,
+    label: &str,
+) -> Result<Image, RenderError> {
     render_framed(
-        &scene,
-        &scene_points(&scene, name)?,
+        scene,
+        &scene_points(scene, name)?,
         &View::three_quarter(),
         width,
         height,
-        Some(&label),
+        Some(label),
     )
 }
 
@@ -129,14 +140,7 @@ pub fn representatives_picture(
 ) -> Result<Image, RenderError> {
     let scene = representatives_scene(mesh, representatives, gripper);
     let label = format!("{name}: {} grasps of the k set", representatives.len());
-    render_framed(
-        &scene,
-        &scene_points(&scene, name)?,
-        &View::three_quarter(),
-        width,
-        height,
-        Some(&label),
-    )
+    labelled_three_quarter(&scene, name, width, height, &label)
 }
 
 /// One panel per representative: the part with that grasp's gripper drawn solid (pads in the
