@@ -291,15 +291,7 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
         "goal": {"placement": 4, "x": 0.5, "yaw_range": [0, 0], "y": 0.1}}"#;
     let file = dir.path().join("task.json");
     std::fs::write(&file, task).unwrap();
-    let (code, out, err) = query(&[
-        "plan",
-        "--db",
-        db,
-        "--cell",
-        cell,
-        "--task",
-        file.to_str().unwrap(),
-    ]);
+    let (code, out, err) = query(&task_args(db, cell, file.to_str().unwrap()));
     assert_eq!(code, 0, "{err}");
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
     checked(&f.path, &plan);
@@ -313,7 +305,7 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
     );
     // The same task on standard input plans the same steps.
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_query"))
-        .args(["plan", "--db", db, "--cell", cell, "--task", "-"])
+        .args(task_args(db, cell, "-"))
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
         .spawn()
@@ -324,15 +316,7 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
     assert_eq!(piped["steps"], plan["steps"]);
     // A bad field: a usage error naming the file and the field.
     std::fs::write(&file, task.replace("\"k\": 0", "\"k\": -3")).unwrap();
-    let (code, _, err) = query(&[
-        "plan",
-        "--db",
-        db,
-        "--cell",
-        cell,
-        "--task",
-        file.to_str().unwrap(),
-    ]);
+    let (code, _, err) = query(&task_args(db, cell, file.to_str().unwrap()));
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("task.json: k: expected an integer >= 0, got -3"),
@@ -350,18 +334,15 @@ fn plan_reads_a_task_file_or_stdin_and_names_the_bad_field() {
     ]);
     assert_eq!(code, 2);
     // A missing file: an error naming it.
-    let (code, _, err) = query(&[
-        "plan",
-        "--db",
-        db,
-        "--cell",
-        cell,
-        "--task",
-        "/nonexistent/task.json",
-    ]);
+    let (code, _, err) = query(&task_args(db, cell, "/nonexistent/task.json"));
     assert_eq!(code, 1);
     assert!(
         err.contains("/nonexistent/task.json: cannot read the task"),
         "{err}"
     );
+}
+
+/// `query plan` of a task file (`-`: standard input) on the database for the cell.
+fn task_args<'a>(db: &'a str, cell: &'a str, task: &'a str) -> [&'a str; 7] {
+    ["plan", "--db", db, "--cell", cell, "--task", task]
 }

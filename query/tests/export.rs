@@ -18,7 +18,7 @@ use regrasp_query::kinematics::{Arm, ChainPoint};
 use regrasp_query::plan::{Action, Plan};
 use regrasp_query::planner::{PlanRequest, Planner, TablePose};
 use regrasp_query::support::SupportSet;
-use support::cli::{plan_args, query_stdin};
+use support::cli::{export_args, plan_args, query_stdin};
 use support::fixture;
 
 fn pose(p: u32, x: f64, y: f64, yaw: f64) -> TablePose {
@@ -496,16 +496,10 @@ fn query_export_writes_the_three_files_atomically() {
     let out = dir.path().join("robot/programs");
     let (code, stdout, err) = query_stdin(
         &[
-            "export",
-            "--plan",
-            plan_file.to_str().unwrap(),
-            "--cell",
-            cell,
-            "--out",
-            out.to_str().unwrap(),
-            "--name",
-            "BarDemo",
-        ],
+            &export_args(plan_file.to_str().unwrap(), cell, out.to_str().unwrap())[..],
+            &["--name", "BarDemo"],
+        ]
+        .concat(),
         None,
     );
     assert_eq!(code, 0, "{err}");
@@ -545,15 +539,7 @@ fn query_export_writes_the_three_files_atomically() {
     // From standard input with the default name; the same bytes as from the file.
     let out2 = dir.path().join("again");
     let (code, _, err) = query_stdin(
-        &[
-            "export",
-            "--plan",
-            "-",
-            "--cell",
-            cell,
-            "--out",
-            out2.to_str().unwrap(),
-        ],
+        &export_args("-", cell, out2.to_str().unwrap()),
         Some(&plan_json),
     );
     assert_eq!(code, 0, "{err}");
@@ -567,16 +553,10 @@ fn query_export_writes_the_three_files_atomically() {
     let out3 = dir.path().join("refused");
     let (code, _, err) = query_stdin(
         &[
-            "export",
-            "--plan",
-            plan_file.to_str().unwrap(),
-            "--cell",
-            cell,
-            "--out",
-            out3.to_str().unwrap(),
-            "--name",
-            "bad name",
-        ],
+            &export_args(plan_file.to_str().unwrap(), cell, out3.to_str().unwrap())[..],
+            &["--name", "bad name"],
+        ]
+        .concat(),
         None,
     );
     assert_eq!(code, 2, "{err}");
@@ -591,15 +571,7 @@ fn query_export_writes_the_three_files_atomically() {
         None,
     );
     let (code, _, err) = query_stdin(
-        &[
-            "export",
-            "--plan",
-            "-",
-            "--cell",
-            cell,
-            "--out",
-            out3.to_str().unwrap(),
-        ],
+        &export_args("-", cell, out3.to_str().unwrap()),
         Some(&not_found),
     );
     assert_eq!(code, 3, "{err}");
@@ -607,15 +579,7 @@ fn query_export_writes_the_three_files_atomically() {
     let mut v: serde_json::Value = serde_json::from_str(&plan_json).unwrap();
     v["steps"][2]["lift_joints"][0] = serde_json::json!(3.5);
     let (code, _, err) = query_stdin(
-        &[
-            "export",
-            "--plan",
-            "-",
-            "--cell",
-            cell,
-            "--out",
-            out3.to_str().unwrap(),
-        ],
+        &export_args("-", cell, out3.to_str().unwrap()),
         Some(&v.to_string()),
     );
     assert_eq!(code, 1, "{err}");
@@ -624,15 +588,7 @@ fn query_export_writes_the_three_files_atomically() {
         "{err}"
     );
     let (code, _, err) = query_stdin(
-        &[
-            "export",
-            "--plan",
-            "-",
-            "--cell",
-            cell,
-            "--out",
-            out3.to_str().unwrap(),
-        ],
+        &export_args("-", cell, out3.to_str().unwrap()),
         Some("{\"found\": true}"),
     );
     assert_eq!(code, 1, "{err}");

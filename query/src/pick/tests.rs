@@ -14,6 +14,26 @@ fn cube(h: f64) -> Obb {
 }
 
 /// A top-down grasp `dz` above the object origin, turned by `turn` about the vertical.
+/// The checker's pick in the cell with only the table as obstacle.
+fn on_the_table(
+    checker: &PickChecker,
+    cell: &Cell,
+    ws: &mut Workspace,
+    world_t_object: &Pose,
+    part: &Obb,
+    object_t_tcp: &Pose,
+    jaw_width: f64,
+) -> Result<PickSolution, Infeasible> {
+    checker.check(
+        ws,
+        &Scene::table_only(cell),
+        world_t_object,
+        part,
+        object_t_tcp,
+        jaw_width,
+    )
+}
+
 fn top_down(dz: f64, turn: f64) -> Pose {
     pose_xyz_yaw(0.0, 0.0, dz, turn) * Pose::new(Vector3::zeros(), Vector3::new(PI, 0.0, 0.0))
 }
@@ -99,16 +119,16 @@ fn a_pose_out_of_reach_is_unreachable() {
     let checker = PickChecker::new(&cell).unwrap();
     let mut ws = Workspace::default();
     let far = Pose::translation(1.5, 0.3, 0.02);
-    let e = checker
-        .check(
-            &mut ws,
-            &Scene::table_only(&cell),
-            &far,
-            &cube(0.02),
-            &top_down(0.0, 0.0),
-            0.04,
-        )
-        .unwrap_err();
+    let e = on_the_table(
+        &checker,
+        &cell,
+        &mut ws,
+        &far,
+        &cube(0.02),
+        &top_down(0.0, 0.0),
+        0.04,
+    )
+    .unwrap_err();
     assert_eq!(
         e,
         Infeasible {
@@ -117,16 +137,16 @@ fn a_pose_out_of_reach_is_unreachable() {
         }
     );
     assert_eq!(e.to_string(), "grasp: unreachable");
-    let bad = checker
-        .check(
-            &mut ws,
-            &Scene::table_only(&cell),
-            &far,
-            &cube(0.02),
-            &top_down(0.0, 0.0),
-            0.2,
-        )
-        .unwrap_err();
+    let bad = on_the_table(
+        &checker,
+        &cell,
+        &mut ws,
+        &far,
+        &cube(0.02),
+        &top_down(0.0, 0.0),
+        0.2,
+    )
+    .unwrap_err();
     assert_eq!(bad.to_string(), "grasp: jaw width");
 }
 
@@ -144,29 +164,11 @@ fn an_approach_through_the_table_is_a_table_collision() {
     cell.approach_distance = 0.02;
     let mut ws = Workspace::default();
     let near = PickChecker::new(&cell).unwrap();
-    let sol = near
-        .check(
-            &mut ws,
-            &Scene::table_only(&cell),
-            &object,
-            &part,
-            &grasp,
-            0.01,
-        )
-        .unwrap();
+    let sol = on_the_table(&near, &cell, &mut ws, &object, &part, &grasp, 0.01).unwrap();
     verify(&cell, &sol, &object, &part, &grasp, 0.01, &[]);
     cell.approach_distance = 0.1;
     let far = PickChecker::new(&cell).unwrap();
-    let e = far
-        .check(
-            &mut ws,
-            &Scene::table_only(&cell),
-            &object,
-            &part,
-            &grasp,
-            0.01,
-        )
-        .unwrap_err();
+    let e = on_the_table(&far, &cell, &mut ws, &object, &part, &grasp, 0.01).unwrap_err();
     match &e.failure {
         Failure::Collision(c) => {
             assert_eq!((e.pose, &*c.obstacle), (PickPose::Approach, "table"), "{e}")

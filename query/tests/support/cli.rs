@@ -51,3 +51,8 @@ pub fn plan_args<'a>(db: &'a str, cell: &'a str) -> [&'a str; 11] {
         "0",
     ]
 }
+
+/// `query export` of the plan file (`-`: standard input) for the cell into the folder `out`.
+pub fn export_args<'a>(plan: &'a str, cell: &'a str, out: &'a str) -> [&'a str; 7] {
+    ["export", "--plan", plan, "--cell", cell, "--out", out]
+}
