@@ -7,23 +7,17 @@ use regrasp_query::cell::RobotModel;
 use regrasp_query::collide::{capsule_capsule, capsule_obb, halfspace::HalfSpace, obb_obb};
 use regrasp_query::kinematics::{Arm, IkSolutions};
 use regrasp_query::math::{Point3, Pose, Quat, Vector3};
+use regrasp_query::rng::SplitMix64;
 use regrasp_query::shapes::{Capsule, Obb};
 use std::hint::black_box;
 use std::time::Instant;
 
-/// SplitMix64: the same inputs on every run.
-struct Rng(u64);
+/// The project's SplitMix64: the same inputs on every run.
+struct Rng(SplitMix64);
 
 impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
+        lo + (hi - lo) * self.0.next_f64()
     }
     fn point(&mut self, r: f64) -> Point3 {
         Point3::new(
@@ -85,7 +79,7 @@ fn main() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/robots/irb140.toml");
     let model = RobotModel::from_file(&path).expect("robot file");
     let arm = Arm::from_model(&model).expect("valid arm");
-    let mut rng = Rng(0xBE_4C4);
+    let mut rng = Rng(SplitMix64(0xBE_4C4));
     let n = 20_000;
     let qs: Vec<[f64; 6]> = (0..n)
         .map(|_| std::array::from_fn(|j| rng.uniform(arm.limits().min[j], arm.limits().max[j])))

@@ -553,97 +553,26 @@ pub fn trajectory_with(
         let open = g.open_width(s.jaw_width);
         let step = Some(i);
         let (inner, last) = vias(step);
+        let mut at = |segment, pose, q, jaw| push(&mut out, &mut ms, segment, pose, q, jaw, step);
         for (q, seg) in inner {
-            push(&mut out, &mut ms, seg, ArmPose::Via, q, width, step);
+            at(seg, ArmPose::Via, q, width);
         }
         match s.action {
             Action::Pick => {
-                push(
-                    &mut out,
-                    &mut ms,
-                    last,
-                    ArmPose::Approach,
-                    s.approach_joints,
-                    width,
-                    step,
-                );
+                at(last, ArmPose::Approach, s.approach_joints, width);
                 if open != width {
-                    push(
-                        &mut out,
-                        &mut ms,
-                        Segment::Open,
-                        ArmPose::Approach,
-                        s.approach_joints,
-                        open,
-                        step,
-                    );
+                    at(Segment::Open, ArmPose::Approach, s.approach_joints, open);
                 }
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Approach,
-                    ArmPose::Grasp,
-                    s.joints,
-                    open,
-                    step,
-                );
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Close,
-                    ArmPose::Grasp,
-                    s.joints,
-                    s.jaw_width,
-                    step,
-                );
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Lift,
-                    ArmPose::Lift,
-                    s.lift_joints,
-                    s.jaw_width,
-                    step,
-                );
+                at(Segment::Approach, ArmPose::Grasp, s.joints, open);
+                at(Segment::Close, ArmPose::Grasp, s.joints, s.jaw_width);
+                at(Segment::Lift, ArmPose::Lift, s.lift_joints, s.jaw_width);
                 width = s.jaw_width;
             }
             Action::Place => {
-                push(
-                    &mut out,
-                    &mut ms,
-                    last,
-                    ArmPose::Lift,
-                    s.lift_joints,
-                    width,
-                    step,
-                );
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Lower,
-                    ArmPose::Grasp,
-                    s.joints,
-                    width,
-                    step,
-                );
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Open,
-                    ArmPose::Grasp,
-                    s.joints,
-                    open,
-                    step,
-                );
-                push(
-                    &mut out,
-                    &mut ms,
-                    Segment::Retreat,
-                    ArmPose::Approach,
-                    s.approach_joints,
-                    open,
-                    step,
-                );
+                at(last, ArmPose::Lift, s.lift_joints, width);
+                at(Segment::Lower, ArmPose::Grasp, s.joints, width);
+                at(Segment::Open, ArmPose::Grasp, s.joints, open);
+                at(Segment::Retreat, ArmPose::Approach, s.approach_joints, open);
                 width = open;
             }
         }

@@ -2,21 +2,15 @@
 
 use super::*;
 use crate::math::{Pose, Quat, Vector3};
+use crate::rng::SplitMix64;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-/// SplitMix64: a tiny seeded generator, so that the samples are the same on every run.
-struct Rng(u64);
+/// The project's SplitMix64, so that the samples are the same on every run.
+struct Rng(SplitMix64);
 
 impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+        lo + (hi - lo) * self.0.next_f64()
     }
     fn joints(&mut self, limits: &JointLimits) -> [f64; 6] {
         std::array::from_fn(|i| self.uniform(limits.min[i], limits.max[i]))
@@ -77,7 +71,7 @@ fn singularity_distance(arm: &Arm, q: &[f64; 6]) -> f64 {
 #[test]
 fn ik_round_trips_100k_random_poses_and_finds_the_source_configuration() {
     let arm = irb140();
-    let mut rng = Rng(0x5EED_0001);
+    let mut rng = Rng(SplitMix64(0x5EED_0001));
     let (mut singular, mut total_solutions) = (0usize, 0usize);
     let samples = 100_000;
     for _ in 0..samples {
@@ -109,7 +103,7 @@ fn ik_round_trips_100k_random_poses_and_finds_the_source_configuration() {
 #[test]
 fn every_in_limit_turn_copy_of_a_solution_is_returned() {
     let arm = irb140();
-    let mut rng = Rng(0x5EED_0002);
+    let mut rng = Rng(SplitMix64(0x5EED_0002));
     let mut copies_seen = 0;
     for _ in 0..3_000 {
         let sols = arm.ik(&arm.fk(&rng.joints(arm.limits())));
@@ -141,7 +135,7 @@ fn every_in_limit_turn_copy_of_a_solution_is_returned() {
 #[test]
 fn singular_wrist_gives_q4_zero_and_exact_poses() {
     let arm = irb140();
-    let mut rng = Rng(0x5EED_0003);
+    let mut rng = Rng(SplitMix64(0x5EED_0003));
     for q5 in [0.0, 1e-300, 1e-14, 1e-10, 1e-8, 1e-6, 1e-4, -1e-9] {
         for _ in 0..2_000 {
             let mut q = rng.joints(arm.limits());
@@ -167,7 +161,7 @@ fn singular_wrist_gives_q4_zero_and_exact_poses() {
 #[test]
 fn wrist_centre_on_the_j1_axis_still_solves() {
     let arm = irb140();
-    let mut rng = Rng(0x5EED_0004);
+    let mut rng = Rng(SplitMix64(0x5EED_0004));
     // θ2 = 0 and sin(θ2 + θ3 + ψ3) = -a1 / k put the wrist centre on the J1 axis.
     let t3 = (-0.070f64 / 0.380).asin();
     let mut solved = 0;
@@ -190,7 +184,7 @@ fn wrist_centre_on_the_j1_axis_still_solves() {
 #[test]
 fn stretched_elbow_solves_and_beyond_it_nothing() {
     let arm = irb140();
-    let mut rng = Rng(0x5EED_0005);
+    let mut rng = Rng(SplitMix64(0x5EED_0005));
     for _ in 0..1_000 {
         let mut q = rng.joints(arm.limits());
         // θ3 = 0: upper arm and forearm in line; q2 >= 0 keeps the wrist centre ahead of the
@@ -214,7 +208,7 @@ fn stretched_elbow_solves_and_beyond_it_nothing() {
 #[test]
 fn unreachable_and_invalid_poses_give_no_solution() {
     let arm = irb140();
-    let mut rng = Rng(0x5EED_0006);
+    let mut rng = Rng(SplitMix64(0x5EED_0006));
     // The wrist centre is never farther than a1 + c2 + c3 = 0.81 m from (0, 0, c1).
     for _ in 0..10_000 {
         let dir = Vector3::new(
