@@ -256,6 +256,32 @@ impl Plan {
 }
 
 #[cfg(test)]
+impl Plan {
+    /// A found plan of `steps` without regrasps or branch changes, and nothing else: no object,
+    /// reason, timing, transits or trajectory (the tests' hand-made plans).
+    pub(crate) fn found_for_test(steps: Vec<Step>) -> Plan {
+        Plan {
+            found: true,
+            object: String::new(),
+            supports: String::new(),
+            k: 0,
+            regrasps: Some(0),
+            branch_changes: Some(0),
+            joint_travel: None,
+            steps,
+            reason: None,
+            reason_code: None,
+            timing: Timing::default(),
+            start_end: None,
+            goal_choice: None,
+            execution_time_s: None,
+            transits: Vec::new(),
+            trajectory: Vec::new(),
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::pose_xyz_yaw;
@@ -279,22 +305,12 @@ mod tests {
             duration_s: None,
         };
         let plan = Plan {
-            found: true,
             object: "el".into(),
             supports: "plane+gripper".into(),
             k: 24,
-            regrasps: Some(0),
             branch_changes: Some(1),
             joint_travel: Some(1.5),
-            steps: vec![step],
-            reason: None,
-            reason_code: None,
-            timing: Timing::default(),
-            start_end: None,
-            goal_choice: None,
-            execution_time_s: None,
-            transits: Vec::new(),
-            trajectory: Vec::new(),
+            ..Plan::found_for_test(vec![step])
         };
         let v: serde_json::Value = serde_json::from_str(&plan.to_json()).unwrap();
         assert_eq!(v["found"], true);

@@ -1,7 +1,6 @@
 //! Unit tests of the export on a hand-made plan in the reference cell.
 
 use super::*;
-use crate::plan::Timing;
 
 fn cell() -> Cell {
     Cell::from_file(
@@ -41,18 +40,10 @@ fn plan(cell: &Cell) -> Plan {
         regrasps: Some(0),
         branch_changes: Some(0),
         joint_travel: Some(1.0),
-        steps: vec![
+        ..Plan::found_for_test(vec![
             step(Action::Pick, [0.2, 0.5, 0.1, 0.3, 0.9, -0.4]),
             step(Action::Place, [-0.6, 0.4, 0.2, -0.2, 1.0, 2.0]),
-        ],
-        reason: None,
-        reason_code: None,
-        timing: Timing::default(),
-        start_end: None,
-        goal_choice: None,
-        execution_time_s: None,
-        transits: Vec::new(),
-        trajectory: Vec::new(),
+        ])
     }
 }
 
