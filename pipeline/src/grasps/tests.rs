@@ -14,6 +14,14 @@ pub(super) fn gripper() -> GripperModel {
 }
 
 /// Plans with `params` and re-checks every grasp; returns the set.
+/// The curved grasps of a set.
+fn curved(set: &GraspSet) -> Vec<&Grasp> {
+    set.grasps
+        .iter()
+        .filter(|g| g.family == GraspFamily::Curved)
+        .collect()
+}
+
 pub(super) fn plan_checked(mesh: &Mesh, params: &GraspParams) -> GraspSet {
     let g = gripper();
     let set = plan_grasps(mesh, &g, params).expect("valid inputs");
@@ -198,11 +206,7 @@ fn an_l_is_grasped_across_its_caps_only_over_material() {
 fn a_long_shank_gets_curved_grasps_across_its_axis_and_none_on_its_ends() {
     let mesh = cylinder(0.008, 0.1, 64);
     let set = plan_checked(&mesh, &GraspParams::default());
-    let curved: Vec<&Grasp> = set
-        .grasps
-        .iter()
-        .filter(|g| g.family == GraspFamily::Curved)
-        .collect();
+    let curved = curved(&set);
     assert!(curved.len() > 50, "{} curved grasps", curved.len());
     assert!(curved
         .iter()
@@ -469,11 +473,7 @@ fn a_thin_walled_tube_is_grasped_from_outside_and_never_through_its_wall() {
     let v = validate(mesh.clone()).expect("the tube is a closed solid");
     assert!(!v.flipped);
     let set = plan_checked(&mesh, &GraspParams::default());
-    let curved: Vec<&Grasp> = set
-        .grasps
-        .iter()
-        .filter(|g| g.family == GraspFamily::Curved)
-        .collect();
+    let curved = curved(&set);
     assert!(curved.len() >= 100, "{} curved grasps", curved.len());
     let radial = |p: &Point3| p.coords.xy().norm();
     for g in &set.grasps {

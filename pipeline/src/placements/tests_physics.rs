@@ -232,6 +232,14 @@ pub fn settle(mesh: &Mesh, mass: &MassProperties, station_t_object: &Pose, world
     judge(&sim)
 }
 
+/// The height of the mesh's lowest vertex once turned by `rotation`.
+pub fn lowest_z(mesh: &Mesh, rotation: &regrasp_query::math::Quat) -> Real {
+    mesh.vertices
+        .iter()
+        .map(|p| (rotation * p.coords).z)
+        .fold(Real::INFINITY, Real::min)
+}
+
 /// Releases the part turned by `rotation` just above the table (its lowest vertex 0.5 mm up, at
 /// rest) and lets it come to rest. First heavily damped, so that it pivots down into the nearest
 /// resting pose nearly quasi-statically (a round part does not roll or spin like a coin for
@@ -246,11 +254,7 @@ pub fn drop_to_rest(
     station: &Station,
     max_seconds: f32,
 ) -> Pose {
-    let lowest = mesh
-        .vertices
-        .iter()
-        .map(|p| (rotation * p.coords).z)
-        .fold(Real::INFINITY, Real::min);
+    let lowest = lowest_z(mesh, rotation);
     let pose = Pose::from_parts(
         nalgebra::Translation3::new(0.0, 0.0, 0.0005 - lowest),
         *rotation,
@@ -311,12 +315,7 @@ mod controls {
 
     /// The part turned by `rotation`, then lifted so its lowest vertex is on the table.
     fn on_table(v: &crate::mesh::Validated, rotation: Quat) -> Pose {
-        let lowest = v
-            .mesh
-            .vertices
-            .iter()
-            .map(|p| (rotation * p.coords).z)
-            .fold(Real::INFINITY, Real::min);
+        let lowest = lowest_z(&v.mesh, &rotation);
         Pose::from_parts(nalgebra::Translation3::new(0.1, 0.1, -lowest), rotation)
     }
 
@@ -422,12 +421,7 @@ mod falling_geometry {
         // +y, past atan(1 / 6) = 9.5 deg, so the centre of mass is 2.9 mm beyond the edge.
         let slab = box_solid(0.04, 0.01, 0.06, Vector3::zeros());
         let q = Quat::from_axis_angle(&Vector3::x_axis(), -15f64.to_radians());
-        let lowest = slab
-            .mesh
-            .vertices
-            .iter()
-            .map(|p| (q * p.coords).z)
-            .fold(Real::INFINITY, Real::min);
+        let lowest = lowest_z(&slab.mesh, &q);
         let mut pose = Pose::from_parts(nalgebra::Translation3::new(0.0, 0.0, -lowest), q);
         let com0 = pose * slab.mass.centre_of_mass;
         // The pin on the +x side: the face x = 0.02 at x = -r, the pin axis at the centre of

@@ -20,16 +20,25 @@ fn every_pair(grasps: &[ReachGrasp]) -> Vec<(PlacementId, GraspId)> {
         .collect()
 }
 
+/// The reach inputs of the test box: its collision box with these placements and grasps.
+fn box_input<'a>(
+    placements: &'a [PlacementRow],
+    usable: &'a [(PlacementId, GraspId)],
+    grasps: &'a [ReachGrasp],
+) -> ReachInput<'a> {
+    ReachInput {
+        placements,
+        usable,
+        grasps,
+        part_box: part(),
+    }
+}
+
 fn run(cell: &Cell, params: &ReachParams) -> (Vec<PlacementRow>, Vec<ReachGrasp>, Vec<ReachRow>) {
     let placements = placements(cell, FIXED);
     let grasps = box_grasps();
     let usable = every_pair(&grasps);
-    let input = ReachInput {
-        placements: &placements,
-        usable: &usable,
-        grasps: &grasps,
-        part_box: part(),
-    };
+    let input = box_input(&placements, &usable, &grasps);
     let rows = reach_rows(cell, &input, params).unwrap();
     (placements, grasps, rows)
 }
@@ -280,12 +289,7 @@ fn timing_per_support_changes_no_row() {
     let params = ReachParams::default();
     let (placements, grasps, rows) = run(&cell, &params);
     let usable = every_pair(&grasps);
-    let input = ReachInput {
-        placements: &placements,
-        usable: &usable,
-        grasps: &grasps,
-        part_box: part(),
-    };
+    let input = box_input(&placements, &usable, &grasps);
     let (timed, seconds) = super::run(&cell, &input, &params).unwrap();
     // Compared as text: infeasible rows hold NaN joints, which are not equal to themselves.
     let text = |r: &[ReachRow]| format!("{r:?}");
