@@ -17,7 +17,7 @@
 //! which leaves room for the error of the two computed distances being compared. Equal distances
 //! are therefore never pruned and fall to the same lowest-index rule as in Lloyd.
 
-use super::{distance, Assigner, KMeansStats, Points};
+use super::{distance, Assigner, Assignment, KMeansStats, Moves, Points};
 
 /// The relative margin on bounds (see the module doc).
 const ETA: f64 = 1e-10;
@@ -65,14 +65,13 @@ impl Elkan {
 }
 
 impl Assigner for Elkan {
-    fn assign(
-        &mut self,
-        points: &Points,
-        centres: &Points,
-        assignment: &mut [u32],
-        first: bool,
-        stats: &mut KMeansStats,
-    ) -> usize {
+    fn assign(&mut self, step: Assignment<'_>, stats: &mut KMeansStats) -> usize {
+        let Assignment {
+            points,
+            centres,
+            assignment,
+            first,
+        } = step;
         let k = self.k;
         self.centre_distances(centres, stats);
         let mut changed = 0;
@@ -138,15 +137,14 @@ impl Assigner for Elkan {
         changed
     }
 
-    fn centres_moved(
-        &mut self,
-        points: &Points,
-        old: &Points,
-        new: &Points,
-        assignment: &[u32],
-        moved: &[usize],
-        stats: &mut KMeansStats,
-    ) {
+    fn centres_moved(&mut self, moves: Moves<'_>, stats: &mut KMeansStats) {
+        let Moves {
+            points,
+            old,
+            new,
+            assignment,
+            moved,
+        } = moves;
         let k = self.k;
         // Upper bounds on the exact drift of each centre.
         let drift: Vec<f64> = (0..k)

@@ -1,19 +1,18 @@
 //! Lloyd's assignment step: every point against every centre.
 
-use super::{distance, Assigner, KMeansStats, Points};
+use super::{distance, Assigner, Assignment, KMeansStats, Moves};
 
 /// The reference assignment; keeps no state between iterations.
 pub(super) struct Lloyd;
 
 impl Assigner for Lloyd {
-    fn assign(
-        &mut self,
-        points: &Points,
-        centres: &Points,
-        assignment: &mut [u32],
-        first: bool,
-        stats: &mut KMeansStats,
-    ) -> usize {
+    fn assign(&mut self, step: Assignment<'_>, stats: &mut KMeansStats) -> usize {
+        let Assignment {
+            points,
+            centres,
+            assignment,
+            first,
+        } = step;
         let mut changed = 0;
         for (i, a) in assignment.iter_mut().enumerate() {
             let x = points.row(i);
@@ -35,14 +34,5 @@ impl Assigner for Lloyd {
         changed
     }
 
-    fn centres_moved(
-        &mut self,
-        _points: &Points,
-        _old: &Points,
-        _new: &Points,
-        _assignment: &[u32],
-        _moved: &[usize],
-        _stats: &mut KMeansStats,
-    ) {
-    }
+    fn centres_moved(&mut self, _moves: Moves<'_>, _stats: &mut KMeansStats) {}
 }

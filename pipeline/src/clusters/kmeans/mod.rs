@@ -82,30 +82,41 @@ pub struct KMeansResult {
     pub stats: KMeansStats,
 }
 
+/// What an assignment step works on.
+struct Assignment<'a> {
+    /// The points.
+    points: &'a Points,
+    /// The centres to assign them to.
+    centres: &'a Points,
+    /// Each point's cluster, updated in place.
+    assignment: &'a mut [u32],
+    /// True on the first call, when `assignment` holds no previous value.
+    first: bool,
+}
+
+/// How the centres moved after an assignment step.
+struct Moves<'a> {
+    /// The points.
+    points: &'a Points,
+    /// The centres before.
+    old: &'a Points,
+    /// The centres after.
+    new: &'a Points,
+    /// Each point's cluster.
+    assignment: &'a [u32],
+    /// The points given a new cluster by the empty-cluster rule after the assignment step.
+    moved: &'a [usize],
+}
+
 /// The assignment step of one algorithm, with the hooks its bookkeeping needs.
 trait Assigner {
     /// Assigns every point to its nearest centre (lowest index on ties); `first` is true on the
     /// first call, when `assignment` holds no previous value. Returns how many points changed.
-    fn assign(
-        &mut self,
-        points: &Points,
-        centres: &Points,
-        assignment: &mut [u32],
-        first: bool,
-        stats: &mut KMeansStats,
-    ) -> usize;
+    fn assign(&mut self, step: Assignment<'_>, stats: &mut KMeansStats) -> usize;
 
     /// Centres moved from `old` to `new`; the points in `moved` were given a new cluster by the
     /// empty-cluster rule after the assignment step.
-    fn centres_moved(
-        &mut self,
-        points: &Points,
-        old: &Points,
-        new: &Points,
-        assignment: &[u32],
-        moved: &[usize],
-        stats: &mut KMeansStats,
-    );
+    fn centres_moved(&mut self, moves: Moves<'_>, stats: &mut KMeansStats);
 }
 
 /// Runs k-means from `initial` centres for at most `max_iterations` assignment steps.
@@ -151,10 +162,12 @@ pub fn run(
     };
     for iteration in 0..max_iterations.max(1) {
         let changed = assigner.assign(
-            points,
-            &centres,
-            &mut assignment,
-            iteration == 0,
+            Assignment {
+                points,
+                centres: &centres,
+                assignment: &mut assignment,
+                first: iteration == 0,
+            },
             &mut stats,
         );
         stats.iterations += 1;
@@ -164,7 +177,16 @@ pub fn run(
         }
         let mut new = means(points, &assignment, &centres);
         let moved = reseed_empty(points, &mut assignment, &mut new, &centres, &mut stats);
-        assigner.centres_moved(points, &centres, &new, &assignment, &moved, &mut stats);
+        assigner.centres_moved(
+            Moves {
+                points,
+                old: &centres,
+                new: &new,
+                assignment: &assignment,
+                moved: &moved,
+            },
+            &mut stats,
+        );
         centres = new;
     }
     KMeansResult {
