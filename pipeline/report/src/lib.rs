@@ -15,5 +15,6 @@ use regrasp_pipeline::{
     artifacts, assets, clusters, graph, grasps, mesh, placements, reach, stage,
 };
 
+pub mod cli;
 pub mod experiment;
 pub mod render;

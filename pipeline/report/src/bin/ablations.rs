@@ -14,6 +14,7 @@ use clap::Parser;
 use regrasp_pipeline::artifacts::results::{trials_table, TRIALS};
 use regrasp_pipeline::artifacts::{write_artifact, Provenance};
 use regrasp_query::cell::Cell;
+use regrasp_report::cli::StudyFlags;
 use regrasp_report::experiment::ablation::{report, run_ablations, variants, AblationOptions};
 use regrasp_report::experiment::plot;
 use regrasp_report::experiment::trials::DEFAULT_SEED;
@@ -25,6 +26,9 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(version)]
 struct Args {
+    // The shared study flags (output folder, trials, objects, threads, k).
+    #[command(flatten)]
+    study: StudyFlags,
     /// The object manifest.
     #[arg(long, default_value = "assets/objects.toml")]
     manifest: PathBuf,
@@ -34,24 +38,9 @@ struct Args {
     /// Further cells, each run with the study's defaults (comma-separated files).
     #[arg(long, value_delimiter = ',')]
     cells: Vec<PathBuf>,
-    /// The output folder.
-    #[arg(long, default_value = "data/results")]
-    out: PathBuf,
-    /// Trials per grid square (the main study: 10).
-    #[arg(long, default_value_t = 10)]
-    trials: u32,
-    /// Only these objects (comma-separated; default every object of the manifest).
-    #[arg(long, value_delimiter = ',')]
-    objects: Option<Vec<String>>,
     /// Only the variants whose label contains one of these words (comma-separated).
     #[arg(long, value_delimiter = ',')]
     only: Option<Vec<String>>,
-    /// Worker threads (0: one per core; at most 256). The results do not depend on it.
-    #[arg(long, default_value_t = 0, value_parser = regrasp_pipeline::stage::parse_threads)]
-    threads: usize,
-    /// k of the support comparison (the paper: 24).
-    #[arg(long, default_value_t = 24)]
-    k: u32,
     /// The TrueType font of the PNG figure's text (a missing font skips the PNG).
     #[arg(long, default_value = plot::DEFAULT_FONT)]
     font: PathBuf,
@@ -84,7 +73,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         );
         cells.push((name, Cell::from_file(path)?));
     }
-    let mut list = variants(&cell, args.k, &cells);
+    let mut list = variants(&cell, args.study.k, &cells);
     if let Some(words) = &args.only {
         list.retain(|v| {
             v.factor == "baseline" || words.iter().any(|w| v.label().contains(w.as_str()))
@@ -92,17 +81,17 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     }
     let options = AblationOptions {
         manifest: args.manifest.clone(),
-        trials: args.trials,
-        objects: args.objects.clone(),
-        threads: args.threads,
+        trials: args.study.trials,
+        objects: args.study.objects.clone(),
+        threads: args.study.threads,
         seed: args.seed,
-        scratch: args.out.clone(),
+        scratch: args.study.out.clone(),
     };
     let note = |line: &str| regrasp_pipeline::outln!("ablations: {line}");
     let runs = run_ablations(&options, list, &note).context("the ablations")?;
     let mut code = 0;
     let mut written = Vec::new();
-    let dir = args.out.join(&args.name);
+    let dir = args.study.out.join(&args.name);
     for (i, r) in runs.iter().enumerate() {
         for (name, b) in &r.builds {
             if let Err(e) = b {
@@ -123,7 +112,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         }
         let params = BTreeMap::from([
             ("variant".to_string(), r.variant.label()),
-            ("trials".to_string(), args.trials.to_string()),
+            ("trials".to_string(), args.study.trials.to_string()),
             ("seed".to_string(), args.seed.to_string()),
             ("k".to_string(), r.variant.k.to_string()),
             ("manifest".to_string(), args.manifest.display().to_string()),
@@ -158,7 +147,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         &format!("{}_success", args.name),
         &runs,
         &objects,
-        args.trials,
+        args.study.trials,
         args.seed,
         &command,
     );
@@ -169,12 +158,12 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     }
     let stem = format!("{}_success", args.name);
     written.extend(plot::write_figure(
-        &args.out,
+        &args.study.out,
         &stem,
         &report::figure("Success per variant", &runs),
         png.is_ok(),
     )?);
-    let path = args.out.join(format!("{}.md", args.name));
+    let path = args.study.out.join(format!("{}.md", args.name));
     regrasp_report::render::write_atomic(&path, text.as_bytes())
         .with_context(|| path.display().to_string())?;
     written.push(path);

@@ -10,6 +10,7 @@ use anyhow::Context;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use regrasp_query::support::SupportSet;
+use regrasp_report::cli::StudyFlags;
 use regrasp_report::experiment::report::{k_label, pct};
 use regrasp_report::experiment::stats::{median_mean, tally};
 use regrasp_report::experiment::trials::DEFAULT_SEED;
@@ -21,27 +22,15 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(version)]
 struct Args {
+    // The shared study flags (output folder, trials, objects, threads, k).
+    #[command(flatten)]
+    study: StudyFlags,
     /// The cell description the database was built for.
     #[arg(long, default_value = "assets/cells/default.toml")]
     cell: PathBuf,
     /// The regrasp database (`make graph` writes it).
     #[arg(long, default_value = "data/regrasp.sqlite")]
     db: PathBuf,
-    /// The output folder.
-    #[arg(long, default_value = "data/results")]
-    out: PathBuf,
-    /// Trials per grid square (the paper: 10).
-    #[arg(long, default_value_t = 10)]
-    trials: u32,
-    /// Only these objects (comma-separated; default every object of the database).
-    #[arg(long, value_delimiter = ',')]
-    objects: Option<Vec<String>>,
-    /// Worker threads (0: one per core; at most 256). The results do not depend on it, only the times.
-    #[arg(long, default_value_t = 0, value_parser = regrasp_pipeline::stage::parse_threads)]
-    threads: usize,
-    /// k of the support-set comparison (the paper: 24).
-    #[arg(long, default_value_t = 24)]
-    k: u32,
     /// Base seed of the tasks.
     #[arg(long, default_value_t = DEFAULT_SEED)]
     seed: u64,
@@ -96,13 +85,13 @@ fn run(args: &Args) -> anyhow::Result<u8> {
     let options = Options {
         db: args.db.clone(),
         cell: args.cell.clone(),
-        trials: args.trials,
-        objects: args.objects.clone(),
-        threads: args.threads,
+        trials: args.study.trials,
+        objects: args.study.objects.clone(),
+        threads: args.study.threads,
         seed: args.seed,
-        k: args.k,
+        k: args.study.k,
         sweep: !args.no_sweep,
-        all_trials: args.all_trials.clamp(1, args.trials.max(1)),
+        all_trials: args.all_trials.clamp(1, args.study.trials.max(1)),
         build_inputs: (!args.skip_build_times).then(|| (args.manifest.clone(), args.data.clone())),
     };
     let bar = ProgressBar::new(0);
@@ -118,7 +107,7 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
         .collect::<Vec<_>>()
         .join(" ");
-    let written = write_outputs(&study, &args.out, &args.font, &command)?;
+    let written = write_outputs(&study, &args.study.out, &args.font, &command)?;
     // Temporary files an interrupted earlier run left beside these outputs.
     regrasp_pipeline::stage::clean_stale_temps("experiment", &written.files)?;
     summary(&study);
