@@ -232,6 +232,11 @@ pub fn settle(mesh: &Mesh, mass: &MassProperties, station_t_object: &Pose, world
     judge(&sim)
 }
 
+/// [`settle`] of a solid at a pose on the station's table against its pin.
+pub fn settle_on_the_pin(solid: &crate::mesh::Validated, pose: &Pose, station: &Station) -> Settle {
+    settle(&solid.mesh, &solid.mass, pose, World { station, pin: true })
+}
+
 /// The height of the mesh's lowest vertex once turned by `rotation`.
 pub fn lowest_z(mesh: &Mesh, rotation: &regrasp_query::math::Quat) -> Real {
     mesh.vertices
@@ -372,15 +377,7 @@ mod controls {
             top < cell.station.pin.height,
             "the slab's top edge is below the pin top"
         );
-        settle(
-            &slab.mesh,
-            &slab.mass,
-            &pose,
-            World {
-                station: &cell.station,
-                pin: true,
-            },
-        )
+        settle_on_the_pin(&slab, &pose, &cell.station)
     }
 
     #[test]
@@ -487,15 +484,7 @@ mod falling_geometry {
             c.friction = 0.0;
         }
         assert!(equilibrium_forces(&frictionless, &com, size, 8, 1.5).is_none());
-        let s = settle(
-            &slab.mesh,
-            &slab.mass,
-            &pose,
-            World {
-                station: &cell.station,
-                pin: true,
-            },
-        );
+        let s = settle_on_the_pin(&slab, &pose, &cell.station);
         assert!(!s.stayed(), "released, it falls: {s:?}");
     }
 }

@@ -119,16 +119,18 @@ fn a_pose_out_of_reach_is_unreachable() {
     let checker = PickChecker::new(&cell).unwrap();
     let mut ws = Workspace::default();
     let far = Pose::translation(1.5, 0.3, 0.02);
-    let e = on_the_table(
-        &checker,
-        &cell,
-        &mut ws,
-        &far,
-        &cube(0.02),
-        &top_down(0.0, 0.0),
-        0.04,
-    )
-    .unwrap_err();
+    let far_pick = |ws: &mut Workspace, jaw_width| {
+        on_the_table(
+            &checker,
+            &cell,
+            ws,
+            &far,
+            &cube(0.02),
+            &top_down(0.0, 0.0),
+            jaw_width,
+        )
+    };
+    let e = far_pick(&mut ws, 0.04).unwrap_err();
     assert_eq!(
         e,
         Infeasible {
@@ -137,16 +139,7 @@ fn a_pose_out_of_reach_is_unreachable() {
         }
     );
     assert_eq!(e.to_string(), "grasp: unreachable");
-    let bad = on_the_table(
-        &checker,
-        &cell,
-        &mut ws,
-        &far,
-        &cube(0.02),
-        &top_down(0.0, 0.0),
-        0.2,
-    )
-    .unwrap_err();
+    let bad = far_pick(&mut ws, 0.2).unwrap_err();
     assert_eq!(bad.to_string(), "grasp: jaw width");
 }
 

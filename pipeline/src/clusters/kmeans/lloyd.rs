@@ -7,30 +7,24 @@ pub(super) struct Lloyd;
 
 impl Assigner for Lloyd {
     fn assign(&mut self, step: Assignment<'_>, stats: &mut KMeansStats) -> usize {
-        let Assignment {
-            points,
-            centres,
-            assignment,
-            first,
-        } = step;
         let mut changed = 0;
-        for (i, a) in assignment.iter_mut().enumerate() {
-            let x = points.row(i);
-            let (mut best, mut best_d) = (0usize, distance(x, centres.row(0)));
-            for c in 1..centres.len() {
+        for (i, a) in step.assignment.iter_mut().enumerate() {
+            let x = step.points.row(i);
+            let (mut best, mut best_d) = (0usize, distance(x, step.centres.row(0)));
+            for c in 1..step.centres.len() {
                 // Strictly smaller: on equal distances the lowest index stays.
-                let d = distance(x, centres.row(c));
+                let d = distance(x, step.centres.row(c));
                 if d < best_d {
                     best = c;
                     best_d = d;
                 }
             }
-            if first || *a as usize != best {
+            if step.first || *a as usize != best {
                 changed += 1;
             }
             *a = best as u32;
         }
-        stats.point_centre_computed += (points.len() * centres.len()) as u64;
+        stats.point_centre_computed += (step.points.len() * step.centres.len()) as u64;
         changed
     }
 
