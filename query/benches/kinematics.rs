@@ -17,23 +17,13 @@ struct Rng(SplitMix64);
 
 impl Rng {
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.0.next_f64()
+        self.0.uniform(lo, hi)
     }
     fn point(&mut self, r: f64) -> Point3 {
-        Point3::new(
-            self.uniform(-r, r),
-            self.uniform(-r, r),
-            self.uniform(-r, r),
-        )
+        self.0.point(r)
     }
     fn rotation(&mut self) -> Quat {
-        let q = nalgebra::Quaternion::new(
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-        );
-        Quat::from_quaternion(q)
+        self.0.rotation()
     }
     fn obb(&mut self) -> Obb {
         let half = Vector3::new(

@@ -2,6 +2,8 @@
 //! sampled quantity (grasp samples, k-means starts, random tasks) is reproducible from a recorded
 //! seed without depending on an external crate's stream.
 
+use crate::math::{Point3, Quat};
+
 /// A SplitMix64 generator; the same seed always gives the same stream.
 #[derive(Clone, Debug)]
 pub struct SplitMix64(pub u64);
@@ -29,6 +31,32 @@ impl SplitMix64 {
     /// A uniform index in `0..n` (`n > 0`), by the multiply-high method (bias below 2^-64 · n).
     pub fn below(&mut self, n: usize) -> usize {
         ((self.next_u64() as u128 * n as u128) >> 64) as usize
+    }
+
+    /// A uniform number in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+
+    /// A point uniform in the cube [-r, r]^3.
+    pub fn point(&mut self, r: f64) -> Point3 {
+        Point3::new(
+            self.uniform(-r, r),
+            self.uniform(-r, r),
+            self.uniform(-r, r),
+        )
+    }
+
+    /// A rotation: the unit quaternion of four components uniform in [-1, 1] (spread over every
+    /// rotation, though not uniformly; for test and benchmark samples).
+    pub fn rotation(&mut self) -> Quat {
+        let q = nalgebra::Quaternion::new(
+            self.uniform(-1.0, 1.0),
+            self.uniform(-1.0, 1.0),
+            self.uniform(-1.0, 1.0),
+            self.uniform(-1.0, 1.0),
+        );
+        Quat::from_quaternion(q)
     }
 }
 

@@ -1,41 +1,37 @@
 //! Seeded random shapes and dense point samples for the brute-force tests.
 
 use crate::math::{Point3, Pose, Quat, Real, Vector3};
+use crate::rng::SplitMix64;
 use crate::shapes::{Capsule, Obb};
 
-/// SplitMix64, so that every run tests the same shapes.
+/// The project's SplitMix64 ([`SplitMix64`]) by its state, so that every run tests the same
+/// shapes.
 pub struct Rng(pub u64);
 
 impl Rng {
+    /// Runs `f` on the generator at this state and keeps the state it leaves.
+    fn with<T>(&mut self, f: impl FnOnce(&mut SplitMix64) -> T) -> T {
+        let mut g = SplitMix64(self.0);
+        let v = f(&mut g);
+        self.0 = g.0;
+        v
+    }
+
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.with(SplitMix64::next_u64)
     }
 
     pub fn uniform(&mut self, lo: Real, hi: Real) -> Real {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as Real / (1u64 << 53) as Real)
+        self.with(|g| g.uniform(lo, hi))
     }
 
     /// A point uniform in the cube [-r, r]^3.
     pub fn point(&mut self, r: Real) -> Point3 {
-        Point3::new(
-            self.uniform(-r, r),
-            self.uniform(-r, r),
-            self.uniform(-r, r),
-        )
+        self.with(|g| g.point(r))
     }
 
     pub fn rotation(&mut self) -> Quat {
-        let q = nalgebra::Quaternion::new(
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-        );
-        Quat::from_quaternion(q)
+        self.with(SplitMix64::rotation)
     }
 
     /// A box with half extents in [0.01, max_half] and its centre in [-spread, spread]^3; one in

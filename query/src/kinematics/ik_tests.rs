@@ -10,19 +10,13 @@ struct Rng(SplitMix64);
 
 impl Rng {
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.0.next_f64()
+        self.0.uniform(lo, hi)
     }
     fn joints(&mut self, limits: &JointLimits) -> [f64; 6] {
         std::array::from_fn(|i| self.uniform(limits.min[i], limits.max[i]))
     }
     fn rotation(&mut self) -> Quat {
-        let q = nalgebra::Quaternion::new(
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-            self.uniform(-1.0, 1.0),
-        );
-        Quat::from_quaternion(q)
+        self.0.rotation()
     }
 }
 
