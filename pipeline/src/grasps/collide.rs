@@ -1,16 +1,16 @@
-//! Gripper-versus-part collision with parry3d (f32): the part as a TriMesh, the hand as boxes.
+//! Gripper-versus-part collision with parry3d-f64: the part as a TriMesh, the hand as boxes.
 //!
-//! parry3d 0.25.3 works in f32; the conversion from the f64 geometry happens here and nowhere
-//! else. A box that does not cross the surface may still lie wholly inside the solid, so a box
-//! that could fit inside the part (its bounding box within the part's) is also tested for
+//! parry3d-f64 works in f64 like the rest of the geometry, so the poses, boxes and rays go to it
+//! as they are. A box that does not cross the surface may still lie wholly inside the solid, so a
+//! box that could fit inside the part (its bounding box within the part's) is also tested for
 //! containment (pseudo-normal inside test).
 
 use super::GraspParams;
 use crate::mesh::Mesh;
-use parry3d::math::{Isometry as PIso, Point as PPoint, Vector as PVec};
-use parry3d::query::details::intersection_test_cuboid_triangle;
-use parry3d::query::{PointQuery, Ray, RayCast};
-use parry3d::shape::{Cuboid, TriMesh, TriMeshFlags};
+use parry3d_f64::math::{Point as PPoint, Vector as PVec};
+use parry3d_f64::query::details::intersection_test_cuboid_triangle;
+use parry3d_f64::query::{PointQuery, Ray, RayCast};
+use parry3d_f64::shape::{Cuboid, TriMesh, TriMeshFlags};
 use regrasp_query::cell::{GripperModel, Obb};
 use regrasp_query::math::{Point3, Pose, Real, Vector3};
 
@@ -23,13 +23,6 @@ pub struct HandCollider {
     approach: Real,
     gripper: GripperModel,
     tolerance: Real,
-}
-
-/// Converts a pose to parry's f32 isometry.
-fn to_iso(p: &Pose) -> PIso<f32> {
-    let t = p.translation.vector.cast::<f32>();
-    let q = p.rotation.quaternion().cast::<f32>();
-    PIso::from_parts(t.into(), nalgebra::UnitQuaternion::new_normalize(q))
 }
 
 /// The box `b` lengthened towards -z by `d` (its sweep along +z over the distance d).
@@ -50,7 +43,7 @@ fn min_max(b: &Obb) -> (Vector3, Vector3) {
 impl HandCollider {
     /// Builds the TriMesh of `mesh` (`None` when it has no triangles or parry refuses it).
     pub fn new(mesh: &Mesh, gripper: &GripperModel, params: &GraspParams) -> Option<HandCollider> {
-        let vertices: Vec<PPoint<f32>> = mesh.vertices.iter().map(|p| p.cast::<f32>()).collect();
+        let vertices: Vec<PPoint<Real>> = mesh.vertices.clone();
         let trimesh =
             TriMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED).ok()?;
         let (lo, hi) = mesh.aabb();
@@ -119,11 +112,11 @@ impl HandCollider {
         if (0..3).any(|k| bhi[k] < self.lo[k] || blo[k] > self.hi[k]) {
             return false;
         }
-        let cuboid = Cuboid::new(b.half.cast::<f32>());
-        let mesh_in_box = to_iso(&b.pose.inverse());
-        let axes = r.matrix().cast::<f32>();
-        let (cf, hf, reachf) = (c.cast::<f32>(), b.half.cast::<f32>(), reach.cast::<f32>());
-        let overlaps = |node: &parry3d::partitioning::BvhNode| {
+        let cuboid = Cuboid::new(b.half);
+        let mesh_in_box = b.pose.inverse();
+        let axes = *r.matrix();
+        let (cf, hf, reachf) = (c, b.half, reach);
+        let overlaps = |node: &parry3d_f64::partitioning::BvhNode| {
             let (mins, maxs) = (node.mins(), node.maxs());
             let (nc, ne) = (
                 (mins.coords + maxs.coords) * 0.5,
@@ -144,10 +137,7 @@ impl HandCollider {
             return true;
         }
         let fits_inside = (0..3).all(|k| blo[k] >= self.lo[k] && bhi[k] <= self.hi[k]);
-        fits_inside
-            && self
-                .mesh
-                .contains_local_point(&PPoint::from(c.cast::<f32>()))
+        fits_inside && self.mesh.contains_local_point(&PPoint::from(c))
     }
 
     /// The first surface hit along the ray from `origin` in direction `dir` (unit), within
@@ -158,15 +148,15 @@ impl HandCollider {
         dir: &Vector3,
         max_dist: Real,
     ) -> Option<(Real, usize)> {
-        let ray = Ray::new(origin.cast::<f32>(), PVec::from(dir.cast::<f32>()));
+        let ray = Ray::new(*origin, PVec::from(*dir));
         let hit = self
             .mesh
-            .cast_local_ray_and_get_normal(&ray, max_dist as f32, false)?;
+            .cast_local_ray_and_get_normal(&ray, max_dist, false)?;
         let n = self.mesh.indices().len() as u32;
         let tri = match hit.feature {
-            parry3d::shape::FeatureId::Face(id) => (id % n) as usize,
+            parry3d_f64::shape::FeatureId::Face(id) => (id % n) as usize,
             _ => return None,
         };
-        Some((hit.time_of_impact as Real, tri))
+        Some((hit.time_of_impact, tri))
     }
 }

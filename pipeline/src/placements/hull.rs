@@ -1,8 +1,9 @@
 //! The convex hull of a point set in f64 (quickhull with outside sets).
 //!
-//! Written here rather than taken from parry3d because parry3d 0.25 works in f32 and the facet
-//! merge that follows compares distances of a micrometre; a point within `eps` of the current hull
-//! is treated as inside, so coplanar points do not create slivers that matter.
+//! Written here rather than taken from parry3d-f64: the placements' ids follow the hull's facets
+//! and their order, and whether parry's hull keeps both is not measured yet (docs/architecture.md).
+//! The facet merge that follows compares distances of a micrometre; a point within `eps` of the
+//! current hull is treated as inside, so coplanar points do not create slivers that matter.
 
 use super::PlacementError;
 use regrasp_query::math::{Point3, Real, Vector3};
