@@ -1,7 +1,8 @@
 //! The convex hull of a point set in f64 (quickhull with outside sets).
 //!
 //! Written here rather than taken from parry3d-f64: the placements' ids follow the hull's facets
-//! and their order, and whether parry's hull keeps both is not measured yet (docs/architecture.md).
+//! and their order, and parry's hull, with the same vertex set on seven of the eight objects,
+//! orders vertices and triangles otherwise on all eight (measured; docs/architecture.md).
 //! The facet merge that follows compares distances of a micrometre; a point within `eps` of the
 //! current hull is treated as inside, so coplanar points do not create slivers that matter.
 
