@@ -14,7 +14,7 @@ use regrasp_pipeline::artifacts::placements::{
     read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS,
 };
 use regrasp_pipeline::clusters::{
-    plane_usable, ClusterInput, ClusterParams, CLUSTER_PARAMS, DEFAULT_KS,
+    plane_poses, plane_usable, ClusterInput, ClusterParams, CLUSTER_PARAMS, DEFAULT_KS,
 };
 use regrasp_pipeline::stage::{exit_code, parse_param, usage, CommonArgs, Config};
 use std::process::ExitCode;
@@ -90,10 +90,12 @@ fn run(args: &Args) -> anyhow::Result<u8> {
         })?;
         pairs.made_from(PLACEMENTS.name, &placements)?;
         let (plane, usable) = plane_usable(&placements.rows, &pairs.rows);
+        let poses = plane_poses(&placements.rows, &plane);
         let (lo, hi) = run.object.solid.mesh.aabb();
         let input = ClusterInput {
             grasps: &grasps.rows,
             plane_usable: &usable,
+            plane_poses: &poses,
             object_size: (hi - lo).norm(),
         };
         let out = regrasp_pipeline::clusters::run(&input, &args.ks, &config.params)?;

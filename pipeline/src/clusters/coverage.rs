@@ -16,6 +16,7 @@
 //! on the thread count.
 
 use super::Clustering;
+use regrasp_query::math::{Pose, Vector3};
 
 /// The coverage of one k's grasp set over the plane placements.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,8 +54,20 @@ pub struct Coverage {
 /// assert_eq!((cov.before, cov.after), (vec![2, 0], vec![2, 1]));
 /// ```
 pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usize) -> Coverage {
+    let need: Vec<usize> = usable.iter().map(|_| min).collect();
+    cover_lists(clustering, usable, &need)
+}
+
+/// The general form of [`cover_placements`]: list i (grasp ids, duplicates ignored) must keep at
+/// least `min(need[i], its distinct count)` grasps in the set. The stage's lists are the plane
+/// placements (need `coverage_min`) followed by their approach sectors (need 1, see
+/// [`approach_sectors`]); `before` and `after` are given for every list.
+///
+/// Panics when the two slices differ in length or a grasp id is not below the grasp count.
+pub fn cover_lists(clustering: &Clustering, lists: &[Vec<usize>], need: &[usize]) -> Coverage {
+    assert_eq!(lists.len(), need.len(), "one need per list");
     let n = clustering.assignment.len();
-    let lists: Vec<Vec<usize>> = usable
+    let lists: Vec<Vec<usize>> = lists
         .iter()
         .map(|u| {
             let mut u = u.clone();
@@ -74,7 +87,11 @@ pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usi
     }
     let count = |in_set: &[bool], u: &[usize]| u.iter().filter(|&&g| in_set[g]).count();
     let before: Vec<usize> = lists.iter().map(|u| count(&in_set, u)).collect();
-    let need: Vec<usize> = lists.iter().map(|u| min.min(u.len())).collect();
+    let need: Vec<usize> = lists
+        .iter()
+        .zip(need)
+        .map(|(u, &m)| m.min(u.len()))
+        .collect();
     // The placements each grasp is usable at.
     let mut at: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (p, u) in lists.iter().enumerate() {
@@ -140,6 +157,66 @@ pub fn cover_placements(clustering: &Clustering, usable: &[Vec<usize>], min: usi
         before,
         after: have,
     }
+}
+
+/// Cosine of the largest angle between a grasp's approach axis and straight down for the grasp
+/// to count as a top grasp (20°): its own sector, whatever its azimuth. A grasp tilted further
+/// from the vertical reaches the part from one side, and that side turns with the task's yaw
+/// (measured: with 45° the screw lying on its side kept 72.3 % at k = 24 against 98.6 % with
+/// 20°, its tilted grasps all in the top sector).
+pub const TOP_COS: f64 = 0.939_692_620_785_908_4;
+
+/// The approach sectors of the plane placements' usable grasps: for each placement (in the input
+/// order) `sectors + 1` lists, the top grasps (approach axis within 20° of straight down at the
+/// placement, [`TOP_COS`]) then the others by the azimuth of their approach axis on the table, in `sectors`
+/// equal sectors from −π. Empty when `sectors` is 0.
+///
+/// Why: a task puts a resting pose at any yaw and position on the table, and the arm reaches a
+/// side grasp only when its approach points roughly away from the arm's base. Grasps usable on
+/// the table but all approaching from one side are all out of reach at the yaws that turn that
+/// side away from the arm; one grasp per sector keeps a reachable one at every yaw.
+///
+/// Arguments: `grasps` are `object_T_tcp` by grasp id (z the approach axis), `placements` the
+/// plane placements' `station_T_object` (z up), `usable[p]` placement p's usable grasp ids.
+///
+/// ```
+/// use regrasp_pipeline::clusters::approach_sectors;
+/// use regrasp_query::math::{Pose, Vector3};
+/// let down = Pose::rotation(Vector3::x() * std::f64::consts::PI); // approach -z: a top grasp
+/// let north = Pose::rotation(Vector3::x() * -std::f64::consts::FRAC_PI_2); // approach +y
+/// let south = Pose::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2); // approach -y
+/// let lists = approach_sectors(&[down, north, south], &[Pose::identity()], &[vec![0, 1, 2]], 2);
+/// assert_eq!(lists, vec![vec![0], vec![2], vec![1]]); // top; azimuth [-π, 0); [0, π)
+/// ```
+pub fn approach_sectors(
+    grasps: &[Pose],
+    placements: &[Pose],
+    usable: &[Vec<usize>],
+    sectors: usize,
+) -> Vec<Vec<usize>> {
+    assert_eq!(
+        placements.len(),
+        usable.len(),
+        "one pose per plane placement"
+    );
+    if sectors == 0 {
+        return Vec::new();
+    }
+    let width = std::f64::consts::TAU / sectors as f64;
+    let mut lists = vec![Vec::new(); usable.len() * (sectors + 1)];
+    for (p, (pose, u)) in placements.iter().zip(usable).enumerate() {
+        for &g in u {
+            let a = pose.rotation * (grasps[g].rotation * Vector3::z());
+            let slot = if -a.z >= TOP_COS {
+                0
+            } else {
+                let azimuth = a.y.atan2(a.x) + std::f64::consts::PI;
+                1 + ((azimuth / width) as usize).min(sectors - 1)
+            };
+            lists[p * (sectors + 1) + slot].push(g);
+        }
+    }
+    lists
 }
 
 #[cfg(test)]

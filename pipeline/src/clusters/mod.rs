@@ -56,11 +56,11 @@ pub mod synthetic;
 #[cfg(test)]
 mod tests;
 
-pub use coverage::{cover_placements, Coverage};
+pub use coverage::{approach_sectors, cover_lists, cover_placements, Coverage, TOP_COS};
 pub use embed::{embed_pose, embed_poses, grasp_distance, orientation_features, EMBED_DIM};
 pub use kmeans::{Algorithm, KMeansStats};
 pub use params::{ClusterParams, CLUSTER_PARAMS, DEFAULT_KS};
-pub use stage::{plane_usable, run, ClusterInput, ClusterRun, StoredClustering};
+pub use stage::{plane_poses, plane_usable, run, ClusterInput, ClusterRun, StoredClustering};
 
 use kmeans::{distance, Points};
 use rayon::prelude::*;

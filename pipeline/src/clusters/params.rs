@@ -20,6 +20,8 @@ crate::declare_params! { ClusterParams, CLUSTER_PARAMS, ClusterError::UnknownPar
         "k-means assignment step: 0 Elkan's (accelerated), 1 plain Lloyd iterations (the reference); same result.";
     coverage_min = 3.0, "1", [0.0, 1.0e6], true,
         "Each plane placement keeps at least min(coverage_min, its usable count) usable grasps in the grasp set of every k, by coverage representatives added after k-means; 0: off.";
+    coverage_sectors = 4.0, "1", [0.0, 64.0], true,
+        "With coverage on, each plane placement also keeps one usable grasp of every approach sector that has one: the top grasps (approach within 20 deg of straight down) and the others by approach azimuth in this many equal sectors; 0: no sectors.";
 }
 
 impl ClusterParams {
@@ -49,6 +51,11 @@ impl ClusterParams {
     /// coverage representatives ([`super::cover_placements`]); 0 turns coverage off.
     pub fn coverage_min(&self) -> usize {
         self.coverage_min as usize
+    }
+
+    /// The approach azimuth sectors of the coverage ([`super::approach_sectors`]); 0: none.
+    pub fn coverage_sectors(&self) -> usize {
+        self.coverage_sectors as usize
     }
 
     /// Checks the ranges, naming the bad value: s strictly inside (0, 0.5), at least one

@@ -2,10 +2,14 @@
 //! representatives of the plane placements' usable grasps, and the rows it stores
 //! ([`StoredClustering`]; their Parquet conversion is `artifacts::clusters`).
 
-use super::{cluster_grasps, cover_placements, ClusterError, ClusterParams, Clustering, Coverage};
+use super::{
+    approach_sectors, cluster_grasps, cover_lists, ClusterError, ClusterParams, Clustering,
+    Coverage,
+};
 use crate::grasps::{Grasp, GraspFamily};
 use crate::placements::PlacementRow;
 use regrasp_query::ids::{GraspId, PlacementId};
+use regrasp_query::math::Pose;
 use regrasp_query::support::Support;
 
 /// One k's clustering as stored: cluster per grasp, the representatives in cluster order and the
@@ -49,7 +53,8 @@ impl StoredClustering {
 }
 
 /// The plane placements (their ids, ascending) and the usable grasps of each, in that order, from
-/// a part's placement rows and usable (placement, grasp) pairs: what the coverage covers.
+/// a part's placement rows and usable (placement, grasp) pairs: what the coverage covers. Their
+/// poses, in the same order, are `plane_poses`.
 pub fn plane_usable(
     placements: &[PlacementRow],
     pairs: &[(PlacementId, GraspId)],
@@ -66,6 +71,14 @@ pub fn plane_usable(
     (plane, usable)
 }
 
+/// The `station_T_object` of the given placements (ids from [`plane_usable`]).
+pub fn plane_poses(placements: &[PlacementRow], plane: &[usize]) -> Vec<Pose> {
+    plane
+        .iter()
+        .map(|&p| placements[p].station_t_object)
+        .collect()
+}
+
 /// One object's inputs.
 #[derive(Clone, Copy, Debug)]
 pub struct ClusterInput<'a> {
@@ -73,6 +86,8 @@ pub struct ClusterInput<'a> {
     pub grasps: &'a [Grasp],
     /// The usable grasps of each plane placement (see [`plane_usable`]); none: no coverage.
     pub plane_usable: &'a [Vec<usize>],
+    /// The pose (`station_T_object`) of each plane placement, in the order of `plane_usable`.
+    pub plane_poses: &'a [Pose],
     /// The metric's normalisation length n, m: the mesh's bounding-box diagonal.
     pub object_size: f64,
 }
@@ -97,10 +112,7 @@ pub fn run(
 ) -> Result<ClusterRun, ClusterError> {
     let poses: Vec<_> = input.grasps.iter().map(|g| g.object_t_tcp).collect();
     let clusterings = cluster_grasps(&poses, input.object_size, ks, params)?;
-    let coverages: Vec<Coverage> = clusterings
-        .iter()
-        .map(|c| cover_placements(c, input.plane_usable, params.coverage_min()))
-        .collect();
+    let coverages: Vec<Coverage> = clusterings.iter().map(|c| input.cover(c, params)).collect();
     let stored = clusterings
         .iter()
         .zip(&coverages)
@@ -117,6 +129,33 @@ pub fn run(
         coverages,
         stored,
     })
+}
+
+impl ClusterInput<'_> {
+    /// The coverage of `clustering` (see [`super::coverage`]): each plane placement keeps
+    /// `min(coverage_min, its usable count)` usable grasps and, with coverage on, one of each
+    /// approach sector it has a usable grasp in. `before` and `after` count the placements only.
+    ///
+    /// Panics when `plane_poses` and `plane_usable` differ in length (a caller's bug).
+    pub fn cover(&self, clustering: &Clustering, params: &ClusterParams) -> Coverage {
+        let min = params.coverage_min();
+        let poses: Vec<Pose> = self.grasps.iter().map(|g| g.object_t_tcp).collect();
+        let sectors = if min == 0 {
+            0
+        } else {
+            params.coverage_sectors()
+        };
+        let mut lists = self.plane_usable.to_vec();
+        let mut need = vec![min; lists.len()];
+        let by_sector = approach_sectors(&poses, self.plane_poses, self.plane_usable, sectors);
+        need.extend(by_sector.iter().map(|_| 1));
+        lists.extend(by_sector);
+        let mut coverage = cover_lists(clustering, &lists, &need);
+        let placements = self.plane_usable.len();
+        coverage.before.truncate(placements);
+        coverage.after.truncate(placements);
+        coverage
+    }
 }
 
 impl ClusterRun {

@@ -201,3 +201,116 @@ fn output_is_deterministic_across_runs_and_thread_counts() {
     .unwrap();
     assert_ne!(other[0].assignment, one[5].assignment);
 }
+
+/// The approach sectors, re-derived by another path: a grasp is in the top sector iff its world
+/// approach is within 20° of straight down (angle by `acos`), else in the azimuth sector whose
+/// bisector its horizontal approach is nearest (largest dot product).
+#[test]
+fn approach_sectors_agree_with_the_nearest_bisector() {
+    let (poses, _) = grasps(400, 21);
+    let mut rng = regrasp_query::rng::SplitMix64::new(5);
+    let placements: Vec<Pose> = (0..6)
+        .map(|_| Pose::from_parts(Vector3::zeros().into(), rng.rotation()))
+        .collect();
+    let usable: Vec<Vec<usize>> = (0..placements.len())
+        .map(|p| (p..poses.len()).step_by(3).collect())
+        .collect();
+    for sectors in [1, 3, 4, 8] {
+        let lists = approach_sectors(&poses, &placements, &usable, sectors);
+        assert_eq!(lists.len(), placements.len() * (sectors + 1));
+        let width = 2.0 * PI / sectors as f64;
+        for (p, u) in usable.iter().enumerate() {
+            let mine = &lists[p * (sectors + 1)..(p + 1) * (sectors + 1)];
+            assert_eq!(mine.iter().map(Vec::len).sum::<usize>(), u.len());
+            for &g in u {
+                let a = placements[p].rotation * poses[g].rotation * Vector3::z();
+                let expect = if (-a.z).clamp(-1.0, 1.0).acos() <= 20f64.to_radians() {
+                    0
+                } else {
+                    let h = Vector3::new(a.x, a.y, 0.0).normalize();
+                    1 + (0..sectors)
+                        .max_by(|&i, &j| {
+                            let bisector = |s: usize| {
+                                let t = -PI + (s as f64 + 0.5) * width;
+                                h.dot(&Vector3::new(t.cos(), t.sin(), 0.0))
+                            };
+                            bisector(i).total_cmp(&bisector(j))
+                        })
+                        .unwrap()
+                };
+                assert!(
+                    mine[expect].contains(&g),
+                    "sectors {sectors}, placement {p}, grasp {g}: not in sector {expect}"
+                );
+            }
+        }
+    }
+    assert!(approach_sectors(&poses, &placements, &usable, 0).is_empty());
+}
+
+/// With coverage on, the grasp set keeps a usable grasp in every approach sector a plane
+/// placement has one in, as well as min(coverage_min, usable) per placement; with sectors off
+/// only the count holds, and the sectors cost extras.
+#[test]
+fn coverage_keeps_every_approach_sector_of_every_placement() {
+    let (poses, size) = grasps(600, 3);
+    let grasps: Vec<crate::grasps::Grasp> = poses
+        .iter()
+        .map(|&object_t_tcp| crate::grasps::Grasp {
+            object_t_tcp,
+            jaw_width: 0.03,
+            contact_depth: 0.0,
+            contacts: [regrasp_query::math::Point3::origin(); 2],
+            normals: [Vector3::x(), -Vector3::x()],
+            quality: 0.1,
+            family: crate::grasps::GraspFamily::Facet,
+            source: 0,
+        })
+        .collect();
+    let mut rng = regrasp_query::rng::SplitMix64::new(9);
+    let placements: Vec<Pose> = (0..5)
+        .map(|_| Pose::from_parts(Vector3::zeros().into(), rng.rotation()))
+        .collect();
+    let usable: Vec<Vec<usize>> = (0..placements.len())
+        .map(|p| (0..poses.len()).filter(|g| (g * 7 + p) % 5 < 2).collect())
+        .collect();
+    let input = ClusterInput {
+        grasps: &grasps,
+        plane_usable: &usable,
+        plane_poses: &placements,
+        object_size: size,
+    };
+    let mut extras = Vec::new();
+    for sectors in [0.0, 4.0] {
+        let params = ClusterParams {
+            coverage_sectors: sectors,
+            ..ClusterParams::default()
+        };
+        let out = run(&input, &[4, 24], &params).unwrap();
+        for stored in &out.stored {
+            let member = stored.member_mask();
+            for u in &usable {
+                let kept = u.iter().filter(|&&g| member[g]).count();
+                assert!(kept >= 3.min(u.len()), "k {}", stored.k);
+            }
+            let lists = approach_sectors(&poses, &placements, &usable, 4);
+            let missed = lists
+                .iter()
+                .filter(|l| !l.is_empty() && !l.iter().any(|&g| member[g]))
+                .count();
+            if sectors > 0.0 {
+                assert_eq!(missed, 0, "k {}: a sector without a grasp", stored.k);
+            } else if stored.k == 4 {
+                assert!(
+                    missed > 0,
+                    "the test is too easy: k = 4 covers every sector"
+                );
+            }
+            extras.push(stored.coverage.len());
+        }
+    }
+    assert!(
+        extras[2] > extras[0] && extras[3] >= extras[1],
+        "{extras:?}"
+    );
+}

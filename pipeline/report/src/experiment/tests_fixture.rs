@@ -5,7 +5,7 @@
 //! the coverage representatives the clusters stage would add.
 
 use super::build::{build_object, ObjectBuild};
-use crate::clusters::{plane_usable, ClusterInput, ClusterParams};
+use crate::clusters::{plane_poses, plane_usable, ClusterInput, ClusterParams};
 use crate::graph::{write_database, ObjectGraph};
 use crate::grasps::{plan_grasps, GraspParams};
 use crate::mesh::{tests_support::box_mesh, validate};
@@ -36,6 +36,7 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
     let mut input = ClusterInput {
         grasps: &grasps,
         plane_usable: &[],
+        plane_poses: &[],
         object_size: (hi - lo).norm(),
     };
     let plain_clusters = crate::clusters::run(&input, &ks, &params).unwrap().stored;
@@ -43,8 +44,10 @@ pub fn bar_db(dir: &Path) -> (PathBuf, ObjectBuild) {
     // The coverage representatives, as the clusters stage adds them from the plane placements'
     // usable grasps (placements and reach do not depend on the clustering).
     let g = plain.graph;
-    let (_, usable) = plane_usable(&g.placements, &g.placement_grasps);
+    let (plane, usable) = plane_usable(&g.placements, &g.placement_grasps);
+    let poses = plane_poses(&g.placements, &plane);
     input.plane_usable = &usable;
+    input.plane_poses = &poses;
     let clusters = crate::clusters::run(&input, &ks, &params).unwrap().stored;
     let graph = ObjectGraph::assemble(
         g.name,

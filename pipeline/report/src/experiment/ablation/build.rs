@@ -71,10 +71,12 @@ pub fn build_variant_object(
     for u in &pairs {
         usable[u.placement as usize].push(u.grasp as usize);
     }
+    let poses: Vec<_> = planes.iter().map(|p| p.station_t_object).collect();
     let (lo, hi) = solid.mesh.aabb();
     let input = ClusterInput {
         grasps: &grasps,
         plane_usable: &usable,
+        plane_poses: &poses,
         object_size: (hi - lo).norm(),
     };
     let stored = crate::clusters::run(&input, &[variant.k as usize], &variant.clusters)?
