@@ -23,8 +23,8 @@ fn a_graph_built_for_the_k_set_plans_as_the_whole_graph() {
     let g = &build.graph;
     let cell = Cell::from_file(&cell_path()).unwrap();
     let solid = validate(box_mesh(0.03, 0.03, 0.12, Vector3::zeros())).unwrap();
-    let k12 = g.clusterings.iter().find(|c| c.k == 12).unwrap().clone();
-    let member = k12.member_mask();
+    let k4 = g.clusterings.iter().find(|c| c.k == 4).unwrap().clone();
+    let member = k4.member_mask();
     let part = build_object_with(
         &cell,
         &Params::default(),
@@ -32,7 +32,7 @@ fn a_graph_built_for_the_k_set_plans_as_the_whole_graph() {
         "fixture",
         &solid,
         &g.grasps,
-        std::slice::from_ref(&k12),
+        std::slice::from_ref(&k4),
         Some(&member),
     )
     .unwrap()
@@ -64,7 +64,7 @@ fn a_graph_built_for_the_k_set_plans_as_the_whole_graph() {
         let c = Config {
             object: "bar".into(),
             supports,
-            k: 12,
+            k: 4,
         };
         let (a, b) = (
             whole.run(&c, &tasks, &|| {}),

@@ -423,6 +423,62 @@ pub fn k_sweep(study: &Study, _t: &Tallies) -> String {
         .collect();
     s += &table(&header, &rows);
     s.push('\n');
+    s += &k_against_all(study, &ks);
+    s
+}
+
+/// The study's k against every grasp per object, on the same tasks (those the k = all sweep
+/// ran): how much success the clustering costs each object. Empty unless both were run.
+fn k_against_all(study: &Study, ks: &[u32]) -> String {
+    let (k, all) = (study.options.k, GraspSet::All.k());
+    if k == all || !ks.contains(&k) || !ks.contains(&all) {
+        return String::new();
+    }
+    let name = gripper_set().name();
+    let header = super::header(&[
+        "object",
+        &format!("k = {k} on these tasks"),
+        "every grasp",
+        "difference (points) [95 % CI]",
+        "within 3 points",
+    ]);
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    for object in &study.objects {
+        let name = name.as_str();
+        let of = |k: u32| {
+            study
+                .rows
+                .iter()
+                .filter(move |r| r.supports == name && r.k == k && &r.object == object)
+        };
+        let tasks: std::collections::BTreeMap<((u32, u32), u32), bool> =
+            of(all).map(|r| ((r.grid, r.trial), r.found)).collect();
+        let here: Vec<bool> = of(k)
+            .filter(|r| tasks.contains_key(&(r.grid, r.trial)))
+            .map(|r| r.found)
+            .collect();
+        let found_all = tasks.values().filter(|&&f| f).count() as u64;
+        let found_k = here.iter().filter(|&&f| f).count() as u64;
+        let p = paired_rows(&study.rows, Some(object), (name, k), (name, all));
+        rows.push(vec![
+            object.clone(),
+            rate_ci(found_k, here.len() as u64),
+            rate_ci(found_all, tasks.len() as u64),
+            diff_ci(&p),
+            if p.n == 0 {
+                "–".into()
+            } else if p.diff.abs() <= 0.03 {
+                "yes".into()
+            } else {
+                "**no**".into()
+            },
+        ]);
+    }
+    let mut s = format!(
+        "k = {k} against every grasp for each object, on the tasks of the k = all sweep (B is every grasp; the difference is every grasp's success less k = {k}'s):\n\n"
+    );
+    s += &table(&header, &rows);
+    s.push('\n');
     s
 }
 
