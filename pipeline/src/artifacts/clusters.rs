@@ -28,7 +28,7 @@ pub const CLUSTERS: Schema = Schema {
             name: "coverage",
             kind: Bool,
             unit: "",
-            doc: "True for a coverage representative: not its cluster's nearest member, but added to the grasp set of k so that every plane placement keeps min(coverage_min, its usable count) usable grasps. Never true with `representative`. The grasp set of k is every row with either flag.",
+            doc: "True for a coverage representative: not its cluster's nearest member, but added to the grasp set of k so that every plane placement keeps min(coverage_min, its usable count) usable grasps and one usable grasp of each approach sector (coverage_sectors) it has one in. Never true with `representative`. The grasp set of k is every row with either flag.",
         },
         ColumnSpec {
             name: "distance_to_centre",
