@@ -51,22 +51,25 @@ pub struct BuildCounts {
     pub placements: [usize; 3],
 }
 
-/// Builds `name`'s graph for `variant` (see the module doc).
+/// Builds `name`'s graph for `variant` (see the module doc). `density` is the manifest entry's
+/// (kg/m³), as the placements stage takes it; `None`: the variant's placement parameter.
 pub fn build_variant_object(
     variant: &Variant,
     name: &str,
     mesh_sha256: &str,
     solid: &Validated,
+    density: Option<f64>,
 ) -> Result<(ObjectGraph, BuildCounts), VariantBuildError> {
     let cell = &variant.cell;
+    let placements = variant.placements.for_object(density);
     let grasps = plan_grasps(&solid.mesh, &cell.gripper, &variant.grasps)?.grasps;
     if grasps.is_empty() {
         return Err(VariantBuildError::NoGrasp);
     }
     // The plane placements' usable grasps with every grasp: what the clusters stage covers.
-    let part = Part::new(&solid.mesh, &solid.mass, &variant.placements)?;
-    let planes = plane_placements(&part, &variant.placements).0;
-    let (pairs, _) = usable_grasps(cell, &planes, &GraspRef::all(&grasps), &variant.placements)?;
+    let part = Part::new(&solid.mesh, &solid.mass, &placements)?;
+    let planes = plane_placements(&part, &placements).0;
+    let (pairs, _) = usable_grasps(cell, &planes, &GraspRef::all(&grasps), &placements)?;
     let mut usable: Vec<Vec<usize>> = vec![Vec::new(); planes.len()];
     for u in &pairs {
         usable[u.placement as usize].push(u.grasp as usize);
@@ -94,7 +97,7 @@ pub fn build_variant_object(
         placements: [0; 3],
     };
     let params = Params {
-        placements: variant.placements,
+        placements,
         reach: variant.reach,
     };
     let build = build_object_with(

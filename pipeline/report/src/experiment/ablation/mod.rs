@@ -282,7 +282,9 @@ pub fn run_ablations(
         let mut graphs = Vec::new();
         for o in &objects {
             let name = o.entry.name.clone();
-            match pool.install(|| build_variant_object(&variant, &name, &o.mesh_sha256, &o.solid)) {
+            match pool.install(|| {
+                build_variant_object(&variant, &name, &o.mesh_sha256, &o.solid, o.entry.density)
+            }) {
                 Ok((g, counts)) => {
                     graphs.push(g);
                     builds.push((name, Ok(counts)));

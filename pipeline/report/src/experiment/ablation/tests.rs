@@ -96,7 +96,7 @@ fn variants_change_only_their_factor() {
     let cell = Cell::from_file(&cell_path()).unwrap();
     let solid = validate(box_mesh(0.03, 0.04, 0.06, Vector3::zeros())).unwrap();
     let base = Variant::baseline(&cell, 12);
-    let (g, counts) = build_variant_object(&base, "box", "x", &solid).unwrap();
+    let (g, counts) = build_variant_object(&base, "box", "x", &solid, None).unwrap();
     assert_eq!(counts.grasps, g.grasps.len());
     assert!(counts.set >= 12 && counts.set < counts.grasps, "{counts:?}");
     assert_eq!(
@@ -106,7 +106,7 @@ fn variants_change_only_their_factor() {
     assert_eq!(g.clusterings.len(), 1);
     let mut centre = base.clone();
     centre.grasps.depth_samples = 1.0;
-    let (h, _) = build_variant_object(&centre, "box", "x", &solid).unwrap();
+    let (h, _) = build_variant_object(&centre, "box", "x", &solid, None).unwrap();
     assert!(h.grasps.len() < g.grasps.len() && h.grasps.iter().all(|x| x.contact_depth == 0.0));
     // Plane placements do not depend on the grasps.
     let planes = |x: &crate::graph::ObjectGraph| {
@@ -119,7 +119,7 @@ fn variants_change_only_their_factor() {
     assert_eq!(planes(&g), planes(&h));
     let mut one_yaw = base.clone();
     one_yaw.reach.yaw_samples = 1.0;
-    let (y, _) = build_variant_object(&one_yaw, "box", "x", &solid).unwrap();
+    let (y, _) = build_variant_object(&one_yaw, "box", "x", &solid, None).unwrap();
     let plane_samples = |x: &crate::graph::ObjectGraph| {
         x.nodes
             .iter()
@@ -129,4 +129,19 @@ fn variants_change_only_their_factor() {
     };
     assert_eq!(plane_samples(&y), Some(0));
     assert_eq!(plane_samples(&g), Some(7));
+}
+
+/// The variant build takes a manifest entry's density, as the placements stage does: a bar of
+/// 30,000 kg/m³ (21.6 kg) slips out of the fixed gripper's pads at every grasp, while the same
+/// bar in aluminium is held.
+#[test]
+fn a_manifest_density_reaches_the_fixed_gripper_slip_check() {
+    let cell = Cell::from_file(&cell_path()).unwrap();
+    let solid = validate(box_mesh(0.06, 0.06, 0.2, Vector3::zeros())).unwrap();
+    let base = Variant::baseline(&cell, 4);
+    let (_, light) = build_variant_object(&base, "bar", "x", &solid, None).unwrap();
+    let (_, heavy) = build_variant_object(&base, "bar", "x", &solid, Some(30000.0)).unwrap();
+    let gripper = Support::Gripper as usize;
+    assert!(light.placements[gripper] > 0, "{light:?}");
+    assert_eq!(heavy.placements[gripper], 0, "{heavy:?}");
 }
