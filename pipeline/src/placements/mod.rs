@@ -32,6 +32,7 @@ mod params;
 mod part;
 mod pin;
 mod plane;
+mod separation;
 pub mod smooth;
 mod stage;
 #[cfg(test)]
@@ -233,3 +234,5 @@ mod tests_physics_recall;
 mod tests_pin;
 #[cfg(test)]
 mod tests_usable;
+#[cfg(test)]
+mod tests_usable_reference;

@@ -511,3 +511,65 @@ fn a_held_part_reaching_into_a_cell_obstacle_is_dropped() {
         "{stats:?}"
     );
 }
+
+/// The filtered check against the old one, which runs every pair through the exact tests
+/// (`tests_usable_reference`): the same usable pairs and the same counts, on a box and an L prism,
+/// at the reference cell, at the wall cell with its obstacles and a sideways fixed gripper, and
+/// with the fixed gripper tilted and turned; the robot's grasps random near the part, and the
+/// fixed grasps themselves among them (hands that coincide with the fixed gripper).
+#[test]
+fn the_filtered_check_gives_the_pairs_and_counts_of_the_exact_tests_alone() {
+    use super::tests_support::{el_outline, star_prism};
+    let params = PlacementParams::default();
+    let mut tilted = default_cell();
+    tilted.station.fixed_gripper.tilt = 0.7;
+    tilted.station.fixed_gripper.yaw = 0.4;
+    tilted.validate().unwrap();
+    let parts = [
+        box_solid(0.03, 0.04, 0.05, Vector3::zeros()),
+        star_prism(&el_outline(0.02), [0.01, 0.01], 0.02),
+    ];
+    let mut rng = Rng::new(1414);
+    let mut seen = [0u64; 5];
+    for cell in [default_cell(), sideways_wall_cell(), tilted] {
+        for v in &parts {
+            let part = part_of(v);
+            let mut placements = plane_placements(&part, &params).0;
+            placements.extend(pin_placements(&part, &cell.station, &params).0);
+            let fixed = random_grasps(&mut rng, 40, 0.015);
+            placements.extend(gripper_placements(&part, &cell, &fixed, &params).unwrap().0);
+            let mut robot = random_grasps(&mut rng, 300, 0.04);
+            let n = robot.len() as u32;
+            robot.extend(fixed.iter().map(|g| GraspRef {
+                id: GraspId(n + g.id.0),
+                ..*g
+            }));
+            let (fast, stats) = usable_grasps(&cell, &placements, &robot, &params).unwrap();
+            let (slow, want) = super::tests_usable_reference::reference_usable_grasps(
+                &cell,
+                &placements,
+                &robot,
+                &params,
+            )
+            .unwrap();
+            assert_eq!(stats, want);
+            assert!(
+                fast == slow,
+                "{} vs {} usable pairs",
+                fast.len(),
+                slow.len()
+            );
+            for (s, n) in seen.iter_mut().zip([
+                stats.usable,
+                stats.rejected_table,
+                stats.rejected_support,
+                stats.rejected_pads,
+                stats.rejected_obstacle,
+            ]) {
+                *s += n;
+            }
+        }
+    }
+    // Every outcome occurs.
+    assert!(seen.iter().all(|&n| n > 50), "{seen:?}");
+}
