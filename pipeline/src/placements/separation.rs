@@ -101,11 +101,90 @@ impl Aab {
     }
 }
 
-/// Whether a face axis certainly separates box `a` (axis-aligned in frame A; grown by the margin
-/// the exact test grows its first box by) from box `b` (axis-aligned in frame B), `b_t_a` the
-/// pose of frame A in frame B: then `obb_obb::intersects(a, b, margin)` is false.
-pub fn faces_separate(a: &Aab, b: &Aab, b_t_a: &Frame) -> bool {
-    a.moved(b_t_a).apart(b) || a.apart(&b.moved_back(b_t_a))
+/// What the separating axis test of two boxes certainly says, from the filter's side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// An axis separates them by more than [`SLACK`]: the exact test says "free".
+    Separated,
+    /// Every one of the fifteen axes overlaps them by more than [`SLACK`], or a point lies in
+    /// both more than [`SLACK`] from every face: the boxes intersect, and the exact test says
+    /// "intersects" (its rounding, far below the slack, cannot separate them, and its parallel
+    /// guard only widens them); their bounds overlap.
+    Overlapping,
+    /// Neither: only the exact test can tell.
+    Undecided,
+}
+
+/// The separating axis test of box `a` (axis-aligned in frame A; grown by the margin the exact
+/// test grows its first box by) and box `b` (axis-aligned in frame B), `b_t_a` the pose of frame
+/// A in frame B, given `a_in_b = a.moved(b_t_a)` and `b_in_a = b.moved_back(b_t_a)`: B's three
+/// face axes, A's three, then the nine edge axes with `obb_obb::intersects`'s formulas on the
+/// shared rotation (unnormalised axes, as there), each decided only beyond [`SLACK`]. An edge
+/// axis of parallel edges (zero) overlaps by nothing, so boxes with parallel edges are judged
+/// overlapping by a common point instead ([`common_point`]).
+pub fn classify(a: &Aab, a_in_b: &Aab, b: &Aab, b_in_a: &Aab, b_t_a: &Frame) -> Verdict {
+    let mut undecided = false;
+    // Whether the axis separates; an axis overlapping by less than the slack leaves it undecided.
+    let mut separates = |d: Real, radii: Real| {
+        let gap = d.abs() - radii;
+        undecided |= gap >= -SLACK;
+        gap > SLACK
+    };
+    for j in 0..3 {
+        if separates(a_in_b.centre[j] - b.centre[j], a_in_b.half[j] + b.half[j]) {
+            return Verdict::Separated;
+        }
+    }
+    let t = b_in_a.centre - a.centre;
+    for i in 0..3 {
+        if separates(t[i], a.half[i] + b_in_a.half[i]) {
+            return Verdict::Separated;
+        }
+    }
+    // Edge A_i x B_j. The exact test's rotation (B's axes in A's frame, by column) is r^T here.
+    let (r, abs) = (&b_t_a.r, &b_t_a.abs);
+    let (ha, hb) = (&a.half, &b.half);
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let ra = ha[i1] * abs[(j, i2)] + ha[i2] * abs[(j, i1)];
+            let rb = hb[j1] * abs[(j2, i)] + hb[j2] * abs[(j1, i)];
+            if separates(t[i2] * r[(j, i1)] - t[i1] * r[(j, i2)], ra + rb) {
+                return Verdict::Separated;
+            }
+        }
+    }
+    if undecided && !common_point(a, a_in_b, b, b_in_a, b_t_a) {
+        Verdict::Undecided
+    } else {
+        Verdict::Overlapping
+    }
+}
+
+/// How deep `p` lies inside the box: its least distance to a face plane (negative outside).
+fn depth(b: &Aab, p: &Vector3) -> Real {
+    let d = b.half - (p - b.centre).abs();
+    d.x.min(d.y).min(d.z)
+}
+
+/// The centre of the overlap of two boxes axis-aligned in one frame.
+fn overlap_centre(a: &Aab, b: &Aab) -> Vector3 {
+    let lo = (a.centre - a.half).sup(&(b.centre - b.half));
+    let hi = (a.centre + a.half).inf(&(b.centre + b.half));
+    (lo + hi) / 2.0
+}
+
+/// Whether a point lies inside both boxes more than [`SLACK`] from every face (arguments as
+/// [`classify`]'s): the centre of `a`'s overlap with `b`'s bounds, tried in `b`, or the other way
+/// round (for boxes with parallel axes, the centre of their overlap).
+fn common_point(a: &Aab, a_in_b: &Aab, b: &Aab, b_in_a: &Aab, b_t_a: &Frame) -> bool {
+    let in_a = overlap_centre(a, b_in_a);
+    if depth(a, &in_a) > SLACK && depth(b, &b_t_a.apply(&in_a)) > SLACK {
+        return true;
+    }
+    let in_b = overlap_centre(b, a_in_b);
+    depth(b, &in_b) > SLACK && depth(a, &b_t_a.r.tr_mul(&(in_b - b_t_a.t))) > SLACK
 }
 
 #[cfg(test)]
@@ -159,41 +238,54 @@ mod tests {
     }
 
     /// Wherever the filter says "separated", the exact test (an independent path: quaternions,
-    /// all fifteen axes) says "free", at margin 0 and at a positive margin; and the filter
-    /// decides most of the pairs the exact test finds free by their face axes.
+    /// boxes posed in the world frame) says "free", and wherever it says "overlapping",
+    /// "intersects", at margin 0 and at a positive margin; and it leaves few pairs undecided.
     #[test]
-    fn separated_boxes_are_free_in_the_exact_test() {
+    fn verdicts_agree_with_the_exact_test() {
         let mut rng = Rng::new(14);
-        let (mut separated, mut free, mut hits) = (0, 0, 0);
+        let (mut hits, mut free, mut undecided) = (0, 0, 0);
         for case in 0..20_000 {
-            let (world_t_a, world_t_b) = (pose(&mut rng, 0.06), pose(&mut rng, 0.06));
-            let (a, b) = (aab(&mut rng, 0.04, 0.06), aab(&mut rng, 0.04, 0.06));
+            let (world_t_a, mut world_t_b) = (pose(&mut rng, 0.06), pose(&mut rng, 0.06));
+            let (mut a, mut b) = (aab(&mut rng, 0.04, 0.06), aab(&mut rng, 0.04, 0.06));
+            if case % 4 == 1 {
+                // On a lattice in one frame, with quarter turns: faces and edges exactly touching
+                // or overlapping by whole steps, where the exact test's rounding decides.
+                let snap = |v: Vector3, step: Real| v.map(|x| (x / step).round() * step);
+                let turn = Quat::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+                world_t_b = world_t_a * Pose::from_parts(Vector3::zeros().into(), turn);
+                a.centre = snap(a.centre, 0.01);
+                b.centre = turn.inverse() * snap(turn * b.centre, 0.01);
+                (a.half, b.half) = (snap(a.half, 0.005), snap(b.half, 0.005));
+                a.half = a.half.map(|h| h.max(0.005));
+                b.half = b.half.map(|h| h.max(0.005));
+            }
             let margin = if case % 3 == 0 {
                 rng.uniform(0.0, 0.01)
             } else {
                 0.0
             };
             let b_t_a = Frame::of(&(world_t_b.inverse() * world_t_a));
-            let said = faces_separate(&a.grown(margin), &b, &b_t_a);
+            let grown = a.grown(margin);
+            let (a_in_b, b_in_a) = (grown.moved(&b_t_a), b.moved_back(&b_t_a));
+            let said = classify(&grown, &a_in_b, &b, &b_in_a, &b_t_a);
             let exact = obb_obb::intersects(&obb(&a, &world_t_a), &obb(&b, &world_t_b), margin);
-            assert!(
-                !(said && exact),
-                "case {case}: {a:?} {b:?} separated but intersecting"
-            );
-            separated += said as usize;
+            match said {
+                Verdict::Separated => assert!(!exact, "case {case}: {a:?} {b:?} separated"),
+                Verdict::Overlapping => assert!(exact, "case {case}: {a:?} {b:?} overlapping"),
+                Verdict::Undecided => undecided += 1,
+            }
             free += !exact as usize;
             hits += exact as usize;
         }
+        eprintln!("{hits} hits, {free} free, {undecided} undecided");
         assert!(hits > 2000 && free > 2000, "{hits} hits, {free} free");
-        eprintln!("{hits} hits, {free} free, {separated} separated by face axes");
-        assert!(
-            separated * 10 > free * 8,
-            "{separated} of {free} free pairs"
-        );
+        // Only touching lattice boxes are left undecided.
+        assert!(undecided > 100 && undecided < 2500, "{undecided} undecided");
     }
 
-    /// Boxes in one frame, touching or a hair apart: the filter leaves them to the exact test
-    /// until they are more than the slack apart.
+    /// Boxes in one frame, touching or a hair apart or a hair overlapping: the filter leaves
+    /// them to the exact test unless they are more than the slack apart or overlapping, also
+    /// along an edge axis.
     #[test]
     fn touching_boxes_are_left_to_the_exact_test() {
         let id = Frame::of(&Pose::identity());
@@ -201,13 +293,54 @@ mod tests {
             centre: Vector3::zeros(),
             half: Vector3::new(0.01, 0.02, 0.03),
         };
-        for (gap, apart) in [(0.0, false), (SLACK / 2.0, false), (2.0 * SLACK, true)] {
-            let b = Aab {
-                centre: Vector3::new(0.02 + gap, 0.0, 0.0),
-                half: Vector3::new(0.01, 0.01, 0.01),
-            };
-            assert_eq!(faces_separate(&a, &b, &id), apart, "gap {gap}");
-            assert_eq!(a.apart(&b), apart);
+        let b = |x: Real| Aab {
+            centre: Vector3::new(x, 0.0, 0.0),
+            half: Vector3::new(0.01, 0.01, 0.01),
+        };
+        let verdict = |b: &Aab, f: &Frame| classify(&a, &a.moved(f), b, &b.moved_back(f), f);
+        for (gap, want) in [
+            (-4.0 * SLACK, Verdict::Overlapping),
+            (-SLACK, Verdict::Undecided),
+            (0.0, Verdict::Undecided),
+            (SLACK / 2.0, Verdict::Undecided),
+            (2.0 * SLACK, Verdict::Separated),
+        ] {
+            assert_eq!(verdict(&b(0.02 + gap), &id), want, "gap {gap}");
+            assert_eq!(a.apart(&b(0.02 + gap)), want == Verdict::Separated);
+        }
+        // Two unit cubes, one turned 45 deg about z and the other about y, their perpendicular
+        // edges touching when the centres are 2 sqrt(1/2) apart along x: only the cross axis
+        // separates them (as in `obb_obb`'s own test).
+        let q = std::f64::consts::FRAC_PI_4;
+        let cube = Aab {
+            centre: Vector3::zeros(),
+            half: Vector3::repeat(0.5),
+        };
+        let contact = 2.0 * 0.5f64.sqrt();
+        for (gap, want) in [
+            (1e-6, Verdict::Separated),
+            (0.0, Verdict::Undecided),
+            (-1e-6, Verdict::Overlapping),
+        ] {
+            let world_t_a = Pose::from_parts(
+                Vector3::zeros().into(),
+                Quat::from_euler_angles(0.0, 0.0, q),
+            );
+            let world_t_b = Pose::from_parts(
+                Vector3::new(contact + gap, 0.0, 0.0).into(),
+                Quat::from_euler_angles(0.0, q, 0.0),
+            );
+            let f = Frame::of(&(world_t_b.inverse() * world_t_a));
+            let (a_in_b, b_in_a) = (cube.moved(&f), cube.moved_back(&f));
+            assert!(
+                !a_in_b.apart(&cube) && !cube.apart(&b_in_a),
+                "faces overlap"
+            );
+            assert_eq!(
+                classify(&cube, &a_in_b, &cube, &b_in_a, &f),
+                want,
+                "gap {gap}"
+            );
         }
     }
 

@@ -15,12 +15,13 @@
 //! Speed: every exact test (the z-row table test, the axis-aligned bounds, `obb_cylinder`,
 //! `obb_obb`) sits behind a filter that answers only where it is certain of the exact test's
 //! answer ([`super::separation`]): a ball holding the hand for the table, and for the supports the
-//! face axes of the separating axis test between boxes that are axis-aligned in the robot's TCP
-//! frame and in the support's frames. So the pairs and their counts are the exact tests' own.
+//! separating axis test between boxes that are axis-aligned in the robot's TCP frame and in the
+//! support's frames, on one rotation per pair of frames. So the pairs and their counts are the
+//! exact tests' own; only pairs within 1e-9 m of touching (or on near-parallel edges) need them.
 
 use super::collide::{aabb_overlap, obb_aabb, MARGIN};
 use super::gripper::{mount_box, station_obstacles, station_t_fixed_tcp};
-use super::separation::{faces_separate, Aab, Frame, SLACK};
+use super::separation::{classify, Aab, Frame, Verdict, SLACK};
 use super::{check_grasp, GraspRef, Origin, Placement, PlacementError, PlacementParams, Support};
 use rayon::prelude::*;
 use regrasp_query::cell::Cell;
@@ -288,13 +289,15 @@ impl<'a> Exact<'a> {
 }
 
 /// Whether `hit(i, k)` holds for a box `i` of `a` (axis-aligned in frame A) and a box `k` of `b`
-/// (axis-aligned in frame B) that the face axes do not certainly separate ([`faces_separate`],
-/// first for all of `a` at once); `b_t_a` is the pose of frame A in frame B. Stops at the first
-/// hit.
+/// (axis-aligned in frame B) that the separating axis test does not certainly separate
+/// ([`classify`], after the bounds of all of `a` at once); `b_t_a` is the pose of frame A in
+/// frame B. With `overlap`, `hit` is the exact box test (or implied by it), and a pair that
+/// certainly overlaps is a hit without calling it. Stops at the first hit.
 fn any_near(
     a: &Group,
     b: &Group,
     b_t_a: &Frame,
+    overlap: bool,
     mut hit: impl FnMut(usize, usize) -> bool,
 ) -> bool {
     let a_in_b = a.bounds.moved(b_t_a);
@@ -312,14 +315,12 @@ fn any_near(
         }
         for (n, &(i, ai)) in a.boxes.iter().enumerate() {
             let m = *moved[n].get_or_insert_with(|| ai.moved(b_t_a));
-            if m.apart(&bk) || ai.apart(&back) {
-                continue;
-            }
-            debug_assert_eq!(
-                m.apart(&bk) || ai.apart(&back),
-                faces_separate(&ai, &bk, b_t_a)
-            );
-            if hit(i, k) {
+            let certain = match classify(&ai, &m, &bk, &back, b_t_a) {
+                Verdict::Separated => continue,
+                Verdict::Overlapping => overlap,
+                Verdict::Undecided => false,
+            };
+            if certain || hit(i, k) {
                 return true;
             }
         }
@@ -356,7 +357,8 @@ fn hits_pin(hand: &Hand, place: &Place, pin: &Pin, ex: &mut Exact) -> bool {
         radius: pin.radius,
     };
     let station_t_tcp = place.frame.then(&hand.object_t_tcp);
-    any_near(&hand.all, &pin.grown, &station_t_tcp, |i, _| {
+    // Not `overlap`: the grown bounds hold the cylinder, they are not it.
+    any_near(&hand.all, &pin.grown, &station_t_tcp, false, |i, _| {
         aabb_overlap(&ex.bounds(i), &pin.bounds) && obb_cylinder(&ex.posed(i), &cylinder, MARGIN)
     })
 }
@@ -374,24 +376,30 @@ fn gripper_reject(hand: &Hand, g: &Fixed, p: &PlacementParams, ex: &mut Exact) -
     };
     let fixed_t_tcp = g.gripper.0.then(&hand.object_t_tcp);
     let mount_t_tcp = g.mount.0.then(&hand.object_t_tcp);
-    if any_near(&hand.all, &g.gripper.1, &fixed_t_tcp, |i, k| {
+    if any_near(&hand.all, &g.gripper.1, &fixed_t_tcp, true, |i, k| {
         support(ex, i, k)
-    }) || any_near(&hand.all, &g.mount.1, &mount_t_tcp, |i, k| {
+    }) || any_near(&hand.all, &g.mount.1, &mount_t_tcp, true, |i, k| {
         support(ex, i, k)
     }) {
         return Some(Reject::Support);
     }
     // The closed pads (boxes 3 and 4) against the fixed pads, with the pad clearance.
-    if any_near(&hand.pads, &g.fixed_pads, &fixed_t_tcp, |i, k| {
+    if any_near(&hand.pads, &g.fixed_pads, &fixed_t_tcp, true, |i, k| {
         obb_obb::intersects(&ex.posed(i), &g.pads[k], p.pad_clearance)
     }) {
         return Some(Reject::Pads);
     }
     let blocked = g.obstacle_groups.iter().any(|(frame, group)| {
-        any_near(&hand.all, group, &frame.then(&hand.object_t_tcp), |i, o| {
-            let (ob, obb) = &g.obstacles[o];
-            aabb_overlap(&ex.bounds(i), obb) && obb_obb::intersects(&ex.posed(i), ob, 0.0)
-        })
+        any_near(
+            &hand.all,
+            group,
+            &frame.then(&hand.object_t_tcp),
+            true,
+            |i, o| {
+                let (ob, obb) = &g.obstacles[o];
+                aabb_overlap(&ex.bounds(i), obb) && obb_obb::intersects(&ex.posed(i), ob, 0.0)
+            },
+        )
     });
     blocked.then_some(Reject::Obstacle)
 }
