@@ -165,7 +165,8 @@ impl Column {
             Column::I32(v) => Arc::new(Int32Array::from(v.clone())),
             Column::F64(v) => Arc::new(Float64Array::from(v.clone())),
             Column::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
-            Column::Utf8(v) => Arc::new(StringArray::from(v.clone())),
+            // The same array as from a clone of the strings, without one allocation per row.
+            Column::Utf8(v) => Arc::new(StringArray::from_iter_values(v)),
         }
     }
 }
@@ -435,34 +436,44 @@ pub fn write_artifact(
         .map(|c| Field::new(c.name, c.kind.data_type(), false))
         .collect();
     let arrow_schema = Arc::new(arrow_schema::Schema::new(fields));
-    let arrays: Vec<ArrayRef> = table.columns.iter().map(|(_, c)| c.to_arrow()).collect();
-    let batch = RecordBatch::try_new(arrow_schema.clone(), arrays).map_err(|e| pq(&e))?;
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .build();
     let tmp = temp_file_for(path).map_err(io)?;
-    let mut writer = ArrowWriter::try_new(
-        tmp.as_file().try_clone().map_err(io)?,
-        arrow_schema,
-        Some(props),
-    )
-    .map_err(|e| pq(&e))?;
-    writer.append_key_value_metadata(KeyValue::new(
-        PROVENANCE_KEY.to_string(),
-        provenance.to_json(),
-    ));
+    // The data are encoded while the per-column checksums (of the same data) are computed; the
+    // footer's key-value metadata is written at `close`, in the order appended.
+    let encode = || -> Result<ArrowWriter<std::fs::File>, ArtifactError> {
+        let arrays: Vec<ArrayRef> = table.columns.iter().map(|(_, c)| c.to_arrow()).collect();
+        let batch = RecordBatch::try_new(arrow_schema.clone(), arrays).map_err(|e| pq(&e))?;
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .build();
+        let mut writer = ArrowWriter::try_new(
+            tmp.as_file().try_clone().map_err(io)?,
+            arrow_schema.clone(),
+            Some(props),
+        )
+        .map_err(|e| pq(&e))?;
+        writer.append_key_value_metadata(KeyValue::new(
+            PROVENANCE_KEY.to_string(),
+            provenance.to_json(),
+        ));
+        writer.write(&batch).map_err(|e| pq(&e))?;
+        Ok(writer)
+    };
     // Per-column checksums of the data, verified by every reader (Parquet's own page CRCs are
     // verified by the parquet crate's `crc` feature but never written by its writer).
-    let sums: std::collections::BTreeMap<&str, String> = table
-        .columns
-        .iter()
-        .map(|(n, c)| (*n, c.checksum()))
-        .collect();
+    let checksums = || -> std::collections::BTreeMap<&str, String> {
+        use rayon::prelude::*;
+        table
+            .columns
+            .par_iter()
+            .map(|(n, c)| (*n, c.checksum()))
+            .collect()
+    };
+    let (writer, sums) = rayon::join(encode, checksums);
+    let mut writer = writer?;
     writer.append_key_value_metadata(KeyValue::new(
         CHECKSUMS_KEY.to_string(),
         serde_json::to_string(&sums).expect("plain data"),
     ));
-    writer.write(&batch).map_err(|e| pq(&e))?;
     writer.close().map_err(|e| pq(&e))?;
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
