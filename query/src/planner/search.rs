@@ -9,6 +9,12 @@
 //! Method: breadth-first layers from the start, until one touches the goal, give the fewest
 //! regrasps r; layers from the goal, r deep, then give the nodes on such paths, layer by layer; a dynamic programme over (node, arrival branch) then
 //! minimises the branch changes exactly, expanding each grasp once per layer.
+//!
+//! Two shortcuts return the same path as that method, faster (`search_tests` compares them): a
+//! direct move is a merge of the two candidate lists, and one regrasp (nearly every task on the
+//! dense k = 0 graphs) visits the nodes joining a live start grasp to a live goal grasp in index
+//! order, found 64 at a time from `Graph::node_bits`, computing each node's state only when
+//! visited and stopping at the first exit with no branch change (no later one can beat it).
 
 use super::cost::branch_change;
 use super::ends::End;
@@ -115,6 +121,14 @@ impl State {
 ///
 /// Performance: O(reach entries of the graph) for the layers and the programme; no SQL.
 pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Option<Path> {
+    direct(start, goal)
+        .or_else(|| one_regrasp(graph, start, goal, removed))
+        .or_else(|| layered(graph, start, goal, removed))
+}
+
+/// The general method of the module documentation (without the shortcuts, which give the same
+/// path): layers from both ends, then the programme over the nodes on fewest-regrasp paths.
+pub(super) fn layered(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Option<Path> {
     if let Some(path) = direct(start, goal) {
         return Some(path);
     }
@@ -137,19 +151,158 @@ pub fn search(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opti
     p.walk_back(changes, v, b, g)
 }
 
+/// Per grasp id, the slot of the end's live candidate of that grasp (`u32::MAX`: none).
+fn live_slots(graph: &Graph, end: &End) -> Vec<u32> {
+    let mut slots = vec![u32::MAX; graph.nodes_of_grasp.len()];
+    for (s, g) in end.candidates.iter().enumerate() {
+        if end.alive(s) {
+            slots[g.0 as usize] = s as u32;
+        }
+    }
+    slots
+}
+
+/// The grasp ids of an end's live candidates, ascending.
+fn live_grasps(end: &End) -> Vec<usize> {
+    (0..end.candidates.len())
+        .filter(|&s| end.alive(s))
+        .map(|s| end.candidates[s].0 as usize)
+        .collect()
+}
+
+/// The best path with exactly one regrasp, as `layered` finds it when the fewest regrasps are
+/// one; `None` when no node joins a live start grasp to a live goal grasp (then r != 1).
+///
+/// The nodes are visited in index order, as `layered`'s last layer is; at each, the state is
+/// offered the live start options in grasp order (as `Programme::seed_first_layer` offers
+/// them) and the exits are tried in grasp order, a later one winning only when strictly
+/// cheaper. An exit with no change ends the search: nothing after it can be cheaper.
+///
+/// Performance: O(live candidates) per 64 nodes to find the joining nodes, and O(options) per
+/// joining node visited; on the optimistic searches usually a few nodes.
+fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Option<Path> {
+    let (s_slot, t_slot) = (live_slots(graph, start), live_slots(graph, goal));
+    let (s_live, t_live) = (live_grasps(start), live_grasps(goal));
+    let union = |word: &[u64], live: &[usize]| live.iter().fold(0u64, |m, &g| m | word[g]);
+    let mut best: Option<(u32, u32, Back, GraspId)> = None;
+    for w in 0..graph.nodes.len().div_ceil(64) {
+        let word = graph.node_word(w);
+        let from_start = union(word, &s_live);
+        // Joining a start grasp and a goal grasp, up to removed options (checked per node).
+        let mut both = if from_start == 0 {
+            0
+        } else {
+            from_start & union(word, &t_live)
+        };
+        while both != 0 {
+            let v = (w * 64) as u32 + both.trailing_zeros();
+            both &= both - 1;
+            let Some((c, back, g)) = exit_at(graph, removed, v, start, goal, &s_slot, &t_slot)
+            else {
+                continue;
+            };
+            if best.is_none_or(|(b, ..)| c < b) {
+                best = Some((c, v, back, g));
+                if c == 0 {
+                    break;
+                }
+            }
+        }
+        if best.is_some_and(|(c, ..)| c == 0) {
+            break;
+        }
+    }
+    let (changes, v, back, g) = best?;
+    let hop = |from, to, grasp| Hop { from, to, grasp };
+    Some(Path {
+        hops: vec![
+            hop(Vertex::Start, Vertex::Station(v), back.grasp),
+            hop(Vertex::Station(v), Vertex::Goal, g),
+        ],
+        changes,
+    })
+}
+
+/// At node `v` with one regrasp: the cheapest exit to the goal (changes, the transfer in from
+/// the start, the grasp out; the first in grasp order on a tie), `None` when the node has no
+/// live start option or no live goal option.
+fn exit_at(
+    graph: &Graph,
+    removed: &Removed,
+    v: u32,
+    start: &End,
+    goal: &End,
+    s_slot: &[u32],
+    t_slot: &[u32],
+) -> Option<(u32, Back, GraspId)> {
+    let options = || {
+        graph.nodes[v as usize]
+            .options
+            .iter()
+            .filter(move |o| !is_removed(removed, v, o.grasp))
+    };
+    let mut state = State::EMPTY;
+    let mut any = false;
+    for o in options() {
+        let s = s_slot[o.grasp.0 as usize];
+        if s != u32::MAX {
+            let c = branch_change(branch_of(start, s as usize), Some(o.branch));
+            let back = Back {
+                from: START,
+                from_branch: 0,
+                grasp: o.grasp,
+            };
+            state.offer(o.branch, c, back);
+            any = true;
+        }
+    }
+    if !any {
+        return None;
+    }
+    let ready = state.ready_all();
+    let mut best: Option<(u32, u8, GraspId)> = None;
+    for o in options() {
+        let t = t_slot[o.grasp.0 as usize];
+        if t == u32::MAX {
+            continue;
+        }
+        let Some((c, from_branch)) = ready[o.branch.index() as usize] else {
+            continue;
+        };
+        let c = c + branch_change(Some(o.branch), branch_of(goal, t as usize));
+        if best.is_none_or(|(b, ..)| c < b) {
+            best = Some((c, from_branch, o.grasp));
+        }
+    }
+    let (c, from_branch, g) = best?;
+    let back = state.back[from_branch as usize].expect("a ready branch was reached");
+    Some((c, back, g))
+}
+
 /// The pick branch of an end's candidate in `slot`.
 fn branch_of(e: &End, slot: usize) -> Option<Branch> {
     e.motion(slot).map(|m| m.branch)
 }
 
-/// A single pick and place: the shared live grasp with the fewest branch changes.
+/// A single pick and place: the shared live grasp with the fewest branch changes (the lowest
+/// grasp id on a tie), by merging the two ascending candidate lists.
 fn direct(start: &End, goal: &End) -> Option<Path> {
     let mut direct: Option<(u32, GraspId)> = None;
+    let mut t = 0;
     for (s, &g) in start.candidates.iter().enumerate() {
-        if let Some(t) = goal.slot(g).filter(|&t| start.alive(s) && goal.alive(t)) {
+        while t < goal.candidates.len() && goal.candidates[t] < g {
+            t += 1;
+        }
+        if t == goal.candidates.len() {
+            break;
+        }
+        if goal.candidates[t] == g && start.alive(s) && goal.alive(t) {
             let c = branch_change(branch_of(start, s), branch_of(goal, t));
             if direct.is_none_or(|(best, _)| c < best) {
                 direct = Some((c, g));
+                if c == 0 {
+                    break;
+                }
             }
         }
     }
@@ -354,6 +507,10 @@ impl<'a> Programme<'a> {
                 let c = c + branch_change(Some(o.branch), branch_of(goal, t));
                 if end.is_none_or(|(best, ..)| c < best) {
                     end = Some((c, v, from_branch, o.grasp));
+                    if c == 0 {
+                        // Nothing later is cheaper.
+                        return end;
+                    }
                 }
             }
         }

@@ -2,7 +2,7 @@
 
 use super::checker::CheckedPick;
 use super::ends::{End, Status};
-use super::search::{search, Removed, Vertex};
+use super::search::{layered, search, Removed, Vertex};
 use crate::ids::{GraspId, PlacementId};
 use crate::kinematics::Branch;
 use crate::math::Pose;
@@ -53,20 +53,13 @@ fn graph_of(options: Vec<Vec<StationOption>>, grasps: usize) -> Graph {
             options,
         })
         .collect();
-    let mut nodes_of_grasp = vec![Vec::new(); grasps];
-    for (v, node) in nodes.iter().enumerate() {
-        for o in &node.options {
-            nodes_of_grasp[o.grasp.0 as usize].push((v as u32, o.branch));
-        }
-    }
-    Graph {
-        supports: SupportSet::PAPER[0],
-        grasps: crate::ids::GraspSet::All,
-        in_k: vec![true; grasps],
+    Graph::new(
+        SupportSet::PAPER[0],
+        crate::ids::GraspSet::All,
+        vec![true; grasps],
         nodes,
-        nodes_of_grasp,
-        candidates: Vec::new(),
-    }
+        Vec::new(),
+    )
 }
 
 fn end(rng: &mut SplitMix64, grasps: usize) -> End {
@@ -258,4 +251,66 @@ fn removed_options_reroute_or_cut_the_path() {
     // Without (n1, g2) the goal is cut off.
     let removed: Removed = [(1, GraspId(2))].into_iter().collect();
     assert!(search(&g, &s, &t, &removed).is_none());
+}
+
+/// A dense random graph (most grasps at most nodes, as at k = 0) with `n` nodes, some over 64 so
+/// that the node sets span several words.
+fn dense_graph(rng: &mut SplitMix64, n: usize, grasps: usize) -> Graph {
+    let mut options = vec![Vec::new(); n];
+    for node in options.iter_mut() {
+        for g in 0..grasps as u32 {
+            if rng.below(4) != 0 {
+                let branch = Branch::from_index(rng.below(2) as u8).unwrap();
+                node.push(StationOption {
+                    grasp: GraspId(g),
+                    branch,
+                });
+            }
+        }
+    }
+    graph_of(options, grasps)
+}
+
+#[test]
+fn shortcuts_return_the_paths_of_the_general_method() {
+    // Direct moves, one regrasp and longer paths, with unchecked, feasible and infeasible end
+    // candidates and removed options: `search` (with its shortcuts) and `layered` (the general
+    // method alone) must return the same path, tie-break included.
+    let mut rng = SplitMix64(20);
+    let mut by_hops = [0usize; 4];
+    for case in 0..3000 {
+        let dense = case % 2 == 0;
+        let (n, grasps) = if dense {
+            (1 + rng.below(150), 2 + rng.below(12))
+        } else {
+            (2 + rng.below(8), 3 + rng.below(6))
+        };
+        let g = if dense {
+            dense_graph(&mut rng, n, grasps)
+        } else {
+            graph(&mut rng, n, grasps)
+        };
+        let (s, mut t) = (end(&mut rng, grasps), end(&mut rng, grasps));
+        if case % 3 == 0 {
+            // No shared grasp: no direct move.
+            let kept: Vec<usize> = (0..t.candidates.len())
+                .filter(|&i| s.slot(t.candidates[i]).is_none())
+                .collect();
+            t.candidates = kept.iter().map(|&i| t.candidates[i]).collect();
+            t.status = kept.iter().map(|&i| t.status[i].clone()).collect();
+        }
+        let mut removed = Removed::new();
+        for _ in 0..rng.below(4) * n {
+            let v = rng.below(n) as u32;
+            if let Some(o) = g.nodes[v as usize].options.first() {
+                removed.insert((v, o.grasp));
+            }
+        }
+        let got = search(&g, &s, &t, &removed);
+        assert_eq!(got, layered(&g, &s, &t, &removed), "case {case}");
+        if let Some(p) = got {
+            by_hops[(p.hops.len() - 1).min(3)] += 1;
+        }
+    }
+    assert!(by_hops[..3].iter().all(|&c| c > 30), "{by_hops:?}");
 }

@@ -114,11 +114,53 @@ pub struct Graph {
     /// grasp there (the option's branch, kept here so that walking a grasp's nodes reads one
     /// contiguous list: at k = 0 a search walks millions of these).
     pub nodes_of_grasp: Vec<Vec<(u32, Branch)>>,
+    /// `nodes_of_grasp` as bit sets, word-major: bit i of `node_bits[w * grasp_count + g]` says
+    /// whether grasp g is feasible at node 64 w + i, so that the nodes of a set of grasps are
+    /// found 64 at a time (a word of every grasp is one contiguous run).
+    pub node_bits: Vec<u64>,
     /// Per placement id: its usable grasps in the k set (plane placements only), ascending.
     pub candidates: Vec<Vec<GraspId>>,
 }
 
 impl Graph {
+    /// The graph of these nodes, with the per-grasp indexes (`nodes_of_grasp`, `node_bits`)
+    /// derived from their options; `in_k` has one entry per grasp id of the object.
+    ///
+    /// Performance: O(reach entries + nodes x grasps / 64).
+    pub fn new(
+        supports: SupportSet,
+        grasps: GraspSet,
+        in_k: Vec<bool>,
+        nodes: Vec<StationNode>,
+        candidates: Vec<Vec<GraspId>>,
+    ) -> Graph {
+        let grasp_count = in_k.len();
+        let mut nodes_of_grasp: Vec<Vec<(u32, Branch)>> = vec![Vec::new(); grasp_count];
+        let mut node_bits = vec![0u64; nodes.len().div_ceil(64) * grasp_count];
+        for (n, node) in nodes.iter().enumerate() {
+            for o in &node.options {
+                let g = o.grasp.0 as usize;
+                nodes_of_grasp[g].push((n as u32, o.branch));
+                node_bits[n / 64 * grasp_count + g] |= 1 << (n % 64);
+            }
+        }
+        Graph {
+            supports,
+            grasps,
+            in_k,
+            nodes,
+            nodes_of_grasp,
+            node_bits,
+            candidates,
+        }
+    }
+
+    /// The 64-node word `w` of every grasp's node set, by grasp id (see `node_bits`).
+    pub fn node_word(&self, w: usize) -> &[u64] {
+        let g = self.nodes_of_grasp.len();
+        &self.node_bits[w * g..(w + 1) * g]
+    }
+
     /// The neighbours of a node (local indices, ascending): the nodes sharing a grasp with it.
     ///
     /// Performance: O(sum over its grasps of their node counts); for inspection and tests.

@@ -290,25 +290,10 @@ pub(super) fn load_graph(
     }
     super::reach::load_options(c, object, &in_k, &local, &mut nodes)?;
 
-    let mut nodes_of_grasp: Vec<Vec<(u32, crate::kinematics::Branch)>> =
-        vec![Vec::new(); object.grasps.len()];
-    for (n, node) in nodes.iter().enumerate() {
-        for o in &node.options {
-            nodes_of_grasp[o.grasp.0 as usize].push((n as u32, o.branch));
-        }
-    }
-
     let candidates = object
         .usable
         .iter()
         .map(|u| u.iter().copied().filter(|g| in_k[g.0 as usize]).collect())
         .collect();
-    Ok(Graph {
-        supports,
-        grasps,
-        in_k,
-        nodes,
-        nodes_of_grasp,
-        candidates,
-    })
+    Ok(Graph::new(supports, grasps, in_k, nodes, candidates))
 }
