@@ -128,7 +128,8 @@ pub struct Timing {
     pub cached: bool,
     /// Pick checks run at the start and goal poses.
     pub lazy_checks: u32,
-    /// Searches run after a found path failed validation.
+    /// Searches run after a found path failed validation, or used a candidate of a settled end
+    /// that its check ruled out or made dearer.
     pub re_searches: u32,
     /// Station options (node, grasp) whose stored joints failed validation, or whose transit
     /// could not be found.

@@ -31,6 +31,10 @@ pub struct End {
     pub candidates: Vec<GraspId>,
     /// The status of each candidate (same order).
     pub status: Vec<Status>,
+    /// Whether the end is settled: the planner answers as if every candidate had been checked
+    /// (which it once did at once), checking a candidate only when a found path uses it
+    /// (`planner::settle`).
+    pub settled: bool,
 }
 
 impl End {
@@ -46,6 +50,7 @@ impl End {
             world_t_object,
             candidates,
             status,
+            settled: false,
         }
     }
 

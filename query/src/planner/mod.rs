@@ -67,6 +67,8 @@ pub struct Planner<C: PickCheck = CellPickCheck> {
     /// The transit planner; `None` plans without transits (`Planner::without_transits`).
     transit: Option<TransitPlanner>,
     settings: MotionSettings,
+    /// Check every end candidate at once instead of settling the ends (`eager_end_checks`).
+    eager_ends: bool,
 }
 
 fn micros(since: Instant) -> f64 {
@@ -121,6 +123,7 @@ impl<C: PickCheck> Planner<C> {
             checker,
             transit,
             settings,
+            eager_ends: false,
         })
     }
 
@@ -129,6 +132,15 @@ impl<C: PickCheck> Planner<C> {
     /// the graph alone, and tests whose checker is not the cell's).
     pub fn without_transits(mut self) -> Self {
         self.transit = None;
+        self
+    }
+
+    /// The same planner checking every start and goal candidate at once where it would settle
+    /// the ends, as it did before settled ends: the same plans with more pick checks. For the
+    /// tests and measurements that compare the two.
+    #[doc(hidden)]
+    pub fn eager_end_checks(mut self) -> Self {
+        self.eager_ends = true;
         self
     }
 
@@ -217,6 +229,7 @@ impl<C: PickCheck> Planner<C> {
             graph,
             supports: task.supports,
             world_t_station: self.cell.station.world_t_station(),
+            eager_ends: self.eager_ends,
         };
         let motion = self.transit.as_ref().map(|t| Motion {
             planner: t,
@@ -331,7 +344,10 @@ fn solve<C: PickCheck>(
     removed: &mut Removed,
     timing: &mut Timing,
 ) -> Result<Found, (FailureCode, String)> {
-    let mut searches = 0u32;
+    // Searches whose path went to validation, and all searches.
+    let (mut validated, mut searches) = (0u32, 0u32);
+    // How many candidates a settling check of the start and of the goal runs (`settle`).
+    let mut batch = [1usize; 2];
     let result = loop {
         if let Some(failure) = no_candidates(start, goal) {
             break Err(failure);
@@ -346,15 +362,22 @@ fn solve<C: PickCheck>(
             timing.validation_us += micros(t);
             break Err(failure);
         };
+        if settle(ctx, &path, start, goal, &mut batch, timing) {
+            timing.validation_us += micros(t);
+            continue;
+        }
+        validated += 1;
         let steps = ctx.validate(&path, start, goal, removed, timing);
-        if steps.is_none() && searches == EAGER_AFTER {
-            // Guessing has failed a few times: check every candidate of both ends now, so
-            // the next searches know the ends exactly. On a large graph (k = 0) each search
-            // costs more than all the end checks together, and an optimistic search can
-            // otherwise fail validation dozens of times.
+        if steps.is_none() && validated == EAGER_AFTER {
+            // Guessing has failed a few times: from now on the ends are settled, the searches
+            // answering as if every candidate of both ends were checked. On a large graph
+            // (k = 0) an optimistic search can otherwise fail validation dozens of times.
             for end in [&mut *start, &mut *goal] {
-                for slot in 0..end.candidates.len() {
-                    ctx.ensure_checked(end, slot, timing);
+                end.settled = true;
+                if ctx.eager_ends {
+                    for slot in 0..end.candidates.len() {
+                        ctx.ensure_checked(end, slot, timing);
+                    }
                 }
             }
         }
@@ -557,9 +580,54 @@ fn summarise(failures: Vec<(FailureCode, String)>) -> (FailureCode, String) {
     )
 }
 
-/// After this many searches whose path failed validation, every start and goal candidate is
-/// checked at once.
+/// After this many searches whose path failed validation, the start and the goal are settled.
 const EAGER_AFTER: u32 = 8;
+
+/// A path of a settled end may only use checked candidates of it: checks the start and goal
+/// grasps the path uses on settled ends, and says whether the path must be searched again (a
+/// newly checked one is infeasible or adds branch changes). A path whose changes stay is the
+/// one the search returns with every candidate checked: every other path costs at least as
+/// much with more known, and the tie-break is a fixed order of paths (docs/architecture.md,
+/// "Search and ties").
+///
+/// The start is checked first, the goal only when the path survives it. With each check the
+/// end's next unchecked candidates in grasp order are checked too, `batch` of them (per end,
+/// doubling whenever its check made the path be searched again): neighbouring grasps tend to
+/// fail together, and the next searches would try them one by one.
+fn settle<C: PickCheck>(
+    ctx: &Ctx<C>,
+    path: &search::Path,
+    start: &mut End,
+    goal: &mut End,
+    batch: &mut [usize; 2],
+    timing: &mut Timing,
+) -> bool {
+    let grasps = [path.hops[0].grasp, path.hops[path.hops.len() - 1].grasp];
+    for i in 0..2 {
+        let end = if i == 0 { &mut *start } else { &mut *goal };
+        let Some(slot) = end.slot(grasps[i]).filter(|_| end.settled) else {
+            continue;
+        };
+        if !matches!(end.status[slot], ends::Status::Unchecked) {
+            continue;
+        }
+        let n = end.candidates.len();
+        let unchecked: Vec<usize> = (0..n)
+            .map(|j| (slot + j) % n)
+            .filter(|&s| matches!(end.status[s], ends::Status::Unchecked))
+            .take(batch[i])
+            .collect();
+        for s in unchecked {
+            ctx.ensure_checked(end, s, timing);
+        }
+        // The other end is left unchecked when this one already rules the path out.
+        if search::changes(ctx.graph, start, goal, path) != Some(path.changes) {
+            batch[i] *= 2;
+            return true;
+        }
+    }
+    false
+}
 
 /// The joint travel of a plan's configuration sequence, rad.
 fn joint_travel(steps: &[crate::plan::Step]) -> f64 {

@@ -279,6 +279,29 @@ fn exit_at(
     Some((c, back, g))
 }
 
+/// The branch changes of a path with what is known now (unchecked ends counting none, as in the
+/// search); `None` when it uses a start or goal candidate that is infeasible.
+pub fn changes(graph: &Graph, start: &End, goal: &End, path: &Path) -> Option<u32> {
+    let branch = |v: Vertex, g: GraspId| -> Option<Option<Branch>> {
+        let at_end = |e: &End| e.slot(g).filter(|&s| e.alive(s)).map(|s| branch_of(e, s));
+        match v {
+            Vertex::Start => at_end(start),
+            Vertex::Goal => at_end(goal),
+            Vertex::Station(n) => {
+                let options = &graph.nodes[n as usize].options;
+                let i = options.binary_search_by_key(&g, |o| o.grasp).ok()?;
+                Some(Some(options[i].branch))
+            }
+        }
+    };
+    let mut seq = Vec::with_capacity(2 * path.hops.len());
+    for h in &path.hops {
+        seq.push(branch(h.from, h.grasp)?);
+        seq.push(branch(h.to, h.grasp)?);
+    }
+    Some(seq.windows(2).map(|w| branch_change(w[0], w[1])).sum())
+}
+
 /// The pick branch of an end's candidate in `slot`.
 fn branch_of(e: &End, slot: usize) -> Option<Branch> {
     e.motion(slot).map(|m| m.branch)

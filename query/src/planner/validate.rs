@@ -30,6 +30,9 @@ pub struct Ctx<'a, C: PickCheck> {
     pub graph: &'a Graph,
     pub supports: SupportSet,
     pub world_t_station: Pose,
+    /// Check every candidate of both ends at once where the ends are otherwise settled (the
+    /// planner before settled ends; `Planner::eager_end_checks`).
+    pub eager_ends: bool,
 }
 
 impl<C: PickCheck> Ctx<'_, C> {
