@@ -419,3 +419,82 @@ fn a_database_is_opened_only_for_the_cell_it_was_built_for_as_it_is_in_memory() 
         }
     }
 }
+
+/// The cell's check with most start and goal picks ruled out (a seeded three in four of the
+/// (grasp, pose) pairs at the task poses), so that searches fail validation often enough for
+/// the planner to settle the ends, and the branch of the others relabelled at random (between
+/// two), so that branch changes and their ties decide between paths.
+struct Thinned {
+    inner: CellPickCheck,
+}
+
+impl PickCheck for Thinned {
+    fn check(&self, q: &PickQuery) -> Result<CheckedPick, String> {
+        if matches!(q.scene, regrasp_query::planner::PickScene::Task(_)) {
+            let t = q.world_t_object.translation.vector;
+            let seed = (q.grasp.0 as u64) << 40 ^ t.x.to_bits() ^ t.y.to_bits().rotate_left(17);
+            let mut rng = regrasp_query::rng::SplitMix64(seed);
+            if rng.below(5) < 3 {
+                return Err(format!("thinned {}", rng.below(3)));
+            }
+            let mut pick = self.inner.check(q)?;
+            pick.motion.branch = regrasp_query::kinematics::Branch::from_index(rng.below(2) as u8)
+                .expect("a branch");
+            return Ok(pick);
+        }
+        self.inner.check(q)
+    }
+}
+
+#[test]
+fn settled_ends_give_the_plans_of_checking_every_candidate_at_once() {
+    // The settled ends (a candidate checked only when a found path uses it) against the planner
+    // that checks every candidate at once: the same plans, found or not, for single goals and
+    // for several goals sharing the start's checks; and fewer checks.
+    let (_dir, f) = fixture::current();
+    let open = |eager: bool| {
+        let cell = fixture::cell();
+        let check = Thinned {
+            inner: CellPickCheck::new(&cell).unwrap(),
+        };
+        let p = Planner::new(GraphDb::open(&f.path).unwrap(), cell, check).unwrap();
+        let p = p.without_transits();
+        if eager {
+            p.eager_end_checks()
+        } else {
+            p
+        }
+    };
+    let (mut settled, mut eager) = (open(false), open(true));
+    let object = settled.db().object("bar").unwrap();
+    let (mut settling, mut checks) = (0, [0u32; 2]);
+    for supports in ["plane", "plane+gripper", "plane+pin+gripper"] {
+        for k in [0, 6] {
+            let tasks = random_tasks(&settled.cell().grid.clone(), &object, 80, 3);
+            for w in tasks.windows(3) {
+                let mut task = regrasp_query::task::Task::of_request(&request(
+                    supports, k, w[0].start, w[0].goal,
+                ));
+                let mut several = task.clone();
+                several.goals.extend(w[1..].iter().map(|t| {
+                    regrasp_query::task::GoalPose::Table(regrasp_query::planner::TablePose {
+                        x: w[0].goal.x,
+                        y: w[0].goal.y,
+                        ..t.goal
+                    })
+                }));
+                for t in [&mut task, &mut several] {
+                    let (mut a, mut b) =
+                        (settled.plan_task(t).unwrap(), eager.plan_task(t).unwrap());
+                    settling += (b.timing.re_searches >= 8) as u32;
+                    checks[0] += a.timing.lazy_checks;
+                    checks[1] += b.timing.lazy_checks;
+                    (a.timing, b.timing) = (Default::default(), Default::default());
+                    assert_eq!(a, b, "{t:?}");
+                }
+            }
+        }
+    }
+    assert!(settling > 20, "only {settling} tasks settled their ends");
+    assert!(checks[0] < checks[1], "checks settled {checks:?} eager");
+}
