@@ -13,7 +13,9 @@
 //! 3. The search minimises the number of regrasps, then the IK branch changes (`cost`),
 //!    assuming unchecked start and goal grasps feasible with no change.
 //! 4. The found path is validated step by step (`validate`); any failing option is ruled out
-//!    and the search runs again. Only a validated plan is returned.
+//!    and the search runs again. Only a validated plan is returned. After 8 failed validations
+//!    the ends are settled (`settle`): the answer is that of every candidate checked, though a
+//!    candidate is checked only when a found path uses it.
 //! 5. When no path remains, the reason is found by checking the remaining candidates: start
 //!    unreachable, goal unreachable, or a graph that does not connect them.
 //! 6. A validated path gets its transits (`crate::motion`): collision-checked joint paths from
