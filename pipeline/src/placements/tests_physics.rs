@@ -353,6 +353,51 @@ mod controls {
         }
     }
 
+    /// The simulator's limit on many-sided faces, which is why the screw standing on its shank's
+    /// end is listed as an open failure of the physics check: upright prisms 142 mm tall whose
+    /// end has an 8 mm inradius (the screw's shank, and its stand's margin of 0.113 at the
+    /// screw's centre-of-mass height of 71 mm; any rigid prism with its centre of mass above the
+    /// middle of a flat end stays put). A square prism stays; the same prism with 64 sides (the
+    /// screw's tessellation) creeps over and falls within 2 s, because the contact manifold keeps
+    /// few of the polygon's points. If this starts to fail, the simulator has improved: drop the
+    /// screw from `KNOWN` in the objects' physics check.
+    #[test]
+    fn a_64_sided_prism_falls_in_the_simulator_where_a_square_one_of_the_same_margin_stays() {
+        use crate::assets::shapes::revolve::{revolve, Ring};
+        let cell = default_cell();
+        let world = World {
+            station: &cell.station,
+            pin: false,
+        };
+        let prism = |sides: usize, circumradius: Real| {
+            let ring = |z| Ring {
+                sides,
+                circumradius,
+                z,
+            };
+            crate::mesh::validate(revolve(&[ring(0.0), ring(0.142)])).expect("a prism")
+        };
+        let square = prism(4, 0.008 * std::f64::consts::SQRT_2);
+        let round = prism(64, 0.008);
+        for v in [&square, &round] {
+            assert!((v.mass.centre_of_mass.z - 0.071).abs() < 1e-9);
+        }
+        let s = settle(
+            &square.mesh,
+            &square.mass,
+            &on_table(&square, Quat::identity()),
+            world,
+        );
+        assert!(s.stayed_on_table(), "square prism: {s:?}");
+        let r = settle(
+            &round.mesh,
+            &round.mass,
+            &on_table(&round, Quat::identity()),
+            world,
+        );
+        assert!(!r.stayed_on_table(), "64-sided prism: {r:?}");
+    }
+
     /// A slab (a ladder) standing on its lower edge and leaning with its upper edge on the pin.
     /// Statics of the ladder with floor friction mu1 and wall friction mu2 (the pin's side, whose
     /// normal at the contact is horizontal): it holds when tan(a) >= (1 - mu1 mu2) / (2 mu1), a

@@ -70,7 +70,10 @@ pub(super) mod objects {
 
     /// Open failures, (object, plane placements, pin placements) that move, listed so that the test
     /// still fails on any other or any more: the screw standing upright on its shank's end (a
-    /// 64-gon, margin 0.11) tips by 5.7 deg. (Its pin stands on a hex edge of its head, 4 of 12 of
+    /// 64-gon, margin 0.11) creeps over and falls, as a plain 64-sided prism of the same margin
+    /// does in this simulator while a square one stays (the control
+    /// `a_64_sided_prism_falls_in_the_simulator_where_a_square_one_of_the_same_margin_stays`): the
+    /// simulator's limit, not the stand's. (Its pin stands on a hex edge of its head, 4 of 12 of
     /// which turned by 7 to 9 deg, lean 0.020 on the pin and are dropped by `pin_min_lean`.)
     const KNOWN: [(&str, usize, usize); 1] = [("screw", 1, 0)];
 
@@ -270,4 +273,68 @@ fn grasp_of(p: &crate::placements::Placement) -> Option<regrasp_query::ids::Gras
         crate::placements::Origin::Grasp { grasp, .. } => Some(grasp),
         _ => None,
     }
+}
+
+/// A second opinion on the screw's stand on its shank's end, the one plane placement the
+/// simulator does not keep: from the posed mesh alone (not the stage's facets or hull), the
+/// vertices on the table form the end's polygon, the centre of mass lies above it, and its
+/// distance to the polygon's nearest edge over its height is the stage's stability figure.
+#[test]
+fn the_screw_end_stand_has_the_margin_the_stage_gives_it() {
+    use crate::placements::{plane_placements, Part, PlacementParams};
+    let params = PlacementParams::default();
+    let v = objects::object("screw");
+    let part = Part::new(&v.mesh, &v.mass, &params).unwrap();
+    let (plane, _) = plane_placements(&part, &params);
+    let stand = plane
+        .iter()
+        .min_by(|a, b| a.stability.unwrap().total_cmp(&b.stability.unwrap()))
+        .unwrap();
+    let posed: Vec<_> = v
+        .mesh
+        .vertices
+        .iter()
+        .map(|p| stand.station_t_object * p)
+        .collect();
+    let low = posed.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    let on_table: Vec<_> = posed.iter().filter(|p| p.z < low + 1e-7).collect();
+    let n = on_table.len() as f64;
+    let (cx, cy) = (
+        on_table.iter().map(|p| p.x).sum::<f64>() / n,
+        on_table.iter().map(|p| p.y).sum::<f64>() / n,
+    );
+    // The end's rim (a fan's centre vertex, if any, is not a corner).
+    let reach = |p: &&&regrasp_query::math::Point3| (p.x - cx).hypot(p.y - cy);
+    let far = on_table.iter().map(|p| reach(&p)).fold(0.0, f64::max);
+    let mut foot: Vec<_> = on_table
+        .iter()
+        .filter(|p| reach(p) > 0.5 * far)
+        .copied()
+        .collect();
+    assert_eq!(foot.len(), 64, "the shank's end is a 64-gon on the table");
+    let com = stand.station_t_object * v.mass.centre_of_mass;
+    foot.sort_by(|a, b| {
+        (a.y - cy)
+            .atan2(a.x - cx)
+            .total_cmp(&(b.y - cy).atan2(b.x - cx))
+    });
+    let inside = (0..64)
+        .map(|i| {
+            let (a, b) = (foot[i], foot[(i + 1) % 64]);
+            let (ex, ey) = (b.x - a.x, b.y - a.y);
+            // Signed distance of the centre of mass to the edge, positive inside (ccw order).
+            (ex * (com.y - a.y) - ey * (com.x - a.x)) / ex.hypot(ey)
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        inside > 0.0,
+        "the centre of mass is above the end: {inside}"
+    );
+    let margin = inside / (com.z - low);
+    assert!(
+        (margin - stand.stability.unwrap()).abs() < 1e-6,
+        "independent margin {margin} against the stage's {:?}",
+        stand.stability
+    );
+    assert!(margin >= params.plane_min_margin, "{margin}");
 }
