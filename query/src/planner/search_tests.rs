@@ -314,3 +314,57 @@ fn shortcuts_return_the_paths_of_the_general_method() {
     }
     assert!(by_hops[..3].iter().all(|&c| c > 30), "{by_hops:?}");
 }
+
+#[test]
+fn layers_by_words_are_the_layers_grasp_by_grasp() {
+    // The node-bit layers (used when no option is removed) against the grasp-by-grasp ones, on
+    // sparse and dense graphs (over 64 nodes: several words), with and without a target and a
+    // depth limit: the same distances and the same touched layer.
+    use super::layers::{by_grasps, by_words};
+    let mut rng = SplitMix64(21);
+    let (mut touched, mut deep) = (0, 0);
+    for case in 0..2000 {
+        let dense = case % 2 == 0;
+        let (n, grasps) = if dense {
+            (1 + rng.below(200), 2 + rng.below(12))
+        } else {
+            (2 + rng.below(90), 3 + rng.below(20))
+        };
+        let g = if dense {
+            dense_graph(&mut rng, n, grasps)
+        } else {
+            // Sparse: a grasp at about one node in ten, so that paths take several layers.
+            let mut options = vec![Vec::new(); n];
+            for node in options.iter_mut() {
+                for gr in 0..grasps as u32 {
+                    if rng.below(10) == 0 {
+                        node.push(StationOption {
+                            grasp: GraspId(gr),
+                            branch: Branch::from_index(0).unwrap(),
+                        });
+                    }
+                }
+            }
+            graph_of(options, grasps)
+        };
+        let (s, t) = (end(&mut rng, grasps), end(&mut rng, grasps));
+        let aim: Vec<bool> = (0..grasps)
+            .map(|gr| {
+                t.slot(GraspId(gr as u32))
+                    .is_some_and(|i| t.alive(i) && s.slot(GraspId(gr as u32)).is_none())
+            })
+            .collect();
+        let limit = [u32::MAX, 1, 2, 3][rng.below(4)];
+        let target = (case % 3 != 0).then_some(&aim[..]);
+        let (a, b) = (
+            by_words(&g, &s, limit, target),
+            by_grasps(&g, &s, &Removed::new(), limit, target),
+        );
+        assert_eq!(a.dist, b.dist, "case {case}");
+        assert_eq!(a.touched, b.touched, "case {case}");
+        touched += a.touched.is_some_and(|r| r > 1) as usize;
+        deep += a.dist.iter().any(|&d| d >= 3 && d != super::layers::FAR) as usize;
+    }
+    // Paths of several layers, to the target and past it.
+    assert!(touched > 30 && deep > 100, "{touched} {deep}");
+}
