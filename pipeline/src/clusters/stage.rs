@@ -112,7 +112,18 @@ pub fn run(
 ) -> Result<ClusterRun, ClusterError> {
     let poses: Vec<_> = input.grasps.iter().map(|g| g.object_t_tcp).collect();
     let clusterings = cluster_grasps(&poses, input.object_size, ks, params)?;
-    let coverages: Vec<Coverage> = clusterings.iter().map(|c| input.cover(c, params)).collect();
+    // `before` and `after` are reported for the placements, not their sectors.
+    let (lists, need) = input.coverage_lists(params);
+    let placements = input.plane_usable.len();
+    let coverages: Vec<Coverage> = clusterings
+        .iter()
+        .map(|c| {
+            let mut coverage = cover_lists(c, &lists, &need);
+            coverage.before.truncate(placements);
+            coverage.after.truncate(placements);
+            coverage
+        })
+        .collect();
     let stored = clusterings
         .iter()
         .zip(&coverages)
@@ -132,29 +143,25 @@ pub fn run(
 }
 
 impl ClusterInput<'_> {
-    /// The coverage of `clustering` (see [`super::coverage`]): each plane placement keeps
-    /// `min(coverage_min, its usable count)` usable grasps and, with coverage on, one of each
-    /// approach sector it has a usable grasp in. `before` and `after` count the placements only.
+    /// The lists the coverage of every k must keep (see [`super::coverage`]) and the need of
+    /// each: the plane placements' usable grasps (`min(coverage_min, usable)`) then, with coverage
+    /// on, their approach sectors (one each). They do not depend on k.
     ///
     /// Panics when `plane_poses` and `plane_usable` differ in length (a caller's bug).
-    pub fn cover(&self, clustering: &Clustering, params: &ClusterParams) -> Coverage {
+    fn coverage_lists(&self, params: &ClusterParams) -> (Vec<Vec<usize>>, Vec<usize>) {
         let min = params.coverage_min();
-        let poses: Vec<Pose> = self.grasps.iter().map(|g| g.object_t_tcp).collect();
         let sectors = if min == 0 {
             0
         } else {
             params.coverage_sectors()
         };
+        let poses: Vec<Pose> = self.grasps.iter().map(|g| g.object_t_tcp).collect();
         let mut lists = self.plane_usable.to_vec();
         let mut need = vec![min; lists.len()];
         let by_sector = approach_sectors(&poses, self.plane_poses, self.plane_usable, sectors);
         need.extend(by_sector.iter().map(|_| 1));
         lists.extend(by_sector);
-        let mut coverage = cover_lists(clustering, &lists, &need);
-        let placements = self.plane_usable.len();
-        coverage.before.truncate(placements);
-        coverage.after.truncate(placements);
-        coverage
+        (lists, need)
     }
 }
 
