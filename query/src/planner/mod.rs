@@ -370,7 +370,7 @@ fn solve<C: PickCheck>(
         }
         validated += 1;
         let steps = ctx.validate(&path, start, goal, removed, timing);
-        if steps.is_none() && validated == EAGER_AFTER {
+        if steps.is_none() && validated == SETTLE_AFTER {
             // Guessing has failed a few times: from now on the ends are settled, the searches
             // answering as if every candidate of both ends were checked. On a large graph
             // (k = 0) an optimistic search can otherwise fail validation dozens of times.
@@ -583,7 +583,7 @@ fn summarise(failures: Vec<(FailureCode, String)>) -> (FailureCode, String) {
 }
 
 /// After this many searches whose path failed validation, the start and the goal are settled.
-const EAGER_AFTER: u32 = 8;
+const SETTLE_AFTER: u32 = 8;
 
 /// A path of a settled end may only use checked candidates of it: checks the start and goal
 /// grasps the path uses on settled ends, and says whether the path must be searched again (a
