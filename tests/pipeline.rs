@@ -329,13 +329,8 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
     let (grasps, _) = read_grasps(&dir.join("grasps.parquet")).unwrap();
     let (clusters, _) = read_clusters(&dir.join("clusters.parquet"), grasps.len()).unwrap();
     let (placements, _) = read_placements(&dir.join("placements.parquet"), grasps.len()).unwrap();
-    let (reach, _) = read_reach(
-        &dir.join("reach.parquet"),
-        placements.len(),
-        grasps.len(),
-        false,
-    )
-    .unwrap();
+    let (reach, _) =
+        read_reach(&dir.join("reach.parquet"), placements.len(), grasps.len()).unwrap();
     let k24 = clusters.iter().find(|c| c.k == 24).unwrap();
     // The grasp set of k: the representatives and the coverage representatives.
     let rep: std::collections::BTreeSet<u32> = k24
@@ -377,7 +372,10 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
             }
         }
     }
-    let db = rusqlite::Connection::open(ws.path().join("data/regrasp.sqlite")).unwrap();
+    let db_path = ws.path().join("data/regrasp.sqlite");
+    let db = rusqlite::Connection::open(&db_path).unwrap();
+    // The pair-level views are built over the packed lower layer (as `query sql` does).
+    regrasp_query::store::sql::expand_reach(&db, &db_path, &[]).unwrap();
     let (n, e): (i64, i64) = db
         .query_row(
             "SELECT nodes, edges FROM graph_complexity WHERE object = 'el' AND support_set = 'plane+gripper' AND k = 24",

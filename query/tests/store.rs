@@ -69,6 +69,7 @@ fn graphs_match_a_brute_force_reading_of_the_tables() {
     let (_dir, f) = fixture::current();
     let mut db = GraphDb::open(&f.path).unwrap();
     let sql = Connection::open(&f.path).unwrap();
+    regrasp_query::store::sql::expand_reach(&sql, &f.path, &[]).unwrap();
     for set in SupportSet::PAPER {
         for k in [0u32, 3, 6] {
             let loaded = db.graph("bar", set, GraspSet::from_k(k)).unwrap();

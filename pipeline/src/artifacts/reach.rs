@@ -1,5 +1,11 @@
 //! `reach.parquet`: for every placement at the station, every sampled rotation about the station's
-//! vertical axis, and every usable grasp there: can the arm do approach, grasp and lift?
+//! vertical axis, and every usable grasp there: can the arm do approach, grasp and lift, and on
+//! which IK branch?
+//!
+//! The joint values are not stored (schema version 2; version 1 held 18 f64 columns of them,
+//! 97 % of the file). They are a pure function of the row: `regrasp_query::pick::PickChecker::check`
+//! at the row's pose (`reach::world_t_object`) and grasp gives them, with the same branch and the
+//! same failure reason, as the planner recomputes them for the steps of a plan.
 
 use super::{
     read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema,
@@ -8,49 +14,6 @@ use super::{
 use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
 use std::path::Path;
-
-macro_rules! joints {
-    ($pose:literal) => {
-        [
-            ColumnSpec {
-                name: concat!($pose, "_q1"),
-                kind: F64,
-                unit: "rad",
-                doc: concat!("Joint 1 at the ", $pose, " pose (NaN when infeasible)."),
-            },
-            ColumnSpec {
-                name: concat!($pose, "_q2"),
-                kind: F64,
-                unit: "rad",
-                doc: "Joint 2.",
-            },
-            ColumnSpec {
-                name: concat!($pose, "_q3"),
-                kind: F64,
-                unit: "rad",
-                doc: "Joint 3.",
-            },
-            ColumnSpec {
-                name: concat!($pose, "_q4"),
-                kind: F64,
-                unit: "rad",
-                doc: "Joint 4.",
-            },
-            ColumnSpec {
-                name: concat!($pose, "_q5"),
-                kind: F64,
-                unit: "rad",
-                doc: "Joint 5.",
-            },
-            ColumnSpec {
-                name: concat!($pose, "_q6"),
-                kind: F64,
-                unit: "rad",
-                doc: "Joint 6.",
-            },
-        ]
-    };
-}
 
 const HEAD: [ColumnSpec; 7] = [
     ColumnSpec { name: "object", kind: Utf8, unit: "", doc: "The object's name." },
@@ -77,40 +40,29 @@ const BRANCH: [ColumnSpec; 1] = [ColumnSpec {
     unit: "",
     doc: "The IK branch used at all three poses (shoulder, elbow, wrist bits); 0 when infeasible.",
 }];
-const APPROACH: [ColumnSpec; 6] = joints!("approach");
-const GRASP: [ColumnSpec; 6] = joints!("grasp");
-const LIFT: [ColumnSpec; 6] = joints!("lift");
-
-const fn concat_specs() -> [ColumnSpec; 26] {
-    let mut out = [HEAD[0]; 26];
+const fn concat_specs() -> [ColumnSpec; 8] {
+    let mut out = [HEAD[0]; 8];
     let mut i = 0;
     while i < 7 {
         out[i] = HEAD[i];
         i += 1;
     }
     out[7] = BRANCH[0];
-    let mut j = 0;
-    while j < 6 {
-        out[8 + j] = APPROACH[j];
-        out[14 + j] = GRASP[j];
-        out[20 + j] = LIFT[j];
-        j += 1;
-    }
     out
 }
 
-const COLUMNS: [ColumnSpec; 26] = concat_specs();
+const COLUMNS: [ColumnSpec; 8] = concat_specs();
 
 /// The schema of `reach.parquet`.
 pub const REACH: Schema = Schema {
     name: "reach",
-    version: 1,
+    version: 2,
     columns: &COLUMNS,
 };
 
 /// The reach table.
 pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
-    let mut cols = vec![
+    let cols = vec![
         Column::Utf8(vec![object.to_string(); rows.len()]),
         Column::U32(rows.iter().map(|r| r.placement.0).collect()),
         Column::U32(rows.iter().map(|r| r.sample).collect()),
@@ -124,27 +76,17 @@ pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
         ),
         Column::U32(rows.iter().map(|r| r.branch).collect()),
     ];
-    for pose in 0..3 {
-        for j in 0..6 {
-            cols.push(Column::F64(
-                rows.iter().map(|r| r.joints[pose][j]).collect(),
-            ));
-        }
-    }
     Table::new(&REACH, cols)
 }
 
-/// Reads `reach.parquet`, checking ids against the placement and grasp counts. Without
-/// `with_joints` the 18 joint columns are not read (the rows' joints are NaN): the graph stage
-/// needs only the outcomes.
+/// Reads `reach.parquet`, checking ids against the placement and grasp counts. The artifact
+/// holds no joint values (see the module's documentation): the rows' joints are NaN.
 pub fn read_reach(
     path: &Path,
     placement_count: usize,
     grasp_count: usize,
-    with_joints: bool,
 ) -> Result<(Vec<ReachRow>, Provenance), ArtifactError> {
-    let outcome: Vec<&str> = COLUMNS[..8].iter().map(|c| c.name).collect();
-    let (t, prov) = read_artifact_columns(path, &REACH, (!with_joints).then_some(&outcome[..]))?;
+    let (t, prov) = read_artifact_columns(path, &REACH, None)?;
     let (ps, ss, ys, gs) = (
         t.u32("placement_id")?,
         t.u32("sample")?,
@@ -152,22 +94,16 @@ pub fn read_reach(
         t.u32("grasp_id")?,
     );
     let (fs, rs, bs) = (t.bool("feasible")?, t.utf8("reason")?, t.u32("branch")?);
-    let mut q: Vec<&[f64]> = Vec::with_capacity(18);
-    if with_joints {
-        for spec in &COLUMNS[8..] {
-            q.push(t.f64(spec.name)?);
-        }
-    }
     let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
         t.id_below(r, "grasp_id", gs[r], grasp_count, "grasps")?;
-        let mut joints = [[f64::NAN; 6]; 3];
-        for (i, col) in q.iter().enumerate() {
-            joints[i / 6][i % 6] = col[r];
-        }
-        if with_joints && fs[r] && joints.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(t.row_error(r, "grasp_q1", "a feasible row has non-finite joints"));
+        if bs[r] >= 8 {
+            return Err(t.row_error(
+                r,
+                "branch",
+                format!("{} is not an IK branch (0 to 7)", bs[r]),
+            ));
         }
         if fs[r] != rs[r].is_empty() {
             return Err(t.row_error(
@@ -183,7 +119,7 @@ pub fn read_reach(
             grasp: GraspId(gs[r]),
             reason: if fs[r] { None } else { Some(rs[r].clone()) },
             branch: bs[r],
-            joints,
+            joints: [[f64::NAN; 6]; 3],
         });
     }
     Ok((out, prov))

@@ -7,9 +7,10 @@ use arrow_array::{
 use arrow_schema::{DataType, Field};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
+use parquet::basic::{Compression, Encoding};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
 use regrasp_query::math::{pose_from_parts, pose_to_parts, Pose};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -409,6 +410,25 @@ impl PoseColumns<'_> {
     }
 }
 
+/// The writer's settings: Snappy pages, and an encoding chosen per column by its kind. Integer
+/// columns (ids, samples, counts) are delta-encoded without a dictionary: the artifacts' rows are
+/// sorted by their ids, so the deltas are small and a dictionary of thousands of grasp ids would
+/// cost more than it saves (measured on `reach.parquet` of el: its `grasp_id` column takes 0.63 MB
+/// delta-encoded against 2.1 MB with the dictionary). Text, floats and booleans keep the default
+/// dictionary with run-length indices: their few distinct values (reasons, yaw samples) repeat.
+fn writer_properties(schema: &Schema) -> WriterProperties {
+    let mut props = WriterProperties::builder().set_compression(Compression::SNAPPY);
+    for c in schema.columns {
+        if matches!(c.kind, ColumnKind::U32 | ColumnKind::I32) {
+            let path = ColumnPath::from(c.name);
+            props = props
+                .set_column_dictionary_enabled(path.clone(), false)
+                .set_column_encoding(path, Encoding::DELTA_BINARY_PACKED);
+        }
+    }
+    props.build()
+}
+
 /// Writes `table` with `provenance` to `path` atomically: a temporary file in the same folder,
 /// then a rename, so a reader never sees a half-written file and a failure loses nothing.
 pub fn write_artifact(
@@ -442,9 +462,7 @@ pub fn write_artifact(
     let encode = || -> Result<ArrowWriter<std::fs::File>, ArtifactError> {
         let arrays: Vec<ArrayRef> = table.columns.iter().map(|(_, c)| c.to_arrow()).collect();
         let batch = RecordBatch::try_new(arrow_schema.clone(), arrays).map_err(|e| pq(&e))?;
-        let props = WriterProperties::builder()
-            .set_compression(Compression::SNAPPY)
-            .build();
+        let props = writer_properties(schema);
         let mut writer = ArrowWriter::try_new(
             tmp.as_file().try_clone().map_err(io)?,
             arrow_schema.clone(),

@@ -131,7 +131,7 @@ fn load(
     let clusters = run.read(&CLUSTERS, |p| read_clusters(p, n))?;
     clusters.made_from(GRASPS.name, &grasps)?;
     clusters.made_from(PLACEMENT_GRASPS.name, &usable)?;
-    let reach = run.read(&REACH, |p| read_reach(p, np, n, false))?;
+    let reach = run.read(&REACH, |p| read_reach(p, np, n))?;
     run.check_cell(&reach, CellDigests::CELL_KEY)?;
     reach.made_from(PLACEMENTS.name, &placements)?;
     for (name, digest) in [

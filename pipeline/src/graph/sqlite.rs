@@ -4,7 +4,9 @@
 
 use super::build::{support_bit, KGraph, Node};
 use super::ObjectGraph;
+use rayon::prelude::*;
 use regrasp_query::math::pose_to_parts;
+use regrasp_query::store::lower::{encode_chunk, insert_chunks, Chunk, NodeReach, CHUNK_NODES};
 use regrasp_query::store::schema::{INDEXES, SCHEMA_VERSION, TABLES};
 use regrasp_query::support::{Support, SupportSet};
 use rusqlite::{params, Connection};
@@ -183,7 +185,22 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
             pg.execute(params![oid, pl.0, gr.0])?;
         }
     }
-    let mut n = tx.prepare("INSERT INTO nodes VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")?;
+    // The lower layer per node: the reach rows of a node are its usable grasps; the feasible
+    // ones (ascending by grasp, as the rows come) with their branch go into reach_chunks.
+    let mut failures: BTreeMap<(u32, &str), i64> = BTreeMap::new();
+    let mut usable = vec![0i64; o.nodes.len()];
+    let mut lower: Vec<NodeReach> = vec![Vec::new(); o.nodes.len()];
+    for (row, &node) in o.reach.iter().zip(&o.reach_nodes) {
+        usable[node as usize] += 1;
+        match &row.reason {
+            Some(reason) => *failures.entry((node, reason.as_str())).or_insert(0) += 1,
+            None => lower[node as usize].push((row.grasp.0, row.branch as u8)),
+        }
+    }
+    for list in &mut lower {
+        list.sort_unstable();
+    }
+    let mut n = tx.prepare("INSERT INTO nodes VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)")?;
     for (i, node) in o.nodes.iter().enumerate() {
         let Node {
             placement,
@@ -198,18 +215,17 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
             sample,
             yaw,
             support.name(),
-            support_bit(*support)
+            support_bit(*support),
+            usable[i],
+            lower[i].len() as i64
         ])?;
     }
-    let mut failures: BTreeMap<(u32, &str), i64> = BTreeMap::new();
-    let mut feasible: Vec<[i64; 4]> = Vec::new();
-    for (row, &node) in o.reach.iter().zip(&o.reach_nodes) {
-        match &row.reason {
-            Some(reason) => *failures.entry((node, reason.as_str())).or_insert(0) += 1,
-            None => feasible.push([oid, node as i64, row.grasp.0 as i64, row.branch as i64]),
-        }
-    }
-    insert_batched(tx, "reach", &feasible)?;
+    let chunks: Vec<Chunk> = lower
+        .par_chunks(CHUNK_NODES)
+        .enumerate()
+        .map(|(c, nodes)| encode_chunk((c * CHUNK_NODES) as u32, nodes, o.grasps.len()))
+        .collect();
+    insert_chunks(tx, oid as u32, &chunks)?;
     let mut f = tx.prepare("INSERT INTO reach_failures VALUES (?1, ?2, ?3, ?4)")?;
     for ((node, reason), count) in failures {
         f.execute(params![oid, node, reason, count])?;
@@ -241,31 +257,4 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
 /// The support bits of a set.
 fn set_mask(set: SupportSet) -> u32 {
     u32::from(set.bits())
-}
-
-/// Inserts rows of four integers, many rows per statement (millions of reach rows: one
-/// statement per row would dominate the stage).
-fn insert_batched(
-    tx: &rusqlite::Transaction,
-    table: &str,
-    rows: &[[i64; 4]],
-) -> rusqlite::Result<()> {
-    const BATCH: usize = 200;
-    let sql = |n: usize| {
-        format!(
-            "INSERT INTO {table} VALUES {}",
-            vec!["(?, ?, ?, ?)"; n].join(", ")
-        )
-    };
-    let mut full = tx.prepare(&sql(BATCH))?;
-    let mut chunks = rows.chunks_exact(BATCH);
-    for chunk in &mut chunks {
-        full.execute(rusqlite::params_from_iter(chunk.iter().flatten()))?;
-    }
-    let rest = chunks.remainder();
-    if !rest.is_empty() {
-        tx.prepare(&sql(rest.len()))?
-            .execute(rusqlite::params_from_iter(rest.iter().flatten()))?;
-    }
-    Ok(())
 }

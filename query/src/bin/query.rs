@@ -139,6 +139,22 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
     },
+    /// Run SQL on the database, with the lower layer's pairs expanded: a temporary table `reach
+    /// (object_id, node_id, grasp_id, branch)` and the views `edges` and `edge_grasps` over it
+    /// (the file packs the pairs, which plain SQL cannot read). Prints the rows tab-separated,
+    /// with a header line.
+    Sql {
+        /// The graph database.
+        #[arg(long, default_value = "data/regrasp.sqlite")]
+        db: PathBuf,
+        /// Expand the pairs of these objects only (comma-separated names). Without it, every
+        /// object's pairs are expanded when the statement names `reach`, `edges` or
+        /// `edge_grasps` (a few seconds per object), and none otherwise.
+        #[arg(long)]
+        objects: Option<String>,
+        /// The SQL statement.
+        sql: String,
+    },
     /// Plan seeded random tasks and summarise.
     Random {
         #[command(flatten)]
@@ -224,6 +240,7 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
             Ok(code)
         }
         Command::Inspect { db, object } => inspect(&db, &object),
+        Command::Sql { db, objects, sql } => run_sql(&db, objects.as_deref(), &sql),
         Command::Random { common, n, seed } => random(&common, n, seed),
         Command::Export { .. } => unreachable!("handled in main"),
     }
@@ -299,6 +316,53 @@ fn read_task(path: &std::path::Path) -> Result<Task, QueryError> {
         }
     })?;
     Ok(Task::from_json(&text)?)
+}
+
+fn run_sql(
+    path: &std::path::Path,
+    objects: Option<&str>,
+    text: &str,
+) -> Result<ExitCode, QueryError> {
+    let db = GraphDb::open(path)?;
+    let conn = db.connection();
+    let lower = text.to_ascii_lowercase();
+    let pairs = lower
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .any(|w| matches!(w, "reach" | "edges" | "edge_grasps"));
+    match objects {
+        Some(o) => {
+            let names: Vec<&str> = o.split(',').map(str::trim).collect();
+            regrasp_query::store::sql::expand_reach(conn, path, &names)?;
+        }
+        None if pairs => {
+            regrasp_query::store::sql::expand_reach(conn, path, &[])?;
+        }
+        None => {}
+    }
+    let sql_err = |source| StoreError::Sql {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut st = conn.prepare(text).map_err(sql_err)?;
+    let header = st.column_names().collect::<Vec<_>>().join("\t");
+    outln!(ExitCode::SUCCESS; "{header}");
+    let columns = st.column_count();
+    let mut rows = st.query([]).map_err(sql_err)?;
+    while let Some(r) = rows.next().map_err(sql_err)? {
+        let mut line = Vec::with_capacity(columns);
+        for i in 0..columns {
+            use rusqlite::types::ValueRef;
+            line.push(match r.get_ref(i).map_err(sql_err)? {
+                ValueRef::Null => "NULL".to_string(),
+                ValueRef::Integer(v) => v.to_string(),
+                ValueRef::Real(v) => v.to_string(),
+                ValueRef::Text(t) => String::from_utf8_lossy(t).into_owned(),
+                ValueRef::Blob(b) => format!("<{} bytes>", b.len()),
+            });
+        }
+        outln!(ExitCode::SUCCESS; "{}", line.join("\t"));
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {

@@ -1,5 +1,5 @@
 //! Loading one object's data and one graph from the database, with cached prepared statements
-//! and indexed lookups only (primary keys and `reach_by_grasp`).
+//! and primary-key lookups only.
 
 use super::graph::{Graph, GraspData, ObjectData, PlacementData, StationNode};
 use super::StoreError;

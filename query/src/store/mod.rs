@@ -4,9 +4,11 @@
 mod error;
 mod graph;
 mod load;
+pub mod lower;
 mod reach;
 mod reader;
 pub mod schema;
+pub mod sql;
 
 pub use error::StoreError;
 pub use graph::{Graph, GraspData, Motion, ObjectData, PlacementData, StationNode, StationOption};

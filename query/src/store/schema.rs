@@ -5,7 +5,7 @@
 //! grasp); a support mask has bit 0 for the plane, bit 1 for the pin and bit 2 for the gripper.
 
 /// The schema version stored in `meta`; the reader refuses any other.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// The tables, indexes and views, in creation order (a writer may fill the tables between
 /// `TABLES` and `INDEXES`, which is faster than maintaining the indexes row by row).
@@ -20,7 +20,6 @@ pub const TABLES: &str = tables!();
 macro_rules! indexes {
     () => {
         "
-CREATE INDEX reach_by_grasp ON reach (object_id, grasp_id);
 CREATE INDEX placements_by_support ON placements (object_id, support);
 "
     };
@@ -98,6 +97,9 @@ CREATE TABLE nodes (
   yaw          REAL NOT NULL,
   support      TEXT NOT NULL,
   mask         INTEGER NOT NULL,
+  -- Robot grasps usable at the placement (reach checked each of them here), and feasible.
+  usable       INTEGER NOT NULL,
+  feasible     INTEGER NOT NULL,
   PRIMARY KEY (object_id, node_id)
 ) WITHOUT ROWID;
 -- Which nodes belong to the graph of each k (gripper nodes only when their fixed grasp is a
@@ -109,15 +111,23 @@ CREATE TABLE graph_nodes (
   mask      INTEGER NOT NULL,
   PRIMARY KEY (object_id, k, node_id)
 ) WITHOUT ROWID;
--- Feasible robot grasps at station nodes: approach, grasp and lift on one IK branch, no collision.
--- The joint values stay in reach.parquet (18 values a row would make the database ten times
--- larger); the planner recomputes them for the few station steps of a plan, on this branch.
-CREATE TABLE reach (
-  object_id INTEGER NOT NULL,
-  node_id   INTEGER NOT NULL,
-  grasp_id  INTEGER NOT NULL,
-  branch    INTEGER NOT NULL,
-  PRIMARY KEY (object_id, node_id, grasp_id)
+-- Feasible robot grasps at station nodes (approach, grasp and lift on one IK branch, no
+-- collision), 64 nodes a row: node ids first_node .. first_node + node_count - 1. grasp_bits is a
+-- raw DEFLATE stream of node_count bitsets of ceil(grasp_count / 8) bytes (bit g % 8, least
+-- significant first, of byte g / 8 set when grasp g is feasible at the node); branches is a raw
+-- DEFLATE stream of one byte per set bit, in node then grasp order: the IK branch index
+-- (regrasp_query::store::lower). SQL cannot inflate them: `query sql` expands them into a
+-- temporary table `reach (object_id, node_id, grasp_id, branch)` with the views `edges` and
+-- `edge_grasps` over it. The joint values are not stored: the planner recomputes them on this
+-- branch for the steps of a plan (the pick check is a pure function of the node and the grasp).
+CREATE TABLE reach_chunks (
+  object_id  INTEGER NOT NULL,
+  first_node INTEGER NOT NULL,
+  node_count INTEGER NOT NULL,
+  feasible   INTEGER NOT NULL,
+  grasp_bits BLOB NOT NULL,
+  branches   BLOB NOT NULL,
+  PRIMARY KEY (object_id, first_node)
 ) WITHOUT ROWID;
 -- Infeasible (node, grasp) pairs, counted by reason (the rows themselves stay in reach.parquet).
 CREATE TABLE reach_failures (
@@ -145,29 +155,6 @@ CREATE VIEW k_grasps AS
   UNION ALL
   SELECT object_id, k, grasp_id FROM cluster_members WHERE representative = 1;
 
--- Edges of the upper layer: two nodes of the graph of k sharing at least one grasp of the k set
--- feasible at both (node_a < node_b; mask is the union of the two nodes' support bits). A view,
--- not a table: an object has hundreds of thousands of edges per k (millions for k = 0), all
--- implied by reach; graph_counts holds their numbers. Filter by object_id and k.
-CREATE VIEW edges AS
-  SELECT a.object_id, kg.k, a.node_id AS node_a, b.node_id AS node_b, COUNT(*) AS grasp_count,
-         (na.mask | nb.mask) AS mask
-  FROM k_grasps kg
-  JOIN reach a ON a.object_id = kg.object_id AND a.grasp_id = kg.grasp_id
-  JOIN reach b ON b.object_id = kg.object_id AND b.grasp_id = kg.grasp_id AND b.node_id > a.node_id
-  JOIN graph_nodes na ON na.object_id = a.object_id AND na.k = kg.k AND na.node_id = a.node_id
-  JOIN graph_nodes nb ON nb.object_id = b.object_id AND nb.k = kg.k AND nb.node_id = b.node_id
-  GROUP BY a.object_id, kg.k, a.node_id, b.node_id;
-
--- The grasps an edge carries (feasible at both ends, in the k set).
-CREATE VIEW edge_grasps AS
-  SELECT a.object_id, kg.k, a.node_id AS node_a, b.node_id AS node_b, kg.grasp_id
-  FROM k_grasps kg
-  JOIN reach a ON a.object_id = kg.object_id AND a.grasp_id = kg.grasp_id
-  JOIN reach b ON b.object_id = kg.object_id AND b.grasp_id = kg.grasp_id AND b.node_id > a.node_id
-  JOIN graph_nodes na ON na.object_id = a.object_id AND na.k = kg.k AND na.node_id = a.node_id
-  JOIN graph_nodes nb ON nb.object_id = b.object_id AND nb.k = kg.k AND nb.node_id = b.node_id;
-
 -- Graph complexity per object, support set and k: the paper's Table II is one query on it.
 CREATE VIEW graph_complexity AS
   SELECT o.name AS object, c.support_set, c.k, c.nodes, c.edges
@@ -181,12 +168,38 @@ CREATE VIEW placement_counts AS
 
 -- Usable and feasible grasps per station node.
 CREATE VIEW node_grasps AS
-  SELECT o.name AS object, n.node_id, n.support, n.placement_id, n.sample,
-    (SELECT COUNT(*) FROM placement_grasps pg
-       WHERE pg.object_id = n.object_id AND pg.placement_id = n.placement_id) AS usable,
-    (SELECT COUNT(*) FROM reach r WHERE r.object_id = n.object_id AND r.node_id = n.node_id) AS feasible
+  SELECT o.name AS object, n.node_id, n.support, n.placement_id, n.sample, n.usable, n.feasible
   FROM nodes n JOIN objects o USING (object_id);
 "#
     };
 }
 use tables;
+
+/// The pair-level views of the lower layer, created in the `temp` schema by
+/// [`crate::store::sql::expand_reach`] over its temporary `reach` table (a database file holds the
+/// pairs packed in `reach_chunks`, which SQL cannot read).
+pub const PAIR_VIEWS: &str = r#"
+-- Edges of the upper layer: two nodes of the graph of k sharing at least one grasp of the k set
+-- feasible at both (node_a < node_b; mask is the union of the two nodes' support bits). A view,
+-- not a table: an object has hundreds of thousands of edges per k (millions for k = 0), all
+-- implied by reach; graph_counts holds their numbers. Filter by object_id and k.
+CREATE TEMP VIEW edges AS
+  SELECT a.object_id, kg.k, a.node_id AS node_a, b.node_id AS node_b, COUNT(*) AS grasp_count,
+         (na.mask | nb.mask) AS mask
+  FROM k_grasps kg
+  JOIN reach a ON a.object_id = kg.object_id AND a.grasp_id = kg.grasp_id
+  JOIN reach b ON b.object_id = kg.object_id AND b.grasp_id = kg.grasp_id AND b.node_id > a.node_id
+  JOIN graph_nodes na ON na.object_id = a.object_id AND na.k = kg.k AND na.node_id = a.node_id
+  JOIN graph_nodes nb ON nb.object_id = b.object_id AND nb.k = kg.k AND nb.node_id = b.node_id
+  GROUP BY a.object_id, kg.k, a.node_id, b.node_id;
+
+-- The grasps an edge carries (feasible at both ends, in the k set).
+CREATE TEMP VIEW edge_grasps AS
+  SELECT a.object_id, kg.k, a.node_id AS node_a, b.node_id AS node_b, kg.grasp_id
+  FROM k_grasps kg
+  JOIN reach a ON a.object_id = kg.object_id AND a.grasp_id = kg.grasp_id
+  JOIN reach b ON b.object_id = kg.object_id AND b.grasp_id = kg.grasp_id AND b.node_id > a.node_id
+  JOIN graph_nodes na ON na.object_id = a.object_id AND na.k = kg.k AND na.node_id = a.node_id
+  JOIN graph_nodes nb ON nb.object_id = b.object_id AND nb.k = kg.k AND nb.node_id = b.node_id;
+
+"#;

@@ -16,6 +16,7 @@ pub fn fewest_regrasps(db: &std::path::Path, r: &PlanRequest) -> Option<u32> {
     let cell = fixture::cell();
     let check = CellPickCheck::new(&cell).unwrap();
     let sql = rusqlite::Connection::open(db).unwrap();
+    regrasp_query::store::sql::expand_reach(&sql, db, &[]).unwrap();
     let ids = |q: &str, a: i64| -> Vec<u32> {
         let mut st = sql.prepare(q).unwrap();
         st.query_map([a], |row| row.get(0))

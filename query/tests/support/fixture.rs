@@ -14,6 +14,7 @@ use regrasp_query::math::{pose_to_parts, pose_xyz_yaw, Matrix3, Pose, Quat, Vect
 use regrasp_query::pick::{PickChecker, Scene, Workspace};
 use regrasp_query::planner::{PlanRequest, TablePose};
 use regrasp_query::shapes::Obb;
+use regrasp_query::store::lower::{encode_nodes, insert_chunks, NodeReach};
 use regrasp_query::store::schema::{DDL, SCHEMA_VERSION};
 use regrasp_query::support::{Support, SupportSet};
 use rusqlite::{params, Connection};
@@ -331,20 +332,36 @@ pub fn build(path: &Path, schema_version: u32) -> Fixture {
         }
     }
     let bit = |s: Support| 1i64 << (s as u8);
-    for (n, &(pid, sample, yaw, support)) in nodes.iter().enumerate() {
-        tx.execute(
-            "INSERT INTO nodes VALUES (0, ?1, ?2, ?3, ?4, ?5, ?6)",
-            params![n as i64, pid, sample, yaw, support.name(), bit(support)],
-        )
-        .unwrap();
-    }
+    let mut lower: Vec<NodeReach> = vec![Vec::new(); nodes.len()];
     for (n, g, s) in &reach {
+        lower[*n].push((*g, s.branch as u8));
+    }
+    for list in &mut lower {
+        list.sort_unstable();
+    }
+    for (n, &(pid, sample, yaw, support)) in nodes.iter().enumerate() {
+        let usable = lower[n].len() as i64
+            + failures
+                .iter()
+                .filter(|((m, _), _)| *m == n)
+                .map(|(_, c)| *c)
+                .sum::<i64>();
         tx.execute(
-            "INSERT INTO reach VALUES (0, ?1, ?2, ?3)",
-            params![*n as i64, *g as i64, s.branch as i64],
+            "INSERT INTO nodes VALUES (0, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+            params![
+                n as i64,
+                pid,
+                sample,
+                yaw,
+                support.name(),
+                bit(support),
+                usable,
+                lower[n].len() as i64
+            ],
         )
         .unwrap();
     }
+    insert_chunks(&tx, 0, &encode_nodes(&lower, grasps.len())).unwrap();
     for ((n, reason), count) in &failures {
         tx.execute(
             "INSERT INTO reach_failures VALUES (0, ?1, ?2, ?3)",

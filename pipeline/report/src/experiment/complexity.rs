@@ -131,10 +131,19 @@ pub fn placement_counts(
             .find(|s| s.name() == support)
             .map_or(0, bit);
     }
-    // Feasible grasps per node.
+    // Feasible grasps per node (the packed lower layer; a chunk that does not decode is a
+    // conversion failure of its blob).
     let mut feasible: Vec<Vec<u32>> = vec![Vec::new(); n_nodes];
-    for (node, grasp) in pairs("SELECT node_id, grasp_id FROM reach WHERE object_id = ?1")? {
-        feasible[node as usize].push(grasp as u32);
+    let path = conn
+        .path()
+        .map(std::path::PathBuf::from)
+        .unwrap_or_default();
+    let lower =
+        regrasp_query::store::sql::node_reach(conn, &path, object_id as u32).map_err(|e| {
+            rusqlite::Error::FromSqlConversionFailure(0, rusqlite::types::Type::Blob, Box::new(e))
+        })?;
+    for (node, list) in lower.into_iter().enumerate().take(n_nodes) {
+        feasible[node] = list.into_iter().map(|(g, _)| g).collect();
     }
     let mut graph: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
     for (k, node) in
@@ -261,39 +270,23 @@ pub fn read_placement_counts(db: &Path) -> rusqlite::Result<Vec<(String, String,
     rows.collect()
 }
 
-/// Reach rows per (object, support name): (checked, feasible), from `reach` (the feasible rows)
-/// and `reach_failures` (the infeasible ones, counted by reason).
+/// Reach rows per (object, support name): (checked, feasible), from the node counts (`nodes`:
+/// the usable grasps at each node, each checked once, and the feasible ones).
 pub fn read_reach_counts(db: &Path) -> rusqlite::Result<Vec<(String, String, u64, u64)>> {
     let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
-    let query = |sql: &str| -> rusqlite::Result<Vec<(String, String, u64)>> {
-        let mut st = conn.prepare(sql)?;
-        let rows = st.query_map([], |r| {
-            Ok((r.get(0)?, r.get(1)?, r.get::<_, i64>(2)? as u64))
-        })?;
-        rows.collect()
-    };
-    // Counted per node first, in the primary key's order (no sort over millions of rows), then
-    // summed per support.
-    let feasible = query(
-        "SELECT o.name, n.support, SUM(c.n) FROM (SELECT object_id, node_id, COUNT(*) AS n FROM reach GROUP BY object_id, node_id) c \
-         JOIN nodes n ON n.object_id = c.object_id AND n.node_id = c.node_id JOIN objects o ON o.object_id = c.object_id GROUP BY o.name, n.support",
+    let mut st = conn.prepare(
+        "SELECT o.name, n.support, SUM(n.usable), SUM(n.feasible) FROM nodes n \
+         JOIN objects o ON o.object_id = n.object_id GROUP BY o.name, n.support ORDER BY o.name, n.support",
     )?;
-    let failed = query(
-        "SELECT o.name, n.support, SUM(c.n) FROM (SELECT object_id, node_id, SUM(count) AS n FROM reach_failures GROUP BY object_id, node_id) c \
-         JOIN nodes n ON n.object_id = c.object_id AND n.node_id = c.node_id JOIN objects o ON o.object_id = c.object_id GROUP BY o.name, n.support",
-    )?;
-    let mut out: Vec<(String, String, u64, u64)> = feasible
-        .iter()
-        .map(|(o, s, n)| (o.clone(), s.clone(), *n, *n))
-        .collect();
-    for (o, s, n) in failed {
-        match out.iter_mut().find(|r| r.0 == o && r.1 == s) {
-            Some(r) => r.2 += n,
-            None => out.push((o, s, n, 0)),
-        }
-    }
-    out.sort();
-    Ok(out)
+    let rows = st.query_map([], |r| {
+        Ok((
+            r.get(0)?,
+            r.get(1)?,
+            r.get::<_, i64>(2)? as u64,
+            r.get::<_, i64>(3)? as u64,
+        ))
+    })?;
+    rows.collect()
 }
 
 /// For every plane placement: (object, placement id, usable grasps, usable grasps in the k set).

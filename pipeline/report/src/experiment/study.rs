@@ -287,7 +287,7 @@ pub fn measure_builds(
                 // The reach stage's rows and its measured times when they belong together, else
                 // the checks re-run here (slow: the offline build's largest part).
                 let reach_path = dir.join(REACH.file_name());
-                let stage = read_reach(&reach_path, usize::MAX, grasps.len(), false)
+                let stage = read_reach(&reach_path, usize::MAX, grasps.len())
                     .map_err(|e| e.to_string())
                     .and_then(|(rows, prov)| {
                         StageTimes::read(&times_path(&dir, REACH.name), &prov.digest())

@@ -470,6 +470,7 @@ fn table_two_counts_each_placement_once_and_agrees_with_sql_over_the_edge_view()
     let (_, path) = fixture();
     let rows = super::complexity::read_complexity(path).unwrap();
     let db = rusqlite::Connection::open(path).unwrap();
+    regrasp_query::store::sql::expand_reach(&db, path, &[]).unwrap();
     let masks = [
         ("plane", 1i64),
         ("plane+pin", 3),

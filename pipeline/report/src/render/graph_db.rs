@@ -41,6 +41,9 @@ pub fn read_graph(
         .map_err(fail)?;
     let object_id = object_id
         .ok_or_else(|| RenderError::BadInput(format!("{}: no object `{object}`", db.display())))?;
+    // The edges view is built over the object's packed lower layer.
+    regrasp_query::store::sql::expand_reach(&conn, db, &[object])
+        .map_err(|e| RenderError::BadInput(e.to_string()))?;
     let rows = select(
         &conn,
         "SELECT n.node_id, n.placement_id, n.yaw, n.support FROM graph_nodes g \
@@ -126,14 +129,16 @@ mod tests {
         conn.execute_batch(regrasp_query::store::schema::DDL)
             .unwrap();
         conn.execute_batch(
-            "INSERT INTO objects VALUES (0, 'el', 'x', 3, 1.0, 0,0,0, 0,0,0, 1,1,1);
-             INSERT INTO nodes VALUES (0, 0, 0, 0, 0.0, 'plane', 1), (0, 1, 1, 0, 0.0, 'plane', 1),
-                                      (0, 2, 5, 0, 1.0, 'gripper', 4), (0, 3, 7, 0, 0.0, 'pin', 2);
+            "INSERT INTO objects VALUES (0, 'el', 'x', 22, 1.0, 0,0,0, 0,0,0, 1,1,1);
+             INSERT INTO nodes VALUES (0, 0, 0, 0, 0.0, 'plane', 1, 14, 14),
+                                      (0, 1, 1, 0, 0.0, 'plane', 1, 7, 7),
+                                      (0, 2, 5, 0, 1.0, 'gripper', 4, 2, 2),
+                                      (0, 3, 7, 0, 0.0, 'pin', 2, 9, 9);
              INSERT INTO graph_nodes VALUES (0, 24, 0, 1), (0, 24, 1, 1), (0, 24, 2, 4), (0, 24, 3, 2), (0, 0, 0, 1);
              INSERT INTO ks VALUES (0), (24);",
         )
         .unwrap();
-        // Edges are a view over reach: node 0 holds grasps 0-4 and 10-18, node 1 grasps 0-4 and
+        // Edges are a view over the expanded reach: node 0 holds grasps 0-4 and 10-18, node 1 grasps 0-4 and
         // 20-21, node 2 grasps 20-21, node 3 grasps 10-18; all of them represent their cluster
         // for k = 24. So edges 0-1 (5 grasps), 1-2 (2) and 0-3 (9, through the pin).
         let held: [(i64, Vec<i64>); 4] = [
@@ -142,12 +147,12 @@ mod tests {
             (2, vec![20, 21]),
             (3, (10..19).collect()),
         ];
-        for (node, grasps) in &held {
-            for g in grasps {
-                conn.execute("INSERT INTO reach VALUES (0, ?1, ?2, 0)", params![node, g])
-                    .unwrap();
-            }
-        }
+        let lower: Vec<regrasp_query::store::lower::NodeReach> = held
+            .iter()
+            .map(|(_, grasps)| grasps.iter().map(|&g| (g as u32, 0)).collect())
+            .collect();
+        let chunks = regrasp_query::store::lower::encode_nodes(&lower, 22);
+        regrasp_query::store::lower::insert_chunks(&conn, 0, &chunks).unwrap();
         for g in (0..5).chain(10..19).chain(20..22) {
             conn.execute(
                 "INSERT INTO cluster_members VALUES (0, 24, ?1, ?1, 1)",
