@@ -13,7 +13,10 @@
 #                    further cells of assets/cells/, and on the catalogue's parts (built from the
 #                    meshes in memory; a few minutes)
 #   make python      the Python package `regrasp` built into the virtual environment .venv/
-#                    (maturin, numpy and pytest from PyPI)
+#                    (maturin, numpy and pytest from PyPI; dask for the catalogue's tests)
+#   make catalogue   a generated catalogue of CATALOGUE_PARTS parts built on a Dask cluster (a
+#                    local one of two workers unless SCHEDULER=tcp://HOST:PORT), one shard per
+#                    part, indexed by $(CATALOGUE_DIR)/catalogue.sqlite
 #   make clean       remove data/ artifacts (keeps the committed meshes)
 
 CARGO    ?= cargo
@@ -33,7 +36,7 @@ empty    :=
 space    := $(empty) $(empty)
 comma    := ,
 
-.PHONY: all assets test lint bench demo clean build render python $(STAGES)
+.PHONY: all assets test lint bench demo clean build render python catalogue $(STAGES)
 .DELETE_ON_ERROR:
 
 all: experiment
@@ -135,11 +138,47 @@ render: $(call STAMP,grasps)
 PYTHON   ?= python3
 VENV     ?= .venv
 python: $(VENV)/.installed
-$(VENV)/.installed: $(CODE) query/python/pyproject.toml query/python/regrasp.pyi
+$(VENV)/.installed: $(CODE) query/python/pyproject.toml query/python/regrasp.pyi $(VENV)/.dask
 	test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install -q "maturin>=1.5,<2" "numpy>=1.21" pytest
 	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q -m query/python/Cargo.toml
 	touch $@
+
+# Dask (the catalogue's cluster: `dask scheduler`, `dask worker`, the driver's client), pinned, and
+# pytest, in the same virtual environment; without the Rust module, so `make catalogue` does not
+# build it.
+$(VENV)/.dask: pipeline/cluster/requirements.txt
+	test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q -r pipeline/cluster/requirements.txt pytest
+	touch $@
+
+# A generated catalogue (`assets --generate`: CATALOGUE_PARTS parts of the parametric shapes, drawn
+# with CATALOGUE_SEED) built on a Dask cluster by pipeline/cluster/driver.py: one task per part and
+# stage, each running the stage binary, into the shared folder CATALOGUE_DIR (parts/, data/,
+# shards/<part>.sqlite, logs/, report.json, catalogue.sqlite). Without SCHEDULER a local cluster
+# (a scheduler and two single-threaded workers on 127.0.0.1) is started and stopped around it;
+# with SCHEDULER=tcp://HOST:PORT that cluster is used (CATALOGUE_DIR and target/release must then
+# be the same paths on its workers). CATALOGUE_ARGS are further driver options (`--quick`: the
+# tests' coarse stage settings; `--stage-args 'clusters=--ks 8,24'`). Exit 1 when a part failed
+# (the others are built and listed).
+CATALOGUE_PARTS ?= 100
+CATALOGUE_SEED  ?= 1
+CATALOGUE_DIR   ?= $(DATA)/catalogue
+CATALOGUE_ARGS  ?=
+SCHEDULER       ?=
+CATALOGUE_DRIVER = $(VENV)/bin/python pipeline/cluster/driver.py --manifest $(CATALOGUE_DIR)/parts/manifest.toml \
+	--shared $(CATALOGUE_DIR) --cell $(CELL) --bin $(BIN) $(CATALOGUE_ARGS)
+catalogue: $(VENV)/.dask
+	$(CARGO) build --release -p regrasp-pipeline --bins
+	@mkdir -p $(CATALOGUE_DIR)
+	$(BIN)/assets --generate $(CATALOGUE_PARTS) --seed $(CATALOGUE_SEED) --out $(CATALOGUE_DIR)/parts \
+	  > $(CATALOGUE_DIR)/assets.log || (cat $(CATALOGUE_DIR)/assets.log; exit 1)
+	@head -1 $(CATALOGUE_DIR)/assets.log
+	@start=$$(date +%s); \
+	$(if $(SCHEDULER),$(CATALOGUE_DRIVER) --scheduler $(SCHEDULER),$(VENV)/bin/python pipeline/cluster/local_cluster.py \
+	  run --dir $(CATALOGUE_DIR)/cluster --workers 2 -- $(CATALOGUE_DRIVER) --scheduler {scheduler}); \
+	code=$$?; echo "make catalogue: $(CATALOGUE_PARTS) parts, $$(( $$(date +%s) - start )) s wall (exit code $$code)"; \
+	exit $$code
 
 # Formatting and clippy's lints, warnings as errors, on every target (tests, benches, examples).
 # The Python module's crate is left out, as in every workspace build above; lint it by hand with
@@ -151,7 +190,7 @@ lint:
 test: lint python
 	$(CARGO) build --release $(RUST_CRATES) --bins
 	$(CARGO) test --release $(RUST_CRATES)
-	$(VENV)/bin/pytest -q query/python/tests
+	$(VENV)/bin/pytest -q query/python/tests pipeline/cluster/tests
 
 bench:
 	$(CARGO) bench $(RUST_CRATES)

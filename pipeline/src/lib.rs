@@ -30,6 +30,7 @@ macro_rules! out {
 
 pub mod artifacts;
 pub mod assets;
+pub mod catalogue;
 pub mod clusters;
 pub mod geom2d;
 pub mod graph;

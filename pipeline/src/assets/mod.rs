@@ -5,7 +5,9 @@
 //! [`Manifest`] lists every part; [`generate`] builds the mesh of an entry that has a
 //! [`Shape`], checks it with [`crate::mesh::validate`] and writes it as binary STL in the entry's
 //! unit. Entries without a shape are parts brought as meshes; the generator leaves them alone.
+//! [`generated`] draws a catalogue of any size from the shapes with a seed (`assets --generate`).
 
+pub mod generated;
 pub mod manifest;
 pub mod shapes;
 pub mod stl;

@@ -14,6 +14,10 @@
 //!   trajectory) and `NAME.mod` (an ABB RAPID module), written atomically; NAME defaults to
 //!   `Regrasp_<object>`. Prints the paths and the duration.
 //!
+//! `--db` may also be a catalogue database (`catalogue.sqlite` of `make catalogue`): the object's
+//! shard is opened through it, and a part that is not listed or whose build failed is an error
+//! naming the catalogue and the part.
+//!
 //! Exit codes: 0 done (a plan found); 1 an error (unreadable or mismatched database or cell, an
 //! unknown object, k or placement); 2 a usage error (bad option, support set or task pose text);
 //! 3 no plan (the JSON says why; for `export`, the plan file holds a plan that was not found). A closed stdout (`query inspect ... | head -1`) ends the command
@@ -23,7 +27,7 @@ use clap::{Args, Parser, Subcommand};
 use regrasp_query::ids::GraspSet;
 use regrasp_query::planner::tasks::random_tasks;
 use regrasp_query::planner::{PlanRequest, Planner, QueryError, TablePose};
-use regrasp_query::store::{GraphDb, StoreError};
+use regrasp_query::store::{resolve, GraphDb, StoreError};
 use regrasp_query::support::{Support, SupportSet};
 use regrasp_query::task::{Task, TaskError, DEFAULT_K};
 use std::collections::BTreeMap;
@@ -63,7 +67,7 @@ struct Cli {
 
 #[derive(Args)]
 struct Common {
-    /// The graph database.
+    /// The graph database, or a catalogue database (the object's shard is opened).
     #[arg(long, default_value = "data/regrasp.sqlite")]
     db: PathBuf,
     /// The cell description (robot, gripper, table, station).
@@ -84,7 +88,7 @@ struct Common {
 enum Command {
     /// Plan one task, given by flags or as a task file; prints the plan as JSON.
     Plan {
-        /// The graph database.
+        /// The graph database, or a catalogue database (the object's shard is opened).
         #[arg(long, default_value = "data/regrasp.sqlite")]
         db: PathBuf,
         /// The cell description (robot, gripper, table, station).
@@ -115,7 +119,7 @@ enum Command {
     },
     /// Placements per support and node degrees per support set and k.
     Inspect {
-        /// The graph database.
+        /// The graph database, or a catalogue database (the object's shard is opened).
         #[arg(long, default_value = "data/regrasp.sqlite")]
         db: PathBuf,
         /// The object's name.
@@ -200,7 +204,7 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
             let plan = match task {
                 Some(path) => {
                     let task = read_task(&path)?;
-                    planner = Planner::open(&db, &cell)?;
+                    planner = Planner::open(&resolve(&db, &task.object)?, &cell)?;
                     planner.plan_task(&task)?
                 }
                 None => {
@@ -211,7 +215,7 @@ fn run(command: Command) -> Result<ExitCode, QueryError> {
                         start: TablePose::parse(&start.unwrap_or_default())?,
                         goal: TablePose::parse(&goal.unwrap_or_default())?,
                     };
-                    planner = Planner::open(&db, &cell)?;
+                    planner = Planner::open(&resolve(&db, &request.object)?, &cell)?;
                     planner.plan(&request)?
                 }
             };
@@ -302,7 +306,7 @@ fn read_task(path: &std::path::Path) -> Result<Task, QueryError> {
 }
 
 fn inspect(path: &std::path::Path, name: &str) -> Result<ExitCode, QueryError> {
-    let mut db = GraphDb::open(path)?;
+    let mut db = GraphDb::open_part(path, name)?;
     let object = db.object(name)?;
     outln!(ExitCode::SUCCESS; "object {name}: {} grasps, {} placements, k in {:?}", object.grasps.len(), object.placements.len(), object.ks);
     for s in Support::ALL {
@@ -366,7 +370,7 @@ fn ranges(ids: &[usize]) -> String {
 
 fn random(c: &Common, n: usize, seed: u64) -> Result<ExitCode, QueryError> {
     let set = supports(&c.supports)?;
-    let mut planner = Planner::open(&c.db, &c.cell)?;
+    let mut planner = Planner::open(&resolve(&c.db, &c.object)?, &c.cell)?;
     let t = Instant::now();
     let object = planner.db().graph(&c.object, set, c.k)?.object;
     let load_us = t.elapsed().as_secs_f64() * 1e6;

@@ -78,4 +78,59 @@ pub enum StoreError {
         /// How many placements the object has.
         count: usize,
     },
+    /// A catalogue database opened as a regrasp database: it holds no graph, only its parts'
+    /// shards, so the part must be named ([`super::GraphDb::open_part`], `query --object`).
+    #[error("{path}: a catalogue database of {parts} parts, not a regrasp database: open a part's shard through it (GraphDb::open_part; `query` does so for --object)")]
+    IsCatalogue {
+        /// The catalogue file.
+        path: PathBuf,
+        /// How many parts it lists.
+        parts: i64,
+    },
+    /// A catalogue database of another version.
+    #[error("{path}: catalogue version {found}, this reader needs version {expected}; rebuild it with `make catalogue`")]
+    CatalogueVersion {
+        /// The catalogue file.
+        path: PathBuf,
+        /// The version stored in `meta.catalogue_version`.
+        found: String,
+        /// The version this reader understands.
+        expected: u32,
+    },
+    /// The catalogue does not list the part.
+    #[error("{catalogue}: no part named `{part}` in the catalogue ({count} parts, e.g. {some})")]
+    UnknownPart {
+        /// The catalogue file.
+        catalogue: PathBuf,
+        /// The part asked for.
+        part: String,
+        /// How many parts it lists.
+        count: usize,
+        /// A few of its names (the nearest first), comma separated.
+        some: String,
+    },
+    /// The part is in the catalogue, but its build failed: it has no shard.
+    #[error("{catalogue}: part `{part}` failed in its {stage} stage (exit code {exit_code}), so it has no graph: {error}")]
+    FailedPart {
+        /// The catalogue file.
+        catalogue: PathBuf,
+        /// The part.
+        part: String,
+        /// The stage that failed.
+        stage: String,
+        /// Its exit code, or "none" when it did not exit (killed, lost worker).
+        exit_code: String,
+        /// The last line of its error output.
+        error: String,
+    },
+    /// The catalogue lists the part as built, but its shard file is missing.
+    #[error("{catalogue}: part `{part}`: its shard {shard} is missing (rebuild the catalogue)")]
+    ShardMissing {
+        /// The catalogue file.
+        catalogue: PathBuf,
+        /// The part.
+        part: String,
+        /// The shard file expected.
+        shard: PathBuf,
+    },
 }

@@ -1,6 +1,8 @@
 //! The regrasp graph database (`regrasp.sqlite`): its schema, and the read-only reader the
-//! planner uses.
+//! planner uses; and the catalogue database that indexes one such database per part
+//! ([`catalogue`]).
 
+pub mod catalogue;
 mod error;
 mod graph;
 mod load;
@@ -8,6 +10,7 @@ mod reach;
 mod reader;
 pub mod schema;
 
+pub use catalogue::{resolve, Catalogue};
 pub use error::StoreError;
 pub use graph::{Graph, GraspData, Motion, ObjectData, PlacementData, StationNode, StationOption};
 pub use reader::{GraphDb, Loaded};

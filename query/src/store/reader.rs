@@ -40,7 +40,8 @@ pub struct Loaded {
 impl GraphDb {
     /// Opens `path` read-only and checks its schema version.
     ///
-    /// Errors: the file is missing or not SQLite (`Open`), has no `meta.schema_version`
+    /// Errors: the file is missing or not SQLite (`Open`), is a catalogue database
+    /// (`IsCatalogue`: use [`GraphDb::open_part`]), has no `meta.schema_version`
     /// (`NotRegraspDb`), or another version than `schema::SCHEMA_VERSION` (`SchemaVersion`).
     pub fn open(path: &Path) -> Result<GraphDb, StoreError> {
         let open_err = |message: String| StoreError::Open {
@@ -60,6 +61,12 @@ impl GraphDb {
         }
         let flags = OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX;
         let conn = Connection::open_with_flags(path, flags).map_err(|e| open_err(e.to_string()))?;
+        if let Some(parts) = super::catalogue::catalogue_parts(&conn) {
+            return Err(StoreError::IsCatalogue {
+                path: path.to_path_buf(),
+                parts,
+            });
+        }
         let version: String = conn
             .query_row(
                 "SELECT value FROM meta WHERE key = 'schema_version'",
@@ -101,6 +108,15 @@ impl GraphDb {
             objects: HashMap::new(),
             graphs: HashMap::new(),
         })
+    }
+
+    /// Opens the regrasp database that holds `part`: when `path` is a catalogue database
+    /// ([`super::catalogue`]), the part's shard; otherwise `path` itself, as [`GraphDb::open`].
+    ///
+    /// Errors: those of [`GraphDb::open`] for the file opened; for a catalogue, `UnknownPart`,
+    /// `FailedPart` or `ShardMissing`, each naming the catalogue and the part.
+    pub fn open_part(path: &Path, part: &str) -> Result<GraphDb, StoreError> {
+        GraphDb::open(&super::catalogue::resolve(path, part)?)
     }
 
     /// The value of `key` in the `meta` table, if present.
