@@ -158,13 +158,15 @@ $(VENV)/.dask: pipeline/cluster/requirements.txt
 # shards/<part>.sqlite, logs/, report.json, catalogue.sqlite). Without SCHEDULER a local cluster
 # (a scheduler and two single-threaded workers on 127.0.0.1) is started and stopped around it;
 # with SCHEDULER=tcp://HOST:PORT that cluster is used (CATALOGUE_DIR and target/release must then
-# be the same paths on its workers). CATALOGUE_ARGS are further driver options (`--quick`: the
-# tests' coarse stage settings; `--stage-args 'clusters=--ks 8,24'`). Exit 1 when a part failed
-# (the others are built and listed).
+# be the same paths on its workers). CATALOGUE_ARGS are further driver options: by default
+# `--quick`, the end-to-end tests' coarse stage settings (coarse grasp sampling, k = 8 and 24, four
+# station yaws), so that 100 parts take minutes; `CATALOGUE_ARGS=` runs the stages' own defaults
+# (a round part's grasps then take minutes each); `--stage-args 'clusters=--ks 8,24'` adds to a
+# stage. Exit 1 when a part failed (the others are built and listed).
 CATALOGUE_PARTS ?= 100
 CATALOGUE_SEED  ?= 1
 CATALOGUE_DIR   ?= $(DATA)/catalogue
-CATALOGUE_ARGS  ?=
+CATALOGUE_ARGS  ?= --quick
 SCHEDULER       ?=
 CATALOGUE_DRIVER = $(VENV)/bin/python pipeline/cluster/driver.py --manifest $(CATALOGUE_DIR)/parts/manifest.toml \
 	--shared $(CATALOGUE_DIR) --cell $(CELL) --bin $(BIN) $(CATALOGUE_ARGS)

@@ -89,17 +89,26 @@ class LocalCluster:
         return self
 
     def stop(self) -> None:
-        """Stops the processes this cluster started: workers first, then the scheduler; each
-        is sent SIGTERM, then SIGKILL after 10 s."""
+        """Stops the processes this cluster started: workers first, then the scheduler. Each was
+        started in a process group of its own, so the group is signalled: a worker's running
+        stage binaries stop with it. SIGTERM, then SIGKILL after 10 s."""
+
+        def signal_group(proc: subprocess.Popen, sig: int) -> None:
+            try:
+                os.killpg(proc.pid, sig)  # the group's id is the process's own (new session)
+            except ProcessLookupError:
+                pass
+
         for proc in reversed(self.procs):
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGTERM)
+            signal_group(proc, signal.SIGTERM)
         for proc in reversed(self.procs):
             try:
                 proc.wait(timeout=10)
             except subprocess.TimeoutExpired:
-                proc.kill()
+                signal_group(proc, signal.SIGKILL)
                 proc.wait()
+            # Its stage binaries may outlive it by a moment; the group is ended too.
+            signal_group(proc, signal.SIGKILL)
         self.procs.clear()
 
     def __enter__(self) -> "LocalCluster":

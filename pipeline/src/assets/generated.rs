@@ -407,7 +407,7 @@ mod tests {
             let size = (hi - lo) * 1e3;
             let (min, max) = (size.min(), size.max());
             assert!(
-                max <= MAX_EXTENT && min <= 85.0 && min >= 2.0,
+                max <= MAX_EXTENT && (2.0..=85.0).contains(&min),
                 "{}: bounding box {size:?} mm",
                 entry.name
             );

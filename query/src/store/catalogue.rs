@@ -8,6 +8,7 @@
 //! every shard's `graph_complexity` rows keyed by part name, so that the complexity of the whole
 //! catalogue is one SQL query on one file (the view `graph_complexity` has the shard's columns).
 
+use super::error::PartFailure;
 use super::StoreError;
 use rusqlite::{Connection, OpenFlags, OptionalExtension};
 use std::path::{Path, PathBuf};
@@ -250,14 +251,16 @@ impl Catalogue {
             _ => Err(StoreError::FailedPart {
                 catalogue: self.path.clone(),
                 part: part.to_string(),
-                stage: row.failed_stage.unwrap_or_else(|| "(unknown)".into()),
-                exit_code: row
-                    .exit_code
-                    .map_or_else(|| "none".into(), |c| c.to_string()),
-                error: row
-                    .error
-                    .map(|e| e.trim().lines().last().unwrap_or("").to_string())
-                    .unwrap_or_default(),
+                failure: Box::new(PartFailure {
+                    stage: row.failed_stage.unwrap_or_else(|| "(unknown)".into()),
+                    exit_code: row
+                        .exit_code
+                        .map_or_else(|| "none".into(), |c| c.to_string()),
+                    error: row
+                        .error
+                        .map(|e| e.trim().lines().last().unwrap_or("").to_string())
+                        .unwrap_or_default(),
+                }),
             }),
         }
     }

@@ -110,18 +110,14 @@ pub enum StoreError {
         some: String,
     },
     /// The part is in the catalogue, but its build failed: it has no shard.
-    #[error("{catalogue}: part `{part}` failed in its {stage} stage (exit code {exit_code}), so it has no graph: {error}")]
+    #[error("{catalogue}: part `{part}` failed in its {} stage (exit code {}), so it has no graph: {}", .failure.stage, .failure.exit_code, .failure.error)]
     FailedPart {
         /// The catalogue file.
         catalogue: PathBuf,
         /// The part.
         part: String,
-        /// The stage that failed.
-        stage: String,
-        /// Its exit code, or "none" when it did not exit (killed, lost worker).
-        exit_code: String,
-        /// The last line of its error output.
-        error: String,
+        /// How it failed (boxed: the error stays small).
+        failure: Box<PartFailure>,
     },
     /// The catalogue lists the part as built, but its shard file is missing.
     #[error("{catalogue}: part `{part}`: its shard {shard} is missing (rebuild the catalogue)")]
@@ -133,4 +129,15 @@ pub enum StoreError {
         /// The shard file expected.
         shard: PathBuf,
     },
+}
+
+/// How a catalogue's part failed ([`StoreError::FailedPart`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartFailure {
+    /// The stage that failed.
+    pub stage: String,
+    /// Its exit code, or "none" when it did not exit (killed, lost worker).
+    pub exit_code: String,
+    /// The last line of its error output.
+    pub error: String,
 }

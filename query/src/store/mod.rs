@@ -11,6 +11,6 @@ mod reader;
 pub mod schema;
 
 pub use catalogue::{resolve, Catalogue};
-pub use error::StoreError;
+pub use error::{PartFailure, StoreError};
 pub use graph::{Graph, GraspData, Motion, ObjectData, PlacementData, StationNode, StationOption};
 pub use reader::{GraphDb, Loaded};
