@@ -89,9 +89,10 @@ class LocalCluster:
         return self
 
     def stop(self) -> None:
-        """Stops the processes this cluster started: workers first, then the scheduler. Each was
-        started in a process group of its own, so the group is signalled: a worker's running
-        stage binaries stop with it. SIGTERM, then SIGKILL after 10 s."""
+        """Stops the processes this cluster started: the scheduler's shutdown (it closes its
+        workers and itself), then for any still running SIGTERM after 5 s and SIGKILL after 10 s
+        more. Each was started in a process group of its own, so the group is signalled: a
+        worker's running stage binaries stop with it."""
 
         def signal_group(proc: subprocess.Popen, sig: int) -> None:
             try:
@@ -99,8 +100,20 @@ class LocalCluster:
             except ProcessLookupError:
                 pass
 
+        if self.address and all(p.poll() is None for p in self.procs[:1]):
+            # The scheduler closes its workers and itself at once; signals are the fallback.
+            try:
+                from distributed import Client
+
+                with Client(self.address, timeout=10) as client:
+                    client.shutdown()
+            except Exception:  # noqa: BLE001 - any failure falls back to the signals below
+                pass
         for proc in reversed(self.procs):
-            signal_group(proc, signal.SIGTERM)
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                signal_group(proc, signal.SIGTERM)
         for proc in reversed(self.procs):
             try:
                 proc.wait(timeout=10)
