@@ -105,6 +105,21 @@ pub struct PartRow {
     pub error: Option<String>,
 }
 
+/// The columns of `parts` that [`part_row`] reads, in its order.
+const PART_COLUMNS: &str = "name, shard, status, failed_stage, exit_code, error";
+
+/// A [`PartRow`] from a row of [`PART_COLUMNS`].
+fn part_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<PartRow> {
+    Ok(PartRow {
+        name: r.get(0)?,
+        shard: r.get(1)?,
+        status: r.get(2)?,
+        failed_stage: r.get(3)?,
+        exit_code: r.get(4)?,
+        error: r.get(5)?,
+    })
+}
+
 impl Catalogue {
     /// Opens `path` when it is a catalogue database: `Ok(None)` for any other SQLite file (a
     /// regrasp database), an error when it cannot be opened or is a catalogue of another version.
@@ -168,22 +183,9 @@ impl Catalogue {
     pub fn parts(&self) -> Result<Vec<PartRow>, StoreError> {
         let mut st = self
             .conn
-            .prepare(
-                "SELECT name, shard, status, failed_stage, exit_code, error FROM parts ORDER BY name",
-            )
+            .prepare(&format!("SELECT {PART_COLUMNS} FROM parts ORDER BY name"))
             .map_err(self.sql())?;
-        let rows = st
-            .query_map([], |r| {
-                Ok(PartRow {
-                    name: r.get(0)?,
-                    shard: r.get(1)?,
-                    status: r.get(2)?,
-                    failed_stage: r.get(3)?,
-                    exit_code: r.get(4)?,
-                    error: r.get(5)?,
-                })
-            })
-            .map_err(self.sql())?;
+        let rows = st.query_map([], part_row).map_err(self.sql())?;
         rows.collect::<Result<Vec<_>, _>>().map_err(self.sql())
     }
 
@@ -196,18 +198,9 @@ impl Catalogue {
         let row: Option<PartRow> = self
             .conn
             .query_row(
-                "SELECT name, shard, status, failed_stage, exit_code, error FROM parts WHERE name = ?1",
+                &format!("SELECT {PART_COLUMNS} FROM parts WHERE name = ?1"),
                 [part],
-                |r| {
-                    Ok(PartRow {
-                        name: r.get(0)?,
-                        shard: r.get(1)?,
-                        status: r.get(2)?,
-                        failed_stage: r.get(3)?,
-                        exit_code: r.get(4)?,
-                        error: r.get(5)?,
-                    })
-                },
+                part_row,
             )
             .optional()
             .map_err(self.sql())?;
