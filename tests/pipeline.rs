@@ -396,6 +396,24 @@ fn the_whole_chain_on_one_part_gives_a_database_the_planner_uses() {
         )
         .unwrap();
     assert_eq!(view, edges, "the edges view agrees");
+    // The plane placements' usable grasps in the database (derived from reach by the graph
+    // stage) are those of placement_grasps.parquet.
+    let stored: Vec<(u32, std::collections::BTreeSet<u32>)> = plane_usable(&dir, grasps.len())
+        .into_iter()
+        .map(|(p, _)| {
+            let mut st = db
+                .prepare("SELECT grasp_id FROM placement_grasps WHERE object_id = 0 AND placement_id = ?1")
+                .unwrap();
+            let ids = st
+                .query_map([p], |r| r.get::<_, u32>(0))
+                .unwrap()
+                .map(Result::unwrap)
+                .collect();
+            (p, ids)
+        })
+        .collect();
+    assert_eq!(stored, plane_usable(&dir, grasps.len()));
+    assert!(stored.iter().any(|(_, g)| !g.is_empty()));
 
     // The planner plans on it: a task whose start equals its goal is one pick and place.
     let start = "0,0.5,0.0,0.3";

@@ -3,7 +3,8 @@
 //! of k so that no plane placement is stranded; see `clusters::cover_placements`).
 
 use super::{
-    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Table,
+    read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema, Strings,
+    Table,
 };
 use crate::clusters::StoredClustering;
 use std::collections::BTreeMap;
@@ -60,7 +61,7 @@ pub fn clusters_table(object: &str, clusterings: &[StoredClustering]) -> Table {
     Table::new(
         &CLUSTERS,
         vec![
-            Column::Utf8(vec![object.to_string(); k.len()]),
+            Column::Utf8(Strings::repeat(object, k.len())),
             Column::U32(k),
             Column::U32(grasp),
             Column::U32(cluster),
@@ -205,7 +206,7 @@ mod tests {
         Table::new(
             &CLUSTERS,
             vec![
-                Column::Utf8(vec!["el".into(); n]),
+                Column::Utf8(Strings::repeat("el", n)),
                 Column::U32(vec![2; n]),
                 Column::U32((0..n as u32).collect()),
                 Column::U32(c.cluster.clone()),

@@ -2,7 +2,7 @@
 
 use super::{
     pose_columns, read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance,
-    Schema, Table,
+    Schema, Strings, Table,
 };
 use crate::grasps::{Grasp, GraspFamily};
 use regrasp_query::math::{Point3, Vector3};
@@ -61,7 +61,7 @@ pub fn grasps_table(object: &str, grasps: &[Grasp]) -> Table {
     let f = |g: fn(&Grasp) -> f64| Column::F64(grasps.iter().map(g).collect());
     let mut columns = vec![
         Column::U32((0..grasps.len() as u32).collect()),
-        Column::Utf8(vec![object.to_string(); grasps.len()]),
+        Column::Utf8(Strings::repeat(object, grasps.len())),
     ];
     columns.extend(pose_columns(grasps.iter().map(|g| &g.object_t_tcp)));
     columns.extend([
@@ -121,7 +121,7 @@ pub fn read_grasps(path: &Path) -> Result<(Vec<Grasp>, Provenance), ArtifactErro
         if !depth[r].is_finite() {
             return Err(t.row_error(r, "contact_depth", format!("{} is not a depth", depth[r])));
         }
-        let family = match family[r].as_str() {
+        let family = match &family[r] {
             "facet" => GraspFamily::Facet,
             "curved" => GraspFamily::Curved,
             other => {

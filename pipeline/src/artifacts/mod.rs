@@ -11,14 +11,16 @@ pub mod placements;
 mod provenance;
 pub mod reach;
 pub mod results;
+mod strings;
 mod table;
 
 pub use docs::{reference_markdown, schema_markdown};
 pub use provenance::{sha256_hex, Provenance, CHECKSUMS_KEY, PROVENANCE_KEY};
+pub use strings::Strings;
 pub use table::{
-    pose_columns, read_artifact, read_artifact_columns, remove_stale_temps, temp_file_for,
-    temp_prefix, write_artifact, write_bytes_atomic, ArtifactError, Column, ColumnKind, ColumnSpec,
-    PoseColumns, Schema, Table,
+    pose_columns, read_artifact, read_artifact_columns, read_provenance, remove_stale_temps,
+    temp_file_for, temp_prefix, write_artifact, write_bytes_atomic, ArtifactError, Column,
+    ColumnKind, ColumnSpec, PoseColumns, Schema, Table,
 };
 
 use std::path::{Path, PathBuf};

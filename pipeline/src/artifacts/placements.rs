@@ -3,7 +3,7 @@
 
 use super::{
     pose_columns, read_artifact, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance,
-    Schema, Table,
+    Schema, Strings, Table,
 };
 use crate::placements::{PlacementLimit, PlacementRow};
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -78,7 +78,7 @@ pub fn placements_table(object: &str, rows: &[PlacementRow], limits: &[Placement
     assert_eq!(rows.len(), limits.len(), "one limit per placement");
     let mut columns = vec![
         Column::U32((0..rows.len() as u32).collect()),
-        Column::Utf8(vec![object.to_string(); rows.len()]),
+        Column::Utf8(Strings::repeat(object, rows.len())),
         Column::Utf8(rows.iter().map(|r| r.support.name().to_string()).collect()),
         Column::I32(
             rows.iter()
@@ -100,7 +100,7 @@ pub fn placement_grasps_table(object: &str, pairs: &[(PlacementId, GraspId)]) ->
     Table::new(
         &PLACEMENT_GRASPS,
         vec![
-            Column::Utf8(vec![object.to_string(); pairs.len()]),
+            Column::Utf8(Strings::repeat(object, pairs.len())),
             Column::U32(pairs.iter().map(|p| p.0 .0).collect()),
             Column::U32(pairs.iter().map(|p| p.1 .0).collect()),
         ],
@@ -131,7 +131,7 @@ pub fn read_placements(
             t.row_error(
                 r,
                 "support",
-                format!("`{}` is not plane, pin or gripper", support[r]),
+                format!("`{}` is not plane, pin or gripper", &support[r]),
             )
         })?;
         let fixed_grasp = match (s, fixed[r]) {
@@ -246,7 +246,7 @@ mod tests {
         assert_eq!(back, rows);
         let (t, _) = read_artifact(&path, &PLACEMENTS).unwrap();
         assert_eq!(
-            t.utf8("limited_by").unwrap(),
+            t.utf8("limited_by").unwrap().iter().collect::<Vec<_>>(),
             ["plane_margin", "tipping", "hold"]
         );
         assert_eq!(t.f64("margin").unwrap(), [6.0, 1.25, 9.5]);

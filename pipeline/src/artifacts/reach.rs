@@ -9,7 +9,7 @@
 
 use super::{
     read_artifact_columns, ArtifactError, Column, ColumnKind::*, ColumnSpec, Provenance, Schema,
-    Table,
+    Strings, Table,
 };
 use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
@@ -63,7 +63,7 @@ pub const REACH: Schema = Schema {
 /// The reach table.
 pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
     let cols = vec![
-        Column::Utf8(vec![object.to_string(); rows.len()]),
+        Column::Utf8(Strings::repeat(object, rows.len())),
         Column::U32(rows.iter().map(|r| r.placement.0).collect()),
         Column::U32(rows.iter().map(|r| r.sample).collect()),
         Column::F64(rows.iter().map(|r| r.yaw).collect()),
@@ -79,13 +79,91 @@ pub fn reach_table(object: &str, rows: &[ReachRow]) -> Table {
     Table::new(&REACH, cols)
 }
 
-/// Reads `reach.parquet`, checking ids against the placement and grasp counts. The artifact
-/// holds no joint values (see the module's documentation): the rows' joints are NaN.
+/// The rows of `reach.parquet` as columns, as the graph stage holds them: no joints, and the
+/// reasons dictionary-coded (a few dozen distinct texts over millions of rows).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReachColumns {
+    /// The placement of each row.
+    pub placement: Vec<u32>,
+    /// The rotation sample.
+    pub sample: Vec<u32>,
+    /// The rotation about the station's vertical axis, rad.
+    pub yaw: Vec<f64>,
+    /// The robot grasp.
+    pub grasp: Vec<u32>,
+    /// Why the row is infeasible; empty exactly when it is feasible.
+    pub reason: Strings,
+    /// The IK branch (0 to 7; 0 when infeasible).
+    pub branch: Vec<u8>,
+}
+
+impl ReachColumns {
+    /// The columns of `rows`.
+    pub fn from_rows(rows: &[ReachRow]) -> ReachColumns {
+        debug_assert!(rows.iter().all(|r| r.reason.as_deref() != Some("")));
+        ReachColumns {
+            placement: rows.iter().map(|r| r.placement.0).collect(),
+            sample: rows.iter().map(|r| r.sample).collect(),
+            yaw: rows.iter().map(|r| r.yaw).collect(),
+            grasp: rows.iter().map(|r| r.grasp.0).collect(),
+            reason: rows
+                .iter()
+                .map(|r| r.reason.as_deref().unwrap_or(""))
+                .collect(),
+            branch: rows.iter().map(|r| r.branch as u8).collect(),
+        }
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.grasp.len()
+    }
+
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.grasp.is_empty()
+    }
+
+    /// Whether row `r` is feasible.
+    pub fn feasible(&self, r: usize) -> bool {
+        self.reason[r].is_empty()
+    }
+
+    /// The rows, with NaN joints (the artifact holds none).
+    pub fn rows(&self) -> Vec<ReachRow> {
+        (0..self.len())
+            .map(|r| ReachRow {
+                placement: PlacementId(self.placement[r]),
+                sample: self.sample[r],
+                yaw: self.yaw[r],
+                grasp: GraspId(self.grasp[r]),
+                reason: (!self.feasible(r)).then(|| self.reason[r].to_string()),
+                branch: u32::from(self.branch[r]),
+                joints: [[f64::NAN; 6]; 3],
+            })
+            .collect()
+    }
+}
+
+/// Reads `reach.parquet` into rows, checking ids against the placement and grasp counts (see
+/// [`read_reach_columns`]). The artifact holds no joint values (see the module's documentation):
+/// the rows' joints are NaN.
 pub fn read_reach(
     path: &Path,
     placement_count: usize,
     grasp_count: usize,
 ) -> Result<(Vec<ReachRow>, Provenance), ArtifactError> {
+    let (columns, prov) = read_reach_columns(path, placement_count, grasp_count)?;
+    Ok((columns.rows(), prov))
+}
+
+/// Reads `reach.parquet` into columns, checking every row: ids below the placement and grasp
+/// counts, a branch of 0 to 7, and a reason exactly when the row is infeasible.
+pub fn read_reach_columns(
+    path: &Path,
+    placement_count: usize,
+    grasp_count: usize,
+) -> Result<(ReachColumns, Provenance), ArtifactError> {
     let (t, prov) = read_artifact_columns(path, &REACH, None)?;
     let (ps, ss, ys, gs) = (
         t.u32("placement_id")?,
@@ -94,7 +172,6 @@ pub fn read_reach(
         t.u32("grasp_id")?,
     );
     let (fs, rs, bs) = (t.bool("feasible")?, t.utf8("reason")?, t.u32("branch")?);
-    let mut out = Vec::with_capacity(t.rows());
     for r in 0..t.rows() {
         t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
         t.id_below(r, "grasp_id", gs[r], grasp_count, "grasps")?;
@@ -112,15 +189,14 @@ pub fn read_reach(
                 "must be empty exactly when the row is feasible",
             ));
         }
-        out.push(ReachRow {
-            placement: PlacementId(ps[r]),
-            sample: ss[r],
-            yaw: ys[r],
-            grasp: GraspId(gs[r]),
-            reason: if fs[r] { None } else { Some(rs[r].clone()) },
-            branch: bs[r],
-            joints: [[f64::NAN; 6]; 3],
-        });
     }
-    Ok((out, prov))
+    let columns = ReachColumns {
+        placement: ps.to_vec(),
+        sample: ss.to_vec(),
+        yaw: ys.to_vec(),
+        grasp: gs.to_vec(),
+        reason: rs.clone(),
+        branch: bs.iter().map(|&b| b as u8).collect(),
+    };
+    Ok((columns, prov))
 }

@@ -213,8 +213,8 @@ pub fn read_trials(path: &Path) -> Result<(Vec<TrialRow>, Provenance), ArtifactE
             }
         };
         out.push(TrialRow {
-            object: object[r].clone(),
-            supports: supports[r].clone(),
+            object: object[r].to_string(),
+            supports: supports[r].to_string(),
             k: k[r],
             grid: (gi[r], gj[r]),
             position: (x[r], y[r]),
@@ -223,8 +223,8 @@ pub fn read_trials(path: &Path) -> Result<(Vec<TrialRow>, Provenance), ArtifactE
             goal: (gp[r], gy[r]),
             found: found[r],
             regrasps,
-            reason: reason[r].clone(),
-            detail: detail[r].clone(),
+            reason: reason[r].to_string(),
+            detail: detail[r].to_string(),
             latency_us: lat[r],
             load_us: load[r],
             search_us: search[r],
@@ -232,7 +232,7 @@ pub fn read_trials(path: &Path) -> Result<(Vec<TrialRow>, Provenance), ArtifactE
             re_searches: re[r],
             steps: steps[r],
             checked_ok: ok[r],
-            check_error: check_error[r].clone(),
+            check_error: check_error[r].to_string(),
             transit_us: transit[r],
             transit_failures: tfail[r],
             planned_transits: planned[r],

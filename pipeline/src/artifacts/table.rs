@@ -1,11 +1,16 @@
 //! Column tables written to and read from Parquet against a declared schema, atomically.
 
 use super::provenance::{Provenance, CHECKSUMS_KEY, PROVENANCE_KEY};
+use super::strings::Strings;
+use arrow_array::types::Int32Type;
 use arrow_array::{
-    Array, ArrayRef, BooleanArray, Float64Array, Int32Array, RecordBatch, StringArray, UInt32Array,
+    Array, ArrayRef, BooleanArray, DictionaryArray, Float64Array, Int32Array, RecordBatch,
+    StringArray, UInt32Array,
 };
 use arrow_schema::{DataType, Field};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::arrow::arrow_reader::{
+    ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder,
+};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, Encoding};
 use parquet::file::metadata::KeyValue;
@@ -14,6 +19,11 @@ use parquet::schema::types::ColumnPath;
 use regrasp_query::math::{pose_from_parts, pose_to_parts, Pose};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// Text as read: keys into a dictionary of strings.
+fn dictionary_of_text() -> DataType {
+    DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8))
+}
 
 /// The type of a column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,6 +48,15 @@ impl ColumnKind {
             ColumnKind::F64 => DataType::Float64,
             ColumnKind::Bool => DataType::Boolean,
             ColumnKind::Utf8 => DataType::Utf8,
+        }
+    }
+
+    /// The Arrow type a column of this kind is read as: text keeps the Parquet dictionary (the
+    /// writer dictionary-codes text), so reading it allocates nothing per row.
+    fn read_type(self) -> DataType {
+        match self {
+            ColumnKind::Utf8 => dictionary_of_text(),
+            other => other.data_type(),
         }
     }
 
@@ -95,8 +114,8 @@ pub enum Column {
     F64(Vec<f64>),
     /// Booleans.
     Bool(Vec<bool>),
-    /// Text.
-    Utf8(Vec<String>),
+    /// Text, dictionary-coded.
+    Utf8(Strings),
 }
 
 impl Column {
@@ -166,8 +185,8 @@ impl Column {
             Column::I32(v) => Arc::new(Int32Array::from(v.clone())),
             Column::F64(v) => Arc::new(Float64Array::from(v.clone())),
             Column::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
-            // The same array as from a clone of the strings, without one allocation per row.
-            Column::Utf8(v) => Arc::new(StringArray::from_iter_values(v)),
+            // The rows' texts, without one allocation per row.
+            Column::Utf8(v) => Arc::new(StringArray::from_iter_values(v.iter())),
         }
     }
 }
@@ -314,8 +333,14 @@ impl Table {
         f64: F64, f64, "f64";
         /// The bool column `name`.
         bool: Bool, bool, "bool";
-        /// The text column `name`.
-        utf8: Utf8, String, "string";
+    }
+
+    /// The text column `name`.
+    pub fn utf8(&self, name: &str) -> Result<&Strings, ArtifactError> {
+        match self.get(name)? {
+            Column::Utf8(v) => Ok(v),
+            _ => Err(self.wrong(name, "string")),
+        }
     }
 
     /// Refuses row `row` of `column` when its id `value` is not below `count`, saying there are
@@ -591,6 +616,13 @@ pub fn read_artifact(path: &Path, schema: &Schema) -> Result<(Table, Provenance)
     read_artifact_columns(path, schema, None)
 }
 
+/// The provenance of the artifact at `path`, its schema name and version checked, without
+/// decoding any of its columns (a stage that needs only to know what an upstream artifact was
+/// made from).
+pub fn read_provenance(path: &Path, schema: &Schema) -> Result<((), Provenance), ArtifactError> {
+    read_artifact_columns(path, schema, Some(&[])).map(|(_, p)| ((), p))
+}
+
 /// As [`read_artifact`], reading only the named columns of the schema (all when `None`): the
 /// others are not decoded, and are absent from the table.
 pub fn read_artifact_columns(
@@ -649,7 +681,24 @@ fn read_columns(
         path: path.to_path_buf(),
         source,
     })?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| pq(&e))?;
+    let metadata =
+        ArrowReaderMetadata::load(&file, ArrowReaderOptions::new()).map_err(|e| pq(&e))?;
+    // Text columns read as dictionaries (the fields of another type keep theirs, and are
+    // refused below by name).
+    let fields: Vec<Field> = metadata
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| match f.data_type() {
+            DataType::Utf8 => f.as_ref().clone().with_data_type(dictionary_of_text()),
+            _ => f.as_ref().clone(),
+        })
+        .collect();
+    let options =
+        ArrowReaderOptions::new().with_schema(Arc::new(arrow_schema::Schema::new(fields)));
+    let metadata =
+        ArrowReaderMetadata::try_new(metadata.metadata().clone(), options).map_err(|e| pq(&e))?;
+    let builder = ParquetRecordBatchReaderBuilder::new_with_metadata(file, metadata);
     let stale = |problem: String| ArtifactError::Stale {
         path: path.to_path_buf(),
         stage: schema.name.into(),
@@ -719,7 +768,7 @@ fn read_columns(
             let array = batch
                 .column_by_name(spec.name)
                 .ok_or_else(|| col_err("missing".into()))?;
-            if array.data_type() != &spec.kind.data_type() {
+            if array.data_type() != &spec.kind.read_type() {
                 return Err(col_err(format!(
                     "type {} instead of {}",
                     array.data_type(),
@@ -761,7 +810,7 @@ fn empty(kind: ColumnKind) -> Column {
         ColumnKind::I32 => Column::I32(Vec::new()),
         ColumnKind::F64 => Column::F64(Vec::new()),
         ColumnKind::Bool => Column::Bool(Vec::new()),
-        ColumnKind::Utf8 => Column::Utf8(Vec::new()),
+        ColumnKind::Utf8 => Column::Utf8(Strings::new()),
     }
 }
 
@@ -792,12 +841,20 @@ fn append(data: &mut Column, array: &dyn Array) {
                 .iter()
                 .map(|b| b.unwrap_or(false)),
         ),
-        Column::Utf8(v) => v.extend(
-            any.downcast_ref::<StringArray>()
-                .expect("type checked")
-                .iter()
-                .map(|s| s.unwrap_or("").to_string()),
-        ),
+        Column::Utf8(v) => {
+            let dict = any
+                .downcast_ref::<DictionaryArray<Int32Type>>()
+                .expect("type checked");
+            let values = dict
+                .values()
+                .as_any()
+                .downcast_ref::<StringArray>()
+                .expect("type checked");
+            v.extend_dictionary(
+                values.iter().map(|s| s.unwrap_or("")),
+                dict.keys().values().iter().map(|&k| k as usize),
+            );
+        }
     }
 }
 
@@ -855,7 +912,7 @@ mod tests {
                 Column::U32(vec![0, 1, 2]),
                 Column::F64(vec![0.5, -1.25, 1e-9]),
                 Column::Bool(vec![true, false, true]),
-                Column::Utf8(vec!["".into(), "unreachable".into(), "é".into()]),
+                Column::Utf8(["", "unreachable", "é"].into_iter().collect()),
             ],
         )
     }

@@ -9,12 +9,11 @@ use clap::Parser;
 use rayon::prelude::*;
 use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
-use regrasp_pipeline::artifacts::placements::{
-    read_placement_grasps, read_placements, PLACEMENTS, PLACEMENT_GRASPS,
-};
-use regrasp_pipeline::artifacts::reach::{read_reach, REACH};
+use regrasp_pipeline::artifacts::placements::{read_placements, PLACEMENTS, PLACEMENT_GRASPS};
+use regrasp_pipeline::artifacts::reach::{read_reach_columns, REACH};
+use regrasp_pipeline::artifacts::read_provenance;
 use regrasp_pipeline::assets::ObjectEntry;
-use regrasp_pipeline::graph::{write_database, ObjectGraph};
+use regrasp_pipeline::graph::{plane_usable_pairs, DatabaseWriter, ObjectGraph};
 use regrasp_pipeline::stage::{clean_stale_temps, CommonArgs, Config, NoParams};
 use regrasp_query::cell::CellDigests;
 use std::collections::BTreeMap;
@@ -59,40 +58,70 @@ fn run(args: &Args) -> anyhow::Result<()> {
     meta.insert("cell_file".to_string(), args.cell.display().to_string());
     let digest = config.cell().digest(CellDigests::CELL_KEY).to_string();
     meta.insert(CellDigests::CELL_KEY.to_string(), digest);
-    // Objects in parallel; results in manifest order, so the database does not depend on the
-    // thread count.
-    let loaded: Vec<anyhow::Result<_>> = config
-        .objects
-        .par_iter()
-        .map(|entry| {
-            let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
-            let g = load(&config, entry, &mut m, &mut read_s, &mut build_s)
-                .with_context(|| format!("object `{}`", entry.name))?;
-            Ok((g, m, read_s, build_s))
-        })
-        .collect();
-    let mut graphs = Vec::new();
-    let (mut read_s, mut build_s) = (0.0, 0.0);
-    for r in loaded {
-        let (g, m, rs, bs) = r?;
-        meta.extend(m);
-        read_s += rs;
-        build_s += bs;
-        graphs.push(g);
-    }
-    let written = Instant::now();
-    write_database(&args.out, &graphs, &meta)?;
-    let write_s = written.elapsed().as_secs_f64();
+    // Objects read and assembled in parallel; each is written as soon as it and every object
+    // before it in the manifest are ready, so object ids (and the file) follow the manifest
+    // whatever the thread count, and writing overlaps reading.
+    let (send, ready) = std::sync::mpsc::channel();
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let (summaries, read_s, build_s, write_s) = std::thread::scope(|scope| {
+        let (config, failed) = (&config, &failed);
+        scope.spawn(move || {
+            config
+                .objects
+                .par_iter()
+                .enumerate()
+                .for_each_with(send, |send, (i, entry)| {
+                    // After a failure the database is not written: the rest is not read.
+                    if failed.load(std::sync::atomic::Ordering::Relaxed) {
+                        return;
+                    }
+                    let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
+                    let g = load(config, entry, &mut m, &mut read_s, &mut build_s)
+                        .with_context(|| format!("object `{}`", entry.name));
+                    let _ = send.send((i, g.map(|g| (g, m, read_s, build_s))));
+                });
+        });
+        let mut write = || -> anyhow::Result<_> {
+            let mut writer = DatabaseWriter::create(&args.out)?;
+            let (mut pending, mut next) = (BTreeMap::new(), 0);
+            let (mut summaries, mut read_s, mut build_s, mut write_s) = (Vec::new(), 0.0, 0.0, 0.0);
+            for (i, r) in ready.iter() {
+                pending.insert(i, r);
+                while let Some(r) = pending.remove(&next) {
+                    let (g, m, rs, bs) = r?;
+                    let t = Instant::now();
+                    writer.add(&g)?;
+                    write_s += t.elapsed().as_secs_f64();
+                    meta.extend(m);
+                    (read_s, build_s) = (read_s + rs, build_s + bs);
+                    summaries.push(Summary::of(&g));
+                    next += 1;
+                }
+            }
+            let t = Instant::now();
+            writer.finish(&meta)?;
+            Ok((
+                summaries,
+                read_s,
+                build_s,
+                write_s + t.elapsed().as_secs_f64(),
+            ))
+        };
+        let r = write();
+        if r.is_err() {
+            failed.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        r
+    })?;
     let size = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
-    for g in &graphs {
-        let all = &g.graphs[0];
+    for g in &summaries {
         regrasp_pipeline::outln!(
             "graph: {:<8} {:>5} grasps {:>4} placements {:>5} station nodes, k=0: {:>7} edges",
             g.name,
-            g.grasps.len(),
-            g.placements.len(),
-            g.nodes.len(),
-            all.edges.len()
+            g.grasps,
+            g.placements,
+            g.nodes,
+            g.edges
         );
     }
     regrasp_pipeline::outln!(
@@ -105,6 +134,27 @@ fn run(args: &Args) -> anyhow::Result<()> {
         write_s
     );
     Ok(())
+}
+
+/// What the log says of an object once it is written.
+struct Summary {
+    name: String,
+    grasps: usize,
+    placements: usize,
+    nodes: usize,
+    edges: usize,
+}
+
+impl Summary {
+    fn of(g: &ObjectGraph) -> Summary {
+        Summary {
+            name: g.name.clone(),
+            grasps: g.grasps.len(),
+            placements: g.placements.len(),
+            nodes: g.nodes.len(),
+            edges: g.graphs[0].edges.len(),
+        }
+    }
 }
 
 /// Reads one object's artifacts, each checked against the mesh, the cell and the artifacts it
@@ -125,15 +175,18 @@ fn load(
     run.check_cell(&placements, CellDigests::CELL_KEY)?;
     placements.made_from(GRASPS.name, &grasps)?;
     let np = placements.rows.len();
-    let usable = run.read(&PLACEMENT_GRASPS, |p| read_placement_grasps(p, np, n))?;
+    // Only its provenance: the plane placements' usable pairs, which the database keeps, are
+    // the plane rows of reach (`graph::plane_usable_pairs`); the rest stays in the artifact.
+    let usable = run.read(&PLACEMENT_GRASPS, |p| read_provenance(p, &PLACEMENT_GRASPS))?;
     usable.made_from(PLACEMENTS.name, &placements)?;
     // The coverage representatives were chosen from these placements' usable grasps.
     let clusters = run.read(&CLUSTERS, |p| read_clusters(p, n))?;
     clusters.made_from(GRASPS.name, &grasps)?;
     clusters.made_from(PLACEMENT_GRASPS.name, &usable)?;
-    let reach = run.read(&REACH, |p| read_reach(p, np, n))?;
+    let reach = run.read(&REACH, |p| read_reach_columns(p, np, n))?;
     run.check_cell(&reach, CellDigests::CELL_KEY)?;
     reach.made_from(PLACEMENTS.name, &placements)?;
+    reach.made_from(PLACEMENT_GRASPS.name, &usable)?;
     for (name, digest) in [
         (GRASPS.name, grasps.digest()),
         (CLUSTERS.name, clusters.digest()),
@@ -146,6 +199,7 @@ fn load(
     let t = Instant::now();
     let object = &run.object;
     let mass = object.solid.mass;
+    let plane_pairs = plane_usable_pairs(&placements.rows, &reach.rows);
     let graph = ObjectGraph::assemble(
         entry.name.clone(),
         object.mesh_sha256.clone(),
@@ -155,7 +209,7 @@ fn load(
         grasps.rows,
         clusters.rows,
         placements.rows,
-        usable.rows,
+        plane_pairs,
         reach.rows,
     );
     *build_s += t.elapsed().as_secs_f64();

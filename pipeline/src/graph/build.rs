@@ -1,12 +1,11 @@
 //! The regrasp graph of one object, in memory: station nodes, their membership per k, and the
 //! edges per k with the number of grasps each carries.
 
+use crate::artifacts::reach::ReachColumns;
 use crate::clusters::StoredClustering;
 use crate::placements::PlacementRow;
-use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, GraspSet, PlacementId};
 use regrasp_query::support::Support;
-use std::collections::BTreeMap;
 
 /// A node of the upper layer: a placement at the station with one sampled rotation.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,30 +49,58 @@ pub fn support_bit(s: Support) -> u32 {
 
 /// The station nodes of an object: one per distinct (placement, sample) in the reach rows, in
 /// (placement, sample) order; returns them and the node id of each reach row.
-pub fn station_nodes(placements: &[PlacementRow], reach: &[ReachRow]) -> (Vec<Node>, Vec<u32>) {
-    let mut keys: BTreeMap<(u32, u32), f64> = BTreeMap::new();
-    for r in reach {
-        keys.entry((r.placement.0, r.sample)).or_insert(r.yaw);
+///
+/// The reach stage writes a node's rows together, so the rows form a few thousand runs of one
+/// key: the keys are ordered once per run, not once per row.
+pub fn station_nodes(placements: &[PlacementRow], reach: &ReachColumns) -> (Vec<Node>, Vec<u32>) {
+    let key = |r: usize| (u64::from(reach.placement[r]) << 32) | u64::from(reach.sample[r]);
+    // (key, first row) of each run.
+    let mut runs: Vec<(u64, usize)> = Vec::new();
+    for r in 0..reach.len() {
+        if runs.last().is_none_or(|&(k, _)| k != key(r)) {
+            runs.push((key(r), r));
+        }
     }
-    let mut index = BTreeMap::new();
+    // The first row of each key sets its yaw, as the rows come.
+    let mut keys = runs.clone();
+    keys.sort_by_key(|&(k, first)| (k, first));
+    keys.dedup_by_key(|&mut (k, _)| k);
     let nodes: Vec<Node> = keys
         .iter()
-        .enumerate()
-        .map(|(i, (&(p, s), &yaw))| {
-            index.insert((p, s), i as u32);
+        .map(|&(k, first)| {
+            let p = (k >> 32) as u32;
             Node {
                 placement: PlacementId(p),
-                sample: s,
-                yaw,
+                sample: k as u32,
+                yaw: reach.yaw[first],
                 support: placements[p as usize].support,
             }
         })
         .collect();
-    let of_row = reach
-        .iter()
-        .map(|r| index[&(r.placement.0, r.sample)])
-        .collect();
+    let mut of_row = vec![0u32; reach.len()];
+    for (i, &(k, first)) in runs.iter().enumerate() {
+        let end = runs.get(i + 1).map_or(reach.len(), |&(_, next)| next);
+        let node = keys.partition_point(|&(m, _)| m < k) as u32;
+        of_row[first..end].fill(node);
+    }
     (nodes, of_row)
+}
+
+/// The usable (placement, grasp) pairs of the plane placements, ascending: the reach stage checks
+/// every grasp usable at a placement at each of its rotation samples, so a plane placement's
+/// usable grasps are the grasps of its reach rows (`tests/pipeline.rs` checks this against
+/// `placement_grasps.parquet`).
+pub fn plane_usable_pairs(
+    placements: &[PlacementRow],
+    reach: &ReachColumns,
+) -> Vec<(PlacementId, GraspId)> {
+    let mut pairs: Vec<(PlacementId, GraspId)> = (0..reach.len())
+        .filter(|&r| placements[reach.placement[r] as usize].support == Support::Plane)
+        .map(|r| (PlacementId(reach.placement[r]), GraspId(reach.grasp[r])))
+        .collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
 }
 
 /// The graphs for k = 0 (every grasp) and every stored clustering.
@@ -145,13 +172,39 @@ fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32
     let nodes: Vec<usize> = (0..n)
         .filter(|&v| in_graph[v] && row(v).iter().any(|&w| w != 0))
         .collect();
+    pairs(&bits, words, &nodes)
+}
+
+/// The edges among `nodes` (ascending), rows of `words` words of `bits`: row a against every
+/// later row b, so the edges come sorted by (a, b). The k = 0 graph of a part has millions of
+/// pairs of a hundred words each: on x86-64 with AVX2 the loop is compiled for it (the
+/// popcounts vectorise), else as plain code; both give the same edges.
+fn pairs(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("popcnt")
+    {
+        // SAFETY: the CPU has the features the function is compiled for (checked just above).
+        return unsafe { pairs_avx2(bits, words, nodes) };
+    }
+    pairs_body(bits, words, nodes)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,popcnt")]
+fn pairs_avx2(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
+    pairs_body(bits, words, nodes)
+}
+
+#[inline(always)]
+fn pairs_body(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
+    let row = |v: usize| &bits[v * words..(v + 1) * words];
     let mut edges = Vec::new();
-    for (i, &b) in nodes.iter().enumerate() {
-        let rb = row(b);
-        for &a in &nodes[..i] {
-            let shared: u32 = row(a)
+    for (i, &a) in nodes.iter().enumerate() {
+        let ra = row(a);
+        for &b in &nodes[i + 1..] {
+            let shared: u32 = ra
                 .iter()
-                .zip(rb)
+                .zip(row(b))
                 .map(|(x, y)| (x & y).count_ones())
                 .sum();
             if shared > 0 {
@@ -163,7 +216,6 @@ fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32
             }
         }
     }
-    edges.sort_unstable();
     edges
 }
 

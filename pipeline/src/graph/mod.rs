@@ -7,15 +7,17 @@
 //! feasible at both. The task's own start and goal nodes are added online by the planner.
 
 pub mod build;
+mod lower;
 mod sqlite;
 
-pub use build::{build_graphs, station_nodes, Edge, KGraph, Node};
-pub use sqlite::{write_database, GraphDbError};
+pub use build::{build_graphs, plane_usable_pairs, station_nodes, Edge, KGraph, Node};
+pub use lower::LowerLayer;
+pub use sqlite::{write_database, DatabaseWriter, GraphDbError};
 
+use crate::artifacts::reach::ReachColumns;
 use crate::clusters::StoredClustering;
 use crate::grasps::Grasp;
 use crate::placements::PlacementRow;
-use crate::reach::ReachRow;
 use regrasp_query::ids::{GraspId, PlacementId};
 use regrasp_query::math::{Point3, Real};
 
@@ -42,12 +44,14 @@ pub struct ObjectGraph {
     pub placement_grasps: Vec<(PlacementId, GraspId)>,
     /// Station nodes.
     pub nodes: Vec<Node>,
-    /// Reach rows.
-    pub reach: Vec<ReachRow>,
+    /// The reach rows, as columns.
+    pub reach: ReachColumns,
     /// The node of each reach row.
     pub reach_nodes: Vec<u32>,
     /// The graph per k (k = 0 first).
     pub graphs: Vec<KGraph>,
+    /// The lower layer as the database stores it.
+    pub lower: LowerLayer,
 }
 
 impl ObjectGraph {
@@ -63,16 +67,15 @@ impl ObjectGraph {
         clusterings: Vec<StoredClustering>,
         placements: Vec<PlacementRow>,
         placement_grasps: Vec<(PlacementId, GraspId)>,
-        reach: Vec<ReachRow>,
+        reach: ReachColumns,
     ) -> ObjectGraph {
         let (nodes, reach_nodes) = station_nodes(&placements, &reach);
-        let feasible: Vec<(u32, GraspId)> = reach
-            .iter()
-            .zip(&reach_nodes)
-            .filter(|(r, _)| r.reason.is_none())
-            .map(|(r, &n)| (n, r.grasp))
+        let feasible: Vec<(u32, GraspId)> = (0..reach.len())
+            .filter(|&r| reach.feasible(r))
+            .map(|r| (reach_nodes[r], GraspId(reach.grasp[r])))
             .collect();
         let graphs = build_graphs(&placements, grasps.len(), &clusterings, &nodes, &feasible);
+        let lower = LowerLayer::of(&reach, &reach_nodes, nodes.len(), grasps.len());
         ObjectGraph {
             name,
             mesh_sha256,
@@ -87,6 +90,7 @@ impl ObjectGraph {
             reach,
             reach_nodes,
             graphs,
+            lower,
         }
     }
 }

@@ -4,13 +4,12 @@
 
 use super::build::{support_bit, KGraph, Node};
 use super::ObjectGraph;
-use rayon::prelude::*;
 use regrasp_query::math::pose_to_parts;
-use regrasp_query::store::lower::{encode_chunk, insert_chunks, Chunk, NodeReach, CHUNK_NODES};
+use regrasp_query::store::lower::insert_chunks;
 use regrasp_query::store::schema::{INDEXES, SCHEMA_VERSION, TABLES};
 use regrasp_query::support::{Support, SupportSet};
 use rusqlite::{params, Connection};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// Why the database could not be written.
@@ -40,74 +39,127 @@ pub fn write_database(
     objects: &[ObjectGraph],
     meta: &BTreeMap<String, String>,
 ) -> Result<(), GraphDbError> {
-    let io = |source| GraphDbError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(io)?;
-    // `.<name>.tmpXXXXXX`, mode 0644 subject to the umask (see `artifacts::temp_file_for`).
-    let tmp = crate::artifacts::temp_file_for(path).map_err(io)?;
-    {
+    let mut w = DatabaseWriter::create(path)?;
+    for o in objects {
+        w.add(o)?;
+    }
+    w.finish(meta)
+}
+
+/// A database being written, one object at a time, into a temporary file beside its destination:
+/// [`DatabaseWriter::finish`] renames it into place; dropped unfinished, it leaves nothing (the
+/// destination is unchanged). Objects are added as they are ready, so the stage writes one while
+/// it still reads the next, and holds only the objects not yet written.
+pub struct DatabaseWriter {
+    path: PathBuf,
+    tmp: tempfile::NamedTempFile,
+    db: Connection,
+    objects: i64,
+    ks: BTreeSet<u32>,
+}
+
+impl DatabaseWriter {
+    /// Starts the database of `path` (its folder is created if missing).
+    pub fn create(path: &Path) -> Result<DatabaseWriter, GraphDbError> {
+        let io = |source| GraphDbError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(dir).map_err(io)?;
+        // `.<name>.tmpXXXXXX`, mode 0644 subject to the umask (see `artifacts::temp_file_for`).
+        let tmp = crate::artifacts::temp_file_for(path).map_err(io)?;
         let sql = |source| GraphDbError::Sql {
             path: tmp.path().to_path_buf(),
             source,
         };
-        let mut db = Connection::open(tmp.path()).map_err(sql)?;
+        let db = Connection::open(tmp.path()).map_err(sql)?;
+        // One transaction for the whole file, committed by `finish`.
         db.execute_batch(
-            "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA page_size = 8192; \
-             PRAGMA cache_size = -262144; PRAGMA temp_store = MEMORY;",
+            "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA page_size = 4096; \
+             PRAGMA cache_size = -262144; PRAGMA temp_store = MEMORY; BEGIN;",
         )
         .map_err(sql)?;
-        let tx = db.transaction().map_err(sql)?;
-        tx.execute_batch(TABLES).map_err(sql)?;
-        fill(&tx, objects, meta).map_err(sql)?;
-        // Indexes after the rows: one sort instead of row-by-row maintenance.
-        tx.execute_batch(INDEXES).map_err(sql)?;
-        tx.commit().map_err(sql)?;
-        // Built in one transaction into a fresh file: nothing to vacuum.
-        db.execute_batch("PRAGMA journal_mode = DELETE;")
-            .map_err(sql)?;
+        db.execute_batch(TABLES).map_err(sql)?;
+        Ok(DatabaseWriter {
+            path: path.to_path_buf(),
+            tmp,
+            db,
+            objects: 0,
+            ks: BTreeSet::new(),
+        })
     }
-    tmp.as_file().sync_all().map_err(io)?;
-    tmp.persist(path).map_err(|e| io(e.error))?;
-    Ok(())
+
+    fn sql(&self) -> impl Fn(rusqlite::Error) -> GraphDbError + '_ {
+        |source| GraphDbError::Sql {
+            path: self.tmp.path().to_path_buf(),
+            source,
+        }
+    }
+
+    /// Adds the next object (object ids follow the order of the calls).
+    pub fn add(&mut self, o: &ObjectGraph) -> Result<(), GraphDbError> {
+        fill_object(&self.db, self.objects, o).map_err(self.sql())?;
+        self.ks.extend(o.graphs.iter().map(|g| g.k));
+        self.objects += 1;
+        Ok(())
+    }
+
+    /// Writes `meta` and the tables that list what the objects hold, builds the indexes, packs
+    /// the file and renames it into place.
+    pub fn finish(self, meta: &BTreeMap<String, String>) -> Result<(), GraphDbError> {
+        let sql = self.sql();
+        fill_lists(&self.db, meta, &self.ks).map_err(&sql)?;
+        // Indexes after the rows: one sort instead of row-by-row maintenance.
+        self.db.execute_batch(INDEXES).map_err(&sql)?;
+        self.db.execute_batch("COMMIT;").map_err(&sql)?;
+        // Rows appended in key order leave the b-tree pages about 85 % full; one rebuild packs
+        // them (the screw's database: 3.15 MB as appended, 2.75 MB packed, pages of 4 kB).
+        self.db
+            .execute_batch("VACUUM; PRAGMA journal_mode = DELETE;")
+            .map_err(&sql)?;
+        drop(sql);
+        let DatabaseWriter { path, tmp, db, .. } = self;
+        let io = |source| GraphDbError::Io {
+            path: path.clone(),
+            source,
+        };
+        db.close().map_err(|(_, source)| GraphDbError::Sql {
+            path: tmp.path().to_path_buf(),
+            source,
+        })?;
+        tmp.as_file().sync_all().map_err(io)?;
+        tmp.persist(&path).map_err(|e| io(e.error))?;
+        Ok(())
+    }
 }
 
-fn fill(
-    tx: &rusqlite::Transaction,
-    objects: &[ObjectGraph],
+/// The meta entries, the support sets and the k values.
+fn fill_lists(
+    db: &Connection,
     meta: &BTreeMap<String, String>,
+    ks: &BTreeSet<u32>,
 ) -> rusqlite::Result<()> {
-    let mut m = tx.prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)")?;
+    let mut m = db.prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)")?;
     m.execute(params!["schema_version", SCHEMA_VERSION.to_string()])?;
     for (k, v) in meta {
         m.execute(params![k, v])?;
     }
-    let mut s = tx.prepare("INSERT INTO support_sets (name, mask) VALUES (?1, ?2)")?;
+    let mut s = db.prepare("INSERT INTO support_sets (name, mask) VALUES (?1, ?2)")?;
     for set in SupportSet::PAPER {
         s.execute(params![set.name(), set_mask(set)])?;
     }
-    let mut ks: Vec<u32> = objects
-        .iter()
-        .flat_map(|o| o.graphs.iter().map(|g| g.k))
-        .collect();
-    ks.sort_unstable();
-    ks.dedup();
-    let mut k_stmt = tx.prepare("INSERT INTO ks (k) VALUES (?1)")?;
+    let mut k_stmt = db.prepare("INSERT INTO ks (k) VALUES (?1)")?;
     for k in ks {
         k_stmt.execute(params![k])?;
-    }
-    for (id, o) in objects.iter().enumerate() {
-        fill_object(tx, id as i64, o)?;
     }
     Ok(())
 }
 
-fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlite::Result<()> {
+fn fill_object(tx: &Connection, oid: i64, o: &ObjectGraph) -> rusqlite::Result<()> {
     let (lo, hi) = o.aabb;
     tx.execute(
         "INSERT INTO objects VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
@@ -185,21 +237,7 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
             pg.execute(params![oid, pl.0, gr.0])?;
         }
     }
-    // The lower layer per node: the reach rows of a node are its usable grasps; the feasible
-    // ones (ascending by grasp, as the rows come) with their branch go into reach_chunks.
-    let mut failures: BTreeMap<(u32, &str), i64> = BTreeMap::new();
-    let mut usable = vec![0i64; o.nodes.len()];
-    let mut lower: Vec<NodeReach> = vec![Vec::new(); o.nodes.len()];
-    for (row, &node) in o.reach.iter().zip(&o.reach_nodes) {
-        usable[node as usize] += 1;
-        match &row.reason {
-            Some(reason) => *failures.entry((node, reason.as_str())).or_insert(0) += 1,
-            None => lower[node as usize].push((row.grasp.0, row.branch as u8)),
-        }
-    }
-    for list in &mut lower {
-        list.sort_unstable();
-    }
+    let lower = &o.lower;
     let mut n = tx.prepare("INSERT INTO nodes VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)")?;
     for (i, node) in o.nodes.iter().enumerate() {
         let Node {
@@ -216,18 +254,13 @@ fn fill_object(tx: &rusqlite::Transaction, oid: i64, o: &ObjectGraph) -> rusqlit
             yaw,
             support.name(),
             support_bit(*support),
-            usable[i],
-            lower[i].len() as i64
+            lower.usable[i],
+            lower.feasible[i]
         ])?;
     }
-    let chunks: Vec<Chunk> = lower
-        .par_chunks(CHUNK_NODES)
-        .enumerate()
-        .map(|(c, nodes)| encode_chunk((c * CHUNK_NODES) as u32, nodes, o.grasps.len()))
-        .collect();
-    insert_chunks(tx, oid as u32, &chunks)?;
+    insert_chunks(tx, oid as u32, &lower.chunks)?;
     let mut f = tx.prepare("INSERT INTO reach_failures VALUES (?1, ?2, ?3, ?4)")?;
-    for ((node, reason), count) in failures {
+    for (node, reason, count) in &lower.failures {
         f.execute(params![oid, node, reason, count])?;
     }
     let mut gn = tx.prepare("INSERT INTO graph_nodes VALUES (?1, ?2, ?3, ?4)")?;

@@ -23,7 +23,7 @@ use miniz_oxide::inflate::decompress_to_vec_with_limit;
 pub const CHUNK_NODES: usize = 64;
 
 /// The DEFLATE level of the writer (miniz's 0–10); the reader accepts any.
-const LEVEL: u8 = 9;
+const LEVEL: u8 = 6;
 
 /// The feasible grasps of one node, ascending by grasp id, each with its IK branch index.
 pub type NodeReach = Vec<(u32, u8)>;

@@ -7,6 +7,7 @@
 //! The same run assembles the object's whole graph ([`ObjectBuild::graph`]), as the graph stage
 //! would from the artifacts, so small test databases are made by this very code.
 
+use crate::artifacts::reach::ReachColumns;
 use crate::clusters::StoredClustering;
 use crate::graph::{build_graphs, Node, ObjectGraph};
 use crate::grasps::Grasp;
@@ -198,7 +199,7 @@ pub fn build_object_with(
         clusterings.to_vec(),
         k.rows,
         k.usable,
-        k.reach,
+        ReachColumns::from_rows(&k.reach),
     );
     Ok(ObjectBuild { times, graph })
 }
@@ -411,7 +412,8 @@ mod tests {
         let (_, build) = super::super::tests_fixture::bar_db(dir.path());
         let g = &build.graph;
         let mut lean = Lean::default();
-        for r in &g.reach {
+        let rows = g.reach.rows();
+        for r in &rows {
             lean.keys.entry((r.placement.0, r.sample)).or_insert(r.yaw);
             if r.reason.is_none() {
                 lean.feasible.push((r.placement.0, r.sample, r.grasp));
@@ -421,8 +423,7 @@ mod tests {
         let (nodes, feasible) = set_nodes(&g.placements, &lean, all);
         let (want, of_row) = station_nodes(&g.placements, &g.reach);
         assert_eq!(nodes, want);
-        let want_feasible: Vec<(u32, GraspId)> = g
-            .reach
+        let want_feasible: Vec<(u32, GraspId)> = rows
             .iter()
             .zip(&of_row)
             .filter(|(r, _)| r.reason.is_none())

@@ -43,7 +43,7 @@ fn a_graph_built_for_the_k_set_plans_as_the_whole_graph() {
         part.reach.len(),
         g.reach.len()
     );
-    assert!(part.reach.iter().all(|r| member[r.grasp.0 as usize]));
+    assert!(part.reach.grasp.iter().all(|&g| member[g as usize]));
     // The fixed gripper holds only with grasps of the set.
     assert!(part
         .placements
