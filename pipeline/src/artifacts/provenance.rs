@@ -9,8 +9,12 @@ use std::collections::BTreeMap;
 pub const PROVENANCE_KEY: &str = "regrasp.provenance";
 
 /// The Parquet key-value metadata key holding the per-column checksums (JSON: column name to
-/// SHA-256 hex of its values, see `Column::checksum`).
-pub const CHECKSUMS_KEY: &str = "regrasp.checksums";
+/// the XXH3-128 hex of its values, see `Column::checksum`).
+pub const CHECKSUMS_KEY: &str = "regrasp.checksums.xxh3";
+
+/// The key under which earlier versions recorded SHA-256 column checksums: a file that has only
+/// it was written by an earlier version, and its stage must run again.
+pub const SHA256_CHECKSUMS_KEY: &str = "regrasp.checksums";
 
 /// The recorded inputs of an artifact.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]

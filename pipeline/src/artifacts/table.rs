@@ -1,6 +1,6 @@
 //! Column tables written to and read from Parquet against a declared schema, atomically.
 
-use super::provenance::{Provenance, CHECKSUMS_KEY, PROVENANCE_KEY};
+use super::provenance::{Provenance, CHECKSUMS_KEY, PROVENANCE_KEY, SHA256_CHECKSUMS_KEY};
 use super::strings::Strings;
 use arrow_array::types::Int32Type;
 use arrow_array::{
@@ -139,44 +139,54 @@ impl Column {
         }
     }
 
-    /// SHA-256 (hex) of the column's values in a canonical byte form (little-endian numbers, one
+    /// XXH3-128 (hex) of the column's values in a canonical byte form (little-endian numbers, one
     /// byte per boolean, each string's length as u64 then its bytes), as recorded per column in
-    /// every artifact and checked on read.
+    /// every artifact and checked on read. A check against damage, not an authentication: XXH3
+    /// hashes the reach rows several times faster than SHA-256 did (`docs/architecture.md`).
     pub fn checksum(&self) -> String {
-        use sha2::{Digest, Sha256};
-        let mut h = Sha256::new();
-        let mut buf = Vec::with_capacity(1 << 16);
-        let flush = |buf: &mut Vec<u8>, h: &mut Sha256, force: bool| {
-            if force || buf.len() >= 1 << 16 {
-                h.update(&buf[..]);
+        let mut h = twox_hash::XxHash3_128::new();
+        let mut buf: Vec<u8> = Vec::with_capacity(1 << 16);
+        // Values in batches of a few thousand: one hash update per 64 kB.
+        fn feed<T>(
+            h: &mut twox_hash::XxHash3_128,
+            buf: &mut Vec<u8>,
+            values: &[T],
+            bytes: impl Fn(&T, &mut Vec<u8>),
+        ) {
+            for batch in values.chunks(4096) {
                 buf.clear();
+                batch.iter().for_each(|x| bytes(x, buf));
+                h.write(buf);
             }
-        };
-        match self {
-            Column::U32(v) => v.iter().for_each(|x| {
-                buf.extend(x.to_le_bytes());
-                flush(&mut buf, &mut h, false)
-            }),
-            Column::I32(v) => v.iter().for_each(|x| {
-                buf.extend(x.to_le_bytes());
-                flush(&mut buf, &mut h, false)
-            }),
-            Column::F64(v) => v.iter().for_each(|x| {
-                buf.extend(x.to_bits().to_le_bytes());
-                flush(&mut buf, &mut h, false)
-            }),
-            Column::Bool(v) => v.iter().for_each(|&x| {
-                buf.push(x as u8);
-                flush(&mut buf, &mut h, false)
-            }),
-            Column::Utf8(v) => v.iter().for_each(|x| {
-                buf.extend((x.len() as u64).to_le_bytes());
-                buf.extend(x.as_bytes());
-                flush(&mut buf, &mut h, false)
-            }),
         }
-        flush(&mut buf, &mut h, true);
-        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+        match self {
+            Column::U32(v) => feed(&mut h, &mut buf, v, |x, b| {
+                b.extend_from_slice(&x.to_le_bytes())
+            }),
+            Column::I32(v) => feed(&mut h, &mut buf, v, |x, b| {
+                b.extend_from_slice(&x.to_le_bytes())
+            }),
+            Column::F64(v) => feed(&mut h, &mut buf, v, |x, b| {
+                b.extend_from_slice(&x.to_bits().to_le_bytes())
+            }),
+            Column::Bool(v) => feed(&mut h, &mut buf, v, |&x, b| b.push(x as u8)),
+            Column::Utf8(v) => {
+                // Each distinct value's canonical bytes once; a row copies its value's.
+                let encoded: Vec<Vec<u8>> = v
+                    .values()
+                    .iter()
+                    .map(|x| [&(x.len() as u64).to_le_bytes()[..], x.as_bytes()].concat())
+                    .collect();
+                for batch in v.keys().chunks(1024) {
+                    buf.clear();
+                    batch
+                        .iter()
+                        .for_each(|&k| buf.extend_from_slice(&encoded[k as usize]));
+                    h.write(&buf);
+                }
+            }
+        }
+        format!("{:032x}", h.finish_128())
     }
 
     fn to_arrow(&self) -> ArrayRef {
@@ -704,29 +714,26 @@ fn read_columns(
         stage: schema.name.into(),
         problem,
     };
-    let json = builder
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .and_then(|kv| {
-            kv.iter()
-                .find(|k| k.key == PROVENANCE_KEY)
-                .and_then(|k| k.value.clone())
-        })
-        .ok_or_else(|| stale("it records no provenance".into()))?;
+    let value_of = |key: &str| {
+        builder
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .and_then(|kv| {
+                kv.iter()
+                    .find(|k| k.key == key)
+                    .and_then(|k| k.value.clone())
+            })
+    };
+    let json = value_of(PROVENANCE_KEY).ok_or_else(|| stale("it records no provenance".into()))?;
     let provenance: Provenance = serde_json::from_str(&json)
         .map_err(|e| stale(format!("its provenance is unreadable ({e})")))?;
-    let sums: std::collections::BTreeMap<String, String> = builder
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .and_then(|kv| {
-            kv.iter()
-                .find(|k| k.key == CHECKSUMS_KEY)
-                .and_then(|k| k.value.clone())
-        })
+    let sums: std::collections::BTreeMap<String, String> = value_of(CHECKSUMS_KEY)
         .ok_or_else(|| {
-            stale("it records no column checksums (written before they were recorded)".into())
+            stale(match value_of(SHA256_CHECKSUMS_KEY) {
+                Some(_) => "its column checksums are SHA-256 ones of an earlier version".into(),
+                None => "it records no column checksums (written before they were recorded)".into(),
+            })
         })
         .and_then(|j| {
             serde_json::from_str(&j)
@@ -945,6 +952,43 @@ mod tests {
         assert!(
             err.contains("demo.parquet") && err.contains("version 2"),
             "{err}"
+        );
+    }
+
+    /// A file whose only checksums are an earlier version's SHA-256 ones is stale, and says so.
+    #[test]
+    fn a_file_with_the_earlier_sha256_checksums_is_refused_as_stale() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("demo.parquet");
+        let t = table();
+        let fields: Vec<Field> = SCHEMA
+            .columns
+            .iter()
+            .map(|c| Field::new(c.name, c.kind.data_type(), false))
+            .collect();
+        let arrow = Arc::new(arrow_schema::Schema::new(fields));
+        let arrays: Vec<ArrayRef> = t.columns.iter().map(|(_, c)| c.to_arrow()).collect();
+        let batch = RecordBatch::try_new(arrow.clone(), arrays).unwrap();
+        let mut w =
+            ArrowWriter::try_new(std::fs::File::create(&path).unwrap(), arrow, None).unwrap();
+        w.append_key_value_metadata(KeyValue::new(
+            PROVENANCE_KEY.to_string(),
+            provenance().to_json(),
+        ));
+        w.append_key_value_metadata(KeyValue::new(
+            SHA256_CHECKSUMS_KEY.to_string(),
+            "{}".to_string(),
+        ));
+        w.write(&batch).unwrap();
+        w.close().unwrap();
+        let err = read_artifact(&path, &SCHEMA).unwrap_err();
+        assert!(matches!(err, ArtifactError::Stale { .. }), "{err:?}");
+        let text = err.to_string();
+        assert!(
+            text.contains("demo.parquet")
+                && text.contains("SHA-256")
+                && text.contains("earlier version"),
+            "{text}"
         );
     }
 

@@ -20,15 +20,15 @@ pub struct Node {
     pub support: Support,
 }
 
-/// An edge for one k: two nodes (a < b) and how many grasps of the k set are feasible at both.
+/// An edge for one k: two nodes (a < b) with at least one grasp of the k set feasible at both.
+/// How many is not counted (the database keeps the edges' numbers; its `edge_grasps` view gives
+/// an edge's grasps), so finding an edge stops at the first shared grasp.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Edge {
     /// The lower node id.
     pub a: u32,
     /// The higher node id.
     pub b: u32,
-    /// Grasps feasible at both ends.
-    pub grasps: u32,
 }
 
 /// The graph of one object for one k.
@@ -152,9 +152,8 @@ pub fn build_graphs(
         .collect()
 }
 
-/// The edges: for every pair of nodes in the graph, the grasps of the set feasible at both, as
-/// the popcount of the AND of the two nodes' grasp bitsets (one word per 64 grasps: the k = 0
-/// graph of a part has millions of pairs).
+/// The edges: every pair of nodes of the graph whose grasp bitsets over the set (one word per
+/// 64 grasps: the k = 0 graph of a part has millions of pairs) share a bit.
 fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32>]) -> Vec<Edge> {
     // Bit positions over the set's grasps only (k = 24 fits one word).
     let words = member.iter().filter(|&&m| m).count().div_ceil(64).max(1);
@@ -177,12 +176,11 @@ fn count_edges(n: usize, in_graph: &[bool], member: &[bool], by_grasp: &[Vec<u32
 
 /// The edges among `nodes` (ascending), rows of `words` words of `bits`: row a against every
 /// later row b, so the edges come sorted by (a, b). The k = 0 graph of a part has millions of
-/// pairs of a hundred words each: on x86-64 with AVX2 the loop is compiled for it (the
-/// popcounts vectorise), else as plain code; both give the same edges.
+/// pairs of a hundred words each: on x86-64 with AVX2 the loop is compiled for it (the ANDs
+/// vectorise), else as plain code; both give the same edges.
 fn pairs(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("popcnt")
-    {
+    if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has the features the function is compiled for (checked just above).
         return unsafe { pairs_avx2(bits, words, nodes) };
     }
@@ -190,7 +188,7 @@ fn pairs(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,popcnt")]
+#[target_feature(enable = "avx2")]
 fn pairs_avx2(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
     pairs_body(bits, words, nodes)
 }
@@ -202,21 +200,30 @@ fn pairs_body(bits: &[u64], words: usize, nodes: &[usize]) -> Vec<Edge> {
     for (i, &a) in nodes.iter().enumerate() {
         let ra = row(a);
         for &b in &nodes[i + 1..] {
-            let shared: u32 = ra
-                .iter()
-                .zip(row(b))
-                .map(|(x, y)| (x & y).count_ones())
-                .sum();
-            if shared > 0 {
+            if shares_a_bit(ra, row(b)) {
                 edges.push(Edge {
                     a: a as u32,
                     b: b as u32,
-                    grasps: shared,
                 });
             }
         }
     }
     edges
+}
+
+/// Whether two bitsets of equal length share a set bit, eight words at a time (most pairs of a
+/// dense graph share one in the first few).
+#[inline(always)]
+fn shares_a_bit(x: &[u64], y: &[u64]) -> bool {
+    let (xs, ys) = (x.chunks_exact(8), y.chunks_exact(8));
+    let tail = xs
+        .remainder()
+        .iter()
+        .zip(ys.remainder())
+        .any(|(p, q)| p & q != 0);
+    tail || xs
+        .zip(ys)
+        .any(|(p, q)| p.iter().zip(q).fold(0, |acc, (u, v)| acc | (u & v)) != 0)
 }
 
 #[cfg(test)]
@@ -247,16 +254,88 @@ mod tests {
                 if !(in_graph[a as usize] && in_graph[b as usize]) {
                     continue;
                 }
-                let c = (0..member.len())
-                    .filter(|&g| member[g] && at(a, g) && at(b, g))
-                    .count() as u32;
-                if c > 0 {
-                    out.push(Edge { a, b, grasps: c });
+                if (0..member.len()).any(|g| member[g] && at(a, g) && at(b, g)) {
+                    out.push(Edge { a, b });
                 }
             }
         }
         out.sort_unstable();
         out
+    }
+
+    /// One shared bit anywhere (first word, inside an eight-word block, in the remainder) is an
+    /// edge; none is not, on both the plain and the compiled-for-AVX2 paths.
+    #[test]
+    fn a_single_shared_bit_anywhere_makes_an_edge() {
+        for words in [1usize, 7, 8, 9, 17, 103] {
+            for at in 0..words * 64 {
+                if at % 61 != 0 && at != words * 64 - 1 {
+                    continue;
+                }
+                let mut bits = vec![0u64; 3 * words];
+                // Nodes 0 and 1 have bit `at` only; node 2 every other bit of the row, so it
+                // shares none with them.
+                bits[at / 64] |= 1 << (at % 64);
+                bits[words + at / 64] |= 1 << (at % 64);
+                for w in 0..words {
+                    bits[2 * words + w] = !bits[w];
+                }
+                let want = vec![Edge { a: 0, b: 1 }];
+                assert_eq!(
+                    pairs(&bits, words, &[0, 1, 2]),
+                    want,
+                    "{words} words, bit {at}"
+                );
+                assert_eq!(pairs_body(&bits, words, &[0, 1, 2]), want);
+            }
+        }
+    }
+
+    /// Graphs over more grasps than one eight-word block, sparse and dense, against brute force.
+    #[test]
+    fn wide_graphs_match_a_brute_force_count() {
+        let mut rng = 99u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            rng >> 33
+        };
+        for (grasps, per_mille) in [(700usize, 2u64), (700, 30), (1100, 300)] {
+            let placements = vec![placement(Support::Plane, None)];
+            let nodes: Vec<Node> = (0..40)
+                .map(|s| Node {
+                    placement: PlacementId(0),
+                    sample: s,
+                    yaw: 0.0,
+                    support: Support::Plane,
+                })
+                .collect();
+            let mut feasible = Vec::new();
+            for n in 0..40u32 {
+                for g in 0..grasps as u32 {
+                    if next() % 1000 < per_mille {
+                        feasible.push((n, GraspId(g)));
+                    }
+                }
+            }
+            let graphs = build_graphs(&placements, grasps, &[], &nodes, &feasible);
+            let set: std::collections::BTreeSet<(u32, u32)> =
+                feasible.iter().map(|&(n, g)| (n, g.0)).collect();
+            let mut want = Vec::new();
+            for a in 0..40u32 {
+                for b in a + 1..40 {
+                    if (0..grasps as u32).any(|g| set.contains(&(a, g)) && set.contains(&(b, g))) {
+                        want.push(Edge { a, b });
+                    }
+                }
+            }
+            assert_eq!(
+                graphs[0].edges, want,
+                "{grasps} grasps, {per_mille} per mille"
+            );
+            assert!(per_mille < 100 || want.len() > 700, "{}", want.len());
+        }
     }
 
     #[test]
