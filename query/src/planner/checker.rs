@@ -11,7 +11,8 @@ use crate::pick::{PickChecker, Scene, SceneError, Workspace};
 use crate::shapes::Obb;
 use crate::store::Motion;
 use crate::support::{Support, SupportSet};
-use std::cell::RefCell;
+use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Where a pick happens, which decides the obstacles.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,7 +65,17 @@ pub trait PickCheck {
     /// The joints of a feasible pick, or the reason there is none (short and stable, e.g.
     /// `grasp: unreachable`: the planner counts reasons).
     fn check(&self, query: &PickQuery) -> Result<CheckedPick, String>;
+
+    /// The checks of several queries, in their order: the results of `check` one by one. The
+    /// cell's check shares a batch out over rayon's threads.
+    fn check_all(&self, queries: &[PickQuery]) -> Vec<Result<CheckedPick, String>> {
+        queries.iter().map(|q| self.check(q)).collect()
+    }
 }
+
+/// Batches of at least this many checks run on rayon's threads (a check takes ~5 µs; a smaller
+/// batch does not pay for the hand-over).
+pub const PARALLEL_CHECKS_MIN: usize = 16;
 
 /// The pick check of a cell: `pick::PickChecker` against the table, the cell's obstacles and the
 /// station fixtures of the support set (the pin when the set has it; the fixed gripper, open and empty, and its
@@ -74,7 +85,8 @@ pub struct CellPickCheck {
     checker: PickChecker,
     /// Scenes by support mask (index 0..8).
     scenes: Vec<Scene>,
-    ws: RefCell<Box<Workspace>>,
+    /// Workspaces of the IK solutions, one per thread checking at the same time.
+    ws: Mutex<Vec<Box<Workspace>>>,
 }
 
 impl CellPickCheck {
@@ -88,7 +100,7 @@ impl CellPickCheck {
             cell: cell.clone(),
             checker,
             scenes,
-            ws: RefCell::new(Box::default()),
+            ws: Mutex::new(Vec::new()),
         })
     }
 
@@ -139,8 +151,17 @@ fn task_scene_of_mask(cell: &Cell, mask: u8) -> Result<Scene, SceneError> {
 }
 
 impl PickCheck for CellPickCheck {
+    fn check_all(&self, queries: &[PickQuery]) -> Vec<Result<CheckedPick, String>> {
+        if queries.len() < PARALLEL_CHECKS_MIN {
+            return queries.iter().map(|q| self.check(q)).collect();
+        }
+        // Each check is a pure function of its query: the results do not depend on the threads.
+        queries.par_iter().map(|q| self.check(q)).collect()
+    }
+
     fn check(&self, q: &PickQuery) -> Result<CheckedPick, String> {
-        let mut ws = self.ws.borrow_mut();
+        let pool = || self.ws.lock().unwrap_or_else(|e| e.into_inner());
+        let mut ws = pool().pop().unwrap_or_default();
         let result = self.with_scene(q.scene, |scene| {
             self.checker.check(
                 &mut ws,
@@ -150,8 +171,9 @@ impl PickCheck for CellPickCheck {
                 q.object_t_tcp,
                 q.jaw_width,
             )
-        })?;
-        match result {
+        });
+        pool().push(ws);
+        match result? {
             Ok(s) => {
                 let branch = Branch::from_index(s.branch as u8)
                     .ok_or_else(|| format!("bad branch {}", s.branch))?;
@@ -207,5 +229,57 @@ mod tests {
             .unwrap();
         assert_eq!(&station[..2], ["wall", "feeder"]);
         assert!(station.iter().any(|n| n == "mount"));
+    }
+
+    /// A batch large enough to be shared out over threads gives, in order, the results of the
+    /// checks one at a time: feasible ones with the same joints, infeasible ones with the same
+    /// reasons.
+    #[test]
+    fn a_parallel_batch_gives_the_checks_one_by_one() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cells/default.toml");
+        let cell = Cell::from_file(&path).unwrap();
+        let check = CellPickCheck::new(&cell).unwrap();
+        let part_box = Obb {
+            pose: Pose::translation(0.0, 0.0, 0.02),
+            half: nalgebra::Vector3::new(0.02, 0.02, 0.02),
+        };
+        // A top-down grasp of a 4 cm cube, over a line of table positions from near the base to
+        // out of reach, at a few yaws.
+        let object_t_tcp = Pose::from_parts(
+            nalgebra::Translation3::new(0.0, 0.0, 0.03),
+            nalgebra::UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+        );
+        let poses: Vec<Pose> = (0..48)
+            .map(|i| {
+                let x = 0.15 + 0.02 * i as f64;
+                Pose::from_parts(
+                    nalgebra::Translation3::new(x, 0.1, 0.0),
+                    nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.4 * (i % 5) as f64),
+                )
+            })
+            .collect();
+        let queries: Vec<PickQuery> = poses
+            .iter()
+            .enumerate()
+            .map(|(i, p)| PickQuery {
+                world_t_object: p,
+                grasp: GraspId(i as u32),
+                object_t_tcp: &object_t_tcp,
+                jaw_width: 0.04,
+                part_box: &part_box,
+                scene: PickScene::Task(SupportSet::from_name("plane+gripper").unwrap()),
+            })
+            .collect();
+        assert!(queries.len() >= PARALLEL_CHECKS_MIN);
+        let one_by_one: Vec<_> = queries.iter().map(|q| check.check(q)).collect();
+        let batch = check.check_all(&queries);
+        assert_eq!(batch, one_by_one);
+        let feasible = batch.iter().filter(|r| r.is_ok()).count();
+        assert!(
+            feasible > 0 && feasible < batch.len(),
+            "{feasible} of {}",
+            batch.len()
+        );
     }
 }

@@ -377,9 +377,8 @@ fn solve<C: PickCheck>(
             for end in [&mut *start, &mut *goal] {
                 end.settled = true;
                 if ctx.eager_ends {
-                    for slot in 0..end.candidates.len() {
-                        ctx.ensure_checked(end, slot, timing);
-                    }
+                    let all: Vec<usize> = (0..end.candidates.len()).collect();
+                    ctx.check_slots(end, &all, timing);
                 }
             }
         }
@@ -619,9 +618,7 @@ fn settle<C: PickCheck>(
             .filter(|&s| matches!(end.status[s], ends::Status::Unchecked))
             .take(batch[i])
             .collect();
-        for s in unchecked {
-            ctx.ensure_checked(end, s, timing);
-        }
+        ctx.check_slots(end, &unchecked, timing);
         // The other end is left unchecked when this one already rules the path out.
         if search::changes(ctx.graph, start, goal, path) != Some(path.changes) {
             batch[i] *= 2;

@@ -39,24 +39,45 @@ impl<C: PickCheck> Ctx<'_, C> {
     /// Runs the pick check of a start or goal candidate if it has not run yet; whether it is
     /// feasible.
     pub fn ensure_checked(&self, end: &mut End, slot: usize, timing: &mut Timing) -> bool {
-        if matches!(end.status[slot], Status::Unchecked) {
-            let g = end.candidates[slot];
-            let grasp = &self.object.grasps[g.0 as usize];
-            let query = PickQuery {
-                world_t_object: &end.world_t_object,
-                grasp: g,
-                object_t_tcp: &grasp.object_t_tcp,
-                jaw_width: grasp.jaw_width,
-                part_box: &self.object.part_box,
-                scene: PickScene::Task(self.supports),
-            };
-            timing.lazy_checks += 1;
-            end.status[slot] = match self.checker.check(&query) {
+        self.check_slots(end, &[slot], timing);
+        end.alive(slot)
+    }
+
+    /// Runs the pick checks of the candidates in `slots` that have not run yet, as one batch
+    /// (`PickCheck::check_all`: the cell's check shares a large batch out over threads).
+    pub fn check_slots(&self, end: &mut End, slots: &[usize], timing: &mut Timing) {
+        let todo: Vec<usize> = slots
+            .iter()
+            .copied()
+            .filter(|&s| matches!(end.status[s], Status::Unchecked))
+            .collect();
+        if todo.is_empty() {
+            return;
+        }
+        let queries: Vec<PickQuery> = todo
+            .iter()
+            .map(|&slot| {
+                let g = end.candidates[slot];
+                let grasp = &self.object.grasps[g.0 as usize];
+                PickQuery {
+                    world_t_object: &end.world_t_object,
+                    grasp: g,
+                    object_t_tcp: &grasp.object_t_tcp,
+                    jaw_width: grasp.jaw_width,
+                    part_box: &self.object.part_box,
+                    scene: PickScene::Task(self.supports),
+                }
+            })
+            .collect();
+        let results = self.checker.check_all(&queries);
+        drop(queries);
+        timing.lazy_checks += todo.len() as u32;
+        for (slot, r) in todo.into_iter().zip(results) {
+            end.status[slot] = match r {
                 Ok(s) => Status::Feasible(s),
                 Err(reason) => Status::Infeasible(reason),
             };
         }
-        end.alive(slot)
     }
 
     /// The world pose of a station node's part.
