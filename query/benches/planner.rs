@@ -15,42 +15,17 @@ mod common;
 use common::{env_or, quantile};
 use regrasp_query::ids::GraspSet;
 use regrasp_query::planner::tasks::random_tasks;
-use regrasp_query::planner::{PlanRequest, Planner};
+use regrasp_query::planner::PlanRequest;
 use regrasp_query::support::SupportSet;
-use std::path::Path;
 use std::time::Instant;
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let db = std::env::var("REGRASP_BENCH_DB")
-        .map(Into::into)
-        .unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
-    let cell = root.join("assets/cells/default.toml");
-    if !db.is_file() {
-        println!(
-            "planner bench: skipped, {} is absent (run `make graph`)",
-            db.display()
-        );
+    let Some((mut planner, db)) = common::open_planner("planner") else {
         return;
-    }
-    let mut planner = match Planner::open(&db, &cell) {
-        Ok(p) => p,
-        Err(e) => {
-            println!("planner bench: skipped, {e}");
-            return;
-        }
     };
     let n: usize = env_or("REGRASP_BENCH_TASKS", 2_000);
     let k: u32 = env_or("REGRASP_BENCH_K", 24);
-    let objects: Vec<String> = match std::env::var("REGRASP_BENCH_OBJECTS") {
-        Ok(v) => v.split(',').map(|s| s.trim().to_string()).collect(),
-        Err(_) => planner
-            .db()
-            .object_names()
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
-    };
+    let objects = common::bench_objects(&mut planner);
     println!(
         "planner bench: {n} seeded random tasks per object and support set, k = {k}, {}",
         db.display()

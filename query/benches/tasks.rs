@@ -15,11 +15,10 @@ use common::{env_or, quantile};
 use regrasp_query::ids::GraspSet;
 use regrasp_query::math::{Pose, Vector3};
 use regrasp_query::planner::tasks::random_tasks;
-use regrasp_query::planner::{PlanRequest, Planner};
+use regrasp_query::planner::PlanRequest;
 use regrasp_query::rng::SplitMix64;
 use regrasp_query::support::SupportSet;
 use regrasp_query::task::{GoalPose, StartPose, Task, Tolerance};
-use std::path::Path;
 use std::time::Instant;
 
 fn stats(v: &mut [f64]) -> [f64; 3] {
@@ -34,23 +33,8 @@ fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
 }
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let db = std::env::var("REGRASP_BENCH_DB")
-        .map(Into::into)
-        .unwrap_or_else(|_| root.join("data/regrasp.sqlite"));
-    if !db.is_file() {
-        println!(
-            "tasks bench: skipped, {} is absent (run `make graph`)",
-            db.display()
-        );
+    let Some((mut planner, db)) = common::open_planner("tasks") else {
         return;
-    }
-    let mut planner = match Planner::open(&db, &root.join("assets/cells/default.toml")) {
-        Ok(p) => p,
-        Err(e) => {
-            println!("tasks bench: skipped, {e}");
-            return;
-        }
     };
     let n: usize = env_or("REGRASP_BENCH_TASKS", 2000);
     let k: u32 = env_or("REGRASP_BENCH_K", 24);
