@@ -75,18 +75,30 @@ impl Arm {
             }
             let cos_phi = cos_phi.clamp(-1.0, 1.0);
             let sin_abs = (1.0 - cos_phi * cos_phi).sqrt();
-            for (elbow, sin_phi) in [(Elbow::Up, sin_abs), (Elbow::Down, -sin_abs)] {
-                let phi = sin_phi.atan2(cos_phi);
-                let t3 = phi - self.psi3;
+            // The two elbows mirror each other: φ and the bend angle change sign (atan2 is odd
+            // in its first argument), the direction to the wrist and, off the J1 axis, θ1 are
+            // the same. Computed once per shoulder: the pick checks spend most of their time in
+            // these transcendental functions.
+            let phi_up = sin_abs.atan2(cos_phi);
+            let bend_up = (self.k * sin_abs).atan2(p.c2 + self.k * cos_phi);
+            let towards = dx.atan2(dz);
+            let off_axis = (!on_axis).then(|| {
+                let t1 = direction - p.b.atan2(x1);
+                (t1, t1.sin_cos())
+            });
+            for (elbow, sign) in [(Elbow::Up, 1.0), (Elbow::Down, -1.0)] {
+                let t3 = sign * phi_up - self.psi3;
                 // θ2 from the direction to the wrist minus the angle the elbow bend adds.
-                let t2 = dx.atan2(dz) - (self.k * sin_phi).atan2(p.c2 + self.k * cos_phi);
+                let t2 = towards - sign * bend_up;
                 let (s23, c23) = (t2 + t3).sin_cos();
-                let t1 = if on_axis {
-                    self.on_axis_t1(s23, &r) + if shoulder == Shoulder::Back { PI } else { 0.0 }
-                } else {
-                    direction - p.b.atan2(x1)
+                let (t1, (s1, c1)) = match off_axis {
+                    Some(t1) => t1,
+                    None => {
+                        let back = if shoulder == Shoulder::Back { PI } else { 0.0 };
+                        let t1 = self.on_axis_t1(s23, &r) + back;
+                        (t1, t1.sin_cos())
+                    }
                 };
-                let (s1, c1) = t1.sin_cos();
                 let rce = r0c(s1, c1, s23, c23).transpose() * r;
                 let [t4, t5, t6] = self.wrist_angles(&rce);
                 let arm = [t1, t2, t3];
