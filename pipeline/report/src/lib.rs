@@ -17,4 +17,5 @@ use regrasp_pipeline::{
 
 pub mod cli;
 pub mod experiment;
+pub mod growth;
 pub mod render;

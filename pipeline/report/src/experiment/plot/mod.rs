@@ -3,6 +3,7 @@
 
 pub mod charts;
 mod figure;
+pub mod loglog;
 mod png;
 
 pub use figure::{text_width, Anchor, Colour, Figure, Item};
