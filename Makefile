@@ -17,6 +17,9 @@
 #   make catalogue   a generated catalogue of CATALOGUE_PARTS parts built on a Dask cluster (a
 #                    local one of two workers unless SCHEDULER=tcp://HOST:PORT), one shard per
 #                    part, indexed by $(CATALOGUE_DIR)/catalogue.sqlite
+#   make growth      the growth curves (docs/growth.md): each offline stage's time and peak memory
+#                    against triangles, grasps and catalogue parts, and the planner's latency
+#                    against graph size, into docs/growth/ (not part of all or test; ~20 min)
 #   make clean       remove data/ artifacts (keeps the committed meshes)
 
 CARGO    ?= cargo
@@ -36,7 +39,7 @@ empty    :=
 space    := $(empty) $(empty)
 comma    := ,
 
-.PHONY: all assets test lint bench demo clean build render python catalogue $(STAGES)
+.PHONY: all assets test lint bench demo clean build render python catalogue growth $(STAGES)
 .DELETE_ON_ERROR:
 
 all: experiment
@@ -181,6 +184,21 @@ catalogue: $(VENV)/.dask
 	  run --dir $(CATALOGUE_DIR)/cluster --workers 2 -- $(CATALOGUE_DRIVER) --scheduler {scheduler}); \
 	code=$$?; echo "make catalogue: $(CATALOGUE_PARTS) parts, $$(( $$(date +%s) - start )) s wall (exit code $$code)"; \
 	exit $$code
+
+# The growth curves (issue 20, docs/growth.md): the `growth` binary of regrasp-report generates
+# seeded inputs into a temporary folder (the el part refined to more triangles, el sampled with
+# denser grasps, generated catalogues of 1 to 30 parts), runs the stage binaries on them as
+# child processes measuring wall time and peak RSS, plans seeded random tasks on
+# $(DATA)/regrasp.sqlite for the planner's latency, and writes a CSV per axis, log-log figures and
+# summary.md to docs/growth/. Not part of `all` or `test`. GROWTH_ARGS are further options of the
+# binary (`target/release/growth --help`), e.g. `--axes planner` or `--plot-only`.
+GROWTH_ARGS ?=
+growth: $(VENV)/.dask
+	$(CARGO) build --release -p regrasp-pipeline --bins
+	$(CARGO) build --release -p regrasp-report --bin growth
+	@test -f $(DATA)/regrasp.sqlite || { echo "make growth: no $(DATA)/regrasp.sqlite for the planner axis (make graph writes it)" >&2; exit 1; }
+	$(BIN)/growth --bin $(BIN) --cell $(CELL) --db $(DATA)/regrasp.sqlite --python $(VENV)/bin/python \
+	  --out docs/growth $(GROWTH_ARGS)
 
 # Formatting and clippy's lints, warnings as errors, on every target (tests, benches, examples).
 # The Python module's crate is left out, as in every workspace build above; lint it by hand with

@@ -255,20 +255,22 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             "",
         );
         files.extend(write_figure(dir, "parts_memory", &fig, png)?);
-        let (pi, si, wi, ri, ppi) = (
-            t.column("parts")?,
-            t.column("status")?,
-            t.column("wall_s")?,
-            t.column("peak_rss_mib")?,
-            t.column("per_part_s")?,
-        );
-        md.push_str("\n## parts (catalogue on the local Dask cluster)\n\n| parts | status | wall s | s per part | largest process MiB |\n|---|---|---|---|---|\n");
+        let cols: Vec<usize> = [
+            "parts",
+            "status",
+            "wall_s",
+            "per_part_s",
+            "driver_wall_s",
+            "parts_ok",
+            "peak_rss_mib",
+        ]
+        .iter()
+        .map(|c| t.column(c))
+        .collect::<Result<_, _>>()?;
+        md.push_str("\n## parts (catalogue on the local Dask cluster)\n\n| parts | status | wall s | s per part | driver wall s | parts built | largest process MiB |\n|---|---|---|---|---|---|---|\n");
         for r in &t.rows {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {} | {} |",
-                r[pi], r[si], r[wi], r[ppi], r[ri]
-            );
+            let cells: Vec<&str> = cols.iter().map(|&c| r[c].as_str()).collect();
+            let _ = writeln!(md, "| {} |", cells.join(" | "));
         }
         slopes_table(&time, &mem, "run", &mut md);
     }

@@ -31,17 +31,32 @@ pub const STAGE_COLUMNS: [&str; 13] = [
 ];
 
 /// The columns of `parts.csv`: one row per catalogue size.
-pub const PARTS_COLUMNS: [&str; 9] = [
+pub const PARTS_COLUMNS: [&str; 11] = [
     "parts",
     "status",
-    "wall_s",
-    "peak_rss_mib",
+    "wall_s",       // the whole run: cluster start, driver, cluster stop
+    "peak_rss_mib", // the largest single process of the run (ru_maxrss over the reaped tree)
     "user_s",
     "sys_s",
-    "per_part_s",
+    "per_part_s",    // wall_s / parts
+    "driver_wall_s", // the driver's own wall time (report.json), without the cluster's start and stop
+    "parts_ok",      // parts built (report.json)
     "seed",
     "log",
 ];
+
+/// The driver's wall time and the parts it built, from its `report.json`.
+pub fn parse_report(text: &str) -> Option<(f64, usize)> {
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    let wall = v.get("wall_s")?.as_f64()?;
+    let ok = v
+        .get("parts")?
+        .as_array()?
+        .iter()
+        .filter(|p| p.get("status").and_then(|s| s.as_str()) == Some("ok"))
+        .count();
+    Some((wall, ok))
+}
 
 /// The settings of a run.
 #[derive(Clone, Debug)]
@@ -505,6 +520,9 @@ pub fn parts_axis(
             m.wall_s,
             m.max_rss_kib as f64 / 1024.0
         );
+        let report = std::fs::read_to_string(dir.join("report.json"))
+            .ok()
+            .and_then(|t| parse_report(&t));
         rows.push(vec![
             n.to_string(),
             status.text(),
@@ -513,6 +531,8 @@ pub fn parts_axis(
             num(m.user_s, 2),
             num(m.sys_s, 2),
             num(m.wall_s / n.max(1) as f64, 2),
+            report.map_or(String::new(), |r| num(r.0, 2)),
+            report.map_or(String::new(), |r| r.1.to_string()),
             pc.seed.to_string(),
             format!("parts_{n}/catalogue.log"),
         ]);
@@ -523,6 +543,14 @@ pub fn parts_axis(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_driver_report_is_read() {
+        let text = r#"{"wall_s": 12.5, "parts": [{"name": "a", "status": "ok"}, {"name": "b", "status": "failed"}, {"name": "c", "status": "ok"}]}"#;
+        assert_eq!(parse_report(text), Some((12.5, 2)));
+        assert_eq!(parse_report("{}"), None);
+        assert_eq!(parse_report("not json"), None);
+    }
 
     #[test]
     fn spacing_follows_the_inverse_square() {
