@@ -232,6 +232,22 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
         let _ = writeln!(md, "\n## {}\n", spec.title);
         stage_table(&t, &mut md)?;
         slopes_table(&time, &mem, "stage", &mut md);
+        // The same against the reach stage's rows (the (placement, grasp) pairs times the station
+        // samples), where it ran: the work of the stages downstream of the pairs.
+        let rows_time = curves(&t, spec.group, "reach_rows", "wall_s")?;
+        let rows_mem = curves(&t, spec.group, "reach_rows", "peak_rss_mib")?;
+        let rows_time: Vec<Fitted> = rows_time
+            .into_iter()
+            .map(|mut c| {
+                c.points.retain(|p| p.0 > 0.0);
+                c.fit = loglog_fit(&c.points);
+                c
+            })
+            .collect();
+        if rows_time.iter().any(|c| c.fit.is_some()) {
+            let _ = writeln!(md, "\nAgainst the reach stage's rows at the same inputs:");
+            slopes_table(&rows_time, &rows_mem, "stage", &mut md);
+        }
     }
     if let Some(t) = read_table(&dir.join("parts.csv"))? {
         let mut time = curves(&t, "status", "parts", "wall_s")?;
@@ -396,6 +412,7 @@ mod tests {
                         "facet_spacing=0.006".into(),
                         "20".into(),
                         x.to_string(),
+                        (3 * x).to_string(),
                         s.into(),
                         "ok".into(),
                         format!("{}", x as f64 / 1000.0),

@@ -14,13 +14,14 @@ use std::process::{Command, Stdio};
 use std::time::Duration;
 
 /// The columns of `triangles.csv` and `grasps.csv`: one row per input and stage.
-pub const STAGE_COLUMNS: [&str; 13] = [
+pub const STAGE_COLUMNS: [&str; 14] = [
     "axis",    // triangles or grasps
     "x",       // the input's size on the axis: the mesh's triangles or the grasps found
     "target",  // the size asked for
     "setting", // how the input was made: the edge division m, or the grasps' facet_spacing
     "triangles",
     "grasps",
+    "reach_rows", // rows of reach.parquet, (placement, grasp) pairs x station samples (0: reach did not run)
     "stage",
     "status",       // ok, cut: <why>, skipped: <why>, failed: <why>
     "wall_s",       // wall time, spawn to exit, s
@@ -116,6 +117,8 @@ pub struct StageRow {
     pub triangles: u64,
     /// Grasps found (0: not known).
     pub grasps: u64,
+    /// Rows the reach stage checked at this input (0: it did not run).
+    pub reach_rows: u64,
     /// The stage.
     pub stage: String,
     /// What became of it.
@@ -141,6 +144,7 @@ impl StageRow {
             self.setting.clone(),
             self.triangles.to_string(),
             self.grasps.to_string(),
+            self.reach_rows.to_string(),
             self.stage.clone(),
             self.status.text(),
             num(self.wall_s, 3),
@@ -238,6 +242,7 @@ fn run_inputs(cfg: &Config, inputs: &[Input]) -> anyhow::Result<(Vec<StageRow>, 
                 setting: input.setting.clone(),
                 triangles: input.triangles,
                 grasps,
+                reach_rows: 0,
                 stage: stage.into(),
                 status: Status::Ok,
                 wall_s: f64::NAN,
@@ -342,8 +347,33 @@ fn run_inputs(cfg: &Config, inputs: &[Input]) -> anyhow::Result<(Vec<StageRow>, 
             row.status = status;
             rows.push(row);
         }
+        if ok.contains("reach") {
+            let times = input
+                .dir
+                .join("data")
+                .join(&cfg.object)
+                .join("reach.times.json");
+            let n = std::fs::read_to_string(&times)
+                .ok()
+                .and_then(|t| reach_rows(&t))
+                .with_context(|| format!("{}: no row counts", times.display()))?;
+            let first = rows.len() - STAGES.len();
+            for r in &mut rows[first..] {
+                r.reach_rows = n;
+            }
+        }
     }
     Ok((rows, failed))
+}
+
+/// The rows the reach stage checked: the sum of `supports[].rows` of its `reach.times.json`.
+pub fn reach_rows(text: &str) -> Option<u64> {
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    v.get("supports")?
+        .as_array()?
+        .iter()
+        .map(|s| s.get("rows").and_then(|r| r.as_u64()))
+        .sum()
 }
 
 /// Axis (a): the part's mesh refined to about each of `targets` triangles (every triangle split
@@ -545,6 +575,14 @@ mod tests {
     use super::*;
 
     #[test]
+    fn reach_rows_are_summed_over_supports() {
+        let text = r#"{"stage": "reach", "supports": [{"rows": 10, "kept": 3}, {"rows": 5}]}"#;
+        assert_eq!(reach_rows(text), Some(15));
+        assert_eq!(reach_rows(r#"{"supports": [{"kept": 1}]}"#), None);
+        assert_eq!(reach_rows("[]"), None);
+    }
+
+    #[test]
     fn the_driver_report_is_read() {
         let text = r#"{"wall_s": 12.5, "parts": [{"name": "a", "status": "ok"}, {"name": "b", "status": "failed"}, {"name": "c", "status": "ok"}]}"#;
         assert_eq!(parse_report(text), Some((12.5, 2)));
@@ -576,6 +614,7 @@ mod tests {
             setting: "facet_spacing=0.00700".into(),
             triangles: 20,
             grasps: 3926,
+            reach_rows: 0,
             stage: "reach".into(),
             status: Status::Cut("over the memory cap of 8.0 GiB".into()),
             wall_s: 1.5,
@@ -587,8 +626,8 @@ mod tests {
         let text = stage_csv(&[row]);
         let t = super::super::csv::parse(&text).unwrap();
         assert_eq!(t.header.len(), STAGE_COLUMNS.len());
-        assert_eq!(t.rows[0][7], "cut: over the memory cap of 8.0 GiB");
-        assert_eq!(t.rows[0][9], "");
+        assert_eq!(t.rows[0][8], "cut: over the memory cap of 8.0 GiB");
+        assert_eq!(t.rows[0][10], "");
         assert_eq!(t.rows[0][1], "3926");
     }
 }
