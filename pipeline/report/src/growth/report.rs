@@ -55,12 +55,25 @@ pub fn curves(table: &Table, group: &str, x: &str, y: &str) -> anyhow::Result<Ve
     Ok(out)
 }
 
+/// The ratio of the largest x to the smallest (1 with no points): a fit over x values that
+/// barely differ (the reach rows of the triangle axis, where the grasps hardly change) says
+/// nothing.
+pub fn spread(points: &[(f64, f64)]) -> f64 {
+    let lo = points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let hi = points.iter().map(|p| p.0).fold(0.0, f64::max);
+    if lo > 0.0 && hi >= lo {
+        hi / lo
+    } else {
+        1.0
+    }
+}
+
 /// The slope as text: `1.02` (or `–` without a fit).
 pub fn slope_text(f: &Option<PowerFit>) -> String {
     f.map_or("–".into(), |f| format!("{:.2}", f.slope))
 }
 
-fn chart_curves(fitted: &[Fitted]) -> Vec<Curve> {
+fn chart_curves(fitted: &[Fitted], join: bool) -> Vec<Curve> {
     fitted
         .iter()
         .enumerate()
@@ -68,6 +81,7 @@ fn chart_curves(fitted: &[Fitted]) -> Vec<Curve> {
             name: format!("{} (slope {})", f.name, slope_text(&f.fit)),
             points: f.points.clone(),
             colour: PALETTE[i % PALETTE.len()],
+            join,
         })
         .collect()
 }
@@ -207,7 +221,7 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             &format!("Wall time of each stage against {}", spec.title),
             spec.x_title,
             "wall time, s",
-            &chart_curves(&time),
+            &chart_curves(&time, true),
             note,
         );
         files.extend(write_figure(
@@ -220,7 +234,7 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             &format!("Peak memory of each stage against {}", spec.title),
             spec.x_title,
             "peak resident set, MiB",
-            &chart_curves(&mem),
+            &chart_curves(&mem, true),
             note,
         );
         files.extend(write_figure(
@@ -240,7 +254,11 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             .into_iter()
             .map(|mut c| {
                 c.points.retain(|p| p.0 > 0.0);
-                c.fit = loglog_fit(&c.points);
+                c.fit = if spread(&c.points) >= 2.0 {
+                    loglog_fit(&c.points)
+                } else {
+                    None
+                };
                 c
             })
             .collect();
@@ -259,7 +277,7 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             "Wall time of a generated catalogue on the local Dask cluster (2 workers)",
             "parts",
             "wall time, s",
-            &chart_curves(&time),
+            &chart_curves(&time, true),
             "`--quick` stage settings, as `make catalogue`",
         );
         files.extend(write_figure(dir, "parts_time", &fig, png)?);
@@ -267,7 +285,7 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             "Largest process of a catalogue run against parts",
             "parts",
             "peak resident set, MiB",
-            &chart_curves(&mem),
+            &chart_curves(&mem, true),
             "",
         );
         files.extend(write_figure(dir, "parts_memory", &fig, png)?);
@@ -321,7 +339,7 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
                 &format!("Planner latency against {x_title} (every object, support set and k)"),
                 x_title,
                 "latency, µs",
-                &chart_curves(curves),
+                &chart_curves(curves, false),
                 "seeded random tasks, graph cached; each dot is one (object, support set, k)",
             );
             files.extend(write_figure(dir, stem, &fig, png)?);
@@ -395,6 +413,8 @@ mod tests {
         assert!((c[1].fit.unwrap().slope - 2.0).abs() < 1e-9);
         assert_eq!(slope_text(&c[1].fit), "2.00");
         assert_eq!(slope_text(&None), "–");
+        assert_eq!(spread(&c[0].points), 4.0);
+        assert_eq!(spread(&[]), 1.0);
         assert!(curves(&t, "stage", "x", "nope").is_err());
     }
 

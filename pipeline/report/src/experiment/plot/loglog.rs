@@ -1,6 +1,6 @@
 //! Curves on log-log axes (the growth curves of `growth`): both axes logarithmic, a grid line and
 //! label at every power of ten (and at 2 and 5 times it when the range spans few decades), a dot
-//! per point joined by lines, and a grey dotted reference of slope 1 (linear growth) through the
+//! per point (joined by lines, or a scatter), and a grey dotted reference of slope 1 (linear growth) through the
 //! first curve's first point.
 
 use super::figure::{Anchor, Colour, Figure, Item};
@@ -14,6 +14,8 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
     /// Colour.
     pub colour: Colour,
+    /// Whether the points are joined by lines (false: a scatter of dots).
+    pub join: bool,
 }
 
 /// A few distinct colours for the curves, in order.
@@ -180,7 +182,7 @@ pub fn loglog_chart(
             .filter(|p| inside(*p))
             .map(|(x, y)| (xs.px(x), ys.px(y)))
             .collect();
-        if pts.len() > 1 {
+        if c.join && pts.len() > 1 {
             fig.items.push(Item::Line {
                 points: pts.clone(),
                 colour: c.colour,
@@ -268,6 +270,7 @@ mod tests {
             name: "reach".into(),
             points: vec![(1e3, 0.5), (1e4, 5.0), (0.0, 1.0), (1e5, f64::NAN)],
             colour: PALETTE[0],
+            join: true,
         };
         let fig = loglog_chart("t", "x", "y", &[c], "a note");
         let big: Vec<(f64, f64)> = fig
