@@ -65,7 +65,7 @@ struct Args {
     /// Grasp counts of the grasp axis (aimed at by the facet spacing).
     #[arg(
         long,
-        default_value = "1000,3000,10000,30000,50000",
+        default_value = "1000,3000,10000,20000,30000,50000",
         value_delimiter = ','
     )]
     grasps: Vec<u64>,

@@ -273,11 +273,17 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
         for c in time.iter_mut().chain(mem.iter_mut()) {
             c.name = "catalogue".into();
         }
+        let mut work = curves(&t, "status", "parts", "stage_sum_s")?;
+        for c in work.iter_mut() {
+            c.name = "sum of the stages' wall times".into();
+        }
+        let mut both = time.clone();
+        both.extend(work.iter().cloned());
         let fig = loglog_chart(
             "Wall time of a generated catalogue on the local Dask cluster (2 workers)",
             "parts",
             "wall time, s",
-            &chart_curves(&time, true),
+            &chart_curves(&both, true),
             "`--quick` stage settings, as `make catalogue`",
         );
         files.extend(write_figure(dir, "parts_time", &fig, png)?);
@@ -296,17 +302,26 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             "per_part_s",
             "driver_wall_s",
             "parts_ok",
+            "stage_sum_s",
             "peak_rss_mib",
         ]
         .iter()
         .map(|c| t.column(c))
         .collect::<Result<_, _>>()?;
-        md.push_str("\n## parts (catalogue on the local Dask cluster)\n\n| parts | status | wall s | s per part | driver wall s | parts built | largest process MiB |\n|---|---|---|---|---|---|---|\n");
+        md.push_str("\n## parts (catalogue on the local Dask cluster)\n\n| parts | status | wall s | s per part | driver wall s | parts built | sum of stage walls s | largest process MiB |\n|---|---|---|---|---|---|---|---|\n");
         for r in &t.rows {
             let cells: Vec<&str> = cols.iter().map(|&c| r[c].as_str()).collect();
             let _ = writeln!(md, "| {} |", cells.join(" | "));
         }
         slopes_table(&time, &mem, "run", &mut md);
+        if let Some(w) = work.first() {
+            let _ = writeln!(
+                md,
+                "\nThe sum of the stages' wall times over the parts (the work, without the cluster's scheduling): slope {} over {} points.",
+                slope_text(&w.fit),
+                w.points.len()
+            );
+        }
     }
     if let Some(t) = read_table(&dir.join("planner.csv"))? {
         // One pooled curve per statistic, over every object, support set and k.

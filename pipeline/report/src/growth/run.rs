@@ -32,7 +32,7 @@ pub const STAGE_COLUMNS: [&str; 14] = [
 ];
 
 /// The columns of `parts.csv`: one row per catalogue size.
-pub const PARTS_COLUMNS: [&str; 11] = [
+pub const PARTS_COLUMNS: [&str; 12] = [
     "parts",
     "status",
     "wall_s",       // the whole run: cluster start, driver, cluster stop
@@ -42,21 +42,41 @@ pub const PARTS_COLUMNS: [&str; 11] = [
     "per_part_s",    // wall_s / parts
     "driver_wall_s", // the driver's own wall time (report.json), without the cluster's start and stop
     "parts_ok",      // parts built (report.json)
+    "stage_sum_s",   // the sum over parts and stages of each stage's wall time (report.json): the work
     "seed",
     "log",
 ];
 
-/// The driver's wall time and the parts it built, from its `report.json`.
-pub fn parse_report(text: &str) -> Option<(f64, usize)> {
+/// What the driver's `report.json` says of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriverReport {
+    /// Its own wall time, s.
+    pub wall_s: f64,
+    /// Parts built.
+    pub parts_ok: usize,
+    /// The sum over parts and stages of each stage's wall time, s.
+    pub stage_sum_s: f64,
+}
+
+/// Reads the driver's `report.json`.
+pub fn parse_report(text: &str) -> Option<DriverReport> {
     let v: serde_json::Value = serde_json::from_str(text).ok()?;
-    let wall = v.get("wall_s")?.as_f64()?;
-    let ok = v
-        .get("parts")?
-        .as_array()?
+    let wall_s = v.get("wall_s")?.as_f64()?;
+    let parts = v.get("parts")?.as_array()?;
+    let parts_ok = parts
         .iter()
         .filter(|p| p.get("status").and_then(|s| s.as_str()) == Some("ok"))
         .count();
-    Some((wall, ok))
+    let stage_sum_s = parts
+        .iter()
+        .filter_map(|p| p.get("wall_s").and_then(|w| w.as_object()))
+        .flat_map(|w| w.values().filter_map(|t| t.as_f64()))
+        .sum();
+    Some(DriverReport {
+        wall_s,
+        parts_ok,
+        stage_sum_s,
+    })
 }
 
 /// The settings of a run.
@@ -561,8 +581,9 @@ pub fn parts_axis(
             num(m.user_s, 2),
             num(m.sys_s, 2),
             num(m.wall_s / n.max(1) as f64, 2),
-            report.map_or(String::new(), |r| num(r.0, 2)),
-            report.map_or(String::new(), |r| r.1.to_string()),
+            report.map_or(String::new(), |r| num(r.wall_s, 2)),
+            report.map_or(String::new(), |r| r.parts_ok.to_string()),
+            report.map_or(String::new(), |r| num(r.stage_sum_s, 2)),
             pc.seed.to_string(),
             format!("parts_{n}/catalogue.log"),
         ]);
@@ -584,8 +605,18 @@ mod tests {
 
     #[test]
     fn the_driver_report_is_read() {
-        let text = r#"{"wall_s": 12.5, "parts": [{"name": "a", "status": "ok"}, {"name": "b", "status": "failed"}, {"name": "c", "status": "ok"}]}"#;
-        assert_eq!(parse_report(text), Some((12.5, 2)));
+        let text = r#"{"wall_s": 12.5, "parts": [
+            {"name": "a", "status": "ok", "wall_s": {"grasps": 1.0, "reach": 2.5}},
+            {"name": "b", "status": "failed", "wall_s": {"grasps": 0.5}},
+            {"name": "c", "status": "ok", "wall_s": {}}]}"#;
+        assert_eq!(
+            parse_report(text),
+            Some(DriverReport {
+                wall_s: 12.5,
+                parts_ok: 2,
+                stage_sum_s: 4.0
+            })
+        );
         assert_eq!(parse_report("{}"), None);
         assert_eq!(parse_report("not json"), None);
     }
