@@ -42,7 +42,7 @@ pub const PARTS_COLUMNS: [&str; 12] = [
     "per_part_s",    // wall_s / parts
     "driver_wall_s", // the driver's own wall time (report.json), without the cluster's start and stop
     "parts_ok",      // parts built (report.json)
-    "stage_sum_s",   // the sum over parts and stages of each stage's wall time (report.json): the work
+    "stage_sum_s", // the sum over parts and stages of each stage's wall time (report.json): the work
     "seed",
     "log",
 ];
