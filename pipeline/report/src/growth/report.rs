@@ -4,6 +4,7 @@
 
 use super::csv::{parse, Table};
 use super::fit::{loglog_fit, PowerFit};
+use super::planner::PLANNER_COLUMNS;
 use crate::experiment::plot::loglog::{loglog_chart, Curve, PALETTE};
 use crate::experiment::plot::write_figure;
 use anyhow::Context;
@@ -360,22 +361,11 @@ pub fn write_report(dir: &Path, png: bool) -> anyhow::Result<Vec<PathBuf>> {
             files.extend(write_figure(dir, stem, &fig, png)?);
         }
         md.push_str("\n## planner latency against graph size\n\n| object | supports | k | nodes | edges | tasks | found | load ms | median µs | p99 µs | max µs |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-        let cols: Vec<usize> = [
-            "object",
-            "supports",
-            "k",
-            "nodes",
-            "edges",
-            "tasks",
-            "found",
-            "load_ms",
-            "median_us",
-            "p99_us",
-            "max_us",
-        ]
-        .iter()
-        .map(|c| t.column(c))
-        .collect::<Result<_, _>>()?;
+        // Every column of planner.csv but the mean.
+        let cols: Vec<usize> = PLANNER_COLUMNS[..PLANNER_COLUMNS.len() - 1]
+            .iter()
+            .map(|c| t.column(c))
+            .collect::<Result<_, _>>()?;
         for r in &t.rows {
             let cells: Vec<&str> = cols.iter().map(|&c| r[c].as_str()).collect();
             let _ = writeln!(md, "| {} |", cells.join(" | "));
