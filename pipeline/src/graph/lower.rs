@@ -6,8 +6,7 @@
 //! database is inserting rows (the packing is most of the work: DEFLATE).
 
 use crate::artifacts::reach::ReachColumns;
-use rayon::prelude::*;
-use regrasp_query::store::lower::{encode_chunk, Chunk, NodeReach, CHUNK_NODES};
+use regrasp_query::store::lower::{encode_nodes, Chunk, NodeReach};
 
 /// The lower layer of an object.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,7 +15,7 @@ pub struct LowerLayer {
     pub usable: Vec<u32>,
     /// Feasible grasps per node.
     pub feasible: Vec<u32>,
-    /// The feasible pairs, [`CHUNK_NODES`] nodes a chunk.
+    /// The feasible pairs, `store::lower::CHUNK_NODES` nodes a chunk.
     pub chunks: Vec<Chunk>,
     /// (node, reason, count) of the infeasible pairs, by node then reason.
     pub failures: Vec<(u32, String, u32)>,
@@ -58,11 +57,7 @@ impl LowerLayer {
                 }
             }
         }
-        let chunks = lower
-            .par_chunks(CHUNK_NODES)
-            .enumerate()
-            .map(|(c, nodes)| encode_chunk((c * CHUNK_NODES) as u32, nodes, grasp_count))
-            .collect();
+        let chunks = encode_nodes(&lower, grasp_count);
         LowerLayer {
             usable,
             feasible: lower.iter().map(|l| l.len() as u32).collect(),
@@ -77,7 +72,7 @@ mod tests {
     use super::*;
     use crate::reach::ReachRow;
     use regrasp_query::ids::{GraspId, PlacementId};
-    use regrasp_query::store::lower::decode_chunk;
+    use regrasp_query::store::lower::{decode_chunk, CHUNK_NODES};
 
     fn row(node: u32, grasp: u32, reason: Option<&str>, branch: u32) -> ReachRow {
         ReachRow {

@@ -74,10 +74,12 @@ pub fn encode_chunk(first_node: u32, nodes: &[NodeReach], grasp_count: usize) ->
     }
 }
 
-/// Encodes every node of an object (node ids dense from 0), [`CHUNK_NODES`] a chunk.
+/// Encodes every node of an object (node ids dense from 0), [`CHUNK_NODES`] a chunk; the chunks
+/// are compressed on rayon's threads and come in node order.
 pub fn encode_nodes(nodes: &[NodeReach], grasp_count: usize) -> Vec<Chunk> {
+    use rayon::prelude::*;
     nodes
-        .chunks(CHUNK_NODES)
+        .par_chunks(CHUNK_NODES)
         .enumerate()
         .map(|(c, list)| encode_chunk((c * CHUNK_NODES) as u32, list, grasp_count))
         .collect()
