@@ -43,6 +43,15 @@ impl Arm {
     ///
     /// Performance: no allocation; about a microsecond (see `benches/kinematics.rs`).
     pub fn ik_into(&self, base_t_flange: &Pose, out: &mut IkSolutions) {
+        self.ik_into_branches(base_t_flange, ALL_BRANCHES, out);
+    }
+
+    /// [`Arm::ik_into`] restricted to the branches whose bit (`1 << Branch::index`) is set in
+    /// `branches`: the same solutions of those branches, in the same order, without computing
+    /// the others. A pick check solves its approach and lift poses only in the branches its grasp
+    /// pose has. `out.failure()` then speaks of the computed branches only (an empty result may
+    /// be the mask's doing), so a caller wanting the reason solves again with every branch.
+    pub fn ik_into_branches(&self, base_t_flange: &Pose, branches: u8, out: &mut IkSolutions) {
         out.clear();
         let t = base_t_flange.translation.vector;
         let q = base_t_flange.rotation.quaternion();
@@ -66,6 +75,10 @@ impl Arm {
             rho2 <= SHOULDER_SINGULAR * SHOULDER_SINGULAR && p.b.abs() <= SHOULDER_SINGULAR;
         let direction = c.y.atan2(c.x);
         for (shoulder, x1) in [(Shoulder::Front, n), (Shoulder::Back, -n)] {
+            let shoulder_mask = if shoulder == Shoulder::Back { 0xF0 } else { 0x0F };
+            if branches & shoulder_mask == 0 {
+                continue;
+            }
             let dx = x1 - p.a1;
             let dz = c.z - p.c1;
             let cos_phi =
@@ -87,9 +100,29 @@ impl Arm {
                 (t1, t1.sin_cos())
             });
             for (elbow, sign) in [(Elbow::Up, 1.0), (Elbow::Down, -1.0)] {
+                let first = Branch {
+                    shoulder,
+                    elbow,
+                    wrist: Wrist::NoFlip,
+                }
+                .index();
+                let pair = branches >> first & 0b11;
+                if pair == 0 {
+                    continue;
+                }
                 let t3 = sign * phi_up - self.psi3;
                 // θ2 from the direction to the wrist minus the angle the elbow bend adds.
                 let t2 = towards - sign * bend_up;
+                // The wrist only matters when θ2 and θ3 have a copy within their limits (θ1 is
+                // checked below, once known): most rejected picks stop here.
+                let mut arm_copies = ArmCopies::default();
+                if !self.copies_into(1, t2, &mut arm_copies)
+                    || !self.copies_into(2, t3, &mut arm_copies)
+                {
+                    out.count_analytic();
+                    out.count_analytic();
+                    continue;
+                }
                 let (s23, c23) = (t2 + t3).sin_cos();
                 let (t1, (s1, c1)) = match off_axis {
                     Some(t1) => t1,
@@ -99,24 +132,32 @@ impl Arm {
                         (t1, t1.sin_cos())
                     }
                 };
+                if !self.copies_into(0, t1, &mut arm_copies) {
+                    out.count_analytic();
+                    out.count_analytic();
+                    continue;
+                }
                 let rce = r0c(s1, c1, s23, c23).transpose() * r;
                 let [t4, t5, t6] = self.wrist_angles(&rce);
-                let arm = [t1, t2, t3];
-                for (wrist, w) in [
-                    (Wrist::NoFlip, [t4, t5, t6]),
-                    (Wrist::Flip, [t4 + PI, -t5, t6 + PI]),
+                for (bit, wrist, w) in [
+                    (1, Wrist::NoFlip, [t4, t5, t6]),
+                    (2, Wrist::Flip, [t4 + PI, -t5, t6 + PI]),
                 ] {
                     out.count_analytic();
-                    let theta = [arm[0], arm[1], arm[2], w[0], w[1], w[2]];
-                    self.push_copies(
-                        &theta,
-                        Branch {
-                            shoulder,
-                            elbow,
-                            wrist,
-                        },
-                        out,
-                    );
+                    if pair & bit == 0 {
+                        continue;
+                    }
+                    let mut copies = arm_copies;
+                    if (3..6).all(|i| self.copies_into(i, w[i - 3], &mut copies)) {
+                        copies.push_all(
+                            Branch {
+                                shoulder,
+                                elbow,
+                                wrist,
+                            },
+                            out,
+                        );
+                    }
                 }
             }
         }
@@ -159,36 +200,64 @@ impl Arm {
         [t4, t5, t6]
     }
 
-    /// Maps OPW angles to joint values and pushes every in-limit ±2π copy.
-    fn push_copies(&self, theta: &[f64; 6], branch: Branch, out: &mut IkSolutions) {
-        let q = self.from_opw(theta);
-        let mut copies = [[0.0; MAX_COPIES]; 6];
-        let mut counts = [0usize; 6];
-        for i in 0..6 {
-            let base = (q[i] + PI).rem_euclid(TAU) - PI;
-            let lo = self.limits.min[i] - LIMIT_TOLERANCE;
-            let hi = self.limits.max[i] + LIMIT_TOLERANCE;
-            let mut v = base + TAU * ((lo - base) / TAU).ceil();
-            while v <= hi && counts[i] < MAX_COPIES {
-                if v >= lo {
-                    copies[i][counts[i]] = v;
-                    counts[i] += 1;
-                }
-                v += TAU;
+    /// Maps OPW angle `theta` of joint `i` to its joint value and stores every ±2π copy of it
+    /// within the joint's limits in `copies`; false when there is none.
+    fn copies_into(&self, i: usize, theta: f64, copies: &mut ArmCopies) -> bool {
+        let q = self.opw.signs[i] * (theta + self.opw.offsets[i]);
+        let base = wrap_pi(q);
+        let lo = self.limits.min[i] - LIMIT_TOLERANCE;
+        let hi = self.limits.max[i] + LIMIT_TOLERANCE;
+        let mut v = base + TAU * ((lo - base) / TAU).ceil();
+        let mut count = 0;
+        while v <= hi && count < MAX_COPIES {
+            if v >= lo {
+                copies.values[i][count] = v;
+                count += 1;
             }
-            if counts[i] == 0 {
-                return;
-            }
+            v += TAU;
         }
+        copies.counts[i] = count;
+        count > 0
+    }
+}
+
+/// Every branch of [`Arm::ik_into_branches`].
+pub const ALL_BRANCHES: u8 = 0xFF;
+
+/// `(q + π).rem_euclid(2π) - π`, bit for bit, without the division when `q + π` is within one
+/// turn of [0, 2π) (every analytic IK angle but a wrapped sum): the remainder of such a value is
+/// itself or the value plus 2π, and both are what `rem_euclid` returns.
+#[inline]
+fn wrap_pi(q: f64) -> f64 {
+    let x = q + PI;
+    let r = if (0.0..TAU).contains(&x) {
+        x
+    } else if x < 0.0 && x > -TAU {
+        x + TAU
+    } else {
+        x.rem_euclid(TAU)
+    };
+    r - PI
+}
+
+/// The in-limit ±2π copies of each joint of one analytic solution.
+#[derive(Clone, Copy, Default)]
+struct ArmCopies {
+    values: [[f64; MAX_COPIES]; 6],
+    counts: [usize; 6],
+}
+
+impl ArmCopies {
+    /// Pushes every combination of the copies (an odometer, last joint fastest).
+    fn push_all(&self, branch: Branch, out: &mut IkSolutions) {
         let mut idx = [0usize; 6];
         loop {
-            let joints = std::array::from_fn(|i| copies[i][idx[i]]);
+            let joints = std::array::from_fn(|i| self.values[i][idx[i]]);
             out.push(IkSolution { joints, branch });
-            // Odometer over the copy lists, last joint fastest.
             let mut j = 5;
             loop {
                 idx[j] += 1;
-                if idx[j] < counts[j] {
+                if idx[j] < self.counts[j] {
                     break;
                 }
                 idx[j] = 0;
@@ -197,6 +266,30 @@ impl Arm {
                 }
                 j -= 1;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod wrap_tests {
+    use super::*;
+
+    #[test]
+    fn wrap_pi_is_rem_euclid_bit_for_bit() {
+        let mut rng = crate::rng::SplitMix64::new(7);
+        let special = [0.0, -0.0, PI, -PI, TAU, -TAU, 3.0 * PI, -3.0 * PI, 1e-300, -1e-300];
+        let samples = (0..200_000).map(|k| {
+            let u = rng.next_f64();
+            match k % 4 {
+                0 => (u - 0.5) * 4.0 * TAU,
+                1 => (u - 0.5) * 40.0 * TAU,
+                2 => PI - 1e-12 * u,
+                _ => -PI - TAU + 1e-9 * (u - 0.5),
+            }
+        });
+        for q in special.into_iter().chain(samples) {
+            let want = (q + PI).rem_euclid(TAU) - PI;
+            assert_eq!(wrap_pi(q).to_bits(), want.to_bits(), "q = {q:e}");
         }
     }
 }

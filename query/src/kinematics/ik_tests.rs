@@ -261,3 +261,44 @@ fn bad_parameters_are_refused_by_name() {
     let err = Arm::new(arm.opw().clone(), limits).unwrap_err();
     assert!(err.to_string().contains("limits.max[5]"), "{err}");
 }
+
+#[test]
+fn a_branch_mask_gives_the_full_solve_s_solutions_of_those_branches_bit_for_bit() {
+    let arm = irb140();
+    let mut rng = Rng(SplitMix64(0x5EED_0007));
+    let (mut compared, mut nonempty) = (0usize, 0usize);
+    for k in 0..20_000 {
+        // Reachable poses from FK, and poses anywhere in a box around the arm (many out of
+        // reach or out of the limits).
+        let target = if k % 2 == 0 {
+            arm.fk(&rng.joints(arm.limits()))
+        } else {
+            let t = Vector3::new(
+                rng.uniform(-0.9, 0.9),
+                rng.uniform(-0.9, 0.9),
+                rng.uniform(-0.4, 1.2),
+            );
+            Pose::from_parts(t.into(), rng.rotation())
+        };
+        let full = arm.ik(&target);
+        let mask = (rng.uniform(0.0, 256.0) as u8).max(1);
+        let mut masked = IkSolutions::default();
+        arm.ik_into_branches(&target, mask, &mut masked);
+        let want: Vec<_> = full
+            .iter()
+            .filter(|s| mask >> s.branch.index() & 1 == 1)
+            .collect();
+        assert_eq!(masked.len(), want.len(), "mask {mask:#010b}");
+        for (a, b) in masked.iter().zip(want) {
+            assert_eq!(a.branch, b.branch);
+            assert_eq!(a.joints.map(f64::to_bits), b.joints.map(f64::to_bits));
+        }
+        let mut all = IkSolutions::default();
+        arm.ik_into_branches(&target, ALL_BRANCHES, &mut all);
+        assert_eq!(all.as_slice(), full.as_slice());
+        assert_eq!(all.failure(), full.failure());
+        compared += 1;
+        nonempty += (!masked.is_empty()) as usize;
+    }
+    assert!(nonempty > compared / 4, "{nonempty} of {compared} masked solves non-empty");
+}

@@ -36,6 +36,7 @@ mod solutions;
 mod ik_tests;
 
 pub use chain::{ChainPoint, ChainPoints};
+pub use ik::ALL_BRANCHES;
 pub use solutions::{
     closest_to, Branch, Elbow, IkFailure, IkSolution, IkSolutions, Shoulder, Wrist, MAX_SOLUTIONS,
 };

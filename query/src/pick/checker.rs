@@ -6,7 +6,9 @@ use super::{
     PickPose, PickSolution, Scene,
 };
 use crate::cell::{Cell, GripperModel, GRIPPER_PARTS};
-use crate::kinematics::{closest_to, Arm, ChainPoint, IkFailure, IkSolutions, MAX_SOLUTIONS};
+use crate::kinematics::{
+    closest_to, Arm, ChainPoint, IkFailure, IkSolutions, ALL_BRANCHES, MAX_SOLUTIONS,
+};
 use crate::math::Pose;
 use crate::shapes::Obb;
 use std::sync::Arc;
@@ -203,13 +205,25 @@ impl PickChecker {
             }
         }
         let tcp = self.tcp_poses(world_t_object, object_t_tcp);
+        // Approach and lift are solved in the grasp pose's branches only: a candidate needs all
+        // three in one branch. When that leaves nothing, the pose is solved again in every branch
+        // so that the failure names the pose and its reason as a full solve does.
+        let mut branches = ALL_BRANCHES;
         for (i, pose) in [
             (GRASP, PickPose::Grasp),
             (APPROACH, PickPose::Approach),
             (LIFT, PickPose::Lift),
         ] {
-            self.arm
-                .ik_into(&(tcp[i] * self.tcp_t_flange), &mut ws.ik[i]);
+            let flange = tcp[i] * self.tcp_t_flange;
+            self.arm.ik_into_branches(&flange, branches, &mut ws.ik[i]);
+            if ws.ik[i].is_empty() && branches != ALL_BRANCHES {
+                self.arm.ik_into(&flange, &mut ws.ik[i]);
+            }
+            if i == GRASP {
+                branches = ws.ik[GRASP]
+                    .iter()
+                    .fold(0, |m, s| m | 1 << s.branch.index());
+            }
             if ws.ik[i].is_empty() {
                 let failure = match ws.ik[i].failure() {
                     Some(IkFailure::NonFinitePose) => Failure::NonFinitePose,

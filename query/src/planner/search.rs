@@ -197,11 +197,13 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
         while both != 0 {
             let v = (w * 64) as u32 + both.trailing_zeros();
             both &= both - 1;
-            let Some((c, back, g)) = exit_at(graph, removed, v, start, goal, &s_slot, &t_slot)
+            let bound = best.map_or(INF, |(b, ..)| b);
+            let Some((c, back, g)) =
+                exit_at(graph, removed, v, start, goal, &s_slot, &t_slot, bound)
             else {
                 continue;
             };
-            if best.is_none_or(|(b, ..)| c < b) {
+            if c < bound {
                 best = Some((c, v, back, g));
                 if c == 0 {
                     break;
@@ -225,7 +227,9 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
 
 /// At node `v` with one regrasp: the cheapest exit to the goal (changes, the transfer in from
 /// the start, the grasp out; the first in grasp order on a tie), `None` when the node has no
-/// live start option or no live goal option.
+/// live start option or no live goal option, or when no exit costs less than `bound` (the
+/// caller's best so far, which a later node must beat strictly).
+#[allow(clippy::too_many_arguments)]
 fn exit_at(
     graph: &Graph,
     removed: &Removed,
@@ -234,6 +238,7 @@ fn exit_at(
     goal: &End,
     s_slot: &[u32],
     t_slot: &[u32],
+    bound: u32,
 ) -> Option<(u32, Back, GraspId)> {
     let options = || {
         graph.nodes[v as usize]
@@ -256,7 +261,9 @@ fn exit_at(
             any = true;
         }
     }
-    if !any {
+    // Every exit costs at least the cheapest arrival: when that cannot beat the bound, the
+    // goal side is not looked at.
+    if !any || state.cost.iter().min().is_none_or(|&c| c >= bound) {
         return None;
     }
     let ready = state.ready_all();
@@ -272,7 +279,14 @@ fn exit_at(
         let c = c + branch_change(Some(o.branch), branch_of(goal, t as usize));
         if best.is_none_or(|(b, ..)| c < b) {
             best = Some((c, from_branch, o.grasp));
+            // A later exit wins only when strictly cheaper: none is cheaper than no change.
+            if c == 0 {
+                break;
+            }
         }
+    }
+    if best.is_some_and(|(c, ..)| c >= bound) {
+        return None;
     }
     let (c, from_branch, g) = best?;
     let back = state.back[from_branch as usize].expect("a ready branch was reached");
