@@ -164,13 +164,10 @@ pub fn read_reach_columns(
     placement_count: usize,
     grasp_count: usize,
 ) -> Result<(ReachColumns, Provenance), ArtifactError> {
-    let (t, prov) = read_artifact_columns(path, &REACH, None)?;
-    let (ps, ss, ys, gs) = (
-        t.u32("placement_id")?,
-        t.u32("sample")?,
-        t.f64("yaw")?,
-        t.u32("grasp_id")?,
-    );
+    let (mut t, prov) = read_artifact_columns(path, &REACH, None)?;
+    // Every column's type is checked here, before any is moved out.
+    let (ps, gs) = (t.u32("placement_id")?, t.u32("grasp_id")?);
+    let _ = (t.u32("sample")?, t.f64("yaw")?);
     let (fs, rs, bs) = (t.bool("feasible")?, t.utf8("reason")?, t.u32("branch")?);
     for r in 0..t.rows() {
         t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
@@ -190,13 +187,27 @@ pub fn read_reach_columns(
             ));
         }
     }
+    let branch = bs.iter().map(|&b| b as u8).collect();
+    // The checked columns move out of the table: the screw's reach is 4.5 M rows.
+    let mut take = |name: &str| t.take(name);
+    let (Column::U32(placement), Column::U32(sample), Column::F64(yaw), Column::U32(grasp)) = (
+        take("placement_id")?,
+        take("sample")?,
+        take("yaw")?,
+        take("grasp_id")?,
+    ) else {
+        unreachable!("the column types were checked above");
+    };
+    let Column::Utf8(reason) = take("reason")? else {
+        unreachable!("the column type was checked above");
+    };
     let columns = ReachColumns {
-        placement: ps.to_vec(),
-        sample: ss.to_vec(),
-        yaw: ys.to_vec(),
-        grasp: gs.to_vec(),
-        reason: rs.clone(),
-        branch: bs.iter().map(|&b| b as u8).collect(),
+        placement,
+        sample,
+        yaw,
+        grasp,
+        reason,
+        branch,
     };
     Ok((columns, prov))
 }

@@ -23,6 +23,14 @@ impl Strings {
     }
 
     /// `n` rows of `value`.
+    /// An empty column with room for `rows` keys.
+    pub fn with_capacity(rows: usize) -> Strings {
+        let mut s = Strings::new();
+        s.keys.reserve_exact(rows);
+        s
+    }
+
+    /// A column of `n` copies of `value`.
     pub fn repeat(value: &str, n: usize) -> Strings {
         let mut s = Strings::new();
         if n > 0 {

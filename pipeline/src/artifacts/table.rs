@@ -159,14 +159,35 @@ impl Column {
                 h.write(buf);
             }
         }
+        // Numbers hash as their little-endian bytes: on a little-endian machine those are the
+        // column's memory, hashed in place (XXH3 gives the same digest however the bytes are
+        // split into updates).
+        #[cfg(target_endian = "little")]
+        fn numbers<T: bytemuck::Pod>(
+            h: &mut twox_hash::XxHash3_128,
+            _: &mut Vec<u8>,
+            values: &[T],
+            _: impl Fn(&T, &mut Vec<u8>),
+        ) {
+            h.write(bytemuck::cast_slice(values));
+        }
+        #[cfg(not(target_endian = "little"))]
+        fn numbers<T>(
+            h: &mut twox_hash::XxHash3_128,
+            buf: &mut Vec<u8>,
+            values: &[T],
+            bytes: impl Fn(&T, &mut Vec<u8>),
+        ) {
+            feed(h, buf, values, bytes)
+        }
         match self {
-            Column::U32(v) => feed(&mut h, &mut buf, v, |x, b| {
+            Column::U32(v) => numbers(&mut h, &mut buf, v, |x, b| {
                 b.extend_from_slice(&x.to_le_bytes())
             }),
-            Column::I32(v) => feed(&mut h, &mut buf, v, |x, b| {
+            Column::I32(v) => numbers(&mut h, &mut buf, v, |x, b| {
                 b.extend_from_slice(&x.to_le_bytes())
             }),
-            Column::F64(v) => feed(&mut h, &mut buf, v, |x, b| {
+            Column::F64(v) => numbers(&mut h, &mut buf, v, |x, b| {
                 b.extend_from_slice(&x.to_bits().to_le_bytes())
             }),
             Column::Bool(v) => feed(&mut h, &mut buf, v, |&x, b| b.push(x as u8)),
@@ -187,6 +208,17 @@ impl Column {
             }
         }
         format!("{:032x}", h.finish_128())
+    }
+
+    /// An empty column of the same kind.
+    fn emptied(&self) -> Column {
+        match self {
+            Column::U32(_) => Column::U32(Vec::new()),
+            Column::I32(_) => Column::I32(Vec::new()),
+            Column::F64(_) => Column::F64(Vec::new()),
+            Column::Bool(_) => Column::Bool(Vec::new()),
+            Column::Utf8(_) => Column::Utf8(Strings::new()),
+        }
     }
 
     fn to_arrow(&self) -> ArrayRef {
@@ -351,6 +383,22 @@ impl Table {
             Column::Utf8(v) => Ok(v),
             _ => Err(self.wrong(name, "string")),
         }
+    }
+
+    /// Moves the column `name` out of the table (leaving it empty there) without copying it; a
+    /// reader takes the columns it keeps once it has checked them.
+    pub fn take(&mut self, name: &str) -> Result<Column, ArtifactError> {
+        let (_, c) = self
+            .columns
+            .iter_mut()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| ArtifactError::Column {
+                path: self.path.clone(),
+                column: name.to_string(),
+                problem: "missing".into(),
+            })?;
+        let empty = c.emptied();
+        Ok(std::mem::replace(c, empty))
     }
 
     /// Refuses row `row` of `column` when its id `value` is not below `count`, saying there are
@@ -763,6 +811,9 @@ fn read_columns(
     for b in reader {
         batches.push(b.map_err(|e| pq(&e))?);
     }
+    // Each column allocated once at its full length (appending batch by batch to a growing
+    // vector copied every column again on each doubling).
+    let rows = batches.iter().map(|b| b.num_rows()).sum();
     let mut columns = Vec::with_capacity(schema.columns.len());
     for spec in schema.columns.iter().filter(|c| wanted(c.name)) {
         let col_err = |problem: String| ArtifactError::Column {
@@ -770,7 +821,7 @@ fn read_columns(
             column: spec.name.into(),
             problem,
         };
-        let mut data = empty(spec.kind);
+        let mut data = empty(spec.kind, rows);
         for batch in &batches {
             let array = batch
                 .column_by_name(spec.name)
@@ -811,36 +862,34 @@ fn read_columns(
     ))
 }
 
-fn empty(kind: ColumnKind) -> Column {
+/// An empty column of `kind` with room for `rows` values.
+fn empty(kind: ColumnKind, rows: usize) -> Column {
     match kind {
-        ColumnKind::U32 => Column::U32(Vec::new()),
-        ColumnKind::I32 => Column::I32(Vec::new()),
-        ColumnKind::F64 => Column::F64(Vec::new()),
-        ColumnKind::Bool => Column::Bool(Vec::new()),
-        ColumnKind::Utf8 => Column::Utf8(Strings::new()),
+        ColumnKind::U32 => Column::U32(Vec::with_capacity(rows)),
+        ColumnKind::I32 => Column::I32(Vec::with_capacity(rows)),
+        ColumnKind::F64 => Column::F64(Vec::with_capacity(rows)),
+        ColumnKind::Bool => Column::Bool(Vec::with_capacity(rows)),
+        ColumnKind::Utf8 => Column::Utf8(Strings::with_capacity(rows)),
     }
 }
 
 fn append(data: &mut Column, array: &dyn Array) {
     let any = array.as_any();
     match data {
-        Column::U32(v) => v.extend(
+        Column::U32(v) => v.extend_from_slice(
             any.downcast_ref::<UInt32Array>()
                 .expect("type checked")
-                .values()
-                .iter(),
+                .values(),
         ),
-        Column::I32(v) => v.extend(
+        Column::I32(v) => v.extend_from_slice(
             any.downcast_ref::<Int32Array>()
                 .expect("type checked")
-                .values()
-                .iter(),
+                .values(),
         ),
-        Column::F64(v) => v.extend(
+        Column::F64(v) => v.extend_from_slice(
             any.downcast_ref::<Float64Array>()
                 .expect("type checked")
-                .values()
-                .iter(),
+                .values(),
         ),
         Column::Bool(v) => v.extend(
             any.downcast_ref::<BooleanArray>()
@@ -953,6 +1002,29 @@ mod tests {
             err.contains("demo.parquet") && err.contains("version 2"),
             "{err}"
         );
+    }
+
+    /// A number column's checksum is XXH3-128 of its values' little-endian bytes, row after row
+    /// (the definition in docs/artifacts.md), computed here one value at a time.
+    #[test]
+    fn number_checksums_are_xxh3_of_the_little_endian_rows() {
+        let mut rng = regrasp_query::rng::SplitMix64::new(3);
+        for n in [0usize, 1, 7, 4095, 4096, 4097, 100_000] {
+            let u: Vec<u32> = (0..n).map(|_| rng.next_u64() as u32).collect();
+            let i: Vec<i32> = u.iter().map(|&x| x as i32).collect();
+            let f: Vec<f64> = (0..n).map(|_| rng.next_f64() * 1e3 - 5e2).collect();
+            let one_by_one = |bytes: &mut dyn Iterator<Item = Vec<u8>>| {
+                let mut h = twox_hash::XxHash3_128::new();
+                bytes.for_each(|b| h.write(&b));
+                format!("{:032x}", h.finish_128())
+            };
+            let want_u = one_by_one(&mut u.iter().map(|x| x.to_le_bytes().to_vec()));
+            let want_i = one_by_one(&mut i.iter().map(|x| x.to_le_bytes().to_vec()));
+            let want_f = one_by_one(&mut f.iter().map(|x| x.to_bits().to_le_bytes().to_vec()));
+            assert_eq!(Column::U32(u).checksum(), want_u, "{n} rows");
+            assert_eq!(Column::I32(i).checksum(), want_i, "{n} rows");
+            assert_eq!(Column::F64(f).checksum(), want_f, "{n} rows");
+        }
     }
 
     /// A file whose only checksums are an earlier version's SHA-256 ones is stale, and says so.

@@ -16,13 +16,11 @@
 //! 64 nodes keeps nearly all of the gain of one stream per object (el: 263 kB against 222 kB)
 //! while a graph of a few nodes inflates only its chunks.
 
-use miniz_oxide::deflate::compress_to_vec;
-use miniz_oxide::inflate::decompress_to_vec_with_limit;
 
 /// Station nodes per chunk (node ids `64 c .. 64 c + 63` form chunk `c`).
 pub const CHUNK_NODES: usize = 64;
 
-/// The DEFLATE level of the writer (miniz's 0–10); the reader accepts any.
+/// The DEFLATE level of the writer (zlib's 0–9); the reader accepts any.
 const LEVEL: u8 = 6;
 
 /// The feasible grasps of one node, ascending by grasp id, each with its IK branch index.
@@ -42,6 +40,38 @@ pub struct Chunk {
     pub branches: Vec<u8>,
     /// The feasible (node, grasp) pairs in the chunk.
     pub feasible: usize,
+}
+
+/// Raw DEFLATE (RFC 1951) of `data` at `level` (zlib's 0–9; zlib-rs through flate2).
+fn compress_to_vec(data: &[u8], level: u8) -> Vec<u8> {
+    use std::io::Write;
+    let mut e = flate2::write::DeflateEncoder::new(
+        Vec::with_capacity(data.len() / 4 + 64),
+        flate2::Compression::new(level as u32),
+    );
+    e.write_all(data).expect("writing to a Vec cannot fail");
+    e.finish().expect("writing to a Vec cannot fail")
+}
+
+/// Inflates a raw DEFLATE stream that must hold at most `limit` bytes: the bytes, or why not
+/// (a damaged or truncated stream, or one holding more).
+fn inflate_with_limit(data: &[u8], limit: usize) -> Result<Vec<u8>, String> {
+    use flate2::{Decompress, FlushDecompress, Status};
+    // One byte more than allowed tells a stream that ends at the limit from a longer one.
+    let mut out = vec![0u8; limit + 1];
+    let mut d = Decompress::new(false);
+    match d.decompress(data, &mut out, FlushDecompress::Finish) {
+        Ok(Status::StreamEnd) => {
+            out.truncate(d.total_out() as usize);
+            Ok(out)
+        }
+        Ok(_) => Err(format!(
+            "truncated, or more than {limit} bytes ({} read of {})",
+            d.total_in(),
+            data.len()
+        )),
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 /// Bytes of one node's bitset.
@@ -117,16 +147,16 @@ pub fn decode_chunk(
 ) -> Result<Vec<NodeReach>, String> {
     let row = row_bytes(grasp_count);
     let want = row * node_count;
-    let bits = decompress_to_vec_with_limit(grasp_bits, want)
-        .map_err(|e| format!("grasp_bits does not inflate ({:?})", e.status))?;
+    let bits = inflate_with_limit(grasp_bits, want)
+        .map_err(|e| format!("grasp_bits does not inflate ({e})"))?;
     if bits.len() != want {
         return Err(format!(
             "grasp_bits inflates to {} bytes, not {want} ({node_count} nodes of {grasp_count} grasps)",
             bits.len()
         ));
     }
-    let branch = decompress_to_vec_with_limit(branches, feasible)
-        .map_err(|e| format!("branches does not inflate ({:?})", e.status))?;
+    let branch = inflate_with_limit(branches, feasible)
+        .map_err(|e| format!("branches does not inflate ({e})"))?;
     if branch.len() != feasible {
         return Err(format!(
             "branches inflates to {} bytes, not the chunk's {feasible} feasible pairs",
@@ -201,6 +231,33 @@ mod tests {
         }
     }
 
+    /// The streams are plain DEFLATE: another implementation (miniz_oxide) reads what the
+    /// writer wrote, and the reader reads what that one writes (databases written with it).
+    #[test]
+    fn chunks_are_deflate_that_another_implementation_reads_and_writes() {
+        let mut rng = SplitMix64::new(12);
+        for case in 0..60 {
+            let n = 1 + case % CHUNK_NODES;
+            let grasps = 1 + (rng.next_u64() % 1200) as usize;
+            let nodes = random_nodes(&mut rng, n, grasps, [0.05, 0.5, 0.95][case % 3]);
+            let c = encode_chunk(0, &nodes, grasps);
+            let theirs = |d: &[u8]| miniz_oxide::inflate::decompress_to_vec(d).unwrap();
+            let bits = theirs(&c.grasp_bits);
+            assert_eq!(bits.len(), grasps.div_ceil(8) * n);
+            assert_eq!(theirs(&c.branches).len(), c.feasible);
+            let level = (case % 10) as u8;
+            let back = decode_chunk(
+                &miniz_oxide::deflate::compress_to_vec(&bits, level),
+                &miniz_oxide::deflate::compress_to_vec(&theirs(&c.branches), level),
+                n,
+                grasps,
+                c.feasible,
+            )
+            .unwrap();
+            assert_eq!(back, nodes, "case {case}");
+        }
+    }
+
     #[test]
     fn a_chunk_that_does_not_fit_its_counts_is_refused() {
         let mut rng = SplitMix64::new(5);
@@ -212,6 +269,12 @@ mod tests {
         assert!(e.contains("feasible"), "{e}");
         let e = decode_chunk(&c.branches, &c.grasp_bits, 10, 100, c.feasible).unwrap_err();
         assert!(e.contains("inflate"), "{e}");
+        // A stream holding more than the counts allow, and a truncated one.
+        let e = decode_chunk(&c.grasp_bits, &c.branches, 9, 100, c.feasible).unwrap_err();
+        assert!(e.contains("grasp_bits does not inflate"), "{e}");
+        let cut = &c.grasp_bits[..c.grasp_bits.len() / 2];
+        let e = decode_chunk(cut, &c.branches, 10, 100, c.feasible).unwrap_err();
+        assert!(e.contains("grasp_bits does not inflate"), "{e}");
         // A bit past the last grasp: 100 grasps fill 13 bytes, bits 100..104 must be clear.
         let mut bits = vec![0u8; 13];
         bits[12] = 0x80;
