@@ -75,7 +75,11 @@ impl Arm {
             rho2 <= SHOULDER_SINGULAR * SHOULDER_SINGULAR && p.b.abs() <= SHOULDER_SINGULAR;
         let direction = c.y.atan2(c.x);
         for (shoulder, x1) in [(Shoulder::Front, n), (Shoulder::Back, -n)] {
-            let shoulder_mask = if shoulder == Shoulder::Back { 0xF0 } else { 0x0F };
+            let shoulder_mask = if shoulder == Shoulder::Back {
+                0xF0
+            } else {
+                0x0F
+            };
             if branches & shoulder_mask == 0 {
                 continue;
             }
@@ -277,7 +281,18 @@ mod wrap_tests {
     #[test]
     fn wrap_pi_is_rem_euclid_bit_for_bit() {
         let mut rng = crate::rng::SplitMix64::new(7);
-        let special = [0.0, -0.0, PI, -PI, TAU, -TAU, 3.0 * PI, -3.0 * PI, 1e-300, -1e-300];
+        let special = [
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            TAU,
+            -TAU,
+            3.0 * PI,
+            -3.0 * PI,
+            1e-300,
+            -1e-300,
+        ];
         let samples = (0..200_000).map(|k| {
             let u = rng.next_f64();
             match k % 4 {

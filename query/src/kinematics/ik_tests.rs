@@ -300,5 +300,8 @@ fn a_branch_mask_gives_the_full_solve_s_solutions_of_those_branches_bit_for_bit(
         compared += 1;
         nonempty += (!masked.is_empty()) as usize;
     }
-    assert!(nonempty > compared / 4, "{nonempty} of {compared} masked solves non-empty");
+    assert!(
+        nonempty > compared / 4,
+        "{nonempty} of {compared} masked solves non-empty"
+    );
 }

@@ -16,7 +16,6 @@
 //! 64 nodes keeps nearly all of the gain of one stream per object (el: 263 kB against 222 kB)
 //! while a graph of a few nodes inflates only its chunks.
 
-
 /// Station nodes per chunk (node ids `64 c .. 64 c + 63` form chunk `c`).
 pub const CHUNK_NODES: usize = 64;
 
