@@ -22,7 +22,6 @@ impl Strings {
         Strings::default()
     }
 
-    /// `n` rows of `value`.
     /// An empty column with room for `rows` keys.
     pub fn with_capacity(rows: usize) -> Strings {
         let mut s = Strings::new();
@@ -30,7 +29,7 @@ impl Strings {
         s
     }
 
-    /// A column of `n` copies of `value`.
+    /// `n` rows of `value`.
     pub fn repeat(value: &str, n: usize) -> Strings {
         let mut s = Strings::new();
         if n > 0 {

@@ -210,17 +210,6 @@ impl Column {
         format!("{:032x}", h.finish_128())
     }
 
-    /// An empty column of the same kind.
-    fn emptied(&self) -> Column {
-        match self {
-            Column::U32(_) => Column::U32(Vec::new()),
-            Column::I32(_) => Column::I32(Vec::new()),
-            Column::F64(_) => Column::F64(Vec::new()),
-            Column::Bool(_) => Column::Bool(Vec::new()),
-            Column::Utf8(_) => Column::Utf8(Strings::new()),
-        }
-    }
-
     fn to_arrow(&self) -> ArrayRef {
         match self {
             Column::U32(v) => Arc::new(UInt32Array::from(v.clone())),
@@ -397,8 +386,8 @@ impl Table {
                 column: name.to_string(),
                 problem: "missing".into(),
             })?;
-        let empty = c.emptied();
-        Ok(std::mem::replace(c, empty))
+        let kind = c.kind();
+        Ok(std::mem::replace(c, empty(kind, 0)))
     }
 
     /// Refuses row `row` of `column` when its id `value` is not below `count`, saying there are

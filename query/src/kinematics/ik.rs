@@ -207,8 +207,7 @@ impl Arm {
     /// Maps OPW angle `theta` of joint `i` to its joint value and stores every ±2π copy of it
     /// within the joint's limits in `copies`; false when there is none.
     fn copies_into(&self, i: usize, theta: f64, copies: &mut ArmCopies) -> bool {
-        let q = self.opw.signs[i] * (theta + self.opw.offsets[i]);
-        let base = wrap_pi(q);
+        let base = wrap_pi(self.joint_from_opw(i, theta));
         let lo = self.limits.min[i] - LIMIT_TOLERANCE;
         let hi = self.limits.max[i] + LIMIT_TOLERANCE;
         let mut v = base + TAU * ((lo - base) / TAU).ceil();

@@ -165,7 +165,12 @@ impl Arm {
 
     /// OPW angles to robot joint values: `q = sign * (θ + offset)` (not wrapped).
     pub fn from_opw(&self, theta: &[f64; 6]) -> [f64; 6] {
-        std::array::from_fn(|i| self.opw.signs[i] * (theta[i] + self.opw.offsets[i]))
+        std::array::from_fn(|i| self.joint_from_opw(i, theta[i]))
+    }
+
+    /// [`Arm::from_opw`] of joint `i` alone.
+    pub(super) fn joint_from_opw(&self, i: usize, theta: f64) -> f64 {
+        self.opw.signs[i] * (theta + self.opw.offsets[i])
     }
 
     /// The OPW branch a joint vector lies in, read from the joint values alone.

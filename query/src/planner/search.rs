@@ -203,11 +203,10 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
             else {
                 continue;
             };
-            if c < bound {
-                best = Some((c, v, back, g));
-                if c == 0 {
-                    break;
-                }
+            // exit_at answers only below the bound: this node beats the best so far.
+            best = Some((c, v, back, g));
+            if c == 0 {
+                break;
             }
         }
         if best.is_some_and(|(c, ..)| c == 0) {
