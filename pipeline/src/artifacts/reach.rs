@@ -169,6 +169,9 @@ pub fn read_reach_columns(
     let (ps, gs) = (t.u32("placement_id")?, t.u32("grasp_id")?);
     let _ = (t.u32("sample")?, t.f64("yaw")?);
     let (fs, rs, bs) = (t.bool("feasible")?, t.utf8("reason")?, t.u32("branch")?);
+    // Whether each distinct reason is empty, looked up by the rows' keys.
+    let empty: Vec<bool> = rs.values().iter().map(|v| v.is_empty()).collect();
+    let keys = rs.keys();
     for r in 0..t.rows() {
         t.id_below(r, "placement_id", ps[r], placement_count, "placements")?;
         t.id_below(r, "grasp_id", gs[r], grasp_count, "grasps")?;
@@ -179,7 +182,7 @@ pub fn read_reach_columns(
                 format!("{} is not an IK branch (0 to 7)", bs[r]),
             ));
         }
-        if fs[r] != rs[r].is_empty() {
+        if fs[r] != empty[keys[r] as usize] {
             return Err(t.row_error(
                 r,
                 "reason",

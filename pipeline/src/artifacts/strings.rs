@@ -54,20 +54,28 @@ impl Strings {
 
     /// Appends the rows `values[key]` for each of `keys` (a dictionary-coded batch as Parquet
     /// gives it): each value is looked up once, when a row first uses it.
-    pub fn extend_dictionary<'a>(
-        &mut self,
-        values: impl Iterator<Item = &'a str>,
-        keys: impl Iterator<Item = usize>,
-    ) {
+    /// Panics when a key is not an index into `values` (Parquet's reader checks its keys).
+    pub fn extend_dictionary<'a>(&mut self, values: impl Iterator<Item = &'a str>, keys: &[i32]) {
+        const UNSEEN: u32 = u32::MAX;
         let values: Vec<&str> = values.collect();
-        let mut mine: Vec<Option<u32>> = vec![None; values.len()];
-        for k in keys {
-            let key = match mine[k] {
-                Some(key) => key,
-                None => *mine[k].insert(self.intern(values[k])),
-            };
-            self.keys.push(key);
+        // The first row of each value the batch uses; then the values interned in that order
+        // (so the values keep their order of first appearance) and the keys mapped in one pass.
+        let mut first = vec![usize::MAX; values.len()];
+        for (row, &k) in keys.iter().enumerate() {
+            let k = usize::try_from(k).expect("a dictionary key is not negative");
+            if first[k] == usize::MAX {
+                first[k] = row;
+            }
         }
+        let mut used: Vec<usize> = (0..values.len())
+            .filter(|&k| first[k] != usize::MAX)
+            .collect();
+        used.sort_unstable_by_key(|&k| first[k]);
+        let mut mine = vec![UNSEEN; values.len()];
+        for k in used {
+            mine[k] = self.intern(values[k]);
+        }
+        self.keys.extend(keys.iter().map(|&k| mine[k as usize]));
     }
 
     /// The key of `value`, added to the values when new.
@@ -161,10 +169,14 @@ mod tests {
     fn dictionary_batches_append_their_rows_and_only_the_values_rows_use() {
         let mut s: Strings = ["b"].into_iter().collect();
         // A batch whose dictionary holds a value no row uses, and one already known.
-        s.extend_dictionary(["x", "unused", "b"].into_iter(), [2, 0, 0, 2].into_iter());
-        s.extend_dictionary(["x"].into_iter(), [0].into_iter());
+        s.extend_dictionary(["x", "unused", "b"].into_iter(), &[2, 0, 0, 2]);
+        s.extend_dictionary(["x"].into_iter(), &[0]);
         assert_eq!(s.iter().collect::<Vec<_>>(), ["b", "b", "x", "x", "b", "x"]);
         assert_eq!(s.values(), ["b", "x"]);
+        // New values are added in the order the rows first use them, not the dictionary's.
+        s.extend_dictionary(["p", "q", "x"].into_iter(), &[1, 2, 0, 1]);
+        assert_eq!(s.values(), ["b", "x", "q", "p"]);
+        assert_eq!(&s.keys()[6..], [2, 1, 3, 2]);
     }
 
     #[test]

@@ -146,7 +146,9 @@ impl Column {
     pub fn checksum(&self) -> String {
         let mut h = twox_hash::XxHash3_128::new();
         let mut buf: Vec<u8> = Vec::with_capacity(1 << 16);
-        // Values in batches of a few thousand: one hash update per 64 kB.
+        // Values in batches of a few thousand: one hash update per 64 kB (numbers on a
+        // big-endian machine).
+        #[cfg(not(target_endian = "little"))]
         fn feed<T>(
             h: &mut twox_hash::XxHash3_128,
             buf: &mut Vec<u8>,
@@ -190,21 +192,40 @@ impl Column {
             Column::F64(v) => numbers(&mut h, &mut buf, v, |x, b| {
                 b.extend_from_slice(&x.to_bits().to_le_bytes())
             }),
-            Column::Bool(v) => feed(&mut h, &mut buf, v, |&x, b| b.push(x as u8)),
+            // A bool is one byte, 0 or 1: the canonical bytes are the column's memory.
+            Column::Bool(v) => h.write(bytemuck::cast_slice::<bool, u8>(v)),
             Column::Utf8(v) => {
-                // Each distinct value's canonical bytes once; a row copies its value's.
-                let encoded: Vec<Vec<u8>> = v
+                // Each distinct value's canonical bytes, repeated to fill a block of at least
+                // 4 kB: a run of rows of one value (a reason over a run of grasps) is copied
+                // from its block a piece at a time instead of row by row.
+                let blocks: Vec<(usize, Vec<u8>)> = v
                     .values()
                     .iter()
-                    .map(|x| [&(x.len() as u64).to_le_bytes()[..], x.as_bytes()].concat())
+                    .map(|x| {
+                        let one = [&(x.len() as u64).to_le_bytes()[..], x.as_bytes()].concat();
+                        let times = 4096usize.div_ceil(one.len());
+                        (one.len(), one.repeat(times))
+                    })
                     .collect();
-                for batch in v.keys().chunks(1024) {
-                    buf.clear();
-                    batch
-                        .iter()
-                        .for_each(|&k| buf.extend_from_slice(&encoded[k as usize]));
-                    h.write(&buf);
+                let keys = v.keys();
+                let mut r = 0;
+                while r < keys.len() {
+                    let k = keys[r];
+                    let run = keys[r..].iter().take_while(|&&x| x == k).count();
+                    let (len, block) = &blocks[k as usize];
+                    let mut bytes = run * len;
+                    while bytes > 0 {
+                        let piece = bytes.min(block.len());
+                        buf.extend_from_slice(&block[..piece]);
+                        bytes -= piece;
+                        if buf.len() >= 1 << 16 {
+                            h.write(&buf);
+                            buf.clear();
+                        }
+                    }
+                    r += run;
                 }
+                h.write(&buf);
             }
         }
         format!("{:032x}", h.finish_128())
@@ -795,7 +816,12 @@ fn read_columns(
             builder.with_projection(mask)
         }
     };
-    let reader = builder.build().map_err(|e| pq(&e))?;
+    // Batches of 64 k rows instead of the reader's 1 k: fewer per-batch look-ups, type checks
+    // and dictionary set-ups over the reach rows' millions.
+    let reader = builder
+        .with_batch_size(1 << 16)
+        .build()
+        .map_err(|e| pq(&e))?;
     let mut batches = Vec::new();
     for b in reader {
         batches.push(b.map_err(|e| pq(&e))?);
@@ -880,11 +906,12 @@ fn append(data: &mut Column, array: &dyn Array) {
                 .expect("type checked")
                 .values(),
         ),
+        // No nulls (refused before): the value bits alone.
         Column::Bool(v) => v.extend(
             any.downcast_ref::<BooleanArray>()
                 .expect("type checked")
-                .iter()
-                .map(|b| b.unwrap_or(false)),
+                .values()
+                .iter(),
         ),
         Column::Utf8(v) => {
             let dict = any
@@ -895,10 +922,7 @@ fn append(data: &mut Column, array: &dyn Array) {
                 .as_any()
                 .downcast_ref::<StringArray>()
                 .expect("type checked");
-            v.extend_dictionary(
-                values.iter().map(|s| s.unwrap_or("")),
-                dict.keys().values().iter().map(|&k| k as usize),
-            );
+            v.extend_dictionary(values.iter().map(|s| s.unwrap_or("")), dict.keys().values());
         }
     }
 }
@@ -1013,6 +1037,46 @@ mod tests {
             assert_eq!(Column::U32(u).checksum(), want_u, "{n} rows");
             assert_eq!(Column::I32(i).checksum(), want_i, "{n} rows");
             assert_eq!(Column::F64(f).checksum(), want_f, "{n} rows");
+        }
+    }
+
+    /// A boolean column hashes one byte per row, a text column each row's length (u64) then its
+    /// bytes; computed here one row at a time, over runs of one value shorter and longer than
+    /// the blocks the checksum copies runs from (the empty text included).
+    #[test]
+    fn bool_and_text_checksums_are_xxh3_of_their_canonical_rows() {
+        let mut rng = regrasp_query::rng::SplitMix64::new(8);
+        let texts = [
+            "",
+            "grasp: joint limits",
+            "approach: collision forearm-table",
+            "x",
+        ];
+        for case in 0..40 {
+            let (mut rows, mut flags) = (Vec::new(), Vec::new());
+            while rows.len() < 30_000 {
+                let run = match case % 4 {
+                    0 => 1,
+                    1 => 1 + (rng.next_u64() % 20) as usize,
+                    _ => 1 + (rng.next_u64() % 3_000) as usize,
+                };
+                let t = texts[(rng.next_u64() % texts.len() as u64) as usize];
+                rows.extend(std::iter::repeat_n(t, run));
+                flags.extend(std::iter::repeat_n(t.is_empty(), run));
+            }
+            let mut h = twox_hash::XxHash3_128::new();
+            for t in &rows {
+                h.write(&(t.len() as u64).to_le_bytes());
+                h.write(t.as_bytes());
+            }
+            let want_text = format!("{:032x}", h.finish_128());
+            let mut h = twox_hash::XxHash3_128::new();
+            flags.iter().for_each(|&b| h.write(&[b as u8]));
+            let want_bool = format!("{:032x}", h.finish_128());
+            let mut column = Strings::new();
+            rows.iter().for_each(|t| column.push(t));
+            assert_eq!(Column::Utf8(column).checksum(), want_text, "case {case}");
+            assert_eq!(Column::Bool(flags).checksum(), want_bool, "case {case}");
         }
     }
 

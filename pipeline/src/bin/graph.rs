@@ -6,7 +6,6 @@
 
 use anyhow::Context;
 use clap::Parser;
-use rayon::prelude::*;
 use regrasp_pipeline::artifacts::clusters::{read_clusters, CLUSTERS};
 use regrasp_pipeline::artifacts::grasps::{read_grasps, GRASPS};
 use regrasp_pipeline::artifacts::placements::{read_placements, PLACEMENTS, PLACEMENT_GRASPS};
@@ -58,28 +57,32 @@ fn run(args: &Args) -> anyhow::Result<()> {
     meta.insert("cell_file".to_string(), args.cell.display().to_string());
     let digest = config.cell().digest(CellDigests::CELL_KEY).to_string();
     meta.insert(CellDigests::CELL_KEY.to_string(), digest);
-    // Objects read and assembled in parallel; each is written as soon as it and every object
-    // before it in the manifest are ready, so object ids (and the file) follow the manifest
-    // whatever the thread count, and writing overlaps reading.
+    // Objects read and assembled in parallel, each thread of the pool taking the next object of
+    // the manifest as it is done with one; each is written as soon as it and every object before
+    // it are ready, so object ids (and the file) follow the manifest whatever the thread count.
+    // Taken in manifest order, the objects come ready about in the order they are written, so
+    // the writing overlaps the reading instead of waiting for an object read late (rayon's
+    // halving of the list gave the first half to one thread and the second to the other).
     let (send, ready) = std::sync::mpsc::channel();
     let failed = std::sync::atomic::AtomicBool::new(false);
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let (summaries, read_s, build_s, write_s) = std::thread::scope(|scope| {
-        let (config, failed) = (&config, &failed);
+        let (config, failed, next) = (&config, &failed, &next);
         scope.spawn(move || {
-            config
-                .objects
-                .par_iter()
-                .enumerate()
-                .for_each_with(send, |send, (i, entry)| {
-                    // After a failure the database is not written: the rest is not read.
-                    if failed.load(std::sync::atomic::Ordering::Relaxed) {
-                        return;
-                    }
-                    let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
-                    let g = load(config, entry, &mut m, &mut read_s, &mut build_s)
-                        .with_context(|| format!("object `{}`", entry.name));
-                    let _ = send.send((i, g.map(|g| (g, m, read_s, build_s))));
-                });
+            use std::sync::atomic::Ordering::Relaxed;
+            rayon::broadcast(|_| loop {
+                // After a failure the database is not written: the rest is not read.
+                let i = next.fetch_add(1, Relaxed);
+                if i >= config.objects.len() || failed.load(Relaxed) {
+                    break;
+                }
+                let entry = &config.objects[i];
+                let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
+                let g = load(config, entry, &mut m, &mut read_s, &mut build_s)
+                    .with_context(|| format!("object `{}`", entry.name));
+                let _ = send.clone().send((i, g.map(|g| (g, m, read_s, build_s))));
+            });
+            drop(send);
         });
         let mut write = || -> anyhow::Result<_> {
             let mut writer = DatabaseWriter::create(&args.out)?;
