@@ -80,9 +80,8 @@ fn run(args: &Args) -> anyhow::Result<()> {
                 let (mut m, mut read_s, mut build_s) = (BTreeMap::new(), 0.0, 0.0);
                 let g = load(config, entry, &mut m, &mut read_s, &mut build_s)
                     .with_context(|| format!("object `{}`", entry.name));
-                let _ = send.clone().send((i, g.map(|g| (g, m, read_s, build_s))));
+                let _ = send.send((i, g.map(|g| (g, m, read_s, build_s))));
             });
-            drop(send);
         });
         let mut write = || -> anyhow::Result<_> {
             let mut writer = DatabaseWriter::create(&args.out)?;
