@@ -34,6 +34,9 @@ mod checker;
 pub mod cost;
 mod ends;
 mod layers;
+mod programme;
+#[cfg(test)]
+mod programme_reference;
 mod request;
 mod resolve;
 mod search;

@@ -7,8 +7,8 @@
 //! ones a found path uses, and a failure removes that option before the next search.
 //!
 //! Method: breadth-first layers from the start, until one touches the goal, give the fewest
-//! regrasps r; layers from the goal, r deep, then give the nodes on such paths, layer by layer; a dynamic programme over (node, arrival branch) then
-//! minimises the branch changes exactly, expanding each grasp once per layer.
+//! regrasps r; layers from the goal, r deep, then give the nodes on such paths, layer by layer; a dynamic programme over (node,
+//! arrival branch) then minimises the branch changes exactly, on grasp bit sets (`programme`).
 //!
 //! Two shortcuts return the same path as that method, faster (`search_tests` compares them): a
 //! direct move is a merge of the two candidate lists, and one regrasp (nearly every task on the
@@ -18,10 +18,11 @@
 
 use super::cost::branch_change;
 use super::ends::End;
-use super::layers::{layers, FAR};
+use super::layers::layers;
+use super::programme::{ready, Programme};
 use crate::ids::GraspId;
 use crate::kinematics::Branch;
-use crate::store::{Graph, StationOption};
+use crate::store::Graph;
 use std::collections::HashSet;
 
 /// A vertex of the search: the task's start, a station node (local index), or the goal.
@@ -65,24 +66,13 @@ pub fn is_removed(removed: &Removed, node: u32, g: GraspId) -> bool {
 }
 
 const INF: u32 = u32::MAX;
-const START: u32 = u32::MAX;
 
-/// How a (node, arrival branch) state was reached.
-#[derive(Clone, Copy, Debug)]
-struct Back {
-    /// The previous node (`START` for the start).
-    from: u32,
-    /// The arrival branch at the previous node.
-    from_branch: u8,
-    /// The grasp of the transfer.
-    grasp: GraspId,
-}
-
-/// Per relevant node: the fewest changes to arrive there with each branch, and how.
+/// A node placed from the start: the fewest changes to arrive there with each branch, and the
+/// start grasp of each.
 #[derive(Clone, Copy)]
 struct State {
     cost: [u32; 8],
-    back: [Option<Back>; 8],
+    back: [Option<GraspId>; 8],
 }
 
 impl State {
@@ -91,7 +81,7 @@ impl State {
         back: [None; 8],
     };
 
-    fn offer(&mut self, branch: Branch, cost: u32, back: Back) {
+    fn offer(&mut self, branch: Branch, cost: u32, back: GraspId) {
         let b = branch.index() as usize;
         if cost < self.cost[b] {
             self.cost[b] = cost;
@@ -102,17 +92,7 @@ impl State {
     /// For each pick branch p, the fewest changes to be ready to pick on it: arrive on p, or
     /// arrive on the cheapest branch and change once; with the arrival branch used.
     fn ready_all(&self) -> [Option<(u32, u8)>; 8] {
-        let (mut best, mut arg) = (INF, 0u8);
-        for (b, &c) in self.cost.iter().enumerate() {
-            if c < best {
-                (best, arg) = (c, b as u8);
-            }
-        }
-        std::array::from_fn(|p| match (self.cost[p], best) {
-            (_, INF) => None,
-            (same, _) if same <= best.saturating_add(1) => Some((same, p as u8)),
-            _ => Some((best + 1, arg)),
-        })
+        ready(&self.cost)
     }
 }
 
@@ -142,13 +122,12 @@ pub(super) fn layered(graph: &Graph, start: &End, goal: &End, removed: &Removed)
     let r = from_start.touched?;
     let ds = from_start.dist;
     let dg = layers(graph, goal, removed, r, None).dist;
-    let mut p = Programme::new(graph, removed, r, &ds, &dg);
-    p.seed_first_layer(start, &ds);
+    let mut p = Programme::new(graph, removed, r, &ds, &dg, start);
     for h in 1..r as usize {
         p.relax(h);
     }
     let (changes, v, b, g) = p.best_exit(goal)?;
-    p.walk_back(changes, v, b, g)
+    Some(p.walk_back(changes, v, b, g))
 }
 
 /// Per grasp id, the slot of the end's live candidate of that grasp (`u32::MAX`: none).
@@ -184,7 +163,7 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
     let (s_slot, t_slot) = (live_slots(graph, start), live_slots(graph, goal));
     let (s_live, t_live) = (live_grasps(start), live_grasps(goal));
     let union = |word: &[u64], live: &[usize]| live.iter().fold(0u64, |m, &g| m | word[g]);
-    let mut best: Option<(u32, u32, Back, GraspId)> = None;
+    let mut best: Option<(u32, u32, GraspId, GraspId)> = None;
     for w in 0..graph.nodes.len().div_ceil(64) {
         let word = graph.node_word(w);
         let from_start = union(word, &s_live);
@@ -217,15 +196,15 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
     let hop = |from, to, grasp| Hop { from, to, grasp };
     Some(Path {
         hops: vec![
-            hop(Vertex::Start, Vertex::Station(v), back.grasp),
+            hop(Vertex::Start, Vertex::Station(v), back),
             hop(Vertex::Station(v), Vertex::Goal, g),
         ],
         changes,
     })
 }
 
-/// At node `v` with one regrasp: the cheapest exit to the goal (changes, the transfer in from
-/// the start, the grasp out; the first in grasp order on a tie), `None` when the node has no
+/// At node `v` with one regrasp: the cheapest exit to the goal (changes, the grasp in from the
+/// start, the grasp out; the first in grasp order on a tie), `None` when the node has no
 /// live start option or no live goal option, or when no exit costs less than `bound` (the
 /// caller's best so far, which a later node must beat strictly).
 #[allow(clippy::too_many_arguments)]
@@ -238,7 +217,7 @@ fn exit_at(
     s_slot: &[u32],
     t_slot: &[u32],
     bound: u32,
-) -> Option<(u32, Back, GraspId)> {
+) -> Option<(u32, GraspId, GraspId)> {
     let options = || {
         graph.nodes[v as usize]
             .options
@@ -251,12 +230,7 @@ fn exit_at(
         let s = s_slot[o.grasp.0 as usize];
         if s != u32::MAX {
             let c = branch_change(branch_of(start, s as usize), Some(o.branch));
-            let back = Back {
-                from: START,
-                from_branch: 0,
-                grasp: o.grasp,
-            };
-            state.offer(o.branch, c, back);
+            state.offer(o.branch, c, o.grasp);
             any = true;
         }
     }
@@ -322,7 +296,7 @@ fn branch_of(e: &End, slot: usize) -> Option<Branch> {
 
 /// A single pick and place: the shared live grasp with the fewest branch changes (the lowest
 /// grasp id on a tie), by merging the two ascending candidate lists.
-fn direct(start: &End, goal: &End) -> Option<Path> {
+pub(super) fn direct(start: &End, goal: &End) -> Option<Path> {
     let mut direct: Option<(u32, GraspId)> = None;
     let mut t = 0;
     for (s, &g) in start.candidates.iter().enumerate() {
@@ -351,233 +325,4 @@ fn direct(start: &End, goal: &End) -> Option<Path> {
         }],
         changes,
     })
-}
-
-/// The dynamic programme over the layers 1..=r of the nodes on a fewest-regrasp path: per node
-/// its [`State`] (fewest branch changes per pick branch, and where it came from).
-struct Programme<'a> {
-    graph: &'a Graph,
-    removed: &'a Removed,
-    r: u32,
-    /// The nodes of each layer.
-    layer: Vec<Vec<u32>>,
-    /// The state index of each node (`u32::MAX`: on no fewest-regrasp path).
-    slot: Vec<u32>,
-    states: Vec<State>,
-    /// Per grasp id and pick branch, the cheapest (changes, node, branch) of the layer being
-    /// relaxed, reset through `touched`.
-    best: Vec<[(u32, u32, u8); 8]>,
-    /// Per grasp id, its cheapest pick branch in `best` (the lowest on a tie).
-    cheapest: Vec<u8>,
-    touched: Vec<u32>,
-}
-
-impl<'a> Programme<'a> {
-    /// The nodes of each layer 1..=r on a fewest-regrasp path (`ds`, `dg`: the layers from the
-    /// start and from the goal), with empty states.
-    fn new(graph: &'a Graph, removed: &'a Removed, r: u32, ds: &[u32], dg: &[u32]) -> Self {
-        let mut layer: Vec<Vec<u32>> = vec![Vec::new(); r as usize + 1];
-        let mut slot = vec![u32::MAX; ds.len()];
-        let mut states = Vec::new();
-        for v in 0..ds.len() {
-            if ds[v] != FAR && dg[v] != FAR && ds[v] + dg[v] - 1 == r {
-                layer[ds[v] as usize].push(v as u32);
-                slot[v] = states.len() as u32;
-                states.push(State::EMPTY);
-            }
-        }
-        // Layers 2..=r: for each grasp and pick branch, the cheapest node of the previous layer.
-        // A dense table by grasp id (reset through the list of grasps touched) rather than a hash
-        // map: at k = 0 a layer holds thousands of nodes with a thousand options each. (Sized
-        // only when there are such layers: a one-regrasp search needs neither table.)
-        let tables = if r > 1 { graph.nodes_of_grasp.len() } else { 0 };
-        Programme {
-            graph,
-            removed,
-            r,
-            layer,
-            slot,
-            states,
-            best: vec![[(INF, 0, 0); 8]; tables],
-            cheapest: vec![0; tables],
-            touched: Vec::new(),
-        }
-    }
-
-    /// The options of node `v` that were not removed.
-    fn options(&self, v: u32) -> impl Iterator<Item = &'a StationOption> + 'a {
-        let (graph, removed) = (self.graph, self.removed);
-        graph.nodes[v as usize]
-            .options
-            .iter()
-            .filter(move |o| !is_removed(removed, v, o.grasp))
-    }
-
-    fn state(&mut self, v: u32) -> &mut State {
-        &mut self.states[self.slot[v as usize] as usize]
-    }
-
-    /// Layer 1: placed from the start.
-    fn seed_first_layer(&mut self, start: &End, ds: &[u32]) {
-        let graph = self.graph;
-        for (s, &g) in start.candidates.iter().enumerate() {
-            if !start.alive(s) {
-                continue;
-            }
-            for &(v, b) in &graph.nodes_of_grasp[g.0 as usize] {
-                if self.slot[v as usize] != u32::MAX
-                    && ds[v as usize] == 1
-                    && !is_removed(self.removed, v, g)
-                {
-                    let c = branch_change(branch_of(start, s), Some(b));
-                    self.state(v).offer(
-                        b,
-                        c,
-                        Back {
-                            from: START,
-                            from_branch: 0,
-                            grasp: g,
-                        },
-                    );
-                }
-            }
-        }
-    }
-
-    /// From layer `h` to layer `h + 1`.
-    fn relax(&mut self, h: usize) {
-        for g in self.touched.drain(..) {
-            self.best[g as usize] = [(INF, 0, 0); 8];
-        }
-        for i in 0..self.layer[h].len() {
-            let u = self.layer[h][i];
-            let ready = self.states[self.slot[u as usize] as usize].ready_all();
-            for o in self.options(u) {
-                let Some((c, from_branch)) = ready[o.branch.index() as usize] else {
-                    continue;
-                };
-                let picks = &mut self.best[o.grasp.0 as usize];
-                if picks.iter().all(|e| e.0 == INF) {
-                    self.touched.push(o.grasp.0);
-                }
-                let e = &mut picks[o.branch.index() as usize];
-                if c < e.0 {
-                    *e = (c, u, from_branch);
-                }
-            }
-        }
-        // Per touched grasp, its cheapest pick branch (the lowest on a tie).
-        for &g in &self.touched {
-            let picks = &self.best[g as usize];
-            let mut b = 0;
-            for beta in 1..8 {
-                if picks[beta].0 < picks[b].0 {
-                    b = beta;
-                }
-            }
-            self.cheapest[g as usize] = b as u8;
-        }
-        for i in 0..self.layer[h + 1].len() {
-            let v = self.layer[h + 1][i];
-            for o in self.options(v) {
-                self.arrive(v, o);
-            }
-        }
-    }
-
-    /// Node `v` of the next layer reached by option `o` from the cheapest pick of its grasp.
-    fn arrive(&mut self, v: u32, o: &StationOption) {
-        let picks = &self.best[o.grasp.0 as usize];
-        // Of the eight pick branches, the one giving the fewest changes on arrival with
-        // o.branch: the same branch at its cost, or the cheapest other one at its cost plus
-        // one change; on a tie the lower branch index (as offering them in order does).
-        let same = o.branch.index() as usize;
-        let any = self.cheapest[o.grasp.0 as usize] as usize;
-        let beta = if picks[any].0 == INF {
-            return;
-        } else if any == same
-            || picks[same].0 <= picks[any].0
-            || (picks[same].0 == picks[any].0 + 1 && same < any)
-        {
-            same
-        } else {
-            any
-        };
-        let (c, u, from_branch) = picks[beta];
-        if c != INF {
-            let change = (beta != same) as u32;
-            self.state(v).offer(
-                o.branch,
-                c + change,
-                Back {
-                    from: u,
-                    from_branch,
-                    grasp: o.grasp,
-                },
-            );
-        }
-    }
-
-    /// Out of the last layer to the goal: (changes, node, branch, grasp) of the cheapest exit.
-    fn best_exit(&self, goal: &End) -> Option<(u32, u32, u8, GraspId)> {
-        let mut end: Option<(u32, u32, u8, GraspId)> = None;
-        // The goal's live candidates by grasp id (a dense table: the last layer may hold every
-        // node).
-        let mut goal_slot = vec![u32::MAX; self.graph.nodes_of_grasp.len()];
-        for (t, g) in goal.candidates.iter().enumerate() {
-            if goal.alive(t) {
-                goal_slot[g.0 as usize] = t as u32;
-            }
-        }
-        for &v in &self.layer[self.r as usize] {
-            let ready = self.states[self.slot[v as usize] as usize].ready_all();
-            for o in self.options(v) {
-                let t = goal_slot[o.grasp.0 as usize];
-                if t == u32::MAX {
-                    continue;
-                }
-                let t = t as usize;
-                let Some((c, from_branch)) = ready[o.branch.index() as usize] else {
-                    continue;
-                };
-                let c = c + branch_change(Some(o.branch), branch_of(goal, t));
-                if end.is_none_or(|(best, ..)| c < best) {
-                    end = Some((c, v, from_branch, o.grasp));
-                    if c == 0 {
-                        // Nothing later is cheaper.
-                        return end;
-                    }
-                }
-            }
-        }
-        end
-    }
-
-    /// The path ending at node `v` on branch `b` with the goal's grasp `g`, walked back.
-    fn walk_back(&self, changes: u32, mut v: u32, mut b: u8, g: GraspId) -> Option<Path> {
-        let mut hops = vec![Hop {
-            from: Vertex::Station(v),
-            to: Vertex::Goal,
-            grasp: g,
-        }];
-        loop {
-            let back = self.states[self.slot[v as usize] as usize].back[b as usize]?;
-            let from = if back.from == START {
-                Vertex::Start
-            } else {
-                Vertex::Station(back.from)
-            };
-            hops.push(Hop {
-                from,
-                to: Vertex::Station(v),
-                grasp: back.grasp,
-            });
-            if back.from == START {
-                break;
-            }
-            (v, b) = (back.from, back.from_branch);
-        }
-        hops.reverse();
-        Some(Path { hops, changes })
-    }
 }

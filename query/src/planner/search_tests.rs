@@ -368,3 +368,80 @@ fn layers_by_words_are_the_layers_grasp_by_grasp() {
     // Paths of several layers, to the target and past it.
     assert!(touched > 30 && deep > 100, "{touched} {deep}");
 }
+
+#[test]
+fn bit_set_programme_returns_the_paths_of_the_option_by_option_one() {
+    // The general method (`layered`, its programme on grasp bit sets) against the programme
+    // option by option (`programme_reference`): the same path, tie-breaks included, on sparse
+    // graphs (paths of several regrasps), dense ones (over 64 grasps: several words a set;
+    // over 64 nodes), unchecked, feasible and infeasible end candidates on up to eight
+    // branches, and removed options.
+    use super::programme_reference::layered_reference;
+    let mut rng = SplitMix64(22);
+    let mut by_hops = [0usize; 6];
+    for case in 0..3000 {
+        let kind = case % 3;
+        let (n, grasps) = match kind {
+            0 => (2 + rng.below(40), 3 + rng.below(30)),
+            1 => (2 + rng.below(100), 60 + rng.below(90)),
+            _ => (2 + rng.below(12), 3 + rng.below(8)),
+        };
+        let density = [2, 12, 3][kind];
+        let branches = 1 + rng.below(8) as u8;
+        let mut options = vec![Vec::new(); n];
+        for (i, node) in options.iter_mut().enumerate() {
+            for gr in 0..grasps as u32 {
+                // Kind 0 is a corridor: grasp g near node g n / grasps, so that paths from the
+                // low grasps to the high ones take several regrasps.
+                let near = (gr as f64 * n as f64 / grasps as f64 - i as f64).abs() <= 2.0;
+                if (kind != 0 || near) && rng.below(density) == 0 {
+                    node.push(StationOption {
+                        grasp: GraspId(gr),
+                        branch: Branch::from_index(rng.below(branches as usize) as u8).unwrap(),
+                    });
+                }
+            }
+        }
+        let g = graph_of(options, grasps);
+        let mut ends = [end(&mut rng, grasps), end(&mut rng, grasps)];
+        for e in ends.iter_mut() {
+            for s in e.status.iter_mut() {
+                if let Status::Feasible(p) = s {
+                    p.motion.branch =
+                        Branch::from_index(rng.below(branches as usize) as u8).unwrap();
+                }
+            }
+        }
+        if kind == 0 {
+            // The start at the corridor's low grasps, the goal at its high ones.
+            for (i, e) in ends.iter_mut().enumerate() {
+                let keep: Vec<usize> = (0..e.candidates.len())
+                    .filter(|&c| {
+                        let at = e.candidates[c].0 as usize * 4 / grasps;
+                        at == [0, 3][i]
+                    })
+                    .collect();
+                e.candidates = keep.iter().map(|&c| e.candidates[c]).collect();
+                e.status = keep.iter().map(|&c| e.status[c].clone()).collect();
+            }
+        }
+        let [s, t] = ends;
+        let mut removed = Removed::new();
+        if case % 2 == 1 {
+            for _ in 0..rng.below(3) * n {
+                let v = rng.below(n) as u32;
+                let o = &g.nodes[v as usize].options;
+                if !o.is_empty() {
+                    removed.insert((v, o[rng.below(o.len())].grasp));
+                }
+            }
+        }
+        let got = layered(&g, &s, &t, &removed);
+        assert_eq!(got, layered_reference(&g, &s, &t, &removed), "case {case}");
+        if let Some(p) = got {
+            by_hops[(p.hops.len() - 1).min(5)] += 1;
+        }
+    }
+    // Paths of two, three and more regrasps, where the programme relaxes.
+    assert!(by_hops[2..].iter().all(|&c| c > 10), "{by_hops:?}");
+}

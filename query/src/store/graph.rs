@@ -118,6 +118,10 @@ pub struct Graph {
     /// whether grasp g is feasible at node 64 w + i, so that the nodes of a set of grasps are
     /// found 64 at a time (a word of every grasp is one contiguous run).
     pub node_bits: Vec<u64>,
+    /// Each node's options as grasp bit sets, one per IK branch present there (see
+    /// [`Graph::branch_sets`]), so that the search's programme combines a node's options a word
+    /// of 64 grasps at a time.
+    branch_sets: BranchSets,
     /// Per placement id: its usable grasps in the k set (plane placements only), ascending.
     pub candidates: Vec<Vec<GraspId>>,
 }
@@ -144,6 +148,7 @@ impl Graph {
                 node_bits[n / 64 * grasp_count + g] |= 1 << (n % 64);
             }
         }
+        let branch_sets = BranchSets::new(&nodes, grasp_count);
         Graph {
             supports,
             grasps,
@@ -151,8 +156,23 @@ impl Graph {
             nodes,
             nodes_of_grasp,
             node_bits,
+            branch_sets,
             candidates,
         }
+    }
+
+    /// The words of a grasp bit set of this graph (one bit per grasp id).
+    pub fn grasp_words(&self) -> usize {
+        self.branch_sets.words
+    }
+
+    /// Node `v`'s options grouped by IK branch, ascending by branch index: for each branch
+    /// present, the set of the node's grasps with that branch (`grasp_words` words, bit g of
+    /// word g / 64 for grasp g).
+    pub fn branch_sets(&self, v: u32) -> impl Iterator<Item = (u8, &[u64])> + '_ {
+        let s = &self.branch_sets;
+        let range = s.first[v as usize] as usize..s.first[v as usize + 1] as usize;
+        range.map(move |i| (s.branch[i], &s.bits[i * s.words..(i + 1) * s.words]))
     }
 
     /// The 64-node word `w` of every grasp's node set, by grasp id (see `node_bits`).
@@ -178,5 +198,117 @@ impl Graph {
         out.sort_unstable();
         out.dedup();
         out
+    }
+}
+
+/// Per node, one grasp bit set per IK branch present among its options, stored flat.
+///
+/// Size: (node, branch) pairs x grasps / 8 bytes; at k = 0 a few MB per graph, against the
+/// options' own 8 bytes per reach entry.
+#[derive(Clone, Debug)]
+struct BranchSets {
+    /// Words per set.
+    words: usize,
+    /// Per node, the index of its first set (and one past the last node's).
+    first: Vec<u32>,
+    /// Per set, its branch index.
+    branch: Vec<u8>,
+    /// The sets, `words` words each.
+    bits: Vec<u64>,
+}
+
+impl BranchSets {
+    fn new(nodes: &[StationNode], grasp_count: usize) -> BranchSets {
+        let words = grasp_count.div_ceil(64);
+        let mut sets = BranchSets {
+            words,
+            first: Vec::with_capacity(nodes.len() + 1),
+            branch: Vec::new(),
+            bits: Vec::new(),
+        };
+        for node in nodes {
+            sets.first.push(sets.branch.len() as u32);
+            let mut present = [usize::MAX; 8];
+            for o in &node.options {
+                present[o.branch.index() as usize] = 0;
+            }
+            for (b, at) in present.iter_mut().enumerate() {
+                if *at == 0 {
+                    *at = sets.branch.len();
+                    sets.branch.push(b as u8);
+                    sets.bits.resize(sets.bits.len() + words, 0);
+                }
+            }
+            for o in &node.options {
+                let (at, g) = (present[o.branch.index() as usize], o.grasp.0 as usize);
+                sets.bits[at * words + g / 64] |= 1 << (g % 64);
+            }
+        }
+        sets.first.push(sets.branch.len() as u32);
+        sets
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ids::{NodeId, PlacementId};
+    use crate::rng::SplitMix64;
+
+    #[test]
+    fn branch_sets_hold_each_option_once_under_its_branch() {
+        // Random options over 150 grasps (three words) on up to eight branches: every option's
+        // bit is set in its branch's set and in no other, no other bit is set, the branches
+        // come ascending, and a node without options has no set.
+        let mut rng = SplitMix64(5);
+        let grasps = 150;
+        let nodes: Vec<StationNode> = (0..40)
+            .map(|n| StationNode {
+                id: NodeId(n),
+                placement: PlacementId(0),
+                support: Support::Plane,
+                yaw: 0.0,
+                station_t_object: Pose::identity(),
+                options: (0..grasps as u32)
+                    .filter_map(|g| {
+                        let branch = Branch::from_index(rng.below(8) as u8).unwrap();
+                        (n % 7 != 0 && rng.below(3) == 0).then_some(StationOption {
+                            grasp: GraspId(g),
+                            branch,
+                        })
+                    })
+                    .collect(),
+            })
+            .collect();
+        let graph = Graph::new(
+            SupportSet::PAPER[0],
+            GraspSet::All,
+            vec![true; grasps],
+            nodes.clone(),
+            Vec::new(),
+        );
+        assert_eq!(graph.grasp_words(), 3);
+        for (v, node) in nodes.iter().enumerate() {
+            let sets: Vec<(u8, Vec<u64>)> = graph
+                .branch_sets(v as u32)
+                .map(|(b, s)| (b, s.to_vec()))
+                .collect();
+            assert!(sets.windows(2).all(|w| w[0].0 < w[1].0));
+            let mut want: Vec<(u8, Vec<u64>)> = Vec::new();
+            for o in &node.options {
+                let b = o.branch.index();
+                let at = match want.iter().position(|(x, _)| *x == b) {
+                    Some(at) => at,
+                    None => {
+                        want.push((b, vec![0; 3]));
+                        want.len() - 1
+                    }
+                };
+                want[at].1[o.grasp.0 as usize / 64] |= 1 << (o.grasp.0 % 64);
+            }
+            want.sort();
+            assert_eq!(sets, want, "node {v}");
+            assert_eq!(sets.is_empty(), node.options.is_empty());
+        }
     }
 }
