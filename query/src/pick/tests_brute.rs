@@ -192,6 +192,45 @@ fn against_brute_force(
                 }
             }
             (Err(e), None) => {
+                // Which pose a failure names: the grasp when it has no solution; else the
+                // approach, then the lift, when it has none on any of the grasp's branches
+                // (with the reason of its own solve); else a candidate's own failure.
+                let tcp = ref_tcp_poses(cell, &world_t_object, &object_t_tcp);
+                let tcp_t_flange = Pose::translation(0.0, 0.0, -cell.gripper.tcp_offset);
+                let sols: Vec<Vec<IkSolution>> = tcp
+                    .iter()
+                    .map(|t| arm.ik(&(t * tcp_t_flange)).iter().copied().collect())
+                    .collect();
+                let on_grasp_branch = |i: usize| {
+                    sols[i]
+                        .iter()
+                        .any(|s| sols[1].iter().any(|g| g.branch == s.branch))
+                };
+                let blocked = matches!(&e.failure, Failure::Collision(c) if &*c.part == "part");
+                if !blocked && !sols[1].is_empty() {
+                    let named = if !on_grasp_branch(0) {
+                        Some(PickPose::Approach)
+                    } else if !on_grasp_branch(2) {
+                        Some(PickPose::Lift)
+                    } else {
+                        None
+                    };
+                    if let Some(pose) = named {
+                        assert_eq!(e.pose, pose, "trial {trial}: {e}");
+                        assert!(
+                            matches!(
+                                e.failure,
+                                Failure::Unreachable | Failure::JointLimits
+                            ),
+                            "trial {trial}: {e}"
+                        );
+                    } else {
+                        assert!(
+                            matches!(e.failure, Failure::Collision(_) | Failure::NoCommonBranch),
+                            "trial {trial}: {e}"
+                        );
+                    }
+                }
                 let kind = match &e.failure {
                     Failure::Collision(c) => format!(
                         "{}: collision {}with {}",
