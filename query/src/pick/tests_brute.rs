@@ -218,10 +218,7 @@ fn against_brute_force(
                     if let Some(pose) = named {
                         assert_eq!(e.pose, pose, "trial {trial}: {e}");
                         assert!(
-                            matches!(
-                                e.failure,
-                                Failure::Unreachable | Failure::JointLimits
-                            ),
+                            matches!(e.failure, Failure::Unreachable | Failure::JointLimits),
                             "trial {trial}: {e}"
                         );
                     } else {

@@ -32,7 +32,6 @@ use super::layers::FAR;
 use super::search::{is_removed, Hop, Path, Removed, Vertex};
 use crate::ids::GraspId;
 use crate::store::Graph;
-use std::borrow::Cow;
 use std::collections::HashMap;
 
 const INF: u32 = u32::MAX;
@@ -141,6 +140,134 @@ impl Levels {
     }
 }
 
+/// The stations' grasp sets per node and branch (`Graph::branch_sets`) without the removed
+/// options.
+pub(super) struct NodeSets<'a> {
+    graph: &'a Graph,
+    /// Nodes with removed options: their branch sets without them.
+    masked: HashMap<u32, Vec<(u8, Vec<u64>)>>,
+}
+
+impl<'a> NodeSets<'a> {
+    /// The sets of the graph's nodes, those of the nodes `keep` accepts without their removed
+    /// options (the others are not to be asked for).
+    pub(super) fn new(graph: &'a Graph, removed: &Removed, keep: impl Fn(u32) -> bool) -> Self {
+        let mut masked: HashMap<u32, Vec<(u8, Vec<u64>)>> = HashMap::new();
+        for &(v, g) in removed {
+            if (v as usize) < graph.nodes.len() && keep(v) {
+                let sets = masked.entry(v).or_insert_with(|| {
+                    graph.branch_sets(v).map(|(b, s)| (b, s.to_vec())).collect()
+                });
+                for (_, s) in sets.iter_mut() {
+                    s[g.0 as usize / 64] &= !(1 << (g.0 % 64));
+                }
+            }
+        }
+        NodeSets { graph, masked }
+    }
+
+    /// Calls `f` with each of node `v`'s branches and its grasps there.
+    pub(super) fn each(&self, v: u32, mut f: impl FnMut(usize, &[u64])) {
+        match self.masked.get(&v) {
+            Some(sets) => sets.iter().for_each(|(b, s)| f(*b as usize, s)),
+            None => self
+                .graph
+                .branch_sets(v)
+                .for_each(|(b, s)| f(b as usize, s)),
+        }
+    }
+
+    /// Node `v`'s grasps on branch `b`, if it has any there.
+    pub(super) fn get(&self, v: u32, b: usize) -> Option<&[u64]> {
+        match self.masked.get(&v) {
+            Some(sets) => sets
+                .iter()
+                .find(|(x, _)| *x as usize == b)
+                .map(|(_, s)| &s[..]),
+            None => self
+                .graph
+                .branch_sets(v)
+                .find(|(x, _)| *x as usize == b)
+                .map(|(_, s)| s),
+        }
+    }
+}
+
+/// A task end's live candidates as grasp sets: all of them, and per branch those reached on
+/// that branch with no change (checked on it, or unchecked).
+pub(super) struct EndSets {
+    live: Vec<u64>,
+    free: Vec<Vec<u64>>,
+}
+
+impl EndSets {
+    pub(super) fn new(end: &End, words: usize) -> EndSets {
+        let mut live = vec![0u64; words];
+        let mut free = vec![vec![0u64; words]; 8];
+        for (s, g) in end.candidates.iter().enumerate() {
+            if !end.alive(s) {
+                continue;
+            }
+            let (w, bit) = (g.0 as usize / 64, 1u64 << (g.0 % 64));
+            live[w] |= bit;
+            match end.motion(s).map(|m| m.branch.index() as usize) {
+                Some(b) => free[b][w] |= bit,
+                None => free.iter_mut().for_each(|f| f[w] |= bit),
+            }
+        }
+        EndSets { live, free }
+    }
+
+    /// A node placed from this end (the start): per branch, the fewest changes to arrive with
+    /// it (`INF`: no live candidate of the end is a grasp of the node on it).
+    pub(super) fn arrival(&self, nodes: &NodeSets, v: u32) -> [u32; 8] {
+        let mut cost = [INF; 8];
+        nodes.each(v, |b, mine| {
+            if meets(mine, &self.free[b]) {
+                cost[b] = 0;
+            } else if meets(mine, &self.live) {
+                cost[b] = 1;
+            }
+        });
+        cost
+    }
+
+    /// The candidate a node's arrival on `b` at `cost` (from `arrival`) came from: the lowest
+    /// grasp.
+    pub(super) fn arrival_grasp(&self, mine: &[u64], b: usize, cost: u32) -> GraspId {
+        let g = lowest_common(mine, &self.free[b])
+            .filter(|_| cost == 0)
+            .or_else(|| lowest_common(mine, &self.live))
+            .expect("an arrival comes from a live candidate");
+        GraspId(g)
+    }
+
+    /// The cheapest exit from node `v` to this end (the goal), given the node's ready costs:
+    /// (changes, grasp, the arrival branch used), the lowest grasp on a tie.
+    pub(super) fn exit(
+        &self,
+        nodes: &NodeSets,
+        v: u32,
+        ready: &[Option<(u32, u8)>; 8],
+    ) -> Option<(u32, GraspId, u8)> {
+        let mut here: Option<(u32, u32, u8)> = None;
+        nodes.each(v, |b, mine| {
+            let Some((c, from)) = ready[b] else {
+                return;
+            };
+            let exit = lowest_common(mine, &self.free[b])
+                .map(|g| (c, g))
+                .or_else(|| lowest_common(mine, &self.live).map(|g| (c + 1, g)));
+            if let Some((c, g)) = exit {
+                if here.is_none_or(|(hc, hg, _)| (c, g) < (hc, hg)) {
+                    here = Some((c, g, from));
+                }
+            }
+        });
+        here.map(|(c, g, from)| (c, GraspId(g), from))
+    }
+}
+
 /// The programme of one search.
 pub(super) struct Programme<'a> {
     graph: &'a Graph,
@@ -153,11 +280,8 @@ pub(super) struct Programme<'a> {
     slot: Vec<u32>,
     /// Per state, the fewest changes to arrive with each branch.
     cost: Vec<[u32; 8]>,
-    /// Nodes with removed options: their branch sets without them.
-    masked: HashMap<u32, Vec<(u8, Vec<u64>)>>,
-    /// The start's live grasps, and per branch those it picks on that branch or unchecked.
-    start_live: Vec<u64>,
-    start_free: Vec<Vec<u64>>,
+    nodes: NodeSets<'a>,
+    start: EndSets,
     /// Per relaxation from layer h (index h - 1), its level sets.
     steps: Vec<Levels>,
 }
@@ -183,71 +307,24 @@ impl<'a> Programme<'a> {
                 states += 1;
             }
         }
-        let mut masked: HashMap<u32, Vec<(u8, Vec<u64>)>> = HashMap::new();
-        for &(v, g) in removed {
-            if slot.get(v as usize).is_some_and(|&s| s != u32::MAX) {
-                let sets = masked.entry(v).or_insert_with(|| {
-                    graph.branch_sets(v).map(|(b, s)| (b, s.to_vec())).collect()
-                });
-                for (_, s) in sets.iter_mut() {
-                    s[g.0 as usize / 64] &= !(1 << (g.0 % 64));
-                }
-            }
-        }
+        let nodes = NodeSets::new(graph, removed, |v| slot[v as usize] != u32::MAX);
         let words = graph.grasp_words();
-        let (start_live, start_free) = end_sets(start, words);
-        let mut p = Programme {
+        let start = EndSets::new(start, words);
+        let mut cost = vec![[INF; 8]; states as usize];
+        for &v in &layer[1] {
+            cost[slot[v as usize] as usize] = start.arrival(&nodes, v);
+        }
+        Programme {
             graph,
             removed,
             r,
             words,
             layer,
             slot,
-            cost: vec![[INF; 8]; states as usize],
-            masked,
-            start_live,
-            start_free,
+            cost,
+            nodes,
+            start,
             steps: Vec::new(),
-        };
-        for i in 0..p.layer[1].len() {
-            let v = p.layer[1][i];
-            let mut cost = [INF; 8];
-            for (b, mine) in p.sets(v).iter() {
-                let b = *b as usize;
-                if meets(mine, &p.start_free[b]) {
-                    cost[b] = 0;
-                } else if meets(mine, &p.start_live) {
-                    cost[b] = 1;
-                }
-            }
-            let s = p.slot[v as usize] as usize;
-            p.cost[s] = cost;
-        }
-        p
-    }
-
-    /// Node `v`'s grasps per branch, without its removed options.
-    fn sets(&self, v: u32) -> Cow<'_, [(u8, Vec<u64>)]> {
-        match self.masked.get(&v) {
-            Some(sets) => Cow::Borrowed(sets),
-            None => Cow::Owned(
-                self.graph
-                    .branch_sets(v)
-                    .map(|(b, s)| (b, s.to_vec()))
-                    .collect(),
-            ),
-        }
-    }
-
-    /// Calls `f` with each of node `v`'s branches and its grasps there (removed options left
-    /// out), without copying the graph's sets.
-    fn each_set(&self, v: u32, mut f: impl FnMut(usize, &[u64])) {
-        match self.masked.get(&v) {
-            Some(sets) => sets.iter().for_each(|(b, s)| f(*b as usize, s)),
-            None => self
-                .graph
-                .branch_sets(v)
-                .for_each(|(b, s)| f(b as usize, s)),
         }
     }
 
@@ -280,7 +357,7 @@ impl<'a> Programme<'a> {
         let mut picks = vec![0u64; levels * 8 * words];
         for (i, &u) in self.layer[h].iter().enumerate() {
             let ready = &readies[i];
-            self.each_set(u, |b, mine| {
+            self.nodes.each(u, |b, mine| {
                 if let Some((c, _)) = ready[b] {
                     let at = (((c - low) as usize) * 8 + b) * words;
                     for (p, m) in picks[at..at + words].iter_mut().zip(mine) {
@@ -319,7 +396,8 @@ impl<'a> Programme<'a> {
         for i in 0..self.layer[h + 1].len() {
             let v = self.layer[h + 1][i];
             let mut cost = [INF; 8];
-            self.each_set(v, |b, mine| cost[b] = step.arrival(mine, b));
+            self.nodes
+                .each(v, |b, mine| cost[b] = step.arrival(mine, b));
             let s = self.slot[v as usize] as usize;
             self.cost[s] = cost;
         }
@@ -329,32 +407,17 @@ impl<'a> Programme<'a> {
     /// Out of the last layer to the goal: (changes, node, arrival branch, grasp) of the
     /// cheapest exit.
     pub(super) fn best_exit(&self, goal: &End) -> Option<(u32, u32, u8, GraspId)> {
-        let (live, free) = end_sets(goal, self.words);
+        let goal = EndSets::new(goal, self.words);
         let mut end: Option<(u32, u32, u8, GraspId)> = None;
         for &v in &self.layer[self.r as usize] {
-            let ready = ready(self.cost_of(v));
-            // The node's cheapest exit, the lowest grasp on a tie.
-            let mut here: Option<(u32, u32, u8)> = None;
-            self.each_set(v, |b, mine| {
-                let Some((c, from)) = ready[b] else {
-                    return;
-                };
-                let exit = lowest_common(mine, &free[b])
-                    .map(|g| (c, g))
-                    .or_else(|| lowest_common(mine, &live).map(|g| (c + 1, g)));
-                if let Some((c, g)) = exit {
-                    if here.is_none_or(|(hc, hg, _)| (c, g) < (hc, hg)) {
-                        here = Some((c, g, from));
-                    }
-                }
-            });
-            if let Some((c, g, from)) = here {
-                if end.is_none_or(|(best, ..)| c < best) {
-                    end = Some((c, v, from, GraspId(g)));
-                    if c == 0 {
-                        // Nothing later is cheaper.
-                        return end;
-                    }
+            let Some((c, g, from)) = goal.exit(&self.nodes, v, &ready(self.cost_of(v))) else {
+                continue;
+            };
+            if end.is_none_or(|(best, ..)| c < best) {
+                end = Some((c, v, from, g));
+                if c == 0 {
+                    // Nothing later is cheaper.
+                    return end;
                 }
             }
         }
@@ -373,12 +436,10 @@ impl<'a> Programme<'a> {
             // v is in layer h + 1, arrived on b.
             let cost = self.cost_of(v)[b as usize];
             let step = &self.steps[h - 1];
-            let sets = self.sets(v);
-            let mine = &sets
-                .iter()
-                .find(|(x, _)| *x == b)
-                .expect("an arrival branch is one of the node's")
-                .1;
+            let mine = self
+                .nodes
+                .get(v, b as usize)
+                .expect("an arrival branch is one of the node's");
             let grasp = step.arrival_grasp(mine, b as usize, cost);
             let picks = step.pick_costs(grasp);
             let (same, mut any) = (b as usize, 0);
@@ -418,43 +479,21 @@ impl<'a> Programme<'a> {
             (v, b) = (u, from);
         }
         // v is in layer 1, placed from the start on b.
-        let sets = self.sets(v);
-        let mine = &sets
-            .iter()
-            .find(|(x, _)| *x == b)
-            .expect("an arrival branch is one of the node's")
-            .1;
-        let grasp = lowest_common(mine, &self.start_free[b as usize])
-            .filter(|_| self.cost_of(v)[b as usize] == 0)
-            .or_else(|| lowest_common(mine, &self.start_live))
-            .expect("a layer-1 arrival comes from a start grasp");
+        let mine = self
+            .nodes
+            .get(v, b as usize)
+            .expect("an arrival branch is one of the node's");
+        let grasp = self
+            .start
+            .arrival_grasp(mine, b as usize, self.cost_of(v)[b as usize]);
         hops.push(Hop {
             from: Vertex::Start,
             to: Vertex::Station(v),
-            grasp: GraspId(grasp),
+            grasp,
         });
         hops.reverse();
         Path { hops, changes }
     }
-}
-
-/// An end's live candidates as a grasp set, and per branch those whose checked pick is on that
-/// branch or that are unchecked (reaching them on the branch costs no change).
-fn end_sets(end: &End, words: usize) -> (Vec<u64>, Vec<Vec<u64>>) {
-    let mut live = vec![0u64; words];
-    let mut free = vec![vec![0u64; words]; 8];
-    for (s, g) in end.candidates.iter().enumerate() {
-        if !end.alive(s) {
-            continue;
-        }
-        let (w, bit) = (g.0 as usize / 64, 1u64 << (g.0 % 64));
-        live[w] |= bit;
-        match end.motion(s).map(|m| m.branch.index() as usize) {
-            Some(b) => free[b][w] |= bit,
-            None => free.iter_mut().for_each(|f| f[w] |= bit),
-        }
-    }
-    (live, free)
 }
 
 #[cfg(test)]

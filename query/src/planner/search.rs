@@ -19,7 +19,7 @@
 use super::cost::branch_change;
 use super::ends::End;
 use super::layers::layers;
-use super::programme::{ready, Programme};
+use super::programme::{ready, EndSets, NodeSets, Programme};
 use crate::ids::GraspId;
 use crate::kinematics::Branch;
 use crate::store::Graph;
@@ -67,35 +67,6 @@ pub fn is_removed(removed: &Removed, node: u32, g: GraspId) -> bool {
 
 const INF: u32 = u32::MAX;
 
-/// A node placed from the start: the fewest changes to arrive there with each branch, and the
-/// start grasp of each.
-#[derive(Clone, Copy)]
-struct State {
-    cost: [u32; 8],
-    back: [Option<GraspId>; 8],
-}
-
-impl State {
-    const EMPTY: State = State {
-        cost: [INF; 8],
-        back: [None; 8],
-    };
-
-    fn offer(&mut self, branch: Branch, cost: u32, back: GraspId) {
-        let b = branch.index() as usize;
-        if cost < self.cost[b] {
-            self.cost[b] = cost;
-            self.back[b] = Some(back);
-        }
-    }
-
-    /// For each pick branch p, the fewest changes to be ready to pick on it: arrive on p, or
-    /// arrive on the cheapest branch and change once; with the arrival branch used.
-    fn ready_all(&self) -> [Option<(u32, u8)>; 8] {
-        ready(&self.cost)
-    }
-}
-
 /// Searches the fewest-regrasp path with the fewest branch changes; `None` when the goal cannot
 /// be reached even optimistically. Ties go to the lowest grasp id, then the lowest node index.
 ///
@@ -130,17 +101,6 @@ pub(super) fn layered(graph: &Graph, start: &End, goal: &End, removed: &Removed)
     Some(p.walk_back(changes, v, b, g))
 }
 
-/// Per grasp id, the slot of the end's live candidate of that grasp (`u32::MAX`: none).
-fn live_slots(graph: &Graph, end: &End) -> Vec<u32> {
-    let mut slots = vec![u32::MAX; graph.nodes_of_grasp.len()];
-    for (s, g) in end.candidates.iter().enumerate() {
-        if end.alive(s) {
-            slots[g.0 as usize] = s as u32;
-        }
-    }
-    slots
-}
-
 /// The grasp ids of an end's live candidates, ascending.
 fn live_grasps(end: &End) -> Vec<usize> {
     (0..end.candidates.len())
@@ -152,17 +112,20 @@ fn live_grasps(end: &End) -> Vec<usize> {
 /// The best path with exactly one regrasp, as `layered` finds it when the fewest regrasps are
 /// one; `None` when no node joins a live start grasp to a live goal grasp (then r != 1).
 ///
-/// The nodes are visited in index order, as `layered`'s last layer is; at each, the state is
-/// offered the live start options in grasp order (as `Programme::seed_first_layer` offers
-/// them) and the exits are tried in grasp order, a later one winning only when strictly
-/// cheaper. An exit with no change ends the search: nothing after it can be cheaper.
+/// The nodes are visited in index order, as `layered`'s last layer is; at each, the arrival
+/// from the start and the exit to the goal follow the programme's rules (`programme`: the
+/// lowest grasp on a tie), a later node winning only when strictly cheaper. An exit with no
+/// change ends the search: nothing after it can be cheaper.
 ///
-/// Performance: O(live candidates) per 64 nodes to find the joining nodes, and O(options) per
-/// joining node visited; on the optimistic searches usually a few nodes.
+/// Performance: O(live candidates) per 64 nodes to find the joining nodes, and O(branches x
+/// grasps / 64) word operations per joining node visited; on the optimistic searches usually
+/// a few nodes.
 fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Option<Path> {
-    let (s_slot, t_slot) = (live_slots(graph, start), live_slots(graph, goal));
     let (s_live, t_live) = (live_grasps(start), live_grasps(goal));
     let union = |word: &[u64], live: &[usize]| live.iter().fold(0u64, |m, &g| m | word[g]);
+    let nodes = NodeSets::new(graph, removed, |_| true);
+    let words = graph.grasp_words();
+    let (s_sets, t_sets) = (EndSets::new(start, words), EndSets::new(goal, words));
     let mut best: Option<(u32, u32, GraspId, GraspId)> = None;
     for w in 0..graph.nodes.len().div_ceil(64) {
         let word = graph.node_word(w);
@@ -177,13 +140,21 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
             let v = (w * 64) as u32 + both.trailing_zeros();
             both &= both - 1;
             let bound = best.map_or(INF, |(b, ..)| b);
-            let Some((c, back, g)) =
-                exit_at(graph, removed, v, start, goal, &s_slot, &t_slot, bound)
-            else {
+            let arrival = s_sets.arrival(&nodes, v);
+            // Every exit costs at least the cheapest arrival: when that cannot beat the bound,
+            // the goal side is not looked at.
+            if arrival.iter().min().is_none_or(|&c| c >= bound) {
+                continue;
+            }
+            let Some((c, g, from)) = t_sets.exit(&nodes, v, &ready(&arrival)) else {
                 continue;
             };
-            // exit_at answers only below the bound: this node beats the best so far.
-            best = Some((c, v, back, g));
+            if c >= bound {
+                continue;
+            }
+            let from = from as usize;
+            let mine = nodes.get(v, from).expect("an arrival branch is the node's");
+            best = Some((c, v, s_sets.arrival_grasp(mine, from, arrival[from]), g));
             if c == 0 {
                 break;
             }
@@ -192,78 +163,15 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
             break;
         }
     }
-    let (changes, v, back, g) = best?;
+    let (changes, v, into, out) = best?;
     let hop = |from, to, grasp| Hop { from, to, grasp };
     Some(Path {
         hops: vec![
-            hop(Vertex::Start, Vertex::Station(v), back),
-            hop(Vertex::Station(v), Vertex::Goal, g),
+            hop(Vertex::Start, Vertex::Station(v), into),
+            hop(Vertex::Station(v), Vertex::Goal, out),
         ],
         changes,
     })
-}
-
-/// At node `v` with one regrasp: the cheapest exit to the goal (changes, the grasp in from the
-/// start, the grasp out; the first in grasp order on a tie), `None` when the node has no
-/// live start option or no live goal option, or when no exit costs less than `bound` (the
-/// caller's best so far, which a later node must beat strictly).
-#[allow(clippy::too_many_arguments)]
-fn exit_at(
-    graph: &Graph,
-    removed: &Removed,
-    v: u32,
-    start: &End,
-    goal: &End,
-    s_slot: &[u32],
-    t_slot: &[u32],
-    bound: u32,
-) -> Option<(u32, GraspId, GraspId)> {
-    let options = || {
-        graph.nodes[v as usize]
-            .options
-            .iter()
-            .filter(move |o| !is_removed(removed, v, o.grasp))
-    };
-    let mut state = State::EMPTY;
-    let mut any = false;
-    for o in options() {
-        let s = s_slot[o.grasp.0 as usize];
-        if s != u32::MAX {
-            let c = branch_change(branch_of(start, s as usize), Some(o.branch));
-            state.offer(o.branch, c, o.grasp);
-            any = true;
-        }
-    }
-    // Every exit costs at least the cheapest arrival: when that cannot beat the bound, the
-    // goal side is not looked at.
-    if !any || state.cost.iter().min().is_none_or(|&c| c >= bound) {
-        return None;
-    }
-    let ready = state.ready_all();
-    let mut best: Option<(u32, u8, GraspId)> = None;
-    for o in options() {
-        let t = t_slot[o.grasp.0 as usize];
-        if t == u32::MAX {
-            continue;
-        }
-        let Some((c, from_branch)) = ready[o.branch.index() as usize] else {
-            continue;
-        };
-        let c = c + branch_change(Some(o.branch), branch_of(goal, t as usize));
-        if best.is_none_or(|(b, ..)| c < b) {
-            best = Some((c, from_branch, o.grasp));
-            // A later exit wins only when strictly cheaper: none is cheaper than no change.
-            if c == 0 {
-                break;
-            }
-        }
-    }
-    if best.is_some_and(|(c, ..)| c >= bound) {
-        return None;
-    }
-    let (c, from_branch, g) = best?;
-    let back = state.back[from_branch as usize].expect("a ready branch was reached");
-    Some((c, back, g))
 }
 
 /// The branch changes of a path with what is known now (unchecked ends counting none, as in the

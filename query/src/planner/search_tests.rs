@@ -371,8 +371,9 @@ fn layers_by_words_are_the_layers_grasp_by_grasp() {
 
 #[test]
 fn bit_set_programme_returns_the_paths_of_the_option_by_option_one() {
-    // The general method (`layered`, its programme on grasp bit sets) against the programme
-    // option by option (`programme_reference`): the same path, tie-breaks included, on sparse
+    // The general method (`layered`, its programme on grasp bit sets) and `search` (its
+    // one-regrasp shortcut on the same sets) against the programme option by option
+    // (`programme_reference`): the same path, tie-breaks included, on sparse
     // graphs (paths of several regrasps), dense ones (over 64 grasps: several words a set;
     // over 64 nodes), unchecked, feasible and infeasible end candidates on up to eight
     // branches, and removed options.
@@ -437,7 +438,10 @@ fn bit_set_programme_returns_the_paths_of_the_option_by_option_one() {
             }
         }
         let got = layered(&g, &s, &t, &removed);
-        assert_eq!(got, layered_reference(&g, &s, &t, &removed), "case {case}");
+        let want = layered_reference(&g, &s, &t, &removed);
+        assert_eq!(got, want, "case {case}");
+        // The shortcuts (one regrasp on the same sets) against the reference too.
+        assert_eq!(search(&g, &s, &t, &removed), want, "case {case}");
         if let Some(p) = got {
             by_hops[(p.hops.len() - 1).min(5)] += 1;
         }
