@@ -352,7 +352,7 @@ fn solve<C: PickCheck>(
     // Searches whose path went to validation, and all searches.
     let (mut validated, mut searches) = (0u32, 0u32);
     // How many candidates a settling check of the start and of the goal runs (`settle`).
-    let mut batch = [1usize; 2];
+    let mut batch = Batch::default();
     let result = loop {
         if let Some(failure) = no_candidates(start, goal) {
             break Err(failure);
@@ -584,6 +584,13 @@ fn summarise(failures: Vec<(FailureCode, String)>) -> (FailureCode, String) {
     )
 }
 
+/// The settling checks' batch sizes per end (`settle`), for paths of `hops` hops.
+#[derive(Default)]
+struct Batch {
+    hops: usize,
+    size: [usize; 2],
+}
+
 /// After this many searches whose path failed validation, the start and the goal are settled.
 const SETTLE_AFTER: u32 = 8;
 
@@ -596,35 +603,56 @@ const SETTLE_AFTER: u32 = 8;
 ///
 /// The start is checked first, the goal only when the path survives it. With each check the
 /// end's next unchecked candidates in grasp order are checked too, `batch` of them (per end,
-/// doubling whenever its check made the path be searched again): neighbouring grasps tend to
-/// fail together, and the next searches would try them one by one.
+/// doubling whenever its check made the path be searched again, and back to one when the
+/// paths found change length): neighbouring grasps tend to fail together, and the next
+/// searches would try them one by one. For a direct path those are the candidates the other
+/// end shares and has alive: only they can make another direct path, so proving that none is
+/// feasible at both ends (before a path with a regrasp may be returned) checks the shared
+/// candidates, not every candidate of both ends.
 fn settle<C: PickCheck>(
     ctx: &Ctx<C>,
     path: &search::Path,
     start: &mut End,
     goal: &mut End,
-    batch: &mut [usize; 2],
+    batch: &mut Batch,
     timing: &mut Timing,
 ) -> bool {
     let grasps = [path.hops[0].grasp, path.hops[path.hops.len() - 1].grasp];
-    for i in 0..2 {
-        let end = if i == 0 { &mut *start } else { &mut *goal };
-        let Some(slot) = end.slot(grasps[i]).filter(|_| end.settled) else {
+    let direct = path.hops.len() == 1;
+    if batch.hops != path.hops.len() {
+        // Paths of another length draw their batches from other candidates: start again.
+        *batch = Batch {
+            hops: path.hops.len(),
+            size: [1, 1],
+        };
+    }
+    for (i, &grasp) in grasps.iter().enumerate() {
+        let (end, other) = if i == 0 {
+            (&mut *start, &*goal)
+        } else {
+            (&mut *goal, &*start)
+        };
+        let Some(slot) = end.slot(grasp).filter(|_| end.settled) else {
             continue;
         };
         if !matches!(end.status[slot], ends::Status::Unchecked) {
             continue;
         }
+        // For a direct path, only the candidates the other end shares (alive) could give
+        // another direct one.
+        let relevant = |g: ids::GraspId| !direct || other.slot(g).is_some_and(|t| other.alive(t));
         let n = end.candidates.len();
         let unchecked: Vec<usize> = (0..n)
             .map(|j| (slot + j) % n)
-            .filter(|&s| matches!(end.status[s], ends::Status::Unchecked))
-            .take(batch[i])
+            .filter(|&s| {
+                matches!(end.status[s], ends::Status::Unchecked) && relevant(end.candidates[s])
+            })
+            .take(batch.size[i])
             .collect();
         ctx.check_slots(end, &unchecked, timing);
         // The other end is left unchecked when this one already rules the path out.
         if search::changes(ctx.graph, start, goal, path) != Some(path.changes) {
-            batch[i] *= 2;
+            batch.size[i] *= 2;
             return true;
         }
     }
