@@ -352,7 +352,7 @@ fn solve<C: PickCheck>(
     // Searches whose path went to validation, and all searches.
     let (mut validated, mut searches) = (0u32, 0u32);
     // How many candidates a settling check of the start and of the goal runs (`settle`).
-    let mut batch = Batch::default();
+    let mut batch = [1usize; 2];
     let result = loop {
         if let Some(failure) = no_candidates(start, goal) {
             break Err(failure);
@@ -584,13 +584,6 @@ fn summarise(failures: Vec<(FailureCode, String)>) -> (FailureCode, String) {
     )
 }
 
-/// The settling checks' batch sizes per end (`settle`), for paths of `hops` hops.
-#[derive(Default)]
-struct Batch {
-    hops: usize,
-    size: [usize; 2],
-}
-
 /// After this many searches whose path failed validation, the start and the goal are settled.
 const SETTLE_AFTER: u32 = 8;
 
@@ -603,9 +596,10 @@ const SETTLE_AFTER: u32 = 8;
 ///
 /// The start is checked first, the goal only when the path survives it. With each check the
 /// end's next unchecked candidates in grasp order are checked too, `batch` of them (per end,
-/// doubling whenever its check made the path be searched again, and back to one when the
-/// paths found change length): neighbouring grasps tend to fail together, and the next
-/// searches would try them one by one. For a direct path those are the candidates the other
+/// doubling whenever its check made the path be searched again): neighbouring grasps tend to
+/// fail together, and the next searches would try them one by one (starting again from one
+/// when the paths change length was tried: 10 % fewer checks but more searches and smaller,
+/// less parallel batches, 7 % more time over the k = 0 tail tasks). For a direct path those are the candidates the other
 /// end shares and has alive: only they can make another direct path, so proving that none is
 /// feasible at both ends (before a path with a regrasp may be returned) checks the shared
 /// candidates, not every candidate of both ends.
@@ -614,18 +608,11 @@ fn settle<C: PickCheck>(
     path: &search::Path,
     start: &mut End,
     goal: &mut End,
-    batch: &mut Batch,
+    batch: &mut [usize; 2],
     timing: &mut Timing,
 ) -> bool {
     let grasps = [path.hops[0].grasp, path.hops[path.hops.len() - 1].grasp];
     let direct = path.hops.len() == 1;
-    if batch.hops != path.hops.len() {
-        // Paths of another length draw their batches from other candidates: start again.
-        *batch = Batch {
-            hops: path.hops.len(),
-            size: [1, 1],
-        };
-    }
     for (i, &grasp) in grasps.iter().enumerate() {
         let (end, other) = if i == 0 {
             (&mut *start, &*goal)
@@ -647,12 +634,12 @@ fn settle<C: PickCheck>(
             .filter(|&s| {
                 matches!(end.status[s], ends::Status::Unchecked) && relevant(end.candidates[s])
             })
-            .take(batch.size[i])
+            .take(batch[i])
             .collect();
         ctx.check_slots(end, &unchecked, timing);
         // The other end is left unchecked when this one already rules the path out.
         if search::changes(ctx.graph, start, goal, path) != Some(path.changes) {
-            batch.size[i] *= 2;
+            batch[i] *= 2;
             return true;
         }
     }

@@ -193,29 +193,51 @@ impl<'a> NodeSets<'a> {
     }
 }
 
-/// A task end's live candidates as grasp sets: all of them, and per branch those reached on
-/// that branch with no change (checked on it, or unchecked).
+/// A task end's live candidates as grasp sets: all of them, the unchecked ones, and per branch
+/// the checked ones picked on it. Reaching a candidate on a branch costs no change when it is
+/// unchecked or checked on that branch (`free`).
 pub(super) struct EndSets {
-    live: Vec<u64>,
-    free: Vec<Vec<u64>>,
+    words: usize,
+    /// `live`, `unchecked`, then the 8 branches' checked sets, `words` words each.
+    bits: Vec<u64>,
 }
 
 impl EndSets {
     pub(super) fn new(end: &End, words: usize) -> EndSets {
-        let mut live = vec![0u64; words];
-        let mut free = vec![vec![0u64; words]; 8];
+        let mut bits = vec![0u64; 10 * words];
         for (s, g) in end.candidates.iter().enumerate() {
             if !end.alive(s) {
                 continue;
             }
             let (w, bit) = (g.0 as usize / 64, 1u64 << (g.0 % 64));
-            live[w] |= bit;
-            match end.motion(s).map(|m| m.branch.index() as usize) {
-                Some(b) => free[b][w] |= bit,
-                None => free.iter_mut().for_each(|f| f[w] |= bit),
-            }
+            bits[w] |= bit;
+            let set = match end.motion(s) {
+                Some(m) => 2 + m.branch.index() as usize,
+                None => 1,
+            };
+            bits[set * words + w] |= bit;
         }
-        EndSets { live, free }
+        EndSets { words, bits }
+    }
+
+    fn set(&self, i: usize) -> &[u64] {
+        &self.bits[i * self.words..(i + 1) * self.words]
+    }
+
+    fn live(&self) -> &[u64] {
+        self.set(0)
+    }
+
+    /// The lowest grasp of `mine` reached on branch `b` with no change.
+    fn lowest_free(&self, mine: &[u64], b: usize) -> Option<u32> {
+        let (unchecked, on_b) = (self.set(1), self.set(2 + b));
+        mine.iter()
+            .zip(unchecked.iter().zip(on_b))
+            .enumerate()
+            .find_map(|(w, (m, (u, c)))| {
+                let x = m & (u | c);
+                (x != 0).then(|| w as u32 * 64 + x.trailing_zeros())
+            })
     }
 
     /// A node placed from this end (the start): per branch, the fewest changes to arrive with
@@ -223,9 +245,9 @@ impl EndSets {
     pub(super) fn arrival(&self, nodes: &NodeSets, v: u32) -> [u32; 8] {
         let mut cost = [INF; 8];
         nodes.each(v, |b, mine| {
-            if meets(mine, &self.free[b]) {
+            if self.lowest_free(mine, b).is_some() {
                 cost[b] = 0;
-            } else if meets(mine, &self.live) {
+            } else if meets(mine, self.live()) {
                 cost[b] = 1;
             }
         });
@@ -235,9 +257,10 @@ impl EndSets {
     /// The candidate a node's arrival on `b` at `cost` (from `arrival`) came from: the lowest
     /// grasp.
     pub(super) fn arrival_grasp(&self, mine: &[u64], b: usize, cost: u32) -> GraspId {
-        let g = lowest_common(mine, &self.free[b])
+        let g = self
+            .lowest_free(mine, b)
             .filter(|_| cost == 0)
-            .or_else(|| lowest_common(mine, &self.live))
+            .or_else(|| lowest_common(mine, self.live()))
             .expect("an arrival comes from a live candidate");
         GraspId(g)
     }
@@ -255,9 +278,10 @@ impl EndSets {
             let Some((c, from)) = ready[b] else {
                 return;
             };
-            let exit = lowest_common(mine, &self.free[b])
+            let exit = self
+                .lowest_free(mine, b)
                 .map(|g| (c, g))
-                .or_else(|| lowest_common(mine, &self.live).map(|g| (c + 1, g)));
+                .or_else(|| lowest_common(mine, self.live()).map(|g| (c + 1, g)));
             if let Some((c, g)) = exit {
                 if here.is_none_or(|(hc, hg, _)| (c, g) < (hc, hg)) {
                     here = Some((c, g, from));

@@ -123,9 +123,8 @@ fn live_grasps(end: &End) -> Vec<usize> {
 fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Option<Path> {
     let (s_live, t_live) = (live_grasps(start), live_grasps(goal));
     let union = |word: &[u64], live: &[usize]| live.iter().fold(0u64, |m, &g| m | word[g]);
-    let nodes = NodeSets::new(graph, removed, |_| true);
-    let words = graph.grasp_words();
-    let (s_sets, t_sets) = (EndSets::new(start, words), EndSets::new(goal, words));
+    // Built at the first joining node (there is none when the fewest regrasps are two or more).
+    let mut sets: Option<(NodeSets, EndSets, EndSets)> = None;
     let mut best: Option<(u32, u32, GraspId, GraspId)> = None;
     for w in 0..graph.nodes.len().div_ceil(64) {
         let word = graph.node_word(w);
@@ -140,13 +139,21 @@ fn one_regrasp(graph: &Graph, start: &End, goal: &End, removed: &Removed) -> Opt
             let v = (w * 64) as u32 + both.trailing_zeros();
             both &= both - 1;
             let bound = best.map_or(INF, |(b, ..)| b);
-            let arrival = s_sets.arrival(&nodes, v);
+            let (nodes, s_sets, t_sets) = sets.get_or_insert_with(|| {
+                let words = graph.grasp_words();
+                (
+                    NodeSets::new(graph, removed, |_| true),
+                    EndSets::new(start, words),
+                    EndSets::new(goal, words),
+                )
+            });
+            let arrival = s_sets.arrival(nodes, v);
             // Every exit costs at least the cheapest arrival: when that cannot beat the bound,
             // the goal side is not looked at.
             if arrival.iter().min().is_none_or(|&c| c >= bound) {
                 continue;
             }
-            let Some((c, g, from)) = t_sets.exit(&nodes, v, &ready(&arrival)) else {
+            let Some((c, g, from)) = t_sets.exit(nodes, v, &ready(&arrival)) else {
                 continue;
             };
             if c >= bound {

@@ -226,22 +226,24 @@ impl BranchSets {
             branch: Vec::new(),
             bits: Vec::new(),
         };
+        // One pass over a node's options into a scratch set per branch, then the branches
+        // present copied out.
+        let mut scratch = vec![0u64; 8 * words];
         for node in nodes {
             sets.first.push(sets.branch.len() as u32);
-            let mut present = [usize::MAX; 8];
+            let mut present = 0u8;
             for o in &node.options {
-                present[o.branch.index() as usize] = 0;
+                let (b, g) = (o.branch.index() as usize, o.grasp.0 as usize);
+                present |= 1 << b;
+                scratch[b * words + g / 64] |= 1 << (g % 64);
             }
-            for (b, at) in present.iter_mut().enumerate() {
-                if *at == 0 {
-                    *at = sets.branch.len();
+            for b in 0..8 {
+                if present >> b & 1 == 1 {
+                    let row = &mut scratch[b * words..(b + 1) * words];
                     sets.branch.push(b as u8);
-                    sets.bits.resize(sets.bits.len() + words, 0);
+                    sets.bits.extend_from_slice(row);
+                    row.fill(0);
                 }
-            }
-            for o in &node.options {
-                let (at, g) = (present[o.branch.index() as usize], o.grasp.0 as usize);
-                sets.bits[at * words + g / 64] |= 1 << (g % 64);
             }
         }
         sets.first.push(sets.branch.len() as u32);
