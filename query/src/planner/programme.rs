@@ -100,43 +100,29 @@ impl Levels {
         })
     }
 
+    /// The lowest grasp of `mine` in `P_c[b] | U_{c-1}` for the level `l` = c - low (up to
+    /// `levels`, where P is the last level's): the grasps arriving on `b` at cost <= c.
+    fn lowest_arriving(&self, mine: &[u64], b: usize, l: usize) -> Option<u32> {
+        let p = self.picks(l.min(self.levels - 1), b);
+        let u = (l > 0).then(|| self.any(l - 1));
+        (0..self.words).find_map(|w| {
+            let x = mine[w] & (p[w] | u.map_or(0, |u| u[w]));
+            (x != 0).then(|| w as u32 * 64 + x.trailing_zeros())
+        })
+    }
+
     /// The least cost of arriving by a grasp of `mine` (a node's grasps on branch `b`): the
     /// first level c at which `P_c[b] | U_{c-1}` meets it.
     fn arrival(&self, mine: &[u64], b: usize) -> u32 {
-        for l in 0..=self.levels {
-            let p = self.picks(l.min(self.levels - 1), b);
-            let hit = if l == 0 {
-                meets(mine, p)
-            } else {
-                let u = self.any(l - 1);
-                mine.iter()
-                    .zip(p.iter().zip(u))
-                    .any(|(m, (p, u))| m & (p | u) != 0)
-            };
-            if hit {
-                return self.low + l as u32;
-            }
-        }
-        INF
+        (0..=self.levels)
+            .find(|&l| self.lowest_arriving(mine, b, l).is_some())
+            .map_or(INF, |l| self.low + l as u32)
     }
 
     /// The lowest grasp of `mine` arriving on `b` at exactly `cost` (the least there is).
     fn arrival_grasp(&self, mine: &[u64], b: usize, cost: u32) -> u32 {
-        let l = (cost - self.low) as usize;
-        let p = self.picks(l.min(self.levels - 1), b);
-        let grasp = if l == 0 {
-            lowest_common(mine, p)
-        } else {
-            let u = self.any(l - 1);
-            mine.iter()
-                .zip(p.iter().zip(u))
-                .enumerate()
-                .find_map(|(w, (m, (p, u)))| {
-                    let x = m & (p | u);
-                    (x != 0).then(|| w as u32 * 64 + x.trailing_zeros())
-                })
-        };
-        grasp.expect("a node's arrival cost has a grasp")
+        self.lowest_arriving(mine, b, (cost - self.low) as usize)
+            .expect("a node's arrival cost has a grasp")
     }
 }
 

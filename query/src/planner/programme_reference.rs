@@ -3,7 +3,7 @@
 
 use super::cost::branch_change;
 use super::ends::End;
-use super::layers::{layers, FAR};
+use super::layers::FAR;
 use super::programme::ready;
 use super::search::{is_removed, Hop, Path, Removed, Vertex};
 use crate::ids::GraspId;
@@ -59,14 +59,7 @@ pub(super) fn layered_reference(
     if let Some(path) = super::search::direct(start, goal) {
         return Some(path);
     }
-    let mut goal_grasps = vec![false; graph.nodes_of_grasp.len()];
-    for (t, g) in goal.candidates.iter().enumerate() {
-        goal_grasps[g.0 as usize] = goal.alive(t);
-    }
-    let from_start = layers(graph, start, removed, u32::MAX, Some(&goal_grasps));
-    let r = from_start.touched?;
-    let ds = from_start.dist;
-    let dg = layers(graph, goal, removed, r, None).dist;
+    let (r, ds, dg) = super::search::fewest_layers(graph, start, goal, removed)?;
     let mut p = Programme::new(graph, removed, r, &ds, &dg);
     p.seed_first_layer(start, &ds);
     for h in 1..r as usize {

@@ -83,22 +83,32 @@ pub(super) fn layered(graph: &Graph, start: &End, goal: &End, removed: &Removed)
     if let Some(path) = direct(start, goal) {
         return Some(path);
     }
-    // The fewest regrasps r: the first start layer touching a live goal grasp. The goal's
-    // layers are then needed r deep only.
-    let mut goal_grasps = vec![false; graph.nodes_of_grasp.len()];
-    for (t, g) in goal.candidates.iter().enumerate() {
-        goal_grasps[g.0 as usize] = goal.alive(t);
-    }
-    let from_start = layers(graph, start, removed, u32::MAX, Some(&goal_grasps));
-    let r = from_start.touched?;
-    let ds = from_start.dist;
-    let dg = layers(graph, goal, removed, r, None).dist;
+    let (r, ds, dg) = fewest_layers(graph, start, goal, removed)?;
     let mut p = Programme::new(graph, removed, r, &ds, &dg, start);
     for h in 1..r as usize {
         p.relax(h);
     }
     let (changes, v, b, g) = p.best_exit(goal)?;
     Some(p.walk_back(changes, v, b, g))
+}
+
+/// The fewest regrasps r when there is no direct move (the first start layer touching a live
+/// goal grasp), with the layers from the start and, r deep, from the goal; `None` when the
+/// goal cannot be reached.
+pub(super) fn fewest_layers(
+    graph: &Graph,
+    start: &End,
+    goal: &End,
+    removed: &Removed,
+) -> Option<(u32, Vec<u32>, Vec<u32>)> {
+    let mut goal_grasps = vec![false; graph.nodes_of_grasp.len()];
+    for (t, g) in goal.candidates.iter().enumerate() {
+        goal_grasps[g.0 as usize] = goal.alive(t);
+    }
+    let from_start = layers(graph, start, removed, u32::MAX, Some(&goal_grasps));
+    let r = from_start.touched?;
+    let dg = layers(graph, goal, removed, r, None).dist;
+    Some((r, from_start.dist, dg))
 }
 
 /// The grasp ids of an end's live candidates, ascending.
