@@ -7,14 +7,16 @@
 //! ones a found path uses, and a failure removes that option before the next search.
 //!
 //! Method: breadth-first layers from the start, until one touches the goal, give the fewest
-//! regrasps r; layers from the goal, r deep, then give the nodes on such paths, layer by layer; a dynamic programme over (node,
-//! arrival branch) then minimises the branch changes exactly, on grasp bit sets (`programme`).
+//! regrasps r; layers from the goal, r deep, then give the nodes on such paths, layer by
+//! layer; a dynamic programme over (node, arrival branch) then minimises the branch changes
+//! exactly, on grasp bit sets (`programme`).
 //!
 //! Two shortcuts return the same path as that method, faster (`search_tests` compares them): a
 //! direct move is a merge of the two candidate lists, and one regrasp (nearly every task on the
 //! dense k = 0 graphs) visits the nodes joining a live start grasp to a live goal grasp in index
-//! order, found 64 at a time from `Graph::node_bits`, computing each node's state only when
-//! visited and stopping at the first exit with no branch change (no later one can beat it).
+//! order, found 64 at a time from `Graph::node_bits`, computing each node's arrival and exit
+//! on the programme's grasp sets only when visited and stopping at the first exit with no
+//! branch change (no later one can beat it).
 
 use super::cost::branch_change;
 use super::ends::End;
