@@ -29,7 +29,7 @@
 
 use super::ends::End;
 use super::layers::FAR;
-use super::search::{is_removed, Hop, Path, Removed, Vertex};
+use super::search::{Hop, Path, Removed, Vertex};
 use crate::ids::GraspId;
 use crate::store::Graph;
 use std::collections::HashMap;
@@ -181,7 +181,7 @@ impl<'a> NodeSets<'a> {
 
 /// A task end's live candidates as grasp sets: all of them, the unchecked ones, and per branch
 /// the checked ones picked on it. Reaching a candidate on a branch costs no change when it is
-/// unchecked or checked on that branch (`free`).
+/// unchecked or checked on that branch (`lowest_free`).
 pub(super) struct EndSets {
     words: usize,
     /// `live`, `unchecked`, then the 8 branches' checked sets, `words` words each.
@@ -280,8 +280,6 @@ impl EndSets {
 
 /// The programme of one search.
 pub(super) struct Programme<'a> {
-    graph: &'a Graph,
-    removed: &'a Removed,
     r: u32,
     words: usize,
     /// The nodes of each layer, ascending.
@@ -301,7 +299,7 @@ impl<'a> Programme<'a> {
     /// start and from the goal), with layer 1 placed from the start.
     pub(super) fn new(
         graph: &'a Graph,
-        removed: &'a Removed,
+        removed: &Removed,
         r: u32,
         ds: &[u32],
         dg: &[u32],
@@ -325,8 +323,6 @@ impl<'a> Programme<'a> {
             cost[slot[v as usize] as usize] = start.arrival(&nodes, v);
         }
         Programme {
-            graph,
-            removed,
             r,
             words,
             layer,
@@ -458,9 +454,7 @@ impl<'a> Programme<'a> {
                     any = beta;
                 }
             }
-            let beta = if any == same
-                || picks[same] <= picks[any]
-                || (picks[same] == picks[any] + 1 && same < any)
+            let beta = if picks[same] <= picks[any] || (picks[same] == picks[any] + 1 && same < any)
             {
                 same
             } else {
@@ -471,13 +465,7 @@ impl<'a> Programme<'a> {
                 .iter()
                 .find_map(|&u| {
                     let r = ready(self.cost_of(u))[beta]?;
-                    let picks_it = self.graph.nodes[u as usize]
-                        .options
-                        .binary_search_by_key(&GraspId(grasp), |o| o.grasp)
-                        .is_ok_and(|i| {
-                            self.graph.nodes[u as usize].options[i].branch.index() as usize == beta
-                        })
-                        && !is_removed(self.removed, u, GraspId(grasp));
+                    let picks_it = self.nodes.get(u, beta).is_some_and(|s| contains(s, grasp));
                     (picks_it && r.0 == picks[beta]).then_some((u, r.1))
                 })
                 .expect("a pick cost comes from a node of the layer");
